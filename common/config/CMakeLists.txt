@@ -1,0 +1,15 @@
+# blast::config — the declarative scene schema (DESIGN.md §8). Internal headers:
+# schema_internal.hpp, messages.hpp, json_file.hpp, scene_schema_sections.hpp.
+target_sources(blast_common PRIVATE
+  did_you_mean.cpp
+  json_file.cpp
+  messages.cpp
+  scene.cpp
+  scene_schema.cpp
+  scene_schema_coupling.cpp
+  scene_schema_grid.cpp
+  scene_schema_participants.cpp
+  scene_schema_scene.cpp
+  schema.cpp
+  schema_document.cpp
+  schema_resolve.cpp)

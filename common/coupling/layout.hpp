@@ -1,0 +1,136 @@
+// blast::coupling — the plain-data layout of a run's shared-memory segment (DESIGN.md §2).
+//
+//   offset 0            SegmentHeader           magic, version, block sizes, grid, abort flag
+//   control_offset      ControlBlock[n]         one per participant: commands, replies, scalars
+//   field_table_offset  FieldDescriptor[m]      name, writer, size and the two slot offsets
+//   slot offsets        double[count] x 2 x m   double-buffered field slots, 64-byte aligned
+//
+// Everything here is trivially copyable data plus process-shared semaphores and lock-free
+// atomics; no pointer is ever stored (each process maps the segment at its own address).
+// Changing anything in this file changes the layout: bump kProtocolVersion.
+#pragma once
+
+#include <boost/interprocess/sync/interprocess_semaphore.hpp>
+
+#include <atomic>
+#include <cstddef>
+#include <cstdint>
+
+namespace blast::coupling {
+
+inline constexpr char kMagic[8] = {'B', 'L', 'A', 'S', 'T', 'S', 'H', 'M'};
+inline constexpr std::uint32_t kProtocolVersion = 1;
+inline constexpr std::size_t kSlotAlignment = 64;
+inline constexpr std::size_t kNameLength = 32;
+inline constexpr std::size_t kMessageLength = 512;
+inline constexpr std::size_t kMaxScalars = 64;
+inline constexpr std::size_t kScalarNameLength = 48;
+inline constexpr std::size_t kMaxParticipants = 4;
+inline constexpr std::size_t kMaxFields = 8;
+
+static_assert(std::atomic<std::uint64_t>::is_always_lock_free);
+static_assert(std::atomic<std::uint32_t>::is_always_lock_free);
+static_assert(std::atomic<std::int64_t>::is_always_lock_free);
+
+/// Life cycle of a participant as seen in its control block.
+enum class ParticipantState : std::uint32_t {
+  Spawned = 0,      ///< control block laid out by the coupler; process not attached yet
+  Attached = 1,     ///< process mapped the segment and checked its layout
+  Initialized = 2,  ///< declared its fields and scalars; waits for the first command
+  Running = 3,      ///< advancing window `window_index`
+  WindowDone = 4,   ///< reached the end of window `window_index`; replies are valid
+  Finalized = 5,    ///< left the coupling loop cleanly
+  Failed = 6,       ///< stopped on an error; `message` says why
+};
+
+/// What the coupler asks of a participant when it posts `go`.
+enum class Command : std::uint32_t {
+  None = 0,
+  Advance = 1,  ///< advance [window_start, window_end]
+  Finish = 2,   ///< the run is over: leave the coupling loop
+};
+
+/// Bits of ControlBlock::flags for the window being commanded.
+enum ActionFlag : std::uint32_t {
+  kWriteCheckpoint = 1u << 0,  ///< save state before advancing (implicit coupling)
+  kReadCheckpoint = 1u << 1,   ///< restore the saved state after advancing (repeat the window)
+  kWriteOutput = 1u << 2,      ///< write fields at the window end (an output time)
+  kEndDataReady = 1u << 3,     ///< the partner's window-end slot is already written (serial)
+};
+
+/// One participant's mailbox. Written by the coupler before it posts `go`, by the
+/// participant before it posts the coupler's `wake`; semaphores order the accesses.
+struct alignas(64) ControlBlock {
+  char name[kNameLength];  ///< "solid", "gas": set by the coupler
+  std::atomic<std::int64_t> pid;  ///< set by the participant when it attaches
+  std::atomic<std::uint32_t> state;  ///< ParticipantState
+  std::atomic<std::uint64_t> heartbeat;  ///< bumped by the participant on every API call
+
+  // --- command (coupler -> participant) ---
+  std::uint32_t command;  ///< Command
+  std::uint32_t flags;    ///< ActionFlag bits
+  std::uint64_t window_index;
+  std::uint32_t iteration;  ///< implicit coupling iteration inside the window, from 0
+  std::uint32_t reserved0;
+  double window_start;  ///< exact window bounds computed by the coupler (never accumulated)
+  double window_end;
+
+  // --- reply (participant -> coupler) ---
+  double max_next_window;  ///< largest window the participant could take next (s)
+  double compute_seconds;  ///< wall time spent computing since initialize
+  std::uint64_t steps_total;  ///< sub-steps taken since initialize
+  std::uint64_t steps_in_window;
+  double min_step_in_window;  ///< smallest sub-step of the last window (s)
+  std::uint32_t n_scalars;
+  std::uint32_t reserved1;
+  char scalar_names[kMaxScalars][kScalarNameLength];
+  double scalar_values[kMaxScalars];
+  char message[kMessageLength];  ///< why the participant failed, if it did
+
+  boost::interprocess::interprocess_semaphore go{0};  ///< coupler -> participant: command ready
+};
+
+/// A field exchanged between participants: one value per G-node, double-buffered.
+struct alignas(64) FieldDescriptor {
+  char name[kNameLength];
+  std::uint32_t writer;  ///< index of the participant that writes it
+  std::uint32_t reserved;
+  std::uint64_t count;  ///< number of doubles in one slot
+  std::uint64_t slot_offset[2];  ///< byte offsets of the two slots from the segment start
+};
+
+/// The interface grid (the G-mesh), as the coupler read it from the scene.
+struct GridInfo {
+  std::int64_t nx;  ///< cells in x
+  std::int64_t ny;  ///< cells in y
+  double origin[2];  ///< lower-left corner (m)
+  double cell_size;  ///< side a of a square cell (m)
+  double thickness;  ///< out-of-plane thickness (m)
+};
+
+struct alignas(64) SegmentHeader {
+  char magic[8];
+  std::uint32_t protocol_version;
+  std::uint32_t header_bytes;  ///< sizeof(SegmentHeader)
+  std::uint32_t control_bytes;  ///< sizeof(ControlBlock)
+  std::uint32_t field_descriptor_bytes;  ///< sizeof(FieldDescriptor)
+  std::uint32_t n_participants;
+  std::uint32_t n_fields;
+  std::uint64_t total_bytes;
+  std::uint64_t control_offset;
+  std::uint64_t field_table_offset;
+  std::int64_t creator_pid;  ///< the coupler
+  std::atomic<std::uint64_t> coupler_heartbeat;
+  std::atomic<std::uint32_t> abort_flag;  ///< non-zero: every process stops
+  std::uint32_t reserved;
+  char abort_message[kMessageLength];
+  GridInfo grid;
+  double start_time;
+  double end_time;
+  double timeout_seconds;  ///< coupling.timeout: a peer silent for this long is hung
+  double reserved2;
+  char scene_file[1024];  ///< the resolved scene (JSON) the participants may read
+  boost::interprocess::interprocess_semaphore wake{0};  ///< participants -> coupler
+};
+
+}  // namespace blast::coupling

@@ -1,0 +1,303 @@
+#include "common/coupling/participant.hpp"
+
+#include "common/coupling/time_windows.hpp"
+#include "common/coupling/wait.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cassert>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+
+#include <unistd.h>
+
+namespace blast::coupling {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string argument(int argc, const char* const* argv, std::string_view option) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view arg = argv[i];
+    if (arg == option && i + 1 < argc) return argv[i + 1];
+    if (arg.size() > option.size() && arg.substr(0, option.size()) == option &&
+        arg[option.size()] == '=')
+      return std::string(arg.substr(option.size() + 1));
+  }
+  throw ProtocolError(fmt::format(
+      "missing command-line option {} NAME: participants are started by the coupler "
+      "(run `coupler SCENE.json`), not by hand",
+      option));
+}
+
+}  // namespace
+
+struct Participant::Impl {
+  Segment seg;
+  int me = -1;
+  std::string role;
+  bool initialized = false;
+  bool finalized = false;
+  bool ongoing = false;
+  WindowClock clock;
+  std::uint64_t window = 0;
+  std::uint32_t flags = 0;
+  std::vector<std::string> scalar_names;
+  std::uint64_t steps_total = 0;
+  double compute_seconds = 0.0;
+  Clock::time_point compute_since = Clock::now();
+
+  Impl(const std::string& segment, const std::string& r, const LayoutExpectation& expect)
+      : seg(Segment::attach(segment, expect)), role(r) {
+    me = seg.find_participant(role);
+    if (me < 0)
+      throw ProtocolError(fmt::format("segment '{}' has no participant named '{}'", segment, role));
+    cb().pid = ::getpid();
+    cb().state = static_cast<std::uint32_t>(ParticipantState::Attached);
+    beat();
+  }
+
+  SegmentHeader& header() const { return seg.header(); }
+  ControlBlock& cb() const { return seg.control(static_cast<std::size_t>(me)); }
+  void beat() { cb().heartbeat.fetch_add(1, std::memory_order_relaxed); }
+  void set_state(ParticipantState s) { cb().state = static_cast<std::uint32_t>(s); }
+
+  int field_index(std::string_view name) const {
+    const int f = seg.find_field(name);
+    if (f < 0) throw ProtocolError(fmt::format("this run exchanges no field named '{}'", name));
+    return f;
+  }
+  std::span<const double> partner_slot(std::string_view name, int which) const {
+    const int f = field_index(name);
+    if (seg.field(static_cast<std::size_t>(f)).writer == static_cast<std::uint32_t>(me))
+      throw ProtocolError(fmt::format("participant '{}' reads field '{}', which it writes itself",
+                                      role, name));
+    return seg.slot(static_cast<std::size_t>(f), static_cast<int>((window + which) % 2));
+  }
+
+  /// Throws if the run cannot go on: someone aborted, or the coupler is gone or hung.
+  void check_run(std::uint64_t& coupler_beat, Clock::time_point& coupler_seen) {
+    beat();
+    const SegmentHeader& h = header();
+    if (h.abort_flag.load() != 0) throw Aborted(fmt::format("run aborted: {}", h.abort_message));
+    if (!process_alive(h.creator_pid)) {
+      seg.remove();  // nobody else will: leave nothing behind in /dev/shm
+      throw Aborted(fmt::format("the coupler (pid {}) is gone; removed segment '{}'",
+                                h.creator_pid, seg.name()));
+    }
+    const std::uint64_t b = h.coupler_heartbeat.load();
+    const auto now = Clock::now();
+    if (b != coupler_beat) {
+      coupler_beat = b;
+      coupler_seen = now;
+    } else if (std::chrono::duration<double>(now - coupler_seen).count() > h.timeout_seconds) {
+      throw Aborted(fmt::format("the coupler (pid {}) shows no progress for {} s", h.creator_pid,
+                                h.timeout_seconds));
+    }
+  }
+
+  /// Blocks until the coupler posts a command, then takes it.
+  void wait_command() {
+    compute_seconds += std::chrono::duration<double>(Clock::now() - compute_since).count();
+    std::uint64_t coupler_beat = header().coupler_heartbeat.load();
+    auto coupler_seen = Clock::now();
+    wait_polling(cb().go, [&] { check_run(coupler_beat, coupler_seen); });
+    check_run(coupler_beat, coupler_seen);
+    compute_since = Clock::now();
+    take_command();
+  }
+
+  void take_command() {
+    ControlBlock& c = cb();
+    switch (static_cast<Command>(c.command)) {
+      case Command::Advance:
+        window = c.window_index;
+        flags = c.flags;
+        clock.begin(c.window_start, c.window_end);
+        ongoing = true;
+        set_state(ParticipantState::Running);
+        return;
+      case Command::Finish:
+        ongoing = false;
+        return;
+      case Command::None:
+        break;
+    }
+    throw ProtocolError(fmt::format("unknown command {} from the coupler", c.command));
+  }
+
+  void publish_window() {
+    ControlBlock& c = cb();
+    steps_total += clock.steps();
+    c.steps_in_window = clock.steps();
+    c.min_step_in_window = clock.min_step();
+    c.steps_total = steps_total;
+    c.compute_seconds =
+        compute_seconds + std::chrono::duration<double>(Clock::now() - compute_since).count();
+    set_state(ParticipantState::WindowDone);
+    header().wake.post();
+  }
+
+  void declare_scalars(const std::vector<std::string>& names) {
+    if (names.size() > kMaxScalars)
+      throw ProtocolError(fmt::format("participant '{}' declares {} scalars, at most {} fit",
+                                      role, names.size(), kMaxScalars));
+    ControlBlock& c = cb();
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      if (names[i].empty() || names[i].size() >= kScalarNameLength)
+        throw ProtocolError(fmt::format("scalar name '{}' must have 1 to {} characters", names[i],
+                                        kScalarNameLength - 1));
+      copy_text(c.scalar_names[i], names[i]);
+      c.scalar_values[i] = 0.0;
+    }
+    c.n_scalars = static_cast<std::uint32_t>(names.size());
+    scalar_names = names;
+  }
+
+  void check_declared_fields(const Interface& iface) const {
+    for (const auto& w : iface.writes) {
+      const int f = field_index(w);
+      if (seg.field(static_cast<std::size_t>(f)).writer != static_cast<std::uint32_t>(me))
+        throw ProtocolError(
+            fmt::format("participant '{}' declares that it writes '{}', which another "
+                        "participant writes",
+                        role, w));
+    }
+    for (const auto& r : iface.reads) (void)partner_slot(r, 0);
+  }
+};
+
+Participant::Participant(int argc, const char* const* argv, const LayoutExpectation& expect)
+    : Participant(argument(argc, argv, "--blast-segment"),
+                  argument(argc, argv, "--blast-participant"), expect) {}
+
+Participant::Participant(const std::string& segment, const std::string& role,
+                         const LayoutExpectation& expect)
+    : impl_(std::make_unique<Impl>(segment, role, expect)) {}
+
+Participant::~Participant() {
+  if (!impl_ || impl_->finalized) return;
+  ControlBlock& c = impl_->cb();
+  if (c.message[0] == '\0') copy_text(c.message, "the participant stopped without finalize()");
+  impl_->set_state(ParticipantState::Failed);
+  impl_->header().wake.post();
+}
+
+const std::string& Participant::name() const { return impl_->role; }
+const GridInfo& Participant::grid() const { return impl_->header().grid; }
+std::size_t Participant::nodeCount() const {
+  const GridInfo& g = grid();
+  return static_cast<std::size_t>((g.nx + 1) * (g.ny + 1));
+}
+std::string Participant::sceneFile() const { return impl_->header().scene_file; }
+bool Participant::hasData(std::string_view field) const {
+  return impl_->seg.find_field(field) >= 0;
+}
+
+void Participant::initialize(const Interface& iface) {
+  if (impl_->initialized) throw ProtocolError("initialize() called twice");
+  impl_->check_declared_fields(iface);
+  impl_->declare_scalars(iface.scalars);
+  impl_->initialized = true;
+  impl_->set_state(ParticipantState::Initialized);
+  impl_->header().wake.post();
+  impl_->wait_command();
+}
+
+bool Participant::isCouplingOngoing() const {
+  impl_->beat();
+  return impl_->initialized && impl_->ongoing;
+}
+
+double Participant::maxTimeStepSize() const {
+  if (!impl_->ongoing) throw ProtocolError("maxTimeStepSize() outside the coupling loop");
+  return impl_->clock.remaining();
+}
+
+void Participant::advance(double dt) {
+  if (!impl_->ongoing) throw ProtocolError("advance() outside the coupling loop");
+  impl_->beat();
+  const SegmentHeader& h = impl_->header();
+  if (h.abort_flag.load() != 0) throw Aborted(fmt::format("run aborted: {}", h.abort_message));
+  if (!impl_->clock.advance(dt)) return;
+  impl_->publish_window();
+  impl_->wait_command();
+}
+
+void Participant::finalize() {
+  if (impl_->finalized) return;
+  if (impl_->ongoing) throw ProtocolError("finalize() before the coupler ended the run");
+  impl_->finalized = true;
+  impl_->set_state(ParticipantState::Finalized);
+  impl_->header().wake.post();
+}
+
+void Participant::abort(std::string_view message) {
+  ControlBlock& c = impl_->cb();
+  copy_text(c.message, message);
+  impl_->set_state(ParticipantState::Failed);
+  impl_->finalized = true;  // reported: the destructor has nothing to add
+  impl_->header().wake.post();
+}
+
+double Participant::time() const {
+  return impl_->ongoing ? impl_->clock.time() : impl_->header().start_time;
+}
+double Participant::windowStart() const { return impl_->clock.window_start(); }
+double Participant::windowEnd() const { return impl_->clock.window_end(); }
+std::uint64_t Participant::windowIndex() const { return impl_->window; }
+bool Participant::requiresWritingCheckpoint() const { return impl_->flags & kWriteCheckpoint; }
+bool Participant::requiresReadingCheckpoint() const { return impl_->flags & kReadCheckpoint; }
+bool Participant::requiresOutput() const {
+  return impl_->clock.at_end() && (impl_->flags & kWriteOutput);
+}
+void Participant::setMaxNextWindow(double seconds) { impl_->cb().max_next_window = seconds; }
+
+std::span<const double> Participant::readData(std::string_view field) const {
+  return impl_->partner_slot(field, 0);
+}
+
+bool Participant::isEndDataAvailable() const { return impl_->flags & kEndDataReady; }
+
+std::span<const double> Participant::readDataEnd(std::string_view field) const {
+  if (!isEndDataAvailable())
+    throw ProtocolError(fmt::format(
+        "readDataEnd('{}'): the partner's window-end values are not available in this scheme",
+        field));
+  return impl_->partner_slot(field, 1);
+}
+
+void Participant::readDataAt(std::string_view field, double tau, std::span<double> out) const {
+  const auto start = readData(field);
+  if (out.size() != start.size())
+    throw ProtocolError(fmt::format("readDataAt('{}'): out has {} values, the field {}", field,
+                                    out.size(), start.size()));
+  if (!isEndDataAvailable()) {
+    std::copy(start.begin(), start.end(), out.begin());
+    return;
+  }
+  const auto end = readDataEnd(field);
+  const double length = windowEnd() - windowStart();
+  const double w = std::clamp(tau / length, 0.0, 1.0);
+  for (std::size_t i = 0; i < out.size(); ++i) out[i] = (1.0 - w) * start[i] + w * end[i];
+}
+
+std::span<double> Participant::writeData(std::string_view field) {
+  const int f = impl_->field_index(field);
+  if (impl_->seg.field(static_cast<std::size_t>(f)).writer != static_cast<std::uint32_t>(impl_->me))
+    throw ProtocolError(fmt::format("participant '{}' may not write field '{}'", name(), field));
+  const int s = impl_->initialized ? static_cast<int>((impl_->window + 1) % 2) : 0;
+  return impl_->seg.slot(static_cast<std::size_t>(f), s);
+}
+
+void Participant::writeScalar(std::string_view scalar, double value) {
+  const auto& names = impl_->scalar_names;
+  const auto it = std::find(names.begin(), names.end(), scalar);
+  if (it == names.end())
+    throw ProtocolError(fmt::format("scalar '{}' was not declared in initialize()", scalar));
+  impl_->cb().scalar_values[it - names.begin()] = value;
+}
+
+}  // namespace blast::coupling

@@ -1,0 +1,140 @@
+// blast::coupling::Participant — what a solver calls to take part in a blastsim run.
+//
+// A participant is a separate process that the coupler starts with
+//     <executable> --blast-segment NAME --blast-participant ROLE
+// ("solid" or "gas"). It links blast_common (or only the C header blast_participant.h) and
+// nothing else of blastsim. Its life cycle follows preCICE's Participant:
+//
+//   1. Participant p(argc, argv);          attach to the segment; check magic/version/layout
+//   2. p.grid(), p.sceneFile(), p.hasData(name)        learn the interface grid and the run
+//   3. fill p.writeData(name) with the values at the start time (initial data)   [each write]
+//   4. p.initialize({writes, reads, scalars});   declare fields and scalars; blocks until the
+//                                                 coupler sends the first window
+//   5. while (p.isCouplingOngoing()) {
+//        if (p.requiresWritingCheckpoint()) save();           (implicit coupling only)
+//        double dt = std::min(own_stable_dt, p.maxTimeStepSize());
+//        read:   p.readData(name)        partner's values at the window start
+//                p.readDataAt(name, tau, out)   ... at window start + tau (linear in time
+//                                        when the partner has already finished the window,
+//                                        i.e. the second participant of serial-explicit;
+//                                        else the window-start values)
+//        step(dt);
+//        write:  p.writeData(name)       span to fill with the values at the window end;
+//                                        fill it at least on the last sub-step of the window
+//        p.writeScalar(name, value)      diagnostics for histories.csv (once per window)
+//        p.advance(dt);                  blocks at the window end until the next command
+//        if (p.requiresReadingCheckpoint()) restore();        (implicit coupling only)
+//        if (p.requiresOutput()) write fields at p.time();
+//      }
+//   6. p.finalize();
+//
+// Errors: a failure of the run (the coupler or a peer died, hung or aborted) throws
+// `Aborted`; misuse or an incompatible segment throws `ProtocolError`. Catch both in main,
+// print the message and exit non-zero; if the solver itself fails, call
+// `p.abort(message)` first so that the coupler can report why. A participant that is
+// destroyed without finalize() is reported as failed, so every process stops promptly.
+//
+// Liveness: every API call bumps the participant's heartbeat. The coupler declares a
+// participant hung when its heartbeat stands still for `coupling.timeout` seconds, so one
+// sub-step must never take that long. While waiting, a participant checks every 100 ms that
+// the coupler is alive and that no process has aborted the run.
+//
+// Threading: one thread per participant calls the API. Spans stay valid until the next
+// advance(); they point straight into shared memory (no staging copy).
+#pragma once
+
+#include "common/coupling/layout.hpp"
+#include "common/coupling/segment.hpp"
+
+#include <memory>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace blast::coupling {
+
+/// The run was stopped by another process (or the coupler vanished). Exit non-zero.
+class Aborted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// What a participant writes and reads, and the scalars it publishes each window.
+struct Interface {
+  std::vector<std::string> writes;   ///< fields it writes, e.g. {"pressure"}
+  std::vector<std::string> reads;    ///< fields it reads, e.g. {"solid_volume"}
+  std::vector<std::string> scalars;  ///< names of its per-window scalars (<= 64, <= 47 chars)
+};
+
+class Participant {
+ public:
+  /// Reads `--blast-segment NAME --blast-participant ROLE` from the command line (other
+  /// arguments are left for the solver) and attaches. Throws ProtocolError if either is
+  /// missing or the segment is incompatible.
+  Participant(int argc, const char* const* argv, const LayoutExpectation& expect = {});
+  Participant(const std::string& segment, const std::string& role,
+              const LayoutExpectation& expect = {});
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  // --- about the run ----------------------------------------------------------------------
+  const std::string& name() const;        ///< the role: "solid", "gas"
+  const GridInfo& grid() const;           ///< the interface grid (G-mesh)
+  std::size_t nodeCount() const;          ///< (nx+1)(ny+1)
+  std::string sceneFile() const;          ///< the resolved scene (JSON) of this run
+  bool hasData(std::string_view field) const;  ///< does this run exchange that field?
+
+  // --- life cycle ---------------------------------------------------------------------------
+  /// Declares fields and scalars, reports ready and waits for the first command. Every
+  /// `writes` entry must be a field this role writes; every `reads` entry a field of this
+  /// run (check with hasData()).
+  void initialize(const Interface& iface);
+  bool isCouplingOngoing() const;
+  /// What is left of the current window: the largest dt that advance() accepts.
+  double maxTimeStepSize() const;
+  /// Advances the participant's clock by dt. At the window end it publishes the written
+  /// fields and scalars and blocks until the coupler's next command. Precondition:
+  /// 0 < dt <= maxTimeStepSize() (a sub-step within 1e-9 of a window length of the end lands
+  /// on it exactly).
+  void advance(double dt);
+  void finalize();
+  /// Reports a failure of this participant; the coupler stops the run and prints `message`.
+  void abort(std::string_view message);
+
+  // --- time ---------------------------------------------------------------------------------
+  double time() const;            ///< current simulated time (s)
+  double windowStart() const;
+  double windowEnd() const;
+  std::uint64_t windowIndex() const;
+  bool requiresWritingCheckpoint() const;
+  bool requiresReadingCheckpoint() const;
+  bool requiresOutput() const;    ///< the window end is an output time
+  /// Tells the coupler the largest window this participant could take next (s).
+  void setMaxNextWindow(double seconds);
+
+  // --- data ---------------------------------------------------------------------------------
+  /// Partner's values at the window start; nodeCount() doubles, node index i + (nx+1) j.
+  std::span<const double> readData(std::string_view field) const;
+  /// True when the partner's values at the window end are already there (second
+  /// participant of the serial-explicit scheme).
+  bool isEndDataAvailable() const;
+  /// Partner's values at the window end. Precondition: isEndDataAvailable().
+  std::span<const double> readDataEnd(std::string_view field) const;
+  /// Partner's values at windowStart() + tau, 0 <= tau <= window length: linear in time
+  /// when isEndDataAvailable(), else the window-start values. `out` has nodeCount() doubles.
+  void readDataAt(std::string_view field, double tau, std::span<double> out) const;
+  /// The slot for this participant's values at the window end (before initialize(): at the
+  /// start time). nodeCount() doubles, written in place.
+  std::span<double> writeData(std::string_view field);
+  /// Sets one of the scalars declared in initialize(); published at the window end.
+  void writeScalar(std::string_view name, double value);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace blast::coupling

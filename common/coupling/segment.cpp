@@ -1,0 +1,245 @@
+#include "common/coupling/segment.hpp"
+
+#include <boost/interprocess/permissions.hpp>
+#include <boost/interprocess/shared_memory_object.hpp>
+#include <fmt/format.h>
+
+#include <cassert>
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+#include <filesystem>
+#include <new>
+#include <random>
+
+#include <sys/types.h>
+#include <unistd.h>
+
+namespace blast::coupling {
+namespace bip = boost::interprocess;
+
+namespace {
+
+constexpr std::size_t align_up(std::size_t n) {
+  return (n + kSlotAlignment - 1) / kSlotAlignment * kSlotAlignment;
+}
+
+std::string unique_name() {
+  std::random_device rd;
+  const std::uint64_t nonce = (std::uint64_t{rd()} << 32) ^ rd();
+  return fmt::format("{}{}-{:016x}", Segment::prefix(), ::getpid(), nonce);
+}
+
+struct Offsets {
+  std::size_t control = 0;
+  std::size_t field_table = 0;
+  std::vector<std::size_t> slots;  // two per field
+  std::size_t total = 0;
+};
+
+Offsets compute_offsets(const SegmentLayout& layout) {
+  Offsets o;
+  o.control = align_up(sizeof(SegmentHeader));
+  o.field_table = align_up(o.control + layout.participants.size() * sizeof(ControlBlock));
+  std::size_t at = align_up(o.field_table + layout.fields.size() * sizeof(FieldDescriptor));
+  for (const auto& f : layout.fields) {
+    for (int s = 0; s < 2; ++s) {
+      o.slots.push_back(at);
+      at = align_up(at + std::max<std::size_t>(f.count, 1) * sizeof(double));
+    }
+  }
+  o.total = at;
+  return o;
+}
+
+void check_layout_request(const SegmentLayout& layout) {
+  if (layout.participants.empty() || layout.participants.size() > kMaxParticipants)
+    throw ProtocolError(fmt::format("a segment holds 1 to {} participants, asked for {}",
+                                    kMaxParticipants, layout.participants.size()));
+  if (layout.fields.size() > kMaxFields)
+    throw ProtocolError(fmt::format("a segment holds at most {} fields, asked for {}",
+                                    kMaxFields, layout.fields.size()));
+  for (const auto& f : layout.fields)
+    if (f.writer >= layout.participants.size())
+      throw ProtocolError(fmt::format("field '{}' has no writer participant {}", f.name, f.writer));
+}
+
+}  // namespace
+
+bool process_alive(std::int64_t pid) {
+  if (pid <= 0) return false;
+  return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM;
+}
+
+std::string Segment::prefix() { return fmt::format("blastsim-{}-", ::getuid()); }
+
+Segment::Segment(std::string name, bip::mapped_region region, bool owner)
+    : name_(std::move(name)), region_(std::move(region)), owner_(owner) {}
+
+Segment::Segment(Segment&& other) noexcept
+    : name_(std::move(other.name_)), region_(std::move(other.region_)), owner_(other.owner_) {
+  other.owner_ = false;
+}
+
+Segment& Segment::operator=(Segment&& other) noexcept {
+  if (this != &other) {
+    if (owner_) remove();
+    name_ = std::move(other.name_);
+    region_ = std::move(other.region_);
+    owner_ = other.owner_;
+    other.owner_ = false;
+  }
+  return *this;
+}
+
+Segment::~Segment() {
+  if (owner_) remove();
+}
+
+std::byte* Segment::base() const { return static_cast<std::byte*>(region_.get_address()); }
+
+SegmentHeader& Segment::header() const { return *reinterpret_cast<SegmentHeader*>(base()); }
+
+ControlBlock& Segment::control(std::size_t participant) const {
+  assert(participant < header().n_participants);
+  return reinterpret_cast<ControlBlock*>(base() + header().control_offset)[participant];
+}
+
+FieldDescriptor& Segment::field(std::size_t index) const {
+  assert(index < header().n_fields);
+  return reinterpret_cast<FieldDescriptor*>(base() + header().field_table_offset)[index];
+}
+
+std::span<double> Segment::slot(std::size_t index, int s) const {
+  assert(s == 0 || s == 1);
+  const FieldDescriptor& f = field(index);
+  return {reinterpret_cast<double*>(base() + f.slot_offset[s]), f.count};
+}
+
+int Segment::find_participant(std::string_view name) const {
+  for (std::uint32_t i = 0; i < header().n_participants; ++i)
+    if (name == control(i).name) return static_cast<int>(i);
+  return -1;
+}
+
+int Segment::find_field(std::string_view name) const {
+  for (std::uint32_t i = 0; i < header().n_fields; ++i)
+    if (name == field(i).name) return static_cast<int>(i);
+  return -1;
+}
+
+Segment Segment::create(const SegmentLayout& layout) {
+  check_layout_request(layout);
+  const Offsets off = compute_offsets(layout);
+  const std::string name = unique_name();
+
+  bip::permissions owner_only;
+  owner_only.set_permissions(0600);
+  bip::shared_memory_object shm(bip::create_only, name.c_str(), bip::read_write, owner_only);
+  shm.truncate(static_cast<bip::offset_t>(off.total));
+  Segment seg(name, bip::mapped_region(shm, bip::read_write), /*owner=*/true);
+
+  std::byte* base = seg.base();
+  std::memset(base, 0, off.total);
+  auto* h = new (base) SegmentHeader{};
+  std::memcpy(h->magic, kMagic, sizeof kMagic);
+  h->protocol_version = kProtocolVersion;
+  h->header_bytes = sizeof(SegmentHeader);
+  h->control_bytes = sizeof(ControlBlock);
+  h->field_descriptor_bytes = sizeof(FieldDescriptor);
+  h->n_participants = static_cast<std::uint32_t>(layout.participants.size());
+  h->n_fields = static_cast<std::uint32_t>(layout.fields.size());
+  h->total_bytes = off.total;
+  h->control_offset = off.control;
+  h->field_table_offset = off.field_table;
+  h->creator_pid = ::getpid();
+  h->grid = layout.grid;
+  h->start_time = layout.start_time;
+  h->end_time = layout.end_time;
+  h->timeout_seconds = layout.timeout_seconds;
+  copy_text(h->scene_file, layout.scene_file);
+
+  for (std::size_t i = 0; i < layout.participants.size(); ++i) {
+    auto* c = new (base + off.control + i * sizeof(ControlBlock)) ControlBlock{};
+    copy_text(c->name, layout.participants[i]);
+    c->state = static_cast<std::uint32_t>(ParticipantState::Spawned);
+  }
+  for (std::size_t i = 0; i < layout.fields.size(); ++i) {
+    auto* f = new (base + off.field_table + i * sizeof(FieldDescriptor)) FieldDescriptor{};
+    copy_text(f->name, layout.fields[i].name);
+    f->writer = layout.fields[i].writer;
+    f->count = layout.fields[i].count;
+    f->slot_offset[0] = off.slots[2 * i];
+    f->slot_offset[1] = off.slots[2 * i + 1];
+  }
+  return seg;
+}
+
+Segment Segment::attach(const std::string& name, const LayoutExpectation& expect) {
+  bip::mapped_region region;
+  try {
+    bip::shared_memory_object shm(bip::open_only, name.c_str(), bip::read_write);
+    region = bip::mapped_region(shm, bip::read_write);
+  } catch (const bip::interprocess_exception& e) {
+    throw ProtocolError(fmt::format("cannot open coupling segment '{}': {}", name, e.what()));
+  }
+  Segment seg(name, std::move(region), /*owner=*/false);
+  if (seg.region_.get_size() < sizeof(SegmentHeader))
+    throw ProtocolError(fmt::format("segment '{}' is {} bytes, too small for a blastsim header",
+                                    name, seg.region_.get_size()));
+  const SegmentHeader& h = seg.header();
+  if (std::memcmp(h.magic, kMagic, sizeof kMagic) != 0)
+    throw ProtocolError(fmt::format("segment '{}' is not a blastsim coupling segment (bad magic)",
+                                    name));
+  if (h.protocol_version != expect.protocol_version)
+    throw ProtocolError(fmt::format(
+        "protocol version mismatch: the coupler speaks protocol version {}, this participant "
+        "speaks version {}; rebuild the participant against this blastsim",
+        h.protocol_version, expect.protocol_version));
+  auto check_size = [&](const char* what, std::uint32_t got, std::uint32_t want) {
+    if (got != want)
+      throw ProtocolError(fmt::format(
+          "layout mismatch: the segment's {} is {} bytes, this participant expects {}; "
+          "rebuild the participant against this blastsim",
+          what, got, want));
+  };
+  check_size("header", h.header_bytes, expect.header_bytes);
+  check_size("control block", h.control_bytes, expect.control_bytes);
+  check_size("field descriptor", h.field_descriptor_bytes, expect.field_descriptor_bytes);
+  if (h.total_bytes > seg.region_.get_size())
+    throw ProtocolError(fmt::format("segment '{}' is truncated: {} bytes mapped, {} declared",
+                                    name, seg.region_.get_size(), h.total_bytes));
+  return seg;
+}
+
+void Segment::remove() {
+  if (!name_.empty()) bip::shared_memory_object::remove(name_.c_str());
+}
+
+bool Segment::exists(const std::string& name) {
+  return std::filesystem::exists(std::filesystem::path("/dev/shm") / name);
+}
+
+std::vector<std::string> Segment::remove_stale() {
+  std::vector<std::string> removed;
+  const std::string pre = prefix();
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator("/dev/shm", ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.rfind(pre, 0) != 0) continue;
+    const std::string rest = name.substr(pre.size());
+    const auto dash = rest.find('-');
+    if (dash == std::string::npos) continue;
+    std::int64_t pid = 0;
+    try {
+      pid = std::stoll(rest.substr(0, dash));
+    } catch (const std::exception&) {
+      continue;
+    }
+    if (process_alive(pid)) continue;
+    if (bip::shared_memory_object::remove(name.c_str())) removed.push_back(name);
+  }
+  return removed;
+}
+
+}  // namespace blast::coupling

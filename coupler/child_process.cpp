@@ -1,0 +1,112 @@
+#include "coupler/child_process.hpp"
+
+#include <fmt/format.h>
+
+#include <cerrno>
+#include <csignal>
+#include <cstring>
+#include <deque>
+#include <fstream>
+#include <stdexcept>
+#include <thread>
+
+#include <fcntl.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace blast::coupler {
+
+ChildProcess::ChildProcess(std::string name, pid_t pid, std::filesystem::path log)
+    : name_(std::move(name)), pid_(pid), log_(std::move(log)) {}
+
+ChildProcess::ChildProcess(ChildProcess&& o) noexcept
+    : name_(std::move(o.name_)), pid_(o.pid_), log_(std::move(o.log_)), status_(o.status_) {
+  o.pid_ = -1;
+}
+
+ChildProcess::~ChildProcess() {
+  if (pid_ > 0 && !exited()) stop(std::chrono::milliseconds(0));
+}
+
+ChildProcess ChildProcess::spawn(std::string name, const std::filesystem::path& executable,
+                                 const std::vector<std::string>& args,
+                                 const std::filesystem::path& log) {
+  std::vector<std::string> argv_storage{executable.string()};
+  argv_storage.insert(argv_storage.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_storage) argv.push_back(a.data());
+  argv.push_back(nullptr);
+
+  const int log_fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (log_fd < 0)
+    throw std::runtime_error(fmt::format("cannot open log file '{}': {}", log.string(),
+                                         std::strerror(errno)));
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(log_fd);
+    throw std::runtime_error(fmt::format("cannot start '{}': fork failed: {}", name,
+                                         std::strerror(errno)));
+  }
+  if (pid == 0) {
+    // Child: only async-signal-safe calls until exec.
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (::getppid() != parent) ::_exit(126);
+    ::dup2(log_fd, STDOUT_FILENO);
+    ::dup2(log_fd, STDERR_FILENO);
+    ::execv(argv[0], argv.data());
+    const char msg[] = "blastsim coupler: exec failed\n";
+    [[maybe_unused]] auto n = ::write(STDERR_FILENO, msg, sizeof msg - 1);
+    ::_exit(127);
+  }
+  ::close(log_fd);
+  return ChildProcess(std::move(name), pid, log);
+}
+
+bool ChildProcess::poll() {
+  if (exited() || pid_ <= 0) return true;
+  int status = 0;
+  const pid_t r = ::waitpid(pid_, &status, WNOHANG);
+  if (r == pid_) status_ = status;
+  return exited();
+}
+
+bool ChildProcess::succeeded() const {
+  return status_ && WIFEXITED(*status_) && WEXITSTATUS(*status_) == 0;
+}
+
+std::string ChildProcess::describe_exit() const {
+  if (!status_) return "is running";
+  if (WIFEXITED(*status_)) return fmt::format("exited with status {}", WEXITSTATUS(*status_));
+  if (WIFSIGNALED(*status_)) {
+    const int sig = WTERMSIG(*status_);
+    const char* abbrev = sigabbrev_np(sig);
+    return fmt::format("was killed by signal {} (SIG{})", sig, abbrev ? abbrev : "?");
+  }
+  return fmt::format("ended with wait status {}", *status_);
+}
+
+void ChildProcess::stop(std::chrono::milliseconds grace) {
+  const auto deadline = std::chrono::steady_clock::now() + grace;
+  while (!poll() && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  if (exited()) return;
+  ::kill(pid_, SIGKILL);
+  int status = 0;
+  if (::waitpid(pid_, &status, 0) == pid_) status_ = status;
+}
+
+std::string tail_of_file(const std::filesystem::path& file, std::size_t lines) {
+  std::ifstream in(file);
+  std::deque<std::string> last;
+  for (std::string line; std::getline(in, line);) {
+    last.push_back(line);
+    if (last.size() > lines) last.pop_front();
+  }
+  std::string out;
+  for (const auto& l : last) out += "    | " + l + "\n";
+  return out;
+}
+
+}  // namespace blast::coupler

@@ -1,0 +1,57 @@
+// blast::coupler — one participant process: spawned, watched, reaped.
+#pragma once
+
+#include <chrono>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <sys/types.h>
+
+namespace blast::coupler {
+
+class ChildProcess {
+ public:
+  /// Starts `executable args...` with stdout and stderr appended to `log`. The child dies
+  /// with the coupler (PR_SET_PDEATHSIG). Throws std::runtime_error if it cannot start.
+  static ChildProcess spawn(std::string name, const std::filesystem::path& executable,
+                            const std::vector<std::string>& args,
+                            const std::filesystem::path& log);
+
+  /// Takes charge of a child this process forked itself (benchmarks, tests).
+  static ChildProcess adopt(std::string name, pid_t pid, std::filesystem::path log) {
+    return ChildProcess(std::move(name), pid, std::move(log));
+  }
+
+  ChildProcess(ChildProcess&&) noexcept;
+  ChildProcess& operator=(ChildProcess&&) = delete;
+  ChildProcess(const ChildProcess&) = delete;
+  ~ChildProcess();  ///< kills and reaps a child still running
+
+  const std::string& name() const { return name_; }
+  pid_t pid() const { return pid_; }
+  const std::filesystem::path& log() const { return log_; }
+
+  /// Reaps the child if it has exited (non-blocking). True once it has exited.
+  bool poll();
+  bool exited() const { return status_.has_value(); }
+  /// Exited with status 0.
+  bool succeeded() const;
+  /// "exited with status 3", "was killed by signal 9 (SIGKILL)", "is running".
+  std::string describe_exit() const;
+  /// Waits up to `grace` for the child to exit by itself, then kills it (SIGKILL) and reaps.
+  void stop(std::chrono::milliseconds grace);
+
+ private:
+  ChildProcess(std::string name, pid_t pid, std::filesystem::path log);
+  std::string name_;
+  pid_t pid_ = -1;
+  std::filesystem::path log_;
+  std::optional<int> status_;
+};
+
+/// The last `lines` lines of a text file ("" if unreadable).
+std::string tail_of_file(const std::filesystem::path& file, std::size_t lines);
+
+}  // namespace blast::coupler

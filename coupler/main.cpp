@@ -1,0 +1,90 @@
+// coupler — runs a blastsim scene: validates it, starts the participants it needs,
+// synchronises their time windows over shared memory, supervises them and writes the
+// histories and the run report.
+//
+// Sample runs:
+//   coupler configs/demo/linear-ode.json
+//   coupler --print-config configs/demo/linear-ode.json
+//   coupler --list-keys > docs/SCENE-KEYS.md
+//
+// Description: DESIGN.md §1–3. Exit status 0 when the run completed; 1 when the scene is
+// wrong (the message names the file and JSON path) or the run failed (it names the
+// participant and how it ended); 2 on bad command-line options.
+#include "common/config/scene.hpp"
+#include "common/version.hpp"
+#include "coupler/run.hpp"
+#include "coupler/supervisor.hpp"
+
+#include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
+#include <spdlog/spdlog.h>
+
+#include <csignal>
+#include <filesystem>
+#include <iostream>
+
+namespace {
+
+void on_signal(int) { blast::coupler::Supervisor::interrupted = 1; }
+
+void install_signal_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  std::signal(SIGPIPE, SIG_IGN);
+}
+
+std::filesystem::path own_directory() {
+  return std::filesystem::canonical("/proc/self/exe").parent_path();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"blastsim coupler: runs a coupled gas-solid blasting scene"};
+  std::string scene_file;
+  std::string results;
+  bool print_config = false, list_keys = false, quiet = false;
+  app.add_option("scene", scene_file, "scene file (JSON)");
+  app.add_flag("--print-config", print_config, "print the resolved scene and exit");
+  app.add_flag("--list-keys", list_keys, "print every scene key (Markdown table) and exit");
+  app.add_option("--results", results, "results folder (default: scene.output.folder)");
+  app.add_flag("-q,--quiet", quiet, "no progress lines");
+  app.set_version_flag("--version", std::string(blast::kVersion) + " (" + blast::kGitDescribe + ")");
+  CLI11_PARSE(app, argc, argv);
+
+  spdlog::set_default_logger(spdlog::stderr_color_mt("coupler"));
+  spdlog::set_pattern("[%H:%M:%S] [coupler] %^%v%$");
+  try {
+    // 1. Documentation of the scene format needs no scene.
+    if (list_keys) {
+      std::cout << "| key | type | default | unit | allowed | description |\n"
+                << "|---|---|---|---|---|---|\n";
+      blast::config::scene_schema().document(std::cout);
+      return 0;
+    }
+    if (scene_file.empty()) {
+      std::cerr << "coupler: give a scene file (coupler SCENE.json); see --help\n";
+      return 2;
+    }
+    // 2. Read and validate the scene; echo it.
+    const nlohmann::json scene = blast::config::load_scene(scene_file);
+    if (print_config) {
+      std::cout << scene.dump(2) << "\n";
+      return 0;
+    }
+    spdlog::info("blastsim {} ({}): scene '{}' from {}", blast::kVersion, blast::kGitDescribe,
+                 scene.at("scene").at("name").get<std::string>(), scene_file);
+    // 3. Run it.
+    install_signal_handlers();
+    return blast::coupler::run_scene(scene, {own_directory(), results, quiet});
+  } catch (const blast::config::ConfigError& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return 1;
+  }
+}

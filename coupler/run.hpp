@@ -1,0 +1,24 @@
+// blast::coupler — one coupled run of a resolved scene (DESIGN.md §1–3, §7).
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+
+namespace blast::coupler {
+
+struct RunOptions {
+  std::filesystem::path coupler_dir;   ///< where bundled participants are looked up
+  std::filesystem::path results;       ///< results folder (empty: from the scene)
+  bool quiet = false;                  ///< no progress lines
+};
+
+/// Runs the scene to its end time. Returns the process exit code (0: completed). Scene
+/// mistakes throw config::ConfigError before any process starts; a failed run returns
+/// non-zero after printing why and cleaning up (no process, no segment left behind).
+int run_scene(const nlohmann::json& scene, const RunOptions& options);
+
+/// The results folder of a scene: scene.output.folder, or results/<scene.name>.
+std::filesystem::path results_folder(const nlohmann::json& scene);
+
+}  // namespace blast::coupler

@@ -1,0 +1,33 @@
+#!/usr/bin/env bash
+# Installs blastsim's build and run dependencies from Debian 12 packages. A no-op when they
+# are all present. Needs root (or sudo) only when something is missing.
+set -euo pipefail
+
+packages=(
+  cmake ninja-build g++ pkg-config git
+  libeigen3-dev            # dense and sparse linear algebra
+  libhdf5-dev              # solid.h5 / gas.h5 field output
+  libboost-dev             # Boost.Interprocess: shared-memory segment and semaphores
+  nlohmann-json3-dev       # scene files
+  libgtest-dev libgmock-dev  # the test suite
+  libgmsh-dev              # solid meshes (Gmsh C++ API)
+  libcli11-dev             # command-line options
+  libfmt-dev libspdlog-dev # formatting and logging
+  python3 python3-matplotlib python3-h5py python3-numpy  # plots of the results
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+echo "install-deps: installing ${missing[*]}"
+sudo=""
+if [ "$(id -u)" -ne 0 ]; then sudo="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$sudo apt-get update -qq
+$sudo apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,9 @@
+# Four layers (STYLE.md rule 11): unit/, verification/, coupling/, regression/; and bench/,
+# which holds benchmarks (never timed tests).
+include(GoogleTest)
+add_subdirectory(support)
+add_subdirectory(unit)
+add_subdirectory(coupling)
+if(BLAST_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,20 @@
+# The coupling runtime's own tests: test participants whose coupled answer is exact, and
+# GoogleTest cases that run the coupler on the scenes next to them (STYLE.md rule 13).
+foreach(role solid gas)
+  add_executable(blast_test_linear_${role} participants/linear_ode_participant.cpp)
+  target_link_libraries(blast_test_linear_${role} PRIVATE blast_common blast_warnings)
+endforeach()
+
+# The same model through the C interface (blast_participant.h), as a third-party solver
+# written in C would use it.
+add_executable(blast_test_linear_gas_c participants/linear_gas.c)
+target_link_libraries(blast_test_linear_gas_c PRIVATE blast_participant m blast_warnings)
+
+add_executable(test_coupled_runs coupled_run.cpp SchemeOrder.cpp Subcycling.cpp Faults.cpp
+                                 BadScenes.cpp CInterface.cpp)
+target_link_libraries(test_coupled_runs PRIVATE blast_common blast_test_support GTest::gtest_main
+                                                blast_warnings)
+target_compile_definitions(test_coupled_runs PRIVATE BLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_coupled_runs coupler blast_test_linear_solid blast_test_linear_gas
+                                   blast_test_linear_gas_c)
+gtest_discover_tests(test_coupled_runs PROPERTIES TIMEOUT 600)

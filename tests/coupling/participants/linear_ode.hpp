@@ -1,0 +1,40 @@
+// The linear test model of the coupling runtime: per interface node n,
+//   solid:  dx_n/dt = -a_n x_n + b_n y_n        (x is the field "solid_volume")
+//   gas:    dy_n/dt =  c_n x_n - d_n y_n        (y is the field "pressure")
+// with rate_n = rate (1 + spread n / (N - 1)) and gain_n likewise. Each participant
+// integrates its own equation exactly for a partner value that is constant or linear in
+// time over a sub-step, so the only error left in a coupled run is the coupling error,
+// first order in the window for the explicit schemes.
+#pragma once
+
+#include <cmath>
+#include <cstddef>
+
+namespace blast::testing {
+
+struct LinearOde {
+  double rate = 0.0;    ///< decay rate r >= 0 (1/s)
+  double gain = 0.0;    ///< coupling gain g (1/s)
+  double spread = 0.0;  ///< node-to-node variation of rate and gain
+
+  double scale(std::size_t node, std::size_t nodes) const {
+    return nodes > 1 ? 1.0 + spread * static_cast<double>(node) / static_cast<double>(nodes - 1)
+                     : 1.0;
+  }
+
+  /// Exact solution of u' = -r u + g f(t) over [0, h], f linear from f0 to f1.
+  static double step(double u0, double r, double g, double f0, double f1, double h) {
+    const double rh = r * h;
+    double phi1, phi2;  // ∫0^h e^{-r(h-s)} ds  and  ∫0^h e^{-r(h-s)} s/h ds
+    if (rh < 1e-4) {
+      phi1 = h * (1.0 - rh / 2.0 + rh * rh / 6.0 - rh * rh * rh / 24.0);
+      phi2 = h * (0.5 - rh / 6.0 + rh * rh / 24.0 - rh * rh * rh / 120.0);
+    } else {
+      phi1 = -std::expm1(-rh) / r;
+      phi2 = (h - phi1) / rh;
+    }
+    return u0 * std::exp(-rh) + g * (f0 * phi1 + (f1 - f0) * phi2);
+  }
+};
+
+}  // namespace blast::testing

@@ -1,0 +1,105 @@
+// A test participant of the coupling runtime: the linear ODE model of linear_ode.hpp, in
+// the role the coupler gives it ("solid" or "gas"). Its main follows the participant loop of
+// participant.hpp step by step, like every blastsim solver.
+//
+// Published scalars per window: the state at the first and last node and its mean.
+// Fault injection (scene key <role>.fault): hang at a time, exit at a time, or pretend to
+// speak another protocol version.
+#include "common/coupling/participant.hpp"
+#include "tests/coupling/participants/linear_ode.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cstdlib>
+#include <fstream>
+#include <numeric>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <unistd.h>
+
+namespace {
+
+using blast::coupling::Participant;
+using json = nlohmann::json;
+
+std::string option(int argc, char** argv, const std::string& name) {
+  for (int i = 1; i + 1 < argc; ++i)
+    if (argv[i] == name) return argv[i + 1];
+  throw std::runtime_error("missing option " + name);
+}
+
+json read_json(const std::string& file) {
+  std::ifstream in(file);
+  return json::parse(in);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string role = option(argc, argv, "--blast-participant");
+  const json cfg = read_json(option(argc, argv, "--blast-scene")).at(role);
+  const json& fault = cfg.at("fault");
+  blast::coupling::LayoutExpectation expect;
+  if (fault.at("protocol_version").get<int>() > 0)
+    expect.protocol_version = fault.at("protocol_version").get<std::uint32_t>();
+
+  std::optional<Participant> p;
+  try {
+    // 1. Attach to the run.
+    p.emplace(argc, argv, expect);
+    const bool solid = role == "solid";
+    const std::string mine = solid ? "solid_volume" : "pressure";
+    const std::string theirs = solid ? "pressure" : "solid_volume";
+    const bool coupled = p->hasData(theirs);
+
+    // 2. Model and initial data.
+    const blast::testing::LinearOde ode{cfg.at("rate").get<double>(), cfg.at("gain").get<double>(),
+                                        cfg.at("node_spread").get<double>()};
+    const double own_dt = cfg.at("time_step").get<double>();
+    const std::size_t n = p->nodeCount();
+    std::vector<double> u(n, cfg.at("initial").get<double>());
+    std::vector<double> f0(n, 0.0), f1(n, 0.0);
+    std::copy(u.begin(), u.end(), p->writeData(mine).begin());
+
+    // 3. Declare fields and scalars.
+    blast::coupling::Interface iface{{mine}, {}, {"first", "last", "mean"}};
+    if (coupled) iface.reads.push_back(theirs);
+    p->initialize(iface);
+
+    // 4. The coupling loop.
+    const double hang_at = fault.at("hang_at").get<double>();
+    const double exit_at = fault.at("exit_at").get<double>();
+    while (p->isCouplingOngoing()) {
+      const double dt = std::min(own_dt, p->maxTimeStepSize());
+      const double tau0 = p->time() - p->windowStart();
+      if (coupled) {
+        p->readDataAt(theirs, tau0, f0);
+        p->readDataAt(theirs, tau0 + dt, f1);
+      }
+      for (std::size_t i = 0; i < n; ++i) {
+        const double s = ode.scale(i, n);
+        u[i] = blast::testing::LinearOde::step(u[i], ode.rate * s, ode.gain * s, f0[i], f1[i], dt);
+      }
+      std::copy(u.begin(), u.end(), p->writeData(mine).begin());
+      p->writeScalar("first", u.front());
+      p->writeScalar("last", u.back());
+      p->writeScalar("mean", std::accumulate(u.begin(), u.end(), 0.0) / static_cast<double>(n));
+      if (hang_at >= 0 && p->time() >= hang_at)
+        for (;;) ::pause();  // stops responding: the coupler must detect it
+      if (exit_at >= 0 && p->time() >= exit_at) std::_Exit(3);
+      p->advance(dt);
+    }
+    // 5. Done.
+    p->finalize();
+    fmt::print("{}: finished at t = {:.6e} s\n", role, p->time());
+    return 0;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "{}: {}\n", role, e.what());
+    if (p) p->abort(e.what());
+    return 1;
+  }
+}

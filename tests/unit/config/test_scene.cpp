@@ -1,0 +1,251 @@
+// The scene schema (scene_schema*.cpp) and the checks resolve_scene adds across keys.
+#include "common/config/scene.hpp"
+
+#include "tests/unit/config/config_error.hpp"
+
+#include <gtest/gtest.h>
+
+#include <sstream>
+
+namespace blast::config {
+namespace {
+
+using nlohmann::json;
+using test::error_of;
+
+/// The smallest scene that runs: a solid-only test participant.
+json minimal_scene() {
+  return json::parse(R"({
+    "scene":    { "name": "t", "end_time": 1e-3 },
+    "grid":     { "cell_size": 0.1, "cells": [10, 20] },
+    "coupling": { "window": 1e-6 },
+    "solid":    { "model": "linear-ode" }
+  })");
+}
+
+/// minimal_scene() with `value` set at the JSON pointer `pointer`.
+json with(const std::string& pointer, const json& value) {
+  json scene = minimal_scene();
+  scene[json::json_pointer(pointer)] = value;
+  return scene;
+}
+
+/// minimal_scene() without the key at `pointer`.
+json without(const std::string& pointer) {
+  json scene = minimal_scene();
+  const json::json_pointer p(pointer);
+  scene[p.parent_pointer()].erase(p.back());
+  return scene;
+}
+
+std::string scene_error(const json& scene) {
+  return error_of([&] { (void)resolve_scene(scene, ""); }).what();
+}
+
+// --- defaults ---------------------------------------------------------------------------------
+
+TEST(SceneSchema, FillsTheDefaultsOfSceneGridAndCoupling) {
+  const json out = resolve_scene(minimal_scene(), "");
+  EXPECT_EQ(out.at("scene"), json::parse(R"({
+    "name": "t", "start_time": 0.0, "end_time": 1e-3, "progress_interval": 2.0,
+    "output": { "folder": "", "every": 0.0, "history_every": 0.0 } })"));
+  EXPECT_EQ(out.at("grid"), json::parse(R"({
+    "origin": [0.0, 0.0], "cell_size": 0.1, "cells": [10, 20], "thickness": 1.0 })"));
+  EXPECT_EQ(out.at("coupling"), json::parse(R"({
+    "scheme": "serial-explicit", "window": 1e-6, "timeout": 30.0, "startup_timeout": 30.0 })"));
+  EXPECT_FALSE(out.contains("gas"));
+}
+
+TEST(SceneSchema, FillsTheDefaultsOfTheLinearOdeSolid) {
+  EXPECT_EQ(resolve_scene(minimal_scene(), "").at("solid"), json::parse(R"({
+    "model": "linear-ode", "executable": "blast_test_linear_solid", "rate": 2000.0,
+    "gain": 1000.0, "initial": 1.0, "node_spread": 0.5, "time_step": 3e-7,
+    "fault": { "hang_at": -1.0, "exit_at": -1.0, "protocol_version": 0 } })"));
+}
+
+TEST(SceneSchema, FillsTheDefaultsOfTheLinearOdeGas) {
+  const json out = resolve_scene(with("/gas", {{"model", "linear-ode"}}), "");
+  EXPECT_EQ(out.at("gas"), json::parse(R"({
+    "model": "linear-ode", "executable": "blast_test_linear_gas", "rate": 1500.0,
+    "gain": 800.0, "initial": 0.0, "node_spread": 0.5, "time_step": 7e-6,
+    "fault": { "hang_at": -1.0, "exit_at": -1.0, "protocol_version": 0 } })"));
+}
+
+TEST(SceneSchema, ResolvesAnExternalGasSolver) {
+  const json out = resolve_scene(
+      with("/gas", {{"model", "external"}, {"executable", "my_gas"}, {"options", {{"cfl", 0.5}}}}), "");
+  EXPECT_EQ(out.at("gas"), json::parse(R"({
+    "model": "external", "executable": "my_gas", "options": { "cfl": 0.5 } })"));
+  EXPECT_EQ(scene_error(with("/gas", {{"model", "external"}})),
+            "missing required key 'gas.executable' (a string): program to run; a bare name is "
+            "looked up beside the coupler");
+}
+
+TEST(SceneSchema, RunsAGasOnlyScene) {
+  json scene = with("/gas", {{"model", "linear-ode"}});
+  scene.erase("solid");
+  EXPECT_FALSE(resolve_scene(scene, "").contains("solid"));
+}
+
+TEST(SceneSchema, ResolvingAResolvedSceneChangesNothing) {
+  json scene = with("/gas", {{"model", "external"}, {"executable", "g"}});
+  scene["solid"]["fault"] = {{"exit_at", 1e-4}};
+  const json once = resolve_scene(scene, "");
+  EXPECT_EQ(resolve_scene(once, ""), once);
+}
+
+// --- the errors the users will meet most ------------------------------------------------------
+
+TEST(SceneSchema, SuggestsTheKeyMeantByATypo) {
+  EXPECT_EQ(scene_error(with("/scnee", json::object())), "unknown key 'scnee'; did you mean 'scene'?");
+  EXPECT_EQ(scene_error(with("/coupling/windw", 1e-6)),
+            "unknown key 'coupling.windw'; did you mean 'coupling.window'?");
+  EXPECT_EQ(scene_error(with("/scene/output/evry", 1e-6)),
+            "unknown key 'scene.output.evry'; did you mean 'scene.output.every'?");
+  EXPECT_EQ(scene_error(with("/solid/time_stpe", 1e-7)),
+            "unknown key 'solid.time_stpe'; did you mean 'solid.time_step'?");
+  EXPECT_EQ(scene_error(with("/solid/fault/hang", 1.0)),
+            "unknown key 'solid.fault.hang'; did you mean 'solid.fault.hang_at'?");
+}
+
+TEST(SceneSchema, RejectsAWrongType) {
+  EXPECT_EQ(scene_error(with("/grid/cell_size", "0.1")),
+            R"(grid.cell_size: expected a number (m), got "0.1" (a string))");
+  EXPECT_EQ(scene_error(with("/grid/cells/1", "x")),
+            R"(grid.cells[1]: expected an integer, got "x" (a string))");
+  EXPECT_EQ(scene_error(with("/scene/name", 7)), "scene.name: expected a string, got 7 (a number)");
+  EXPECT_EQ(scene_error(with("/solid/fault/protocol_version", "2")),
+            R"(solid.fault.protocol_version: expected an integer, got "2" (a string))");
+}
+
+TEST(SceneSchema, RejectsAValueOutOfRange) {
+  EXPECT_EQ(scene_error(with("/coupling/window", -1e-6)),
+            "coupling.window must be in (0, inf) s, got -1e-06");
+  EXPECT_EQ(scene_error(with("/scene/end_time", 0)), "scene.end_time must be in (0, inf) s, got 0");
+  EXPECT_EQ(scene_error(with("/scene/start_time", -1)), "scene.start_time must be in [0, inf) s, got -1");
+  EXPECT_EQ(scene_error(with("/grid/cells/0", 0)), "grid.cells[0] must be in [1, 100000], got 0");
+  EXPECT_EQ(scene_error(with("/solid/node_spread", 11)), "solid.node_spread must be in [0, 10], got 11");
+  EXPECT_EQ(scene_error(with("/solid/fault/protocol_version", 1000001)),
+            "solid.fault.protocol_version must be in [0, 1000000], got 1000001");
+}
+
+TEST(SceneSchema, RejectsAFractionalCellCount) {
+  EXPECT_EQ(scene_error(with("/grid/cells/1", 1.5)), "grid.cells[1] must be a whole number, got 1.5");
+}
+
+TEST(SceneSchema, RejectsAGridVectorOfTheWrongLength) {
+  EXPECT_EQ(scene_error(with("/grid/cells", {10, 10, 10})),
+            "grid.cells must have 2 elements, got 3: [10,10,10]");
+  EXPECT_EQ(scene_error(with("/grid/origin", {0.0})), "grid.origin must have 2 elements, got 1: [0.0]");
+}
+
+TEST(SceneSchema, RejectsAMissingRequiredKey) {
+  EXPECT_EQ(scene_error(without("/coupling/window")),
+            "missing required key 'coupling.window' (a number, s): length of a coupling time window");
+  EXPECT_EQ(scene_error(without("/grid/cells")),
+            "missing required key 'grid.cells' (an array of 2 integers): cells in x and y: "
+            "(nx+1)(ny+1) nodes");
+  EXPECT_EQ(scene_error(without("/grid")),
+            "missing required key 'grid' (an object): the interface grid (G-mesh) of square cells "
+            "on which solid and gas exchange fields");
+}
+
+TEST(SceneSchema, RejectsAnUnknownScheme) {
+  EXPECT_EQ(scene_error(with("/coupling/scheme", "serial")),
+            "coupling.scheme: 'serial' is not one of: serial-explicit, parallel-explicit; did you "
+            "mean 'serial-explicit'?");
+  EXPECT_EQ(scene_error(with("/coupling/scheme", "implicit")),
+            "coupling.scheme: 'implicit' is not one of: serial-explicit, parallel-explicit");
+}
+
+TEST(SceneSchema, RejectsAnUnknownModel) {
+  EXPECT_EQ(scene_error(with("/solid/model", "linear-od")),
+            "solid.model: 'linear-od' is not one of: linear-ode; did you mean 'linear-ode'?");
+  EXPECT_EQ(scene_error(with("/gas", {{"model", "externel"}})),
+            "gas.model: 'externel' is not one of: external, linear-ode; did you mean 'external'?");
+  EXPECT_EQ(scene_error(with("/gas", json::object())),
+            "missing required key 'gas.model' (a string, one of: external, linear-ode): selects the "
+            "kind of 'gas'; each kind has its own keys");
+}
+
+// --- checks across keys -------------------------------------------------------------------------
+
+TEST(SceneChecks, RequireTheEndAfterTheStart) {
+  const ConfigError e = error_of([] { (void)resolve_scene(with("/scene/start_time", 2e-3), ""); });
+  EXPECT_EQ(e.path(), "scene.end_time");
+  EXPECT_STREQ(e.what(), "scene.end_time (0.001 s) must be greater than scene.start_time (0.002 s)");
+  EXPECT_EQ(scene_error(with("/scene/start_time", 1e-3)),
+            "scene.end_time (0.001 s) must be greater than scene.start_time (0.001 s)");
+}
+
+TEST(SceneChecks, RequireTheWindowToFitInTheSimulatedTime) {
+  json scene = with("/coupling/window", 1e-3);
+  EXPECT_NO_THROW((void)resolve_scene(scene, ""));
+  scene["scene"]["start_time"] = 0.5e-3;
+  const ConfigError e = error_of([&] { (void)resolve_scene(scene, ""); });
+  EXPECT_EQ(e.path(), "coupling.window");
+  EXPECT_STREQ(e.what(),
+               "coupling.window (0.001 s) must not exceed the simulated time scene.end_time - "
+               "scene.start_time (0.001 s - 0.0005 s = 0.0005 s)");
+}
+
+TEST(SceneChecks, RequireASolidOrAGas) {
+  const ConfigError e = error_of([] { (void)resolve_scene(without("/solid"), ""); });
+  EXPECT_EQ(e.path(), "");
+  EXPECT_STREQ(e.what(), "the scene has neither a 'solid' nor a 'gas' section: nothing to run");
+}
+
+TEST(SceneChecks, LimitTheNumberOfGridNodes) {
+  EXPECT_NO_THROW((void)resolve_scene(with("/grid/cells", {9999, 9999}), ""));  // 1e8 nodes
+  EXPECT_EQ(scene_error(with("/grid/cells", {10000, 9999})),
+            "grid.cells [10000, 9999] gives 100010000 grid nodes, (nx+1)(ny+1); at most "
+            "100000000 are allowed: use fewer, larger cells");
+}
+
+TEST(SceneChecks, NameTheOriginOfTheScene) {
+  const ConfigError e = error_of([] { (void)resolve_scene(without("/solid"), "configs/x.json"); });
+  EXPECT_EQ(e.path(), "");
+  EXPECT_STREQ(e.what(),
+               "configs/x.json: the scene has neither a 'solid' nor a 'gas' section: nothing to run");
+}
+
+// --- documentation -------------------------------------------------------------------------------
+
+/// Every key path of a resolved scene, spelt as document() spells it: the keys of a `solid`
+/// or `gas` alternative as `solid(model=linear-ode).rate`.
+void collect_paths(const json& object, const std::string& prefix, std::vector<std::string>& paths) {
+  for (auto it = object.begin(); it != object.end(); ++it) {
+    const std::string path = prefix.empty() ? it.key() : prefix + "." + it.key();
+    paths.push_back(path);
+    if (!it->is_object() || it.key() == "options") continue;  // options: free-form
+    if (prefix.empty() && (it.key() == "solid" || it.key() == "gas")) {
+      json keys = *it;
+      const std::string model = keys.at("model");
+      keys.erase("model");
+      paths.push_back(path + ".model");
+      collect_paths(keys, path + "(model=" + model + ")", paths);
+    } else {
+      collect_paths(*it, path, paths);
+    }
+  }
+}
+
+TEST(SceneSchema, DocumentsEveryKeyPath) {
+  std::ostringstream out;
+  scene_schema().document(out);
+  const std::string doc = out.str();
+  std::vector<std::string> paths;
+  collect_paths(resolve_scene(with("/gas", {{"model", "linear-ode"}}), ""), "", paths);
+  collect_paths(resolve_scene(with("/gas", {{"model", "external"}, {"executable", "g"}}), ""), "", paths);
+  EXPECT_GT(paths.size(), 40u);
+  for (const std::string& path : paths) {
+    EXPECT_NE(doc.find("| " + path + " |"), std::string::npos) << path << " is not documented";
+  }
+  EXPECT_NE(doc.find("| coupling.window | number | required | s | (0, inf) | length of a coupling "
+                     "time window |\n"),
+            std::string::npos)
+      << doc;
+}
+
+}  // namespace
+}  // namespace blast::config
