@@ -67,9 +67,10 @@ void Supervisor::check(ParticipantState target) {
     ChildProcess& child = children_[i];
     const auto& cb = seg_.control(i);
     const ParticipantState s = state_of(cb);
+    const bool gone = child.poll();
     const bool finished_cleanly = target == ParticipantState::Finalized &&
                                   s == ParticipantState::Finalized && child.succeeded();
-    if (child.poll() && !finished_cleanly)
+    if (gone && !finished_cleanly)
       throw RunFailed(failure_report(i, child.exited() && child.succeeded()
                                             ? "exited before the run ended"
                                             : child.describe_exit()));
@@ -101,9 +102,13 @@ void Supervisor::wait_for(const std::vector<std::size_t>& who, ParticipantState 
   namespace pt = boost::posix_time;
   auto& wake = seg_.header().wake;
   while (!reached()) {
-    const auto deadline = pt::microsec_clock::universal_time() +
-                          pt::milliseconds(coupling::kPollInterval.count());
-    const bool woken = wake.timed_wait(deadline);
+    bool woken = false;
+    coupling::spin_wait(wake, woken);
+    if (!woken) {
+      const auto deadline = pt::microsec_clock::universal_time() +
+                            pt::milliseconds(coupling::kPollInterval.count());
+      woken = wake.timed_wait(deadline);
+    }
     if (!woken || Clock::now() - last_check_ > coupling::kPollInterval)
       check(target);
     else

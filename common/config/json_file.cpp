@@ -24,8 +24,8 @@ namespace {
 std::string read_text(const std::filesystem::path& file, std::string_view what) {
   std::error_code ignored;
   if (std::filesystem::is_directory(file, ignored)) {
-    throw ConfigError("", fmt::format("cannot read {} '{}': it is a directory, not a file", what,
-                                      file.string()));
+    throw ConfigError(
+        "", fmt::format("cannot read {} '{}': it is a directory, not a file", what, file.string()));
   }
   errno = 0;
   std::ifstream in(file, std::ios::binary);
@@ -67,12 +67,22 @@ class DuplicateKeyCheck {
 
   bool operator()(int /*depth*/, json::parse_event_t event, json& parsed) {
     switch (event) {
-      case json::parse_event_t::object_start: open(/*array=*/false); break;
-      case json::parse_event_t::array_start: open(/*array=*/true); break;
+      case json::parse_event_t::object_start:
+        open(/*array=*/false);
+        break;
+      case json::parse_event_t::array_start:
+        open(/*array=*/true);
+        break;
       case json::parse_event_t::object_end:
-      case json::parse_event_t::array_end: frames_.pop_back(); break;
-      case json::parse_event_t::key: add_key(parsed.get<std::string>()); break;
-      case json::parse_event_t::value: next_path(); break;
+      case json::parse_event_t::array_end:
+        frames_.pop_back();
+        break;
+      case json::parse_event_t::key:
+        add_key(parsed.get<std::string>());
+        break;
+      case json::parse_event_t::value:
+        next_path();
+        break;
     }
     return true;
   }
@@ -105,7 +115,8 @@ class DuplicateKeyCheck {
     Frame& top = frames_.back();
     const std::string path = detail::child_path(top.path, key);
     if (!top.keys.insert(key).second) {
-      throw ConfigError(path, fmt::format("{}: key '{}' is given twice; keep only one", file_, path));
+      throw ConfigError(path,
+                        fmt::format("{}: key '{}' is given twice; keep only one", file_, path));
     }
     top.last_key = key;
   }
@@ -121,8 +132,8 @@ json parse_text(const std::string& text, const std::string& file) {
   } catch (const json::parse_error& e) {
     // parse_error::byte counts the characters read, the offending one included.
     const auto [line, column] = line_column(text, e.byte == 0 ? 0 : e.byte - 1);
-    throw ConfigError("", fmt::format("{}:{}:{}: malformed JSON: {}", file, line, column,
-                                      explanation(e)));
+    throw ConfigError(
+        "", fmt::format("{}:{}:{}: malformed JSON: {}", file, line, column, explanation(e)));
   }
 }
 
@@ -136,8 +147,8 @@ bool is_blank(const std::string& text) {
 json detail::read_json_file(const std::filesystem::path& file, std::string_view what) {
   const std::string text = read_text(file, what);
   if (is_blank(text)) {
-    throw ConfigError("", fmt::format("{}: the file is empty; expected a JSON document",
-                                      file.string()));
+    throw ConfigError(
+        "", fmt::format("{}: the file is empty; expected a JSON document", file.string()));
   }
   return parse_text(text, file.string());
 }

@@ -23,19 +23,28 @@ std::string format_value(const nlohmann::json& v) {
 
 std::string kind_of(const nlohmann::json& v) {
   switch (v.type()) {
-    case nlohmann::json::value_t::null: return "null";
-    case nlohmann::json::value_t::object: return "an object";
-    case nlohmann::json::value_t::array: return "an array";
-    case nlohmann::json::value_t::string: return "a string";
-    case nlohmann::json::value_t::boolean: return "a boolean";
+    case nlohmann::json::value_t::null:
+      return "null";
+    case nlohmann::json::value_t::object:
+      return "an object";
+    case nlohmann::json::value_t::array:
+      return "an array";
+    case nlohmann::json::value_t::string:
+      return "a string";
+    case nlohmann::json::value_t::boolean:
+      return "a boolean";
     case nlohmann::json::value_t::number_integer:
     case nlohmann::json::value_t::number_unsigned:
-    case nlohmann::json::value_t::number_float: return "a number";
-    default: return "an unsupported value";
+    case nlohmann::json::value_t::number_float:
+      return "a number";
+    default:
+      return "an unsupported value";
   }
 }
 
-std::string message_unit(const std::string& unit) { return unit == "1" ? "" : unit; }
+std::string message_unit(const std::string& unit) {
+  return unit == "1" ? "" : unit;
+}
 
 std::string join(const std::vector<std::string>& items, std::string_view separator) {
   std::string out;
@@ -54,6 +63,8 @@ std::string element_path(const std::string& parent, std::size_t index) {
   return fmt::format("{}[{}]", parent, index);
 }
 
-std::string subject(const std::string& path) { return path.empty() ? "top level" : path; }
+std::string subject(const std::string& path) {
+  return path.empty() ? "top level" : path;
+}
 
 }  // namespace blast::config::detail

@@ -10,8 +10,8 @@
 
 namespace blast::config {
 
-using nlohmann::json;
 using detail::format_number;
+using nlohmann::json;
 
 namespace {
 
@@ -21,9 +21,10 @@ void check_time_span(const json& scene) {
   const double start = scene.at("scene").at("start_time").get<double>();
   const double end = scene.at("scene").at("end_time").get<double>();
   if (end <= start) {
-    throw ConfigError("scene.end_time",
-                      fmt::format("scene.end_time ({} s) must be greater than scene.start_time ({} s)",
-                                  format_number(end), format_number(start)));
+    throw ConfigError(
+        "scene.end_time",
+        fmt::format("scene.end_time ({} s) must be greater than scene.start_time ({} s)",
+                    format_number(end), format_number(start)));
   }
 }
 
@@ -32,19 +33,17 @@ void check_window(const json& scene) {
   const double end = scene.at("scene").at("end_time").get<double>();
   const double window = scene.at("coupling").at("window").get<double>();
   if (window > end - start) {
-    throw ConfigError(
-        "coupling.window",
-        fmt::format("coupling.window ({} s) must not exceed the simulated time "
-                    "scene.end_time - scene.start_time ({} s - {} s = {} s)",
-                    format_number(window), format_number(end), format_number(start),
-                    format_number(end - start)));
+    throw ConfigError("coupling.window",
+                      fmt::format("coupling.window ({} s) must not exceed the simulated time "
+                                  "scene.end_time - scene.start_time ({} s - {} s = {} s)",
+                                  format_number(window), format_number(end), format_number(start),
+                                  format_number(end - start)));
   }
 }
 
 void check_participants(const json& scene) {
   if (!scene.contains("solid") && !scene.contains("gas")) {
-    throw ConfigError(
-        "", "the scene has neither a 'solid' nor a 'gas' section: nothing to run");
+    throw ConfigError("", "the scene has neither a 'solid' nor a 'gas' section: nothing to run");
   }
 }
 

@@ -5,7 +5,8 @@
 namespace blast::config {
 
 ObjectSchema grid_section() {
-  ObjectSchema grid("the interface grid (G-mesh) of square cells on which solid and gas exchange fields");
+  ObjectSchema grid(
+      "the interface grid (G-mesh) of square cells on which solid and gas exchange fields");
   grid.vector("origin", nlohmann::json::array({0.0, 0.0}), 2, "m", Range::any(),
               "lower-left corner")
       .number("cell_size", Required{}, "m", Range::positive(), "side a of the square cells")

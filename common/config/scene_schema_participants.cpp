@@ -35,8 +35,10 @@ ObjectSchema fault_section() {
 ObjectSchema linear_ode_model(const LinearOdeDefaults& d) {
   ObjectSchema model(d.doc);
   model.string("executable", d.executable, {}, kExecutableDoc)
-      .number("rate", d.rate, "1/s", Range::non_negative(), "rate in the ODE above; rate_n grows from it along the nodes")
-      .number("gain", d.gain, "1/s", Range::any(), "gain in the ODE above, on the other participant's field")
+      .number("rate", d.rate, "1/s", Range::non_negative(),
+              "rate in the ODE above; rate_n grows from it along the nodes")
+      .number("gain", d.gain, "1/s", Range::any(),
+              "gain in the ODE above, on the other participant's field")
       .number("initial", d.initial, "1", Range::any(), "initial value at every node")
       .number("node_spread", 0.5, "1", Range::closed(0, 10),
               "relative growth of rate_n from the first to the last node")
@@ -59,7 +61,11 @@ std::map<std::string, ObjectSchema> solid_models() {
   const LinearOdeDefaults linear_ode{
       "a test participant: per G-node n the linear ODE dx/dt = -rate_n x + gain_n y, y being "
       "the gas field; rate_n = rate (1 + node_spread n/(N-1))",
-      "blast_test_linear_solid", 2000.0, 1000.0, 1.0, 3e-7};
+      "blast_test_linear_solid",
+      2000.0,
+      1000.0,
+      1.0,
+      3e-7};
   std::map<std::string, ObjectSchema> models;
   models.emplace("linear-ode", linear_ode_model(linear_ode));
   return models;
@@ -69,7 +75,11 @@ std::map<std::string, ObjectSchema> gas_models() {
   const LinearOdeDefaults linear_ode{
       "a test participant: per G-node n the linear ODE dy/dt = gain_n x - rate_n y, x being "
       "the solid field; rate_n = rate (1 + node_spread n/(N-1))",
-      "blast_test_linear_gas", 1500.0, 800.0, 0.0, 7e-6};
+      "blast_test_linear_gas",
+      1500.0,
+      800.0,
+      0.0,
+      7e-6};
   std::map<std::string, ObjectSchema> models;
   models.emplace("linear-ode", linear_ode_model(linear_ode));
   models.emplace("external", external_gas_model());

@@ -8,8 +8,7 @@ namespace {
 
 ObjectSchema output_section() {
   ObjectSchema output("what is written to the results folder, and how often");
-  output
-      .string("folder", "", {}, "results folder; empty: results/<scene.name>")
+  output.string("folder", "", {}, "results folder; empty: results/<scene.name>")
       .number("every", 0.0, "s", Range::non_negative(),
               "interval between field outputs; 0: initial and final state only")
       .number("history_every", 0.0, "s", Range::non_negative(),

@@ -49,7 +49,9 @@ ObjectSchema& ObjectSchema::operator=(const ObjectSchema& other) {
 ObjectSchema::ObjectSchema(ObjectSchema&&) noexcept = default;
 ObjectSchema& ObjectSchema::operator=(ObjectSchema&&) noexcept = default;
 
-const std::string& ObjectSchema::doc() const { return impl_->doc; }
+const std::string& ObjectSchema::doc() const {
+  return impl_->doc;
+}
 
 KeySpec detail::discriminator_spec(const KeySpec& variant) {
   KeySpec discriminator;
@@ -57,7 +59,8 @@ KeySpec detail::discriminator_spec(const KeySpec& variant) {
   discriminator.key = variant.discriminator;
   discriminator.choices = variant.choices;
   if (!variant.default_choice.empty()) discriminator.def = nlohmann::json(variant.default_choice);
-  discriminator.doc = fmt::format("selects the kind of '{}'; each kind has its own keys", variant.key);
+  discriminator.doc =
+      fmt::format("selects the kind of '{}'; each kind has its own keys", variant.key);
   return discriminator;
 }
 
@@ -115,8 +118,8 @@ ObjectSchema& ObjectSchema::integer(std::string key, Default def, Range range, s
   return *this;
 }
 
-ObjectSchema& ObjectSchema::string(std::string key, Default def,
-                                   std::vector<std::string> choices, std::string doc) {
+ObjectSchema& ObjectSchema::string(std::string key, Default def, std::vector<std::string> choices,
+                                   std::string doc) {
   KeySpec spec = scalar(Kind::String, std::move(key), std::move(def), std::move(doc));
   spec.choices = std::move(choices);
   add_key(impl_->keys, std::move(spec));
@@ -129,8 +132,7 @@ ObjectSchema& ObjectSchema::boolean(std::string key, Default def, std::string do
 }
 
 ObjectSchema& ObjectSchema::vector(std::string key, Default def, std::size_t length,
-                                   std::string unit, Range range, std::string doc,
-                                   bool integers) {
+                                   std::string unit, Range range, std::string doc, bool integers) {
   KeySpec spec = scalar(Kind::Vector, std::move(key), std::move(def), std::move(doc));
   spec.length = length;
   spec.unit = std::move(unit);
@@ -168,7 +170,8 @@ ObjectSchema& ObjectSchema::variant(std::string key, std::string discriminator,
     // that unknown-key suggestions and the resolved object both include it.
     ObjectSchema with_discriminator(alternative.doc());
     with_discriminator.string(spec.discriminator, nlohmann::json(name), {name}, choice_doc);
-    for (KeySpec& k : alternative.impl_->keys) with_discriminator.impl_->keys.push_back(std::move(k));
+    for (KeySpec& k : alternative.impl_->keys)
+      with_discriminator.impl_->keys.push_back(std::move(k));
     spec.alternatives.emplace(name, std::move(with_discriminator));
   }
   add_key(impl_->keys, std::move(spec));

@@ -31,17 +31,25 @@ void write_row(std::ostream& out, const std::vector<std::string>& cells) {
 
 std::string type_column(const KeySpec& spec) {
   switch (spec.kind) {
-    case Kind::Number: return "number";
-    case Kind::Integer: return "integer";
-    case Kind::String: return "string";
-    case Kind::Boolean: return "boolean";
+    case Kind::Number:
+      return "number";
+    case Kind::Integer:
+      return "integer";
+    case Kind::String:
+      return "string";
+    case Kind::Boolean:
+      return "boolean";
     case Kind::Vector:
       return fmt::format("{}[{}]", spec.integers ? "integer" : "number",
                          spec.length == 0 ? "" : std::to_string(spec.length));
-    case Kind::Object: return "object";
-    case Kind::Variant: return fmt::format("object, variant on '{}'", spec.discriminator);
-    case Kind::Array: return "array of objects";
-    case Kind::FreeObject: return "object, free-form";
+    case Kind::Object:
+      return "object";
+    case Kind::Variant:
+      return fmt::format("object, variant on '{}'", spec.discriminator);
+    case Kind::Array:
+      return "array of objects";
+    case Kind::FreeObject:
+      return "object, free-form";
   }
   return "";
 }
@@ -55,9 +63,12 @@ std::string default_text(const json& value) {
 
 std::string presence_text(Presence presence) {
   switch (presence) {
-    case Presence::Required: return "required";
-    case Presence::Defaulted: return "defaults";
-    case Presence::Optional: return "optional";
+    case Presence::Required:
+      return "required";
+    case Presence::Defaulted:
+      return "defaults";
+    case Presence::Optional:
+      return "optional";
   }
   return "";
 }
@@ -65,10 +76,14 @@ std::string presence_text(Presence presence) {
 std::string default_column(const KeySpec& spec) {
   switch (spec.kind) {
     case Kind::Object:
-    case Kind::Variant: return presence_text(spec.presence);
-    case Kind::Array: return "[]";
-    case Kind::FreeObject: return "{}";
-    default: break;
+    case Kind::Variant:
+      return presence_text(spec.presence);
+    case Kind::Array:
+      return "[]";
+    case Kind::FreeObject:
+      return "{}";
+    default:
+      break;
   }
   const auto* def = std::get_if<json>(&spec.def);
   return def == nullptr ? "required" : default_text(*def);
@@ -79,11 +94,16 @@ std::string range_column(const KeySpec& spec) {
   switch (spec.kind) {
     case Kind::Number:
     case Kind::Integer:
-    case Kind::Vector: return unbounded ? "any" : spec.range.describe();
-    case Kind::String: return spec.choices.empty() ? "any" : detail::join(spec.choices, ", ");
-    case Kind::Boolean: return "true, false";
-    case Kind::Array: return spec.min_count == 0 ? "" : fmt::format("at least {}", spec.min_count);
-    default: return "";
+    case Kind::Vector:
+      return unbounded ? "any" : spec.range.describe();
+    case Kind::String:
+      return spec.choices.empty() ? "any" : detail::join(spec.choices, ", ");
+    case Kind::Boolean:
+      return "true, false";
+    case Kind::Array:
+      return spec.min_count == 0 ? "" : fmt::format("at least {}", spec.min_count);
+    default:
+      return "";
   }
 }
 

@@ -19,17 +19,17 @@ struct KeySpec {
   Kind kind = Kind::Number;
   std::string key;
   std::string doc;
-  std::string unit;                      ///< Number, Vector ("" or "1": no unit)
-  Default def = Required{};              ///< Number, Integer, String, Boolean, Vector
-  Range range;                           ///< Number, Integer, Vector elements
-  std::vector<std::string> choices;      ///< String (empty: any); Variant: alternative names
-  std::size_t length = 0;                ///< Vector (0: any length)
-  bool integers = false;                 ///< Vector of whole numbers
+  std::string unit;                        ///< Number, Vector ("" or "1": no unit)
+  Default def = Required{};                ///< Number, Integer, String, Boolean, Vector
+  Range range;                             ///< Number, Integer, Vector elements
+  std::vector<std::string> choices;        ///< String (empty: any); Variant: alternative names
+  std::size_t length = 0;                  ///< Vector (0: any length)
+  bool integers = false;                   ///< Vector of whole numbers
   Presence presence = Presence::Required;  ///< Object, Variant
-  std::optional<ObjectSchema> child;     ///< Object; Array: the element schema
-  std::size_t min_count = 0;             ///< Array
-  std::string discriminator;             ///< Variant
-  std::string default_choice;            ///< Variant ("": the discriminator is required)
+  std::optional<ObjectSchema> child;       ///< Object; Array: the element schema
+  std::size_t min_count = 0;               ///< Array
+  std::string discriminator;               ///< Variant
+  std::string default_choice;              ///< Variant ("": the discriminator is required)
   /// Variant: each alternative, with the discriminator declared as its first key.
   std::map<std::string, ObjectSchema> alternatives;
 };

@@ -12,14 +12,17 @@
 
 namespace blast::config {
 
-using nlohmann::json;
 using detail::child_path;
 using detail::element_path;
 using detail::format_number;
 using detail::format_value;
 using detail::subject;
+using nlohmann::json;
 
 namespace {
+
+/// Whole numbers from here on would not fit std::int64_t (2^63 is about 9.22e18).
+constexpr double kLargestInteger = 9.0e18;
 
 // --- describing what a key expects -----------------------------------------------------------
 
@@ -47,8 +50,7 @@ std::string element_expectation(const KeySpec& spec) {
 
 // --- the errors ------------------------------------------------------------------------------
 
-[[noreturn]] void fail_type(const std::string& path, const std::string& expected,
-                            const json& got) {
+[[noreturn]] void fail_type(const std::string& path, const std::string& expected, const json& got) {
   throw ConfigError(path, fmt::format("{}: expected {}, got {} ({})", subject(path), expected,
                                       format_value(got), detail::kind_of(got)));
 }
@@ -56,16 +58,18 @@ std::string element_expectation(const KeySpec& spec) {
 [[noreturn]] void fail_missing(const KeySpec& spec, const std::string& path) {
   std::vector<std::string> what = notes(spec);
   what.insert(what.begin(), detail::type_name(spec));
-  std::string message = fmt::format("missing required key '{}' ({})", path, detail::join(what, ", "));
+  std::string message =
+      fmt::format("missing required key '{}' ({})", path, detail::join(what, ", "));
   if (!spec.doc.empty()) message += ": " + spec.doc;
   throw ConfigError(path, message);
 }
 
 [[noreturn]] void fail_choice(const std::string& path, const std::string& value,
                               const std::vector<std::string>& choices) {
-  std::string message = fmt::format("{}: '{}' is not one of: {}", subject(path), value,
-                                    detail::join(choices, ", "));
-  if (const auto close = did_you_mean(value, choices)) message += fmt::format("; did you mean '{}'?", *close);
+  std::string message =
+      fmt::format("{}: '{}' is not one of: {}", subject(path), value, detail::join(choices, ", "));
+  if (const auto close = did_you_mean(value, choices))
+    message += fmt::format("; did you mean '{}'?", *close);
   throw ConfigError(path, message);
 }
 
@@ -93,13 +97,16 @@ double checked_number(const KeySpec& spec, const json& value, const std::string&
   if (!value.is_number()) fail_type(path, expected, value);
   const double x = value.get<double>();
   if (!std::isfinite(x)) {
-    throw ConfigError(path, fmt::format("{} must be a finite number, got {}", path, format_number(x)));
+    throw ConfigError(path,
+                      fmt::format("{} must be a finite number, got {}", path, format_number(x)));
   }
   if (whole && x != std::trunc(x)) {
-    throw ConfigError(path, fmt::format("{} must be a whole number, got {}", path, format_number(x)));
+    throw ConfigError(path,
+                      fmt::format("{} must be a whole number, got {}", path, format_number(x)));
   }
-  if (whole && std::abs(x) >= 9.0e18) {
-    throw ConfigError(path, fmt::format("{} is too large for an integer, got {}", path, format_number(x)));
+  if (whole && std::abs(x) >= kLargestInteger) {
+    throw ConfigError(
+        path, fmt::format("{} is too large for an integer, got {}", path, format_number(x)));
   }
   if (!spec.range.contains(x)) {
     const std::string unit = detail::message_unit(spec.unit);
@@ -157,9 +164,9 @@ json resolve_variant(const KeySpec& spec, const json& value, const std::string& 
 json resolve_array(const KeySpec& spec, const json& value, const std::string& path) {
   if (!value.is_array()) fail_type(path, "an array of objects", value);
   if (value.size() < spec.min_count) {
-    throw ConfigError(path, fmt::format("{} must have at least {} element{}, got {}", path,
-                                        spec.min_count, spec.min_count == 1 ? "" : "s",
-                                        value.size()));
+    throw ConfigError(
+        path, fmt::format("{} must have at least {} element{}, got {}", path, spec.min_count,
+                          spec.min_count == 1 ? "" : "s", value.size()));
   }
   json out = json::array();
   for (std::size_t i = 0; i < value.size(); ++i) {
@@ -181,9 +188,12 @@ std::optional<json> resolve_absent(const KeySpec& spec, const std::string& path)
       if (spec.presence == Presence::Optional) return std::nullopt;
       if (spec.presence == Presence::Required) fail_missing(spec, path);
       return detail::resolve_present(spec, json::object(), path);
-    case Kind::Array: return detail::resolve_present(spec, json::array(), path);
-    case Kind::FreeObject: return json::object();
-    default: break;
+    case Kind::Array:
+      return detail::resolve_present(spec, json::array(), path);
+    case Kind::FreeObject:
+      return json::object();
+    default:
+      break;
   }
   const auto* def = std::get_if<json>(&spec.def);
   if (def == nullptr) fail_missing(spec, path);
@@ -196,27 +206,39 @@ std::optional<json> resolve_absent(const KeySpec& spec, const std::string& path)
 
 json detail::resolve_present(const KeySpec& spec, const json& value, const std::string& path) {
   switch (spec.kind) {
-    case Kind::Number: return json(checked_number(spec, value, path, expectation(spec), false));
-    case Kind::Integer: return number_json(checked_number(spec, value, path, expectation(spec), true), true);
-    case Kind::String: return resolve_string(spec, value, path);
+    case Kind::Number:
+      return json(checked_number(spec, value, path, expectation(spec), false));
+    case Kind::Integer:
+      return number_json(checked_number(spec, value, path, expectation(spec), true), true);
+    case Kind::String:
+      return resolve_string(spec, value, path);
     case Kind::Boolean:
       if (!value.is_boolean()) fail_type(path, expectation(spec), value);
       return value;
-    case Kind::Vector: return resolve_vector(spec, value, path);
-    case Kind::Object: return spec.child->resolve(value, path);
-    case Kind::Variant: return resolve_variant(spec, value, path);
-    case Kind::Array: return resolve_array(spec, value, path);
-    case Kind::FreeObject: return resolve_free_object(value, path);
+    case Kind::Vector:
+      return resolve_vector(spec, value, path);
+    case Kind::Object:
+      return spec.child->resolve(value, path);
+    case Kind::Variant:
+      return resolve_variant(spec, value, path);
+    case Kind::Array:
+      return resolve_array(spec, value, path);
+    case Kind::FreeObject:
+      return resolve_free_object(value, path);
   }
   return value;  // unreachable: every Kind is handled above
 }
 
 std::string detail::type_name(const KeySpec& spec) {
   switch (spec.kind) {
-    case Kind::Number: return "a number";
-    case Kind::Integer: return "an integer";
-    case Kind::String: return "a string";
-    case Kind::Boolean: return "a boolean";
+    case Kind::Number:
+      return "a number";
+    case Kind::Integer:
+      return "an integer";
+    case Kind::String:
+      return "a string";
+    case Kind::Boolean:
+      return "a boolean";
     case Kind::Vector: {
       const char* elements = spec.integers ? "integers" : "numbers";
       return spec.length == 0 ? fmt::format("an array of {}", elements)
@@ -224,8 +246,10 @@ std::string detail::type_name(const KeySpec& spec) {
     }
     case Kind::Object:
     case Kind::Variant:
-    case Kind::FreeObject: return "an object";
-    case Kind::Array: return "an array of objects";
+    case Kind::FreeObject:
+      return "an object";
+    case Kind::Array:
+      return "an array of objects";
   }
   return "a value";  // unreachable
 }

@@ -13,6 +13,27 @@ namespace blast::coupling {
 
 inline constexpr std::chrono::milliseconds kPollInterval{100};
 
+/// Before blocking, the coupler polls its semaphore for this long. A reply that arrives
+/// within it costs a cache-line transfer (about 1 us) instead of a futex sleep and wake-up
+/// (5-10 us on these machines); while a participant computes longer, the coupler burns at
+/// most this much CPU per wait. Participants never spin: on two cores, three spinning
+/// processes would starve the one that computes.
+inline constexpr std::chrono::microseconds kSpinBeforeBlocking{20};
+
+/// Polls `sem` for kSpinBeforeBlocking; sets `taken` if it was posted meanwhile.
+inline void spin_wait(boost::interprocess::interprocess_semaphore& sem, bool& taken) {
+  const auto spin_until = std::chrono::steady_clock::now() + kSpinBeforeBlocking;
+  do {
+    if (sem.try_wait()) {
+      taken = true;
+      return;
+    }
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_ia32_pause();
+#endif
+  } while (std::chrono::steady_clock::now() < spin_until);
+}
+
 /// Waits until `sem` is posted, calling `check()` every kPollInterval while it is not.
 template <class Check>
 void wait_polling(boost::interprocess::interprocess_semaphore& sem, Check&& check) {

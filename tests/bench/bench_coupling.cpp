@@ -134,50 +134,69 @@ double window_cost(std::int64_t n, std::uint64_t windows) {
   return per;
 }
 
-double memcpy_cost(std::size_t bytes) {
-  std::vector<char> a(bytes, 1), b(bytes, 2);
-  const int inner = static_cast<int>(std::max<std::size_t>(1, (1u << 26) / bytes));
-  return median_time(7, [&] {
-           for (int i = 0; i < inner; ++i) {
-             std::memcpy(b.data(), a.data(), bytes);
-             a[static_cast<std::size_t>(i) % bytes] = b[0];
-           }
-         }) /
-         inner;
+/// One memcpy of `bytes` between buffers that are not in cache (a large buffer is streamed
+/// through before each copy), as the reader of a slot written on another core sees it.
+double cold_memcpy_cost(std::size_t bytes) {
+  std::vector<char> a(bytes, 1), b(bytes, 2), flush(64u << 20, 3);
+  std::vector<double> t;
+  for (int r = 0; r < 9; ++r) {
+    for (std::size_t i = 0; i < flush.size(); i += 64) flush[i] = static_cast<char>(flush[i] + 1);
+    const auto t0 = Clock::now();
+    std::memcpy(b.data(), a.data(), bytes);
+    t.push_back(seconds(t0));
+    a[static_cast<std::size_t>(r) % bytes] = b[bytes / 2];
+  }
+  std::nth_element(t.begin(), t.begin() + 4, t.end());
+  return t[4];
+}
+
+double median(std::vector<double> v) {
+  std::nth_element(v.begin(), v.begin() + static_cast<long>(v.size() / 2), v.end());
+  return v[v.size() / 2];
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::uint64_t windows = 20000;
-  for (int i = 1; i + 1 < argc; ++i)
+  std::uint64_t windows = 5000;
+  int repeats = 7;
+  for (int i = 1; i + 1 < argc; ++i) {
     if (std::string(argv[i]) == "--windows") windows = std::stoull(argv[i + 1]);
+    if (std::string(argv[i]) == "--repeats") repeats = std::stoi(argv[i + 1]);
+  }
+  fmt::print("blastsim coupling benchmark: medians of {} interleaved repetitions\n\n", repeats);
 
-  fmt::print("blastsim coupling benchmark ({} windows per grid; medians where repeated)\n\n",
-             windows);
-  std::vector<double> pings;
-  for (int r = 0; r < 5; ++r) pings.push_back(raw_ping_pong(50000));
-  std::sort(pings.begin(), pings.end());
-  const double ping = pings[2];
-  fmt::print("raw semaphore ping-pong round trip          {:8.2f} us\n", ping * 1e6);
-
-  const double handshake = window_cost(1, windows);
-  fmt::print("coupling window, 2 participants, 2x2 nodes  {:8.2f} us  = {:.2f} x (2 raw round "
-             "trips; target <= 2)\n\n",
+  // 1. Handshake: a window with two participants and tiny fields, beside raw ping-pongs
+  //    measured in the same repetitions (the machine is shared: interleave, take medians).
+  std::vector<double> pings, handshakes;
+  for (int r = 0; r < repeats; ++r) {
+    pings.push_back(raw_ping_pong(static_cast<int>(2 * windows)));
+    handshakes.push_back(window_cost(1, windows));
+  }
+  const double ping = median(pings), handshake = median(handshakes);
+  fmt::print("raw semaphore ping-pong round trip              {:8.2f} us\n", ping * 1e6);
+  fmt::print("coupling window (serial, 2 participants, 2x2)   {:8.2f} us = {:.2f} x 2 raw round "
+             "trips (target <= 2)\n\n",
              handshake * 1e6, handshake / (2 * ping));
 
-  fmt::print("{:>10} {:>12} {:>14} {:>16} {:>14} {:>10}\n", "grid", "bytes/field",
-             "window (us)", "hand-off (us)", "2 memcpy (us)", "ratio");
+  // 2. Field hand-off: each window the gas writes its field (copy in) and the solid reads it
+  //    (copy out), and the other way round: four copies of one field's bytes.
+  fmt::print("{:>10} {:>12} {:>12} {:>14} {:>18} {:>8}\n", "grid", "bytes/field", "window us",
+             "hand-off us", "4 cold memcpy us", "ratio");
   for (std::int64_t n : {25, 200, 1000}) {
-    const std::uint64_t w = n >= 1000 ? std::max<std::uint64_t>(windows / 100, 50) : windows / 4;
+    const std::uint64_t w = n >= 1000 ? 100 : n >= 200 ? 1000 : windows;
     const std::size_t bytes = static_cast<std::size_t>((n + 1) * (n + 1)) * sizeof(double);
-    const double cost = window_cost(n, w);
-    const double handoff = std::max(0.0, cost - handshake);
-    // Per window each of the two fields is copied in by its writer and out by its reader.
-    const double copies = 4 * memcpy_cost(bytes);
-    fmt::print("{:>6}x{:<4} {:>12} {:>14.2f} {:>16.2f} {:>14.2f} {:>10.2f}\n", n, n, bytes,
+    std::vector<double> costs, base;
+    for (int r = 0; r < std::max(3, repeats / 2); ++r) {
+      costs.push_back(window_cost(n, w));
+      base.push_back(window_cost(1, w));
+    }
+    const double cost = median(costs);
+    const double handoff = std::max(0.0, cost - median(base));
+    const double copies = 4 * cold_memcpy_cost(bytes);
+    fmt::print("{:>6}x{:<4} {:>12} {:>12.2f} {:>14.2f} {:>18.2f} {:>8.2f}\n", n, n, bytes,
                cost * 1e6, handoff * 1e6, copies * 1e6, handoff / copies);
   }
-  fmt::print("\nratio: field hand-off time over memcpy of the same bytes (1 = memcpy speed)\n");
+  fmt::print("\nratio: hand-off time over cold memcpy of the same bytes (1 = memcpy speed)\n");
   return 0;
 }

@@ -16,7 +16,8 @@ std::vector<fs::path> shipped_scenes() {
   const fs::path root = fs::path(BLAST_SOURCE_DIR) / "configs";
   if (!fs::is_directory(root)) return scenes;
   for (const auto& entry : fs::recursive_directory_iterator(root)) {
-    if (entry.is_regular_file() && entry.path().extension() == ".json") scenes.push_back(entry.path());
+    if (entry.is_regular_file() && entry.path().extension() == ".json")
+      scenes.push_back(entry.path());
   }
   std::sort(scenes.begin(), scenes.end());
   return scenes;

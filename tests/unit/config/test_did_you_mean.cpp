@@ -9,8 +9,8 @@ const std::vector<std::string> kKeys = {"permeability_max", "time_step", "rate",
 
 TEST(DidYouMean, SuggestsAKeyWithOneTypo) {
   EXPECT_EQ(did_you_mean("permeabilty_max", kKeys), "permeability_max");  // deletion
-  EXPECT_EQ(did_you_mean("windwo", kKeys), "window");                      // transposition
-  EXPECT_EQ(did_you_mean("rete", kKeys), "rate");                          // substitution
+  EXPECT_EQ(did_you_mean("windwo", kKeys), "window");                     // transposition
+  EXPECT_EQ(did_you_mean("rete", kKeys), "rate");                         // substitution
 }
 
 TEST(DidYouMean, AllowsMoreEditsInLongerKeys) {
@@ -30,7 +30,8 @@ TEST(DidYouMean, IgnoresCase) {
 
 TEST(DidYouMean, SuggestsTheFullFormOfAShortenedChoice) {
   EXPECT_EQ(did_you_mean("serial", {"serial-explicit", "parallel-explicit"}), "serial-explicit");
-  EXPECT_EQ(did_you_mean("parallel", {"serial-explicit", "parallel-explicit"}), "parallel-explicit");
+  EXPECT_EQ(did_you_mean("parallel", {"serial-explicit", "parallel-explicit"}),
+            "parallel-explicit");
 }
 
 TEST(DidYouMean, PrefersTheClosestCandidate) {

@@ -73,7 +73,8 @@ TEST(SceneSchema, FillsTheDefaultsOfTheLinearOdeGas) {
 
 TEST(SceneSchema, ResolvesAnExternalGasSolver) {
   const json out = resolve_scene(
-      with("/gas", {{"model", "external"}, {"executable", "my_gas"}, {"options", {{"cfl", 0.5}}}}), "");
+      with("/gas", {{"model", "external"}, {"executable", "my_gas"}, {"options", {{"cfl", 0.5}}}}),
+      "");
   EXPECT_EQ(out.at("gas"), json::parse(R"({
     "model": "external", "executable": "my_gas", "options": { "cfl": 0.5 } })"));
   EXPECT_EQ(scene_error(with("/gas", {{"model", "external"}})),
@@ -97,7 +98,8 @@ TEST(SceneSchema, ResolvingAResolvedSceneChangesNothing) {
 // --- the errors the users will meet most ------------------------------------------------------
 
 TEST(SceneSchema, SuggestsTheKeyMeantByATypo) {
-  EXPECT_EQ(scene_error(with("/scnee", json::object())), "unknown key 'scnee'; did you mean 'scene'?");
+  EXPECT_EQ(scene_error(with("/scnee", json::object())),
+            "unknown key 'scnee'; did you mean 'scene'?");
   EXPECT_EQ(scene_error(with("/coupling/windw", 1e-6)),
             "unknown key 'coupling.windw'; did you mean 'coupling.window'?");
   EXPECT_EQ(scene_error(with("/scene/output/evry", 1e-6)),
@@ -122,26 +124,31 @@ TEST(SceneSchema, RejectsAValueOutOfRange) {
   EXPECT_EQ(scene_error(with("/coupling/window", -1e-6)),
             "coupling.window must be in (0, inf) s, got -1e-06");
   EXPECT_EQ(scene_error(with("/scene/end_time", 0)), "scene.end_time must be in (0, inf) s, got 0");
-  EXPECT_EQ(scene_error(with("/scene/start_time", -1)), "scene.start_time must be in [0, inf) s, got -1");
+  EXPECT_EQ(scene_error(with("/scene/start_time", -1)),
+            "scene.start_time must be in [0, inf) s, got -1");
   EXPECT_EQ(scene_error(with("/grid/cells/0", 0)), "grid.cells[0] must be in [1, 100000], got 0");
-  EXPECT_EQ(scene_error(with("/solid/node_spread", 11)), "solid.node_spread must be in [0, 10], got 11");
+  EXPECT_EQ(scene_error(with("/solid/node_spread", 11)),
+            "solid.node_spread must be in [0, 10], got 11");
   EXPECT_EQ(scene_error(with("/solid/fault/protocol_version", 1000001)),
             "solid.fault.protocol_version must be in [0, 1000000], got 1000001");
 }
 
 TEST(SceneSchema, RejectsAFractionalCellCount) {
-  EXPECT_EQ(scene_error(with("/grid/cells/1", 1.5)), "grid.cells[1] must be a whole number, got 1.5");
+  EXPECT_EQ(scene_error(with("/grid/cells/1", 1.5)),
+            "grid.cells[1] must be a whole number, got 1.5");
 }
 
 TEST(SceneSchema, RejectsAGridVectorOfTheWrongLength) {
   EXPECT_EQ(scene_error(with("/grid/cells", {10, 10, 10})),
             "grid.cells must have 2 elements, got 3: [10,10,10]");
-  EXPECT_EQ(scene_error(with("/grid/origin", {0.0})), "grid.origin must have 2 elements, got 1: [0.0]");
+  EXPECT_EQ(scene_error(with("/grid/origin", {0.0})),
+            "grid.origin must have 2 elements, got 1: [0.0]");
 }
 
 TEST(SceneSchema, RejectsAMissingRequiredKey) {
-  EXPECT_EQ(scene_error(without("/coupling/window")),
-            "missing required key 'coupling.window' (a number, s): length of a coupling time window");
+  EXPECT_EQ(
+      scene_error(without("/coupling/window")),
+      "missing required key 'coupling.window' (a number, s): length of a coupling time window");
   EXPECT_EQ(scene_error(without("/grid/cells")),
             "missing required key 'grid.cells' (an array of 2 integers): cells in x and y: "
             "(nx+1)(ny+1) nodes");
@@ -163,9 +170,10 @@ TEST(SceneSchema, RejectsAnUnknownModel) {
             "solid.model: 'linear-od' is not one of: linear-ode; did you mean 'linear-ode'?");
   EXPECT_EQ(scene_error(with("/gas", {{"model", "externel"}})),
             "gas.model: 'externel' is not one of: external, linear-ode; did you mean 'external'?");
-  EXPECT_EQ(scene_error(with("/gas", json::object())),
-            "missing required key 'gas.model' (a string, one of: external, linear-ode): selects the "
-            "kind of 'gas'; each kind has its own keys");
+  EXPECT_EQ(
+      scene_error(with("/gas", json::object())),
+      "missing required key 'gas.model' (a string, one of: external, linear-ode): selects the "
+      "kind of 'gas'; each kind has its own keys");
 }
 
 // --- checks across keys -------------------------------------------------------------------------
@@ -173,7 +181,8 @@ TEST(SceneSchema, RejectsAnUnknownModel) {
 TEST(SceneChecks, RequireTheEndAfterTheStart) {
   const ConfigError e = error_of([] { (void)resolve_scene(with("/scene/start_time", 2e-3), ""); });
   EXPECT_EQ(e.path(), "scene.end_time");
-  EXPECT_STREQ(e.what(), "scene.end_time (0.001 s) must be greater than scene.start_time (0.002 s)");
+  EXPECT_STREQ(e.what(),
+               "scene.end_time (0.001 s) must be greater than scene.start_time (0.002 s)");
   EXPECT_EQ(scene_error(with("/scene/start_time", 1e-3)),
             "scene.end_time (0.001 s) must be greater than scene.start_time (0.001 s)");
 }
@@ -205,8 +214,9 @@ TEST(SceneChecks, LimitTheNumberOfGridNodes) {
 TEST(SceneChecks, NameTheOriginOfTheScene) {
   const ConfigError e = error_of([] { (void)resolve_scene(without("/solid"), "configs/x.json"); });
   EXPECT_EQ(e.path(), "");
-  EXPECT_STREQ(e.what(),
-               "configs/x.json: the scene has neither a 'solid' nor a 'gas' section: nothing to run");
+  EXPECT_STREQ(
+      e.what(),
+      "configs/x.json: the scene has neither a 'solid' nor a 'gas' section: nothing to run");
 }
 
 // --- documentation -------------------------------------------------------------------------------
@@ -236,7 +246,8 @@ TEST(SceneSchema, DocumentsEveryKeyPath) {
   const std::string doc = out.str();
   std::vector<std::string> paths;
   collect_paths(resolve_scene(with("/gas", {{"model", "linear-ode"}}), ""), "", paths);
-  collect_paths(resolve_scene(with("/gas", {{"model", "external"}, {"executable", "g"}}), ""), "", paths);
+  collect_paths(resolve_scene(with("/gas", {{"model", "external"}, {"executable", "g"}}), ""), "",
+                paths);
   EXPECT_GT(paths.size(), 40u);
   for (const std::string& path : paths) {
     EXPECT_NE(doc.find("| " + path + " |"), std::string::npos) << path << " is not documented";

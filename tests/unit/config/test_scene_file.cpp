@@ -29,7 +29,8 @@ class SceneFile : public ::testing::Test {
  protected:
   void SetUp() override {
     const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    dir_ = fs::temp_directory_path() / ("blast_test_config_" + std::to_string(::getpid()) + "_" + test);
+    dir_ = fs::temp_directory_path() /
+           ("blast_test_config_" + std::to_string(::getpid()) + "_" + test);
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -60,7 +61,8 @@ TEST_F(SceneFile, PrefixesSchemaErrorsWithTheFileName) {
   const fs::path file = write("x.json", text);
   const ConfigError e = error_of([&] { (void)load_scene(file); });
   EXPECT_EQ(e.path(), "coupling.window");
-  EXPECT_EQ(std::string(e.what()), file.string() + ": coupling.window must be in (0, inf) s, got -1e-06");
+  EXPECT_EQ(std::string(e.what()),
+            file.string() + ": coupling.window must be in (0, inf) s, got -1e-06");
 }
 
 TEST_F(SceneFile, GivesTheLineAndColumnOfASyntaxError) {
@@ -97,7 +99,8 @@ TEST_F(SceneFile, RejectsAKeyGivenTwice) {
   const fs::path file = write("x.json", text);
   const ConfigError e = error_of([&] { (void)load_scene(file); });
   EXPECT_EQ(e.path(), "scene.name");
-  EXPECT_EQ(std::string(e.what()), file.string() + ": key 'scene.name' is given twice; keep only one");
+  EXPECT_EQ(std::string(e.what()),
+            file.string() + ": key 'scene.name' is given twice; keep only one");
 }
 
 TEST_F(SceneFile, RejectsAKeyGivenTwiceInsideAnArray) {
@@ -107,19 +110,22 @@ TEST_F(SceneFile, RejectsAKeyGivenTwiceInsideAnArray) {
 }
 
 TEST_F(SceneFile, AcceptsTheSameKeyInDifferentObjects) {
-  const fs::path file = write("x.json", R"({"a": {"x": 1}, "b": {"x": 2}, "c": [{"x": 3}, {"x": 4}]})");
+  const fs::path file =
+      write("x.json", R"({"a": {"x": 1}, "b": {"x": 2}, "c": [{"x": 3}, {"x": 4}]})");
   EXPECT_EQ(load_json_file(file).at("c").at(1).at("x"), 4);
 }
 
 TEST_F(SceneFile, RejectsAMissingFile) {
   const fs::path file = dir_ / "nope.json";
-  EXPECT_EQ(load_error(file), "cannot open scene file '" + file.string() + "': No such file or directory");
+  EXPECT_EQ(load_error(file),
+            "cannot open scene file '" + file.string() + "': No such file or directory");
   EXPECT_EQ(std::string(error_of([&] { (void)load_json_file(file); }).what()),
             "cannot open JSON file '" + file.string() + "': No such file or directory");
 }
 
 TEST_F(SceneFile, RejectsADirectory) {
-  EXPECT_EQ(load_error(dir_), "cannot read scene file '" + dir_.string() + "': it is a directory, not a file");
+  EXPECT_EQ(load_error(dir_),
+            "cannot read scene file '" + dir_.string() + "': it is a directory, not a file");
 }
 
 TEST_F(SceneFile, RejectsAnEmptyFile) {
@@ -131,7 +137,8 @@ TEST_F(SceneFile, RejectsAnEmptyFile) {
 
 TEST_F(SceneFile, RejectsAFileThatIsNotAnObject) {
   const fs::path file = write("x.json", "[1, 2]");
-  EXPECT_EQ(load_error(file), file.string() + ": top level: expected an object, got [1,2] (an array)");
+  EXPECT_EQ(load_error(file),
+            file.string() + ": top level: expected an object, got [1,2] (an array)");
 }
 
 }  // namespace

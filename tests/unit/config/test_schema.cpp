@@ -98,7 +98,8 @@ TEST(ObjectSchema, ResolvesAnAbsentDefaultedObjectFromItsOwnDefaults) {
   inner.number("x", Required{}, "m", Range::any(), "needed");
   ObjectSchema root;
   root.object("inner", inner, Presence::Defaulted);
-  EXPECT_EQ(resolve_error(root, json::object()), "missing required key 'inner.x' (a number, m): needed");
+  EXPECT_EQ(resolve_error(root, json::object()),
+            "missing required key 'inner.x' (a number, m): needed");
 }
 
 TEST(ObjectSchema, KeepsGivenValuesAndPassesAFreeObjectThrough) {
@@ -172,7 +173,8 @@ TEST(ObjectSchema, RejectsAWrongTypeForEveryKind) {
             "sensors[0]: expected an object, got 7 (a number)");
   EXPECT_EQ(resolve_error(schema, with("/gas/options", json::array())),
             "gas.options: expected an object, got [] (an array)");
-  EXPECT_EQ(resolve_error(schema, json::array()), "top level: expected an object, got [] (an array)");
+  EXPECT_EQ(resolve_error(schema, json::array()),
+            "top level: expected an object, got [] (an array)");
 }
 
 TEST(ObjectSchema, ShortensALongValueInAMessage) {
@@ -201,8 +203,10 @@ TEST(ObjectSchema, RejectsANumberOutOfRange) {
             "gas.permeability_max must be in (0, inf) m^2/(Pa s), got 0");
   EXPECT_EQ(resolve_error(schema, with("/output/every", -1e-6)),
             "output.every must be in [0, inf) s, got -1e-06");
-  EXPECT_EQ(resolve_error(schema, with("/gas/steps", 101)), "gas.steps must be in [1, 100], got 101");
-  EXPECT_EQ(resolve_error(schema, with("/gas/eos/gamma", 1.0)), "gas.eos.gamma must be in (1, 3], got 1");
+  EXPECT_EQ(resolve_error(schema, with("/gas/steps", 101)),
+            "gas.steps must be in [1, 100], got 101");
+  EXPECT_EQ(resolve_error(schema, with("/gas/eos/gamma", 1.0)),
+            "gas.eos.gamma must be in (1, 3], got 1");
   EXPECT_EQ(resolve_error(schema, with("/gas/weights", {0.5, 1.5})),
             "gas.weights[1] must be in [0, 1], got 1.5");
 }
@@ -214,12 +218,14 @@ TEST(ObjectSchema, AcceptsTheClosedBoundsOfARange) {
 }
 
 TEST(ObjectSchema, RejectsAFractionForAnInteger) {
-  EXPECT_EQ(resolve_error(root_schema(), with("/gas/steps", 1.5)), "gas.steps must be a whole number, got 1.5");
+  EXPECT_EQ(resolve_error(root_schema(), with("/gas/steps", 1.5)),
+            "gas.steps must be a whole number, got 1.5");
 }
 
 TEST(ObjectSchema, RejectsNonFiniteNumbers) {
-  EXPECT_EQ(resolve_error(root_schema(), with("/output/every", std::numeric_limits<double>::infinity())),
-            "output.every must be a finite number, got inf");
+  EXPECT_EQ(
+      resolve_error(root_schema(), with("/output/every", std::numeric_limits<double>::infinity())),
+      "output.every must be a finite number, got inf");
   EXPECT_EQ(resolve_error(root_schema(), with("/gas/centre", {0.0, std::nan("")})),
             "gas.centre[1] must be a finite number, got nan");
 }
@@ -237,7 +243,8 @@ TEST(ObjectSchema, RejectsTooFewArrayElements) {
   EXPECT_EQ(resolve_error(root_schema(), input), "sensors must have at least 1 element, got 0");
 }
 
-// --- missing keys and choices ---------------------------------------------------------------------
+// --- missing keys and choices
+// ---------------------------------------------------------------------
 
 TEST(ObjectSchema, RejectsAMissingRequiredKey) {
   EXPECT_EQ(resolve_error(root_schema(), json::object()),
@@ -246,8 +253,9 @@ TEST(ObjectSchema, RejectsAMissingRequiredKey) {
             "missing required key 'gas.note' (a string): free text");
   EXPECT_EQ(resolve_error(root_schema(), with("/sensors/0", json::object())),
             "missing required key 'sensors[0].position' (an array of 2 numbers, m): where");
-  EXPECT_EQ(resolve_error(root_schema(), with("/gas/eos", {{"type", "cook"}})),
-            "missing required key 'gas.eos.gas_constant' (a number, J/(kg K)): specific gas constant");
+  EXPECT_EQ(
+      resolve_error(root_schema(), with("/gas/eos", {{"type", "cook"}})),
+      "missing required key 'gas.eos.gas_constant' (a number, J/(kg K)): specific gas constant");
 }
 
 TEST(ObjectSchema, RejectsAStringThatIsNotAChoice) {
@@ -263,14 +271,16 @@ TEST(ObjectSchema, RejectsAnUnknownVariantChoice) {
 }
 
 TEST(ObjectSchema, RequiresTheDiscriminatorOfAVariantWithoutDefault) {
-  const ConfigError e = error_of([] { (void)root_schema().resolve(with("/solid", json::object())); });
+  const ConfigError e =
+      error_of([] { (void)root_schema().resolve(with("/solid", json::object())); });
   EXPECT_EQ(e.path(), "solid.model");
   EXPECT_STREQ(e.what(),
                "missing required key 'solid.model' (a string, one of: rigid): selects the kind of "
                "'solid'; each kind has its own keys");
 }
 
-// --- declarations that are bugs of ours -------------------------------------------------------------
+// --- declarations that are bugs of ours
+// -------------------------------------------------------------
 
 TEST(ObjectSchemaDeathTest, AssertsOnAKeyDeclaredTwice) {
   GTEST_FLAG_SET(death_test_style, "threadsafe");
@@ -292,25 +302,35 @@ TEST(ObjectSchemaDeathTest, AssertsOnADefaultOutsideItsOwnRange) {
       "default");
 }
 
-// --- documentation ----------------------------------------------------------------------------------
+// --- documentation
+// ----------------------------------------------------------------------------------
 
 TEST(ObjectSchema, DocumentsEveryKeyAsATableRow) {
   std::ostringstream out;
   root_schema().document(out);
   const std::string doc = out.str();
-  EXPECT_NE(doc.find("| gas.permeability_max | number | 3e-08 | m^2/(Pa s) | (0, inf) | largest permeability |\n"),
-            std::string::npos) << doc;
-  EXPECT_NE(doc.find("| gas.steps | integer | 10 |  | [1, 100] | sub-steps |\n"), std::string::npos) << doc;
+  EXPECT_NE(doc.find("| gas.permeability_max | number | 3e-08 | m^2/(Pa s) | (0, inf) | largest "
+                     "permeability |\n"),
+            std::string::npos)
+      << doc;
+  EXPECT_NE(doc.find("| gas.steps | integer | 10 |  | [1, 100] | sub-steps |\n"), std::string::npos)
+      << doc;
   EXPECT_NE(doc.find("| gas.boundary | string | \"open\" |  | open, closed | outer boundary |\n"),
-            std::string::npos) << doc;
+            std::string::npos)
+      << doc;
   EXPECT_NE(doc.find("| gas.centre | number[2] | [0, 0] | m | any | centre of the charge |\n"),
-            std::string::npos) << doc;
-  EXPECT_NE(doc.find("| gas.eos.type | string | \"ideal\" |  | cook, ideal |"), std::string::npos) << doc;
+            std::string::npos)
+      << doc;
+  EXPECT_NE(doc.find("| gas.eos.type | string | \"ideal\" |  | cook, ideal |"), std::string::npos)
+      << doc;
   EXPECT_NE(doc.find("| gas.eos(type=cook).gas_constant | number | required | J/(kg K) |"),
-            std::string::npos) << doc;
-  EXPECT_NE(doc.find("| sensors[].position | number[2] | required | m |"), std::string::npos) << doc;
+            std::string::npos)
+      << doc;
+  EXPECT_NE(doc.find("| sensors[].position | number[2] | required | m |"), std::string::npos)
+      << doc;
   EXPECT_NE(doc.find("| solid.model | string | required |  | rigid |"), std::string::npos) << doc;
-  EXPECT_EQ(doc.find("(type=cook).type"), std::string::npos) << "the discriminator is documented once";
+  EXPECT_EQ(doc.find("(type=cook).type"), std::string::npos)
+      << "the discriminator is documented once";
 }
 
 TEST(ObjectSchema, EscapesPipesInDocumentation) {
@@ -321,7 +341,8 @@ TEST(ObjectSchema, EscapesPipesInDocumentation) {
   EXPECT_EQ(out.str(), "| p | number | 0 |  | any | \\|p\\| is a norm |\n");
 }
 
-// --- Range --------------------------------------------------------------------------------------------
+// --- Range
+// --------------------------------------------------------------------------------------------
 
 TEST(Range, DescribesItsBounds) {
   EXPECT_EQ(Range::positive().describe(), "(0, inf)");
