@@ -9,5 +9,8 @@ target_link_libraries(blast_common
 target_compile_definitions(blast_common PUBLIC SPDLOG_FMT_EXTERNAL)
 configure_file(version.hpp.in ${PROJECT_BINARY_DIR}/generated/common/version.hpp @ONLY)
 
-add_subdirectory(config)
-add_subdirectory(coupling)
+foreach(concept config coupling grid io)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${concept}/CMakeLists.txt)
+    add_subdirectory(${concept})
+  endif()
+endforeach()

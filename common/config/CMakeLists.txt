@@ -7,9 +7,11 @@ target_sources(blast_common PRIVATE
   scene.cpp
   scene_schema.cpp
   scene_schema_coupling.cpp
+  scene_schema_gas_porous_flow.cpp
   scene_schema_grid.cpp
   scene_schema_participants.cpp
   scene_schema_scene.cpp
+  scene_schema_solid_fdem.cpp
   schema.cpp
   schema_document.cpp
   schema_resolve.cpp)

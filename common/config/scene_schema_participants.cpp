@@ -68,6 +68,7 @@ std::map<std::string, ObjectSchema> solid_models() {
       3e-7};
   std::map<std::string, ObjectSchema> models;
   models.emplace("linear-ode", linear_ode_model(linear_ode));
+  models.emplace("fdem", fdem_solid_model());
   return models;
 }
 
@@ -83,6 +84,7 @@ std::map<std::string, ObjectSchema> gas_models() {
   std::map<std::string, ObjectSchema> models;
   models.emplace("linear-ode", linear_ode_model(linear_ode));
   models.emplace("external", external_gas_model());
+  models.emplace("porous-flow", porous_flow_gas_model());
   return models;
 }
 

@@ -18,4 +18,9 @@ ObjectSchema coupling_section();  ///< `coupling`: scheme, window, timeouts
 std::map<std::string, ObjectSchema> solid_models();
 std::map<std::string, ObjectSchema> gas_models();
 
+/// The real models, one file each: the FE/DE rock (scene_schema_solid_fdem.cpp) and the
+/// paper's porous-medium detonation gas (scene_schema_gas_porous_flow.cpp).
+ObjectSchema fdem_solid_model();
+ObjectSchema porous_flow_gas_model();
+
 }  // namespace blast::config

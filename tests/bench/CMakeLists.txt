@@ -1,4 +1,9 @@
 # Benchmarks, not timed tests (the machines are shared and noisy). Run them from a release
-# build:  cmake --preset release && cmake --build build/release && build/release/bin/bench_coupling
+# build (README, "Benchmarks"):
+#   cmake --preset release && cmake --build build/release && build/release/bin/bench_coupling
 add_executable(bench_coupling bench_coupling.cpp)
 target_link_libraries(bench_coupling PRIVATE blast_coupler blast_warnings)
+
+# One file per component: gas.cmake (bench_gas), solid.cmake (bench_solid, bench_mapping).
+include(${CMAKE_CURRENT_SOURCE_DIR}/gas.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/solid.cmake OPTIONAL)

@@ -1,4 +1,6 @@
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/config/CMakeLists.txt)
-  add_subdirectory(config)
-endif()
-add_subdirectory(coupling)
+# Unit tests, one folder per concept, mirroring the sources.
+foreach(concept config coupling grid io gas solid)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${concept}/CMakeLists.txt)
+    add_subdirectory(${concept})
+  endif()
+endforeach()

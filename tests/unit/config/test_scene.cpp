@@ -167,13 +167,14 @@ TEST(SceneSchema, RejectsAnUnknownScheme) {
 
 TEST(SceneSchema, RejectsAnUnknownModel) {
   EXPECT_EQ(scene_error(with("/solid/model", "linear-od")),
-            "solid.model: 'linear-od' is not one of: linear-ode; did you mean 'linear-ode'?");
+            "solid.model: 'linear-od' is not one of: fdem, linear-ode; did you mean 'linear-ode'?");
   EXPECT_EQ(scene_error(with("/gas", {{"model", "externel"}})),
-            "gas.model: 'externel' is not one of: external, linear-ode; did you mean 'external'?");
+            "gas.model: 'externel' is not one of: external, linear-ode, porous-flow; did you mean "
+            "'external'?");
   EXPECT_EQ(
       scene_error(with("/gas", json::object())),
-      "missing required key 'gas.model' (a string, one of: external, linear-ode): selects the "
-      "kind of 'gas'; each kind has its own keys");
+      "missing required key 'gas.model' (a string, one of: external, linear-ode, porous-flow): "
+      "selects the kind of 'gas'; each kind has its own keys");
 }
 
 // --- checks across keys -------------------------------------------------------------------------

@@ -1,0 +1,6 @@
+# Verification against exact solutions (PHYSICS.md §4), asserting observed orders.
+foreach(component gas solid)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
+    add_subdirectory(${component})
+  endif()
+endforeach()
