@@ -2,6 +2,7 @@
 
 #include "common/coupling/segment.hpp"
 #include "common/coupling/time_windows.hpp"
+#include "common/io/xdmf.hpp"
 #include "common/version.hpp"
 #include "coupler/child_process.hpp"
 #include "coupler/histories.hpp"
@@ -148,6 +149,19 @@ json participant_report(const coupling::Segment& seg, const std::vector<ChildPro
   return out;
 }
 
+/// scene.xdmf over whatever field files the participants wrote (none: no file).
+void write_scene_xdmf(const fs::path& results) {
+  const std::vector<fs::path> files{results / "gas.h5", results / "solid.h5"};
+  if (!fs::exists(files[0]) && !fs::exists(files[1])) return;
+  try {
+    const std::size_t steps = io::write_xdmf(results / "scene.xdmf", files);
+    spdlog::info("wrote {} ({} output times): open it in ParaView",
+                 (results / "scene.xdmf").string(), steps);
+  } catch (const std::exception& e) {
+    spdlog::error("cannot write scene.xdmf: {}", e.what());
+  }
+}
+
 }  // namespace
 
 fs::path results_folder(const json& scene) {
@@ -255,6 +269,7 @@ int run_scene(const json& scene, const RunOptions& options) {
                  {"scene", scene}};
   write_json(results / "run.json", report);
   seg.remove();
+  write_scene_xdmf(results);
 
   if (failure) {
     spdlog::error("run failed: {}", *failure);
