@@ -53,6 +53,9 @@ ChildProcess ChildProcess::spawn(std::string name, const std::filesystem::path& 
     // Child: only async-signal-safe calls until exec.
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (::getppid() != parent) ::_exit(126);
+    // Its own process group: a Ctrl-C in the terminal reaches only the coupler, which then
+    // stops the participants in order instead of having them die mid-write.
+    ::setpgid(0, 0);
     ::dup2(log_fd, STDOUT_FILENO);
     ::dup2(log_fd, STDERR_FILENO);
     ::execv(argv[0], argv.data());

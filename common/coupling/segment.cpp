@@ -12,6 +12,7 @@
 #include <new>
 #include <random>
 
+#include <sys/statvfs.h>
 #include <sys/types.h>
 #include <unistd.h>
 
@@ -128,9 +129,27 @@ int Segment::find_field(std::string_view name) const {
   return -1;
 }
 
+namespace {
+
+/// tmpfs grants pages only when touched: a segment larger than /dev/shm's free space would
+/// die of SIGBUS later, so refuse it up front.
+void check_shared_memory_room(std::size_t bytes) {
+  struct statvfs fs {};
+  if (::statvfs("/dev/shm", &fs) != 0) return;
+  const auto free_bytes = static_cast<double>(fs.f_bavail) * static_cast<double>(fs.f_frsize);
+  if (static_cast<double>(bytes) > free_bytes)
+    throw ProtocolError(fmt::format(
+        "the coupling segment needs {:.1f} MB of shared memory but /dev/shm has {:.1f} MB free: "
+        "use a coarser grid (fewer grid.cells) or free /dev/shm",
+        static_cast<double>(bytes) / 1e6, free_bytes / 1e6));
+}
+
+}  // namespace
+
 Segment Segment::create(const SegmentLayout& layout) {
   check_layout_request(layout);
   const Offsets off = compute_offsets(layout);
+  check_shared_memory_room(off.total);
   const std::string name = unique_name();
 
   bip::permissions owner_only;

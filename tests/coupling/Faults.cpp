@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <csignal>
+#include <fstream>
 #include <thread>
 
 #include <sys/wait.h>
@@ -102,6 +103,24 @@ TEST(Faults, ParticipantExitingMidRunIsReported) {
   LiveRun run("exit", scene);
   const ProcessResult r = run.coupler->wait(20s);
   expect_clean_failure(r, run, "gas", "exited with status 3", 1e9, 0.0);
+}
+
+TEST(Faults, InterruptStopsEveryProcessAndCleansUp) {
+  LiveRun run("interrupt", load_test_scene("Faults"));
+  std::this_thread::sleep_for(300ms);
+  ASSERT_EQ(::kill(run.coupler->pid(), SIGINT), 0);
+  const ProcessResult r = run.coupler->wait(10s);
+  EXPECT_LT(r.seconds, 20.0);
+  EXPECT_NE(r.output.find("interrupted by a signal"), std::string::npos) << r.output;
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_EQ(r.signal, 0) << r.output;
+  for (const auto& [role, pid] : run.pids) EXPECT_FALSE(alive(pid)) << role << " still runs";
+  const auto left = segments_in_dev_shm();
+  EXPECT_EQ(std::find(left.begin(), left.end(), run.segment), left.end());
+  // The report of a failed run is still written.
+  std::ifstream report(run.dir / "results" / "run.json");
+  ASSERT_TRUE(report.good());
+  EXPECT_EQ(nlohmann::json::parse(report)["status"], "failed");
 }
 
 TEST(Faults, OtherProtocolVersionIsRefused) {
