@@ -99,16 +99,11 @@ void Supervisor::wait_for(const std::vector<std::size_t>& who, ParticipantState 
     }
     return true;
   };
-  namespace pt = boost::posix_time;
   auto& wake = seg_.header().wake;
   while (!reached()) {
     bool woken = false;
     coupling::spin_wait(wake, woken);
-    if (!woken) {
-      const auto deadline = pt::microsec_clock::universal_time() +
-                            pt::milliseconds(coupling::kPollInterval.count());
-      woken = wake.timed_wait(deadline);
-    }
+    if (!woken) woken = coupling::timed_wait_slice(wake);
     if (!woken || Clock::now() - last_check_ > coupling::kPollInterval)
       check(target);
     else

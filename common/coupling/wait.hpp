@@ -5,8 +5,10 @@
 #pragma once
 
 #include <boost/date_time/posix_time/posix_time_types.hpp>
+#include <boost/interprocess/exceptions.hpp>
 #include <boost/interprocess/sync/interprocess_semaphore.hpp>
 
+#include <cerrno>
 #include <chrono>
 
 namespace blast::coupling {
@@ -19,6 +21,20 @@ inline constexpr std::chrono::milliseconds kPollInterval{100};
 /// most this much CPU per wait. Participants never spin: on two cores, three spinning
 /// processes would starve the one that computes.
 inline constexpr std::chrono::microseconds kSpinBeforeBlocking{20};
+
+/// One timed wait of at most kPollInterval. False on timeout, and also when a signal
+/// interrupted the wait (sem_timedwait is never restarted): the caller's checks run next.
+inline bool timed_wait_slice(boost::interprocess::interprocess_semaphore& sem) {
+  namespace pt = boost::posix_time;
+  const auto deadline =
+      pt::microsec_clock::universal_time() + pt::milliseconds(kPollInterval.count());
+  try {
+    return sem.timed_wait(deadline);
+  } catch (const boost::interprocess::interprocess_exception& e) {
+    if (e.get_native_error() == EINTR) return false;
+    throw;
+  }
+}
 
 /// Polls `sem` for kSpinBeforeBlocking; sets `taken` if it was posted meanwhile.
 inline void spin_wait(boost::interprocess::interprocess_semaphore& sem, bool& taken) {
@@ -37,11 +53,8 @@ inline void spin_wait(boost::interprocess::interprocess_semaphore& sem, bool& ta
 /// Waits until `sem` is posted, calling `check()` every kPollInterval while it is not.
 template <class Check>
 void wait_polling(boost::interprocess::interprocess_semaphore& sem, Check&& check) {
-  namespace pt = boost::posix_time;
   for (;;) {
-    const auto deadline =
-        pt::microsec_clock::universal_time() + pt::milliseconds(kPollInterval.count());
-    if (sem.timed_wait(deadline)) return;
+    if (timed_wait_slice(sem)) return;
     check();
   }
 }
