@@ -1,1 +1,23 @@
-# gas_solver: the detonation-gas participant (paper §3). Issue "Gas solver" builds it.
+# gas_solver: the detonation-gas participant (paper §3; DESIGN.md §5; docs/GAS.md).
+# blast_gas holds the physics, one concept per file; gas_solver is its participant main.
+add_library(blast_gas STATIC
+  eos/eos.cpp
+  element/h_matrix.cpp
+  grid.cpp
+  geometry.cpp
+  update.cpp
+  step8.cpp
+  detonation.cpp
+  boundary.cpp
+  solver.cpp
+  integrators/explicit.cpp
+  integrators/implicit.cpp
+  integrators/factory.cpp
+  scene.cpp
+  output.cpp)
+target_link_libraries(blast_gas PUBLIC blast_common PRIVATE blast_warnings)
+# the kernels call exp() per node: no errno, so that it can be inlined and vectorised
+target_compile_options(blast_gas PRIVATE -fno-math-errno)
+
+add_executable(gas_solver main.cpp)
+target_link_libraries(gas_solver PRIVATE blast_gas blast_warnings)

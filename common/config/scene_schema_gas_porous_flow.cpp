@@ -1,13 +1,176 @@
 // blast::config — the `gas` section of the paper's detonation-gas model (gas_solver; §3).
+// Read by gas_solver/scene.cpp; what each key does is explained in docs/GAS.md.
 #include "common/config/scene_schema_sections.hpp"
 
 namespace blast::config {
+namespace {
+
+using nlohmann::json;
+
+ObjectSchema rectangle_region() {
+  ObjectSchema r("an axis-aligned rectangle");
+  r.string("type", "rectangle", {"rectangle"}, "region shape")
+      .vector("centre", json::array({0.0, 0.0}), 2, "m", Range::any(), "centre of the rectangle")
+      .vector("size", Required{}, 2, "m", Range::positive(), "side lengths in x and y");
+  return r;
+}
+
+ObjectSchema circle_region() {
+  ObjectSchema c("a circle");
+  c.string("type", "circle", {"circle"}, "region shape")
+      .vector("centre", json::array({0.0, 0.0}), 2, "m", Range::any(), "centre of the circle")
+      .number("radius", Required{}, "m", Range::positive(), "radius of the circle");
+  return c;
+}
+
+ObjectSchema explosive_section() {
+  ObjectSchema e("the charge: where it is, what it is, where it is initiated");
+  e.variant("region", "type", {{"rectangle", rectangle_region()}, {"circle", circle_region()}},
+            Presence::Required, "", "the region the explosive fills")
+      .number("density", 850.0, "kg/m^3", {0.0, 1e4, true, false},
+              "loading density of the explosive (ANFO: 850, Table 1)")
+      .number("vod", 1725.0, "m/s", Range::positive(),
+              "velocity of detonation: speed of the burn front from the initiation point")
+      .number("heat", 3.7e6, "J/kg", Range::positive(),
+              "heat of explosion Q_e released as internal energy when the front passes")
+      .vector("initiation", json::array({0.0, 0.0}), 2, "m", Range::any(), "initiation point")
+      .number("initiation_time", 0.0, "s", Range::non_negative(), "time of initiation");
+  return e;
+}
+
+ObjectSchema eos_cook() {
+  ObjectSchema c("the Cook co-volume law of eq. 33, rho in g/cm^3 inside (PHYSICS.md §1.6)");
+  c.string("type", "cook", {"cook"}, "equation of state")
+      .number("gas_constant", 360.0, "J/(kg K)", Range::positive(),
+              "gas constant R of the products (ANFO: 360, PHYSICS.md §2)")
+      .number("cv", 1440.0, "J/(kg K)", Range::positive(),
+              "specific heat at constant volume of the products (PHYSICS.md §2)");
+  return c;
+}
+
+ObjectSchema eos_ideal() {
+  ObjectSchema c("the ideal gas P = R rho T");
+  c.string("type", "ideal", {"ideal"}, "equation of state")
+      .number("gas_constant", 360.0, "J/(kg K)", Range::positive(), "gas constant R")
+      .number("cv", 1440.0, "J/(kg K)", Range::positive(), "specific heat at constant volume");
+  return c;
+}
+
+ObjectSchema eos_isothermal() {
+  ObjectSchema c("an isothermal ideal gas P = R T0 rho (verification, PHYSICS.md §4 G3/G4)");
+  c.string("type", "isothermal", {"isothermal"}, "equation of state")
+      .number("gas_constant", 360.0, "J/(kg K)", Range::positive(), "gas constant R")
+      .number("temperature", 293.15, "K", Range::positive(), "the fixed temperature T0");
+  return c;
+}
+
+ObjectSchema explicit_integration() {
+  ObjectSchema e("forward Euler sub-steps under the bound of PHYSICS.md §3, recomputed each step");
+  e.string("type", "explicit", {"explicit"}, "time integration")
+      .number("safety_factor", 0.9, "1", {0.0, 1.0, true, false},
+              "sub-step = safety_factor times the stability bound (at most 1)")
+      .integer("max_substeps", 1000000, Range::closed(1, 1e12),
+               "sub-steps allowed per window before the run stops as too stiff");
+  return e;
+}
+
+ObjectSchema implicit_integration() {
+  ObjectSchema i("backward Euler on the mass, Newton with a CG solve of the 9-point system");
+  i.string("type", "implicit", {"implicit"}, "time integration")
+      .number("max_step_factor", 100.0, "1", Range::non_negative(),
+              "step at most this times the explicit bound; 0: one step per window")
+      .number("newton_tolerance", 1e-10, "1", Range::positive(),
+              "Newton stops when max |residual| / max nodal mass is below this")
+      .integer("max_newton_iterations", 50, Range::closed(1, 10000),
+               "Newton iterations per step before the run stops")
+      .number("linear_tolerance", 1e-8, "1", Range::positive(),
+              "relative residual of the conjugate-gradient solve");
+  return i;
+}
+
+ObjectSchema step8_section() {
+  ObjectSchema s("step 8: the nodal pressure from g(p) = p - P(rho(p), T(p)) = 0");
+  s.string("solver", "newton", {"newton", "fixed-point"},
+           "safeguarded Newton (default), or the paper's fixed-point iteration, which diverges "
+           "at low porosity (PHYSICS.md §1.4)")
+      .number("tolerance", 1e-12, "1", Range::positive(), "relative tolerance on g(p)")
+      .integer("max_iterations", 100, Range::closed(1, 100000), "iterations per node");
+  return s;
+}
+
+ObjectSchema probe() {
+  ObjectSchema p("a point where the pressure is recorded each window");
+  p.string("name", Required{}, {}, "history column gas.probe_<name>")
+      .vector("position", Required{}, 2, "m", Range::any(), "where (bilinear interpolation)");
+  return p;
+}
+
+ObjectSchema no_solid() {
+  ObjectSchema n("no prescribed solid: all gas (or the solid participant provides it)");
+  n.string("type", "none", {"none"}, "prescribed solid geometry");
+  return n;
+}
+
+ObjectSchema uniform_solid() {
+  ObjectSchema u("a uniform porous medium");
+  u.string("type", "uniform", {"uniform"}, "prescribed solid geometry")
+      .number("porosity", Required{}, "1", Range::closed(0.0, 1.0), "porosity everywhere");
+  return u;
+}
+
+ObjectSchema block_with_hole() {
+  ObjectSchema b("a rigid impermeable block (porosity 0) with a hole; gas outside the block");
+  b.string("type", "block-with-hole", {"block-with-hole"}, "prescribed solid geometry")
+      .vector("centre", json::array({0.0, 0.0}), 2, "m", Range::any(), "centre of block and hole")
+      .vector("size", Required{}, 2, "m", Range::positive(), "block side lengths")
+      .string("hole_shape", "square", {"square", "circle"}, "shape of the hole")
+      .number("hole_size", Required{}, "m", Range::positive(),
+              "side of the square hole, or diameter of the circular one");
+  return b;
+}
+
+}  // namespace
 
 ObjectSchema porous_flow_gas_model() {
   ObjectSchema model("detonation gas flowing through the cracked rock as a porous medium "
                      "(gas_solver, paper §3)");
   model.string("executable", "gas_solver", {},
-               "program to run; a bare name is looked up beside the coupler");
+               "program to run; a bare name is looked up beside the coupler")
+      .object("explosive", explosive_section(), Presence::Optional)
+      .variant("eos", "type",
+               {{"cook", eos_cook()}, {"ideal", eos_ideal()}, {"isothermal", eos_isothermal()}},
+               Presence::Defaulted, "cook", "equation of state of the detonation products")
+      .number("permeability_max", 3e-8, "m^2/(Pa s)", Range::non_negative(),
+              "K_max of eq. 16 (mu_g = 1 folded in; Table 1: 3e-8)")
+      .string("element_porosity", "min", {"min", "mean"},
+              "porosity of an element in eq. 16: smallest nodal (gas cannot leak into sealed "
+              "rock, PHYSICS.md §3) or mean nodal")
+      .number("porosity_floor", 1e-3, "1", {0.0, 1.0, true, false},
+              "the pore volume of a node never falls below this times its volume")
+      .number("solid_compressibility", 1.2e10, "Pa", Range::non_negative(),
+              "lambda of eq. 34, Vs(p) = Vs(0) exp(-p/lambda) (Table 1: 1.2e10); 0: rigid solid")
+      .number("ambient_pressure", 101325.0, "Pa", Range::non_negative(),
+              "pressure of the gas initially in the pores and outside an open boundary")
+      .number("ambient_temperature", 293.15, "K", Range::positive(),
+              "temperature of the ambient gas")
+      .string("boundary", "closed", {"closed", "open"},
+              "outer boundary of the G-mesh: no flux, or held at ambient (escaped mass counted)")
+      .string("work", "mid-point", {"mid-point", "first-order"},
+              "pressure in the work dW = p dVp of step 8: (p_old + p_new)/2 (second order), "
+              "or the paper's p_old (first order)")
+      .string("h_matrix", "closed-form", {"closed-form", "gauss"},
+              "element matrix: eq. 30 without the a² (PHYSICS.md §1.1), or eq. 27 by 3x3 Gauss "
+              "with density and permeability bilinear in the element")
+      .variant("time_integration", "type",
+               {{"explicit", explicit_integration()}, {"implicit", implicit_integration()}},
+               Presence::Defaulted, "explicit", "how the gas advances inside a window")
+      .object("step8", step8_section(), Presence::Defaulted)
+      .array("probes", probe(), 0, "points where the pressure is recorded each window")
+      .variant("prescribed_solid", "type",
+               {{"none", no_solid()}, {"uniform", uniform_solid()},
+                {"block-with-hole", block_with_hole()}},
+               Presence::Defaulted, "none",
+               "solid volume per G-node when no solid participant runs (gas-only scenes)");
   return model;
 }
 

@@ -1,0 +1,66 @@
+#include "gas_solver/integrators/explicit.hpp"
+
+#include "gas_solver/update.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+
+namespace blast::gas {
+
+ExplicitIntegrator::ExplicitIntegrator(double safety, long max_substeps)
+    : safety_(safety), max_substeps_(max_substeps) {
+  assert(safety > 0.0 && safety <= 1.0 && max_substeps > 0);
+}
+
+double ExplicitIntegrator::bound(GasSolver& gas) {
+  element_coefficients(gas.grid, gas.prm, gas.s);           // steps 5-7
+  return explicit_bound(gas.grid, gas.prm, gas.s);          // PHYSICS.md §3
+}
+
+void ExplicitIntegrator::take(GasSolver& gas, double h, double t_new) {
+  fluxes(gas.grid, gas.prm, gas.s);   // step 6: H_e p, assembled per node
+  update_mass_energy(gas.s, h);       // steps 13-14 (eqs. 31, 32)
+  gas.finish_step(t_new);             // charge, boundary, steps 2-4 and 8
+  ++gas.counters.substeps;
+  gas.counters.min_step = gas.counters.min_step > 0.0 ? std::min(gas.counters.min_step, h) : h;
+}
+
+void ExplicitIntegrator::step(GasSolver& gas, double h) const {
+  const double b = bound(gas);
+  gas.counters.last_bound = b;
+  if (!(h <= b * (1.0 + 1e-12)))
+    throw StabilityError(fmt::format(
+        "explicit gas step {:.6e} s exceeds the stability bound {:.6e} s (PHYSICS.md §3) by "
+        "{:.3g}x: take smaller steps (gas.time_integration.safety_factor <= 1) or use "
+        "gas.time_integration.type = \"implicit\"",
+        h, b, h / b));
+  take(gas, h, gas.t + h);
+}
+
+void ExplicitIntegrator::advance(GasSolver& gas, double dt) {
+  const double t0 = gas.t, t_end = gas.t + dt;
+  long n = 0;
+  while (gas.t < t_end) {
+    const double b = bound(gas);
+    gas.counters.last_bound = b;
+    const double left = t_end - gas.t;
+    double h = std::min(left, safety_ * b);
+    // land on the window end exactly; never leave a sliver (DESIGN.md §3)
+    const bool last = left - h <= 1e-9 * dt;
+    if (last) h = left;
+    if (++n > max_substeps_)
+      throw GasError(fmt::format(
+          "explicit gas needs more than {} sub-steps in the window [{:.6e}, {:.6e}] s (bound "
+          "{:.3e} s): the gas is stiff (PHYSICS.md §3); use gas.time_integration.type = "
+          "\"implicit\", or raise gas.time_integration.max_substeps",
+          max_substeps_, t0, t_end, b));
+    take(gas, h, last ? t_end : gas.t + h);
+  }
+}
+
+double ExplicitIntegrator::max_step(GasSolver& gas) const { return safety_ * bound(gas); }
+
+}  // namespace blast::gas

@@ -1,0 +1,193 @@
+#include "gas_solver/integrators/implicit.hpp"
+
+#include "gas_solver/integrators/explicit.hpp"
+#include "gas_solver/update.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace blast::gas {
+namespace {
+
+/// p and c_e² = dP/drho at every node for rho = M/Vp at the frozen temperature.
+void pressures_at_frozen_T(const Eos& eos, State& s, const Eigen::VectorXd& M) {
+  std::visit(
+      [&](const auto& law) {
+        for (std::size_t n = 0; n < s.M.size(); ++n) {
+          const auto k = static_cast<Eigen::Index>(n);
+          s.rho[n] = std::max(M[k], 0.0) / s.Vp[n];
+          const EosPoint e = law.evaluate(Density_kg_m3{s.rho[n]}, s.T[n]);  // eq. 33
+          s.p[n] = e.p;
+          s.c2[n] = e.dp_drho;
+        }
+      },
+      eos);
+}
+
+}  // namespace
+
+void ImplicitIntegrator::prepare(const Grid& g) {
+  if (nodes_ == g.nodes()) return;
+  nodes_ = g.nodes();
+  const auto N = static_cast<Eigen::Index>(nodes_);
+  A_.resize(N, N);
+  A_.reserve(Eigen::VectorXi::Constant(N, 9));
+  const long w = static_cast<long>(g.nx + 1);
+  for (std::size_t j = 0; j <= g.ny; ++j)
+    for (std::size_t i = 0; i <= g.nx; ++i) {
+      const long row = static_cast<long>(g.node(i, j));
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          const long ii = static_cast<long>(i) + di, jj = static_cast<long>(j) + dj;
+          if (ii < 0 || jj < 0 || ii > static_cast<long>(g.nx) || jj > static_cast<long>(g.ny))
+            continue;
+          A_.insert(row, ii + w * jj) = 0.0;  // columns ascending: the 9-point pattern
+        }
+    }
+  A_.makeCompressed();
+  F_.resize(N);
+  z_.resize(N);
+  Mn_.resize(N);
+  Un_.resize(N);
+  Mk_.resize(N);
+  Cinv_.resize(N);
+  Pn_.resize(N);
+  dirichlet_.assign(nodes_, 0);
+}
+
+void ImplicitIntegrator::assemble(const Grid& g, const State& s, double h) {
+  // A = C^-1 + h H: H from the closed-form element coefficients (eq. 30 corrected),
+  // assembled per node from its four elements; Dirichlet nodes eliminated symmetrically
+  const std::size_t ew = g.padded_element_stride();
+  double* val = A_.valuePtr();
+  const int* outer = A_.outerIndexPtr();
+  constexpr double k6 = 1.0 / 6.0;
+  for (std::size_t j = 0; j <= g.ny; ++j)
+    for (std::size_t i = 0; i <= g.nx; ++i) {
+      const std::size_t n = g.node(i, j);
+      const std::size_t e = g.pelem(i, j);
+      const double cNE = s.coef[e], cNW = s.coef[e - 1], cSE = s.coef[e - ew], cSW = s.coef[e - ew - 1];
+      // stencil (di, dj) -> H entry; index (dj+1)*3 + (di+1)
+      const std::array<double, 9> H{-2 * k6 * cSW, -k6 * (cSE + cSW), -2 * k6 * cSE,
+                                    -k6 * (cNW + cSW), 4 * k6 * (cNE + cNW + cSE + cSW),
+                                    -k6 * (cNE + cSE), -2 * k6 * cNW, -k6 * (cNE + cNW),
+                                    -2 * k6 * cNE};
+      int k = outer[n];
+      for (int dj = -1; dj <= 1; ++dj)
+        for (int di = -1; di <= 1; ++di) {
+          const long ii = static_cast<long>(i) + di, jj = static_cast<long>(j) + dj;
+          if (ii < 0 || jj < 0 || ii > static_cast<long>(g.nx) || jj > static_cast<long>(g.ny))
+            continue;
+          const std::size_t m = g.node(static_cast<std::size_t>(ii), static_cast<std::size_t>(jj));
+          const double hv = h * H[static_cast<std::size_t>((dj + 1) * 3 + (di + 1))];
+          if (m == n)
+            val[k] = dirichlet_[n] ? 1.0 : Cinv_[static_cast<Eigen::Index>(n)] + hv;
+          else
+            val[k] = (dirichlet_[n] || dirichlet_[m]) ? 0.0 : hv;
+          ++k;
+        }
+    }
+}
+
+void ImplicitIntegrator::step(GasSolver& gas, double h) { step_to(gas, h, gas.t + h); }
+
+void ImplicitIntegrator::step_to(GasSolver& gas, double h, double t_new) {
+  const Grid& g = gas.grid;
+  State& s = gas.s;
+  if (gas.prm.h_form != HForm::ClosedForm)
+    throw GasError("gas.time_integration.type = \"implicit\" needs gas.h_matrix = \"closed-form\"");
+  prepare(g);
+  const auto N = static_cast<Eigen::Index>(nodes_);
+  for (Eigen::Index k = 0; k < N; ++k) {
+    Mn_[k] = s.M[static_cast<std::size_t>(k)];
+    Un_[k] = s.U[static_cast<std::size_t>(k)];
+    Pn_[k] = s.p[static_cast<std::size_t>(k)];
+  }
+  Mk_ = Mn_;
+  if (gas.prm.open_boundary)  // held at the ambient state during the solve
+    for (const std::size_t n : gas.open.nodes()) {
+      dirichlet_[n] = 1;
+      Mk_[static_cast<Eigen::Index>(n)] = gas.open.ambient_mass(gas.prm, s, n);
+    }
+  const double m_scale = std::max(Mn_.cwiseAbs().maxCoeff(), 1e-300);
+  bool converged = false;
+  double res = 0.0;
+  for (int it = 0; it <= opt_.max_newton_iterations; ++it) {
+    pressures_at_frozen_T(gas.eos, s, Mk_);
+    pad_pressure(g, s);
+    element_coefficients(g, gas.prm, s);  // rho_e of the iterate, Ubar_e of the step start
+    fluxes_closed_form(g, s);
+    for (Eigen::Index k = 0; k < N; ++k) {
+      const auto n = static_cast<std::size_t>(k);
+      F_[k] = dirichlet_[n] ? 0.0 : Mk_[k] - Mn_[k] + h * s.q[n];  // backward Euler, eq. 26
+    }
+    res = F_.cwiseAbs().maxCoeff() / m_scale;
+    if (res <= opt_.newton_tolerance) {
+      converged = true;
+      break;
+    }
+    if (it == opt_.max_newton_iterations) break;
+    for (Eigen::Index k = 0; k < N; ++k) {
+      const auto n = static_cast<std::size_t>(k);
+      Cinv_[k] = s.Vp[n] / s.c2[n];
+    }
+    assemble(g, s, h);
+    cg_.setTolerance(opt_.linear_tolerance);
+    cg_.compute(A_);
+    z_ = cg_.solve(-F_);
+    gas.counters.linear_iterations += static_cast<long>(cg_.iterations());
+    ++gas.counters.newton_iterations;
+    // dM = C^-1 z, damped so that no mass turns negative
+    double theta = 1.0;
+    for (Eigen::Index k = 0; k < N; ++k) {
+      const double dM = Cinv_[k] * z_[k];
+      if (Mk_[k] + dM < 0.0) theta = std::min(theta, 0.9 * Mk_[k] / -dM);
+    }
+    for (Eigen::Index k = 0; k < N; ++k) Mk_[k] += theta * Cinv_[k] * z_[k];
+  }
+  if (!converged)
+    throw GasError(fmt::format(
+        "implicit gas step {:.6e} s at t = {:.6e} s: Newton did not converge in {} iterations "
+        "(residual {:.3e} > gas.time_integration.newton_tolerance = {:.3e}); reduce "
+        "gas.time_integration.max_step_factor",
+        h, gas.t, opt_.max_newton_iterations, res, opt_.newton_tolerance));
+  // conservative update with the converged pressure (mass and energy to round-off)
+  for (std::size_t n = 0; n < s.M.size(); ++n) {
+    const auto k = static_cast<Eigen::Index>(n);
+    s.M[n] = Mn_[k] - h * s.q[n];  // eq. 31 at the new time
+    s.U[n] = Un_[k] - h * s.r[n];  // eq. 32 with Ubar of the step start
+    if (s.M[n] < 0.0 && -s.M[n] <= 10.0 * opt_.newton_tolerance * m_scale) {
+      gas.balance.clipped_mass += -s.M[n];  // round-off below zero, counted
+      s.M[n] = 0.0;
+    }
+  }
+  // step 8 starts from the step-start pressure and pore volume
+  for (std::size_t n = 0; n < s.p.size(); ++n) s.p[n] = Pn_[static_cast<Eigen::Index>(n)];
+  gas.finish_step(t_new);
+  ++gas.counters.substeps;
+  gas.counters.min_step = gas.counters.min_step > 0.0 ? std::min(gas.counters.min_step, h) : h;
+}
+
+void ImplicitIntegrator::advance(GasSolver& gas, double dt) {
+  const double t_end = gas.t + dt;
+  while (gas.t < t_end) {
+    const double left = t_end - gas.t;
+    double h = left;
+    if (opt_.max_step_factor > 0.0) h = std::min(left, max_step(gas));
+    const bool last = left - h <= 1e-9 * dt;
+    if (last) h = left;
+    step_to(gas, h, last ? t_end : gas.t + h);
+  }
+}
+
+double ImplicitIntegrator::max_step(GasSolver& gas) const {
+  if (opt_.max_step_factor <= 0.0) return std::numeric_limits<double>::infinity();
+  const double b = ExplicitIntegrator::bound(gas);
+  gas.counters.last_bound = b;
+  return opt_.max_step_factor * b;
+}
+
+}  // namespace blast::gas

@@ -1,0 +1,58 @@
+// blast::gas::ImplicitIntegrator — backward Euler on the mass equation (eq. 26 with the
+// fluxes at the new time), for stiff gas (PHYSICS.md §3, "Remedies").
+//
+// Unknowns: the nodal masses M. Residual F(M) = M - M^n + h H(rho(M)) p(M), with
+// rho = M/Vp and p = P(rho, T) at the pore volume and temperature of the step start
+// (linearly implicit in T and Vp: the full step 8 follows the solve). Newton with the
+// Jacobian's EOS part and a Picard (frozen) H:
+//     (C^-1 + h H) z = -F,   dM = C^-1 z,   C = diag(c_e² / Vp)
+// — a symmetric positive-definite 9-point system, solved by Eigen's conjugate gradient with
+// a diagonal preconditioner (its iteration count depends on h / explicit bound, not on the
+// grid size at a fixed ratio). Once converged, the masses and energies are updated
+// conservatively with the converged p, M = M^n - h H p, U = U^n - h Ubar H p (Ubar of the step
+// start), so mass and energy are conserved to round-off whatever the tolerance. Then the
+// charge, the boundary and step 8 as in every step.
+#pragma once
+
+#include "gas_solver/integrators/integrator.hpp"
+
+#include <Eigen/IterativeLinearSolvers>
+#include <Eigen/SparseCore>
+
+#include <array>
+#include <vector>
+
+namespace blast::gas {
+
+struct ImplicitOptions {
+  double max_step_factor = 100.0;  ///< step <= factor * explicit bound; 0: the whole window
+  double newton_tolerance = 1e-10; ///< max |F_n| / max M
+  int max_newton_iterations = 50;
+  double linear_tolerance = 1e-8;  ///< CG relative residual
+};
+
+class ImplicitIntegrator final : public Integrator {
+ public:
+  explicit ImplicitIntegrator(const ImplicitOptions& opt) : opt_(opt) {}
+  std::string_view name() const override { return "implicit"; }
+  void advance(GasSolver& gas, double dt) override;
+  double max_step(GasSolver& gas) const override;
+  /// One backward-Euler step of exactly h.
+  void step(GasSolver& gas, double h);
+
+ private:
+  using SpMat = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+  void step_to(GasSolver& gas, double h, double t_new);
+  void prepare(const Grid& g);
+  void assemble(const Grid& g, const State& s, double h);
+
+  ImplicitOptions opt_;
+  std::size_t nodes_ = 0;
+  SpMat A_;
+  std::vector<unsigned char> dirichlet_;  ///< open-boundary nodes (held at ambient)
+  Eigen::VectorXd F_, z_, Mn_, Un_, Mk_, Cinv_, Pn_;
+  Eigen::ConjugateGradient<SpMat, Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<double>>
+      cg_;
+};
+
+}  // namespace blast::gas

@@ -1,0 +1,35 @@
+// blast::gas::Params — the numerical and physical constants of the porous-flow gas model, as
+// resolved from the scene section gas (common/config/scene_schema_gas_porous_flow.cpp,
+// where every key has its default, unit and doc). Plain data so that the tests can build a
+// model without a scene file.
+#pragma once
+
+#include <limits>
+
+namespace blast::gas {
+
+enum class ElementPorosity { Min, Mean };  ///< porosity of an element for eq. 16
+enum class HForm { ClosedForm, Gauss };    ///< eq. 30 (corrected) or eq. 27 by Gauss
+enum class Work { MidPoint, FirstOrder };  ///< pressure in dW = p dVp (step 8, item 2)
+enum class Step8Solver { Newton, FixedPoint };
+
+struct Step8Options {
+  Step8Solver solver = Step8Solver::Newton;
+  double tolerance = 1e-12;  ///< relative, on g(p) = p - P(rho(p), T(p))
+  int max_iterations = 100;
+};
+
+struct Params {
+  double permeability_max = 3e-8;   ///< K_max, m²/(Pa s) (mu_g = 1 folded in, as the paper)
+  double porosity_floor = 1e-3;     ///< the pore volume never falls below floor * V
+  double inv_lambda = 1.0 / 1.2e10; ///< 1/lambda of eq. 34, 1/Pa; 0: incompressible solid
+  double ambient_pressure = 101325.0;   ///< Pa
+  double ambient_temperature = 293.15;  ///< K
+  bool open_boundary = false;           ///< open: boundary nodes held at the ambient state
+  ElementPorosity element_porosity = ElementPorosity::Min;
+  HForm h_form = HForm::ClosedForm;
+  Work work = Work::MidPoint;
+  Step8Options step8{};
+};
+
+}  // namespace blast::gas

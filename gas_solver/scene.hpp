@@ -1,0 +1,47 @@
+// blast::gas — the resolved scene section `gas` (model "porous-flow") turned into the
+// solver's objects. The keys, defaults, units and ranges are declared once in
+// common/config/scene_schema_gas_porous_flow.cpp; here they are only read.
+#pragma once
+
+#include "gas_solver/detonation.hpp"
+#include "gas_solver/eos/eos.hpp"
+#include "gas_solver/grid.hpp"
+#include "gas_solver/integrators/integrator.hpp"
+#include "gas_solver/params.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace blast::gas {
+
+struct Probe {
+  std::string name;
+  std::array<double, 2> position;
+};
+
+struct GasScene {
+  Params params;
+  Eos eos;
+  std::optional<Charge> charge;
+  nlohmann::json time_integration;
+  std::vector<Probe> probes;
+  nlohmann::json prescribed_solid;
+};
+
+/// From the resolved gas section. Throws std::invalid_argument naming the key on a value
+/// the schema cannot check alone (a probe outside the grid).
+GasScene read_gas_scene(const nlohmann::json& gas, const Grid& g);
+
+/// Vs,n(0) of gas.prescribed_solid (gas-only scenes): none -> 0; uniform -> (1-phi) V_n;
+/// block-with-hole -> ∫ N_n over the block minus ∫ N_n over the hole (geometry.hpp).
+std::vector<double> prescribed_solid_volume(const nlohmann::json& cfg, const Grid& g);
+
+/// Bilinear interpolation of a node field at (x, y). Precondition: inside the grid.
+double interpolate(const Grid& g, const std::vector<double>& field, double x, double y);
+
+}  // namespace blast::gas

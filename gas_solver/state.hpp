@@ -1,0 +1,32 @@
+// blast::gas::State — the gas on the G-mesh as a structure of arrays (STYLE.md rule 5).
+//
+// Per node n (coupling layout i + (nx+1) j): mass M, internal energy U, pressure p (eq. 26,
+// 32, 33), the solid volume at zero pressure Vs0 (eq. 28, from the solid or prescribed), the
+// node volume V, the pore volume Vp = max(V - Vs0 exp(-p/lambda), floor V) (steps 3-4, eq.
+// 34), the raw porosity phi = (V - Vs)/V clipped at 0 (for eq. 16), density rho = M/Vp,
+// temperature T, specific energy e = U/M and c_e² = dP/drho (for the stability bound).
+// Per element (padded layout, zero ring): the coefficient t rho_e K_e of H_e and its product
+// with the element's mean specific energy (eq. 32). Everything is allocated once.
+#pragma once
+
+#include "gas_solver/grid.hpp"
+
+#include <vector>
+
+namespace blast::gas {
+
+struct State {
+  explicit State(const Grid& g)
+      : M(g.nodes()), U(g.nodes()), p(g.nodes()), Vs0(g.nodes()), V(g.node_volumes()),
+        Vp(g.nodes()), phi(g.nodes()), rho(g.nodes()), T(g.nodes()), e(g.nodes()), c2(g.nodes()),
+        p_pad(g.padded_nodes(), 0.0), coef(g.padded_elements(), 0.0),
+        coef_e(g.padded_elements(), 0.0), q(g.nodes(), 0.0), r(g.nodes(), 0.0) {}
+
+  std::vector<double> M, U, p, Vs0, V, Vp, phi, rho, T, e, c2;
+  std::vector<double> p_pad;   ///< p in the padded node layout (zero ring)
+  std::vector<double> coef;    ///< t rho_e K_e per element (padded, zero ring)
+  std::vector<double> coef_e;  ///< t rho_e K_e Ubar_e per element (padded, zero ring)
+  std::vector<double> q, r;    ///< work arrays: mass and energy fluxes (H p)_n, (Ubar H p)_n
+};
+
+}  // namespace blast::gas

@@ -1,0 +1,63 @@
+// blast::gas — step 8 of the paper: the new nodal pressures.
+//
+// At each node, with the new mass M and energy U (steps 13-14) and the new zero-pressure
+// solid volume Vs0 (step 12), the pressure p must satisfy
+//     g(p) = p - P(rho(p), T(p)) = 0,
+//     Vs(p) = Vs0 exp(-p/lambda)                  (eq. 34, step 3)
+//     Vp(p) = max(V - Vs(p), floor V)             (step 4, with the porosity floor)
+//     rho(p) = M / Vp(p)                          (step 5)
+//     dW(p) = p_w (Vp(p) - Vp_old)                (step 8, item 2: work done by the gas)
+//     T(p) = (U - dW(p)) / (c_v M)                (step 8, item 2)
+// with p_w = p_old (the paper, first order in dt) or (p_old + p)/2 (mid-point, second
+// order; PHYSICS.md §4 C2; the default).
+//
+// Solvers (gas.step8.solver):
+//  * "newton" (default): Newton on g with g' = 1 + (positive terms) >= 1 (PHYSICS.md §1.4),
+//    safeguarded by a bracket [lo, hi] that every iterate tightens (g(0) <= 0 < g(hi));
+//    a step that leaves the bracket is replaced by bisection (or doubling while hi = inf).
+//  * "fixed-point": the paper's iteration p <- P(rho(p), T(p)). Its contraction factor is
+//    about (1-phi)/phi rho c_e²/lambda, so it diverges below phi ~ 0.25 with Table 1
+//    values (PHYSICS.md §1.4); kept selectable to show it.
+// Both count their iterations; a failure (no convergence, non-finite, T <= 0) is reported
+// with the node, never returned as a silent NaN.
+#pragma once
+
+#include "gas_solver/eos/eos.hpp"
+#include "gas_solver/grid.hpp"
+#include "gas_solver/params.hpp"
+#include "gas_solver/state.hpp"
+
+#include <cstddef>
+#include <string>
+
+namespace blast::gas {
+
+/// One node's data for step 8.
+struct NodeInput {
+  double M, U, V, Vs0, p_old, Vp_old;
+};
+
+/// One node's result.
+struct NodeResult {
+  double p, Vp, phi, rho, T, U, dW, c2;
+  int iterations = 0;
+  bool converged = false;
+};
+
+/// Solves one node (the kernel of solve_pressures; public for the unit tests).
+NodeResult solve_node(const Eos& eos, const Params& prm, const NodeInput& in);
+
+struct Step8Stats {
+  long long iterations = 0;  ///< summed over nodes
+  int max_iterations = 0;    ///< worst node
+  double work = 0.0;         ///< sum of dW: work done by the gas in this step (J)
+  bool ok = true;
+  std::size_t failed_node = 0;
+  std::string failure;       ///< what went wrong, for the user
+};
+
+/// Step 8 at every node: reads s.M, s.U, s.V, s.Vs0 and the old s.p, s.Vp; writes s.p,
+/// s.Vp, s.phi, s.rho, s.T, s.e, s.c2, s.U (after the work), and s.p_pad.
+Step8Stats solve_pressures(const Eos& eos, const Grid& g, const Params& prm, State& s);
+
+}  // namespace blast::gas
