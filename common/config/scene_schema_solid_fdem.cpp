@@ -1,12 +1,139 @@
 // blast::config — the `solid` section of the FE/DE rock model (solid_solver; DESIGN.md §6).
+// docs/SOLID.md explains the choices; the solver reads exactly these keys.
 #include "common/config/scene_schema_sections.hpp"
+
+#include <limits>
 
 namespace blast::config {
 
+namespace {
+
+using nlohmann::json;
+
+ObjectSchema rectangle() {
+  ObjectSchema g("a rectangular block");
+  g.vector("size", json::array({1.0, 1.0}), 2, "m", Range::positive(), "width and height")
+      .vector("centre", json::array({0.0, 0.0}), 2, "m", Range::any(), "centre of the block");
+  return g;
+}
+
+ObjectSchema block_with_hole() {
+  ObjectSchema hole("the hole (borehole) through the block");
+  hole.string("shape", "square", {"square", "circle"}, "square hole or circular borehole")
+      .number("size", 0.33, "m", Range::positive(), "side of the square or diameter of the circle")
+      .vector("offset", json::array({0.0, 0.0}), 2, "m", Range::any(),
+              "position of the hole's centre relative to the block's centre");
+  ObjectSchema g = rectangle();
+  g.object("hole", hole, Presence::Defaulted);
+  return g;
+}
+
+ObjectSchema walled_chamber() {
+  ObjectSchema g("a rectangular cavity (the charge chamber) inside walls of constant thickness");
+  g.vector("inner_size", json::array({1.0, 0.1}), 2, "m", Range::positive(),
+           "length and width of the cavity")
+      .number("wall", 0.02, "m", Range::positive(), "wall thickness")
+      .vector("centre", json::array({0.0, 0.0}), 2, "m", Range::any(), "centre of the cavity")
+      .string("open_end", "none", {"none", "right"},
+              "closed chamber, or a tube open at its right end");
+  return g;
+}
+
+ObjectSchema quarter_ring() {
+  ObjectSchema g("a quarter of a thick cylinder about the origin, in the first quadrant (the "
+                 "Lamé quarter model; use rollers on left and bottom)");
+  g.number("inner_radius", 0.1, "m", Range::positive(), "inner radius a")
+      .number("outer_radius", 0.2, "m", Range::positive(), "outer radius b (> a)");
+  return g;
+}
+
+ObjectSchema msh_file() {
+  ObjectSchema g("a user's Gmsh mesh of 3-node triangles in the plane z = 0; boundary edges off "
+                 "the bounding box count as hole walls");
+  g.string("file", Required{}, {},
+           ".msh file; relative paths are taken from the directory the coupler was started in");
+  return g;
+}
+
+ObjectSchema mesh_section() {
+  ObjectSchema m("how the geometry is meshed");
+  m.number("element_size", 0.05, "m", Range::positive(), "target element size for Gmsh")
+      .string("order", "morton", {"morton", "none"},
+              "renumber nodes and triangles along a Morton curve for memory locality");
+  return m;
+}
+
+ObjectSchema material_section() {
+  ObjectSchema m("the rock's elastic law (fracture parameters come with the fracture model)");
+  m.string("model", "stvenant-kirchhoff", {"stvenant-kirchhoff", "neo-hookean"},
+           "hyperelastic law of the total-Lagrangian triangles")
+      .string("plane", "strain", {"strain", "stress"}, "plane strain or plane stress")
+      .number("young", 28e9, "Pa", Range::positive(), "Young's modulus E (paper Table 1)")
+      .number("poisson", 0.1, "1", Range{-0.99, 0.5, false, true}, "Poisson's ratio nu")
+      .number("density", 4200.0, "kg/m^3", Range::positive(), "mass density rho");
+  return m;
+}
+
+ObjectSchema boundary_section() {
+  ObjectSchema b("conditions on the sides of the mesh's bounding box: free, fixed (both "
+                 "components) or roller (the normal component fixed)");
+  for (const char* side : {"left", "right", "bottom", "top"})
+    b.string(side, "free", {"free", "fixed", "roller"},
+             std::string("condition on the nodes of the ") + side + " side");
+  return b;
+}
+
+ObjectSchema wetted_section() {
+  ObjectSchema w("which boundary edges the gas (or the prescribed pressure) acts on");
+  w.boolean("hole", true, "hole walls (borehole, chamber cavity)");
+  for (const char* side : {"left", "right", "bottom", "top"})
+    w.boolean(side, false, std::string("the ") + side + " side of the bounding box");
+  w.boolean("other", false, "other outer edges (arcs of a ring, edges of a user's mesh)");
+  return w;
+}
+
+ObjectSchema prescribed_pressure() {
+  ObjectSchema p("pressure on the wetted edges when the scene has no gas section: rises "
+                 "linearly to peak over rise_time, then decays as exp(-(t - rise_time)/decay_time)");
+  p.number("peak", 0.0, "Pa", Range::non_negative(), "peak pressure; 0: no pressure")
+      .number("rise_time", 0.0, "s", Range::non_negative(), "time to reach the peak; 0: at once")
+      .number("decay_time", 0.0, "s", Range::non_negative(),
+              "e-folding time of the decay after the peak; 0: stays at the peak");
+  return p;
+}
+
+ObjectSchema initial_velocity() {
+  ObjectSchema v("velocity at the start: uniform + radial (X - centre)/|X - centre|");
+  v.vector("uniform", json::array({0.0, 0.0}), 2, "m/s", Range::any(), "uniform part")
+      .number("radial", 0.0, "m/s", Range::any(), "outward radial speed about centre")
+      .vector("centre", json::array({0.0, 0.0}), 2, "m", Range::any(), "centre of the radial part");
+  return v;
+}
+
+}  // namespace
+
 ObjectSchema fdem_solid_model() {
   ObjectSchema model("the combined finite/discrete element rock model (solid_solver)");
+  std::map<std::string, ObjectSchema> geometries;
+  geometries.emplace("rectangle", rectangle());
+  geometries.emplace("block_with_hole", block_with_hole());
+  geometries.emplace("walled_chamber", walled_chamber());
+  geometries.emplace("quarter_ring", quarter_ring());
+  geometries.emplace("msh", msh_file());
   model.string("executable", "solid_solver", {},
-               "program to run; a bare name is looked up beside the coupler");
+               "program to run; a bare name is looked up beside the coupler")
+      .variant("geometry", "type", std::move(geometries), Presence::Defaulted, "block_with_hole",
+               "the rock's shape, meshed by Gmsh, or a user's mesh")
+      .object("mesh", mesh_section(), Presence::Defaulted)
+      .object("material", material_section(), Presence::Defaulted)
+      .object("boundary", boundary_section(), Presence::Defaulted)
+      .object("wetted", wetted_section(), Presence::Defaulted)
+      .object("initial_velocity", initial_velocity(), Presence::Defaulted)
+      .object("prescribed_pressure", prescribed_pressure(), Presence::Defaulted)
+      .number("damping", 0.0, "1/s", Range::non_negative(),
+              "mass-proportional damping alpha (force -alpha m v); 0: undamped")
+      .number("time_step_safety", 0.9, "1", Range{0.0, 1.0, true, false},
+              "the time step is this times the CFL bound h_min / c_p");
   return model;
 }
 

@@ -1,0 +1,157 @@
+#include "solid_solver/fem/solid.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <limits>
+
+namespace blast::solid::fem {
+
+Solid::Solid(mesh::Mesh m, material::Law law, double density, double thickness)
+    : mesh_(std::move(m)), law_(law), density_(density), thickness_(thickness) {
+  const std::size_t nn = mesh_.nodes(), nt = mesh_.triangles();
+  x = mesh_.x;
+  y = mesh_.y;
+  for (auto* v : {&vx, &vy, &fx, &fy, &fex, &fey, &mass}) v->assign(nn, 0.0);
+  for (auto* v : {&b0_, &b1_, &b2_, &c0_, &c1_, &c2_, &vol_}) v->resize(nt);
+  for (std::size_t e = 0; e < nt; ++e) {
+    const auto [i, j, k] = mesh_.triangle(e);
+    const double xi = x[i], xj = x[j], xk = x[k], yi = y[i], yj = y[j], yk = y[k];
+    const double two_a = (xj - xi) * (yk - yi) - (xk - xi) * (yj - yi);
+    assert(two_a > 0 && "triangles must be counter-clockwise (make_counter_clockwise)");
+    // Gradients of the linear shape functions in the reference configuration.
+    b0_[e] = (yj - yk) / two_a;
+    b1_[e] = (yk - yi) / two_a;
+    b2_[e] = (yi - yj) / two_a;
+    c0_[e] = (xk - xj) / two_a;
+    c1_[e] = (xi - xk) / two_a;
+    c2_[e] = (xj - xi) / two_a;
+    vol_[e] = 0.5 * two_a * thickness_;
+    const double m3 = density_ * vol_[e] / 3.0;  // lumped mass: a third to each node
+    mass[i] += m3;
+    mass[j] += m3;
+    mass[k] += m3;
+  }
+  imx.resize(nn);
+  imy.resize(nn);
+  for (std::size_t n = 0; n < nn; ++n) imx[n] = imy[n] = mass[n] > 0 ? 1.0 / mass[n] : 0.0;
+  const material::Lame lame = std::visit([](const auto& l) { return l.c; }, law_);
+  c_p_ = material::p_wave_speed(lame, density_);
+}
+
+ElementData Solid::elements() const {
+  return {mesh_.tri.data(), b0_.data(), b1_.data(), b2_.data(), c0_.data(),
+          c1_.data(),       c2_.data(), vol_.data(), mesh_.triangles()};
+}
+
+void Solid::constrain(std::size_t node, bool cx, bool cy) {
+  assert(node < nodes());
+  if (cx) imx[node] = 0.0, vx[node] = 0.0;
+  if (cy) imy[node] = 0.0, vy[node] = 0.0;
+}
+
+double Solid::critical_time_step() const {
+  double h2_min = std::numeric_limits<double>::infinity();
+  for (std::size_t e = 0; e < mesh_.triangles(); ++e) {
+    const auto [i, j, k] = mesh_.triangle(e);
+    const double two_a = (x[j] - x[i]) * (y[k] - y[i]) - (x[k] - x[i]) * (y[j] - y[i]);
+    const double lij = (x[j] - x[i]) * (x[j] - x[i]) + (y[j] - y[i]) * (y[j] - y[i]);
+    const double ljk = (x[k] - x[j]) * (x[k] - x[j]) + (y[k] - y[j]) * (y[k] - y[j]);
+    const double lki = (x[i] - x[k]) * (x[i] - x[k]) + (y[i] - y[k]) * (y[i] - y[k]);
+    const double h2 = two_a * two_a / std::max({lij, ljk, lki});  // altitude² on the longest edge
+    h2_min = std::min(h2_min, h2);
+  }
+  return std::sqrt(h2_min) / c_p_;  // PHYSICS.md §3: dt <= h_min / c_p
+}
+
+void Solid::compute_forces(double t, bool energy) {
+  std::fill(fx.begin(), fx.end(), 0.0);
+  std::fill(fy.begin(), fy.end(), 0.0);
+  std::fill(fex.begin(), fex.end(), 0.0);
+  std::fill(fey.begin(), fey.end(), 0.0);
+  if (load_ != nullptr) load_->add(*this, t, fex, fey);
+  const ElementData el = elements();
+  const double u = std::visit(
+      [&](const auto& law) {
+        return energy ? internal_forces<std::decay_t<decltype(law)>, true>(law, el, x.data(), y.data(),
+                                                                       fx.data(), fy.data())
+                      : internal_forces<std::decay_t<decltype(law)>, false>(law, el, x.data(), y.data(),
+                                                                        fx.data(), fy.data());
+      },
+      law_);
+  if (energy) strain_ = u;
+  for (std::size_t n = 0; n < nodes(); ++n) {
+    fx[n] += fex[n];
+    fy[n] += fey[n];
+  }
+}
+
+void Solid::step(double dt, double t_new, bool energy) {
+  assert(dt > 0);
+  const std::size_t nn = nodes();
+  const double h = 0.5 * dt;
+  double work_old = 0.0, damp = 0.0;
+  // Half kick with a^n (damping at v^n), then drift.
+  for (std::size_t n = 0; n < nn; ++n) {
+    vx[n] += h * (fx[n] * imx[n] - (imx[n] > 0 ? damping * vx[n] : 0.0));
+    vy[n] += h * (fy[n] * imy[n] - (imy[n] > 0 ? damping * vy[n] : 0.0));
+    x[n] += dt * vx[n];
+    y[n] += dt * vy[n];
+    work_old += fex[n] * vx[n] + fey[n] * vy[n];
+    damp += mass[n] * (vx[n] * vx[n] + vy[n] * vy[n]);
+  }
+  compute_forces(t_new, energy);
+  double work_new = 0.0;
+  const double shrink = 1.0 / (1.0 + h * damping);
+  for (std::size_t n = 0; n < nn; ++n) {
+    work_new += fex[n] * vx[n] + fey[n] * vy[n];
+    vx[n] = (vx[n] + h * fx[n] * imx[n]) * (imx[n] > 0 ? shrink : 1.0);
+    vy[n] = (vy[n] + h * fy[n] * imy[n]) * (imy[n] > 0 ? shrink : 1.0);
+  }
+  // Trapezoidal work of the external forces over dx = dt v^{n+1/2}.
+  external_work_ += 0.5 * dt * (work_old + work_new);
+  last_dt_ = dt;
+  damping_work_ += damping * dt * damp;
+}
+
+Diagnostics Solid::diagnostics() const {
+  Diagnostics d;
+  const double h2 = 0.25 * last_dt_ * last_dt_;
+  for (std::size_t n = 0; n < nodes(); ++n) {
+    d.kinetic += 0.5 * mass[n] * (vx[n] * vx[n] + vy[n] * vy[n]);
+    const double ax = fx[n] * imx[n], ay = fy[n] * imy[n];
+    d.kinetic_midstep += 0.5 * mass[n] * (vx[n] * vx[n] + vy[n] * vy[n] - h2 * (ax * ax + ay * ay));
+    d.momentum_x += mass[n] * vx[n];
+    d.momentum_y += mass[n] * vy[n];
+  }
+  d.strain = strain_;
+  d.external_work = external_work_;
+  d.damping_work = damping_work_;
+  return d;
+}
+
+void Solid::cauchy_stress(std::span<double> out) const {
+  assert(out.size() == 3 * triangles());
+  const ElementData el = elements();
+  std::visit(
+      [&](const auto& law) {
+        for (std::size_t e = 0; e < el.count; ++e) {
+          double F[4], P[4];
+          deformation_gradient(el, e, x.data(), y.data(), F);
+          law.pk1(F, P);
+          const double J = F[0] * F[3] - F[1] * F[2];
+          out[3 * e] = (P[0] * F[0] + P[1] * F[1]) / J;      // sigma = P Fᵀ / J
+          out[3 * e + 1] = (P[2] * F[2] + P[3] * F[3]) / J;
+          out[3 * e + 2] = (P[0] * F[2] + P[1] * F[3]) / J;
+        }
+      },
+      law_);
+}
+
+bool Solid::finite() const {
+  double s = 0.0;
+  for (std::size_t n = 0; n < nodes(); ++n) s += x[n] + y[n] + vx[n] + vy[n];
+  return std::isfinite(s);
+}
+
+}  // namespace blast::solid::fem

@@ -1,0 +1,89 @@
+// blast::solid::loads — gas pressure on the wetted edges (DESIGN.md §4): the boundary edges
+// that gas can reach (hole walls; outer faces when the scene says so; crack faces in issue 5)
+// carry the follower traction -p n on the current configuration, p interpolated bilinearly
+// from the G-grid (eq. 28) at two Gauss points per edge, as consistent nodal forces.
+#pragma once
+
+#include "common/grid/grid.hpp"
+#include "solid_solver/fem/solid.hpp"
+#include "solid_solver/mesh/mesh.hpp"
+
+#include <array>
+#include <cmath>
+#include <functional>
+#include <span>
+#include <vector>
+
+namespace blast::solid::loads {
+
+/// Wetted edges, structure of arrays: a -> b with the solid on the left.
+struct WettedEdges {
+  std::vector<std::int32_t> a, b;
+  std::size_t size() const { return a.size(); }
+};
+
+/// The boundary edges on the sides marked in `wet` (indexed by mesh::Side).
+WettedEdges wetted_edges(const mesh::BoundaryEdges& edges, const std::array<bool, mesh::kSides>& wet);
+
+/// Adds f_a = ∫ N_a (-p n) t ds for every wetted edge, by 2-point Gauss on the current edge:
+/// with n ds = (dy, -dx) dξ/2, f_a = -t/2 Σ_g N_a(ξ_g) p(x_g) (dy, -dx).
+template <class Pressure>
+void add_pressure_forces(const WettedEdges& w, const double* x, const double* y,
+                         const Pressure& pressure, double thickness, double* fx, double* fy) {
+  constexpr double g = 0.57735026918962576;  // 1/sqrt(3)
+  constexpr double n_lo = 0.5 * (1 + g), n_hi = 0.5 * (1 - g);  // N_a at the two points
+  for (std::size_t k = 0; k < w.size(); ++k) {
+    const auto a = static_cast<std::size_t>(w.a[k]), b = static_cast<std::size_t>(w.b[k]);
+    const double dx = x[b] - x[a], dy = y[b] - y[a];
+    const double p1 = pressure(n_lo * x[a] + n_hi * x[b], n_lo * y[a] + n_hi * y[b]);
+    const double p2 = pressure(n_hi * x[a] + n_lo * x[b], n_hi * y[a] + n_lo * y[b]);
+    const double sa = -0.5 * thickness * (n_lo * p1 + n_hi * p2);
+    const double sb = -0.5 * thickness * (n_hi * p1 + n_lo * p2);
+    fx[a] += sa * dy;
+    fy[a] -= sa * dx;
+    fx[b] += sb * dy;
+    fy[b] -= sb * dx;
+  }
+}
+
+/// The pressure of the G-grid nodes on the wetted edges. `nodal(t, p)` fills the G-node
+/// pressures at time t (from the gas, linear in time inside the window).
+class GridPressureLoad : public fem::ExternalLoad {
+ public:
+  using Nodal = std::function<void(double t, std::span<double> p)>;
+  GridPressureLoad(WettedEdges edges, const grid::Grid& g, Nodal nodal)
+      : edges_(std::move(edges)), grid_(g), nodal_(std::move(nodal)), p_(g.node_count(), 0.0) {}
+  void add(const fem::Solid& s, double t, std::span<double> fx, std::span<double> fy) override;
+  std::span<const double> last_pressure() const { return p_; }
+
+ private:
+  WettedEdges edges_;
+  grid::Grid grid_;
+  Nodal nodal_;
+  std::vector<double> p_;
+};
+
+/// A prescribed uniform pressure p(t) on the wetted edges (solid-only scenes).
+class UniformPressureLoad : public fem::ExternalLoad {
+ public:
+  UniformPressureLoad(WettedEdges edges, std::function<double(double)> p)
+      : edges_(std::move(edges)), p_(std::move(p)) {}
+  void add(const fem::Solid& s, double t, std::span<double> fx, std::span<double> fy) override;
+
+ private:
+  WettedEdges edges_;
+  std::function<double(double)> p_;
+};
+
+/// The solid-only pressure history: rises linearly to `peak` over `rise`, then decays as
+/// exp(-(t - rise)/decay) (decay 0: stays at peak).
+struct PressurePulse {
+  double peak = 0, rise = 0, decay = 0;
+  double operator()(double t) const {
+    if (t <= 0) return rise > 0 ? 0.0 : peak;
+    if (t < rise) return peak * t / rise;
+    return decay > 0 ? peak * std::exp(-(t - rise) / decay) : peak;
+  }
+};
+
+}  // namespace blast::solid::loads

@@ -1,0 +1,149 @@
+// solid_solver — the deformable rock of blastsim: explicit large-deformation triangles (total
+// Lagrangian, lumped mass, central differences), a participant of the coupled run
+// (DESIGN.md §6). It reads the gas pressure per G-node and writes the solid volume per
+// G-node (eq. 28, exact clipping, common/grid).
+//
+// Sample runs (the coupler starts this program; it is not run by hand):
+//   build/dev/bin/coupler configs/examples/solid-only-pressurised-hole.json
+//   build/dev/bin/coupler configs/verification/solid-lame-dynamic.json
+//
+// Description: each coupling window is cut into equal sub-steps no longer than the CFL
+// bound times solid.time_step_safety, so the last one lands on the window end. The wetted
+// edges carry the gas pressure, linear in time inside the window (serial-explicit gives the
+// solid the gas's window-end values), or the prescribed pressure of a solid-only scene.
+#include "common/coupling/participant.hpp"
+#include "common/grid/solid_volume.hpp"
+#include "coupler/schedule.hpp"
+#include "solid_solver/output.hpp"
+#include "solid_solver/setup.hpp"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+
+namespace {
+
+using blast::coupling::Participant;
+using json = nlohmann::json;
+
+json read_scene(const std::string& file) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error("cannot read the resolved scene " + file);
+  return json::parse(in);
+}
+
+const std::vector<std::string> kScalars = {
+    "kinetic_energy", "strain_energy", "external_work", "damping_work", "energy_error",
+    "momentum_x",     "momentum_y",    "time_step",     "total_steps"};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::optional<Participant> p;
+  try {
+    // 1. Attach to the run; learn the grid and whether a gas takes part.
+    p.emplace(argc, argv);
+    const json scene = read_scene(p->sceneFile());
+    const json& cfg = scene.at("solid");
+    const auto g = blast::grid::Grid::from(p->grid());
+    const bool coupled = p->hasData("pressure");
+
+    // 2. The model: mesh (Gmsh), material, boundary conditions, initial velocity.
+    blast::solid::Model model = blast::solid::build_model(cfg, g.thickness);
+    blast::solid::fem::Solid& s = *model.solid;
+
+    // 3. Loads on the wetted edges: the gas pressure, or the prescribed one.
+    std::unique_ptr<blast::solid::fem::ExternalLoad> load;
+    if (coupled) {
+      load = std::make_unique<blast::solid::loads::GridPressureLoad>(
+          model.wetted, g, [&p](double t, std::span<double> out) {
+            const double len = p->windowEnd() - p->windowStart();
+            p->readDataAt("pressure", std::clamp(t - p->windowStart(), 0.0, len), out);
+          });
+      if (model.prescribed.peak > 0)
+        fmt::print("solid: solid.prescribed_pressure is ignored: the gas gives the pressure\n");
+    } else if (model.prescribed.peak > 0) {
+      load = std::make_unique<blast::solid::loads::UniformPressureLoad>(model.wetted,
+                                                                        model.prescribed);
+    }
+    s.set_load(load.get());
+    fmt::print("solid: {} nodes, {} triangles, {} wetted edges, dt_cfl = {:.3e} s, {}\n",
+               s.nodes(), s.triangles(), model.wetted.size(), s.critical_time_step(),
+               coupled ? "pressure from the gas" : "solid-only");
+
+    // 4. Initial data: the solid volume per G-node at the start.
+    blast::grid::solid_volume(g, s.x, s.y, s.mesh().tri, p->writeData("solid_volume"));
+
+    // 5. Declare fields and scalars; wait for the first window.
+    blast::coupling::Interface iface{{"solid_volume"}, {}, kScalars};
+    if (coupled) iface.reads.push_back("pressure");
+    p->initialize(iface);
+
+    // 6. Forces and output at the start (cycle 0).
+    const std::filesystem::path folder = std::filesystem::path(p->sceneFile()).parent_path();
+    blast::solid::Output output(folder / "solid.h5");
+    s.compute_forces(p->time(), true);
+    const double e0 = s.diagnostics().kinetic + s.diagnostics().strain;
+    output.write(s, p->time());
+
+    // 7. The coupling loop: dt = min(own, what is left of the window); read; step; write;
+    //    advance.
+    // Workaround: after advance() the participant already holds the next window's command,
+    // so requiresOutput() is true only at the very end of the run. Until the API says it
+    // before the last sub-step, the solid applies the coupler's own rule to the window.
+    const json& sc = scene.at("scene");
+    const double out_every = sc.at("output").at("every").get<double>();
+    const double t_start = sc.at("start_time").get<double>();
+    std::uint64_t steps = 0, window = ~std::uint64_t{0};
+    double dt_own = 0;
+    while (p->isCouplingOngoing()) {
+      if (p->windowIndex() != window) {  // equal sub-steps that land on the window end
+        window = p->windowIndex();
+        const double cfl = model.safety * s.critical_time_step();
+        const double len = p->windowEnd() - p->windowStart();
+        dt_own = len / std::ceil(len / cfl * (1 - 1e-12));
+      }
+      const double left = p->maxTimeStepSize();
+      const bool last = left <= dt_own * (1 + 1e-9);
+      const double dt = last ? left : dt_own;
+      s.step(dt, p->time() + dt, last);  // reads the pressure at time + dt through the load
+      ++steps;
+      if (last) {
+        const blast::solid::fem::Diagnostics d = s.diagnostics();
+        const double err = d.kinetic_midstep + d.strain - d.external_work + d.damping_work - e0;
+        if (!s.finite() || !std::isfinite(d.kinetic) || !std::isfinite(d.strain)) {
+          const std::string msg = fmt::format(
+              "solid: the state is not finite at t = {:.6e} s (dt = {:.3e} s): an element "
+              "inverted or the step is unstable; try a smaller solid.time_step_safety",
+              p->time() + dt, dt);
+          p->abort(msg);
+          fmt::print(stderr, "{}\n", msg);
+          return 1;
+        }
+        blast::grid::solid_volume(g, s.x, s.y, s.mesh().tri, p->writeData("solid_volume"));
+        const double values[] = {d.kinetic,    d.strain,     d.external_work,
+                                 d.damping_work, err,        d.momentum_x,
+                                 d.momentum_y, dt,           static_cast<double>(steps)};
+        for (std::size_t k = 0; k < kScalars.size(); ++k) p->writeScalar(kScalars[k], values[k]);
+      }
+      const double t0 = p->windowStart(), t1 = p->windowEnd();
+      p->advance(dt);
+      const bool due = out_every > 0 && blast::coupler::passes_event(t0, t1, t_start, out_every);
+      if (last && (due || p->requiresOutput())) output.write(s, t1);
+    }
+
+    // 8. Done.
+    p->finalize();
+    fmt::print("solid: finished after {} steps, {} outputs\n", steps, output.cycles());
+    return 0;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "solid: {}\n", e.what());
+    if (p) p->abort(e.what());
+    return 1;
+  }
+}

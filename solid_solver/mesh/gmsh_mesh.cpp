@@ -1,0 +1,210 @@
+#include "solid_solver/mesh/gmsh_mesh.hpp"
+
+#include <fmt/format.h>
+#include <gmsh.h>
+
+#include <cmath>
+#include <fstream>
+#include <mutex>
+#include <unordered_map>
+
+namespace blast::solid::mesh {
+
+namespace {
+
+using json = nlohmann::json;
+
+/// Gmsh is a global library: one session at a time, always finalized.
+class GmshSession {
+ public:
+  GmshSession() {
+    lock_ = std::unique_lock<std::mutex>(mutex());
+    gmsh::initialize();
+    gmsh::option::setNumber("General.Terminal", 0);
+    gmsh::model::add("blastsim");
+  }
+  ~GmshSession() { gmsh::finalize(); }
+  GmshSession(const GmshSession&) = delete;
+  GmshSession& operator=(const GmshSession&) = delete;
+
+ private:
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  std::unique_lock<std::mutex> lock_;
+};
+
+/// The 3-node triangles of the current Gmsh model; throws MeshError (via `what`) if the
+/// model holds other 2D or any 3D elements.
+Mesh extract(const std::string& what) {
+  std::vector<int> types;
+  std::vector<std::vector<std::size_t>> etags, ntags;
+  gmsh::model::mesh::getElements(types, etags, ntags, -1, -1);
+  for (int t : types) {
+    std::string name;
+    int dim = 0, order = 0, nodes = 0, primary = 0;
+    std::vector<double> local;
+    gmsh::model::mesh::getElementProperties(t, name, dim, order, nodes, local, primary);
+    if ((dim == 2 && t != 2) || dim == 3)
+      throw MeshError(fmt::format("{}: unsupported elements '{}' (dimension {}); blastsim needs "
+                                  "3-node triangles in the plane",
+                                  what, name, dim));
+  }
+  std::vector<std::size_t> tri_tags, tri_nodes;
+  gmsh::model::mesh::getElementsByType(2, tri_tags, tri_nodes);
+  if (tri_tags.empty())
+    throw MeshError(fmt::format("{}: no triangles in the mesh (a 2D mesh of 3-node triangles "
+                                "is needed)", what));
+  std::vector<std::size_t> node_tags;
+  std::vector<double> coord, param;
+  gmsh::model::mesh::getNodes(node_tags, coord, param, -1, -1, false, false);
+  std::unordered_map<std::size_t, std::size_t> where;
+  where.reserve(node_tags.size());
+  for (std::size_t k = 0; k < node_tags.size(); ++k) where.emplace(node_tags[k], k);
+  Mesh m;
+  std::unordered_map<std::size_t, std::int32_t> index;  // Gmsh tag -> our node, used nodes only
+  m.tri.reserve(tri_nodes.size());
+  for (std::size_t tag : tri_nodes) {
+    auto it = index.find(tag);
+    if (it == index.end()) {
+      const auto w = where.find(tag);
+      if (w == where.end())
+        throw MeshError(fmt::format("{}: a triangle refers to node {} that does not exist", what, tag));
+      const double z = coord[3 * w->second + 2];
+      if (std::abs(z) > 1e-12 * (1 + std::abs(coord[3 * w->second])))
+        throw MeshError(fmt::format("{}: node {} has z = {}; the mesh must lie in the plane z = 0",
+                                    what, tag, z));
+      it = index.emplace(tag, m.add_node(coord[3 * w->second], coord[3 * w->second + 1])).first;
+    }
+    m.tri.push_back(it->second);
+  }
+  return m;
+}
+
+double number(const json& j, const char* key) { return j.at(key).get<double>(); }
+
+void set_size(double h) {
+  gmsh::option::setNumber("Mesh.MeshSizeMin", h);
+  gmsh::option::setNumber("Mesh.MeshSizeMax", h);
+  gmsh::option::setNumber("Mesh.MeshSizeExtendFromBoundary", 1);
+  gmsh::option::setNumber("Mesh.MeshSizeFromPoints", 0);
+  gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 0);
+}
+
+}  // namespace
+
+Mesh read_msh(const std::filesystem::path& file, const std::string& key) {
+  const std::string what = fmt::format("{} = '{}'", key, file.string());
+  if (!std::filesystem::exists(file))
+    throw MeshError(fmt::format("{}: no such file (relative paths are taken from the directory "
+                                "the coupler was started in)", what));
+  if (!std::ifstream(file).good()) throw MeshError(fmt::format("{}: cannot be read", what));
+  GmshSession session;
+  try {
+    gmsh::open(file.string());
+  } catch (...) {
+    throw MeshError(fmt::format("{}: Gmsh cannot read it as a mesh file", what));
+  }
+  Mesh m = extract(what);
+  make_counter_clockwise(m, what);
+  return m;
+}
+
+GeneratedMesh make_mesh(const json& geometry, double h, bool reorder) {
+  const std::string type = geometry.at("type").get<std::string>();
+  GeneratedMesh out;
+  if (type == "msh") {
+    out.mesh = read_msh(geometry.at("file").get<std::string>(), "solid.geometry.file");
+    const Box b = bounding_box(out.mesh);
+    const double tol = 1e-9 * std::max(b.xmax - b.xmin, b.ymax - b.ymin);
+    // Every boundary edge off the bounding box counts as a hole wall.
+    out.is_hole = [b, tol](double px, double py) {
+      return px > b.xmin + tol && px < b.xmax - tol && py > b.ymin + tol && py < b.ymax - tol;
+    };
+  } else {
+    const std::string what = fmt::format("solid.geometry (type '{}')", type);
+    GmshSession session;
+    try {
+      namespace occ = gmsh::model::occ;
+      if (type == "rectangle" || type == "block_with_hole") {
+        const double lx = geometry.at("size")[0].get<double>(), ly = geometry.at("size")[1].get<double>();
+        const double cx = geometry.at("centre")[0].get<double>(), cy = geometry.at("centre")[1].get<double>();
+        const int block = occ::addRectangle(cx - lx / 2, cy - ly / 2, 0, lx, ly);
+        if (type == "block_with_hole") {
+          const json& hole = geometry.at("hole");
+          const double s = number(hole, "size");
+          const double hx = cx + hole.at("offset")[0].get<double>();
+          const double hy = cy + hole.at("offset")[1].get<double>();
+          const bool circle = hole.at("shape").get<std::string>() == "circle";
+          if (std::abs(hx - cx) + s / 2 >= lx / 2 || std::abs(hy - cy) + s / 2 >= ly / 2)
+            throw MeshError(fmt::format(
+                "solid.geometry.hole: a hole of size {} m at offset ({}, {}) m does not fit "
+                "inside the {} x {} m block", s, hx - cx, hy - cy, lx, ly));
+          const int tool = circle ? occ::addDisk(hx, hy, 0, s / 2, s / 2)
+                                  : occ::addRectangle(hx - s / 2, hy - s / 2, 0, s, s);
+          gmsh::vectorpair res;
+          std::vector<gmsh::vectorpair> map;
+          occ::cut({{2, block}}, {{2, tool}}, res, map);
+          const double tol = 1e-6 * s;
+          out.is_hole = circle ? std::function<bool(double, double)>([=](double px, double py) {
+            return std::hypot(px - hx, py - hy) <= s / 2 + tol + h;
+          })
+                               : [=](double px, double py) {
+                                   return std::abs(px - hx) <= s / 2 + tol &&
+                                          std::abs(py - hy) <= s / 2 + tol;
+                                 };
+        }
+      } else if (type == "walled_chamber") {
+        const double lx = geometry.at("inner_size")[0].get<double>();
+        const double ly = geometry.at("inner_size")[1].get<double>();
+        const double w = number(geometry, "wall");
+        const double cx = geometry.at("centre")[0].get<double>(), cy = geometry.at("centre")[1].get<double>();
+        const bool open = geometry.at("open_end").get<std::string>() == "right";
+        const int outer = occ::addRectangle(cx - lx / 2 - w, cy - ly / 2 - w, 0, lx + 2 * w, ly + 2 * w);
+        // An open right end: the cavity runs through the right wall.
+        const double cav_len = open ? lx + 2 * w : lx;
+        const int cavity = occ::addRectangle(cx - lx / 2, cy - ly / 2, 0, cav_len, ly);
+        gmsh::vectorpair res;
+        std::vector<gmsh::vectorpair> map;
+        occ::cut({{2, outer}}, {{2, cavity}}, res, map);
+        const double tol = 1e-6 * std::min(lx, ly);
+        out.is_hole = [=](double px, double py) {
+          return px >= cx - lx / 2 - tol && px <= cx - lx / 2 + cav_len + tol &&
+                 std::abs(py - cy) <= ly / 2 + tol;
+        };
+      } else if (type == "quarter_ring") {
+        const double a = number(geometry, "inner_radius"), b = number(geometry, "outer_radius");
+        if (b <= a)
+          throw MeshError(fmt::format("solid.geometry.outer_radius must be > inner_radius, got {} "
+                                      "<= {} (m)", b, a));
+        const int big = occ::addDisk(0, 0, 0, b, b);
+        const int small = occ::addDisk(0, 0, 0, a, a);
+        const int box = occ::addRectangle(0, 0, 0, b, b);
+        gmsh::vectorpair ring, quarter;
+        std::vector<gmsh::vectorpair> map;
+        occ::cut({{2, big}}, {{2, small}}, ring, map);
+        occ::intersect(ring, {{2, box}}, quarter, map);
+        out.is_hole = [=](double px, double py) { return std::hypot(px, py) < 0.5 * (a + b); };
+      } else {
+        throw MeshError(fmt::format("{}: unknown geometry type", what));  // schema forbids it
+      }
+      occ::synchronize();
+      set_size(h);
+      gmsh::model::mesh::generate(2);
+    } catch (const MeshError&) {
+      throw;
+    } catch (const std::exception& e) {
+      throw MeshError(fmt::format("{}: Gmsh failed: {}", what, e.what()));
+    } catch (...) {
+      throw MeshError(fmt::format("{}: Gmsh failed to mesh the geometry at element size {} m",
+                                  what, h));
+    }
+    out.mesh = extract(what);
+    make_counter_clockwise(out.mesh, what);
+  }
+  if (reorder) reorder_morton(out.mesh);
+  return out;
+}
+
+}  // namespace blast::solid::mesh

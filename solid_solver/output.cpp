@@ -1,0 +1,46 @@
+#include "solid_solver/output.hpp"
+
+#include "common/io/h5_file.hpp"
+
+#include <vector>
+
+namespace blast::solid {
+
+struct Output::Impl {
+  io::H5File file;
+  std::vector<double> buf2, stress;
+  std::vector<std::int64_t> conn;
+};
+
+Output::Output(const std::filesystem::path& file)
+    : impl_(std::make_unique<Impl>(Impl{io::H5File::create(file, "solid"), {}, {}, {}})) {}
+
+Output::~Output() = default;
+
+void Output::write(const fem::Solid& s, double time) {
+  const std::string g = impl_->file.begin_step(cycle_++, time);
+  const std::uint64_t nn = s.nodes(), nt = s.triangles();
+  auto& b = impl_->buf2;
+  b.resize(2 * nn);
+  auto interleave = [&](const std::vector<double>& a, const std::vector<double>& c, double sa,
+                        const std::vector<double>* ref_a, const std::vector<double>* ref_c) {
+    for (std::size_t n = 0; n < nn; ++n) {
+      b[2 * n] = a[n] - (ref_a ? sa * (*ref_a)[n] : 0.0);
+      b[2 * n + 1] = c[n] - (ref_c ? sa * (*ref_c)[n] : 0.0);
+    }
+  };
+  interleave(s.x, s.y, 0.0, nullptr, nullptr);
+  impl_->file.write(g + "/coordinates", b, {nn, 2}, "m");
+  interleave(s.x, s.y, 1.0, &s.mesh().x, &s.mesh().y);
+  impl_->file.write(g + "/displacement", b, {nn, 2}, "m");
+  interleave(s.vx, s.vy, 0.0, nullptr, nullptr);
+  impl_->file.write(g + "/velocity", b, {nn, 2}, "m/s");
+  impl_->conn.assign(s.mesh().tri.begin(), s.mesh().tri.end());
+  impl_->file.write(g + "/connectivity", impl_->conn, {nt, 3});
+  impl_->stress.resize(3 * nt);
+  s.cauchy_stress(impl_->stress);
+  impl_->file.write(g + "/stress", impl_->stress, {nt, 3}, "Pa");
+  impl_->file.flush();
+}
+
+}  // namespace blast::solid

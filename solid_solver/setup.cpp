@@ -1,0 +1,75 @@
+#include "solid_solver/setup.hpp"
+
+#include "solid_solver/material/law.hpp"
+#include "solid_solver/mesh/gmsh_mesh.hpp"
+
+#include <cmath>
+
+namespace blast::solid {
+
+using nlohmann::json;
+
+std::size_t apply_boundary(fem::Solid& s, const json& boundary) {
+  std::size_t constrained = 0;
+  std::vector<std::uint8_t> any(s.nodes(), 0);
+  for (mesh::Side side : {mesh::Side::left, mesh::Side::right, mesh::Side::bottom, mesh::Side::top}) {
+    const std::string kind = boundary.at(std::string(mesh::side_name(side))).get<std::string>();
+    if (kind == "free") continue;
+    const bool vertical = side == mesh::Side::left || side == mesh::Side::right;
+    // roller: the normal component is fixed; fixed: both.
+    const bool cx = kind == "fixed" || vertical;
+    const bool cy = kind == "fixed" || !vertical;
+    const std::vector<std::uint8_t> on = mesh::nodes_on_side(s.mesh(), side);
+    for (std::size_t n = 0; n < s.nodes(); ++n)
+      if (on[n]) {
+        s.constrain(n, cx, cy);
+        any[n] = 1;
+      }
+  }
+  for (auto a : any) constrained += a;
+  return constrained;
+}
+
+Model build_model(const json& cfg, double thickness) {
+  const json& mat = cfg.at("material");
+  const auto plane = mat.at("plane").get<std::string>() == "stress" ? material::Plane::stress
+                                                                     : material::Plane::strain;
+  const material::Lame lame =
+      material::lame(mat.at("young").get<double>(), mat.at("poisson").get<double>(), plane);
+  const material::Law law = material::make_law(mat.at("model").get<std::string>(), lame);
+
+  mesh::GeneratedMesh gen =
+      mesh::make_mesh(cfg.at("geometry"), cfg.at("mesh").at("element_size").get<double>(),
+                      cfg.at("mesh").at("order").get<std::string>() == "morton");
+
+  Model m;
+  m.boundary = mesh::boundary_edges(gen.mesh, gen.is_hole);
+  std::array<bool, mesh::kSides> wet{};
+  const json& w = cfg.at("wetted");
+  for (std::size_t s = 0; s < mesh::kSides; ++s)
+    wet[s] = w.at(std::string(mesh::side_name(static_cast<mesh::Side>(s)))).get<bool>();
+  m.wetted = loads::wetted_edges(m.boundary, wet);
+  m.solid = std::make_unique<fem::Solid>(std::move(gen.mesh), law, mat.at("density").get<double>(),
+                                         thickness);
+  fem::Solid& s = *m.solid;
+  s.damping = cfg.at("damping").get<double>();
+  m.safety = cfg.at("time_step_safety").get<double>();
+
+  const json& iv = cfg.at("initial_velocity");
+  const double ux = iv.at("uniform")[0].get<double>(), uy = iv.at("uniform")[1].get<double>();
+  const double vr = iv.at("radial").get<double>();
+  const double cx = iv.at("centre")[0].get<double>(), cy = iv.at("centre")[1].get<double>();
+  for (std::size_t n = 0; n < s.nodes(); ++n) {
+    const double dx = s.x[n] - cx, dy = s.y[n] - cy, r = std::hypot(dx, dy);
+    s.vx[n] = ux + (r > 0 ? vr * dx / r : 0.0);
+    s.vy[n] = uy + (r > 0 ? vr * dy / r : 0.0);
+  }
+  apply_boundary(s, cfg.at("boundary"));  // after the velocity: constrained components stay 0
+
+  const json& pp = cfg.at("prescribed_pressure");
+  m.prescribed = {pp.at("peak").get<double>(), pp.at("rise_time").get<double>(),
+                  pp.at("decay_time").get<double>()};
+  return m;
+}
+
+}  // namespace blast::solid

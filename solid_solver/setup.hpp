@@ -1,0 +1,30 @@
+// blast::solid — builds the solid model of a scene's `solid` section: mesh, material,
+// boundary conditions, wetted edges, initial velocity.
+#pragma once
+
+#include "solid_solver/fem/solid.hpp"
+#include "solid_solver/loads/pressure.hpp"
+#include "solid_solver/mesh/mesh.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <memory>
+
+namespace blast::solid {
+
+struct Model {
+  std::unique_ptr<fem::Solid> solid;
+  mesh::BoundaryEdges boundary;
+  loads::WettedEdges wetted;
+  loads::PressurePulse prescribed;  ///< solid-only pressure history
+  double safety = 0.9;              ///< times the CFL bound
+};
+
+/// `cfg` is the resolved scene["solid"]; `thickness` the grid's.
+Model build_model(const nlohmann::json& cfg, double thickness);
+
+/// Applies solid.boundary (per side: free | fixed | roller) to `s`; returns the number of
+/// constrained nodes.
+std::size_t apply_boundary(fem::Solid& s, const nlohmann::json& boundary);
+
+}  // namespace blast::solid

@@ -1,0 +1,158 @@
+// The solid volume per G-node (DESIGN.md §4): conservation to round-off on random meshes
+// and grids, each node's share against brute-force quadrature.
+#include "common/grid/solid_volume.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+
+namespace blast::grid {
+namespace {
+
+struct TriMesh {
+  std::vector<double> x, y;
+  std::vector<std::int32_t> tri;
+};
+
+/// A structured mesh of [x0, x0+lx] x [y0, y0+ly] with interior nodes jittered (the union of
+/// the triangles stays the rectangle) and random orientation of each triangle.
+TriMesh jittered_rectangle(double x0, double y0, double lx, double ly, int nx, int ny,
+                           std::mt19937& rng) {
+  std::uniform_real_distribution<double> jit(-0.3, 0.3);
+  TriMesh m;
+  for (int j = 0; j <= ny; ++j)
+    for (int i = 0; i <= nx; ++i) {
+      const bool interior = i > 0 && i < nx && j > 0 && j < ny;
+      m.x.push_back(x0 + lx * (i + (interior ? jit(rng) : 0.0)) / nx);
+      m.y.push_back(y0 + ly * (j + (interior ? jit(rng) : 0.0)) / ny);
+    }
+  std::bernoulli_distribution flip(0.5);
+  for (int j = 0; j < ny; ++j)
+    for (int i = 0; i < nx; ++i) {
+      const std::int32_t a = i + (nx + 1) * j, b = a + 1, c = a + nx + 1, d = c + 1;
+      for (auto t : {std::array<std::int32_t, 3>{a, b, d}, std::array<std::int32_t, 3>{a, d, c}}) {
+        if (flip(rng)) std::swap(t[1], t[2]);
+        m.tri.insert(m.tri.end(), t.begin(), t.end());
+      }
+    }
+  return m;
+}
+
+double overlap(double a0, double a1, double b0, double b1) {
+  return std::max(0.0, std::min(a1, b1) - std::max(a0, b0));
+}
+
+TEST(SolidVolume, SumEqualsSolidAreaInsideGridForRandomMeshesAndGrids) {
+  std::mt19937 rng(42);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 40; ++trial) {
+    // Triangles from 1/10 to 5 cells across: cells cut by several triangles, triangles
+    // spanning several cells, and the mesh sticking out of the grid on some sides.
+    Grid g;
+    g.nx = 3 + static_cast<std::int64_t>(u(rng) * 10);
+    g.ny = 3 + static_cast<std::int64_t>(u(rng) * 10);
+    g.a = 0.05 + u(rng);
+    g.x0 = -u(rng) * g.a * static_cast<double>(g.nx);
+    g.y0 = -u(rng) * g.a * static_cast<double>(g.ny);
+    g.thickness = 0.5 + u(rng);
+    const double lx = g.a * static_cast<double>(g.nx) * (0.3 + 1.2 * u(rng));
+    const double ly = g.a * static_cast<double>(g.ny) * (0.3 + 1.2 * u(rng));
+    const double mx0 = g.x0 + g.a * static_cast<double>(g.nx) * (u(rng) - 0.3);
+    const double my0 = g.y0 + g.a * static_cast<double>(g.ny) * (u(rng) - 0.3);
+    const int n = 1 + static_cast<int>(u(rng) * 40);
+    const TriMesh m = jittered_rectangle(mx0, my0, lx, ly, n, n, rng);
+    std::vector<double> v(g.node_count());
+    solid_volume(g, m.x, m.y, m.tri, v);
+    const double sum = std::accumulate(v.begin(), v.end(), 0.0);
+    const double exact = overlap(mx0, mx0 + lx, g.x0, g.x_max()) *
+                         overlap(my0, my0 + ly, g.y0, g.y_max()) * g.thickness;
+    const double scale = lx * ly * g.thickness;
+    EXPECT_NEAR(sum, exact, 1e-12 * scale) << "trial " << trial << ": sum " << sum << " exact " << exact;
+    for (double vn : v) EXPECT_GE(vn, -1e-15 * scale);
+  }
+}
+
+TEST(SolidVolume, FullCoverGivesNodeVolumes) {
+  Grid g{4, 3, 0.0, 0.0, 0.25, 2.0};
+  std::mt19937 rng(7);
+  const TriMesh m = jittered_rectangle(-0.1, -0.2, 1.3, 1.1, 17, 13, rng);
+  std::vector<double> v(g.node_count());
+  solid_volume(g, m.x, m.y, m.tri, v);
+  const std::vector<double> vn = node_volumes(g);
+  for (std::size_t k = 0; k < v.size(); ++k) EXPECT_NEAR(v[k], vn[k], 1e-13) << "node " << k;
+  EXPECT_NEAR(std::accumulate(vn.begin(), vn.end(), 0.0), 1.0 * 0.75 * 2.0, 1e-14);
+}
+
+/// ∫_T N_n over a triangle by brute force: split T recursively into 4 similar triangles,
+/// `depth` levels everywhere and `extra` more where a sub-triangle straddles the edge of the
+/// grid (where the integrand jumps), and apply the centroid rule on each leaf, with N_n
+/// evaluated from its definition (eq. 28).
+struct BruteForce {
+  const Grid& g;
+  std::vector<double> out;
+  int depth, extra;
+
+  void add_point(double x, double y, double w) {
+    if (!g.contains(x, y)) return;
+    auto hat = [](double s) { return std::max(0.0, 1.0 - std::abs(s)); };
+    const double s = (x - g.x0) / g.a, t = (y - g.y0) / g.a;
+    const auto i0 = static_cast<std::int64_t>(std::floor(s)), j0 = static_cast<std::int64_t>(std::floor(t));
+    for (std::int64_t j = std::max<std::int64_t>(0, j0); j <= std::min(g.ny, j0 + 1); ++j)
+      for (std::int64_t i = std::max<std::int64_t>(0, i0); i <= std::min(g.nx, i0 + 1); ++i)
+        out[g.node(i, j)] += w * hat(s - static_cast<double>(i)) * hat(t - static_cast<double>(j));
+  }
+  bool straddles(const double p[3][2]) const {
+    auto cross = [&](int c, double v) {
+      const bool lo = p[0][c] < v || p[1][c] < v || p[2][c] < v;
+      const bool hi = p[0][c] > v || p[1][c] > v || p[2][c] > v;
+      return lo && hi;
+    };
+    return cross(0, g.x0) || cross(0, g.x_max()) || cross(1, g.y0) || cross(1, g.y_max());
+  }
+  void integrate(const double p[3][2], double area, int level) {
+    const bool leaf = level >= depth + extra || (level >= depth && !straddles(p));
+    if (leaf) {
+      add_point((p[0][0] + p[1][0] + p[2][0]) / 3, (p[0][1] + p[1][1] + p[2][1]) / 3, area * g.thickness);
+      return;
+    }
+    double m[3][2];
+    for (int k = 0; k < 3; ++k)
+      for (int c = 0; c < 2; ++c) m[k][c] = 0.5 * (p[k][c] + p[(k + 1) % 3][c]);
+    const double c0[3][2] = {{p[0][0], p[0][1]}, {m[0][0], m[0][1]}, {m[2][0], m[2][1]}};
+    const double c1[3][2] = {{m[0][0], m[0][1]}, {p[1][0], p[1][1]}, {m[1][0], m[1][1]}};
+    const double c2[3][2] = {{m[2][0], m[2][1]}, {m[1][0], m[1][1]}, {p[2][0], p[2][1]}};
+    const double c3[3][2] = {{m[0][0], m[0][1]}, {m[1][0], m[1][1]}, {m[2][0], m[2][1]}};
+    for (const auto* c : {&c0, &c1, &c2, &c3}) integrate(*c, area / 4, level + 1);
+  }
+};
+
+std::vector<double> brute_force(const Grid& g, const double p[3][2]) {
+  BruteForce bf{g, std::vector<double>(g.node_count(), 0.0), 10, 10};
+  const double area = 0.5 * std::abs((p[1][0] - p[0][0]) * (p[2][1] - p[0][1]) -
+                                     (p[2][0] - p[0][0]) * (p[1][1] - p[0][1]));
+  bf.integrate(p, area, 0);
+  return bf.out;
+}
+
+TEST(SolidVolume, EachNodeMatchesBruteForceQuadrature) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-0.5, 3.5);
+  const Grid g{3, 3, 0.0, 0.0, 1.0, 1.0};
+  for (int trial = 0; trial < 12; ++trial) {
+    // Triangles spanning several cells, some partly outside the grid.
+    const double p[3][2] = {{u(rng), u(rng)}, {u(rng), u(rng)}, {u(rng), u(rng)}};
+    const std::vector<double> x{p[0][0], p[1][0], p[2][0]}, y{p[0][1], p[1][1], p[2][1]};
+    const std::vector<std::int32_t> tri{0, 1, 2};
+    std::vector<double> v(g.node_count());
+    solid_volume(g, x, y, tri, v);
+    const std::vector<double> ref = brute_force(g, p);
+    for (std::size_t n = 0; n < v.size(); ++n)
+      EXPECT_NEAR(v[n], ref[n], 1e-6) << "trial " << trial << " node " << n << " (node volume 1)";
+  }
+}
+
+}  // namespace
+}  // namespace blast::grid
