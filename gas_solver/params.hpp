@@ -12,6 +12,9 @@ enum class ElementPorosity { Min, Mean };  ///< porosity of an element for eq. 1
 enum class HForm { ClosedForm, Gauss };    ///< eq. 30 (corrected) or eq. 27 by Gauss
 enum class Work { MidPoint, FirstOrder };  ///< pressure in dW = p dVp (step 8, item 2)
 enum class Step8Solver { Newton, FixedPoint };
+/// Specific energy carried by the mass flux: eq. 32's element mean, or each element's
+/// outflowing nodes' own (upwind; keeps U >= 0, docs/GAS.md).
+enum class EnergyFlux { Upwind, ElementMean };
 
 struct Step8Options {
   Step8Solver solver = Step8Solver::Newton;
@@ -29,6 +32,7 @@ struct Params {
   ElementPorosity element_porosity = ElementPorosity::Min;
   HForm h_form = HForm::ClosedForm;
   Work work = Work::MidPoint;
+  EnergyFlux energy_flux = EnergyFlux::Upwind;
   Step8Options step8{};
 };
 

@@ -29,6 +29,7 @@ GasScene read_gas_scene(const nlohmann::json& gas, const Grid& g) {
   p.ambient_temperature = gas.at("ambient_temperature").get<double>();
   p.open_boundary = gas.at("boundary") == "open";
   p.work = gas.at("work") == "mid-point" ? Work::MidPoint : Work::FirstOrder;
+  p.energy_flux = gas.at("energy_flux") == "upwind" ? EnergyFlux::Upwind : EnergyFlux::ElementMean;
   p.h_form = gas.at("h_matrix") == "gauss" ? HForm::Gauss : HForm::ClosedForm;
   const auto& s8 = gas.at("step8");
   p.step8.solver = s8.at("solver") == "newton" ? Step8Solver::Newton : Step8Solver::FixedPoint;

@@ -96,11 +96,61 @@ void fluxes_gauss(const Grid& g, const Params& prm, State& s) {
     }
 }
 
+namespace {
+
+/// Upwind energy of one element: nodes losing mass ((H p)_k > 0) lose energy at their own
+/// specific energy; nodes gaining mass gain it at the outflow's mean specific energy.
+/// Conservative like eq. 32, and U_k - dt e_k (H p)_k = e_k M_k(new) >= 0.
+inline void upwind_element(const std::array<std::size_t, 4>& n, const std::array<double, 4>& hp,
+                           const std::vector<double>& e, std::vector<double>& r) {
+  double out_m = 0.0, out_u = 0.0;
+  for (int k = 0; k < 4; ++k)
+    if (hp[k] > 0.0) {
+      out_m += hp[k];
+      out_u += hp[k] * e[n[k]];
+    }
+  if (out_m <= 0.0) return;
+  const double e_in = out_u / out_m;
+  for (int k = 0; k < 4; ++k) r[n[k]] += hp[k] * (hp[k] > 0.0 ? e[n[k]] : e_in);
+}
+
+}  // namespace
+
+void energy_fluxes_upwind(const Grid& g, const Params& prm, State& s) {
+  std::fill(s.r.begin(), s.r.end(), 0.0);
+  for (std::size_t j = 0; j < g.ny; ++j)
+    for (std::size_t i = 0; i < g.nx; ++i) {
+      const std::array<std::size_t, 4> n{g.node(i, j), g.node(i + 1, j), g.node(i, j + 1),
+                                         g.node(i + 1, j + 1)};  // eq. 28 order
+      std::array<double, 4> hp{};
+      if (prm.h_form == HForm::ClosedForm) {
+        const double c = s.coef[g.pelem(i, j)];
+        if (c == 0.0) continue;
+        for (int a = 0; a < 4; ++a) {
+          double v = 0.0;
+          for (int b = 0; b < 4; ++b) v += kClosedFormPattern[a][b] * s.p[n[b]];
+          hp[a] = c * v;
+        }
+      } else {
+        std::array<double, 4> rho{}, K{};
+        for (int k = 0; k < 4; ++k) {
+          rho[k] = s.rho[n[k]];
+          K[k] = prm.permeability_max * s.phi[n[k]];
+        }
+        const ElementMatrix h = h_gauss(g.thickness, g.a, rho, K);
+        for (int a = 0; a < 4; ++a)
+          for (int b = 0; b < 4; ++b) hp[a] += h[a][b] * s.p[n[b]];
+      }
+      upwind_element(n, hp, s.e, s.r);
+    }
+}
+
 void fluxes(const Grid& g, const Params& prm, State& s) {
   if (prm.h_form == HForm::ClosedForm)
     fluxes_closed_form(g, s);
   else
     fluxes_gauss(g, prm, s);
+  if (prm.energy_flux == EnergyFlux::Upwind) energy_fluxes_upwind(g, prm, s);
 }
 
 void update_mass_energy(State& s, double dt) {

@@ -24,7 +24,10 @@ void fluxes_closed_form(const Grid& g, State& s);
 /// The same with the Gauss-integrated H_e (rho and K bilinear in the element), from the
 /// nodal s.rho, s.phi, s.e and s.p.
 void fluxes_gauss(const Grid& g, const Params& prm, State& s);
-/// Dispatches on prm.h_form.
+/// (H p)_n split per element into outflow at the node's own specific energy and inflow at
+/// the outflow's mean (upwind; replaces eq. 32's element mean, docs/GAS.md), into s.r.
+void energy_fluxes_upwind(const Grid& g, const Params& prm, State& s);
+/// Dispatches on prm.h_form, then prm.energy_flux.
 void fluxes(const Grid& g, const Params& prm, State& s);
 
 /// Steps 13-14 / eqs. 31-32: M -= dt (H p), U -= dt (Ubar H p), from s.q and s.r.

@@ -9,16 +9,14 @@ using nlohmann::json;
 
 ObjectSchema rectangle_region() {
   ObjectSchema r("an axis-aligned rectangle");
-  r.string("type", "rectangle", {"rectangle"}, "region shape")
-      .vector("centre", json::array({0.0, 0.0}), 2, "m", Range::any(), "centre of the rectangle")
+  r.vector("centre", json::array({0.0, 0.0}), 2, "m", Range::any(), "centre of the rectangle")
       .vector("size", Required{}, 2, "m", Range::positive(), "side lengths in x and y");
   return r;
 }
 
 ObjectSchema circle_region() {
   ObjectSchema c("a circle");
-  c.string("type", "circle", {"circle"}, "region shape")
-      .vector("centre", json::array({0.0, 0.0}), 2, "m", Range::any(), "centre of the circle")
+  c.vector("centre", json::array({0.0, 0.0}), 2, "m", Range::any(), "centre of the circle")
       .number("radius", Required{}, "m", Range::positive(), "radius of the circle");
   return c;
 }
@@ -40,8 +38,7 @@ ObjectSchema explosive_section() {
 
 ObjectSchema eos_cook() {
   ObjectSchema c("the Cook co-volume law of eq. 33, rho in g/cm^3 inside (PHYSICS.md §1.6)");
-  c.string("type", "cook", {"cook"}, "equation of state")
-      .number("gas_constant", 360.0, "J/(kg K)", Range::positive(),
+  c.number("gas_constant", 360.0, "J/(kg K)", Range::positive(),
               "gas constant R of the products (ANFO: 360, PHYSICS.md §2)")
       .number("cv", 1440.0, "J/(kg K)", Range::positive(),
               "specific heat at constant volume of the products (PHYSICS.md §2)");
@@ -50,24 +47,21 @@ ObjectSchema eos_cook() {
 
 ObjectSchema eos_ideal() {
   ObjectSchema c("the ideal gas P = R rho T");
-  c.string("type", "ideal", {"ideal"}, "equation of state")
-      .number("gas_constant", 360.0, "J/(kg K)", Range::positive(), "gas constant R")
+  c.number("gas_constant", 360.0, "J/(kg K)", Range::positive(), "gas constant R")
       .number("cv", 1440.0, "J/(kg K)", Range::positive(), "specific heat at constant volume");
   return c;
 }
 
 ObjectSchema eos_isothermal() {
   ObjectSchema c("an isothermal ideal gas P = R T0 rho (verification, PHYSICS.md §4 G3/G4)");
-  c.string("type", "isothermal", {"isothermal"}, "equation of state")
-      .number("gas_constant", 360.0, "J/(kg K)", Range::positive(), "gas constant R")
+  c.number("gas_constant", 360.0, "J/(kg K)", Range::positive(), "gas constant R")
       .number("temperature", 293.15, "K", Range::positive(), "the fixed temperature T0");
   return c;
 }
 
 ObjectSchema explicit_integration() {
   ObjectSchema e("forward Euler sub-steps under the bound of PHYSICS.md §3, recomputed each step");
-  e.string("type", "explicit", {"explicit"}, "time integration")
-      .number("safety_factor", 0.9, "1", {0.0, 1.0, true, false},
+  e.number("safety_factor", 0.9, "1", {0.0, 1.0, true, false},
               "sub-step = safety_factor times the stability bound (at most 1)")
       .integer("max_substeps", 1000000, Range::closed(1, 1e12),
                "sub-steps allowed per window before the run stops as too stiff");
@@ -76,8 +70,7 @@ ObjectSchema explicit_integration() {
 
 ObjectSchema implicit_integration() {
   ObjectSchema i("backward Euler on the mass, Newton with a CG solve of the 9-point system");
-  i.string("type", "implicit", {"implicit"}, "time integration")
-      .number("max_step_factor", 100.0, "1", Range::non_negative(),
+  i.number("max_step_factor", 100.0, "1", Range::non_negative(),
               "step at most this times the explicit bound; 0: one step per window")
       .number("newton_tolerance", 1e-10, "1", Range::positive(),
               "Newton stops when max |residual| / max nodal mass is below this")
@@ -107,21 +100,18 @@ ObjectSchema probe() {
 
 ObjectSchema no_solid() {
   ObjectSchema n("no prescribed solid: all gas (or the solid participant provides it)");
-  n.string("type", "none", {"none"}, "prescribed solid geometry");
   return n;
 }
 
 ObjectSchema uniform_solid() {
   ObjectSchema u("a uniform porous medium");
-  u.string("type", "uniform", {"uniform"}, "prescribed solid geometry")
-      .number("porosity", Required{}, "1", Range::closed(0.0, 1.0), "porosity everywhere");
+  u.number("porosity", Required{}, "1", Range::closed(0.0, 1.0), "porosity everywhere");
   return u;
 }
 
 ObjectSchema block_with_hole() {
   ObjectSchema b("a rigid impermeable block (porosity 0) with a hole; gas outside the block");
-  b.string("type", "block-with-hole", {"block-with-hole"}, "prescribed solid geometry")
-      .vector("centre", json::array({0.0, 0.0}), 2, "m", Range::any(), "centre of block and hole")
+  b.vector("centre", json::array({0.0, 0.0}), 2, "m", Range::any(), "centre of block and hole")
       .vector("size", Required{}, 2, "m", Range::positive(), "block side lengths")
       .string("hole_shape", "square", {"square", "circle"}, "shape of the hole")
       .number("hole_size", Required{}, "m", Range::positive(),
@@ -158,6 +148,9 @@ ObjectSchema porous_flow_gas_model() {
       .string("work", "mid-point", {"mid-point", "first-order"},
               "pressure in the work dW = p dVp of step 8: (p_old + p_new)/2 (second order), "
               "or the paper's p_old (first order)")
+      .string("energy_flux", "upwind", {"upwind", "element-mean"},
+              "specific energy carried by the mass flux: each element's outflowing nodes' own "
+              "(keeps U >= 0), or eq. 32's element mean (can drive U negative at a charge edge)")
       .string("h_matrix", "closed-form", {"closed-form", "gauss"},
               "element matrix: eq. 30 without the a² (PHYSICS.md §1.1), or eq. 27 by 3x3 Gauss "
               "with density and permeability bilinear in the element")

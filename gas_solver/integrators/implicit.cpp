@@ -154,7 +154,9 @@ void ImplicitIntegrator::step_to(GasSolver& gas, double h, double t_new) {
         "(residual {:.3e} > gas.time_integration.newton_tolerance = {:.3e}); reduce "
         "gas.time_integration.max_step_factor",
         h, gas.t, opt_.max_newton_iterations, res, opt_.newton_tolerance));
-  // conservative update with the converged pressure (mass and energy to round-off)
+  // conservative update with the converged pressure (mass and energy to round-off); the
+  // energy flux with the step-start specific energies
+  if (gas.prm.energy_flux == EnergyFlux::Upwind) energy_fluxes_upwind(g, gas.prm, s);
   for (std::size_t n = 0; n < s.M.size(); ++n) {
     const auto k = static_cast<Eigen::Index>(n);
     s.M[n] = Mn_[k] - h * s.q[n];  // eq. 31 at the new time
