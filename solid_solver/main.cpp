@@ -13,7 +13,6 @@
 // solid the gas's window-end values), or the prescribed pressure of a solid-only scene.
 #include "common/coupling/participant.hpp"
 #include "common/grid/solid_volume.hpp"
-#include "coupler/schedule.hpp"
 #include "solid_solver/output.hpp"
 #include "solid_solver/setup.hpp"
 
@@ -92,13 +91,7 @@ int main(int argc, char** argv) {
     output.write(s, p->time());
 
     // 7. The coupling loop: dt = min(own, what is left of the window); read; step; write;
-    //    advance.
-    // Workaround: after advance() the participant already holds the next window's command,
-    // so requiresOutput() is true only at the very end of the run. Until the API says it
-    // before the last sub-step, the solid applies the coupler's own rule to the window.
-    const json& sc = scene.at("scene");
-    const double out_every = sc.at("output").at("every").get<double>();
-    const double t_start = sc.at("start_time").get<double>();
+    //    advance; output when the window just completed ends at an output time.
     std::uint64_t steps = 0, window = ~std::uint64_t{0};
     double dt_own = 0;
     while (p->isCouplingOngoing()) {
@@ -131,10 +124,8 @@ int main(int argc, char** argv) {
                                  d.momentum_y, dt,           static_cast<double>(steps)};
         for (std::size_t k = 0; k < kScalars.size(); ++k) p->writeScalar(kScalars[k], values[k]);
       }
-      const double t0 = p->windowStart(), t1 = p->windowEnd();
       p->advance(dt);
-      const bool due = out_every > 0 && blast::coupler::passes_event(t0, t1, t_start, out_every);
-      if (last && (due || p->requiresOutput())) output.write(s, t1);
+      if (p->requiresOutput()) output.write(s, p->time());
     }
 
     // 8. Done.

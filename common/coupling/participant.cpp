@@ -44,6 +44,7 @@ struct Participant::Impl {
   WindowClock clock;
   std::uint64_t window = 0;
   std::uint32_t flags = 0;
+  bool output_due = false;  ///< the window advance() just completed is an output time
   std::vector<std::string> scalar_names;
   std::uint64_t steps_total = 0;
   double compute_seconds = 0.0;
@@ -221,7 +222,9 @@ void Participant::advance(double dt) {
   impl_->beat();
   const SegmentHeader& h = impl_->header();
   if (h.abort_flag.load() != 0) throw Aborted(fmt::format("run aborted: {}", h.abort_message));
+  impl_->output_due = false;
   if (!impl_->clock.advance(dt)) return;
+  impl_->output_due = (impl_->flags & kWriteOutput) != 0;
   impl_->publish_window();
   impl_->wait_command();
 }
@@ -243,16 +246,14 @@ void Participant::abort(std::string_view message) {
 }
 
 double Participant::time() const {
-  return impl_->ongoing ? impl_->clock.time() : impl_->header().start_time;
+  return impl_->initialized ? impl_->clock.time() : impl_->header().start_time;
 }
 double Participant::windowStart() const { return impl_->clock.window_start(); }
 double Participant::windowEnd() const { return impl_->clock.window_end(); }
 std::uint64_t Participant::windowIndex() const { return impl_->window; }
 bool Participant::requiresWritingCheckpoint() const { return impl_->flags & kWriteCheckpoint; }
 bool Participant::requiresReadingCheckpoint() const { return impl_->flags & kReadCheckpoint; }
-bool Participant::requiresOutput() const {
-  return impl_->clock.at_end() && (impl_->flags & kWriteOutput);
-}
+bool Participant::requiresOutput() const { return impl_->output_due; }
 void Participant::setMaxNextWindow(double seconds) { impl_->cb().max_next_window = seconds; }
 
 std::span<const double> Participant::readData(std::string_view field) const {

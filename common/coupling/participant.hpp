@@ -111,7 +111,9 @@ class Participant {
   std::uint64_t windowIndex() const;
   bool requiresWritingCheckpoint() const;
   bool requiresReadingCheckpoint() const;
-  bool requiresOutput() const;    ///< the window end is an output time
+  /// True right after an advance() that completed a window whose end is an output time
+  /// (time() is then that window end); false after any other advance().
+  bool requiresOutput() const;
   /// Tells the coupler the largest window this participant could take next (s).
   void setMaxNextWindow(double seconds);
 

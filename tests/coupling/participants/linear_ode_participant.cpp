@@ -73,6 +73,7 @@ int main(int argc, char** argv) {
     // 4. The coupling loop.
     const double hang_at = fault.at("hang_at").get<double>();
     const double exit_at = fault.at("exit_at").get<double>();
+    int outputs = 0;  // output requests so far, each logged with its time
     while (p->isCouplingOngoing()) {
       const double dt = std::min(own_dt, p->maxTimeStepSize());
       const double tau0 = p->time() - p->windowStart();
@@ -92,6 +93,7 @@ int main(int argc, char** argv) {
         for (;;) ::pause();  // stops responding: the coupler must detect it
       if (exit_at >= 0 && p->time() >= exit_at) std::_Exit(3);
       p->advance(dt);
+      if (p->requiresOutput()) fmt::print("{}: output {} at t = {:.9e} s\n", role, ++outputs, p->time());
     }
     // 5. Done.
     p->finalize();
