@@ -30,7 +30,7 @@ TEST(GasOnly, Example2SceneRunsThroughTheCoupler) {
   const io::H5File f = io::H5File::open_read(dir / "results" / "gas.h5");
   EXPECT_EQ(f.attribute_string("/", "kind"), "gas");
   const auto steps = f.steps();
-  ASSERT_GE(steps.size(), 2u);
+  ASSERT_EQ(steps.size(), 6u);  // cycle 0 and every 1e-4 s to 5e-4 s
   EXPECT_EQ(steps.front().cycle, 0u);
   EXPECT_EQ(f.shape(steps.back().group + "/pressure"), (std::vector<std::uint64_t>{25, 25}));
   for (const char* name : {"pressure", "density", "temperature", "mass", "internal_energy", "porosity"})

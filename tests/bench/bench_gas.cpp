@@ -1,0 +1,88 @@
+// bench_gas — gas cell-updates per second on 24x24, 200x200 and 1000x1000 grids (docs/GAS.md).
+// Run from a release build:
+//   cmake --preset release -B build/release && cmake --build build/release --target bench_gas
+//   build/release/bin/bench_gas
+// Explicit: sub-steps at 0.9x the bound, each a full step (coefficients, bound, fluxes,
+// updates, step 8). Implicit: backward-Euler steps of 100x the explicit bound; the cost is
+// reported per cell and Newton iteration. The state: Cook gas, Table 1 lambda, a Gaussian
+// pressure bump over a porous medium; "rigid" repeats the explicit case with lambda off.
+#include "gas_solver/integrators/explicit.hpp"
+#include "gas_solver/integrators/implicit.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <vector>
+
+namespace {
+
+using namespace blast::gas;
+using Clock = std::chrono::steady_clock;
+
+GasSolver make(std::size_t n, bool rigid) {
+  Grid g;
+  g.nx = g.ny = n;
+  g.a = 1.0 / static_cast<double>(n);
+  Params prm;
+  if (rigid) prm.inv_lambda = 0.0;
+  GasSolver gas(g, prm, Eos{CookEos(360.0, 1440.0)}, std::nullopt);
+  std::vector<double> vs = g.node_volumes();
+  for (double& v : vs) v *= 0.5;
+  gas.initialise(vs, 0.0);
+  for (std::size_t j = 0; j <= n; ++j)
+    for (std::size_t i = 0; i <= n; ++i) {
+      const std::size_t k = g.node(i, j);
+      const double r2 = std::pow(g.x(i) - 0.5, 2) + std::pow(g.y(j) - 0.5, 2);
+      gas.s.M[k] = (100.0 + 700.0 * std::exp(-r2 / 0.05)) * gas.s.Vp[k];
+      gas.s.U[k] = 3.0e6 * gas.s.M[k];
+    }
+  gas.finish_step(0.0);
+  return gas;
+}
+
+void explicit_case(std::size_t n, bool rigid) {
+  GasSolver gas = make(n, rigid);
+  const ExplicitIntegrator ex(0.9, 1000000000);
+  const long steps = std::max(5L, static_cast<long>(4e7 / static_cast<double>(gas.grid.nodes())));
+  ex.step(gas, 0.9 * ExplicitIntegrator::bound(gas));  // warm-up
+  gas.counters = {};
+  const auto t0 = Clock::now();
+  for (long s = 0; s < steps; ++s) ex.step(gas, 0.9 * ExplicitIntegrator::bound(gas));
+  const double sec = std::chrono::duration<double>(Clock::now() - t0).count();
+  const double updates = static_cast<double>(gas.grid.nodes()) * static_cast<double>(steps);
+  fmt::print("explicit {:>5} {:>4}x{:<4} {:>8} steps {:8.3f} s  {:8.2f} M cell-updates/s  step 8: "
+             "{:.2f} it/node\n",
+             rigid ? "rigid" : "eq.34", n, n, steps, sec, updates / sec * 1e-6,
+             static_cast<double>(gas.counters.step8_iterations) / updates);
+}
+
+void implicit_case(std::size_t n) {
+  GasSolver gas = make(n, false);
+  ImplicitIntegrator im(ImplicitOptions{});
+  const long steps = n >= 1000 ? 2 : n >= 200 ? 5 : 50;
+  gas.counters = {};
+  double sec = 0.0;
+  for (long s = 0; s < steps; ++s) {
+    const double h = 100.0 * ExplicitIntegrator::bound(gas);
+    const auto t0 = Clock::now();
+    im.step(gas, h);
+    sec += std::chrono::duration<double>(Clock::now() - t0).count();
+  }
+  const double cells = static_cast<double>(gas.grid.nodes());
+  const double newton = static_cast<double>(gas.counters.newton_iterations);
+  fmt::print("implicit       {:>4}x{:<4} {:>8} steps {:8.3f} s  {:8.2f} M cell-updates/s  {:.1f} "
+             "Newton/step, {:.1f} CG/Newton, {:.1f} ns per cell and Newton iteration\n",
+             n, n, steps, sec, cells * static_cast<double>(steps) / sec * 1e-6,
+             newton / static_cast<double>(steps),
+             static_cast<double>(gas.counters.linear_iterations) / newton, sec / (cells * newton) * 1e9);
+}
+
+}  // namespace
+
+int main() {
+  for (std::size_t n : {24u, 200u, 1000u}) explicit_case(n, false);
+  for (std::size_t n : {24u, 200u, 1000u}) explicit_case(n, true);
+  for (std::size_t n : {24u, 200u, 1000u}) implicit_case(n);
+  return 0;
+}
