@@ -12,7 +12,6 @@
 // The loop is the participant loop of common/coupling/participant.hpp, step by step.
 #include "common/config/schema.hpp"
 #include "common/coupling/participant.hpp"
-#include "coupler/schedule.hpp"
 #include "gas_solver/integrators/integrator.hpp"
 #include "gas_solver/output.hpp"
 #include "gas_solver/scene.hpp"
@@ -125,11 +124,6 @@ int main(int argc, char** argv) {
                integrator->name(), coupled ? "coupled" : "prescribed",
                g.detonation.total_mass(), g.detonation.charge_nodes());
     std::optional<gas::GasSolver> checkpoint;
-    // Output times: after advance() the participant already holds the next window's command,
-    // so requiresOutput() is true only at the end of the run; until the API says it before
-    // the last sub-step, apply the coupler's own rule (coupler/schedule.hpp), as the solid does.
-    const double out_every = scene.at("scene").at("output").at("every").get<double>();
-    const double t_start = scene.at("scene").at("start_time").get<double>();
 
     // 6. The coupling loop.
     while (p->isCouplingOngoing()) {
@@ -154,13 +148,11 @@ int main(int argc, char** argv) {
       }
       // 6e. the largest window the gas could take next without sub-cycling
       p->setMaxNextWindow(integrator->max_step(g));
-      const double t0 = p->windowStart(), t1 = p->windowEnd();
       p->advance(dt);
       g.t = p->time();  // the coupler's clock is the reference (no drift)
       if (p->requiresReadingCheckpoint() && checkpoint) g = *checkpoint;
-      // 6f. output at the window end
-      const bool due = out_every > 0 && blast::coupler::passes_event(t0, t1, t_start, out_every);
-      if (window_end && (due || p->requiresOutput())) output.write(g, ++cycle, t1);
+      // 6f. output when the window just completed ends at an output time
+      if (p->requiresOutput()) output.write(g, ++cycle, p->time());
     }
 
     // 7. Done.
