@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <csignal>
+#include <cstdio>
 #include <fstream>
 #include <thread>
 
@@ -75,6 +76,7 @@ void kill_and_check(const std::string& victim, const std::string& peer) {
   const ProcessResult r = run.coupler->wait(10s);
   const double after_kill =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_kill).count();
+  std::printf("kill -9 %s: the coupler exited %.3f s later\n", victim.c_str(), after_kill);
   EXPECT_LT(after_kill, 2.0) << r.output;
   expect_clean_failure(r, run, victim, "was killed by signal 9 (SIGKILL)", 1e9, 0.0);
   expect_peer_exited_by_itself(r.output, peer);
