@@ -14,7 +14,8 @@ add_executable(test_coupled_runs coupled_run.cpp SchemeOrder.cpp Subcycling.cpp 
                                  BadScenes.cpp CInterface.cpp CommandLine.cpp Outputs.cpp)
 target_link_libraries(test_coupled_runs PRIVATE blast_common blast_test_support GTest::gtest_main
                                                 blast_warnings)
-target_compile_definitions(test_coupled_runs PRIVATE BLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_compile_definitions(test_coupled_runs PRIVATE BLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                  BLAST_PARTICIPANT_LIBRARY="$<TARGET_FILE:blast_participant>")
 add_dependencies(test_coupled_runs coupler blast_test_linear_solid blast_test_linear_gas
-                                   blast_test_linear_gas_c)
+                                   blast_test_linear_gas_c blast_participant)
 gtest_discover_tests(test_coupled_runs PROPERTIES TIMEOUT 600)
