@@ -1,5 +1,7 @@
 #include "gas_solver/step8.hpp"
 
+#include "gas_solver/eos/exp.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -13,10 +15,16 @@ struct Eval {
   double g, dg, Vp, phi, rho, T, U, dW, c2, P;
 };
 
-/// g(p) and g'(p) with the intermediate state (see step8.hpp for the equations).
+/// exp(-p/lambda) of eq. 34 (1 for an incompressible solid, also at p = inf).
+inline double compression(const Params& prm, double p) {
+  return prm.inv_lambda > 0.0 ? exp_inline(-p * prm.inv_lambda) : 1.0;
+}
+
+/// g(p) and g'(p) with the intermediate state (see step8.hpp for the equations), given
+/// E = compression(prm, p).
 template <class Law>
-inline Eval evaluate(const Law& law, const Params& prm, const NodeInput& in, double p) {
-  const double E = prm.inv_lambda > 0.0 ? std::exp(-p * prm.inv_lambda) : 1.0;
+inline Eval evaluate_at(const Law& law, const Params& prm, const NodeInput& in, double p,
+                        double E) {
   const double Vs = in.Vs0 * E;                       // eq. 34 / step 3
   const double Vraw = in.V - Vs;                      // step 4
   const double Vmin = prm.porosity_floor * in.V;
@@ -35,6 +43,18 @@ inline Eval evaluate(const Law& law, const Params& prm, const NodeInput& in, dou
   const EosPoint e = law.evaluate(Density_kg_m3{rho}, T);    // eq. 33 (step 8, item 3)
   return {p - e.p, 1.0 - e.dp_drho * drho - e.dp_dT * dT, Vp, std::max(0.0, Vraw / in.V),
           rho, T, U, dW, e.dp_drho, e.p};
+}
+
+template <class Law>
+inline Eval evaluate(const Law& law, const Params& prm, const NodeInput& in, double p) {
+  return evaluate_at(law, prm, in, p, compression(prm, p));
+}
+
+/// a ? x : y field by field (a select the vectoriser understands).
+inline Eval pick(bool a, const Eval& x, const Eval& y) {
+  return {a ? x.g : y.g,     a ? x.dg : y.dg, a ? x.Vp : y.Vp, a ? x.phi : y.phi,
+          a ? x.rho : y.rho, a ? x.T : y.T,   a ? x.U : y.U,   a ? x.dW : y.dW,
+          a ? x.c2 : y.c2,   a ? x.P : y.P};
 }
 
 inline NodeResult result(const Eval& e, double p, int it, bool ok) {
@@ -100,14 +120,79 @@ NodeResult solve(const Law& law, const Params& prm, const NodeInput& in) {
   return prm.step8.solver == Step8Solver::Newton ? newton(law, prm, in) : fixed_point(law, prm, in);
 }
 
+/// The common case, branch-free over one node row so that the compiler vectorises it: the
+/// safeguarded Newton above, taken for its first step only. At every node: g at p_old (with
+/// the cached exp of eq. 34), one Newton step if it stays inside the bracket, g there. A node
+/// is settled when g(p_old) or g(p_1) meets the tolerance (the same test and the same result
+/// as `newton`) and the new state is admissible; the others keep their inputs and are marked
+/// (row_a = -1) for `solve` in `solve_all`. row_a: iterations, row_b: dW.
+template <class Law>
+void newton_row(const Law& law_in, const Params& prm_in, State& s, std::size_t n0,
+                std::size_t count, double* pp) {
+  const Law law = law_in;     // local copies: the stores below cannot alias them
+  const Params prm = prm_in;
+  const double tol = prm.step8.tolerance;
+  const double inf = std::numeric_limits<double>::infinity();
+  const bool rigid_law = prm.inv_lambda == 0.0;
+  const bool mid = prm.work == Work::MidPoint;
+  const bool isothermal = law.cv() == 0.0;
+  const double *M = &s.M[n0], *V = &s.V[n0], *Vs0 = &s.Vs0[n0];
+  double *U = &s.U[n0], *p = &s.p[n0], *Vp = &s.Vp[n0], *phi = &s.phi[n0], *rho = &s.rho[n0];
+  double *T = &s.T[n0], *e = &s.e[n0], *c2 = &s.c2[n0], *Es = &s.Es[n0], *Esp = &s.Es_p[n0];
+  double *its = s.row_a.data(), *dW = s.row_b.data();
+#pragma GCC ivdep
+  for (std::size_t i = 0; i < count; ++i) {
+    const NodeInput in{M[i], U[i], V[i], Vs0[i], p[i], Vp[i]};
+    const double p0 = in.p_old;
+    const bool cached = Esp[i] == p0;
+    const Eval e0 = evaluate_at(law, prm, in, p0, Es[i]);
+    const bool done0 = cached & small(e0.g, p0, tol);
+    // nothing depends on p (as in `newton`): the root is P itself
+    const bool rigid = rigid_law & cached & (e0.dg == 1.0) & (!mid | (e0.Vp == in.Vp_old));
+    const double p1 = p0 - e0.g / e0.dg;  // Newton
+    const bool inside = e0.g > 0.0 ? ((p1 > 0.0) & (p1 < p0)) : ((p1 > p0) & (p1 < inf));
+    const double E1 = compression(prm, p1);
+    const Eval e1 = evaluate_at(law, prm, in, p1, E1);
+    const bool done1 = cached & inside & small(e1.g, p1, tol);
+    const bool use0 = done0 | rigid;
+    const Eval r = pick(use0, e0, e1);
+    const double pn = done0 ? p0 : rigid ? e0.P : p1;
+    const bool ok = (use0 | done1) & (in.M > 0.0) & (pn >= 0.0) & (pn < inf) &
+                    ((r.T > 0.0) | isothermal) & (std::abs(r.U) < inf);
+    p[i] = ok ? pn : p0;
+    pp[i] = ok ? pn : p0;
+    Vp[i] = ok ? r.Vp : in.Vp_old;
+    U[i] = ok ? r.U : in.U;
+    phi[i] = r.phi;
+    rho[i] = r.rho;
+    T[i] = r.T;
+    e[i] = r.U / in.M;
+    c2[i] = r.c2;
+    Es[i] = done0 ? Es[i] : rigid ? 1.0 : E1;
+    Esp[i] = pn;
+    its[i] = ok ? (done0 ? 0.0 : 1.0) : -1.0;
+    dW[i] = r.dW;
+  }
+}
+
 template <class Law>
 Step8Stats solve_all(const Law& law, const Grid& g, const Params& prm, State& s) {
   Step8Stats st;
   const bool isothermal = law.cv() == 0.0;
+  const bool fast = prm.step8.solver == Step8Solver::Newton;
   for (std::size_t j = 0; j <= g.ny; ++j) {
     double* pp = &s.p_pad[g.pnode(0, j)];
+    const std::size_t n0 = g.node(0, j);
+    if (fast) newton_row(law, prm, s, n0, g.nx + 1, pp);
     for (std::size_t i = 0; i <= g.nx; ++i) {
-      const std::size_t n = g.node(i, j);
+      if (fast && s.row_a[i] >= 0.0) {  // settled by newton_row
+        const int it = static_cast<int>(s.row_a[i]);
+        st.iterations += it;
+        st.max_iterations = std::max(st.max_iterations, it);
+        st.work += s.row_b[i];
+        continue;
+      }
+      const std::size_t n = n0 + i;
       const NodeInput in{s.M[n], s.U[n], s.V[n], s.Vs0[n], s.p[n], s.Vp[n]};
       const NodeResult r = solve(law, prm, in);
       st.iterations += r.iterations;
@@ -122,6 +207,8 @@ Step8Stats solve_all(const Law& law, const Grid& g, const Params& prm, State& s)
       s.U[n] = r.U;
       s.e[n] = in.M > 0.0 ? r.U / in.M : 0.0;
       s.c2[n] = r.c2;
+      s.Es[n] = compression(prm, r.p);
+      s.Es_p[n] = r.p;
       const bool bad = !r.converged || !std::isfinite(r.p) || r.p < 0.0 ||
                        !(r.T > 0.0 || (isothermal && in.M > 0.0)) || !std::isfinite(r.U);
       if (bad && st.ok) {

@@ -7,9 +7,8 @@
 // (paper, step-8 item 2).
 #pragma once
 
+#include "gas_solver/eos/exp.hpp"
 #include "gas_solver/units.hpp"
-
-#include <cmath>
 
 namespace blast::gas {
 
@@ -26,7 +25,7 @@ class CookEos {
 
   /// 1 - rho alpha(rho) of eq. 33; rho in g/cm³ (PHYSICS.md §1.6). Never below 0.080.
   static double covolume_denominator(Density_g_cm3 rho) {
-    return 1.0 - rho.value * std::exp(-0.4 * rho.value);
+    return 1.0 - rho.value * exp_inline(-0.4 * rho.value);
   }
 
   /// eq. 33, Pa.
@@ -36,7 +35,7 @@ class CookEos {
 
   EosPoint evaluate(Density_kg_m3 rho, double T) const {
     const double r = to_g_cm3(rho).value;                 // g/cm³, PHYSICS.md §1.6
-    const double alpha = std::exp(-0.4 * r);              // cm³/g
+    const double alpha = exp_inline(-0.4 * r);             // cm³/g (inline: vectorised loops)
     const double den = 1.0 - r * alpha;
     const double f = rho.value / den;                     // kg/m³
     // d/drho [rho/(1 - rho alpha)] = (1 - 0.4 rho² alpha)/(1 - rho alpha)², rho in g/cm³

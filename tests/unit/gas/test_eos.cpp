@@ -1,9 +1,14 @@
 // The equation of state: the Cook law's units (PHYSICS.md §1.6) and its derivatives.
 #include "gas_solver/eos/eos.hpp"
+#include "gas_solver/eos/exp.hpp"
 #include "tests/unit/gas/gas_test_util.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <limits>
 #include <type_traits>
 
 namespace blast::gas {
@@ -67,6 +72,30 @@ TEST(Eos, FactoryByNameAndAmbientDensity) {
   EXPECT_THROW(make_eos({{"type", "jwl"}}), std::invalid_argument);
   const double rho = density_at(cook, 101325.0, 293.15);
   EXPECT_TRUE(near_rel(std::get<CookEos>(cook).pressure(Density_kg_m3{rho}, 293.15), 101325.0, 1e-13));
+}
+
+}  // namespace
+}  // namespace blast::gas
+
+namespace blast::gas {
+namespace {
+
+TEST(Eos, InlineExpMatchesStdExp) {
+  // exp_inline replaces std::exp in eq. 33 and eq. 34 (vectorisable): within 2 ulp of libm
+  // over its range, and NaN propagates (step 8 reports non-finite states, never hides them)
+  double worst = 0.0;
+  for (int k = 0; k <= 200000; ++k) {
+    const double x = -708.0 + 1417.0 * static_cast<double>(k) / 200000.0;
+    for (const double y : {x, x * 1e-3, x * 1e-9}) {
+      const double ref = std::exp(y);
+      const double ulp = std::nextafter(ref, INFINITY) - ref;
+      worst = std::max(worst, std::abs(exp_inline(y) - ref) / ulp);
+    }
+  }
+  EXPECT_LE(worst, 2.0);
+  EXPECT_EQ(exp_inline(0.0), 1.0);
+  EXPECT_TRUE(std::isnan(exp_inline(std::numeric_limits<double>::quiet_NaN())));
+  std::cout << "[ figures ] exp_inline: worst " << worst << " ulp from std::exp\n";
 }
 
 }  // namespace
