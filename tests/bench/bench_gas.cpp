@@ -41,7 +41,7 @@ GasSolver make(std::size_t n, bool rigid) {
   return gas;
 }
 
-void explicit_case(std::size_t n, bool rigid) {
+double explicit_case(std::size_t n, bool rigid) {
   GasSolver gas = make(n, rigid);
   const ExplicitIntegrator ex(0.9, 1000000000);
   const long steps = std::max(5L, static_cast<long>(4e7 / static_cast<double>(gas.grid.nodes())));
@@ -55,9 +55,14 @@ void explicit_case(std::size_t n, bool rigid) {
              "{:.2f} it/node\n",
              rigid ? "rigid" : "eq.34", n, n, steps, sec, updates / sec * 1e-6,
              static_cast<double>(gas.counters.step8_iterations) / updates);
+  return updates / sec * 1e-6;
 }
 
-void implicit_case(std::size_t n) {
+struct ImplicitFigures {
+  double ns_per_cell_newton, cg_per_newton;
+};
+
+ImplicitFigures implicit_case(std::size_t n) {
   GasSolver gas = make(n, false);
   ImplicitIntegrator im(ImplicitOptions{});
   const long steps = n >= 1000 ? 2 : n >= 200 ? 5 : 50;
@@ -76,13 +81,25 @@ void implicit_case(std::size_t n) {
              n, n, steps, sec, cells * static_cast<double>(steps) / sec * 1e-6,
              newton / static_cast<double>(steps),
              static_cast<double>(gas.counters.linear_iterations) / newton, sec / (cells * newton) * 1e9);
+  return {sec / (cells * newton) * 1e9, static_cast<double>(gas.counters.linear_iterations) / newton};
 }
 
 }  // namespace
 
 int main() {
-  for (std::size_t n : {24u, 200u, 1000u}) explicit_case(n, false);
-  for (std::size_t n : {24u, 200u, 1000u}) explicit_case(n, true);
-  for (std::size_t n : {24u, 200u, 1000u}) implicit_case(n);
+  std::vector<double> eq34, rigid;
+  std::vector<ImplicitFigures> imp;
+  for (std::size_t n : {24u, 200u, 1000u}) eq34.push_back(explicit_case(n, false));
+  for (std::size_t n : {24u, 200u, 1000u}) rigid.push_back(explicit_case(n, true));
+  for (std::size_t n : {24u, 200u, 1000u}) imp.push_back(implicit_case(n));
+  // the targets of issue 3, item 6 (docs/GAS.md)
+  fmt::print("target explicit >= 20 M cell-updates/s at 1000x1000: eq. 34 on {:.2f} ({}), rigid "
+             "{:.2f} ({})\n",
+             eq34[2], eq34[2] >= 20.0 ? "met" : "missed", rigid[2], rigid[2] >= 20.0 ? "met" : "missed");
+  const double ratio = imp[2].ns_per_cell_newton / imp[1].ns_per_cell_newton;
+  fmt::print("target implicit ns per cell and Newton iteration 1000^2 / 200^2 <= 1.5: {:.1f} / "
+             "{:.1f} = {:.2f} ({}); CG per Newton {:.1f} -> {:.1f}\n",
+             imp[2].ns_per_cell_newton, imp[1].ns_per_cell_newton, ratio,
+             ratio <= 1.5 ? "met" : "missed", imp[1].cg_per_newton, imp[2].cg_per_newton);
   return 0;
 }
