@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
+
 namespace blast::testing {
 namespace {
 using namespace std::chrono_literals;
@@ -27,6 +30,17 @@ TEST(CommandLine, ListKeysDocumentsEveryKey) {
   for (const char* key : {"| scene.end_time |", "| grid.cell_size |", "| coupling.window |",
                           "| coupling.timeout |", "solid(model=linear-ode).time_step"})
     EXPECT_NE(r.output.find(key), std::string::npos) << key;
+}
+
+TEST(CommandLine, SceneKeysDocumentIsCurrent) {
+  const auto r = run_process({coupler(), "--list-keys"}, 20s);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  std::ifstream in(std::filesystem::path(BLAST_SOURCE_DIR) / "docs" / "SCENE-KEYS.md");
+  std::stringstream doc;
+  doc << in.rdbuf();
+  EXPECT_NE(doc.str().find(r.output), std::string::npos)
+      << "docs/SCENE-KEYS.md is out of date with the scene schema: run "
+         "scripts/update-scene-keys.sh";
 }
 
 TEST(CommandLine, MissingSceneIsAUsageError) {
