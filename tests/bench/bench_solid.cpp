@@ -4,18 +4,25 @@
 //   build/release/bin/bench_solid [--quick]
 // For 1e3, 1e4, 1e5 and 1e6 triangles of a Gmsh mesh of a 1 x 1 m block (elastic, no
 // contact) it prints triangle-steps per second of the central-difference step (one thread),
-// with and without the Morton ordering, and the time of the exact solid-volume mapping on a
-// 24 x 24 G-grid over the block, as a fraction of a window of 1, 10 and 20 sub-steps.
+// with and without the Morton ordering, and the time of the exact solid-volume mapping
+// (once per window) on two G-grids of 24 x 24 cells:
+//   ex2:   the paper's Example 2, a = 1/12 m over 2 x 2 m (the block covers 12 x 12 cells);
+//   dense: a = 1/24 m over the block (twice as many triangles cross a grid line).
+// The mapping is given in triangles per second and as a fraction of a window of 1, 5 and
+// 20 solid sub-steps (ex2 grid). Every time is the median of 5 repetitions.
 #include "common/grid/solid_volume.hpp"
 #include "solid_solver/fem/solid.hpp"
 #include "solid_solver/mesh/gmsh_mesh.hpp"
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <random>
+#include <vector>
 
 namespace {
 
@@ -26,11 +33,24 @@ double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
+/// Median over 5 repetitions of the time per call of `f`, each repetition `calls` calls.
+template <class F>
+double median_time(int calls, F&& f) {
+  std::vector<double> t;
+  for (int rep = 0; rep < 5; ++rep) {
+    const auto t0 = Clock::now();
+    for (int k = 0; k < calls; ++k) f();
+    t.push_back(seconds_since(t0) / calls);
+  }
+  std::nth_element(t.begin(), t.begin() + 2, t.end());
+  return t[2];
+}
+
 struct Result {
   std::size_t triangles;
-  double step_rate;  ///< triangle-steps per second
   double step_seconds;
-  double map_seconds;
+  double map_ex2_seconds;
+  double map_dense_seconds;
 };
 
 Result run(double target, bool reorder, bool quick) {
@@ -45,43 +65,49 @@ Result run(double target, bool reorder, bool quick) {
   for (std::size_t n = 0; n < s.nodes(); ++n) s.vx[n] = u(rng), s.vy[n] = u(rng);
   const double dt = 0.9 * s.critical_time_step();
   s.compute_forces(0, false);
-  const double budget = quick ? 2e7 : 2e8;  // triangle-steps per measurement
+  const double budget = quick ? 1e7 : 1e8;  // triangle-steps per repetition
   const int steps = std::max(10, static_cast<int>(budget / static_cast<double>(s.triangles())));
   for (int k = 0; k < 3; ++k) s.step(dt, 0, false);  // warm up
-  double best = 1e300;
-  for (int rep = 0; rep < 3; ++rep) {
-    const auto t0 = Clock::now();
-    for (int k = 0; k < steps; ++k) s.step(dt, 0, false);
-    best = std::min(best, seconds_since(t0) / steps);
-  }
-  blast::grid::Grid g{24, 24, -0.5 - 1e-3, -0.5 - 1e-3, (1.0 + 2e-3) / 24, 1.0};
-  std::vector<double> v(g.node_count());
-  double map_best = 1e300;
-  const int reps = std::max(3, static_cast<int>(2e6 / static_cast<double>(s.triangles())));
-  for (int rep = 0; rep < 3; ++rep) {
-    const auto t0 = Clock::now();
-    for (int k = 0; k < reps; ++k) blast::grid::solid_volume(g, s.x, s.y, s.mesh().tri, v);
-    map_best = std::min(map_best, seconds_since(t0) / reps);
-  }
-  return {s.triangles(), static_cast<double>(s.triangles()) / best, best, map_best};
+  const double step = median_time(steps, [&] { s.step(dt, 0, false); });
+
+  const blast::grid::Grid ex2{24, 24, -1.0, -1.0, 1.0 / 12.0, 1.0};
+  const blast::grid::Grid dense{24, 24, -0.5 - 1e-3, -0.5 - 1e-3, (1.0 + 2e-3) / 24, 1.0};
+  std::vector<double> v(ex2.node_count());
+  const int calls = std::max(3, static_cast<int>((quick ? 2e5 : 2e6) / static_cast<double>(s.triangles())));
+  const auto map = [&](const blast::grid::Grid& g) {
+    blast::grid::solid_volume(g, s.x, s.y, s.mesh().tri, v);  // warm up
+    return median_time(calls, [&] { blast::grid::solid_volume(g, s.x, s.y, s.mesh().tri, v); });
+  };
+  const double map_ex2 = map(ex2);
+  const double map_dense = map(dense);
+  return {s.triangles(), step, map_ex2, map_dense};
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
-  fmt::print("bench_solid: SVK plane strain, central differences, one thread; G-grid 24 x 24\n");
-  fmt::print("{:>10} {:>8} {:>14} {:>12} {:>12} {:>10} {:>10} {:>10}\n", "triangles", "order",
-             "M tri-steps/s", "step (ms)", "map (ms)", "map/1 st", "map/10 st", "map/20 st");
+  fmt::print("bench_solid: SVK plane strain, central differences, one thread; mapping on the\n"
+             "Example 2 G-grid (24 x 24, a = 1/12 m) and a dense one (24 x 24 over the block);\n"
+             "medians of 5\n");
+  fmt::print("{:>10} {:>7} {:>9} {:>9} | {:>9} {:>8} {:>8} {:>8} {:>8} | {:>9} {:>8}\n",
+             "triangles", "order", "M tri-st/s", "step ms", "map ms", "M tri/s", "/1 st",
+             "/5 st", "/20 st", "dense ms", "M tri/s");
   for (double n : {1e3, 1e4, 1e5, 1e6}) {
     for (bool reorder : {true, false}) {
       if (!reorder && n != 1e5 && n != 1e6) continue;
       const Result r = run(n, reorder, quick);
-      fmt::print("{:>10} {:>8} {:>14.1f} {:>12.3f} {:>12.3f} {:>9.1f}% {:>9.1f}% {:>9.1f}%\n",
-                 r.triangles, reorder ? "morton" : "gmsh", r.step_rate / 1e6, 1e3 * r.step_seconds,
-                 1e3 * r.map_seconds, 100 * r.map_seconds / (r.step_seconds + r.map_seconds),
-                 100 * r.map_seconds / (10 * r.step_seconds + r.map_seconds),
-                 100 * r.map_seconds / (20 * r.step_seconds + r.map_seconds));
+      const auto tri = static_cast<double>(r.triangles);
+      const auto share = [&](int steps) {
+        return 100 * r.map_ex2_seconds / (steps * r.step_seconds + r.map_ex2_seconds);
+      };
+      fmt::print("{:>10} {:>7} {:>10.1f} {:>9.3f} | {:>9.3f} {:>8.1f} {:>7.1f}% {:>7.1f}% "
+                 "{:>7.1f}% | {:>9.3f} {:>8.1f}\n",
+                 r.triangles, reorder ? "morton" : "gmsh", tri / r.step_seconds / 1e6,
+                 1e3 * r.step_seconds, 1e3 * r.map_ex2_seconds, tri / r.map_ex2_seconds / 1e6,
+                 share(1), share(5), share(20), 1e3 * r.map_dense_seconds,
+                 tri / r.map_dense_seconds / 1e6);
+      std::fflush(stdout);
     }
   }
   return 0;
