@@ -76,7 +76,8 @@ int main(int argc, char** argv) {
                coupled ? "pressure from the gas" : "solid-only");
 
     // 4. Initial data: the solid volume per G-node at the start.
-    blast::grid::solid_volume(g, s.x, s.y, s.mesh().tri, p->writeData("solid_volume"));
+    blast::grid::SolidVolumeMap mapping(g);
+    mapping.compute(s.x, s.y, s.mesh().tri, p->writeData("solid_volume"));
 
     // 5. Declare fields and scalars; wait for the first window.
     blast::coupling::Interface iface{{"solid_volume"}, {}, kScalars};
@@ -118,7 +119,7 @@ int main(int argc, char** argv) {
           fmt::print(stderr, "{}\n", msg);
           return 1;
         }
-        blast::grid::solid_volume(g, s.x, s.y, s.mesh().tri, p->writeData("solid_volume"));
+        mapping.compute(s.x, s.y, s.mesh().tri, p->writeData("solid_volume"));
         const double values[] = {d.kinetic,    d.strain,     d.external_work,
                                  d.damping_work, err,        d.momentum_x,
                                  d.momentum_y, dt,           static_cast<double>(steps)};

@@ -161,40 +161,36 @@ void add_crossing(const Grid& g, const Polygon& tri, double w, double* out) {
   }
 }
 
-/// The triangle (grid units) lies in cell (i, j) and the next one along `axis` (0: x,
-/// 1: y), crossing the line c[axis] = cut between them once: the vertex alone on its side
-/// cuts off a small triangle, whose moments are taken from the whole triangle's to give the
-/// other part's (no clipping). Unsigned moments, times `w`.
-void add_one_cut(const double c[2][3], int axis, double cut, std::int64_t i, std::int64_t j,
-                 double w, const Grid& g, double* out) {
-  const auto di = static_cast<double>(i), dj = static_cast<double>(j);
-  double u[3], v[3];  // local coordinates in cell (i, j)
-  for (int k = 0; k < 3; ++k) u[k] = c[0][k] - di, v[k] = c[1][k] - dj;
-  const int below = (c[axis][0] < cut) + (c[axis][1] < cut) + (c[axis][2] < cut);
-  const bool iso_below = below == 1;  // the lone vertex is in cell (i, j)
-  int iso = 0;
-  while ((c[axis][iso] < cut) != iso_below) ++iso;
+/// The triangle with local coordinates (u_k, v_k) in cell (i, j) lies in that cell and the
+/// next one along `axis` (0: x, 1: y); `above[k]` says which vertices are in the next one.
+/// The vertex alone on its side cuts off a small triangle at the line u = 1 (or v = 1),
+/// whose moments are taken from the whole triangle's to give the other part's (no
+/// clipping). Unsigned moments, times `w`.
+void add_one_cut(const double u[3], const double v[3], const bool above[3], int axis,
+                 std::size_t node_ij, std::size_t row, double w, double* out) {
+  static constexpr int kLone[8] = {0, 0, 1, 2, 2, 1, 0, 0};  // by the mask of `above`
+  const int mask = int{above[0]} | int{above[1]} << 1 | int{above[2]} << 2;
+  const int iso = kLone[mask];
+  const bool iso_above = above[iso];
   const int k1 = iso == 2 ? 0 : iso + 1, k2 = iso == 0 ? 2 : iso - 1;
-  // The crossing points on the edges from the lone vertex, exactly on the line.
-  double x[2][2];
-  const double local_cut = cut - (axis == 0 ? di : dj);
+  const double* c = axis == 0 ? u : v;  // the coordinate across the line
+  double x[2][2];                        // the crossing points, exactly on the line
   for (int e = 0; e < 2; ++e) {
     const int k = e == 0 ? k1 : k2;
-    const double d0 = c[axis][iso] - cut, d1 = c[axis][k] - cut;  // opposite signs
+    const double d0 = c[iso] - 1, d1 = c[k] - 1;  // opposite signs (or d0 = 0)
     const double lam = d0 / (d0 - d1);
-    double p[2] = {u[iso] + lam * (u[k] - u[iso]), v[iso] + lam * (v[k] - v[iso])};
-    p[axis] = local_cut;
-    x[e][0] = p[0], x[e][1] = p[1];
+    x[e][0] = u[iso] + lam * (u[k] - u[iso]);
+    x[e][1] = v[iso] + lam * (v[k] - v[iso]);
+    x[e][axis] = 1.0;
   }
   const Moments whole = triangle_moments(u[0], v[0], u[1], v[1], u[2], v[2]);
   const Moments lone = triangle_moments(u[iso], v[iso], x[0][0], x[0][1], x[1][0], x[1][1]);
   const Moments rest = {whole.m1 - lone.m1, whole.mu - lone.mu, whole.mv - lone.mv,
                         whole.muv - lone.muv};
-  const std::size_t row = static_cast<std::size_t>(g.nx + 1);
-  const std::size_t n_ij = g.node(i, j), n_next = n_ij + (axis == 0 ? 1 : row);
+  const std::size_t n_next = node_ij + (axis == 0 ? 1 : row);
   const double du = axis == 0 ? 1.0 : 0.0, dv = axis == 0 ? 0.0 : 1.0;
-  scatter(out, n_ij, row, iso_below ? lone : rest, w);
-  scatter(out, n_next, row, shifted(iso_below ? rest : lone, du, dv), w);
+  scatter(out, node_ij, row, iso_above ? rest : lone, w);
+  scatter(out, n_next, row, shifted(iso_above ? lone : rest, du, dv), w);
 }
 
 }  // namespace
@@ -217,80 +213,97 @@ void cell_integrals(const Grid& g, std::int64_t i, std::int64_t j, const double 
 
 void solid_volume(const Grid& g, std::span<const double> x, std::span<const double> y,
                   std::span<const std::int32_t> tri, std::span<double> out) {
+  SolidVolumeMap(g).compute(x, y, tri, out);
+}
+
+void SolidVolumeMap::compute(std::span<const double> x, std::span<const double> y,
+                             std::span<const std::int32_t> tri, std::span<double> out) {
+  const Grid& g = grid_;
   assert(out.size() == g.node_count());
+  assert(x.size() == y.size());
   assert(tri.size() % 3 == 0);
   std::fill(out.begin(), out.end(), 0.0);
-  // Locals, not g's members: the stores into `out` could alias them.
-  const double x0 = g.x0, y0 = g.y0, inv_a = 1.0 / g.a;
   const double scale = g.a * g.a * g.thickness;  // local (u, v) area -> volume
-  const auto nx = static_cast<double>(g.nx), ny = static_cast<double>(g.ny);
   const std::size_t row = static_cast<std::size_t>(g.nx + 1);
   double* const o = out.data();
-  const double* const px = x.data();
-  const double* const py = y.data();
-  const std::int32_t* const pt = tri.data();
 
-  // Triangles inside one cell (most of them) add their moments to those of the current
-  // cell, the cell of the previous such triangle, until the cell changes (meshes are
-  // ordered for locality); then the moments go to the cell's four nodes. The sums are
-  // A, A Σu, A Σv and A (Σ u_k v_k + Σu Σv) (see triangle_moments), divided at the end.
-  std::size_t current = 0;      // node (i, j) of the current cell
-  double di = -1e9, dj = -1e9;  // its lower-left corner (none yet: no triangle is inside)
+  // 1. Each mesh node's cell (i, j) = floor of its grid coordinates, clamped to [-1, n]
+  //    (-1 and n: outside the grid), and its local coordinates in that cell.
+  nodes_.resize(x.size());
+  {
+    const double x0 = g.x0, y0 = g.y0, inv_a = 1.0 / g.a;
+    const auto nx = static_cast<double>(g.nx), ny = static_cast<double>(g.ny);
+    NodeInCell* const r = nodes_.data();
+    for (std::size_t n = 0; n < x.size(); ++n) {
+      const double s = (x[n] - x0) * inv_a, t = (y[n] - y0) * inv_a;
+      const std::int64_t i = floor_index(std::clamp(s, -1.0, nx));
+      const std::int64_t j = floor_index(std::clamp(t, -1.0, ny));
+      r[n] = {s - static_cast<double>(i), t - static_cast<double>(j), static_cast<std::int32_t>(i),
+              static_cast<std::int32_t>(j)};
+    }
+  }
+
+  // 2. Triangles whose nodes are in one cell (most of them) add their moments to those of
+  //    the current cell, the cell of the previous such triangle, until the cell changes
+  //    (meshes are ordered for locality); then the moments go to the cell's four nodes.
+  //    The sums are 2A, 2A Σu, 2A Σv and 2A (Σ u_k v_k + Σu Σv) (triangle_moments).
+  std::int32_t ci = -1, cj = -1;  // the current cell, none yet
   double a1 = 0, au = 0, av = 0, auv = 0;
-  const auto flush = [&](std::size_t next, double next_i, double next_j) {
-    if (di >= 0) scatter(o, current, row, {a1, au * (1.0 / 3), av * (1.0 / 3), auv * (1.0 / 12)}, scale);
+  const auto flush = [&] {
+    if (ci >= 0)
+      scatter(o, g.node(ci, cj), row, {a1 * 0.5, au * (1.0 / 6), av * (1.0 / 6), auv * (1.0 / 24)},
+              scale);
     a1 = au = av = auv = 0;
-    current = next, di = next_i, dj = next_j;
   };
-
+  const NodeInCell* const r = nodes_.data();
+  const std::int32_t* const pt = tri.data();
   const std::size_t nt = tri.size() / 3;
   for (std::size_t e = 0; e < nt; ++e) {
-    const auto n0 = static_cast<std::size_t>(pt[3 * e]);
-    const auto n1 = static_cast<std::size_t>(pt[3 * e + 1]);
-    const auto n2 = static_cast<std::size_t>(pt[3 * e + 2]);
-    const double s0 = (px[n0] - x0) * inv_a, s1 = (px[n1] - x0) * inv_a, s2 = (px[n2] - x0) * inv_a;
-    const double t0 = (py[n0] - y0) * inv_a, t1 = (py[n1] - y0) * inv_a, t2 = (py[n2] - y0) * inv_a;
-    // 1. Inside the current cell: the closed-form moments.
-    double u0 = s0 - di, u1 = s1 - di, u2 = s2 - di;
-    double v0 = t0 - dj, v1 = t1 - dj, v2 = t2 - dj;
-    const double umin = std::min(std::min(u0, u1), u2), umax = std::max(std::max(u0, u1), u2);
-    const double vmin = std::min(std::min(v0, v1), v2), vmax = std::max(std::max(v0, v1), v2);
-    if (!(umin >= 0 && vmin >= 0 && umax < 1 && vmax < 1)) {
-      const double smin = umin + di, smax = umax + di, tmin = vmin + dj, tmax = vmax + dj;
-      if (!(smax > 0 && tmax > 0 && smin < nx && tmin < ny)) continue;  // outside the grid
-      const std::int64_t i = floor_index(std::max(-1.0, std::min({s0, s1, s2})));
-      const std::int64_t j = floor_index(std::max(-1.0, std::min({t0, t1, t2})));
-      const double c[2][3] = {{s0, s1, s2}, {t0, t1, t2}};
-      const auto i1 = static_cast<double>(i + 1), j1 = static_cast<double>(j + 1);
-      const bool in_column = i >= 0 && std::max({s0, s1, s2}) < i1;
-      const bool in_row = j >= 0 && std::max({t0, t1, t2}) < j1;
-      if (!(in_column && in_row)) {
-        if (i >= 0 && in_row && i + 1 < g.nx && std::max({s0, s1, s2}) < i1 + 1) {
-          add_one_cut(c, 0, i1, i, j, scale, g, o);  // 3. across one line x = i + 1
-        } else if (j >= 0 && in_column && j + 1 < g.ny && std::max({t0, t1, t2}) < j1 + 1) {
-          add_one_cut(c, 1, j1, i, j, scale, g, o);  // 3. across one line y = j + 1
-        } else {  // 4. anything else (several lines, the grid's edge): strips, then cells
-          const double area2 = (s1 - s0) * (t2 - t0) - (s2 - s0) * (t1 - t0);
+    const NodeInCell& p0 = r[pt[3 * e]];
+    const NodeInCell& p1 = r[pt[3 * e + 1]];
+    const NodeInCell& p2 = r[pt[3 * e + 2]];
+    if (((p0.i ^ ci) | (p1.i ^ ci) | (p2.i ^ ci) | (p0.j ^ cj) | (p1.j ^ cj) | (p2.j ^ cj)) != 0) {
+      const std::int32_t imin = std::min({p0.i, p1.i, p2.i}), imax = std::max({p0.i, p1.i, p2.i});
+      const std::int32_t jmin = std::min({p0.j, p1.j, p2.j}), jmax = std::max({p0.j, p1.j, p2.j});
+      const bool inside = imin >= 0 && jmin >= 0 && imax < g.nx && jmax < g.ny;
+      if (imin == imax && jmin == jmax) {  // in another cell: it becomes the current one
+        if (!inside) continue;             // or outside the grid
+        flush();
+        ci = imin, cj = jmin;
+      } else {
+        // Local coordinates in cell (imin, jmin).
+        const NodeInCell* q[3] = {&p0, &p1, &p2};
+        double u[3], v[3];
+        for (int k = 0; k < 3; ++k) {
+          u[k] = q[k]->u + (q[k]->i - imin);
+          v[k] = q[k]->v + (q[k]->j - jmin);
+        }
+        const std::size_t n_ij = static_cast<std::size_t>(imin) + row * static_cast<std::size_t>(jmin);
+        if (inside && jmin == jmax && imax == imin + 1) {  // across one line x = i + 1
+          const bool above[3] = {p0.i != imin, p1.i != imin, p2.i != imin};
+          add_one_cut(u, v, above, 0, n_ij, row, scale, o);
+        } else if (inside && imin == imax && jmax == jmin + 1) {  // across y = j + 1
+          const bool above[3] = {p0.j != jmin, p1.j != jmin, p2.j != jmin};
+          add_one_cut(u, v, above, 1, n_ij, row, scale, o);
+        } else {  // several lines, the grid's edge: strips, then cells
           Polygon p;
           p.n = 3;
-          for (int k = 0; k < 3; ++k) p.c[0][k] = c[0][k], p.c[1][k] = c[1][k];
+          for (int k = 0; k < 3; ++k) p.c[0][k] = u[k] + imin, p.c[1][k] = v[k] + jmin;
+          const double area2 = (u[1] - u[0]) * (v[2] - v[0]) - (u[2] - u[0]) * (v[1] - v[0]);
           add_crossing(g, p, area2 < 0 ? -scale : scale, o);
         }
         continue;
       }
-      // 2. Inside another cell: it becomes the current one.
-      flush(g.node(i, j), static_cast<double>(i), static_cast<double>(j));
-      u0 = s0 - di, u1 = s1 - di, u2 = s2 - di;
-      v0 = t0 - dj, v1 = t1 - dj, v2 = t2 - dj;
     }
-    const double area = 0.5 * std::abs((u1 - u0) * (v2 - v0) - (u2 - u0) * (v1 - v0));
-    const double su = u0 + u1 + u2, sv = v0 + v1 + v2;
-    a1 += area;
-    au += area * su;
-    av += area * sv;
-    auv += area * (u0 * v0 + u1 * v1 + u2 * v2 + su * sv);
+    // The closed-form moments in the current cell.
+    const double area2 = std::abs((p1.u - p0.u) * (p2.v - p0.v) - (p2.u - p0.u) * (p1.v - p0.v));
+    const double su = p0.u + p1.u + p2.u, sv = p0.v + p1.v + p2.v;
+    a1 += area2;
+    au += area2 * su;
+    av += area2 * sv;
+    auv += area2 * (p0.u * p0.v + p1.u * p1.v + p2.u * p2.v + su * sv);
   }
-  flush(0, -1e9, -1e9);
+  flush();
 }
 
 }  // namespace blast::grid

@@ -1,8 +1,12 @@
 // blast::grid — the solid volume per G-node, Vs,n(0) = t ∫_solid N_n dΩ (eq. 28, step 2 of
-// the paper's algorithm), computed exactly (DESIGN.md §4): each triangle is clipped against
-// every cell it overlaps (convex polygon clipping), and the bilinear N_n is integrated on
-// each piece with the 3-point edge-midpoint rule on a fan, exact for degree 2. A triangle
-// that lies inside a single cell skips the clipping.
+// the paper's algorithm), computed exactly (DESIGN.md §4) from the moments ∫1, ∫u, ∫v, ∫uv
+// of each piece of solid in a cell (N_n is bilinear, so these four give ∫N_n exactly):
+//   * a triangle inside one cell (most of them): closed form (the 3-point edge-midpoint rule
+//     is exact for degree 2), summed per cell while consecutive triangles share it;
+//   * across one grid line: the small triangle that the line cuts off, and the rest as the
+//     whole minus it;
+//   * anything else: cut into strips by the x lines, each strip into cells by the y lines
+//     (Sutherland–Hodgman, fixed-size buffers), Green's theorem on each piece.
 //
 // Parts of triangles outside the grid are dropped: the sum over the nodes equals the
 // solid area inside the grid times the thickness, to round-off.
@@ -12,6 +16,7 @@
 
 #include <cstdint>
 #include <span>
+#include <vector>
 
 namespace blast::grid {
 
@@ -20,6 +25,26 @@ namespace blast::grid {
 /// either orientation (the area is taken unsigned).
 void solid_volume(const Grid& g, std::span<const double> x, std::span<const double> y,
                   std::span<const std::int32_t> tri, std::span<double> out);
+
+/// The same, keeping its workspace (one record per mesh node) between calls: the solid
+/// computes the mapping every window without allocating.
+class SolidVolumeMap {
+ public:
+  explicit SolidVolumeMap(const Grid& g) : grid_(g) {}
+  /// As solid_volume(grid, x, y, tri, out).
+  void compute(std::span<const double> x, std::span<const double> y,
+               std::span<const std::int32_t> tri, std::span<double> out);
+
+ private:
+  /// A mesh node's cell (floor of its grid coordinates, clamped to [-1, n]) and its local
+  /// coordinates there. One record per node, not three arrays: a triangle gathers each node once.
+  struct NodeInCell {
+    double u, v;
+    std::int32_t i, j;
+  };
+  Grid grid_;
+  std::vector<NodeInCell> nodes_;
+};
 
 /// ∫ N over the triangle (p0, p1, p2) for the four bilinear functions of cell (i, j), in
 /// the order (i,j), (i+1,j), (i,j+1), (i+1,j+1); the triangle must lie inside the cell.

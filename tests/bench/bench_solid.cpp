@@ -75,8 +75,9 @@ Result run(double target, bool reorder, bool quick) {
   std::vector<double> v(ex2.node_count());
   const int calls = std::max(3, static_cast<int>((quick ? 2e5 : 2e6) / static_cast<double>(s.triangles())));
   const auto map = [&](const blast::grid::Grid& g) {
-    blast::grid::solid_volume(g, s.x, s.y, s.mesh().tri, v);  // warm up
-    return median_time(calls, [&] { blast::grid::solid_volume(g, s.x, s.y, s.mesh().tri, v); });
+    blast::grid::SolidVolumeMap mapping(g);  // as solid_solver: one per run, once per window
+    mapping.compute(s.x, s.y, s.mesh().tri, v);  // warm up
+    return median_time(calls, [&] { mapping.compute(s.x, s.y, s.mesh().tri, v); });
   };
   const double map_ex2 = map(ex2);
   const double map_dense = map(dense);
