@@ -1,0 +1,133 @@
+// The solid-only scenes run through the real coupler, with no gas process:
+//   * configs/examples/solid-only-pressurised-hole.json at a short end time: exit 0,
+//     histories.csv, solid.h5 read back step by step, scene.xdmf;
+//   * configs/verification/solid-lame-dynamic.json (S3 dynamic, PHYSICS.md §4, through the
+//     scene file, the coupler and solid.h5): the front reaches a + c_p t within 2 element
+//     sizes, as in S3Lame.DynamicFrontArrivesAtTheWaveSpeed.
+#include "common/io/h5_file.hpp"
+#include "tests/coupling/coupled_run.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+namespace blast::testing {
+namespace {
+
+namespace fs = std::filesystem;
+
+nlohmann::json load_config(const std::string& file) {
+  std::ifstream in(fs::path(BLAST_SOURCE_DIR) / file);
+  return nlohmann::json::parse(in);
+}
+
+TEST(SolidOnly, PressurisedHoleSceneRunsThroughTheCoupler) {
+  nlohmann::json scene = load_config("configs/examples/solid-only-pressurised-hole.json");
+  const double end = 2e-5, every = 5e-6;
+  scene["scene"]["end_time"] = end;
+  scene["scene"]["output"]["every"] = every;
+  const fs::path dir = scratch_dir("SolidOnlyPressurisedHole");
+  const ProcessResult r = run_coupler(write_scene(scene, dir), std::chrono::seconds(120));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+
+  // histories.csv: one row per window, the solid's columns finite, energy balanced.
+  const Histories h = read_histories(dir / "results" / "histories.csv");
+  ASSERT_EQ(h.rows.size(), 20u);  // windows of 1e-6 s to 2e-5 s
+  int checked = 0;
+  for (const char* name : {"kinetic_energy", "strain_energy", "external_work", "damping_work",
+                           "energy_error", "momentum_x", "momentum_y", "time_step",
+                           "total_steps"}) {
+    const std::size_t c = h.column(std::string("solid.") + name);
+    for (const auto& row : h.rows) EXPECT_TRUE(std::isfinite(row[c])) << name;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 9);
+  const double work = h.last()[h.column("solid.external_work")];
+  EXPECT_GT(work, 0.0);  // the pressure on the hole wall does work
+  for (const auto& row : h.rows)
+    EXPECT_LT(std::abs(row[h.column("solid.energy_error")]), 1e-5 * work)
+        << "at t = " << row[h.column("time")];
+
+  // solid.h5: cycle 0 at t = 0, then every `every` to the end.
+  const io::H5File f = io::H5File::open_read(dir / "results" / "solid.h5");
+  EXPECT_EQ(f.attribute_string("/", "kind"), "solid");
+  const auto steps = f.steps();
+  ASSERT_EQ(steps.size(), 5u);
+  for (std::size_t k = 0; k < steps.size(); ++k) {
+    const std::string& s = steps[k].group;
+    EXPECT_EQ(steps[k].cycle, k);
+    EXPECT_NEAR(steps[k].time, static_cast<double>(k) * every, 1e-12 * end) << s;
+    if (k > 0) {
+      EXPECT_GT(steps[k].time, steps[k - 1].time) << s;
+    }
+    const auto xy = f.shape(s + "/coordinates");
+    ASSERT_EQ(xy.size(), 2u) << s;
+    ASSERT_EQ(xy[1], 2u) << s;
+    const std::uint64_t nodes = xy[0];
+    const auto conn_shape = f.shape(s + "/connectivity");
+    ASSERT_EQ(conn_shape.size(), 2u) << s;
+    ASSERT_EQ(conn_shape[1], 3u) << s;
+    const std::uint64_t cells = conn_shape[0];
+    EXPECT_GT(cells, 1000u) << s;
+    const std::vector<std::int64_t> conn = f.read_ints(s + "/connectivity");
+    ASSERT_EQ(conn.size(), 3 * cells);
+    EXPECT_GE(*std::min_element(conn.begin(), conn.end()), 0) << s;
+    EXPECT_LT(*std::max_element(conn.begin(), conn.end()), static_cast<std::int64_t>(nodes)) << s;
+    for (const char* name : {"displacement", "velocity"})
+      EXPECT_EQ(f.shape(s + "/" + name), (std::vector<std::uint64_t>{nodes, 2})) << s << name;
+    EXPECT_EQ(f.shape(s + "/stress"), (std::vector<std::uint64_t>{cells, 3})) << s;
+    for (const char* name : {"coordinates", "displacement", "velocity", "stress"})
+      for (double v : f.read_doubles(s + "/" + name)) ASSERT_TRUE(std::isfinite(v)) << s << name;
+  }
+  // The hole wall moves out: some displacement at the end, none at the start.
+  const auto u0 = f.read_doubles(steps.front().group + "/displacement");
+  const auto u1 = f.read_doubles(steps.back().group + "/displacement");
+  const auto absmax = [](const std::vector<double>& v) {
+    double m = 0;
+    for (double x : v) m = std::max(m, std::abs(x));
+    return m;
+  };
+  EXPECT_EQ(absmax(u0), 0.0);
+  EXPECT_GT(absmax(u1), 0.0);
+  EXPECT_TRUE(fs::exists(dir / "results" / "scene.xdmf"));
+}
+
+TEST(SolidOnly, LameDynamicSceneFrontArrivesAtTheWaveSpeed) {
+  const nlohmann::json scene = load_config("configs/verification/solid-lame-dynamic.json");
+  const fs::path dir = scratch_dir("SolidLameDynamic");
+  const ProcessResult r = run_coupler(write_scene(scene, dir), std::chrono::seconds(120));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto& sol = scene.at("solid");
+  const double a = sol.at("geometry").at("inner_radius"), b = sol.at("geometry").at("outer_radius");
+  const double E = sol.at("material").at("young"), nu = sol.at("material").at("poisson");
+  const double rho = sol.at("material").at("density"), p = sol.at("prescribed_pressure").at("peak");
+  const double h = sol.at("mesh").at("element_size");
+  const double lambda = E * nu / ((1 + nu) * (1 - 2 * nu)), mu = E / (2 * (1 + nu));
+  const double cp = std::sqrt((lambda + 2 * mu) / rho);  // plane strain
+  const io::H5File f = io::H5File::open_read(dir / "results" / "solid.h5");
+  int checked = 0;
+  for (const auto& st : f.steps()) {
+    const double expected = a + cp * st.time;
+    if (st.time <= 0 || expected > b - 4 * h) continue;  // before the front reaches the outside
+    const auto xy = f.read_doubles(st.group + "/coordinates");
+    const auto u = f.read_doubles(st.group + "/displacement");
+    const auto v = f.read_doubles(st.group + "/velocity");
+    // Front: the largest radius where the radial velocity reaches half the jump of a
+    // cylindrical step wave, p / (rho c_p) sqrt(a / r) (as S3Lame).
+    double front = a;
+    for (std::size_t n = 0; 2 * n < xy.size(); ++n) {
+      const double X = xy[2 * n] - u[2 * n], Y = xy[2 * n + 1] - u[2 * n + 1];
+      const double R = std::hypot(X, Y);
+      const double vr = (v[2 * n] * X + v[2 * n + 1] * Y) / R;
+      if (vr >= 0.5 * p / (rho * cp) * std::sqrt(a / R)) front = std::max(front, R);
+    }
+    EXPECT_NEAR(front, expected, 2 * h) << "t = " << st.time;
+    ++checked;
+  }
+  EXPECT_GE(checked, 4);  // outputs every 1e-4 s while the front crosses the ring
+}
+
+}  // namespace
+}  // namespace blast::testing
