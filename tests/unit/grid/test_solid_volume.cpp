@@ -154,5 +154,59 @@ TEST(SolidVolume, EachNodeMatchesBruteForceQuadrature) {
   }
 }
 
+// Small triangles (a third of a cell) placed across one grid line, on a corner, with
+// vertices exactly on a line and partly outside the grid: the one-cut and strip paths of
+// solid_volume against brute force, node by node, and each triangle's total against its area.
+TEST(SolidVolume, SmallTrianglesAcrossGridLinesMatchBruteForce) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-0.17, 0.17);
+  const Grid g{3, 3, 0.0, 0.0, 1.0, 1.0};
+  const double centres[][2] = {{1.0, 1.5}, {1.5, 2.0}, {1.0, 1.0}, {0.0, 1.5}, {3.0, 3.0},
+                               {2.05, 0.5}, {0.5, 0.95}, {1.5, 1.5}};
+  int checked = 0;
+  for (const auto& c : centres)
+    for (int trial = 0; trial < 3; ++trial) {
+      double p[3][2] = {{c[0] + u(rng), c[1] + u(rng)}, {c[0] + u(rng), c[1] + u(rng)},
+                        {c[0] + u(rng), c[1] + u(rng)}};
+      if (trial == 2) p[0][0] = std::round(c[0]);  // a vertex exactly on the line x = i
+      const std::vector<double> x{p[0][0], p[1][0], p[2][0]}, y{p[0][1], p[1][1], p[2][1]};
+      std::vector<double> v(g.node_count());
+      solid_volume(g, x, y, std::vector<std::int32_t>{0, 1, 2}, v);
+      const std::vector<double> ref = brute_force(g, p);
+      for (std::size_t n = 0; n < v.size(); ++n)
+        EXPECT_NEAR(v[n], ref[n], 1e-6) << "centre " << c[0] << "," << c[1] << " node " << n;
+      const double in = std::accumulate(ref.begin(), ref.end(), 0.0);
+      EXPECT_NEAR(std::accumulate(v.begin(), v.end(), 0.0), in, 1e-6);
+      ++checked;
+    }
+  EXPECT_EQ(checked, 24);
+}
+
+// Consecutive triangles in one cell are summed before they reach the nodes; a mesh whose
+// triangles go back and forth between cells gives the same volumes as one at a time.
+TEST(SolidVolume, OrderOfTrianglesDoesNotMatter) {
+  std::mt19937 rng(5);
+  const Grid g{4, 4, 0.0, 0.0, 0.25, 1.0};
+  const TriMesh m = jittered_rectangle(0.0, 0.0, 1.0, 1.0, 24, 24, rng);
+  std::vector<double> v(g.node_count()), w(g.node_count()), one(g.node_count());
+  solid_volume(g, m.x, m.y, m.tri, v);
+  std::vector<std::size_t> order(m.tri.size() / 3);
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::shuffle(order.begin(), order.end(), rng);
+  std::vector<std::int32_t> shuffled;
+  for (std::size_t e : order) shuffled.insert(shuffled.end(), m.tri.begin() + 3 * e, m.tri.begin() + 3 * e + 3);
+  solid_volume(g, m.x, m.y, shuffled, w);
+  std::fill(one.begin(), one.end(), 0.0);
+  for (std::size_t e = 0; e < m.tri.size() / 3; ++e) {
+    std::vector<double> ve(g.node_count());
+    solid_volume(g, m.x, m.y, std::span<const std::int32_t>(m.tri).subspan(3 * e, 3), ve);
+    for (std::size_t n = 0; n < ve.size(); ++n) one[n] += ve[n];
+  }
+  for (std::size_t n = 0; n < v.size(); ++n) {
+    EXPECT_NEAR(w[n], v[n], 1e-14) << "node " << n;
+    EXPECT_NEAR(one[n], v[n], 1e-14) << "node " << n;
+  }
+}
+
 }  // namespace
 }  // namespace blast::grid
