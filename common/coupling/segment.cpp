@@ -4,7 +4,10 @@
 #include <boost/interprocess/shared_memory_object.hpp>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cassert>
+#include <cctype>
+#include <cstdlib>
 #include <cerrno>
 #include <csignal>
 #include <cstring>
@@ -72,7 +75,19 @@ bool process_alive(std::int64_t pid) {
   return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM;
 }
 
-std::string Segment::prefix() { return fmt::format("blastsim-{}-", ::getuid()); }
+std::string Segment::prefix() {
+  // A namespace (letters and digits) keeps groups of runs apart: runs in one namespace never
+  // take another's segments for stale. Tests of stale-segment removal use their own, so
+  // that couplers of other tests running at the same time cannot clean up before them.
+  const char* ns = std::getenv("BLAST_SEGMENT_NAMESPACE");
+  std::string space = ns ? ns : "";
+  // Starting with a letter, it can never be read as another run's pid.
+  const bool valid = !space.empty() && std::isalpha(static_cast<unsigned char>(space[0])) &&
+                     std::all_of(space.begin(), space.end(),
+                                 [](unsigned char c) { return std::isalnum(c) != 0; });
+  if (space.empty() || !valid) return fmt::format("blastsim-{}-", ::getuid());
+  return fmt::format("blastsim-{}-{}-", ::getuid(), space);
+}
 
 Segment::Segment(std::string name, bip::mapped_region region, bool owner)
     : name_(std::move(name)), region_(std::move(region)), owner_(owner) {}
@@ -249,12 +264,11 @@ std::vector<std::string> Segment::remove_stale() {
     const std::string rest = name.substr(pre.size());
     const auto dash = rest.find('-');
     if (dash == std::string::npos) continue;
-    std::int64_t pid = 0;
-    try {
-      pid = std::stoll(rest.substr(0, dash));
-    } catch (const std::exception&) {
-      continue;
-    }
+    const std::string digits = rest.substr(0, dash);
+    if (digits.empty() || !std::all_of(digits.begin(), digits.end(),
+                                       [](unsigned char c) { return std::isdigit(c) != 0; }))
+      continue;  // another namespace's segment, or not one of ours
+    const std::int64_t pid = std::stoll(digits);
     if (process_alive(pid)) continue;
     if (bip::shared_memory_object::remove(name.c_str())) removed.push_back(name);
   }

@@ -74,9 +74,12 @@ class Segment {
   /// Removes the segment's name (idempotent). Mapped views stay valid until unmapped.
   void remove();
 
-  /// The name prefix of this user's segments: "blastsim-<uid>-".
+  /// The name prefix of this user's segments: "blastsim-<uid>-", or
+  /// "blastsim-<uid>-<ns>-" when the environment sets BLAST_SEGMENT_NAMESPACE=<ns>
+  /// (a letter, then letters and digits).
   static std::string prefix();
-  /// Removes this user's segments whose creator process is dead; returns their names.
+  /// Removes this user's segments of this namespace whose creator process is dead; returns
+  /// their names.
   static std::vector<std::string> remove_stale();
   /// True if a segment of that name exists.
   static bool exists(const std::string& name);

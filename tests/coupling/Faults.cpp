@@ -140,6 +140,9 @@ TEST(Faults, OtherProtocolVersionIsRefused) {
 }
 
 TEST(Faults, StaleSegmentOfAKilledRunDoesNotDisturbANewOne) {
+  // Its own namespace (inherited by the coupler): couplers of tests running meanwhile must
+  // not clean up the stale segment before this run does.
+  ::setenv("BLAST_SEGMENT_NAMESPACE", ("stale" + std::to_string(::getpid())).c_str(), 1);
   // An earlier coupler killed with -9 left its segment; its pid is dead.
   const pid_t dead = ::fork();
   if (dead == 0) ::_exit(0);
@@ -159,6 +162,7 @@ TEST(Faults, StaleSegmentOfAKilledRunDoesNotDisturbANewOne) {
   EXPECT_NE(r.output.find("removed stale coupling segment /dev/shm/" + stale), std::string::npos)
       << r.output;
   EXPECT_FALSE(coupling::Segment::exists(stale));
+  ::unsetenv("BLAST_SEGMENT_NAMESPACE");
 }
 
 }  // namespace

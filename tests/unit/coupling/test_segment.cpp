@@ -131,6 +131,10 @@ TEST(Segment, RefusesSomethingThatIsNotASegment) {
 }
 
 TEST(Segment, StaleSegmentsOfDeadCreatorsAreRemovedOthersKept) {
+  // Its own namespace: couplers of tests running meanwhile must not clean up first.
+  ::setenv("BLAST_SEGMENT_NAMESPACE", ("unitstale" + std::to_string(::getpid())).c_str(), 1);
+  const std::string default_prefix = "blastsim-" + std::to_string(::getuid()) + "-";
+  EXPECT_NE(Segment::prefix(), default_prefix);
   // A process that has exited stands for a coupler killed with -9.
   const pid_t dead = ::fork();
   if (dead == 0) ::_exit(0);
@@ -144,6 +148,22 @@ TEST(Segment, StaleSegmentsOfDeadCreatorsAreRemovedOthersKept) {
   EXPECT_NE(std::find(removed.begin(), removed.end(), stale), removed.end());
   EXPECT_FALSE(Segment::exists(stale));
   EXPECT_TRUE(Segment::exists(live.name()));
+  ::unsetenv("BLAST_SEGMENT_NAMESPACE");
+}
+
+TEST(Segment, RunsOfAnotherNamespaceAreNotTakenForStale) {
+  const pid_t dead = ::fork();
+  if (dead == 0) ::_exit(0);
+  ::waitpid(dead, nullptr, 0);
+  namespace bip = boost::interprocess;
+  ::setenv("BLAST_SEGMENT_NAMESPACE", "other", 1);
+  const std::string theirs = Segment::prefix() + std::to_string(dead) + "-00000000feedbeef";
+  { bip::shared_memory_object shm(bip::create_only, theirs.c_str(), bip::read_write); }
+  ::unsetenv("BLAST_SEGMENT_NAMESPACE");
+  const auto removed = Segment::remove_stale();  // the default namespace's clean-up
+  EXPECT_EQ(std::find(removed.begin(), removed.end(), theirs), removed.end());
+  EXPECT_TRUE(Segment::exists(theirs));
+  bip::shared_memory_object::remove(theirs.c_str());
 }
 
 }  // namespace
