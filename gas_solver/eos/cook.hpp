@@ -7,6 +7,7 @@
 // (paper, step-8 item 2).
 #pragma once
 
+#include "gas_solver/eos/caloric.hpp"
 #include "gas_solver/eos/exp.hpp"
 #include "gas_solver/units.hpp"
 
@@ -19,9 +20,9 @@ struct EosPoint {
   double dp_dT;    ///< Pa/K at fixed rho
 };
 
-class CookEos {
+class CookEos : public ConstantCvGas {
  public:
-  CookEos(double gas_constant, double cv) : R_(gas_constant), cv_(cv) {}
+  using ConstantCvGas::ConstantCvGas;
 
   /// 1 - rho alpha(rho) of eq. 33; rho in g/cm³ (PHYSICS.md §1.6). Never below 0.080.
   static double covolume_denominator(Density_g_cm3 rho) {
@@ -42,16 +43,6 @@ class CookEos {
     const double df = (1.0 - 0.4 * r * r * alpha) / (den * den);
     return {R_ * f * T, R_ * df * T, R_ * f};
   }
-
-  double temperature(double U, double M) const { return U / (cv_ * M); }
-  double dT_dU(double M) const { return 1.0 / (cv_ * M); }
-  double internal_energy(double T, double M) const { return cv_ * T * M; }
-  double gas_constant() const { return R_; }
-  double cv() const { return cv_; }
-
- private:
-  double R_;   ///< J/(kg K)
-  double cv_;  ///< J/(kg K)
 };
 
 }  // namespace blast::gas
