@@ -1,8 +1,9 @@
 # solid_solver: the FE/DE rock participant (paper §4, DESIGN.md §6).
 #   blast_solid   mesh/ (Gmsh, .msh), material/ (laws by name), fem/ (triangle kernel, model,
-#                 central differences), loads/ (wetted edges), setup (scene -> model), output
+#                 central differences), loads/ (wetted edges), fracture/, contact/,
+#                 fragments/, setup (scene -> model), output
 #   solid_solver  the participant's main
-add_library(blast_solid STATIC
+set(BLAST_SOLID_SOURCES
   mesh/mesh.cpp
   mesh/gmsh_mesh.cpp
   material/law.cpp
@@ -10,6 +11,13 @@ add_library(blast_solid STATIC
   loads/pressure.cpp
   setup.cpp
   output.cpp)
+# The discrete half (paper §4): fracture/ (Rankine crack band, node splitting), contact/
+# (binned search, potential contact, walls), fragments/ (pieces, sizes, fits). Each folder's
+# sources.cmake appends its files to BLAST_SOLID_SOURCES.
+foreach(part fracture contact fragments)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/${part}/sources.cmake OPTIONAL)
+endforeach()
+add_library(blast_solid STATIC ${BLAST_SOLID_SOURCES})
 target_link_libraries(blast_solid PUBLIC blast_common blast_gmsh PRIVATE blast_warnings)
 
 add_executable(solid_solver main.cpp)

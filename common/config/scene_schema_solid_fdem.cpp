@@ -110,6 +110,48 @@ ObjectSchema initial_velocity() {
   return v;
 }
 
+ObjectSchema fracture_section() {
+  ObjectSchema f("Rankine strain softening with a crack band, and crack insertion by node "
+                 "splitting (paper §4; PHYSICS.md §1.2; docs/SOLID.md)");
+  f.string("model", "none", {"none", "rankine"},
+           "none: the rock never cracks (no crack checks are made); rankine: a crack starts "
+           "where the major principal stress reaches tensile_strength")
+      .number("tensile_strength", 10e6, "Pa", Range::positive(),
+              "f_t; the paper's Table 1 gives none (PHYSICS.md §1.2): a few MPa to ~10 MPa fit "
+              "the rock; elements must be smaller than 2 E G_f / f_t^2")
+      .number("fracture_energy", 250.0, "N/m", Range::positive(),
+              "G_f, dissipated per unit crack area (paper Table 1), spread over the element's "
+              "width across the crack (crack band)")
+      .number("split_at", 1.0, "1", Range{0.0, 1.0, true, false},
+              "the element's edges are split when its crack opening reaches this fraction of "
+              "the opening at which the stress vanishes, 2 G_f / f_t")
+      .boolean("wet_cracks", true,
+               "crack faces become wetted when they join a wetted boundary (gas can reach them)");
+  return f;
+}
+
+ObjectSchema wall() {
+  ObjectSchema w("a rigid wall: the half-plane on the side opposite to the normal is solid");
+  w.vector("point", Required{}, 2, "m", Range::any(), "a point on the wall's line")
+      .vector("normal", Required{}, 2, "1", Range::any(),
+              "normal pointing into the free space where the rock may be (need not be unit)");
+  return w;
+}
+
+ObjectSchema contact_section() {
+  ObjectSchema c("contact between fragments and with rigid walls: binned search, penalty "
+                 "(potential) normal forces, optional Coulomb friction (DESIGN.md §6)");
+  c.string("model", "auto", {"auto", "on", "off"},
+           "auto: on when the rock can crack or walls are given; a single intact body never "
+           "searches for contact")
+      .number("penalty_factor", 10.0, "1", Range::positive(),
+              "penalty p = penalty_factor * E; the time step shrinks by sqrt(E / (E + p)) "
+              "(PHYSICS.md §3)")
+      .number("friction", 0.0, "1", Range::non_negative(), "Coulomb friction coefficient mu")
+      .array("walls", wall(), 0, "rigid walls (none by default)");
+  return c;
+}
+
 }  // namespace
 
 ObjectSchema fdem_solid_model() {
@@ -130,6 +172,8 @@ ObjectSchema fdem_solid_model() {
       .object("wetted", wetted_section(), Presence::Defaulted)
       .object("initial_velocity", initial_velocity(), Presence::Defaulted)
       .object("prescribed_pressure", prescribed_pressure(), Presence::Defaulted)
+      .object("fracture", fracture_section(), Presence::Defaulted)
+      .object("contact", contact_section(), Presence::Defaulted)
       .number("damping", 0.0, "1/s", Range::non_negative(),
               "mass-proportional damping alpha (force -alpha m v); 0: undamped")
       .number("time_step_safety", 0.9, "1", Range{0.0, 1.0, true, false},

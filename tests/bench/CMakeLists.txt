@@ -7,3 +7,6 @@ target_link_libraries(bench_coupling PRIVATE blast_coupler blast_warnings)
 # One file per component: gas.cmake (bench_gas), solid.cmake (bench_solid, bench_mapping).
 include(${CMAKE_CURRENT_SOURCE_DIR}/gas.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/solid.cmake OPTIONAL)
+# contact.cmake (bench_contact), fracture.cmake (bench_fdem: the whole solver with fracture).
+include(${CMAKE_CURRENT_SOURCE_DIR}/contact.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/fracture.cmake OPTIONAL)
