@@ -8,6 +8,7 @@
 #include "coupler/histories.hpp"
 #include "coupler/participants.hpp"
 #include "coupler/schedule.hpp"
+#include "coupler/summary.hpp"
 #include "coupler/supervisor.hpp"
 
 #include <fmt/chrono.h>
@@ -216,10 +217,12 @@ int run_scene(const json& scene, const RunOptions& options) {
 
   std::uint64_t windows_done = 0;
   std::optional<std::string> failure;
+  std::optional<RunSummary> summary;
   try {
     // 5. Handshake: every participant declares its fields and scalars.
     sup.wait_for(everyone, ParticipantState::Initialized);
     HistoryWriter histories(results / "histories.csv", history_columns(seg));
+    summary.emplace(history_columns(seg));
     Progress progress(sc.at("progress_interval").get<double>(), options.quiet, t_start, t_end,
                       windows.count());
 
@@ -237,8 +240,11 @@ int run_scene(const json& scene, const RunOptions& options) {
         sup.wait_for(stages[st], ParticipantState::WindowDone, k);
       }
       windows_done = k + 1;
-      if (last || passes_event(t0, t1, t_start, history_every))
-        histories.row(history_row(seg, t1, k));
+      if (last || passes_event(t0, t1, t_start, history_every)) {
+        const std::vector<double> row = history_row(seg, t1, k);
+        histories.row(row);
+        summary->observe(row);
+      }
       progress.update(t1, windows_done, last);
     }
 
@@ -257,6 +263,7 @@ int run_scene(const json& scene, const RunOptions& options) {
 
   // 8. run.json: the resolved scene, versions, wall times, counts.
   const double wall = seconds_since(wall_start);
+  const json participants = participant_report(seg, children, specs);
   json report = {{"blastsim", {{"version", kVersion}, {"git", kGitDescribe}}},
                  {"started", started},
                  {"status", failure ? "failed" : "completed"},
@@ -265,8 +272,9 @@ int run_scene(const json& scene, const RunOptions& options) {
                  {"scheme", scheme},
                  {"windows", {{"planned", windows.count()}, {"completed", windows_done}}},
                  {"wall_seconds", wall},
-                 {"participants", participant_report(seg, children, specs)},
+                 {"participants", participants},
                  {"scene", scene}};
+  if (summary) report["summary"] = summary->to_json(wall, participants);
   write_json(results / "run.json", report);
   seg.remove();
   write_scene_xdmf(results);
@@ -278,9 +286,8 @@ int run_scene(const json& scene, const RunOptions& options) {
   }
   spdlog::info("completed {} windows in {:.2f} s wall; results in {}", windows_done, wall,
                results.string());
-  for (std::size_t i = 0; i < children.size(); ++i)
-    spdlog::info("  {}: {:.3f} s computing, {} steps", specs[i].role,
-                 seg.control(i).compute_seconds, seg.control(i).steps_total);
+  if (summary)
+    for (const std::string& line : summary->lines(wall, participants)) spdlog::info("{}", line);
   return 0;
 }
 

@@ -11,8 +11,9 @@ add_executable(blast_test_linear_gas_c participants/linear_gas.c)
 target_link_libraries(blast_test_linear_gas_c PRIVATE blast_participant m blast_warnings)
 
 add_executable(test_coupled_runs coupled_run.cpp SchemeOrder.cpp Subcycling.cpp Faults.cpp
-                                 BadScenes.cpp CInterface.cpp CommandLine.cpp Outputs.cpp)
-target_link_libraries(test_coupled_runs PRIVATE blast_common blast_test_support GTest::gtest_main
+                                 BadScenes.cpp CInterface.cpp CommandLine.cpp Outputs.cpp
+                                 Summary.cpp)
+target_link_libraries(test_coupled_runs PRIVATE blast_coupler blast_common blast_test_support GTest::gtest_main
                                                 blast_warnings)
 target_compile_definitions(test_coupled_runs PRIVATE BLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                   BLAST_PARTICIPANT_LIBRARY="$<TARGET_FILE:blast_participant>")
