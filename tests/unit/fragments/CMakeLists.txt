@@ -1,0 +1,3 @@
+add_executable(test_fragments test_label.cpp)
+target_link_libraries(test_fragments PRIVATE blast_solid blast_common GTest::gtest_main blast_warnings)
+gtest_discover_tests(test_fragments)
