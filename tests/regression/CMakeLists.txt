@@ -1,0 +1,8 @@
+# Regression tests of whole coupled runs: the outputs a user opens (scene.xdmf over gas.h5
+# and solid.h5) and, for the paper's examples, the histories against stored references.
+add_executable(test_outputs test_outputs_readback.cpp)
+target_link_libraries(test_outputs PRIVATE blast_common blast_test_support GTest::gtest_main
+                                           blast_warnings)
+target_compile_definitions(test_outputs PRIVATE BLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_outputs coupler gas_solver solid_solver)
+gtest_discover_tests(test_outputs PROPERTIES TIMEOUT 300)
