@@ -21,6 +21,8 @@ ObjectSchema output_section() {
 ObjectSchema scene_section() {
   ObjectSchema scene("the run: its name, simulated time span and output");
   scene.string("name", Required{}, {}, "name of the run, used for the results folder")
+      .string("description", "", {},
+              "what the scene models and where its values come from (free text, kept in run.json)")
       .number("start_time", 0.0, "s", Range::non_negative(), "simulated time at the start")
       .number("end_time", Required{}, "s", Range::positive(), "simulated time at the end")
       .number("progress_interval", 2.0, "s", Range::positive(),
