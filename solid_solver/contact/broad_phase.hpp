@@ -1,0 +1,55 @@
+// blast::solid::contact — the broad phase: candidate pairs of triangles by binning, O(N)
+// (docs/CONTACT.md §3).
+//
+// Every triangle's box (its axis-aligned bounding box grown by half the skin on every side)
+// goes to the bin of its lower-left corner; bins are squares of side
+//   s = bin_factor × (largest box side),  bin_factor >= 1,
+// so a box that overlaps box A has its lower-left corner in A's bin or one of its eight
+// neighbours. Bins are hashed into a table of 2^k >= 2 N buckets filled by a counting sort
+// (flat arrays: bucket starts and one permutation, no per-bin containers), so the memory is
+// O(N) however far apart the fragments fly; hash collisions only add candidates that the box
+// test rejects. For every triangle a, the (deduplicated) buckets of the 3 × 3 bins are
+// scanned for b > a: each pair is found once. Pairs that share a node are excluded (they
+// are joined by the mesh).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace blast::solid::contact {
+
+/// An axis-aligned box (m).
+struct Box {
+  double xmin, ymin, xmax, ymax;
+};
+
+/// True when the closed boxes intersect.
+inline bool overlap(const Box& p, const Box& q) {
+  return p.xmin <= q.xmax && q.xmin <= p.xmax && p.ymin <= q.ymax && q.ymin <= p.ymax;
+}
+
+class BroadPhase {
+ public:
+  /// Builds the candidate pairs: every (a, b), a < b, whose boxes overlap and whose
+  /// triangles share no node. `boxes` (already grown by the skin) and `nodes` (3 per box)
+  /// are indexed by the same slot; `bin_factor` >= 1 scales the bin side.
+  void build(std::span<const Box> boxes, std::span<const std::int32_t> nodes, double bin_factor);
+
+  std::size_t size() const { return first_.size(); }
+  std::span<const std::int32_t> first() const { return first_; }    ///< slot a of each pair
+  std::span<const std::int32_t> second() const { return second_; }  ///< slot b > a
+  double bin_size() const { return bin_size_; }                     ///< m, of the last build
+
+ private:
+  std::vector<std::int64_t> cell_x_, cell_y_;  ///< bin of each slot's lower-left corner
+  std::vector<std::int32_t> start_;            ///< bucket starts into order_ (buckets + 1)
+  std::vector<std::int32_t> order_;            ///< slots sorted by bucket
+  std::vector<std::uint32_t> scratch_;         ///< bucket of each slot
+  std::vector<std::int32_t> fill_;             ///< counting-sort cursors
+  std::vector<std::int32_t> first_, second_;
+  double bin_size_ = 0;
+};
+
+}  // namespace blast::solid::contact

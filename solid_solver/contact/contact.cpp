@@ -1,0 +1,245 @@
+#include "solid_solver/contact/contact.hpp"
+
+#include "solid_solver/contact/friction.hpp"
+#include "solid_solver/contact/pair_kernel.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <stdexcept>
+
+namespace blast::solid::contact {
+
+double stable_time_step(double cfl_step, double young, double penalty) {
+  assert(young > 0 && penalty >= 0);
+  return cfl_step * std::sqrt(young / (young + penalty));  // PHYSICS.md §3
+}
+
+Contact::Contact(Parameters params, std::vector<Wall> walls)
+    : params_(params), walls_(std::move(walls)), wall_force_(walls_.size(), {0.0, 0.0}) {
+  if (!(params_.penalty > 0) || !std::isfinite(params_.penalty))
+    throw std::invalid_argument(fmt::format(
+        "contact penalty must be a finite value > 0 Pa, got {} (solid.contact.penalty_factor "
+        "times the Young modulus; use e.g. penalty_factor 10)",
+        params_.penalty));
+  if (!(params_.friction >= 0))
+    throw std::invalid_argument(fmt::format(
+        "solid.contact.friction must be >= 0, got {} (0: frictionless)", params_.friction));
+  if (!(params_.slip_velocity > 0))
+    throw std::invalid_argument(fmt::format(
+        "contact slip_velocity must be > 0 m/s, got {} (the friction's regularisation speed)",
+        params_.slip_velocity));
+  if (!(params_.bin_factor >= 1))
+    throw std::invalid_argument(
+        fmt::format("contact bin_factor must be >= 1, got {}", params_.bin_factor));
+  for (std::size_t i = 0; i < walls_.size(); ++i) {
+    Wall& w = walls_[i];
+    const double n = std::hypot(w.nx, w.ny);
+    if (!(n > 0) || !std::isfinite(n))
+      throw std::invalid_argument(fmt::format(
+          "solid.contact.walls[{}].normal must be a non-zero vector, got [{}, {}] (it points "
+          "from the wall into the free space)",
+          i, w.nx, w.ny));
+    w.nx /= n;
+    w.ny /= n;
+  }
+}
+
+std::vector<std::array<std::int32_t, 2>> Contact::candidate_pairs() const {
+  std::vector<std::array<std::int32_t, 2>> out(broad_.size());
+  for (std::size_t k = 0; k < broad_.size(); ++k) {
+    const std::int32_t a = slot_triangle_[static_cast<std::size_t>(broad_.first()[k])];
+    const std::int32_t b = slot_triangle_[static_cast<std::size_t>(broad_.second()[k])];
+    out[k] = {std::min(a, b), std::max(a, b)};
+  }
+  return out;
+}
+
+void Contact::update_boxes(std::span<const double> x, std::span<const double> y) {
+  const std::size_t n = slot_triangle_.size();
+  boxes_.resize(n);
+  for (std::size_t s = 0; s < n; ++s) {
+    const auto i = static_cast<std::size_t>(slot_nodes_[3 * s]);
+    const auto j = static_cast<std::size_t>(slot_nodes_[3 * s + 1]);
+    const auto k = static_cast<std::size_t>(slot_nodes_[3 * s + 2]);
+    boxes_[s] = {std::min({x[i], x[j], x[k]}), std::min({y[i], y[j], y[k]}),
+                 std::max({x[i], x[j], x[k]}), std::max({y[i], y[j], y[k]})};
+  }
+}
+
+void Contact::rebuild(std::span<const std::int32_t> tri, std::span<const std::uint8_t> active,
+                      std::span<const double> x, std::span<const double> y) {
+  // 1. Slots: the active triangles, their nodes; the nodes of active triangles, once each.
+  slot_triangle_.clear();
+  slot_nodes_.clear();
+  nodes_.clear();
+  node_mark_.assign(x.size(), 0);
+  for (std::size_t e = 0; e < active.size(); ++e) {
+    if (!active[e]) continue;
+    slot_triangle_.push_back(static_cast<std::int32_t>(e));
+    for (int k = 0; k < 3; ++k) {
+      const std::int32_t n = tri[3 * e + static_cast<std::size_t>(k)];
+      assert(n >= 0 && static_cast<std::size_t>(n) < x.size());
+      slot_nodes_.push_back(n);
+      if (!node_mark_[static_cast<std::size_t>(n)]) {
+        node_mark_[static_cast<std::size_t>(n)] = 1;
+        nodes_.push_back(n);
+      }
+    }
+  }
+  std::sort(nodes_.begin(), nodes_.end());  // memory order for the per-step passes
+  x_built_.resize(nodes_.size());
+  y_built_.resize(nodes_.size());
+  for (std::size_t q = 0; q < nodes_.size(); ++q) {
+    x_built_[q] = x[static_cast<std::size_t>(nodes_[q])];
+    y_built_[q] = y[static_cast<std::size_t>(nodes_[q])];
+  }
+  // 2. Current boxes; the skin (resolved once), boxes grown by skin/2 on every side.
+  update_boxes(x, y);
+  if (skin_ <= 0) {
+    double side = 0;
+    for (const Box& b : boxes_) side = std::max({side, b.xmax - b.xmin, b.ymax - b.ymin});
+    skin_ = params_.skin > 0 ? params_.skin : 0.2 * side;
+  }
+  std::vector<Box> grown(boxes_);
+  const double h = 0.5 * skin_;
+  for (Box& b : grown) b = {b.xmin - h, b.ymin - h, b.xmax + h, b.ymax + h};
+  // 3. Candidates: boxes within a skin of each other now. Skin rule: until some node has
+  //    moved by more than skin/2, every box stays inside its grown box of this build, so
+  //    two triangles whose grown boxes are disjoint cannot overlap: the list is complete.
+  broad_.build(grown, slot_nodes_, params_.bin_factor);
+  built_triangles_ = tri.size() / 3;
+  built_nodes_ = x.size();
+  valid_ = true;
+  ++stats_.rebuilds;
+}
+
+bool Contact::moved_beyond_skin(std::span<const double> x, std::span<const double> y) const {
+  const double limit = 0.25 * skin_ * skin_;  // (skin/2)²
+  double worst = 0;
+  for (std::size_t q = 0; q < nodes_.size(); ++q) {
+    const auto n = static_cast<std::size_t>(nodes_[q]);
+    const double dx = x[n] - x_built_[q], dy = y[n] - y_built_[q];
+    worst = std::max(worst, dx * dx + dy * dy);
+  }
+  return worst > limit;
+}
+
+void Contact::pair_forces(std::span<const double> x, std::span<const double> y,
+                          std::span<const double> vx, std::span<const double> vy, double thickness,
+                          std::span<double> fx, std::span<double> fy) {
+  const double pt = params_.penalty * thickness;
+  const bool friction = params_.friction > 0;
+  const auto first = broad_.first();
+  const auto second = broad_.second();
+  for (std::size_t k = 0; k < first.size(); ++k) {
+    const auto sa = static_cast<std::size_t>(first[k]), sb = static_cast<std::size_t>(second[k]);
+    if (!overlap(boxes_[sa], boxes_[sb])) continue;
+    ++stats_.tested;
+    std::size_t node[6];
+    double px[6], py[6];
+    for (int i = 0; i < 3; ++i) {
+      node[i] = static_cast<std::size_t>(slot_nodes_[3 * sa + static_cast<std::size_t>(i)]);
+      node[3 + i] = static_cast<std::size_t>(slot_nodes_[3 * sb + static_cast<std::size_t>(i)]);
+    }
+    // Coordinates relative to the target's first node: the round-off of the barycentrics
+    // then scales with the triangles' size, not with their distance from the origin.
+    const double ox = x[node[3]], oy = y[node[3]];
+    for (int i = 0; i < 6; ++i) px[i] = x[node[i]] - ox, py[i] = y[node[i]] - oy;
+    const TriangleGeometry gc = triangle_geometry(px, py);
+    const TriangleGeometry gt = triangle_geometry(px + 3, py + 3);
+    PairForces p;
+    if (!contact::pair_forces(gc, gt, pt, p)) continue;
+    ++stats_.in_contact;
+    stats_.energy += p.energy;
+    if (friction) {
+      // Normal force on the contactor, friction at the overlap's centroid X on both
+      // triangles (same point: momentum and angular momentum conserved).
+      const double nx = p.fx[0] + p.fx[1] + p.fx[2], ny = p.fy[0] + p.fy[1] + p.fy[2];
+      const double normal = std::hypot(nx, ny);
+      if (normal > 0) {
+        const double cx = gt.gx + p.mx / p.area, cy = gt.gy + p.my / p.area;
+        double lc[3], lt[3], vrx = 0, vry = 0;
+        for (int i = 0; i < 3; ++i) {
+          lc[i] = gc.lambda(i, cx, cy);
+          lt[i] = gt.lambda(i, cx, cy);
+          vrx += lc[i] * vx[node[i]] - lt[i] * vx[node[3 + i]];
+          vry += lc[i] * vy[node[i]] - lt[i] * vy[node[3 + i]];
+        }
+        double ffx, ffy;
+        friction_force(params_.friction, normal, nx / normal, ny / normal, vrx, vry,
+                       params_.slip_velocity, ffx, ffy);
+        stats_.friction_power += ffx * vrx + ffy * vry;
+        for (int i = 0; i < 3; ++i) {
+          p.fx[i] += lc[i] * ffx;
+          p.fy[i] += lc[i] * ffy;
+          p.fx[3 + i] -= lt[i] * ffx;
+          p.fy[3 + i] -= lt[i] * ffy;
+        }
+      }
+    }
+    for (int i = 0; i < 6; ++i) {
+      fx[node[i]] += p.fx[i];
+      fy[node[i]] += p.fy[i];
+    }
+  }
+}
+
+void Contact::wall_forces(std::span<const double> x, std::span<const double> y,
+                          std::span<const double> vx, std::span<const double> vy, double thickness,
+                          std::span<double> fx, std::span<double> fy) {
+  const double k = params_.penalty * thickness;  // N/m: the node's spring behind the wall
+  for (std::size_t w = 0; w < walls_.size(); ++w) {
+    const Wall& wall = walls_[w];
+    double sx = 0, sy = 0;
+    for (const std::int32_t node : nodes_) {
+      const auto n = static_cast<std::size_t>(node);
+      const double d = (x[n] - wall.px) * wall.nx + (y[n] - wall.py) * wall.ny;  // gap
+      if (d >= 0) continue;
+      ++stats_.wall_nodes;
+      const double normal = -k * d;  // > 0, along +n
+      double gx = normal * wall.nx, gy = normal * wall.ny;
+      stats_.wall_energy += 0.5 * k * d * d;
+      if (params_.friction > 0) {
+        double ffx, ffy;
+        friction_force(params_.friction, normal, wall.nx, wall.ny, vx[n], vy[n],
+                       params_.slip_velocity, ffx, ffy);
+        stats_.friction_power += ffx * vx[n] + ffy * vy[n];
+        gx += ffx;
+        gy += ffy;
+      }
+      fx[n] += gx;
+      fy[n] += gy;
+      sx += gx;
+      sy += gy;
+    }
+    wall_force_[w] = {sx, sy};
+  }
+}
+
+void Contact::add_forces(std::span<const std::int32_t> tri, std::span<const std::uint8_t> active,
+                         std::span<const double> x, std::span<const double> y,
+                         std::span<const double> vx, std::span<const double> vy, double thickness,
+                         std::span<double> fx, std::span<double> fy) {
+  assert(tri.size() == 3 * active.size());
+  assert(y.size() == x.size() && vx.size() == x.size() && vy.size() == x.size());
+  assert(fx.size() == x.size() && fy.size() == x.size());
+  assert(thickness > 0);
+  const std::size_t rebuilds = stats_.rebuilds;
+  stats_ = Statistics{};
+  stats_.rebuilds = rebuilds;
+  // Rebuild rule: first call, invalidate(), a changed mesh, or a node moved > skin/2.
+  if (!valid_ || built_triangles_ != active.size() || built_nodes_ != x.size() ||
+      moved_beyond_skin(x, y))
+    rebuild(tri, active, x, y);
+  else
+    update_boxes(x, y);
+  stats_.triangles = slot_triangle_.size();
+  stats_.candidates = broad_.size();
+  pair_forces(x, y, vx, vy, thickness, fx, fy);
+  wall_forces(x, y, vx, vy, thickness, fx, fy);
+}
+
+}  // namespace blast::solid::contact

@@ -1,0 +1,130 @@
+// blast::solid::contact — contact between fragments and with rigid walls (DESIGN.md §6,
+// docs/CONTACT.md): binned O(N) search with a Verlet skin, Munjiza's potential contact
+// forces between triangles (exact gradient of a contact energy), optional regularised
+// Coulomb friction, penalty walls.
+//
+// Conventions. The solid is plane strain with thickness th (m). The penalty p is in Pa: the
+// contact energy of an overlapping pair is p th ∫ (phi_c + phi_t) dA (J) and the forces are in
+// N (per unit thickness they are p ∫ grad phi dA, N/m). A wall pushes a node that is a depth
+// d behind it with p th d (N): a spring of stiffness p th.
+//
+// Usage (once per force evaluation, on the current configuration):
+//   contact::Contact c({.penalty = 10 * E, .friction = 0.3}, walls);
+//   c.add_forces(mesh.tri, active, x, y, vx, vy, th, fx, fy);  // adds into fx, fy
+//   c.energy();        // J, for the energy budget (pairs + walls)
+//   c.statistics();    // pairs tested, in contact, rebuilds, ...
+//   dt = contact::stable_time_step(dt_cfl, E, p);
+#pragma once
+
+#include "solid_solver/contact/broad_phase.hpp"
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+namespace blast::solid::contact {
+
+struct Parameters {
+  double penalty = 0;           ///< p (Pa), > 0; the scene gives solid.contact.penalty_factor × E
+  double friction = 0;          ///< Coulomb coefficient mu >= 0 (0: frictionless)
+  double slip_velocity = 1e-3;  ///< m/s, > 0: regularisation of the friction near zero slip
+  /// m; the Verlet skin. Pairs are rebuilt when a node has moved more than skin/2 since the
+  /// last build. <= 0: 0.2 × the largest triangle side (box) at the first build.
+  double skin = 0;
+  double bin_factor = 1.0;  ///< >= 1: bin side = bin_factor × (largest triangle box + skin)
+};
+
+/// A rigid wall: the half-plane behind the line through (px, py) with normal (nx, ny); the
+/// normal points into the free space where the rock may be (need not be unit).
+struct Wall {
+  double px, py, nx, ny;
+};
+
+/// What the last add_forces did; `rebuilds` counts since construction.
+struct Statistics {
+  std::size_t triangles = 0;   ///< taking part (active)
+  std::size_t candidates = 0;  ///< candidate pairs in the Verlet list
+  std::size_t tested = 0;      ///< pairs whose current boxes overlap (narrow phase run)
+  std::size_t in_contact = 0;  ///< pairs with a positive overlap area
+  std::size_t wall_nodes = 0;  ///< nodes behind a wall
+  std::size_t rebuilds = 0;    ///< candidate-list builds since construction
+  double energy = 0;           ///< J, contact energy of the pairs (C1)
+  double wall_energy = 0;      ///< J, ½ p th d² summed over the nodes behind walls
+  /// W, power of the friction forces at the given velocities (<= 0): the energy budget
+  /// accumulates the dissipated -∫ power dt.
+  double friction_power = 0;
+};
+
+/// The stable time step with penalty contact: the solid's CFL step (h_min / c_p) times
+/// sqrt(E / (E + p)) (PHYSICS.md §3). Multiply by the usual safety factor.
+double stable_time_step(double cfl_step, double young, double penalty);
+
+class Contact {
+ public:
+  /// Throws std::invalid_argument on a bad parameter or a wall with a zero normal (naming
+  /// the scene key solid.contact.*).
+  explicit Contact(Parameters params, std::vector<Wall> walls = {});
+
+  /// Adds the contact forces (pairs, friction, walls) into (fx, fy) and updates energy()
+  /// and statistics().
+  ///  tri       3 node indices per triangle, counter-clockwise (mesh::Mesh::tri)
+  ///  active    one flag per triangle (tri.size() / 3): 1 takes part (e.g. triangles with a
+  ///            free edge; their nodes are the ones the walls act on)
+  ///  x, y      current node positions (m); vx, vy velocities (m/s, used by friction only)
+  ///  thickness the solid's thickness (m);  fx, fy nodal forces (N), added to
+  /// The candidate pairs are rebuilt on the first call, after invalidate(), when the number
+  /// of triangles or nodes differs from the last build (fracture appended nodes), or when a
+  /// node of an active triangle has moved more than skin/2 since the last build.
+  void add_forces(std::span<const std::int32_t> tri, std::span<const std::uint8_t> active,
+                  std::span<const double> x, std::span<const double> y, std::span<const double> vx,
+                  std::span<const double> vy, double thickness, std::span<double> fx,
+                  std::span<double> fy);
+
+  /// Forces a rebuild at the next add_forces: call after changing `active` or re-pointing
+  /// triangles without changing the node or triangle count.
+  void invalidate() { valid_ = false; }
+
+  double energy() const { return stats_.energy + stats_.wall_energy; }  ///< J, pairs + walls
+  const Statistics& statistics() const { return stats_; }
+  /// Force of each wall on the rock (N), from the last add_forces (the rock pushes the wall
+  /// with the opposite).
+  std::span<const std::array<double, 2>> wall_forces() const { return wall_force_; }
+  const Parameters& parameters() const { return params_; }
+  /// The skin in use (m); resolved at the first build when Parameters::skin <= 0.
+  double skin() const { return skin_; }
+  /// Candidate pairs of the current list, as triangle indices (a < b): for tests.
+  std::vector<std::array<std::int32_t, 2>> candidate_pairs() const;
+
+ private:
+  void rebuild(std::span<const std::int32_t> tri, std::span<const std::uint8_t> active,
+               std::span<const double> x, std::span<const double> y);
+  bool moved_beyond_skin(std::span<const double> x, std::span<const double> y) const;
+  void update_boxes(std::span<const double> x, std::span<const double> y);
+  void pair_forces(std::span<const double> x, std::span<const double> y, std::span<const double> vx,
+                   std::span<const double> vy, double thickness, std::span<double> fx,
+                   std::span<double> fy);
+  void wall_forces(std::span<const double> x, std::span<const double> y, std::span<const double> vx,
+                   std::span<const double> vy, double thickness, std::span<double> fx,
+                   std::span<double> fy);
+
+  Parameters params_;
+  std::vector<Wall> walls_;  ///< unit normals
+  std::vector<std::array<double, 2>> wall_force_;
+  Statistics stats_;
+  double skin_ = 0;
+  bool valid_ = false;
+  std::size_t built_triangles_ = 0, built_nodes_ = 0;
+  // Slots: the active triangles of the last build.
+  std::vector<std::int32_t> slot_triangle_;  ///< triangle index of each slot
+  std::vector<std::int32_t> slot_nodes_;     ///< 3 node indices per slot
+  std::vector<Box> boxes_;                   ///< current boxes of the slots
+  // Nodes of the active triangles and their positions at the last build.
+  std::vector<std::int32_t> nodes_;
+  std::vector<double> x_built_, y_built_;
+  std::vector<std::uint8_t> node_mark_;
+  BroadPhase broad_;
+};
+
+}  // namespace blast::solid::contact

@@ -1,0 +1,175 @@
+// blast::solid::contact — the narrow phase: the penalty force between two overlapping
+// triangles from Munjiza's potentials (Munjiza 2004, §2.6–2.8; docs/CONTACT.md §1–2), one
+// short function with no allocation, called from one loop over candidate pairs.
+//
+// The contact energy of contactor c and target t, overlap Omega = c ∩ t, penalty p (Pa),
+// thickness th (per unit thickness the integrals are per metre; times th they are J and N):
+//
+//   E = p th ∫_Omega (phi_c + phi_t) dA                                         (C1)
+//
+// and every nodal force is its exact derivative, f = -dE/dx (so the pair is conservative,
+// equal and opposite, and moment-free). For the term ∫ phi_t, the domain moves with c's
+// edges and phi_t moves with t's nodes (phi is affine-invariant, so d phi_t/dx_b =
+// -lambda_b grad phi_t):
+//
+//   c's nodes a:  f_a = -p th ∮_{∂c ∩ t} phi_t N_a n_c ds                         (C2)
+//   t's nodes b:  f_b = +p th ∮_{∂c ∩ t} phi_t lambda_b n_c ds - p th grad(lambda_b) ∫_Omega phi_t
+//   (C3)
+//
+// and the same with c and t swapped for ∫ phi_c. (C2) and the first term of (C3) are
+// Munjiza's boundary integral (each edge of one triangle clipped against the other, the
+// force applied both ways); the last term of (C3) is a self-equilibrated correction (zero
+// net force and moment) that makes the forces the exact gradient of (C1): Munjiza's book
+// distributes the target's share by lambda_b only (docs/CONTACT.md §7).
+// The integral of phi_t over Omega needs no clipping of areas: inside t,
+// div(phi_t (x - G_t)) = 3 phi_t - 1 on every sub-triangle, so
+//
+//   ∫_Omega phi_t dA = (|Omega| + ∮_{∂c ∩ t} phi_t (x - G_t)·n_c ds) / 3          (C4)
+//
+// (phi_t = 0 on ∂t), and |Omega| = ½ ∮_{∂Omega} (x - X0)·n ds over the clipped edges of both.
+#pragma once
+
+#include "solid_solver/contact/potential.hpp"
+
+#include <algorithm>
+
+namespace blast::solid::contact {
+
+/// Nodal forces and integrals of one pair. Nodes 0..2 are the contactor's, 3..5 the target's.
+struct PairForces {
+  double fx[6], fy[6];  ///< N
+  double energy;        ///< J, (C1)
+  double area;          ///< m², |Omega|
+  double mx, my;        ///< m³, ∫_Omega (x - G_t) dA (first moments about the target's centroid)
+};
+
+namespace detail {
+
+/// Sums of one direction (the edges of one triangle clipped against the other).
+struct EdgeSums {
+  double s_phi = 0;       ///< ∮ phi (x - G)·n ds over the clipped edges (C4)
+  double area2 = 0;       ///< ∮ (x - X0)·n ds over the clipped edges
+  double mx = 0, my = 0;  ///< ½ ∮ (x - X0)² n_x ds, ½ ∮ (y - Y0)² n_y ds
+};
+
+/// phi of the other triangle at parameter s of an edge whose end barycentrics are l0, l1.
+inline double phi_on_edge(const double* l0, const double* l1, double s) {
+  const double r = 1.0 - s;
+  return 3.0 * std::min({r * l0[0] + s * l1[0], r * l0[1] + s * l1[1], r * l0[2] + s * l1[2]});
+}
+
+/// The edges of `c` clipped against `t` (lam[j][k] = lambda^t_k at c's vertex j): adds
+/// (C2) to c's forces (fcx, fcy), the boundary term of (C3) to t's (ftx, fty) and the sums.
+/// `pt` is p times the thickness; (X0, Y0) the origin of the area and moment integrals.
+inline void clip_edges(const TriangleGeometry& c, const TriangleGeometry& t, const double lam[3][3],
+                       double pt, double X0, double Y0, double* fcx, double* fcy, double* ftx,
+                       double* fty, EdgeSums& sums) {
+  for (int e = 0; e < 3; ++e) {
+    const int f = e == 2 ? 0 : e + 1;
+    const double* l0 = lam[e];
+    const double* l1 = lam[f];
+    // The part s in [lo, hi] of P + s (Q - P) inside t: every lambda_k(s) >= 0.
+    double lo = 0.0, hi = 1.0;
+    bool outside = false;
+    for (int k = 0; k < 3; ++k) {
+      const double u = l0[k], v = l1[k];
+      if (u < 0) {
+        if (v <= 0) {
+          outside = true;
+          break;
+        }
+        lo = std::max(lo, u / (u - v));
+      } else if (v < 0) {
+        hi = std::min(hi, u / (u - v));
+      }
+    }
+    if (outside || hi <= lo) continue;
+    // phi_t = 3 min lambda_k is linear between the points where two lambdas cross (the
+    // segment crosses a sub-triangle boundary of t there): at most three such points.
+    double br[5];
+    int nb = 0;
+    br[nb++] = lo;
+    constexpr int pi[3] = {0, 1, 0}, pj[3] = {1, 2, 2};
+    for (int q = 0; q < 3; ++q) {
+      const int i = pi[q], j = pj[q];
+      const double slope = (l1[i] - l0[i]) - (l1[j] - l0[j]);
+      if (slope == 0) continue;
+      const double s = (l0[j] - l0[i]) / slope;
+      if (s > lo && s < hi) br[nb++] = s;
+    }
+    br[nb++] = hi;
+    for (int i = 2; i < nb - 1; ++i)  // insertion sort of the inner points
+      for (int j = i; j > 1 && br[j] < br[j - 1]; --j) std::swap(br[j], br[j - 1]);
+    // I_P = ∫ phi (1 - s) ds, I_Q = ∫ phi s ds (exact: phi linear on each piece).
+    double ip = 0, iq = 0;
+    double sa = br[0], fa = phi_on_edge(l0, l1, sa);
+    for (int i = 1; i < nb; ++i) {
+      const double sb = br[i], fb = phi_on_edge(l0, l1, sb);
+      const double w = (sb - sa) / 6.0;
+      ip += w * (2 * fa * (1 - sa) + fa * (1 - sb) + fb * (1 - sa) + 2 * fb * (1 - sb));
+      iq += w * (2 * fa * sa + fa * sb + fb * sa + 2 * fb * sb);
+      sa = sb;
+      fa = fb;
+    }
+    // n ds = (dy, -dx) ds_param on the counter-clockwise edge P -> Q.
+    const double dx = c.x[f] - c.x[e], dy = c.y[f] - c.y[e];
+    fcx[e] -= pt * dy * ip;  // (C2)
+    fcy[e] += pt * dx * ip;
+    fcx[f] -= pt * dy * iq;
+    fcy[f] += pt * dx * iq;
+    for (int b = 0; b < 3; ++b) {  // (C3), boundary term: lambda_b linear along the edge
+      const double w = l0[b] * ip + l1[b] * iq;
+      ftx[b] += pt * dy * w;
+      fty[b] -= pt * dx * w;
+    }
+    // (x - G)·n ds is constant along the edge: (P - G)·(dy, -dx) ds_param.
+    sums.s_phi += ((c.x[e] - t.gx) * dy - (c.y[e] - t.gy) * dx) * (ip + iq);  // (C4)
+    const double len = hi - lo;
+    sums.area2 += ((c.x[e] - X0) * dy - (c.y[e] - Y0) * dx) * len;
+    const double ua = c.x[e] + lo * dx - X0, ub = c.x[e] + hi * dx - X0;
+    const double va = c.y[e] + lo * dy - Y0, vb = c.y[e] + hi * dy - Y0;
+    sums.mx += 0.5 * dy * len * (ua * ua + ua * ub + ub * ub) / 3.0;  // ∫ x dA = ½∮ x² n_x
+    sums.my -= 0.5 * dx * len * (va * va + va * vb + vb * vb) / 3.0;  // ∫ y dA = ½∮ y² n_y
+  }
+}
+
+}  // namespace detail
+
+/// The penalty forces of the pair (c, t) into `out`; `pt` = penalty (Pa) times thickness (m).
+/// Returns false (and leaves `out` undefined) when the triangles do not overlap: then there
+/// is no force. Exact separation test first: a side of either triangle with all three
+/// vertices of the other strictly outside (2D separating axes of two triangles).
+inline bool pair_forces(const TriangleGeometry& c, const TriangleGeometry& t, double pt,
+                        PairForces& out) {
+  double lt[3][3], lc[3][3];  // lt[j][k] = lambda^t_k(c_j), lc[j][k] = lambda^c_k(t_j)
+  for (int j = 0; j < 3; ++j)
+    for (int k = 0; k < 3; ++k) {
+      lt[j][k] = t.lambda(k, c.x[j], c.y[j]);
+      lc[j][k] = c.lambda(k, t.x[j], t.y[j]);
+    }
+  for (int k = 0; k < 3; ++k) {
+    if (lt[0][k] <= 0 && lt[1][k] <= 0 && lt[2][k] <= 0) return false;
+    if (lc[0][k] <= 0 && lc[1][k] <= 0 && lc[2][k] <= 0) return false;
+  }
+  for (int i = 0; i < 6; ++i) out.fx[i] = out.fy[i] = 0.0;
+  detail::EdgeSums sc, st;
+  detail::clip_edges(c, t, lt, pt, t.gx, t.gy, out.fx, out.fy, out.fx + 3, out.fy + 3, sc);
+  detail::clip_edges(t, c, lc, pt, t.gx, t.gy, out.fx + 3, out.fy + 3, out.fx, out.fy, st);
+  const double area = 0.5 * (sc.area2 + st.area2);
+  if (!(area > 0)) return false;
+  const double int_phi_t = (area + sc.s_phi) / 3.0;  // (C4)
+  const double int_phi_c = (area + st.s_phi) / 3.0;
+  for (int b = 0; b < 3; ++b) {  // (C3), the correction term, both ways
+    out.fx[3 + b] -= pt * int_phi_t * t.b[b];
+    out.fy[3 + b] -= pt * int_phi_t * t.c[b];
+    out.fx[b] -= pt * int_phi_c * c.b[b];
+    out.fy[b] -= pt * int_phi_c * c.c[b];
+  }
+  out.energy = pt * (int_phi_t + int_phi_c);  // (C1)
+  out.area = area;
+  out.mx = sc.mx + st.mx;
+  out.my = sc.my + st.my;
+  return true;
+}
+
+}  // namespace blast::solid::contact
