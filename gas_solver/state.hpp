@@ -17,11 +17,27 @@ namespace blast::gas {
 
 struct State {
   explicit State(const Grid& g)
-      : M(g.nodes()), U(g.nodes()), p(g.nodes()), Vs0(g.nodes()), V(g.node_volumes()),
-        Vp(g.nodes()), phi(g.nodes()), rho(g.nodes()), T(g.nodes()), e(g.nodes()), c2(g.nodes()),
-        p_pad(g.padded_nodes(), 0.0), coef(g.padded_elements(), 0.0),
-        coef_e(g.padded_elements(), 0.0), q(g.nodes(), 0.0), r(g.nodes(), 0.0),
-        Es(g.nodes(), 1.0), Es_p(g.nodes(), 0.0), row_a(g.nx + 1, 0.0), row_b(g.nx + 1, 0.0) {}
+      : M(g.nodes()),
+        U(g.nodes()),
+        p(g.nodes()),
+        Vs0(g.nodes()),
+        V(g.node_volumes()),
+        Vp(g.nodes()),
+        phi(g.nodes()),
+        rho(g.nodes()),
+        T(g.nodes()),
+        e(g.nodes()),
+        c2(g.nodes()),
+        p_pad(g.padded_nodes(), 0.0),
+        coef(g.padded_elements(), 0.0),
+        coef_e(g.padded_elements(), 0.0),
+        q(g.nodes(), 0.0),
+        r(g.nodes(), 0.0),
+        Es(g.nodes(), 1.0),
+        Es_p(g.nodes(), 0.0),
+        row_a(g.nx + 1, 0.0),
+        row_b(g.nx + 1, 0.0),
+        row_c(g.nx + 1, 0.0) {}
 
   std::vector<double> M, U, p, Vs0, V, Vp, phi, rho, T, e, c2;
   std::vector<double> p_pad;   ///< p in the padded node layout (zero ring)
@@ -31,7 +47,7 @@ struct State {
   /// exp(-Es_p / lambda) of eq. 34, cached by step 8 with the pressure Es_p it was computed
   /// at (step 8 starts at p = Es_p and skips that exp; any other p is recomputed)
   std::vector<double> Es, Es_p;
-  std::vector<double> row_a, row_b;  ///< work arrays of one node row (step 8)
+  std::vector<double> row_a, row_b, row_c;  ///< work arrays of one node row (step 8)
 };
 
 }  // namespace blast::gas

@@ -13,6 +13,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <string>
 #include <vector>
 
 namespace {
@@ -51,10 +52,11 @@ double explicit_case(std::size_t n, bool rigid) {
   for (long s = 0; s < steps; ++s) ex.step(gas, 0.9 * ExplicitIntegrator::bound(gas));
   const double sec = std::chrono::duration<double>(Clock::now() - t0).count();
   const double updates = static_cast<double>(gas.grid.nodes()) * static_cast<double>(steps);
-  fmt::print("explicit {:>5} {:>4}x{:<4} {:>8} steps {:8.3f} s  {:8.2f} M cell-updates/s  step 8: "
-             "{:.2f} it/node\n",
-             rigid ? "rigid" : "eq.34", n, n, steps, sec, updates / sec * 1e-6,
-             static_cast<double>(gas.counters.step8_iterations) / updates);
+  fmt::print(
+      "explicit {:>5} {:>4}x{:<4} {:>8} steps {:8.3f} s  {:8.2f} M cell-updates/s  step 8: "
+      "{:.2f} it/node\n",
+      rigid ? "rigid" : "eq.34", n, n, steps, sec, updates / sec * 1e-6,
+      static_cast<double>(gas.counters.step8_iterations) / updates);
   return updates / sec * 1e-6;
 }
 
@@ -76,30 +78,44 @@ ImplicitFigures implicit_case(std::size_t n) {
   }
   const double cells = static_cast<double>(gas.grid.nodes());
   const double newton = static_cast<double>(gas.counters.newton_iterations);
-  fmt::print("implicit       {:>4}x{:<4} {:>8} steps {:8.3f} s  {:8.2f} M cell-updates/s  {:.1f} "
-             "Newton/step, {:.1f} CG/Newton, {:.1f} ns per cell and Newton iteration\n",
-             n, n, steps, sec, cells * static_cast<double>(steps) / sec * 1e-6,
-             newton / static_cast<double>(steps),
-             static_cast<double>(gas.counters.linear_iterations) / newton, sec / (cells * newton) * 1e9);
-  return {sec / (cells * newton) * 1e9, static_cast<double>(gas.counters.linear_iterations) / newton};
+  fmt::print(
+      "implicit       {:>4}x{:<4} {:>8} steps {:8.3f} s  {:8.2f} M cell-updates/s  {:.1f} "
+      "Newton/step, {:.1f} CG/Newton, {:.1f} ns per cell and Newton iteration\n",
+      n, n, steps, sec, cells * static_cast<double>(steps) / sec * 1e-6,
+      newton / static_cast<double>(steps),
+      static_cast<double>(gas.counters.linear_iterations) / newton, sec / (cells * newton) * 1e9);
+  return {sec / (cells * newton) * 1e9,
+          static_cast<double>(gas.counters.linear_iterations) / newton};
 }
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  // optional: one case for profiling, `bench_gas eq34|rigid|implicit <n>`
+  if (argc == 3) {
+    const std::string which = argv[1];
+    const auto n = static_cast<std::size_t>(std::stoul(argv[2]));
+    if (which == "implicit")
+      implicit_case(n);
+    else
+      explicit_case(n, which == "rigid");
+    return 0;
+  }
   std::vector<double> eq34, rigid;
   std::vector<ImplicitFigures> imp;
   for (std::size_t n : {24u, 200u, 1000u}) eq34.push_back(explicit_case(n, false));
   for (std::size_t n : {24u, 200u, 1000u}) rigid.push_back(explicit_case(n, true));
   for (std::size_t n : {24u, 200u, 1000u}) imp.push_back(implicit_case(n));
   // the targets of issue 3, item 6 (docs/GAS.md)
-  fmt::print("target explicit >= 20 M cell-updates/s at 1000x1000: eq. 34 on {:.2f} ({}), rigid "
-             "{:.2f} ({})\n",
-             eq34[2], eq34[2] >= 20.0 ? "met" : "missed", rigid[2], rigid[2] >= 20.0 ? "met" : "missed");
+  fmt::print(
+      "target explicit >= 20 M cell-updates/s at 1000x1000: eq. 34 on {:.2f} ({}), rigid "
+      "{:.2f} ({})\n",
+      eq34[2], eq34[2] >= 20.0 ? "met" : "missed", rigid[2], rigid[2] >= 20.0 ? "met" : "missed");
   const double ratio = imp[2].ns_per_cell_newton / imp[1].ns_per_cell_newton;
-  fmt::print("target implicit ns per cell and Newton iteration 1000^2 / 200^2 <= 1.5: {:.1f} / "
-             "{:.1f} = {:.2f} ({}); CG per Newton {:.1f} -> {:.1f}\n",
-             imp[2].ns_per_cell_newton, imp[1].ns_per_cell_newton, ratio,
-             ratio <= 1.5 ? "met" : "missed", imp[1].cg_per_newton, imp[2].cg_per_newton);
+  fmt::print(
+      "target implicit ns per cell and Newton iteration 1000^2 / 200^2 <= 1.5: {:.1f} / "
+      "{:.1f} = {:.2f} ({}); CG per Newton {:.1f} -> {:.1f}\n",
+      imp[2].ns_per_cell_newton, imp[1].ns_per_cell_newton, ratio, ratio <= 1.5 ? "met" : "missed",
+      imp[1].cg_per_newton, imp[2].cg_per_newton);
   return 0;
 }
