@@ -12,9 +12,10 @@
 
 namespace blast::solid::contact {
 
-double stable_time_step(double cfl_step, double young, double penalty) {
-  assert(young > 0 && penalty >= 0);
-  return cfl_step * std::sqrt(young / (young + penalty));  // PHYSICS.md §3
+double stable_time_step(double cfl_step, double young, double penalty, double kappa) {
+  assert(young > 0 && penalty >= 0 && kappa >= 0);
+  // PHYSICS.md §3 with the pair's stiffness 6 p th l / h in place of p (docs/CONTACT.md §5).
+  return cfl_step * std::sqrt(young / (young + kappa * penalty));
 }
 
 Contact::Contact(Parameters params, std::vector<Wall> walls)

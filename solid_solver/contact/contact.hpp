@@ -57,9 +57,17 @@ struct Statistics {
   double friction_power = 0;
 };
 
+/// kappa of stable_time_step: a pair overlapping by d across an edge of length l pushes
+/// with p th l d (3/h_c + 3/h_t) (two potentials, each of gradient 3/h): a spring of
+/// 6 p th l / h, against the solid's 4 E' / (rho h²) per node (docs/CONTACT.md §5).
+inline constexpr double kContactStiffness = 6.0;
+
 /// The stable time step with penalty contact: the solid's CFL step (h_min / c_p) times
-/// sqrt(E / (E + p)) (PHYSICS.md §3). Multiply by the usual safety factor.
-double stable_time_step(double cfl_step, double young, double penalty);
+/// sqrt(E / (E + kappa p)), kappa = kContactStiffness. PHYSICS.md §3 gives sqrt(E / (E + p))
+/// (kappa = 1); S5 shows it unstable at a safety of 0.9 (tests/verification/contact,
+/// docs/CONTACT.md §5-6). Multiply by the usual safety factor.
+double stable_time_step(double cfl_step, double young, double penalty,
+                        double kappa = kContactStiffness);
 
 class Contact {
  public:

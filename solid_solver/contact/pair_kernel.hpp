@@ -32,6 +32,7 @@
 #include "solid_solver/contact/potential.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace blast::solid::contact {
 
@@ -44,6 +45,11 @@ struct PairForces {
 };
 
 namespace detail {
+
+/// |lambda| below this at both ends of an edge: the edge lies on the other triangle's edge
+/// line (meshes with straight faces make such pairs: bars side by side, fragments of one
+/// block). 1e-12 of an altitude is far below any penetration that matters.
+inline constexpr double kOnLine = 1e-12;
 
 /// Sums of one direction (the edges of one triangle clipped against the other).
 struct EdgeSums {
@@ -60,19 +66,31 @@ inline double phi_on_edge(const double* l0, const double* l1, double s) {
 
 /// The edges of `c` clipped against `t` (lam[j][k] = lambda^t_k at c's vertex j): adds
 /// (C2) to c's forces (fcx, fcy), the boundary term of (C3) to t's (ftx, fty) and the sums.
-/// `pt` is p times the thickness; (X0, Y0) the origin of the area and moment integrals.
+/// `pt` is p times the thickness; (X0, Y0) the origin of the area and moment integrals;
+/// `second`: the second of the two directions (it counts edges lying on each other).
 inline void clip_edges(const TriangleGeometry& c, const TriangleGeometry& t, const double lam[3][3],
-                       double pt, double X0, double Y0, double* fcx, double* fcy, double* ftx,
-                       double* fty, EdgeSums& sums) {
+                       double pt, double X0, double Y0, bool second, double* fcx, double* fcy,
+                       double* ftx, double* fty, EdgeSums& sums) {
   for (int e = 0; e < 3; ++e) {
     const int f = e == 2 ? 0 : e + 1;
     const double* l0 = lam[e];
     const double* l1 = lam[f];
+    // n ds = (dy, -dx) ds_param on the counter-clockwise edge P -> Q.
+    const double dx = c.x[f] - c.x[e], dy = c.y[f] - c.y[e];
     // The part s in [lo, hi] of P + s (Q - P) inside t: every lambda_k(s) >= 0.
     double lo = 0.0, hi = 1.0;
     bool outside = false;
     for (int k = 0; k < 3; ++k) {
       const double u = l0[k], v = l1[k];
+      if (std::abs(u) <= kOnLine && std::abs(v) <= kOnLine) {
+        // The edge lies on the line of t's edge k. Same orientation (both triangles on one
+        // side): that piece of ∂Omega is t's edge as much as c's, counted in the second
+        // direction only; opposite orientation: the triangles only touch there.
+        const bool same = dy * t.b[k] - dx * t.c[k] < 0;  // n_c · n_t > 0, n_t ∝ -grad lambda_k
+        if (!(second && same)) outside = true;
+        if (outside) break;
+        continue;
+      }
       if (u < 0) {
         if (v <= 0) {
           outside = true;
@@ -111,8 +129,6 @@ inline void clip_edges(const TriangleGeometry& c, const TriangleGeometry& t, con
       sa = sb;
       fa = fb;
     }
-    // n ds = (dy, -dx) ds_param on the counter-clockwise edge P -> Q.
-    const double dx = c.x[f] - c.x[e], dy = c.y[f] - c.y[e];
     fcx[e] -= pt * dy * ip;  // (C2)
     fcy[e] += pt * dx * ip;
     fcx[f] -= pt * dy * iq;
@@ -147,14 +163,15 @@ inline bool pair_forces(const TriangleGeometry& c, const TriangleGeometry& t, do
       lt[j][k] = t.lambda(k, c.x[j], c.y[j]);
       lc[j][k] = c.lambda(k, t.x[j], t.y[j]);
     }
+  constexpr double on = detail::kOnLine;  // a vertex within this of a line is on it
   for (int k = 0; k < 3; ++k) {
-    if (lt[0][k] <= 0 && lt[1][k] <= 0 && lt[2][k] <= 0) return false;
-    if (lc[0][k] <= 0 && lc[1][k] <= 0 && lc[2][k] <= 0) return false;
+    if (lt[0][k] <= on && lt[1][k] <= on && lt[2][k] <= on) return false;
+    if (lc[0][k] <= on && lc[1][k] <= on && lc[2][k] <= on) return false;
   }
   for (int i = 0; i < 6; ++i) out.fx[i] = out.fy[i] = 0.0;
   detail::EdgeSums sc, st;
-  detail::clip_edges(c, t, lt, pt, t.gx, t.gy, out.fx, out.fy, out.fx + 3, out.fy + 3, sc);
-  detail::clip_edges(t, c, lc, pt, t.gx, t.gy, out.fx + 3, out.fy + 3, out.fx, out.fy, st);
+  detail::clip_edges(c, t, lt, pt, t.gx, t.gy, false, out.fx, out.fy, out.fx + 3, out.fy + 3, sc);
+  detail::clip_edges(t, c, lc, pt, t.gx, t.gy, true, out.fx + 3, out.fy + 3, out.fx, out.fy, st);
   const double area = 0.5 * (sc.area2 + st.area2);
   if (!(area > 0)) return false;
   const double int_phi_t = (area + sc.s_phi) / 3.0;  // (C4)

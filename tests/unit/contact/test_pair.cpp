@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -178,6 +180,37 @@ TEST(ContactPair, NoForceWithoutOverlap) {
   EXPECT_FALSE(pair_forces(geometry({{0, -1}, {1, -1}, {0.5, 0}}), geometry(t), 1e9, f));
   // Boxes overlap, triangles do not (the separating axis is an edge of t).
   EXPECT_FALSE(pair_forces(geometry({{0.6, 0.6}, {1.0, 0.6}, {1.0, 1.0}}), geometry(t), 1e9, f));
+}
+
+TEST(ContactPair, EdgesOnOneLineAreCountedOnce) {
+  // Faces of straight-sided bodies: both triangles have an edge on y = 0 (the bottom faces
+  // of two bars end to end), on the same side: that piece of the overlap's boundary belongs
+  // to both; on opposite sides they only touch. Also an edge on a slanted line.
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0, 1);
+  double worst = 0;
+  for (int trial = 0; trial < 500; ++trial) {
+    const double a0 = u(rng), a1 = a0 + 0.3 + u(rng), b0 = a0 + (a1 - a0) * u(rng) - 0.5;
+    const double b1 = b0 + 0.3 + u(rng), ht = 0.2 + u(rng), hc = 0.2 + u(rng);
+    const double ang = trial % 2 ? 0.0 : 0.7 * u(rng), cs = std::cos(ang), sn = std::sin(ang);
+    auto rot = [&](double x, double y) {
+      return std::array<double, 2>{cs * x - sn * y, sn * x + cs * y};
+    };
+    const Polygon t = {rot(a0, 0), rot(a1, 0), rot(a0 + (a1 - a0) * u(rng), ht)};
+    const Polygon c = {rot(b0, 0), rot(b1, 0), rot(b0 + (b1 - b0) * u(rng), hc)};
+    const test::Reference r = test::reference(c, t, 1.0);
+    PairForces f;
+    ASSERT_TRUE(pair_forces(geometry(c), geometry(t), 1.0, f) || r.area < 1e-12) << trial;
+    if (r.area < 1e-12) continue;
+    worst = std::max({worst, std::abs(f.area - r.area), std::abs(f.energy - r.energy),
+                      std::abs(f.fx[0] + f.fx[1] + f.fx[2] - r.fx),
+                      std::abs(f.fy[0] + f.fy[1] + f.fy[2] - r.fy)});
+    const Polygon below = {rot(b1, 0), rot(b0, 0), rot(b0 + (b1 - b0) * 0.5, -hc)};  // other side
+    EXPECT_FALSE(pair_forces(geometry(below), geometry(t), 1.0, f)) << trial;
+  }
+  std::printf("500 pairs with edges on one line: worst difference from the reference %.2e\n",
+              worst);
+  EXPECT_LT(worst, 1e-12);
 }
 
 TEST(ContactPair, TriangleInsideAnother) {
