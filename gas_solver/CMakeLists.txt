@@ -12,6 +12,7 @@ add_library(blast_gas STATIC
   solver.cpp
   integrators/explicit.cpp
   integrators/implicit.cpp
+  integrators/multigrid.cpp
   integrators/factory.cpp
   scene.cpp
   output.cpp)

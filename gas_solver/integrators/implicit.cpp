@@ -33,21 +33,7 @@ void ImplicitIntegrator::prepare(const Grid& g) {
   if (nodes_ == g.nodes()) return;
   nodes_ = g.nodes();
   const auto N = static_cast<Eigen::Index>(nodes_);
-  A_.resize(N, N);
-  A_.reserve(Eigen::VectorXi::Constant(N, 9));
-  const long w = static_cast<long>(g.nx + 1);
-  for (std::size_t j = 0; j <= g.ny; ++j)
-    for (std::size_t i = 0; i <= g.nx; ++i) {
-      const long row = static_cast<long>(g.node(i, j));
-      for (int dj = -1; dj <= 1; ++dj)
-        for (int di = -1; di <= 1; ++di) {
-          const long ii = static_cast<long>(i) + di, jj = static_cast<long>(j) + dj;
-          if (ii < 0 || jj < 0 || ii > static_cast<long>(g.nx) || jj > static_cast<long>(g.ny))
-            continue;
-          A_.insert(row, ii + w * jj) = 0.0;  // columns ascending: the 9-point pattern
-        }
-    }
-  A_.makeCompressed();
+  A_.resize(g.nx, g.ny);
   F_.resize(N);
   z_.resize(N);
   Mn_.resize(N);
@@ -60,39 +46,47 @@ void ImplicitIntegrator::prepare(const Grid& g) {
 
 void ImplicitIntegrator::assemble(const Grid& g, const State& s, double h) {
   // A = C^-1 + h H: H from the closed-form element coefficients (eq. 30 corrected),
-  // assembled per node from its four elements; Dirichlet nodes eliminated symmetrically
+  // gathered per node from its four elements (the padded ring of coefficients is zero, so
+  // entries to nodes outside vanish); Dirichlet nodes eliminated symmetrically
   const std::size_t ew = g.padded_element_stride();
-  double* val = A_.valuePtr();
-  const int* outer = A_.outerIndexPtr();
+  const std::size_t w = g.nx + 1;
   constexpr double k6 = 1.0 / 6.0;
   for (std::size_t j = 0; j <= g.ny; ++j)
     for (std::size_t i = 0; i <= g.nx; ++i) {
-      const std::size_t n = g.node(i, j);
+      const std::size_t n = g.node(i, j), pn = A_.at(i, j);
       const std::size_t e = g.pelem(i, j);
-      const double cNE = s.coef[e], cNW = s.coef[e - 1], cSE = s.coef[e - ew], cSW = s.coef[e - ew - 1];
+      const double cNE = s.coef[e], cNW = s.coef[e - 1], cSE = s.coef[e - ew],
+                   cSW = s.coef[e - ew - 1];
       // stencil (di, dj) -> H entry; index (dj+1)*3 + (di+1)
-      const std::array<double, 9> H{-2 * k6 * cSW, -k6 * (cSE + cSW), -2 * k6 * cSE,
-                                    -k6 * (cNW + cSW), 4 * k6 * (cNE + cNW + cSE + cSW),
-                                    -k6 * (cNE + cSE), -2 * k6 * cNW, -k6 * (cNE + cNW),
+      const std::array<double, 9> H{-2 * k6 * cSW,
+                                    -k6 * (cSE + cSW),
+                                    -2 * k6 * cSE,
+                                    -k6 * (cNW + cSW),
+                                    4 * k6 * (cNE + cNW + cSE + cSW),
+                                    -k6 * (cNE + cSE),
+                                    -2 * k6 * cNW,
+                                    -k6 * (cNE + cNW),
                                     -2 * k6 * cNE};
-      int k = outer[n];
-      for (int dj = -1; dj <= 1; ++dj)
-        for (int di = -1; di <= 1; ++di) {
-          const long ii = static_cast<long>(i) + di, jj = static_cast<long>(j) + dj;
-          if (ii < 0 || jj < 0 || ii > static_cast<long>(g.nx) || jj > static_cast<long>(g.ny))
-            continue;
-          const std::size_t m = g.node(static_cast<std::size_t>(ii), static_cast<std::size_t>(jj));
-          const double hv = h * H[static_cast<std::size_t>((dj + 1) * 3 + (di + 1))];
-          if (m == n)
-            val[k] = dirichlet_[n] ? 1.0 : Cinv_[static_cast<Eigen::Index>(n)] + hv;
-          else
-            val[k] = (dirichlet_[n] || dirichlet_[m]) ? 0.0 : hv;
-          ++k;
-        }
+      for (std::size_t k = 0; k < 9; ++k) {
+        const long di = static_cast<long>(k % 3) - 1, dj = static_cast<long>(k / 3) - 1;
+        const long ii = static_cast<long>(i) + di, jj = static_cast<long>(j) + dj;
+        const bool inside =
+            ii >= 0 && jj >= 0 && ii <= static_cast<long>(g.nx) && jj <= static_cast<long>(g.ny);
+        const bool dm =
+            inside && dirichlet_[static_cast<std::size_t>(ii + static_cast<long>(w) * jj)];
+        double v = h * H[k];
+        if (k == 4)
+          v = dirichlet_[n] ? 1.0 : Cinv_[static_cast<Eigen::Index>(n)] + v;
+        else if (!inside || dirichlet_[n] || dm)
+          v = 0.0;
+        A_.a[k][pn] = v;
+      }
     }
 }
 
-void ImplicitIntegrator::step(GasSolver& gas, double h) { step_to(gas, h, gas.t + h); }
+void ImplicitIntegrator::step(GasSolver& gas, double h) {
+  step_to(gas, h, gas.t + h);
+}
 
 void ImplicitIntegrator::step_to(GasSolver& gas, double h, double t_new) {
   const Grid& g = gas.grid;
@@ -135,10 +129,16 @@ void ImplicitIntegrator::step_to(GasSolver& gas, double h, double t_new) {
       Cinv_[k] = s.Vp[n] / s.c2[n];
     }
     assemble(g, s, h);
-    cg_.setTolerance(opt_.linear_tolerance);
-    cg_.compute(A_);
-    z_ = cg_.solve(-F_);
-    gas.counters.linear_iterations += static_cast<long>(cg_.iterations());
+    mg_.setup(A_);
+    b_pad_.assign(A_.size(), 0.0);
+    for (std::size_t j = 0; j <= g.ny; ++j)
+      for (std::size_t i = 0; i <= g.nx; ++i)
+        b_pad_[A_.at(i, j)] = -F_[static_cast<Eigen::Index>(g.node(i, j))];
+    const PcgResult lin = pcg(A_, mg_, b_pad_, z_pad_, opt_.linear_tolerance, 1000);
+    for (std::size_t j = 0; j <= g.ny; ++j)
+      for (std::size_t i = 0; i <= g.nx; ++i)
+        z_[static_cast<Eigen::Index>(g.node(i, j))] = z_pad_[A_.at(i, j)];
+    gas.counters.linear_iterations += lin.iterations;
     ++gas.counters.newton_iterations;
     // dM = C^-1 z, damped so that no mass turns negative
     double theta = 1.0;

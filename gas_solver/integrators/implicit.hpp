@@ -16,8 +16,9 @@
 
 #include "gas_solver/integrators/integrator.hpp"
 
-#include <Eigen/IterativeLinearSolvers>
-#include <Eigen/SparseCore>
+#include "gas_solver/integrators/multigrid.hpp"
+
+#include <Eigen/Core>
 
 #include <array>
 #include <vector>
@@ -25,8 +26,8 @@
 namespace blast::gas {
 
 struct ImplicitOptions {
-  double max_step_factor = 100.0;  ///< step <= factor * explicit bound; 0: the whole window
-  double newton_tolerance = 1e-10; ///< max |F_n| / max M
+  double max_step_factor = 100.0;   ///< step <= factor * explicit bound; 0: the whole window
+  double newton_tolerance = 1e-10;  ///< max |F_n| / max M
   int max_newton_iterations = 50;
   double linear_tolerance = 1e-8;  ///< CG relative residual
 };
@@ -41,18 +42,17 @@ class ImplicitIntegrator final : public Integrator {
   void step(GasSolver& gas, double h);
 
  private:
-  using SpMat = Eigen::SparseMatrix<double, Eigen::RowMajor>;
   void step_to(GasSolver& gas, double h, double t_new);
   void prepare(const Grid& g);
   void assemble(const Grid& g, const State& s, double h);
 
   ImplicitOptions opt_;
   std::size_t nodes_ = 0;
-  SpMat A_;
+  Stencil9 A_;    ///< C^-1 + h H, padded 9-point stencil
+  Multigrid mg_;  ///< its preconditioner
+  std::vector<double> b_pad_, z_pad_;
   std::vector<unsigned char> dirichlet_;  ///< open-boundary nodes (held at ambient)
   Eigen::VectorXd F_, z_, Mn_, Un_, Mk_, Cinv_, Pn_;
-  Eigen::ConjugateGradient<SpMat, Eigen::Lower | Eigen::Upper, Eigen::DiagonalPreconditioner<double>>
-      cg_;
 };
 
 }  // namespace blast::gas
