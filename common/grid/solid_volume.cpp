@@ -3,6 +3,13 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 namespace blast::grid {
 
@@ -19,8 +26,7 @@ struct Moments {
 
 /// Adds `w * moments` as ∫N over the four nodes of cell (i, j): eq. 28,
 /// N = (1-u)(1-v), u(1-v), (1-u)v, uv at (i,j), (i+1,j), (i,j+1), (i+1,j+1).
-inline void scatter(double* out, std::size_t node_ij, std::size_t row, const Moments& m,
-                    double w) {
+inline void scatter(double* out, std::size_t node_ij, std::size_t row, const Moments& m, double w) {
   const double a = w * m.m1, u = w * m.mu, v = w * m.mv, uv = w * m.muv;
   out[node_ij] += a - u - v + uv;
   out[node_ij + 1] += u - uv;
@@ -31,15 +37,13 @@ inline void scatter(double* out, std::size_t node_ij, std::size_t row, const Mom
 /// The same moments in the local coordinates of a cell `du`, `dv` cells further on:
 /// u' = u - du, v' = v - dv.
 inline Moments shifted(const Moments& m, double du, double dv) {
-  return {m.m1, m.mu - du * m.m1, m.mv - dv * m.m1,
-          m.muv - du * m.mv - dv * m.mu + du * dv * m.m1};
+  return {m.m1, m.mu - du * m.m1, m.mv - dv * m.m1, m.muv - du * m.mv - dv * m.mu + du * dv * m.m1};
 }
 
 /// Moments of the triangle (u_k, v_k) (local coordinates), unsigned, in closed form: the
 /// 3-point edge-midpoint rule is exact for degree 2, so ∫u = A Σu/3 and
 /// ∫uv = A (Σ u_k v_k + Σu Σv)/12.
-inline Moments triangle_moments(double u0, double v0, double u1, double v1, double u2,
-                                double v2) {
+inline Moments triangle_moments(double u0, double v0, double u1, double v1, double u2, double v2) {
   const double area = 0.5 * std::abs((u1 - u0) * (v2 - v0) - (u2 - u0) * (v1 - v0));
   const double su = u0 + u1 + u2, sv = v0 + v1 + v2;
   return {area, area * su * (1.0 / 3), area * sv * (1.0 / 3),
@@ -49,6 +53,12 @@ inline Moments triangle_moments(double u0, double v0, double u1, double v1, doub
 /// floor(s) for s in [-1, n + 1] (the callers clamp first: no overflow, no NaN).
 inline std::int64_t floor_index(double s) {
   const auto i = static_cast<std::int64_t>(s);
+  return i - (s < static_cast<double>(i) ? 1 : 0);
+}
+
+/// The same in 32 bits (vectorises with SSE2), for s in [-1, n] with n < 2^31.
+inline std::int32_t floor32(double s) {
+  const auto i = static_cast<std::int32_t>(s);
   return i - (s < static_cast<double>(i) ? 1 : 0);
 }
 
@@ -162,35 +172,34 @@ void add_crossing(const Grid& g, const Polygon& tri, double w, double* out) {
 }
 
 /// The triangle with local coordinates (u_k, v_k) in cell (i, j) lies in that cell and the
-/// next one along `axis` (0: x, 1: y); `above[k]` says which vertices are in the next one.
-/// The vertex alone on its side cuts off a small triangle at the line u = 1 (or v = 1),
-/// whose moments are taken from the whole triangle's to give the other part's (no
-/// clipping). Unsigned moments, times `w`.
-void add_one_cut(const double u[3], const double v[3], const bool above[3], int axis,
-                 std::size_t node_ij, std::size_t row, double w, double* out) {
-  static constexpr int kLone[8] = {0, 0, 1, 2, 2, 1, 0, 0};  // by the mask of `above`
-  const int mask = int{above[0]} | int{above[1]} << 1 | int{above[2]} << 2;
+/// next one along `axis` (0: x, 1: y); bit k of `mask` says whether vertex k is in the next
+/// one (mask in 1..6). The vertex alone on its side cuts off a small triangle at the line
+/// u = 1 (or v = 1), whose moments are taken from the whole triangle's to give the other
+/// part's (no clipping). Unsigned moments, times `w`. Selections, no branches: the axis
+/// and the lone vertex are as good as random from one triangle to the next.
+void add_one_cut(const double u[3], const double v[3], int mask, int axis, std::size_t node_ij,
+                 std::size_t row, double w, double* out) {
+  assert(mask >= 1 && mask <= 6 && (axis == 0 || axis == 1));
+  static constexpr int kLone[8] = {0, 0, 1, 2, 2, 1, 0, 0};  // the vertex alone, by mask
+  static constexpr int kNext[3] = {1, 2, 0}, kPrev[3] = {2, 0, 1};
   const int iso = kLone[mask];
-  const bool iso_above = above[iso];
-  const int k1 = iso == 2 ? 0 : iso + 1, k2 = iso == 0 ? 2 : iso - 1;
-  const double* c = axis == 0 ? u : v;  // the coordinate across the line
-  double x[2][2];                        // the crossing points, exactly on the line
-  for (int e = 0; e < 2; ++e) {
-    const int k = e == 0 ? k1 : k2;
-    const double d0 = c[iso] - 1, d1 = c[k] - 1;  // opposite signs (or d0 = 0)
-    const double lam = d0 / (d0 - d1);
-    x[e][0] = u[iso] + lam * (u[k] - u[iso]);
-    x[e][1] = v[iso] + lam * (v[k] - v[iso]);
-    x[e][axis] = 1.0;
-  }
+  const bool iso_above = ((mask >> iso) & 1) != 0;
+  const int k1 = kNext[iso], k2 = kPrev[iso];
+  const double ui = u[iso], vi = v[iso];
+  const bool y = axis != 0;
+  const double ci = (y ? vi : ui) - 1;  // signed distances to the line
+  const double c1 = (y ? v[k1] : u[k1]) - 1, c2 = (y ? v[k2] : u[k2]) - 1;
+  const double l1 = ci / (ci - c1), l2 = ci / (ci - c2);  // the crossings, exactly on the line:
+  const double x1u = y ? ui + l1 * (u[k1] - ui) : 1.0, x1v = y ? 1.0 : vi + l1 * (v[k1] - vi);
+  const double x2u = y ? ui + l2 * (u[k2] - ui) : 1.0, x2v = y ? 1.0 : vi + l2 * (v[k2] - vi);
   const Moments whole = triangle_moments(u[0], v[0], u[1], v[1], u[2], v[2]);
-  const Moments lone = triangle_moments(u[iso], v[iso], x[0][0], x[0][1], x[1][0], x[1][1]);
+  const Moments lone = triangle_moments(ui, vi, x1u, x1v, x2u, x2v);
   const Moments rest = {whole.m1 - lone.m1, whole.mu - lone.mu, whole.mv - lone.mv,
                         whole.muv - lone.muv};
-  const std::size_t n_next = node_ij + (axis == 0 ? 1 : row);
-  const double du = axis == 0 ? 1.0 : 0.0, dv = axis == 0 ? 0.0 : 1.0;
-  scatter(out, node_ij, row, iso_above ? rest : lone, w);
-  scatter(out, n_next, row, shifted(iso_above ? lone : rest, du, dv), w);
+  const Moments& here = iso_above ? rest : lone;
+  const Moments& there = iso_above ? lone : rest;
+  scatter(out, node_ij, row, here, w);
+  scatter(out, node_ij + (y ? row : 1), row, shifted(there, y ? 0.0 : 1.0, y ? 1.0 : 0.0), w);
 }
 
 }  // namespace
@@ -216,87 +225,127 @@ void solid_volume(const Grid& g, std::span<const double> x, std::span<const doub
   SolidVolumeMap(g).compute(x, y, tri, out);
 }
 
+void solid_volume_clipped(const Grid& g, std::span<const double> x, std::span<const double> y,
+                          std::span<const std::int32_t> tri, std::span<double> out) {
+  assert(out.size() == g.node_count());
+  std::fill(out.begin(), out.end(), 0.0);
+  const double scale = g.a * g.a * g.thickness;
+  for (std::size_t e = 0; e < tri.size() / 3; ++e) {
+    Polygon p;
+    p.n = 3;
+    for (int k = 0; k < 3; ++k) {
+      const auto n = static_cast<std::size_t>(tri[3 * e + static_cast<std::size_t>(k)]);
+      p.c[0][k] = (x[n] - g.x0) / g.a;
+      p.c[1][k] = (y[n] - g.y0) / g.a;
+    }
+    const double area2 = (p.c[0][1] - p.c[0][0]) * (p.c[1][2] - p.c[1][0]) -
+                         (p.c[0][2] - p.c[0][0]) * (p.c[1][1] - p.c[1][0]);
+    add_crossing(g, p, area2 < 0 ? -scale : scale, out.data());
+  }
+}
+
+SolidVolumeMap::SolidVolumeMap(const Grid& g) : grid_(g) {
+  if (g.nx >= std::numeric_limits<std::int32_t>::max() ||
+      g.ny >= std::numeric_limits<std::int32_t>::max())
+    throw std::invalid_argument("interface grid of " + std::to_string(g.nx) + " x " +
+                                std::to_string(g.ny) +
+                                " cells: the solid-volume mapping takes less than 2^31 a side");
+}
+
 void SolidVolumeMap::compute(std::span<const double> x, std::span<const double> y,
                              std::span<const std::int32_t> tri, std::span<double> out) {
-  const Grid& g = grid_;
-  assert(out.size() == g.node_count());
+  assert(out.size() == grid_.node_count());
   assert(x.size() == y.size());
   assert(tri.size() % 3 == 0);
   std::fill(out.begin(), out.end(), 0.0);
+  locate_nodes(x, y);
+  const std::size_t n_cut = add_in_cell(tri, out.data());
+  add_cut(tri, n_cut, out.data());
+}
+
+namespace {
+inline std::int64_t pack(std::int32_t i, std::int32_t j) {
+  return static_cast<std::int64_t>(static_cast<std::uint32_t>(i)) |
+         static_cast<std::int64_t>(static_cast<std::uint64_t>(static_cast<std::uint32_t>(j)) << 32);
+}
+inline std::int32_t cell_i(std::int64_t ij) {
+  return static_cast<std::int32_t>(static_cast<std::uint32_t>(ij));
+}
+inline std::int32_t cell_j(std::int64_t ij) {
+  return static_cast<std::int32_t>(
+      static_cast<std::uint32_t>(static_cast<std::uint64_t>(ij) >> 32));
+}
+}  // namespace
+
+void SolidVolumeMap::locate_nodes(std::span<const double> x, std::span<const double> y) {
+  const std::size_t n = x.size();
+  nodes_.resize(n);
+  const double x0 = grid_.x0, y0 = grid_.y0, inv_a = 1.0 / grid_.a;
+  const auto nx = static_cast<double>(grid_.nx), ny = static_cast<double>(grid_.ny);
+  const double* const px = x.data();
+  const double* const py = y.data();
+  NodeInCell* const r = nodes_.data();
+  std::size_t k = 0;
+#if defined(__SSE2__)
+  // (s, t) as one pair: clamp, truncate, floor, local coordinates; the two int32 of the
+  // floor are the packed cell i + 2^32 j as they stand (little-endian, as pack()).
+  const __m128d origin = _mm_set_pd(y0, x0), scale = _mm_set1_pd(inv_a);
+  const __m128d lo = _mm_set1_pd(-1.0), hi = _mm_set_pd(ny, nx), one = _mm_set1_pd(1.0);
+  for (; k < n; ++k) {
+    const __m128d st = _mm_mul_pd(_mm_sub_pd(_mm_set_pd(py[k], px[k]), origin), scale);
+    const __m128d c = _mm_min_pd(_mm_max_pd(st, lo), hi);  // a NaN becomes -1 (max_pd)
+    const __m128d tr = _mm_cvtepi32_pd(_mm_cvttpd_epi32(c));
+    const __m128d fl = _mm_sub_pd(tr, _mm_and_pd(_mm_cmplt_pd(c, tr), one));
+    _mm_storeu_pd(&r[k].u, _mm_sub_pd(st, fl));
+    _mm_storel_epi64(reinterpret_cast<__m128i*>(&r[k].ij), _mm_cvttpd_epi32(fl));
+  }
+#endif
+  for (; k < n; ++k) {
+    const double s = (px[k] - x0) * inv_a, t = (py[k] - y0) * inv_a;
+    const std::int32_t i = floor32(std::min(std::max(s, -1.0), nx));
+    const std::int32_t j = floor32(std::min(std::max(t, -1.0), ny));
+    r[k] = {s - static_cast<double>(i), t - static_cast<double>(j), pack(i, j)};
+  }
+}
+
+std::size_t SolidVolumeMap::add_in_cell(std::span<const std::int32_t> tri, double* out) {
+  const Grid& g = grid_;
+  const std::size_t nt = tri.size() / 3;
+  if (cut_.size() < nt) cut_.resize(nt);         // once: the triangle count does not grow
   const double scale = g.a * g.a * g.thickness;  // local (u, v) area -> volume
   const std::size_t row = static_cast<std::size_t>(g.nx + 1);
-  double* const o = out.data();
+  const NodeInCell* const r = nodes_.data();
+  const std::int32_t* const pt = tri.data();
+  std::int32_t* const cut = cut_.data();
+  std::size_t n_cut = 0;
 
-  // 1. Each mesh node's cell (i, j) = floor of its grid coordinates, clamped to [-1, n]
-  //    (-1 and n: outside the grid), and its local coordinates in that cell.
-  nodes_.resize(x.size());
-  {
-    const double x0 = g.x0, y0 = g.y0, inv_a = 1.0 / g.a;
-    const auto nx = static_cast<double>(g.nx), ny = static_cast<double>(g.ny);
-    NodeInCell* const r = nodes_.data();
-    for (std::size_t n = 0; n < x.size(); ++n) {
-      const double s = (x[n] - x0) * inv_a, t = (y[n] - y0) * inv_a;
-      const std::int64_t i = floor_index(std::clamp(s, -1.0, nx));
-      const std::int64_t j = floor_index(std::clamp(t, -1.0, ny));
-      r[n] = {s - static_cast<double>(i), t - static_cast<double>(j), static_cast<std::int32_t>(i),
-              static_cast<std::int32_t>(j)};
-    }
-  }
-
-  // 2. Triangles whose nodes are in one cell (most of them) add their moments to those of
-  //    the current cell, the cell of the previous such triangle, until the cell changes
-  //    (meshes are ordered for locality); then the moments go to the cell's four nodes.
-  //    The sums are 2A, 2A Σu, 2A Σv and 2A (Σ u_k v_k + Σu Σv) (triangle_moments).
-  std::int32_t ci = -1, cj = -1;  // the current cell, none yet
+  // The sums 2A, 2A Σu, 2A Σv, 2A (Σ u_k v_k + Σu Σv) of the triangles inside the current
+  // cell (triangle_moments), handed to its four nodes when another cell begins.
+  std::int64_t cur = pack(-1, -1);  // the current cell, outside the grid
   double a1 = 0, au = 0, av = 0, auv = 0;
   const auto flush = [&] {
-    if (ci >= 0)
-      scatter(o, g.node(ci, cj), row, {a1 * 0.5, au * (1.0 / 6), av * (1.0 / 6), auv * (1.0 / 24)},
+    const std::int32_t i = cell_i(cur), j = cell_j(cur);
+    if (i >= 0 && j >= 0 && i < g.nx && j < g.ny)  // not outside the grid
+      scatter(out, g.node(i, j), row, {a1 * 0.5, au * (1.0 / 6), av * (1.0 / 6), auv * (1.0 / 24)},
               scale);
     a1 = au = av = auv = 0;
   };
-  const NodeInCell* const r = nodes_.data();
-  const std::int32_t* const pt = tri.data();
-  const std::size_t nt = tri.size() / 3;
   for (std::size_t e = 0; e < nt; ++e) {
     const NodeInCell& p0 = r[pt[3 * e]];
     const NodeInCell& p1 = r[pt[3 * e + 1]];
     const NodeInCell& p2 = r[pt[3 * e + 2]];
-    if (((p0.i ^ ci) | (p1.i ^ ci) | (p2.i ^ ci) | (p0.j ^ cj) | (p1.j ^ cj) | (p2.j ^ cj)) != 0) {
-      const std::int32_t imin = std::min({p0.i, p1.i, p2.i}), imax = std::max({p0.i, p1.i, p2.i});
-      const std::int32_t jmin = std::min({p0.j, p1.j, p2.j}), jmax = std::max({p0.j, p1.j, p2.j});
-      const bool inside = imin >= 0 && jmin >= 0 && imax < g.nx && jmax < g.ny;
-      if (imin == imax && jmin == jmax) {  // in another cell: it becomes the current one
-        if (!inside) continue;             // or outside the grid
-        flush();
-        ci = imin, cj = jmin;
-      } else {
-        // Local coordinates in cell (imin, jmin).
-        const NodeInCell* q[3] = {&p0, &p1, &p2};
-        double u[3], v[3];
-        for (int k = 0; k < 3; ++k) {
-          u[k] = q[k]->u + (q[k]->i - imin);
-          v[k] = q[k]->v + (q[k]->j - jmin);
-        }
-        const std::size_t n_ij = static_cast<std::size_t>(imin) + row * static_cast<std::size_t>(jmin);
-        if (inside && jmin == jmax && imax == imin + 1) {  // across one line x = i + 1
-          const bool above[3] = {p0.i != imin, p1.i != imin, p2.i != imin};
-          add_one_cut(u, v, above, 0, n_ij, row, scale, o);
-        } else if (inside && imin == imax && jmax == jmin + 1) {  // across y = j + 1
-          const bool above[3] = {p0.j != jmin, p1.j != jmin, p2.j != jmin};
-          add_one_cut(u, v, above, 1, n_ij, row, scale, o);
-        } else {  // several lines, the grid's edge: strips, then cells
-          Polygon p;
-          p.n = 3;
-          for (int k = 0; k < 3; ++k) p.c[0][k] = u[k] + imin, p.c[1][k] = v[k] + jmin;
-          const double area2 = (u[1] - u[0]) * (v[2] - v[0]) - (u[2] - u[0]) * (v[1] - v[0]);
-          add_crossing(g, p, area2 < 0 ? -scale : scale, o);
-        }
-        continue;
-      }
+    // Integer tests only, one branch (taken when the cell changes: rarely, in mesh order);
+    // a triangle across lines must not branch (one in ten, at random).
+    const std::int64_t across = (p0.ij ^ p1.ij) | (p0.ij ^ p2.ij);  // 0: all in one cell
+    cut[n_cut] = static_cast<std::int32_t>(e);  // kept if the triangle crosses a line
+    n_cut += static_cast<std::size_t>(across != 0);
+    if ((across | static_cast<std::int64_t>(p0.ij == cur)) == 0) [[unlikely]] {
+      flush();  // the triangles have moved on to another cell
+      cur = p0.ij;
     }
-    // The closed-form moments in the current cell.
-    const double area2 = std::abs((p1.u - p0.u) * (p2.v - p0.v) - (p2.u - p0.u) * (p1.v - p0.v));
+    // Closed-form moments (triangle_moments), times 0 for a triangle across lines.
+    const double d = std::abs((p1.u - p0.u) * (p2.v - p0.v) - (p2.u - p0.u) * (p1.v - p0.v));
+    const double area2 = d * static_cast<double>(across == 0);
     const double su = p0.u + p1.u + p2.u, sv = p0.v + p1.v + p2.v;
     a1 += area2;
     au += area2 * su;
@@ -304,6 +353,55 @@ void SolidVolumeMap::compute(std::span<const double> x, std::span<const double> 
     auv += area2 * (p0.u * p0.v + p1.u * p1.v + p2.u * p2.v + su * sv);
   }
   flush();
+  return n_cut;
+}
+
+void SolidVolumeMap::add_cut(std::span<const std::int32_t> tri, std::size_t n_cut, double* out) {
+  const Grid& g = grid_;
+  const double scale = g.a * g.a * g.thickness;
+  const std::size_t row = static_cast<std::size_t>(g.nx + 1);
+  const NodeInCell* const r = nodes_.data();
+  // Four interleaved runs through the list: consecutive cut triangles share nodes (they
+  // lie along the same grid line), and adding them one after the other would chain each
+  // update of `out` to the previous one's store.
+  const std::size_t quarter = (n_cut + 3) / 4;
+  for (std::size_t c4 = 0; c4 < 4 * quarter; ++c4) {
+    const std::size_t c = (c4 & 3) * quarter + (c4 >> 2);
+    if (c >= n_cut) continue;
+    const auto e = static_cast<std::size_t>(cut_[c]);
+    const NodeInCell* q[3];
+    std::int32_t ci[3], cj[3];
+    for (int k = 0; k < 3; ++k) {
+      q[k] = &r[tri[3 * e + static_cast<std::size_t>(k)]];
+      ci[k] = cell_i(q[k]->ij);
+      cj[k] = cell_j(q[k]->ij);
+    }
+    const std::int32_t imin = std::min({ci[0], ci[1], ci[2]});
+    const std::int32_t imax = std::max({ci[0], ci[1], ci[2]});
+    const std::int32_t jmin = std::min({cj[0], cj[1], cj[2]});
+    const std::int32_t jmax = std::max({cj[0], cj[1], cj[2]});
+    // Local coordinates in cell (imin, jmin).
+    double u[3], v[3];
+    for (int k = 0; k < 3; ++k) {
+      u[k] = q[k]->u + (ci[k] - imin);
+      v[k] = q[k]->v + (cj[k] - jmin);
+    }
+    const bool inside = imin >= 0 && jmin >= 0 && imax < g.nx && jmax < g.ny;
+    if (inside && (imax - imin) + (jmax - jmin) == 1) [[likely]] {  // across one line
+      // above[k]: node k is in the next cell, (i + 1, j) or (i, j + 1).
+      const int base = imin + jmin;
+      const int mask =
+          (ci[0] + cj[0] - base) | (ci[1] + cj[1] - base) << 1 | (ci[2] + cj[2] - base) << 2;
+      add_one_cut(u, v, mask, jmax - jmin, imin + row * static_cast<std::size_t>(jmin), row, scale,
+                  out);
+    } else {  // several lines, the grid's edge: strips, then cells
+      Polygon p;
+      p.n = 3;
+      for (int k = 0; k < 3; ++k) p.c[0][k] = u[k] + imin, p.c[1][k] = v[k] + jmin;
+      const double area2 = (u[1] - u[0]) * (v[2] - v[0]) - (u[2] - u[0]) * (v[1] - v[0]);
+      add_crossing(g, p, area2 < 0 ? -scale : scale, out);
+    }
+  }
 }
 
 }  // namespace blast::grid

@@ -26,25 +26,39 @@ namespace blast::grid {
 void solid_volume(const Grid& g, std::span<const double> x, std::span<const double> y,
                   std::span<const std::int32_t> tri, std::span<double> out);
 
-/// The same, keeping its workspace (one record per mesh node) between calls: the solid
-/// computes the mapping every window without allocating.
+/// The same, keeping its workspace (a few numbers per mesh node and one slot per triangle)
+/// between calls: the solid computes the mapping every window without allocating. Nothing
+/// depends on the connectivity of a previous call (nodes may be appended and triangles may
+/// reference new nodes between calls).
 class SolidVolumeMap {
  public:
-  explicit SolidVolumeMap(const Grid& g) : grid_(g) {}
+  explicit SolidVolumeMap(const Grid& g);
   /// As solid_volume(grid, x, y, tri, out).
   void compute(std::span<const double> x, std::span<const double> y,
                std::span<const std::int32_t> tri, std::span<double> out);
 
  private:
-  /// A mesh node's cell (floor of its grid coordinates, clamped to [-1, n]) and its local
-  /// coordinates there. One record per node, not three arrays: a triangle gathers each node once.
+  void locate_nodes(std::span<const double> x, std::span<const double> y);
+  std::size_t add_in_cell(std::span<const std::int32_t> tri, double* out);
+  void add_cut(std::span<const std::int32_t> tri, std::size_t n_cut, double* out);
+
+  Grid grid_;
+  /// A mesh node's cell (i, j) = floor of its grid coordinates clamped to [-1, n], packed
+  /// as i + 2^32 j (one compare tells whether two nodes share a cell), and its local
+  /// coordinates (u, v) there. One record per node: a triangle gathers each node once.
   struct NodeInCell {
     double u, v;
-    std::int32_t i, j;
+    std::int64_t ij;
   };
-  Grid grid_;
   std::vector<NodeInCell> nodes_;
+  /// The triangles whose nodes are not all in one cell, found by the first pass.
+  std::vector<std::int32_t> cut_;
 };
+
+/// The reference: every triangle cut into strips along x, then cells along y, Green's
+/// theorem on each piece (no closed-form shortcut). Slower; for tests of the fast paths.
+void solid_volume_clipped(const Grid& g, std::span<const double> x, std::span<const double> y,
+                          std::span<const std::int32_t> tri, std::span<double> out);
 
 /// ∫ N over the triangle (p0, p1, p2) for the four bilinear functions of cell (i, j), in
 /// the order (i,j), (i+1,j), (i,j+1), (i+1,j+1); the triangle must lie inside the cell.

@@ -1,15 +1,16 @@
 // bench_solid — throughput of the solid solver (issue 4, Done-when 4). Run from a release
 // build:
 //   cmake --preset release -B build/release && cmake --build build/release --target bench_solid
-//   build/release/bin/bench_solid [--quick]
+//   build/release/bin/bench_solid [--quick] [--map-only]
 // For 1e3, 1e4, 1e5 and 1e6 triangles of a Gmsh mesh of a 1 x 1 m block (elastic, no
 // contact) it prints triangle-steps per second of the central-difference step (one thread),
 // with and without the Morton ordering, and the time of the exact solid-volume mapping
 // (once per window) on two G-grids of 24 x 24 cells:
 //   ex2:   the paper's Example 2, a = 1/12 m over 2 x 2 m (the block covers 12 x 12 cells);
 //   dense: a = 1/24 m over the block (twice as many triangles cross a grid line).
-// The mapping is given in triangles per second and as a fraction of a window of 1, 5 and
-// 20 solid sub-steps (ex2 grid). Every time is the median of 5 repetitions.
+// The mapping is given in ns per triangle and as a fraction of a window of 1, 2, 5 and 20
+// solid sub-steps (ex2 grid). Every time is the median of 5 repetitions. --map-only times
+// the mapping alone (no kernel, no shares) and checks it against the clipping reference.
 #include "common/grid/solid_volume.hpp"
 #include "solid_solver/fem/solid.hpp"
 #include "solid_solver/mesh/gmsh_mesh.hpp"
@@ -53,7 +54,7 @@ struct Result {
   double map_dense_seconds;
 };
 
-Result run(double target, bool reorder, bool quick) {
+Result run(double target, bool reorder, bool quick, bool map_only) {
   const double h = std::sqrt(1.0 / (0.433 * target));  // equilateral area 0.433 h²
   nlohmann::json geo = {{"type", "rectangle"}, {"size", {1.0, 1.0}}, {"centre", {0.0, 0.0}}};
   mesh::GeneratedMesh gen = mesh::make_mesh(geo, h, reorder);
@@ -68,46 +69,62 @@ Result run(double target, bool reorder, bool quick) {
   const double budget = quick ? 1e7 : 1e8;  // triangle-steps per repetition
   const int steps = std::max(10, static_cast<int>(budget / static_cast<double>(s.triangles())));
   for (int k = 0; k < 3; ++k) s.step(dt, 0, false);  // warm up
-  const double step = median_time(steps, [&] { s.step(dt, 0, false); });
+  const double step = map_only ? 0.0 : median_time(steps, [&] { s.step(dt, 0, false); });
 
   const blast::grid::Grid ex2{24, 24, -1.0, -1.0, 1.0 / 12.0, 1.0};
   const blast::grid::Grid dense{24, 24, -0.5 - 1e-3, -0.5 - 1e-3, (1.0 + 2e-3) / 24, 1.0};
   std::vector<double> v(ex2.node_count());
-  const int calls = std::max(3, static_cast<int>((quick ? 2e5 : 2e6) / static_cast<double>(s.triangles())));
+  const int calls =
+      std::max(3, static_cast<int>((quick ? 2e5 : 2e6) / static_cast<double>(s.triangles())));
   const auto map = [&](const blast::grid::Grid& g) {
-    blast::grid::SolidVolumeMap mapping(g);  // as solid_solver: one per run, once per window
+    blast::grid::SolidVolumeMap mapping(g);      // as solid_solver: one per run, once per window
     mapping.compute(s.x, s.y, s.mesh().tri, v);  // warm up
     return median_time(calls, [&] { mapping.compute(s.x, s.y, s.mesh().tri, v); });
   };
   const double map_ex2 = map(ex2);
   const double map_dense = map(dense);
+  if (map_only) {  // the fast paths against the clipping of every triangle
+    std::vector<double> ref(ex2.node_count());
+    blast::grid::SolidVolumeMap(ex2).compute(s.x, s.y, s.mesh().tri, v);
+    blast::grid::solid_volume_clipped(ex2, s.x, s.y, s.mesh().tri, ref);
+    double diff = 0, sum = 0;
+    for (std::size_t n = 0; n < v.size(); ++n)
+      diff = std::max(diff, std::abs(v[n] - ref[n])), sum += ref[n];
+    fmt::print("  (max |fast - clipped| / sum: {:.2e})\n", diff / sum);
+  }
   return {s.triangles(), step, map_ex2, map_dense};
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  const bool quick = argc > 1 && std::strcmp(argv[1], "--quick") == 0;
-  fmt::print("bench_solid: SVK plane strain, central differences, one thread; mapping on the\n"
-             "Example 2 G-grid (24 x 24, a = 1/12 m) and a dense one (24 x 24 over the block);\n"
-             "medians of 5\n");
-  fmt::print("{:>10} {:>7} {:>9} {:>9} | {:>9} {:>8} {:>8} {:>8} {:>8} | {:>9} {:>8}\n",
-             "triangles", "order", "M tri-st/s", "step ms", "map ms", "M tri/s", "/1 st",
-             "/5 st", "/20 st", "dense ms", "M tri/s");
+  bool quick = false, map_only = false;
+  for (int k = 1; k < argc; ++k) {
+    quick = quick || std::strcmp(argv[k], "--quick") == 0;
+    map_only = map_only || std::strcmp(argv[k], "--map-only") == 0;
+  }
+  fmt::print(
+      "bench_solid: SVK plane strain, central differences, one thread; mapping on the\n"
+      "Example 2 G-grid (24 x 24, a = 1/12 m) and a dense one (24 x 24 over the block);\n"
+      "medians of 5; map shares of a window of 1, 2, 5, 20 solid steps\n");
+  fmt::print("{:>10} {:>7} {:>10} {:>8} | {:>8} {:>7} {:>6} {:>6} {:>6} {:>6} | {:>8} {:>7}\n",
+             "triangles", "order", "M tri-st/s", "step ms", "map ms", "ns/tri", "/1 st", "/2 st",
+             "/5 st", "/20 st", "dense ms", "ns/tri");
   for (double n : {1e3, 1e4, 1e5, 1e6}) {
     for (bool reorder : {true, false}) {
       if (!reorder && n != 1e5 && n != 1e6) continue;
-      const Result r = run(n, reorder, quick);
+      const Result r = run(n, reorder, quick, map_only);
       const auto tri = static_cast<double>(r.triangles);
       const auto share = [&](int steps) {
         return 100 * r.map_ex2_seconds / (steps * r.step_seconds + r.map_ex2_seconds);
       };
-      fmt::print("{:>10} {:>7} {:>10.1f} {:>9.3f} | {:>9.3f} {:>8.1f} {:>7.1f}% {:>7.1f}% "
-                 "{:>7.1f}% | {:>9.3f} {:>8.1f}\n",
-                 r.triangles, reorder ? "morton" : "gmsh", tri / r.step_seconds / 1e6,
-                 1e3 * r.step_seconds, 1e3 * r.map_ex2_seconds, tri / r.map_ex2_seconds / 1e6,
-                 share(1), share(5), share(20), 1e3 * r.map_dense_seconds,
-                 tri / r.map_dense_seconds / 1e6);
+      fmt::print(
+          "{:>10} {:>7} {:>10.1f} {:>8.3f} | {:>8.3f} {:>7.2f} {:>5.1f}% {:>5.1f}% "
+          "{:>5.1f}% {:>5.1f}% | {:>8.3f} {:>7.2f}\n",
+          r.triangles, reorder ? "morton" : "gmsh", map_only ? 0.0 : tri / r.step_seconds / 1e6,
+          1e3 * r.step_seconds, 1e3 * r.map_ex2_seconds, 1e9 * r.map_ex2_seconds / tri, share(1),
+          share(2), share(5), share(20), 1e3 * r.map_dense_seconds,
+          1e9 * r.map_dense_seconds / tri);
       std::fflush(stdout);
     }
   }

@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 #include <random>
 
@@ -70,7 +72,8 @@ TEST(SolidVolume, SumEqualsSolidAreaInsideGridForRandomMeshesAndGrids) {
     const double exact = overlap(mx0, mx0 + lx, g.x0, g.x_max()) *
                          overlap(my0, my0 + ly, g.y0, g.y_max()) * g.thickness;
     const double scale = lx * ly * g.thickness;
-    EXPECT_NEAR(sum, exact, 1e-12 * scale) << "trial " << trial << ": sum " << sum << " exact " << exact;
+    EXPECT_NEAR(sum, exact, 1e-12 * scale)
+        << "trial " << trial << ": sum " << sum << " exact " << exact;
     for (double vn : v) EXPECT_GE(vn, -1e-15 * scale);
   }
 }
@@ -99,7 +102,8 @@ struct BruteForce {
     if (!g.contains(x, y)) return;
     auto hat = [](double s) { return std::max(0.0, 1.0 - std::abs(s)); };
     const double s = (x - g.x0) / g.a, t = (y - g.y0) / g.a;
-    const auto i0 = static_cast<std::int64_t>(std::floor(s)), j0 = static_cast<std::int64_t>(std::floor(t));
+    const auto i0 = static_cast<std::int64_t>(std::floor(s)),
+               j0 = static_cast<std::int64_t>(std::floor(t));
     for (std::int64_t j = std::max<std::int64_t>(0, j0); j <= std::min(g.ny, j0 + 1); ++j)
       for (std::int64_t i = std::max<std::int64_t>(0, i0); i <= std::min(g.nx, i0 + 1); ++i)
         out[g.node(i, j)] += w * hat(s - static_cast<double>(i)) * hat(t - static_cast<double>(j));
@@ -115,7 +119,8 @@ struct BruteForce {
   void integrate(const double p[3][2], double area, int level) {
     const bool leaf = level >= depth + extra || (level >= depth && !straddles(p));
     if (leaf) {
-      add_point((p[0][0] + p[1][0] + p[2][0]) / 3, (p[0][1] + p[1][1] + p[2][1]) / 3, area * g.thickness);
+      add_point((p[0][0] + p[1][0] + p[2][0]) / 3, (p[0][1] + p[1][1] + p[2][1]) / 3,
+                area * g.thickness);
       return;
     }
     double m[3][2];
@@ -161,12 +166,13 @@ TEST(SolidVolume, SmallTrianglesAcrossGridLinesMatchBruteForce) {
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-0.17, 0.17);
   const Grid g{3, 3, 0.0, 0.0, 1.0, 1.0};
-  const double centres[][2] = {{1.0, 1.5}, {1.5, 2.0}, {1.0, 1.0}, {0.0, 1.5}, {3.0, 3.0},
-                               {2.05, 0.5}, {0.5, 0.95}, {1.5, 1.5}};
+  const double centres[][2] = {{1.0, 1.5}, {1.5, 2.0},  {1.0, 1.0},  {0.0, 1.5},
+                               {3.0, 3.0}, {2.05, 0.5}, {0.5, 0.95}, {1.5, 1.5}};
   int checked = 0;
   for (const auto& c : centres)
     for (int trial = 0; trial < 3; ++trial) {
-      double p[3][2] = {{c[0] + u(rng), c[1] + u(rng)}, {c[0] + u(rng), c[1] + u(rng)},
+      double p[3][2] = {{c[0] + u(rng), c[1] + u(rng)},
+                        {c[0] + u(rng), c[1] + u(rng)},
                         {c[0] + u(rng), c[1] + u(rng)}};
       if (trial == 2) p[0][0] = std::round(c[0]);  // a vertex exactly on the line x = i
       const std::vector<double> x{p[0][0], p[1][0], p[2][0]}, y{p[0][1], p[1][1], p[2][1]};
@@ -194,7 +200,8 @@ TEST(SolidVolume, OrderOfTrianglesDoesNotMatter) {
   std::iota(order.begin(), order.end(), std::size_t{0});
   std::shuffle(order.begin(), order.end(), rng);
   std::vector<std::int32_t> shuffled;
-  for (std::size_t e : order) shuffled.insert(shuffled.end(), m.tri.begin() + 3 * e, m.tri.begin() + 3 * e + 3);
+  for (std::size_t e : order)
+    shuffled.insert(shuffled.end(), m.tri.begin() + 3 * e, m.tri.begin() + 3 * e + 3);
   solid_volume(g, m.x, m.y, shuffled, w);
   std::fill(one.begin(), one.end(), 0.0);
   for (std::size_t e = 0; e < m.tri.size() / 3; ++e) {
@@ -206,6 +213,112 @@ TEST(SolidVolume, OrderOfTrianglesDoesNotMatter) {
     EXPECT_NEAR(w[n], v[n], 1e-14) << "node " << n;
     EXPECT_NEAR(one[n], v[n], 1e-14) << "node " << n;
   }
+}
+
+// The fast paths (closed form inside one cell, one cut across one line) against the clipping
+// of every triangle (strips, then cells), node by node, on random meshes and grids with the
+// mesh sticking out of the grid, to round-off.
+TEST(SolidVolume, FastPathsAgreeWithClippingEveryTriangle) {
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  double worst = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    Grid g;
+    g.nx = 2 + static_cast<std::int64_t>(u(rng) * 12);
+    g.ny = 2 + static_cast<std::int64_t>(u(rng) * 12);
+    g.a = 0.1 + u(rng);
+    g.x0 = -u(rng);
+    g.y0 = -u(rng);
+    g.thickness = 0.5 + u(rng);
+    const double lx = g.a * static_cast<double>(g.nx) * (0.5 + u(rng));
+    const double ly = g.a * static_cast<double>(g.ny) * (0.5 + u(rng));
+    const double mx0 = g.x0 + g.a * static_cast<double>(g.nx) * (u(rng) - 0.25);
+    const double my0 = g.y0 + g.a * static_cast<double>(g.ny) * (u(rng) - 0.25);
+    const int n = 4 + static_cast<int>(u(rng) * 60);  // 0.05 to 5 triangles a cell side
+    const TriMesh m = jittered_rectangle(mx0, my0, lx, ly, n, n, rng);
+    std::vector<double> fast(g.node_count()), ref(g.node_count());
+    solid_volume(g, m.x, m.y, m.tri, fast);
+    solid_volume_clipped(g, m.x, m.y, m.tri, ref);
+    const double cell = g.a * g.a * g.thickness;
+    for (std::size_t k = 0; k < fast.size(); ++k) {
+      EXPECT_NEAR(fast[k], ref[k], 1e-13 * cell) << "trial " << trial << " node " << k;
+      worst = std::max(worst, std::abs(fast[k] - ref[k]) / cell);
+    }
+  }
+  std::printf("max |fast - clipped| / cell volume: %.2e\n", worst);
+}
+
+// Vertices exactly on grid lines and corners: a mesh aligned with the grid (each cell
+// split into 2 x 2 squares of two triangles, nodes on the lines and at the corners) and the
+// same shifted by half a cell; every triangle is then inside one cell though its nodes lie on
+// lines (the floor puts them in different cells). Against the clipping and the exact node
+// volumes of the covered cells.
+TEST(SolidVolume, VerticesOnGridLinesAndCorners) {
+  const Grid g{4, 3, -0.5, 0.25, 0.5, 1.5};
+  for (double shift : {0.0, 0.25}) {
+    TriMesh m;
+    const int nx = 8, ny = 6;  // two triangle squares per cell side
+    for (int j = 0; j <= ny; ++j)
+      for (int i = 0; i <= nx; ++i) {
+        m.x.push_back(g.x0 + shift + 0.25 * i);
+        m.y.push_back(g.y0 + 0.25 * j);
+      }
+    for (int j = 0; j < ny; ++j)
+      for (int i = 0; i < nx; ++i) {
+        const std::int32_t a = i + (nx + 1) * j, b = a + 1, c = a + nx + 1, d = c + 1;
+        m.tri.insert(m.tri.end(), {a, b, d, a, d, c});
+      }
+    std::vector<double> fast(g.node_count()), ref(g.node_count());
+    solid_volume(g, m.x, m.y, m.tri, fast);
+    solid_volume_clipped(g, m.x, m.y, m.tri, ref);
+    for (std::size_t k = 0; k < fast.size(); ++k)
+      EXPECT_NEAR(fast[k], ref[k], 1e-15) << "shift " << shift << " node " << k;
+    if (shift == 0.0) {  // the mesh covers the grid exactly: the node volumes
+      const std::vector<double> vn = node_volumes(g);
+      for (std::size_t k = 0; k < fast.size(); ++k) EXPECT_NEAR(fast[k], vn[k], 1e-15) << k;
+    }
+    const double sum = std::accumulate(fast.begin(), fast.end(), 0.0);
+    EXPECT_NEAR(sum, (2.0 - shift) * 1.5 * 1.5, 1e-14) << "shift " << shift;
+  }
+}
+
+// Triangles wholly outside the grid (in one outside cell, or across outside cells) add
+// nothing; one exactly on the grid's edge adds nothing either.
+TEST(SolidVolume, TrianglesOutsideTheGridAddNothing) {
+  const Grid g{3, 3, 0.0, 0.0, 1.0, 1.0};
+  const std::vector<double> x{-0.9, -0.2, -0.5, 3.5, 5.5, 4.0, 0.5, 2.5, 1.0};
+  const std::vector<double> y{0.5, 0.6, 1.4, -2.0, -0.5, 7.0, 3.0, 3.0, 4.0};
+  const std::vector<std::int32_t> tri{0, 1, 2, 3, 4, 5, 6, 7, 8};
+  std::vector<double> v(g.node_count(), 1.0);
+  solid_volume(g, x, y, tri, v);
+  for (std::size_t k = 0; k < v.size(); ++k) EXPECT_EQ(v[k], 0.0) << "node " << k;
+}
+
+// The map keeps its workspace between calls; nothing in it may assume the previous call's
+// connectivity. Nodes appended (as node splitting does) and triangles moved onto them give
+// what a fresh computation gives, and so does a call with fewer nodes again.
+TEST(SolidVolume, WorkspaceSurvivesChangesOfTheMesh) {
+  std::mt19937 rng(23);
+  const Grid g{5, 5, 0.0, 0.0, 0.2, 1.0};
+  TriMesh m = jittered_rectangle(0.05, 0.05, 0.9, 0.9, 12, 12, rng);
+  SolidVolumeMap map(g);
+  std::vector<double> v(g.node_count()), ref(g.node_count());
+  map.compute(m.x, m.y, m.tri, v);
+  const TriMesh before = m;
+  // Split: every third triangle gets a copy of its first node, moved a little.
+  std::uniform_real_distribution<double> d(-0.01, 0.01);
+  for (std::size_t e = 0; e < m.tri.size() / 3; e += 3) {
+    const auto n = static_cast<std::size_t>(m.tri[3 * e]);
+    m.x.push_back(m.x[n] + d(rng));
+    m.y.push_back(m.y[n] + d(rng));
+    m.tri[3 * e] = static_cast<std::int32_t>(m.x.size() - 1);
+  }
+  map.compute(m.x, m.y, m.tri, v);
+  solid_volume(g, m.x, m.y, m.tri, ref);
+  for (std::size_t k = 0; k < v.size(); ++k) EXPECT_EQ(v[k], ref[k]) << "node " << k;
+  map.compute(before.x, before.y, before.tri, v);
+  solid_volume(g, before.x, before.y, before.tri, ref);
+  for (std::size_t k = 0; k < v.size(); ++k) EXPECT_EQ(v[k], ref[k]) << "node " << k;
 }
 
 }  // namespace
