@@ -11,6 +11,8 @@
 // bound times solid.time_step_safety, so the last one lands on the window end. The wetted
 // edges carry the gas pressure, linear in time inside the window (serial-explicit gives the
 // solid the gas's window-end values), or the prescribed pressure of a solid-only scene.
+// With solid.fracture.model = rankine the force loop carries the crack band and every step
+// ends with one split pass (docs/FRACTURE.md); the wetted edges grow with the crack faces.
 #include "common/coupling/participant.hpp"
 #include "common/grid/solid_volume.hpp"
 #include "solid_solver/output.hpp"
@@ -37,8 +39,9 @@ json read_scene(const std::string& file) {
 }
 
 const std::vector<std::string> kScalars = {
-    "kinetic_energy", "strain_energy", "external_work", "damping_work", "energy_error",
-    "momentum_x",     "momentum_y",    "time_step",     "total_steps"};
+    "kinetic_energy",   "strain_energy", "external_work", "damping_work", "energy_error",
+    "momentum_x",       "momentum_y",    "time_step",     "total_steps",  "dissipated_energy",
+    "cracked_elements", "split_nodes",   "crack_edges",   "wetted_edges"};
 
 }  // namespace
 
@@ -57,7 +60,7 @@ int main(int argc, char** argv) {
     blast::solid::fem::Solid& s = *model.solid;
 
     // 3. Loads on the wetted edges: the gas pressure, or the prescribed one.
-    std::unique_ptr<blast::solid::fem::ExternalLoad> load;
+    std::unique_ptr<blast::solid::loads::EdgeLoad> load;
     if (coupled) {
       load = std::make_unique<blast::solid::loads::GridPressureLoad>(
           model.wetted, g, [&p](double t, std::span<double> out) {
@@ -71,8 +74,17 @@ int main(int argc, char** argv) {
                                                                         model.prescribed);
     }
     s.set_load(load.get());
-    fmt::print("solid: {} nodes, {} triangles, {} wetted edges, dt_cfl = {:.3e} s, {}\n",
-               s.nodes(), s.triangles(), model.wetted.size(), s.critical_time_step(),
+    blast::solid::fracture::Fracture* fracture = model.fracture.get();
+    if (fracture != nullptr) {  // crack faces joined to a wetted edge join the load's edges
+      fracture->set_load(load.get());
+      if (!fracture->size_warning().empty())
+        fmt::print("solid: warning: {}\n", fracture->size_warning());
+      fmt::print("solid: Rankine crack band, f_t = {:.4g} Pa, G_f = {:.4g} N/m, w_c = {:.4g} m\n",
+                 fracture->params().tensile_strength, fracture->params().fracture_energy,
+                 2 * fracture->params().fracture_energy / fracture->params().tensile_strength);
+    }
+    fmt::print("solid: {} nodes, {} triangles, {} wetted edges, dt_cfl = {:.3e} s, {}\n", s.nodes(),
+               s.triangles(), model.wetted.size(), s.critical_time_step(),
                coupled ? "pressure from the gas" : "solid-only");
 
     // 4. Initial data: the solid volume per G-node at the start.
@@ -106,10 +118,14 @@ int main(int argc, char** argv) {
       const bool last = left <= dt_own * (1 + 1e-9);
       const double dt = last ? left : dt_own;
       s.step(dt, p->time() + dt, last);  // reads the pressure at time + dt through the load
+      // Crack insertion once per step, after the step whose force loop queued the triangles
+      // (forces re-evaluated at time + dt when nodes split).
+      if (fracture != nullptr) fracture->split(p->time() + dt);
       ++steps;
       if (last) {
         const blast::solid::fem::Diagnostics d = s.diagnostics();
-        const double err = d.kinetic_midstep + d.strain - d.external_work + d.damping_work - e0;
+        const double err =
+            d.kinetic_midstep + d.strain + d.dissipated - d.external_work + d.damping_work - e0;
         if (!s.finite() || !std::isfinite(d.kinetic) || !std::isfinite(d.strain)) {
           const std::string msg = fmt::format(
               "solid: the state is not finite at t = {:.6e} s (dt = {:.3e} s): an element "
@@ -120,9 +136,24 @@ int main(int argc, char** argv) {
           return 1;
         }
         mapping.compute(s.x, s.y, s.mesh().tri, p->writeData("solid_volume"));
-        const double values[] = {d.kinetic,    d.strain,     d.external_work,
-                                 d.damping_work, err,        d.momentum_x,
-                                 d.momentum_y, dt,           static_cast<double>(steps)};
+        const auto count = [&](auto f) {
+          return fracture != nullptr ? static_cast<double>(f()) : 0.0;
+        };
+        const double values[] = {d.kinetic,
+                                 d.strain,
+                                 d.external_work,
+                                 d.damping_work,
+                                 err,
+                                 d.momentum_x,
+                                 d.momentum_y,
+                                 dt,
+                                 static_cast<double>(steps),
+                                 d.dissipated,
+                                 count([&] { return fracture->cracks().cracked_count; }),
+                                 count([&] { return fracture->split_nodes(); }),
+                                 count([&] { return fracture->crack_faces(); }),
+                                 static_cast<double>(fracture != nullptr ? fracture->wetted().size()
+                                                                         : model.wetted.size())};
         for (std::size_t k = 0; k < kScalars.size(); ++k) p->writeScalar(kScalars[k], values[k]);
       }
       p->advance(dt);

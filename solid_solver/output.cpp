@@ -40,6 +40,14 @@ void Output::write(const fem::Solid& s, double time) {
   impl_->stress.resize(3 * nt);
   s.cauchy_stress(impl_->stress);
   impl_->file.write(g + "/stress", impl_->stress, {nt, 3}, "Pa");
+  if (const fracture::Cracks* c = s.cracks()) {  // the crack band's state per triangle
+    impl_->stress.resize(nt);
+    for (std::size_t e = 0; e < nt; ++e) impl_->stress[e] = c->opening(e);
+    impl_->file.write(g + "/crack_opening", std::span<const double>(impl_->stress.data(), nt), {nt},
+                      "m");
+    for (std::size_t e = 0; e < nt; ++e) impl_->stress[e] = c->damage(e);
+    impl_->file.write(g + "/damage", std::span<const double>(impl_->stress.data(), nt), {nt});
+  }
   impl_->file.flush();
 }
 

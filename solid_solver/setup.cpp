@@ -12,7 +12,8 @@ using nlohmann::json;
 std::size_t apply_boundary(fem::Solid& s, const json& boundary) {
   std::size_t constrained = 0;
   std::vector<std::uint8_t> any(s.nodes(), 0);
-  for (mesh::Side side : {mesh::Side::left, mesh::Side::right, mesh::Side::bottom, mesh::Side::top}) {
+  for (mesh::Side side :
+       {mesh::Side::left, mesh::Side::right, mesh::Side::bottom, mesh::Side::top}) {
     const std::string kind = boundary.at(std::string(mesh::side_name(side))).get<std::string>();
     if (kind == "free") continue;
     const bool vertical = side == mesh::Side::left || side == mesh::Side::right;
@@ -33,7 +34,7 @@ std::size_t apply_boundary(fem::Solid& s, const json& boundary) {
 Model build_model(const json& cfg, double thickness) {
   const json& mat = cfg.at("material");
   const auto plane = mat.at("plane").get<std::string>() == "stress" ? material::Plane::stress
-                                                                     : material::Plane::strain;
+                                                                    : material::Plane::strain;
   const material::Lame lame =
       material::lame(mat.at("young").get<double>(), mat.at("poisson").get<double>(), plane);
   const material::Law law = material::make_law(mat.at("model").get<std::string>(), lame);
@@ -44,9 +45,9 @@ Model build_model(const json& cfg, double thickness) {
 
   Model m;
   m.boundary = mesh::boundary_edges(gen.mesh, gen.is_hole);
-  std::array<bool, mesh::kSides> wet{};
+  std::array<bool, mesh::kSides>& wet = m.wet;
   const json& w = cfg.at("wetted");
-  for (std::size_t s = 0; s < mesh::kSides; ++s)
+  for (std::size_t s = 0; s < mesh::kMeshSides; ++s)  // crack faces: fracture's rule
     wet[s] = w.at(std::string(mesh::side_name(static_cast<mesh::Side>(s)))).get<bool>();
   m.wetted = loads::wetted_edges(m.boundary, wet);
   m.solid = std::make_unique<fem::Solid>(std::move(gen.mesh), law, mat.at("density").get<double>(),
@@ -69,6 +70,15 @@ Model build_model(const json& cfg, double thickness) {
   const json& pp = cfg.at("prescribed_pressure");
   m.prescribed = {pp.at("peak").get<double>(), pp.at("rise_time").get<double>(),
                   pp.at("decay_time").get<double>()};
+
+  const json& fr = cfg.at("fracture");
+  if (fr.at("model").get<std::string>() == "rankine") {
+    const fracture::Params fp{fr.at("tensile_strength").get<double>(),
+                              fr.at("fracture_energy").get<double>(),
+                              fr.at("split_at").get<double>(), fr.at("wet_cracks").get<bool>(),
+                              mat.at("young").get<double>()};
+    m.fracture = std::make_unique<fracture::Fracture>(s, fp, m.boundary, wet);
+  }
   return m;
 }
 

@@ -35,13 +35,51 @@ Solid::Solid(mesh::Mesh m, material::Law law, double density, double thickness)
   imx.resize(nn);
   imy.resize(nn);
   for (std::size_t n = 0; n < nn; ++n) imx[n] = imy[n] = mass[n] > 0 ? 1.0 / mass[n] : 0.0;
-  const material::Lame lame = std::visit([](const auto& l) { return l.c; }, law_);
-  c_p_ = material::p_wave_speed(lame, density_);
+  lame_ = std::visit([](const auto& l) { return l.c; }, law_);
+  c_p_ = material::p_wave_speed(lame_, density_);
 }
 
 ElementData Solid::elements() const {
-  return {mesh_.tri.data(), b0_.data(), b1_.data(), b2_.data(), c0_.data(),
+  return {mesh_.tri.data(), b0_.data(), b1_.data(),  b2_.data(),       c0_.data(),
           c1_.data(),       c2_.data(), vol_.data(), mesh_.triangles()};
+}
+
+void Solid::set_fracture(fracture::Cracks* c) {
+  assert(c == nullptr || c->size() == triangles());
+  cracks_ = c;
+  if (c != nullptr) {
+    c->lambda = lame_.lambda;
+    c->mu = lame_.mu;
+  }
+}
+
+std::int32_t Solid::split_node(std::int32_t node, std::span<const std::int32_t> triangles) {
+  const auto o = static_cast<std::size_t>(node);
+  assert(o < nodes());
+  const std::int32_t n = mesh_.add_node(mesh_.x[o], mesh_.y[o]);
+  double share = 0.0;
+  for (const std::int32_t t : triangles) {
+    const auto e = static_cast<std::size_t>(t);
+    int found = 0;
+    for (std::size_t c = 0; c < 3; ++c)
+      if (mesh_.tri[3 * e + c] == node) mesh_.tri[3 * e + c] = n, ++found;
+    assert(found == 1 && "split_node: a listed triangle does not use the node");
+    (void)found;
+    share += density_ * vol_[e] / 3.0;  // the lumped share of the triangle
+  }
+  x.push_back(x[o]);
+  y.push_back(y[o]);
+  vx.push_back(vx[o]);
+  vy.push_back(vy[o]);
+  for (auto* v : {&fx, &fy, &fex, &fey}) v->push_back(0.0);
+  mass[o] -= share;
+  mass.push_back(share);
+  assert(mass[o] > 0 && share > 0);
+  imx.push_back(imx[o] > 0 ? 1.0 / share : 0.0);  // constraints copied
+  imy.push_back(imy[o] > 0 ? 1.0 / share : 0.0);
+  if (imx[o] > 0) imx[o] = 1.0 / mass[o];
+  if (imy[o] > 0) imy[o] = 1.0 / mass[o];
+  return n;
 }
 
 void Solid::constrain(std::size_t node, bool cx, bool cy) {
@@ -73,10 +111,16 @@ void Solid::compute_forces(double t, bool energy) {
   const ElementData el = elements();
   const double u = std::visit(
       [&](const auto& law) {
-        return energy ? internal_forces<std::decay_t<decltype(law)>, true>(law, el, x.data(), y.data(),
-                                                                       fx.data(), fy.data())
-                      : internal_forces<std::decay_t<decltype(law)>, false>(law, el, x.data(), y.data(),
-                                                                        fx.data(), fy.data());
+        using L = std::decay_t<decltype(law)>;
+        if (cracks_ != nullptr)
+          return energy ? fracture::internal_forces_cracking<L, true>(
+                              law, el, *cracks_, x.data(), y.data(), fx.data(), fy.data())
+                        : fracture::internal_forces_cracking<L, false>(
+                              law, el, *cracks_, x.data(), y.data(), fx.data(), fy.data());
+        return energy ? internal_forces<std::decay_t<decltype(law)>, true>(
+                            law, el, x.data(), y.data(), fx.data(), fy.data())
+                      : internal_forces<std::decay_t<decltype(law)>, false>(
+                            law, el, x.data(), y.data(), fx.data(), fy.data());
       },
       law_);
   if (energy) strain_ = u;
@@ -127,6 +171,7 @@ Diagnostics Solid::diagnostics() const {
   d.strain = strain_;
   d.external_work = external_work_;
   d.damping_work = damping_work_;
+  d.dissipated = cracks_ != nullptr ? cracks_->dissipated_total : 0.0;
   return d;
 }
 
@@ -140,7 +185,7 @@ void Solid::cauchy_stress(std::span<double> out) const {
           deformation_gradient(el, e, x.data(), y.data(), F);
           law.pk1(F, P);
           const double J = F[0] * F[3] - F[1] * F[2];
-          out[3 * e] = (P[0] * F[0] + P[1] * F[1]) / J;      // sigma = P Fᵀ / J
+          out[3 * e] = (P[0] * F[0] + P[1] * F[1]) / J;  // sigma = P Fᵀ / J
           out[3 * e + 1] = (P[2] * F[2] + P[3] * F[3]) / J;
           out[3 * e + 2] = (P[0] * F[2] + P[1] * F[3]) / J;
         }

@@ -11,6 +11,7 @@
 #pragma once
 
 #include "solid_solver/fem/triangle_kernel.hpp"
+#include "solid_solver/fracture/cracks.hpp"
 #include "solid_solver/material/law.hpp"
 #include "solid_solver/mesh/mesh.hpp"
 
@@ -32,15 +33,16 @@ class ExternalLoad {
 
 /// What the solver reports per window (histories.csv).
 struct Diagnostics {
-  double kinetic = 0;         ///< J, (1/2) v M v at the whole step
+  double kinetic = 0;  ///< J, (1/2) v M v at the whole step
   /// J, (1/2) v^{n-1/2} M v^{n+1/2} = (1/2) Σ m (v² - (dt/2)² a²): the kinetic part of the
   /// energy that central differences conserve exactly for a linear system (Hughes 1987,
   /// §9.1); the whole-step one fluctuates by O((w dt)²) in the highest modes.
   double kinetic_midstep = 0;
-  double strain = 0;          ///< J (from the last force evaluation with energy)
-  double external_work = 0;   ///< J, accumulated since the start
-  double damping_work = 0;    ///< J dissipated by the damping, accumulated
-  double momentum_x = 0;      ///< kg m/s
+  double strain = 0;         ///< J (from the last force evaluation with energy)
+  double external_work = 0;  ///< J, accumulated since the start
+  double damping_work = 0;   ///< J dissipated by the damping, accumulated
+  double dissipated = 0;     ///< J dissipated by fracture (crack band), accumulated
+  double momentum_x = 0;     ///< kg m/s
   double momentum_y = 0;
 };
 
@@ -49,6 +51,7 @@ class Solid {
   Solid(mesh::Mesh mesh, material::Law law, double density, double thickness);
 
   const mesh::Mesh& mesh() const { return mesh_; }
+  const material::Lame& lame() const { return lame_; }
   const material::Law& law() const { return law_; }
   double density() const { return density_; }
   double thickness() const { return thickness_; }
@@ -60,6 +63,18 @@ class Solid {
   /// Constrains the x and/or y displacement of `node` (fixed, roller); its velocity there is 0.
   void constrain(std::size_t node, bool cx, bool cy);
   void set_load(ExternalLoad* load) { load_ = load; }  ///< not owned; nullptr: none
+  /// Turns the Rankine crack band on (`c` sized to triangles(), not owned; nullptr: off).
+  /// Without it the forces are the elastic kernel's and no crack is ever checked.
+  void set_fracture(fracture::Cracks* c);
+  fracture::Cracks* cracks() { return cracks_; }
+  const fracture::Cracks* cracks() const { return cracks_; }
+  /// Reference volume A₀ t of triangle e (m³).
+  double volume(std::size_t e) const { return vol_[e]; }
+  /// Node splitting: appends a copy of `node` (same reference and current position,
+  /// velocity and constraints), re-points the listed triangles (which use `node`) to it and
+  /// moves their lumped share rho V₀ / 3 of the mass; mass and momentum are conserved.
+  /// Forces of both nodes are stale until the next compute_forces. Returns the new index.
+  std::int32_t split_node(std::int32_t node, std::span<const std::int32_t> triangles);
   double damping = 0.0;  ///< mass-proportional damping alpha (1/s)
 
   // --- stepping ----------------------------------------------------------------------------
@@ -93,9 +108,11 @@ class Solid {
   material::Law law_;
   double density_;
   double thickness_;
+  material::Lame lame_;
   double c_p_;
   std::vector<double> b0_, b1_, b2_, c0_, c1_, c2_, vol_;
   ExternalLoad* load_ = nullptr;
+  fracture::Cracks* cracks_ = nullptr;
   double strain_ = 0, external_work_ = 0, damping_work_ = 0;
   double last_dt_ = 0;
 };

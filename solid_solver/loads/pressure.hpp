@@ -23,14 +23,15 @@ struct WettedEdges {
 };
 
 /// The boundary edges on the sides marked in `wet` (indexed by mesh::Side).
-WettedEdges wetted_edges(const mesh::BoundaryEdges& edges, const std::array<bool, mesh::kSides>& wet);
+WettedEdges wetted_edges(const mesh::BoundaryEdges& edges,
+                         const std::array<bool, mesh::kSides>& wet);
 
 /// Adds f_a = ∫ N_a (-p n) t ds for every wetted edge, by 2-point Gauss on the current edge:
 /// with n ds = (dy, -dx) dξ/2, f_a = -t/2 Σ_g N_a(ξ_g) p(x_g) (dy, -dx).
 template <class Pressure>
 void add_pressure_forces(const WettedEdges& w, const double* x, const double* y,
                          const Pressure& pressure, double thickness, double* fx, double* fy) {
-  constexpr double g = 0.57735026918962576;  // 1/sqrt(3)
+  constexpr double g = 0.57735026918962576;                     // 1/sqrt(3)
   constexpr double n_lo = 0.5 * (1 + g), n_hi = 0.5 * (1 - g);  // N_a at the two points
   for (std::size_t k = 0; k < w.size(); ++k) {
     const auto a = static_cast<std::size_t>(w.a[k]), b = static_cast<std::size_t>(w.b[k]);
@@ -46,32 +47,42 @@ void add_pressure_forces(const WettedEdges& w, const double* x, const double* y,
   }
 }
 
+/// A load on wetted edges whose list may grow during a run (crack faces, fracture).
+class EdgeLoad : public fem::ExternalLoad {
+ public:
+  explicit EdgeLoad(WettedEdges edges) : edges_(std::move(edges)) {}
+  const WettedEdges& edges() const { return edges_; }
+  /// Replaces the wetted edges (after node splitting).
+  void set_edges(WettedEdges edges) { edges_ = std::move(edges); }
+
+ protected:
+  WettedEdges edges_;
+};
+
 /// The pressure of the G-grid nodes on the wetted edges. `nodal(t, p)` fills the G-node
 /// pressures at time t (from the gas, linear in time inside the window).
-class GridPressureLoad : public fem::ExternalLoad {
+class GridPressureLoad : public EdgeLoad {
  public:
   using Nodal = std::function<void(double t, std::span<double> p)>;
   GridPressureLoad(WettedEdges edges, const grid::Grid& g, Nodal nodal)
-      : edges_(std::move(edges)), grid_(g), nodal_(std::move(nodal)), p_(g.node_count(), 0.0) {}
+      : EdgeLoad(std::move(edges)), grid_(g), nodal_(std::move(nodal)), p_(g.node_count(), 0.0) {}
   void add(const fem::Solid& s, double t, std::span<double> fx, std::span<double> fy) override;
   std::span<const double> last_pressure() const { return p_; }
 
  private:
-  WettedEdges edges_;
   grid::Grid grid_;
   Nodal nodal_;
   std::vector<double> p_;
 };
 
 /// A prescribed uniform pressure p(t) on the wetted edges (solid-only scenes).
-class UniformPressureLoad : public fem::ExternalLoad {
+class UniformPressureLoad : public EdgeLoad {
  public:
   UniformPressureLoad(WettedEdges edges, std::function<double(double)> p)
-      : edges_(std::move(edges)), p_(std::move(p)) {}
+      : EdgeLoad(std::move(edges)), p_(std::move(p)) {}
   void add(const fem::Solid& s, double t, std::span<double> fx, std::span<double> fy) override;
 
  private:
-  WettedEdges edges_;
   std::function<double(double)> p_;
 };
 

@@ -18,12 +18,20 @@ std::int32_t Mesh::add_node(double px, double py) {
 
 std::string_view side_name(Side s) {
   switch (s) {
-    case Side::left: return "left";
-    case Side::right: return "right";
-    case Side::bottom: return "bottom";
-    case Side::top: return "top";
-    case Side::hole: return "hole";
-    case Side::other: return "other";
+    case Side::left:
+      return "left";
+    case Side::right:
+      return "right";
+    case Side::bottom:
+      return "bottom";
+    case Side::top:
+      return "top";
+    case Side::hole:
+      return "hole";
+    case Side::other:
+      return "other";
+    case Side::crack:
+      return "crack";
   }
   return "?";
 }
@@ -40,9 +48,9 @@ void make_counter_clockwise(Mesh& m, std::string_view origin) {
     const auto [i, j, k] = m.triangle(e);
     const double a2 = (m.x[j] - m.x[i]) * (m.y[k] - m.y[i]) - (m.x[k] - m.x[i]) * (m.y[j] - m.y[i]);
     if (a2 == 0.0 || !std::isfinite(a2))
-      throw std::invalid_argument(fmt::format(
-          "{}: triangle {} (nodes {}, {}, {}) has zero area: the mesh is degenerate", origin, e,
-          i, j, k));
+      throw std::invalid_argument(
+          fmt::format("{}: triangle {} (nodes {}, {}, {}) has zero area: the mesh is degenerate",
+                      origin, e, i, j, k));
     if (a2 < 0) std::swap(m.tri[3 * e + 1], m.tri[3 * e + 2]);
   }
 }
@@ -54,11 +62,16 @@ struct SideTest {
   double tol;
   bool on(Side s, double px, double py) const {
     switch (s) {
-      case Side::left: return std::abs(px - box.xmin) <= tol;
-      case Side::right: return std::abs(px - box.xmax) <= tol;
-      case Side::bottom: return std::abs(py - box.ymin) <= tol;
-      case Side::top: return std::abs(py - box.ymax) <= tol;
-      default: return false;
+      case Side::left:
+        return std::abs(px - box.xmin) <= tol;
+      case Side::right:
+        return std::abs(px - box.xmax) <= tol;
+      case Side::bottom:
+        return std::abs(py - box.ymin) <= tol;
+      case Side::top:
+        return std::abs(py - box.ymax) <= tol;
+      default:
+        return false;
     }
   }
 };
@@ -82,7 +95,8 @@ BoundaryEdges boundary_edges(const Mesh& m, const std::function<bool(double, dou
   for (std::size_t e = 0; e < m.triangles(); ++e) {
     const auto t = m.triangle(e);
     for (int k = 0; k < 3; ++k) {
-      const std::int32_t a = t[static_cast<std::size_t>(k)], b = t[static_cast<std::size_t>((k + 1) % 3)];
+      const std::int32_t a = t[static_cast<std::size_t>(k)],
+                         b = t[static_cast<std::size_t>((k + 1) % 3)];
       const auto lo = static_cast<std::uint64_t>(std::min(a, b));
       const auto hi = static_cast<std::uint64_t>(std::max(a, b));
       half.push_back({(lo << 32) | hi, a, b, static_cast<std::int32_t>(e)});
@@ -131,7 +145,8 @@ Mesh structured_rectangle(double x0, double y0, double lx, double ly, int nx, in
   auto id = [nx](int i, int j) { return static_cast<std::int32_t>(i + (nx + 1) * j); };
   for (int j = 0; j < ny; ++j)
     for (int i = 0; i < nx; ++i) {
-      const std::int32_t n00 = id(i, j), n10 = id(i + 1, j), n01 = id(i, j + 1), n11 = id(i + 1, j + 1);
+      const std::int32_t n00 = id(i, j), n10 = id(i + 1, j), n01 = id(i, j + 1),
+                         n11 = id(i + 1, j + 1);
       if ((i + j) % 2 == 0) {
         m.tri.insert(m.tri.end(), {n00, n10, n11, n00, n11, n01});
       } else {

@@ -29,9 +29,11 @@ struct Mesh {
 
 /// Where a boundary edge lies: on one side of the mesh's bounding box, on a hole wall
 /// (an inner boundary: borehole, chamber), or elsewhere on the outer boundary (an arc).
-/// Fracture adds crack faces (issue 5).
-enum class Side : std::uint8_t { left = 0, right, bottom, top, hole, other };
-inline constexpr std::size_t kSides = 6;
+/// `crack`: a crack face made by node splitting (fracture, issue 5; docs/FRACTURE.md).
+enum class Side : std::uint8_t { left = 0, right, bottom, top, hole, other, crack };
+inline constexpr std::size_t kSides = 7;
+/// The sides that the mesh itself has (a scene's `solid.wetted` keys): all but `crack`.
+inline constexpr std::size_t kMeshSides = 6;
 std::string_view side_name(Side s);
 
 /// Boundary edges (edges of exactly one triangle), structure of arrays. Edge k runs from
