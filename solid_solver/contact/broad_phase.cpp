@@ -36,40 +36,85 @@ void BroadPhase::build(std::span<const Box> boxes, std::span<const std::int32_t>
   const std::size_t n = boxes.size();
   if (n < 2) return;
   // 1. Bin side from the largest box, origin at the lower-left of all boxes.
-  double side = 0, x0 = boxes[0].xmin, y0 = boxes[0].ymin;
+  double side = 0, x0 = boxes[0].xmin, y0 = boxes[0].ymin, x1 = boxes[0].xmax, y1 = boxes[0].ymax;
   for (const Box& b : boxes) {
     side = std::max({side, b.xmax - b.xmin, b.ymax - b.ymin});
     x0 = std::min(x0, b.xmin);
     y0 = std::min(y0, b.ymin);
+    x1 = std::max(x1, b.xmax);
+    y1 = std::max(y1, b.ymax);
   }
   bin_size_ = bin_factor * side;
   assert(bin_size_ > 0);
   const double inv = 1.0 / bin_size_;
-  // 2. Counting sort of the slots by the bucket of their lower-left corner's bin.
-  const std::size_t buckets = std::bit_ceil(2 * n);
+  // 2. A dense row-major grid when it has at most 4 N bins (fragments in a region), else
+  //    hashed bins (fragments flung far apart): O(N) memory either way.
+  const double nx = std::floor((x1 - x0) * inv) + 1, ny = std::floor((y1 - y0) * inv) + 1;
+  dense_ = nx * ny <= 4.0 * static_cast<double>(n);
+  nx_ = static_cast<std::int64_t>(nx);
+  const std::size_t buckets = dense_ ? static_cast<std::size_t>(nx * ny) : std::bit_ceil(2 * n);
   const std::uint64_t mask = buckets - 1;
   cell_x_.resize(n);
   cell_y_.resize(n);
+  scratch_.resize(n);
   start_.assign(buckets + 1, 0);
   order_.resize(n);
-  std::vector<std::uint32_t>& home = scratch_;
-  home.resize(n);
   for (std::size_t a = 0; a < n; ++a) {
     cell_x_[a] = static_cast<std::int64_t>((boxes[a].xmin - x0) * inv);  // >= 0: floor
     cell_y_[a] = static_cast<std::int64_t>((boxes[a].ymin - y0) * inv);
-    home[a] = bucket(cell_x_[a], cell_y_[a], mask);
-    ++start_[home[a] + 1];
+    scratch_[a] = dense_ ? static_cast<std::uint32_t>(cell_x_[a] + nx_ * cell_y_[a])
+                         : bucket(cell_x_[a], cell_y_[a], mask);
+    ++start_[scratch_[a] + 1];
   }
   for (std::size_t h = 0; h < buckets; ++h) start_[h + 1] += start_[h];
-  {
-    std::vector<std::int32_t>& fill = fill_;
-    fill.assign(start_.begin(), start_.end() - 1);
-    for (std::size_t a = 0; a < n; ++a)
-      order_[static_cast<std::size_t>(fill[home[a]]++)] = static_cast<std::int32_t>(a);
-  }
-  // 3. For every slot a, the buckets of the 3 x 3 bins around its own (each bucket once),
-  //    every b > a in them whose box overlaps and which shares no node.
-  for (std::size_t a = 0; a < n; ++a) {
+  fill_.assign(start_.begin(), start_.end() - 1);
+  for (std::size_t a = 0; a < n; ++a)
+    order_[static_cast<std::size_t>(fill_[scratch_[a]]++)] = static_cast<std::int32_t>(a);
+  if (dense_)
+    pairs_dense(boxes, nodes);
+  else
+    pairs_hashed(boxes, nodes, mask);
+}
+
+void BroadPhase::consider(std::span<const Box> boxes, std::span<const std::int32_t> nodes,
+                          std::int32_t a, std::int32_t b) {
+  const auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
+  if (!overlap(boxes[ua], boxes[ub])) return;
+  if (share_node(&nodes[3 * ua], &nodes[3 * ub])) return;
+  first_.push_back(a);
+  second_.push_back(b);
+}
+
+void BroadPhase::pairs_dense(std::span<const Box> boxes, std::span<const std::int32_t> nodes) {
+  // Half stencil, bin by bin (row-major, so the neighbours' slots are near in memory): the
+  // later slots of the own bin, all slots of the bins (+1, 0), (-1, +1), (0, +1), (+1, +1).
+  // Every pair of bins at most one apart is visited once.
+  const std::int64_t cells = static_cast<std::int64_t>(start_.size()) - 1;
+  const std::int64_t ny = cells / nx_;
+  constexpr int ox[4] = {1, -1, 0, 1}, oy[4] = {0, 1, 1, 1};
+  for (std::int64_t cy = 0; cy < ny; ++cy)
+    for (std::int64_t cx = 0; cx < nx_; ++cx) {
+      const auto c = static_cast<std::size_t>(cx + nx_ * cy);
+      for (std::int32_t p = start_[c]; p < start_[c + 1]; ++p) {
+        const std::int32_t a = order_[static_cast<std::size_t>(p)];
+        for (std::int32_t q = p + 1; q < start_[c + 1]; ++q)
+          consider(boxes, nodes, a, order_[static_cast<std::size_t>(q)]);
+        for (int k = 0; k < 4; ++k) {
+          const std::int64_t nxc = cx + ox[k], nyc = cy + oy[k];
+          if (nxc < 0 || nxc >= nx_ || nyc >= ny) continue;
+          const auto d = static_cast<std::size_t>(nxc + nx_ * nyc);
+          for (std::int32_t q = start_[d]; q < start_[d + 1]; ++q)
+            consider(boxes, nodes, a, order_[static_cast<std::size_t>(q)]);
+        }
+      }
+    }
+}
+
+void BroadPhase::pairs_hashed(std::span<const Box> boxes, std::span<const std::int32_t> nodes,
+                              std::uint64_t mask) {
+  // For every slot a, the buckets of the 3 x 3 bins around its own (each bucket once), every
+  // b > a in them: each pair is found once, collisions only add candidates.
+  for (std::size_t a = 0; a < cell_x_.size(); ++a) {
     std::uint32_t seen[9];
     int ns = 0;
     for (int dy = -1; dy <= 1; ++dy)
@@ -79,11 +124,8 @@ void BroadPhase::build(std::span<const Box> boxes, std::span<const std::int32_t>
         seen[ns++] = h;
         for (std::int32_t q = start_[h]; q < start_[h + 1]; ++q) {
           const std::int32_t b = order_[static_cast<std::size_t>(q)];
-          if (b <= static_cast<std::int32_t>(a)) continue;
-          if (!overlap(boxes[a], boxes[static_cast<std::size_t>(b)])) continue;
-          if (share_node(&nodes[3 * a], &nodes[3 * static_cast<std::size_t>(b)])) continue;
-          first_.push_back(static_cast<std::int32_t>(a));
-          second_.push_back(b);
+          if (b > static_cast<std::int32_t>(a))
+            consider(boxes, nodes, static_cast<std::int32_t>(a), b);
         }
       }
   }

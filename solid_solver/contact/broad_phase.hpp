@@ -5,12 +5,14 @@
 // goes to the bin of its lower-left corner; bins are squares of side
 //   s = bin_factor × (largest box side),  bin_factor >= 1,
 // so a box that overlaps box A has its lower-left corner in A's bin or one of its eight
-// neighbours. Bins are hashed into a table of 2^k >= 2 N buckets filled by a counting sort
-// (flat arrays: bucket starts and one permutation, no per-bin containers), so the memory is
-// O(N) however far apart the fragments fly; hash collisions only add candidates that the box
-// test rejects. For every triangle a, the (deduplicated) buckets of the 3 × 3 bins are
-// scanned for b > a: each pair is found once. Pairs that share a node are excluded (they
-// are joined by the mesh).
+// neighbours. The bins are filled by a counting sort (flat arrays: bin starts and one
+// permutation, no per-bin containers). When the grid over all boxes has at most 4 N bins it
+// is dense (row-major) and scanned bin by bin with a half stencil (own bin, then (+1,0),
+// (-1,+1), (0,+1), (+1,+1)); otherwise (fragments flung far apart) the bins are hashed into
+// 2^k >= 2 N buckets and, for every triangle a, the (deduplicated) buckets of its 3 × 3 bins
+// are scanned for b > a; hash collisions only add candidates that the box test rejects.
+// Memory is O(N) either way and each pair is found once. Pairs that share a node are
+// excluded (they are joined by the mesh).
 #pragma once
 
 #include <cstddef>
@@ -41,8 +43,15 @@ class BroadPhase {
   std::span<const std::int32_t> first() const { return first_; }    ///< slot a of each pair
   std::span<const std::int32_t> second() const { return second_; }  ///< slot b > a
   double bin_size() const { return bin_size_; }                     ///< m, of the last build
+  bool dense() const { return dense_; }  ///< the last build used the dense grid (else hashed)
 
  private:
+  void consider(std::span<const Box> boxes, std::span<const std::int32_t> nodes, std::int32_t a,
+                std::int32_t b);
+  void pairs_dense(std::span<const Box> boxes, std::span<const std::int32_t> nodes);
+  void pairs_hashed(std::span<const Box> boxes, std::span<const std::int32_t> nodes,
+                    std::uint64_t mask);
+
   std::vector<std::int64_t> cell_x_, cell_y_;  ///< bin of each slot's lower-left corner
   std::vector<std::int32_t> start_;            ///< bucket starts into order_ (buckets + 1)
   std::vector<std::int32_t> order_;            ///< slots sorted by bucket
@@ -50,6 +59,8 @@ class BroadPhase {
   std::vector<std::int32_t> fill_;             ///< counting-sort cursors
   std::vector<std::int32_t> first_, second_;
   double bin_size_ = 0;
+  bool dense_ = true;
+  std::int64_t nx_ = 1;  ///< bins along x (dense grid)
 };
 
 }  // namespace blast::solid::contact

@@ -135,10 +135,22 @@ void Contact::pair_forces(std::span<const double> x, std::span<const double> y,
   const bool friction = params_.friction > 0;
   const auto first = broad_.first();
   const auto second = broad_.second();
+  // 1. The candidates whose current boxes overlap, compacted without branches (the test is
+  //    unpredictable: most candidates are within the skin but not touching).
+  hits_.resize(first.size());
+  std::size_t nh = 0;
   for (std::size_t k = 0; k < first.size(); ++k) {
+    const Box& p = boxes_[static_cast<std::size_t>(first[k])];
+    const Box& q = boxes_[static_cast<std::size_t>(second[k])];
+    hits_[nh] = static_cast<std::int32_t>(k);
+    nh += static_cast<std::size_t>((p.xmin <= q.xmax) & (q.xmin <= p.xmax) & (p.ymin <= q.ymax) &
+                                   (q.ymin <= p.ymax));
+  }
+  stats_.tested = nh;
+  // 2. The narrow phase on those.
+  for (std::size_t h = 0; h < nh; ++h) {
+    const auto k = static_cast<std::size_t>(hits_[h]);
     const auto sa = static_cast<std::size_t>(first[k]), sb = static_cast<std::size_t>(second[k]);
-    if (!overlap(boxes_[sa], boxes_[sb])) continue;
-    ++stats_.tested;
     std::size_t node[6];
     double px[6], py[6];
     for (int i = 0; i < 3; ++i) {
@@ -159,7 +171,7 @@ void Contact::pair_forces(std::span<const double> x, std::span<const double> y,
       // Normal force on the contactor, friction at the overlap's centroid X on both
       // triangles (same point: momentum and angular momentum conserved).
       const double nx = p.fx[0] + p.fx[1] + p.fx[2], ny = p.fy[0] + p.fy[1] + p.fy[2];
-      const double normal = std::hypot(nx, ny);
+      const double normal = std::sqrt(nx * nx + ny * ny);
       if (normal > 0) {
         const double cx = gt.gx + p.mx / p.area, cy = gt.gy + p.my / p.area;
         double lc[3], lt[3], vrx = 0, vry = 0;

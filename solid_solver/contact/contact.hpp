@@ -102,6 +102,7 @@ class Contact {
   const Parameters& parameters() const { return params_; }
   /// The skin in use (m); resolved at the first build when Parameters::skin <= 0.
   double skin() const { return skin_; }
+  const BroadPhase& broad_phase() const { return broad_; }  ///< the last build (tests)
   /// Candidate pairs of the current list, as triangle indices (a < b): for tests.
   std::vector<std::array<std::int32_t, 2>> candidate_pairs() const;
 
@@ -133,6 +134,7 @@ class Contact {
   std::vector<double> x_built_, y_built_;
   std::vector<std::uint8_t> node_mark_;
   BroadPhase broad_;
+  std::vector<std::int32_t> hits_;  ///< candidates whose boxes overlap, this step
 };
 
 }  // namespace blast::solid::contact

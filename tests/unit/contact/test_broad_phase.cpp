@@ -93,18 +93,30 @@ void add(Contact& contact, const Cloud& c, std::vector<double>& fx, std::vector<
 }
 
 TEST(ContactBroadPhase, FindsExactlyTheBruteForcePairs) {
-  for (std::uint64_t seed : {1u, 2u, 3u})
+  for (std::uint64_t seed : {1u, 2u, 3u, 4u})
     for (double bin_factor : {1.0, 1.7, 4.0})
       for (double skin : {0.05, 0.5}) {
         Cloud c = random_cloud(1000, 1.0, seed);
         if (seed == 3)  // half of the triangles inactive
           for (std::size_t e = 0; e < c.triangles(); e += 2) c.active[e] = 0;
+        if (seed == 4)  // a few triangles flung far away: hashed bins
+          for (int e = 0; e < 20; ++e) {
+            const double X = 1e5 * (e % 3), Y = 3e4 * (e % 5) + 0.1 * e;
+            const auto n0 = static_cast<std::int32_t>(c.x.size());
+            c.x.insert(c.x.end(), {X, X + 0.5, X + 0.1});
+            c.y.insert(c.y.end(), {Y, Y, Y + 0.5});
+            c.tri.insert(c.tri.end(), {n0, n0 + 1, n0 + 2});
+            c.active.push_back(1);
+            c.vx.resize(c.x.size(), 0.0);
+            c.vy.resize(c.x.size(), 0.0);
+          }
         Contact contact({.penalty = 1e9, .skin = skin, .bin_factor = bin_factor});
         std::vector<double> fx, fy;
         add(contact, c, fx, fy);
         const auto got = contact.candidate_pairs();
         const std::set<std::array<std::int32_t, 2>> unique(got.begin(), got.end());
         const auto expect = brute_force(c, skin);
+        EXPECT_EQ(contact.broad_phase().dense(), seed != 4);
         EXPECT_EQ(unique.size(), got.size()) << "a pair was found twice";
         EXPECT_EQ(unique, expect) << "seed " << seed << " bin_factor " << bin_factor << " skin "
                                   << skin;
@@ -194,9 +206,12 @@ TEST(ContactBroadPhase, StaleListGivesTheForcesOfAFreshOne) {
     ASSERT_EQ(kept.statistics().in_contact, fresh.statistics().in_contact) << step;
     contacts += kept.statistics().in_contact;
     EXPECT_NEAR(kept.energy(), fresh.energy(), 1e-12 * fresh.energy());
+    double scale = 0;  // the pairs are summed in another order: round-off of the largest
+    for (std::size_t n = 0; n < c.x.size(); ++n)
+      scale = std::max({scale, std::abs(gx[n]), std::abs(gy[n])});
     for (std::size_t n = 0; n < c.x.size(); ++n) {
-      ASSERT_NEAR(fx[n], gx[n], 1e-9 * (1 + std::abs(gx[n])));
-      ASSERT_NEAR(fy[n], gy[n], 1e-9 * (1 + std::abs(gy[n])));
+      ASSERT_NEAR(fx[n], gx[n], 1e-12 * scale);
+      ASSERT_NEAR(fy[n], gy[n], 1e-12 * scale);
     }
   }
   std::printf("60 steps: %zu rebuilds, %zu pair contacts in all\n", kept.statistics().rebuilds,
