@@ -258,9 +258,9 @@ void SolidVolumeMap::compute(std::span<const double> x, std::span<const double> 
   assert(x.size() == y.size());
   assert(tri.size() % 3 == 0);
   std::fill(out.begin(), out.end(), 0.0);
-  locate_nodes(x, y);
-  const std::size_t n_cut = add_in_cell(tri, out.data());
-  add_cut(tri, n_cut, out.data());
+  locate_nodes(x, y);                                      // 1. each node's cell, once
+  const std::size_t n_cut = add_in_cell(tri, out.data());  // 2. triangles inside one cell
+  add_cut(tri, n_cut, out.data());                         // 3. the listed rest
 }
 
 namespace {

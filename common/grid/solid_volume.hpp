@@ -2,7 +2,9 @@
 // the paper's algorithm), computed exactly (DESIGN.md §4) from the moments ∫1, ∫u, ∫v, ∫uv
 // of each piece of solid in a cell (N_n is bilinear, so these four give ∫N_n exactly):
 //   * a triangle inside one cell (most of them): closed form (the 3-point edge-midpoint rule
-//     is exact for degree 2), summed per cell while consecutive triangles share it;
+//     is exact for degree 2), summed per cell while consecutive triangles share it. This
+//     first pass is branch-free apart from the rare change of cell: a triangle across
+//     lines adds zero and is listed for the second pass, which does the two cases below;
 //   * across one grid line: the small triangle that the line cuts off, and the rest as the
 //     whole minus it;
 //   * anything else: cut into strips by the x lines, each strip into cells by the y lines
@@ -38,8 +40,12 @@ class SolidVolumeMap {
                std::span<const std::int32_t> tri, std::span<double> out);
 
  private:
+  /// Fills nodes_ for the current positions.
   void locate_nodes(std::span<const double> x, std::span<const double> y);
+  /// Adds the triangles whose three nodes share a cell; lists the others in cut_ and
+  /// returns how many.
   std::size_t add_in_cell(std::span<const std::int32_t> tri, double* out);
+  /// Adds the first `n_cut` triangles of cut_: one cut across one line, else clipping.
   void add_cut(std::span<const std::int32_t> tri, std::size_t n_cut, double* out);
 
   Grid grid_;
