@@ -34,7 +34,10 @@ void BroadPhase::build(std::span<const Box> boxes, std::span<const std::int32_t>
   first_.clear();
   second_.clear();
   const std::size_t n = boxes.size();
-  if (n < 2) return;
+  if (n < 2) {
+    order_.assign(n, 0);
+    return;
+  }
   // 1. Bin side from the largest box, origin at the lower-left of all boxes.
   double side = 0, x0 = boxes[0].xmin, y0 = boxes[0].ymin, x1 = boxes[0].xmax, y1 = boxes[0].ymax;
   for (const Box& b : boxes) {
@@ -70,25 +73,37 @@ void BroadPhase::build(std::span<const Box> boxes, std::span<const std::int32_t>
   fill_.assign(start_.begin(), start_.end() - 1);
   for (std::size_t a = 0; a < n; ++a)
     order_[static_cast<std::size_t>(fill_[scratch_[a]]++)] = static_cast<std::int32_t>(a);
+  // 3. Slots renumbered in bin order (row-major for the dense grid): the pairs are found
+  //    and later tested on arrays in that order, neighbours a row or two apart.
+  sorted_boxes_.resize(n);
+  sorted_nodes_.resize(3 * n);
+  sorted_cell_x_.resize(n);
+  sorted_cell_y_.resize(n);
+  for (std::size_t q = 0; q < n; ++q) {
+    const auto a = static_cast<std::size_t>(order_[q]);
+    sorted_boxes_[q] = boxes[a];
+    for (std::size_t k = 0; k < 3; ++k) sorted_nodes_[3 * q + k] = nodes[3 * a + k];
+    sorted_cell_x_[q] = cell_x_[a];
+    sorted_cell_y_[q] = cell_y_[a];
+  }
   if (dense_)
-    pairs_dense(boxes, nodes);
+    pairs_dense();
   else
-    pairs_hashed(boxes, nodes, mask);
+    pairs_hashed(mask);
 }
 
-void BroadPhase::consider(std::span<const Box> boxes, std::span<const std::int32_t> nodes,
-                          std::int32_t a, std::int32_t b) {
-  const auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
-  if (!overlap(boxes[ua], boxes[ub])) return;
-  if (share_node(&nodes[3 * ua], &nodes[3 * ub])) return;
-  first_.push_back(a);
-  second_.push_back(b);
+void BroadPhase::consider(std::int32_t p, std::int32_t q) {
+  const auto up = static_cast<std::size_t>(p), uq = static_cast<std::size_t>(q);
+  if (!overlap(sorted_boxes_[up], sorted_boxes_[uq])) return;
+  if (share_node(&sorted_nodes_[3 * up], &sorted_nodes_[3 * uq])) return;
+  first_.push_back(p);
+  second_.push_back(q);
 }
 
-void BroadPhase::pairs_dense(std::span<const Box> boxes, std::span<const std::int32_t> nodes) {
-  // Half stencil, bin by bin (row-major, so the neighbours' slots are near in memory): the
-  // later slots of the own bin, all slots of the bins (+1, 0), (-1, +1), (0, +1), (+1, +1).
-  // Every pair of bins at most one apart is visited once.
+void BroadPhase::pairs_dense() {
+  // Half stencil, bin by bin: the later slots of the own bin, all slots of the bins
+  // (+1, 0), (-1, +1), (0, +1), (+1, +1). Every pair of bins at most one apart is visited
+  // once, and the pairs come out as (p, q), p < q, sorted by p.
   const std::int64_t cells = static_cast<std::int64_t>(start_.size()) - 1;
   const std::int64_t ny = cells / nx_;
   constexpr int ox[4] = {1, -1, 0, 1}, oy[4] = {0, 1, 1, 1};
@@ -96,37 +111,31 @@ void BroadPhase::pairs_dense(std::span<const Box> boxes, std::span<const std::in
     for (std::int64_t cx = 0; cx < nx_; ++cx) {
       const auto c = static_cast<std::size_t>(cx + nx_ * cy);
       for (std::int32_t p = start_[c]; p < start_[c + 1]; ++p) {
-        const std::int32_t a = order_[static_cast<std::size_t>(p)];
-        for (std::int32_t q = p + 1; q < start_[c + 1]; ++q)
-          consider(boxes, nodes, a, order_[static_cast<std::size_t>(q)]);
+        for (std::int32_t q = p + 1; q < start_[c + 1]; ++q) consider(p, q);
         for (int k = 0; k < 4; ++k) {
           const std::int64_t nxc = cx + ox[k], nyc = cy + oy[k];
           if (nxc < 0 || nxc >= nx_ || nyc >= ny) continue;
           const auto d = static_cast<std::size_t>(nxc + nx_ * nyc);
-          for (std::int32_t q = start_[d]; q < start_[d + 1]; ++q)
-            consider(boxes, nodes, a, order_[static_cast<std::size_t>(q)]);
+          for (std::int32_t q = start_[d]; q < start_[d + 1]; ++q) consider(p, q);
         }
       }
     }
 }
 
-void BroadPhase::pairs_hashed(std::span<const Box> boxes, std::span<const std::int32_t> nodes,
-                              std::uint64_t mask) {
-  // For every slot a, the buckets of the 3 x 3 bins around its own (each bucket once), every
-  // b > a in them: each pair is found once, collisions only add candidates.
-  for (std::size_t a = 0; a < cell_x_.size(); ++a) {
+void BroadPhase::pairs_hashed(std::uint64_t mask) {
+  // For every slot p, the buckets of the 3 x 3 bins around its own (each bucket once), every
+  // q > p in them: each pair is found once, collisions only add candidates.
+  for (std::size_t p = 0; p < sorted_cell_x_.size(); ++p) {
     std::uint32_t seen[9];
     int ns = 0;
     for (int dy = -1; dy <= 1; ++dy)
       for (int dx = -1; dx <= 1; ++dx) {
-        const std::uint32_t h = bucket(cell_x_[a] + dx, cell_y_[a] + dy, mask);
+        const std::uint32_t h = bucket(sorted_cell_x_[p] + dx, sorted_cell_y_[p] + dy, mask);
         if (std::find(seen, seen + ns, h) != seen + ns) continue;
         seen[ns++] = h;
-        for (std::int32_t q = start_[h]; q < start_[h + 1]; ++q) {
-          const std::int32_t b = order_[static_cast<std::size_t>(q)];
-          if (b > static_cast<std::int32_t>(a))
-            consider(boxes, nodes, static_cast<std::int32_t>(a), b);
-        }
+        for (std::int32_t q = std::max(start_[h], static_cast<std::int32_t>(p) + 1);
+             q < start_[h + 1]; ++q)
+          consider(static_cast<std::int32_t>(p), q);
       }
   }
 }

@@ -34,23 +34,24 @@ inline bool overlap(const Box& p, const Box& q) {
 
 class BroadPhase {
  public:
-  /// Builds the candidate pairs: every (a, b), a < b, whose boxes overlap and whose
+  /// Builds the candidate pairs: every pair of slots whose boxes overlap and whose
   /// triangles share no node. `boxes` (already grown by the skin) and `nodes` (3 per box)
-  /// are indexed by the same slot; `bin_factor` >= 1 scales the bin side.
+  /// are indexed by the same slot; `bin_factor` >= 1 scales the bin side. The pairs are
+  /// given in the bins' order of the slots: position q stands for slot permutation()[q].
   void build(std::span<const Box> boxes, std::span<const std::int32_t> nodes, double bin_factor);
 
   std::size_t size() const { return first_.size(); }
-  std::span<const std::int32_t> first() const { return first_; }    ///< slot a of each pair
-  std::span<const std::int32_t> second() const { return second_; }  ///< slot b > a
-  double bin_size() const { return bin_size_; }                     ///< m, of the last build
+  std::span<const std::int32_t> first() const { return first_; }    ///< p of each pair, sorted
+  std::span<const std::int32_t> second() const { return second_; }  ///< q > p
+  /// The slot at each position (slots in bin order: row-major for the dense grid).
+  std::span<const std::int32_t> permutation() const { return order_; }
+  double bin_size() const { return bin_size_; }  ///< m, of the last build
   bool dense() const { return dense_; }  ///< the last build used the dense grid (else hashed)
 
  private:
-  void consider(std::span<const Box> boxes, std::span<const std::int32_t> nodes, std::int32_t a,
-                std::int32_t b);
-  void pairs_dense(std::span<const Box> boxes, std::span<const std::int32_t> nodes);
-  void pairs_hashed(std::span<const Box> boxes, std::span<const std::int32_t> nodes,
-                    std::uint64_t mask);
+  void consider(std::int32_t p, std::int32_t q);
+  void pairs_dense();
+  void pairs_hashed(std::uint64_t mask);
 
   std::vector<std::int64_t> cell_x_, cell_y_;  ///< bin of each slot's lower-left corner
   std::vector<std::int32_t> start_;            ///< bucket starts into order_ (buckets + 1)
@@ -58,6 +59,9 @@ class BroadPhase {
   std::vector<std::uint32_t> scratch_;         ///< bucket of each slot
   std::vector<std::int32_t> fill_;             ///< counting-sort cursors
   std::vector<std::int32_t> first_, second_;
+  std::vector<Box> sorted_boxes_;           ///< boxes in bin order
+  std::vector<std::int32_t> sorted_nodes_;  ///< 3 nodes per position
+  std::vector<std::int64_t> sorted_cell_x_, sorted_cell_y_;
   double bin_size_ = 0;
   bool dense_ = true;
   std::int64_t nx_ = 1;  ///< bins along x (dense grid)

@@ -84,13 +84,11 @@ void Contact::rebuild(std::span<const std::int32_t> tri, std::span<const std::ui
       const std::int32_t n = tri[3 * e + static_cast<std::size_t>(k)];
       assert(n >= 0 && static_cast<std::size_t>(n) < x.size());
       slot_nodes_.push_back(n);
-      if (!node_mark_[static_cast<std::size_t>(n)]) {
-        node_mark_[static_cast<std::size_t>(n)] = 1;
-        nodes_.push_back(n);
-      }
+      node_mark_[static_cast<std::size_t>(n)] = 1;
     }
   }
-  std::sort(nodes_.begin(), nodes_.end());  // memory order for the per-step passes
+  for (std::size_t n = 0; n < x.size(); ++n)  // in memory order for the per-step passes
+    if (node_mark_[n]) nodes_.push_back(static_cast<std::int32_t>(n));
   x_built_.resize(nodes_.size());
   y_built_.resize(nodes_.size());
   for (std::size_t q = 0; q < nodes_.size(); ++q) {
@@ -104,13 +102,28 @@ void Contact::rebuild(std::span<const std::int32_t> tri, std::span<const std::ui
     for (const Box& b : boxes_) side = std::max({side, b.xmax - b.xmin, b.ymax - b.ymin});
     skin_ = params_.skin > 0 ? params_.skin : 0.2 * side;
   }
-  std::vector<Box> grown(boxes_);
+  grown_.resize(boxes_.size());
   const double h = 0.5 * skin_;
-  for (Box& b : grown) b = {b.xmin - h, b.ymin - h, b.xmax + h, b.ymax + h};
+  for (std::size_t s = 0; s < boxes_.size(); ++s) {
+    const Box& b = boxes_[s];
+    grown_[s] = {b.xmin - h, b.ymin - h, b.xmax + h, b.ymax + h};
+  }
   // 3. Candidates: boxes within a skin of each other now. Skin rule: until some node has
   //    moved by more than skin/2, every box stays inside its grown box of this build, so
   //    two triangles whose grown boxes are disjoint cannot overlap: the list is complete.
-  broad_.build(grown, slot_nodes_, params_.bin_factor);
+  broad_.build(grown_, slot_nodes_, params_.bin_factor);
+  // 4. Slots renumbered in the broad phase's bin order (its pairs refer to that order).
+  const auto perm = broad_.permutation();
+  permuted_.resize(perm.size());
+  for (std::size_t q = 0; q < perm.size(); ++q)
+    permuted_[q] = slot_triangle_[static_cast<std::size_t>(perm[q])];
+  slot_triangle_.swap(permuted_);
+  permuted_.resize(3 * perm.size());
+  for (std::size_t q = 0; q < perm.size(); ++q)
+    for (std::size_t k = 0; k < 3; ++k)
+      permuted_[3 * q + k] = slot_nodes_[3 * static_cast<std::size_t>(perm[q]) + k];
+  slot_nodes_.swap(permuted_);
+  update_boxes(x, y);
   built_triangles_ = tri.size() / 3;
   built_nodes_ = x.size();
   valid_ = true;

@@ -129,12 +129,14 @@ class Contact {
   std::vector<std::int32_t> slot_triangle_;  ///< triangle index of each slot
   std::vector<std::int32_t> slot_nodes_;     ///< 3 node indices per slot
   std::vector<Box> boxes_;                   ///< current boxes of the slots
+  std::vector<Box> grown_;                   ///< boxes grown by skin/2, at the last build
   // Nodes of the active triangles and their positions at the last build.
   std::vector<std::int32_t> nodes_;
   std::vector<double> x_built_, y_built_;
   std::vector<std::uint8_t> node_mark_;
   BroadPhase broad_;
-  std::vector<std::int32_t> hits_;  ///< candidates whose boxes overlap, this step
+  std::vector<std::int32_t> permuted_;  ///< scratch of the renumbering
+  std::vector<std::int32_t> hits_;      ///< candidates whose boxes overlap, this step
 };
 
 }  // namespace blast::solid::contact
