@@ -172,6 +172,9 @@ ObjectSchema fdem_solid_model() {
       .object("wetted", wetted_section(), Presence::Defaulted)
       .object("initial_velocity", initial_velocity(), Presence::Defaulted)
       .object("prescribed_pressure", prescribed_pressure(), Presence::Defaulted)
+      .number("ambient_pressure", 101325.0, "Pa", Range::non_negative(),
+              "pressure of the surroundings, which acts on the whole boundary and is in "
+              "equilibrium: the wetted edges carry the gas pressure minus this")
       .object("fracture", fracture_section(), Presence::Defaulted)
       .object("contact", contact_section(), Presence::Defaulted)
       .number("damping", 0.0, "1/s", Range::non_negative(),
