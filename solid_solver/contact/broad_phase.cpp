@@ -36,6 +36,7 @@ void BroadPhase::build(std::span<const Box> boxes, std::span<const std::int32_t>
   const std::size_t n = boxes.size();
   if (n < 2) {
     order_.assign(n, 0);
+    offsets_.assign(n + 1, 0);
     return;
   }
   // 1. Bin side from the largest box, origin at the lower-left of all boxes.
@@ -90,6 +91,13 @@ void BroadPhase::build(std::span<const Box> boxes, std::span<const std::int32_t>
     pairs_dense();
   else
     pairs_hashed(mask);
+  // 4. Compressed rows: both scans emit the pairs sorted by p.
+  offsets_.assign(n + 1, 0);
+  for (std::size_t k = 0; k < first_.size(); ++k) {
+    assert(k == 0 || first_[k - 1] <= first_[k]);
+    ++offsets_[static_cast<std::size_t>(first_[k]) + 1];
+  }
+  for (std::size_t p = 0; p < n; ++p) offsets_[p + 1] += offsets_[p];
 }
 
 void BroadPhase::consider(std::int32_t p, std::int32_t q) {

@@ -43,6 +43,8 @@ class BroadPhase {
   std::size_t size() const { return first_.size(); }
   std::span<const std::int32_t> first() const { return first_; }    ///< p of each pair, sorted
   std::span<const std::int32_t> second() const { return second_; }  ///< q > p
+  /// Pairs of position p are [offsets()[p], offsets()[p + 1]) (compressed rows).
+  std::span<const std::int32_t> offsets() const { return offsets_; }
   /// The slot at each position (slots in bin order: row-major for the dense grid).
   std::span<const std::int32_t> permutation() const { return order_; }
   double bin_size() const { return bin_size_; }  ///< m, of the last build
@@ -59,6 +61,7 @@ class BroadPhase {
   std::vector<std::uint32_t> scratch_;         ///< bucket of each slot
   std::vector<std::int32_t> fill_;             ///< counting-sort cursors
   std::vector<std::int32_t> first_, second_;
+  std::vector<std::int32_t> offsets_;
   std::vector<Box> sorted_boxes_;           ///< boxes in bin order
   std::vector<std::int32_t> sorted_nodes_;  ///< 3 nodes per position
   std::vector<std::int64_t> sorted_cell_x_, sorted_cell_y_;

@@ -146,24 +146,30 @@ void Contact::pair_forces(std::span<const double> x, std::span<const double> y,
                           std::span<double> fx, std::span<double> fy) {
   const double pt = params_.penalty * thickness;
   const bool friction = params_.friction > 0;
-  const auto first = broad_.first();
+  const auto offsets = broad_.offsets();
   const auto second = broad_.second();
   // 1. The candidates whose current boxes overlap, compacted without branches (the test is
   //    unpredictable: most candidates are within the skin but not touching).
-  hits_.resize(first.size());
+  hit_p_.resize(second.size());
+  hit_q_.resize(second.size());
   std::size_t nh = 0;
-  for (std::size_t k = 0; k < first.size(); ++k) {
-    const Box& p = boxes_[static_cast<std::size_t>(first[k])];
-    const Box& q = boxes_[static_cast<std::size_t>(second[k])];
-    hits_[nh] = static_cast<std::int32_t>(k);
-    nh += static_cast<std::size_t>((p.xmin <= q.xmax) & (q.xmin <= p.xmax) & (p.ymin <= q.ymax) &
-                                   (q.ymin <= p.ymax));
+  for (std::size_t p = 0; p + 1 < offsets.size(); ++p) {
+    const Box b = boxes_[p];
+    for (auto k = static_cast<std::size_t>(offsets[p]);
+         k < static_cast<std::size_t>(offsets[p + 1]); ++k) {
+      const std::int32_t q = second[k];
+      const Box& c = boxes_[static_cast<std::size_t>(q)];
+      hit_p_[nh] = static_cast<std::int32_t>(p);
+      hit_q_[nh] = q;
+      nh += static_cast<std::size_t>((b.xmin <= c.xmax) & (c.xmin <= b.xmax) & (b.ymin <= c.ymax) &
+                                     (c.ymin <= b.ymax));
+    }
   }
   stats_.tested = nh;
   // 2. The narrow phase on those.
   for (std::size_t h = 0; h < nh; ++h) {
-    const auto k = static_cast<std::size_t>(hits_[h]);
-    const auto sa = static_cast<std::size_t>(first[k]), sb = static_cast<std::size_t>(second[k]);
+    const auto sa = static_cast<std::size_t>(hit_p_[h]);
+    const auto sb = static_cast<std::size_t>(hit_q_[h]);
     std::size_t node[6];
     double px[6], py[6];
     for (int i = 0; i < 3; ++i) {

@@ -135,8 +135,8 @@ class Contact {
   std::vector<double> x_built_, y_built_;
   std::vector<std::uint8_t> node_mark_;
   BroadPhase broad_;
-  std::vector<std::int32_t> permuted_;  ///< scratch of the renumbering
-  std::vector<std::int32_t> hits_;      ///< candidates whose boxes overlap, this step
+  std::vector<std::int32_t> permuted_;       ///< scratch of the renumbering
+  std::vector<std::int32_t> hit_p_, hit_q_;  ///< candidates whose boxes overlap, this step
 };
 
 }  // namespace blast::solid::contact
