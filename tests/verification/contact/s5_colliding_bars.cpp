@@ -135,5 +135,53 @@ TEST(S5CollidingBars, MomentumZeroContactLasts2LOverCVelocitiesSwapped) {
     for (int j = 0; j < 2; ++j) print(collide(factors[i], safeties[j], 1.0), 1.0);
 }
 
+// The same bar against a rigid wall (a nodal penalty, docs/CONTACT.md §5): it bounces back
+// at -v0 after 2L/c, and the bar's momentum change equals the impulse of the reported wall
+// force (trapezoidal, as the kick-drift-kick scheme applies it) to round-off.
+TEST(S5CollidingBars, BarBouncesOffAWallWithTheReportedImpulse) {
+  fem::Solid s(mesh::structured_rectangle(0, 0, kL, kH, kNx, kNy),
+               material::StVenantKirchhoff{material::lame(kE, kNu, material::Plane::strain)}, kRho,
+               1.0);
+  for (std::size_t n = 0; n < s.nodes(); ++n) {
+    s.vx[n] = -kV0;
+    s.constrain(n, false, true);
+  }
+  const double p = 10 * kE;
+  Contact contact({.penalty = p}, {Wall{-kGap, 0.0, 1.0, 0.0}});
+  ContactLoad load(contact, triangles_with_free_edge(s.mesh()));
+  s.set_load(&load);
+  const double c = material::p_wave_speed(material::lame(kE, kNu, material::Plane::strain), kRho);
+  const double dt = 0.9 * stable_time_step(s.critical_time_step(), kE, p);
+  s.compute_forces(0.0, true);
+  double m = 0, p0 = 0;
+  for (std::size_t n = 0; n < s.nodes(); ++n) m += s.mass[n], p0 += s.mass[n] * s.vx[n];
+  const double e0 = s.diagnostics().kinetic_midstep;
+  double t = 0, first = -1, last = -1, impulse = 0, worst = 0;
+  double f_old = contact.wall_forces()[0][0];
+  while (t < kGap / kV0 + 2.6 * kL / c) {
+    t += dt;
+    s.step(dt, t, true);
+    const double f_new = contact.wall_forces()[0][0];
+    impulse += 0.5 * dt * (f_old + f_new);
+    f_old = f_new;
+    if (contact.statistics().wall_nodes > 0) {
+      if (first < 0) first = t;
+      last = t;
+    }
+    const fem::Diagnostics d = s.diagnostics();
+    worst = std::max(worst, std::abs(d.kinetic_midstep + d.strain + contact.energy() - e0) / e0);
+  }
+  const double p1 = s.diagnostics().momentum_x;
+  std::printf(
+      "wall, p = 10E, safety 0.9: contact / (2L/c) = %.4f, v / v0 = %.4f, "
+      "|dP - impulse| / (m v0) = %.1e, max energy error %.2e\n",
+      (last - first) * c / (2 * kL), p1 / m / kV0, std::abs(p1 - p0 - impulse) / (m * kV0), worst);
+  ASSERT_GT(first, 0.0);
+  EXPECT_NEAR((last - first) * c / (2 * kL), 1.0, 0.05);
+  EXPECT_NEAR(p1 / m / kV0, 1.0, 0.05);
+  EXPECT_LT(std::abs(p1 - p0 - impulse) / (m * kV0), 1e-12);
+  EXPECT_LT(worst, 0.05);
+}
+
 }  // namespace
 }  // namespace blast::solid::contact
