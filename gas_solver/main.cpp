@@ -161,6 +161,10 @@ int main(int argc, char** argv) {
     fmt::print("gas: finished at t = {:.6e} s; mass {:.6e} kg, peak pressure {:.6e} Pa, mass "
                "balance {:.2e}, energy balance {:.2e}\n",
                p->time(), d.mass, d.peak_pressure, d.mass_error, d.energy_error);
+    if (g.max_overlap() > 0)
+      fmt::print("gas: the solid volume exceeded a node's volume by up to {:.3e} of it (fragments "
+                 "overlapping in penalty contact); it was clamped to the node volume\n",
+                 g.max_overlap());
     (void)n;
     return 0;
   } catch (const blast::coupling::Aborted& e) {

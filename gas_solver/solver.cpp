@@ -27,10 +27,17 @@ void GasSolver::set_solid_volume(std::span<const double> Vs0) {
                                s.Vs0.size()));
   for (std::size_t n = 0; n < Vs0.size(); ++n) {
     const double v = Vs0[n];
-    if (!std::isfinite(v) || v < -1e-12 * s.V[n] || v > s.V[n] * (1.0 + 1e-9))
+    // Fragments in penalty contact overlap a little (docs/CONTACT.md), so the mapped solid
+    // volume of a node can exceed the node's volume by the overlap: it is clamped, and the
+    // largest excess is kept for the log. More than kMaxOverlap of a node is not contact
+    // but interpenetration (contact off, or a step far too large): an error.
+    constexpr double kMaxOverlap = 0.5;
+    if (!std::isfinite(v) || v < -1e-12 * s.V[n] || v > s.V[n] * (1.0 + kMaxOverlap))
       throw GasError(fmt::format(
-          "solid_volume at G-node ({}, {}) is {:.6e} m³, outside [0, V_n = {:.6e}] m³",
-          n % (grid.nx + 1), n / (grid.nx + 1), v, s.V[n]));
+          "solid_volume at G-node ({}, {}) is {:.6e} m³, outside [0, V_n = {:.6e}] m³{}",
+          n % (grid.nx + 1), n / (grid.nx + 1), v, s.V[n],
+          v > s.V[n] ? ": the solid's fragments interpenetrate (is solid.contact off?)" : ""));
+    max_overlap_ = std::max(max_overlap_, v / s.V[n] - 1.0);
     s.Vs0[n] = std::clamp(v, 0.0, s.V[n]);  // step 2
   }
 }

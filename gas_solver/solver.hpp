@@ -65,8 +65,12 @@ class GasSolver {
   /// Step 1: the ambient state everywhere (p_a, T_a) for the solid volume Vs0 at time t0.
   void initialise(std::span<const double> Vs0, double t0);
   /// Steps 2 and 12: the solid volume at zero pressure per node, for the following steps.
-  /// Throws GasError if a value is negative, non-finite or above the node volume.
+  /// Values above the node volume (fragments overlapping in penalty contact) are clamped to
+  /// it; throws GasError if a value is negative, non-finite or more than 1.5 times the node
+  /// volume (interpenetration, not contact).
   void set_solid_volume(std::span<const double> Vs0);
+  /// Largest (solid volume / node volume - 1) clamped so far (0: none).
+  double max_overlap() const { return max_overlap_; }
   /// The tail of every step, after the fluxes of [t, t_new] were applied to M and U:
   /// release the charge up to t_new, open boundary, step 8. Throws GasError on failure.
   void finish_step(double t_new);
@@ -86,6 +90,7 @@ class GasSolver {
 
  private:
   double rho_a_ = 0.0;
+  double max_overlap_ = 0.0;
 };
 
 }  // namespace blast::gas
