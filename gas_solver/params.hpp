@@ -16,16 +16,21 @@ enum class Step8Solver { Newton, FixedPoint };
 /// outflowing nodes' own (upwind; keeps U >= 0, docs/GAS.md).
 enum class EnergyFlux { Upwind, ElementMean };
 
+/// The kernel of step 8's row Newton (the same results bit for bit; Auto: AVX2 when the CPU
+/// has it, else SSE2). Not a scene key: for the tests and the benchmark.
+enum class RowKernel { Auto, Avx2, Sse2, Scalar };
+
 struct Step8Options {
   Step8Solver solver = Step8Solver::Newton;
+  RowKernel row_kernel = RowKernel::Auto;
   double tolerance = 1e-12;  ///< relative, on g(p) = p - P(rho(p), T(p))
   int max_iterations = 100;
 };
 
 struct Params {
-  double permeability_max = 3e-8;   ///< K_max, m²/(Pa s) (mu_g = 1 folded in, as the paper)
-  double porosity_floor = 1e-3;     ///< the pore volume never falls below floor * V
-  double inv_lambda = 1.0 / 1.2e10; ///< 1/lambda of eq. 34, 1/Pa; 0: incompressible solid
+  double permeability_max = 3e-8;       ///< K_max, m²/(Pa s) (mu_g = 1 folded in, as the paper)
+  double porosity_floor = 1e-3;         ///< the pore volume never falls below floor * V
+  double inv_lambda = 1.0 / 1.2e10;     ///< 1/lambda of eq. 34, 1/Pa; 0: incompressible solid
   double ambient_pressure = 101325.0;   ///< Pa
   double ambient_temperature = 293.15;  ///< K
   bool open_boundary = false;           ///< open: boundary nodes held at the ambient state

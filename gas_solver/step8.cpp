@@ -1,18 +1,41 @@
 #include "gas_solver/step8.hpp"
 
 #include "gas_solver/eos/exp.hpp"
+#include "gas_solver/lanes.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <limits>
 
 namespace blast::gas {
+
+bool cpu_has_avx2() {
+  static const bool has = __builtin_cpu_supports("avx2") != 0;
+  return has;
+}
+
+RowKernel resolve(RowKernel k) {
+  if (k == RowKernel::Auto) return cpu_has_avx2() ? RowKernel::Avx2 : RowKernel::Sse2;
+  assert(k != RowKernel::Avx2 || cpu_has_avx2());  // the caller asked for what the CPU lacks
+  return k;
+}
+
 namespace {
 
-struct Eval {
-  double g, dg, Vp, phi, rho, T, U, dW, c2, P;
+/// The state at one iterate (L: a double or lanes, gas_solver/lanes.hpp).
+template <class L>
+struct EvalOf {
+  L g, dg, Vp, phi, rho, T, U, dW, c2, P;
+};
+using Eval = EvalOf<double>;
+
+/// A node's data (NodeInput) in lanes.
+template <class L>
+struct InputOf {
+  L M, U, V, Vs0, p_old, Vp_old;
 };
 
 /// exp(-p/lambda) of eq. 34 (1 for an incompressible solid, also at p = inf).
@@ -21,31 +44,41 @@ inline double compression(const Params& prm, double p) {
 }
 
 /// g(p) and g'(p) with the intermediate state (see step8.hpp for the equations), given
-/// E = compression(prm, p).
-template <class Law>
-inline Eval evaluate_at(const Law& law, const Params& prm, const NodeInput& in, double p,
-                        double E) {
-  const double Vs = in.Vs0 * E;   // eq. 34 / step 3
-  const double Vraw = in.V - Vs;  // step 4
-  const double Vmin = prm.porosity_floor * in.V;
-  const bool floored = Vraw < Vmin;
-  const double Vp = floored ? Vmin : Vraw;  // porosity floor (PHYSICS.md §3)
-  const double dVp = floored ? 0.0 : Vs * prm.inv_lambda;
-  const double rho = in.M / Vp;  // step 5
-  const double drho = -rho / Vp * dVp;
+/// E = compression(prm, p), in lanes: the scalar solve and the SIMD rows run these same
+/// operations, so their results agree bit for bit.
+template <class Law, class L>
+[[gnu::always_inline]] inline EvalOf<L> evaluate_lanes(const Law& law, const Params& prm,
+                                                       const InputOf<L>& in, L p, L E) {
+  const L zero = splat<L>(0.0);
+  const L Vs = in.Vs0 * E;   // eq. 34 / step 3
+  const L Vraw = in.V - Vs;  // step 4
+  const L Vmin = prm.porosity_floor * in.V;
+  const auto floored = Vraw < Vmin;
+  const L Vp = select(floored, Vmin, Vraw);  // porosity floor (PHYSICS.md §3)
+  const L dVp = select(floored, zero, Vs * prm.inv_lambda);
+  const L rho = in.M / Vp;  // step 5
+  const L drho = -rho / Vp * dVp;
   const bool mid = prm.work == Work::MidPoint;
-  const double pw = mid ? 0.5 * (in.p_old + p) : in.p_old;  // paper: p_old (first order)
-  const double dW = pw * (Vp - in.Vp_old);                  // step 8, item 2
-  const double ddW = (mid ? 0.5 * (Vp - in.Vp_old) : 0.0) + pw * dVp;
-  const double U = in.U - dW;                 // step 8, item 2
-  const double T = law.temperature(U, in.M);  // T = U/(c_v M)
-  const double dT = -ddW * law.dT_dU(in.M);
-  const EosPoint e = law.evaluate(Density_kg_m3{rho}, T);  // eq. 33 (step 8, item 3)
+  const L pw = mid ? 0.5 * (in.p_old + p) : in.p_old;  // paper: p_old (first order)
+  const L dW = pw * (Vp - in.Vp_old);                  // step 8, item 2
+  const L ddW = (mid ? 0.5 * (Vp - in.Vp_old) : zero) + pw * dVp;
+  const L U = in.U - dW;                 // step 8, item 2
+  const L T = law.temperature(U, in.M);  // T = U/(c_v M)
+  const L dT = -ddW * law.dT_dU(in.M);
+  const EosPointOf<L> e = law.evaluate_lanes(rho, T);  // eq. 33 (step 8, item 3)
   return {p - e.p,   1.0 - e.dp_drho * drho - e.dp_dT * dT,
-          Vp,        std::max(0.0, Vraw / in.V),
+          Vp,        max_lanes(zero, Vraw / in.V),
           rho,       T,
           U,         dW,
           e.dp_drho, e.p};
+}
+
+/// evaluate_lanes for one node.
+template <class Law>
+inline Eval evaluate_at(const Law& law, const Params& prm, const NodeInput& in, double p,
+                        double E) {
+  return evaluate_lanes(law, prm, InputOf<double>{in.M, in.U, in.V, in.Vs0, in.p_old, in.Vp_old}, p,
+                        E);
 }
 
 template <class Law>
@@ -53,10 +86,13 @@ inline Eval evaluate(const Law& law, const Params& prm, const NodeInput& in, dou
   return evaluate_at(law, prm, in, p, compression(prm, p));
 }
 
-/// a ? x : y field by field (a select the vectoriser understands).
-inline Eval pick(bool a, const Eval& x, const Eval& y) {
-  return {a ? x.g : y.g, a ? x.dg : y.dg, a ? x.Vp : y.Vp, a ? x.phi : y.phi, a ? x.rho : y.rho,
-          a ? x.T : y.T, a ? x.U : y.U,   a ? x.dW : y.dW, a ? x.c2 : y.c2,   a ? x.P : y.P};
+/// a ? x : y field by field, lane by lane.
+template <class M, class L>
+[[gnu::always_inline]] inline EvalOf<L> pick(M a, const EvalOf<L>& x, const EvalOf<L>& y) {
+  return {select(a, x.g, y.g),     select(a, x.dg, y.dg),   select(a, x.Vp, y.Vp),
+          select(a, x.phi, y.phi), select(a, x.rho, y.rho), select(a, x.T, y.T),
+          select(a, x.U, y.U),     select(a, x.dW, y.dW),   select(a, x.c2, y.c2),
+          select(a, x.P, y.P)};
 }
 
 inline NodeResult result(const Eval& e, double p, int it, bool ok) {
@@ -99,8 +135,7 @@ NodeResult newton(const Law& law, const Params& prm, const NodeInput& in) {
   // g has unit slope when nothing depends on p (rigid solid, unchanged pore volume): the
   // root is P itself and the state just evaluated is already the new one. (Not for a pore
   // volume at the floor of a compressible solid: at P it may leave the floor.)
-  if (ev.dg == 1.0 && prm.inv_lambda == 0.0 &&
-      (prm.work == Work::FirstOrder || ev.Vp == in.Vp_old))
+  if (ev.dg == 1.0 && prm.inv_lambda == 0.0 && (prm.work == Work::FirstOrder || ev.Vp == in.Vp_old))
     return result(ev, ev.P, 1, std::isfinite(ev.P));
   return newton_from(law, prm, in, p, ev, 0, 0.0, std::numeric_limits<double>::infinity());
 }
@@ -154,77 +189,116 @@ NodeResult solve(const Law& law, const Params& prm, const NodeInput& in) {
   return prm.step8.solver == Step8Solver::Newton ? newton(law, prm, in) : fixed_point(law, prm, in);
 }
 
-/// 1.0 if c else 0.0: flags as doubles, combined by multiplication, so that the row loop
-/// below has no control flow and vectorises (GCC 12 keeps `bool && bool` as branches).
-inline double flag(bool c) {
-  return c ? 1.0 : 0.0;
+/// A mask with every lane b.
+template <class L>
+[[gnu::always_inline]] inline auto mask_all(bool b) {
+  return splat<L>(0.0) == splat<L>(b ? 0.0 : 1.0);
 }
 
-/// The common case, branch-free over one node row so that the compiler vectorises it: the
-/// safeguarded Newton above, warm-started at p_old (the previous step's pressure, with the
+/// The common case of `newton` for the nodes i .. i + width(L) - 1 of a row, without control
+/// flow (masks and selects): warm-started at p_old (the previous step's pressure, with the
 /// cached exp of eq. 34), taken for its first step. At every node: g at p_old, one Newton
 /// step if it stays inside the bracket, g there. A node is settled when g(p_old) or g(p_1)
 /// meets the tolerance (the same test and the same result as `newton`) and the new state is
 /// admissible; the others keep their inputs and are marked (row_a = -1) for the scalar
 /// safeguarded solve in `solve_all`, which continues from p_1 (row_b) when that iterate is
-/// inside the bracket. row_a: iterations; row_b: dW (settled) or p_1 (not settled);
-/// row_c: the bracket side of p_1 (settled: unused).
-template <class Law, bool Compressible>
-void newton_row(const Law& law_in, const Params& prm_in, State& s, std::size_t n0,
-                std::size_t count, double* pp) {
-  const Law law = law_in;  // local copies: the stores below cannot alias them
-  const Params prm = prm_in;
+/// inside the bracket. row_a: Newton iterations, as `newton` counts them (0: g(p_old) met the
+/// tolerance, 1: p_1 did; the rigid shortcut counts 1); row_b: dW (settled) or p_1 (not
+/// settled; -1: no usable start); row_c: the bracket side of p_1 (1: g(p_old) > 0).
+template <class L, class Law, bool Compressible>
+[[gnu::always_inline]] inline void row_nodes(const Law& law, const Params& prm, State& s,
+                                             std::size_t n0, std::size_t i, double* pp) {
+  const std::size_t n = n0 + i;
   const double tol = prm.step8.tolerance;
-  const double inf = std::numeric_limits<double>::infinity();
-  const double il = prm.inv_lambda;
+  const L inf = splat<L>(std::numeric_limits<double>::infinity());
+  const L zero = splat<L>(0.0), one = splat<L>(1.0), minus_one = splat<L>(-1.0);
   const bool mid = prm.work == Work::MidPoint;
-  const double isothermal = flag(law.cv() == 0.0);
-  const double *M = &s.M[n0], *V = &s.V[n0], *Vs0 = &s.Vs0[n0];
-  double *U = &s.U[n0], *p = &s.p[n0], *Vp = &s.Vp[n0], *phi = &s.phi[n0], *rho = &s.rho[n0];
-  double *T = &s.T[n0], *e = &s.e[n0], *c2 = &s.c2[n0], *Es = &s.Es[n0], *Esp = &s.Es_p[n0];
-  double *its = s.row_a.data(), *out = s.row_b.data(), *side = s.row_c.data();
-#pragma GCC ivdep
-  for (std::size_t i = 0; i < count; ++i) {
-    const NodeInput in{M[i], U[i], V[i], Vs0[i], p[i], Vp[i]};
-    const double p0 = in.p_old;
-    const double cached = flag(Esp[i] == p0);
-    const double E0 = Compressible ? Es[i] : 1.0;
-    const Eval e0 = evaluate_at(law, prm, in, p0, E0);
-    const double done0 = cached * flag(std::abs(e0.g) <= tol * std::abs(p0));
-    // nothing depends on p (as in `newton`): the root is P itself
-    const double rigid =
-        Compressible ? 0.0
-                     : cached * flag(e0.dg == 1.0) * std::max(flag(!mid), flag(e0.Vp == in.Vp_old));
-    const double p1 = p0 - e0.g / e0.dg;                                  // Newton
-    const double lo = e0.g > 0.0 ? 0.0 : p0, hi = e0.g > 0.0 ? p0 : inf;  // the bracket
-    const double inside = flag(p1 > lo) * flag(p1 < hi);
-    const double E1 = Compressible ? exp_inline(-p1 * il) : 1.0;  // eq. 34
-    const Eval e1 = evaluate_at(law, prm, in, p1, E1);
-    const double done1 = cached * inside * flag(std::abs(e1.g) <= tol * std::abs(p1));
-    const double use0 = std::max(done0, rigid);
-    const Eval r = pick(use0 > 0.0, e0, e1);
-    const double pr = rigid > 0.0 ? e0.P : p1;
-    const double pn = done0 > 0.0 ? p0 : pr;
-    const double ok = std::max(use0, done1) * flag(in.M > 0.0) * flag(pn >= 0.0) * flag(pn < inf) *
-                      std::max(flag(r.T > 0.0), isothermal) * flag(std::abs(r.U) < inf);
-    const bool set = ok > 0.0;
-    p[i] = set ? pn : p0;
-    pp[i] = set ? pn : p0;
-    Vp[i] = set ? r.Vp : in.Vp_old;
-    U[i] = set ? r.U : in.U;
-    phi[i] = r.phi;
-    rho[i] = r.rho;
-    T[i] = r.T;
-    e[i] = r.U / in.M;
-    c2[i] = r.c2;
-    if constexpr (Compressible) Es[i] = done0 > 0.0 ? E0 : E1;
-    Esp[i] = set ? pn : std::numeric_limits<double>::quiet_NaN();
-    its[i] = set ? 1.0 - done0 : -1.0;
-    // not settled: the first iterate for the fallback when it is a usable start
-    const double warm = cached * inside * flag(std::abs(e1.g) < inf) * flag(in.M > 0.0);
-    const double start = warm > 0.0 ? p1 : -1.0;
-    out[i] = set ? r.dW : start;
-    side[i] = e0.g > 0.0 ? 1.0 : 0.0;
+  const bool isothermal = law.cv() == 0.0;
+  const InputOf<L> in{load<L>(&s.M[n]),   load<L>(&s.U[n]), load<L>(&s.V[n]),
+                      load<L>(&s.Vs0[n]), load<L>(&s.p[n]), load<L>(&s.Vp[n])};
+  const L p0 = in.p_old;
+  const auto cached = load<L>(&s.Es_p[n]) == p0;
+  const L E0 = Compressible ? load<L>(&s.Es[n]) : one;
+  const EvalOf<L> e0 = evaluate_lanes(law, prm, in, p0, E0);
+  const auto done0 = cached & (abs_lanes(e0.g) <= tol * abs_lanes(p0));
+  // nothing depends on p (as in `newton`): the root is P itself
+  const auto rigid = Compressible
+                         ? mask_all<L>(false)
+                         : cached & (e0.dg == one) & (mid ? e0.Vp == in.Vp_old : mask_all<L>(true));
+  const L p1 = p0 - e0.g / e0.dg;  // Newton
+  const auto above = e0.g > zero;
+  const L lo = select(above, zero, p0), hi = select(above, p0, inf);  // the bracket
+  const auto inside = (p1 > lo) & (p1 < hi);
+  const L E1 = Compressible ? exp_lanes(-p1 * prm.inv_lambda) : one;  // eq. 34
+  const EvalOf<L> e1 = evaluate_lanes(law, prm, in, p1, E1);
+  const auto done1 = cached & inside & (abs_lanes(e1.g) <= tol * abs_lanes(p1));
+  const auto use0 = done0 | rigid;
+  const EvalOf<L> r = pick(use0, e0, e1);
+  const L pn = select(done0, p0, select(rigid, e0.P, p1));
+  const auto set = (use0 | done1) & (in.M > zero) & (pn >= zero) & (pn < inf) &
+                   (isothermal ? mask_all<L>(true) : r.T > zero) & (abs_lanes(r.U) < inf);
+  store(&s.p[n], select(set, pn, p0));
+  store(&pp[i], select(set, pn, p0));
+  store(&s.Vp[n], select(set, r.Vp, in.Vp_old));
+  store(&s.U[n], select(set, r.U, in.U));
+  store(&s.phi[n], r.phi);
+  store(&s.rho[n], r.rho);
+  store(&s.T[n], r.T);
+  store(&s.e[n], r.U / in.M);
+  store(&s.c2[n], r.c2);
+  if constexpr (Compressible) store(&s.Es[n], select(done0, E0, E1));
+  store(&s.Es_p[n], select(set, pn, splat<L>(std::numeric_limits<double>::quiet_NaN())));
+  store(&s.row_a[i], select(set, select(done0, zero, one), minus_one));
+  // not settled: the first iterate for the fallback when it is a usable start
+  const auto warm = cached & inside & (abs_lanes(e1.g) < inf) & (in.M > zero);
+  store(&s.row_b[i], select(set, r.dW, select(warm, p1, minus_one)));
+  store(&s.row_c[i], select(above, one, zero));
+}
+
+/// row_nodes over the nodes n0 .. n0 + count - 1 of a row, in lanes of L (then one by one).
+template <class L, class Law, bool Compressible>
+[[gnu::always_inline]] inline void newton_row_lanes(const Law& law_in, const Params& prm_in,
+                                                    State& s, std::size_t n0, std::size_t count,
+                                                    double* pp) {
+  const Law law = law_in;  // local copies: the stores cannot alias them
+  const Params prm = prm_in;
+  constexpr std::size_t w = kLaneWidth<L>;
+  std::size_t i = 0;
+  for (; i + w <= count; i += w) row_nodes<L, Law, Compressible>(law, prm, s, n0, i, pp);
+  for (; i < count; ++i) row_nodes<double, Law, Compressible>(law, prm, s, n0, i, pp);
+}
+
+/// newton_row_lanes in 4 lanes (AVX2, chosen at run time when the CPU has it). No FMA:
+/// the same roundings as the scalar solve (bit-for-bit, Gas.Step8Row.*).
+template <class Law, bool Compressible>
+__attribute__((target("avx2"))) void newton_row_avx2(const Law& law, const Params& prm, State& s,
+                                                     std::size_t n0, std::size_t count,
+                                                     double* pp) {
+  newton_row_lanes<v4d, Law, Compressible>(law, prm, s, n0, count, pp);
+}
+
+/// newton_row_lanes in 2 lanes (SSE2: every x86-64).
+template <class Law, bool Compressible>
+void newton_row_sse2(const Law& law, const Params& prm, State& s, std::size_t n0, std::size_t count,
+                     double* pp) {
+  newton_row_lanes<v2d, Law, Compressible>(law, prm, s, n0, count, pp);
+}
+
+/// The row kernel of step 8 chosen by prm.step8.row_kernel (Auto: AVX2 if the CPU has it).
+template <class Law, bool Compressible>
+void newton_row(const Law& law, const Params& prm, State& s, std::size_t n0, std::size_t count,
+                double* pp) {
+  switch (resolve(prm.step8.row_kernel)) {
+    case RowKernel::Avx2:
+      newton_row_avx2<Law, Compressible>(law, prm, s, n0, count, pp);
+      break;
+    case RowKernel::Sse2:
+      newton_row_sse2<Law, Compressible>(law, prm, s, n0, count, pp);
+      break;
+    case RowKernel::Scalar:
+    case RowKernel::Auto:  // not returned by resolve
+      newton_row_lanes<double, Law, Compressible>(law, prm, s, n0, count, pp);
+      break;
   }
 }
 

@@ -18,8 +18,13 @@
 //  * "fixed-point": the paper's iteration p <- P(rho(p), T(p)). Its contraction factor is
 //    about (1-phi)/phi rho c_e²/lambda, so it diverges below phi ~ 0.25 with Table 1
 //    values (PHYSICS.md §1.4); kept selectable to show it.
-// Both count their iterations; a failure (no convergence, non-finite, T <= 0) is reported
-// with the node, never returned as a silent NaN.
+// The Newton solve runs its first step for whole node rows without control flow, in SIMD
+// lanes (AVX2 x4 chosen at run time, SSE2 x2 otherwise; prm.step8.row_kernel), with the same
+// operations as the scalar solve (bit-for-bit); nodes not settled by that step continue in the
+// scalar safeguarded Newton from the first iterate.
+// Both count their iterations (Newton: the iterates after p_old, as the scalar solve counts them);
+// a failure (no convergence, non-finite, T <= 0) is reported with the node, never returned as a
+// silent NaN.
 #pragma once
 
 #include "gas_solver/eos/eos.hpp"
@@ -53,8 +58,14 @@ struct Step8Stats {
   double work = 0.0;         ///< sum of dW: work done by the gas in this step (J)
   bool ok = true;
   std::size_t failed_node = 0;
-  std::string failure;       ///< what went wrong, for the user
+  std::string failure;  ///< what went wrong, for the user
 };
+
+/// True when this CPU runs AVX2 (step 8's 4-lane rows).
+bool cpu_has_avx2();
+/// The row kernel that `k` means on this CPU (Auto: Avx2 or Sse2). Precondition: Avx2 only
+/// on a CPU that has it.
+RowKernel resolve(RowKernel k);
 
 /// Step 8 at every node: reads s.M, s.U, s.V, s.Vs0 and the old s.p, s.Vp; writes s.p,
 /// s.Vp, s.phi, s.rho, s.T, s.e, s.c2, s.U (after the work), and s.p_pad.

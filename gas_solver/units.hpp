@@ -23,6 +23,9 @@ struct Density_g_cm3 {
 };
 
 /// The one conversion: 1 kg/m³ = 1e-3 g/cm³.
-constexpr Density_g_cm3 to_g_cm3(Density_kg_m3 rho) { return Density_g_cm3{rho.value * 1e-3}; }
+inline constexpr double kGcm3PerKgm3 = 1e-3;
+constexpr Density_g_cm3 to_g_cm3(Density_kg_m3 rho) {
+  return Density_g_cm3{rho.value * kGcm3PerKgm3};
+}
 
 }  // namespace blast::gas

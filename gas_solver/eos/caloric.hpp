@@ -9,8 +9,16 @@ class ConstantCvGas {
  public:
   ConstantCvGas(double gas_constant, double cv) : R_(gas_constant), cv_(cv) {}
 
-  double temperature(double U, double M) const { return U / (cv_ * M); }
-  double dT_dU(double M) const { return 1.0 / (cv_ * M); }
+  /// T = U/(c_v M), for a double or lanes (gas_solver/lanes.hpp).
+  template <class L>
+  [[gnu::always_inline]] L temperature(L U, L M) const {
+    return U / (cv_ * M);
+  }
+  /// dT/dU = 1/(c_v M).
+  template <class L>
+  [[gnu::always_inline]] L dT_dU(L M) const {
+    return 1.0 / (cv_ * M);
+  }
   double internal_energy(double T, double M) const { return cv_ * T * M; }
   double gas_constant() const { return R_; }
   double cv() const { return cv_; }

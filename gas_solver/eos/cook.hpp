@@ -13,12 +13,15 @@
 
 namespace blast::gas {
 
-/// Pressure and its partial derivatives at one state.
-struct EosPoint {
-  double p;        ///< Pa
-  double dp_drho;  ///< Pa/(kg/m³) at fixed T (= c_e², fixed specific energy, PHYSICS.md §3)
-  double dp_dT;    ///< Pa/K at fixed rho
+/// Pressure and its partial derivatives at one state (T: a double, or lanes of doubles,
+/// gas_solver/lanes.hpp).
+template <class T>
+struct EosPointOf {
+  T p;        ///< Pa
+  T dp_drho;  ///< Pa/(kg/m³) at fixed T (= c_e², fixed specific energy, PHYSICS.md §3)
+  T dp_dT;    ///< Pa/K at fixed rho
 };
+using EosPoint = EosPointOf<double>;
 
 class CookEos : public ConstantCvGas {
  public:
@@ -34,13 +37,19 @@ class CookEos : public ConstantCvGas {
     return R_ * rho.value * T / covolume_denominator(to_g_cm3(rho));
   }
 
-  EosPoint evaluate(Density_kg_m3 rho, double T) const {
-    const double r = to_g_cm3(rho).value;                 // g/cm³, PHYSICS.md §1.6
-    const double alpha = exp_inline(-0.4 * r);             // cm³/g (inline: vectorised loops)
-    const double den = 1.0 - r * alpha;
-    const double f = rho.value / den;                     // kg/m³
+  /// eq. 33 and its partial derivatives, Pa.
+  EosPoint evaluate(Density_kg_m3 rho, double T) const { return evaluate_lanes(rho.value, T); }
+
+  /// evaluate() in lanes (step 8's SIMD rows): rho_kg_m3 in kg/m³, converted here with
+  /// to_g_cm3's factor (PHYSICS.md §1.6).
+  template <class L>
+  [[gnu::always_inline]] EosPointOf<L> evaluate_lanes(L rho_kg_m3, L T) const {
+    const L r = rho_kg_m3 * kGcm3PerKgm3;  // g/cm³, PHYSICS.md §1.6
+    const L alpha = exp_lanes(-0.4 * r);   // cm³/g (inline: vectorised loops)
+    const L den = 1.0 - r * alpha;
+    const L f = rho_kg_m3 / den;  // kg/m³
     // d/drho [rho/(1 - rho alpha)] = (1 - 0.4 rho² alpha)/(1 - rho alpha)², rho in g/cm³
-    const double df = (1.0 - 0.4 * r * r * alpha) / (den * den);
+    const L df = (1.0 - 0.4 * r * r * alpha) / (den * den);
     return {R_ * f * T, R_ * df * T, R_ * f};
   }
 };

@@ -11,8 +11,11 @@ class IdealEos : public ConstantCvGas {
  public:
   using ConstantCvGas::ConstantCvGas;
   double pressure(Density_kg_m3 rho, double T) const { return R_ * rho.value * T; }
-  EosPoint evaluate(Density_kg_m3 rho, double T) const {
-    return {R_ * rho.value * T, R_ * T, R_ * rho.value};
+  EosPoint evaluate(Density_kg_m3 rho, double T) const { return evaluate_lanes(rho.value, T); }
+  /// evaluate() in lanes (step 8's SIMD rows), rho in kg/m³.
+  template <class L>
+  [[gnu::always_inline]] EosPointOf<L> evaluate_lanes(L rho_kg_m3, L T) const {
+    return {R_ * rho_kg_m3 * T, R_ * T, R_ * rho_kg_m3};
   }
 };
 
