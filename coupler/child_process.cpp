@@ -38,7 +38,9 @@ ChildProcess ChildProcess::spawn(std::string name, const std::filesystem::path& 
   for (auto& a : argv_storage) argv.push_back(a.data());
   argv.push_back(nullptr);
 
-  const int log_fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  // A fresh log per run (a rerun into the same results folder must not show old lines).
+  const int log_fd =
+      ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_APPEND | O_CLOEXEC, 0644);
   if (log_fd < 0)
     throw std::runtime_error(fmt::format("cannot open log file '{}': {}", log.string(),
                                          std::strerror(errno)));
