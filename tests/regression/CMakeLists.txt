@@ -6,3 +6,10 @@ target_link_libraries(test_outputs PRIVATE blast_common blast_test_support GTest
 target_compile_definitions(test_outputs PRIVATE BLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_outputs coupler gas_solver solid_solver)
 gtest_discover_tests(test_outputs PROPERTIES TIMEOUT 300)
+
+add_executable(test_example2_gmeshes test_example2_gmeshes.cpp)
+target_link_libraries(test_example2_gmeshes PRIVATE blast_test_support GTest::gtest_main
+                                                    blast_warnings)
+target_compile_definitions(test_example2_gmeshes PRIVATE BLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_example2_gmeshes coupler gas_solver solid_solver)
+gtest_discover_tests(test_example2_gmeshes PROPERTIES TIMEOUT 300)
