@@ -19,10 +19,10 @@ add_library(blast_gas STATIC
 target_link_libraries(blast_gas PUBLIC blast_common PRIVATE blast_warnings)
 # the kernels call exp() per node: no errno, so that it can be inlined and vectorised
 target_compile_options(blast_gas PRIVATE -fno-math-errno)
-# step 8's rows run in AVX2 lanes (target attribute, chosen at run time) from always-inline
+# step 8's rows and the upwind energy flux run in AVX2 lanes (target attribute, chosen at run time) from always-inline
 # helpers that take vectors by value; their ABI note (-Wpsabi) does not apply: nothing with a
 # vector argument is called across a translation unit
-set_source_files_properties(step8.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
+set_source_files_properties(step8.cpp update.cpp PROPERTIES COMPILE_OPTIONS -Wno-psabi)
 
 add_executable(gas_solver main.cpp)
 target_link_libraries(gas_solver PRIVATE blast_gas blast_warnings)

@@ -21,6 +21,12 @@ using v4d = double __attribute__((vector_size(32)));  ///< four doubles (AVX2)
 using v2u = std::uint64_t __attribute__((vector_size(16)));
 using v4u = std::uint64_t __attribute__((vector_size(32)));
 
+/// True when this CPU runs AVX2 (the 4-lane kernels; else 2 lanes of SSE2).
+inline bool cpu_has_avx2() {
+  static const bool has = __builtin_cpu_supports("avx2") != 0;
+  return has;
+}
+
 /// The unsigned integer of the same width as the lane type (for bit manipulation).
 template <class T>
 struct LaneBits;

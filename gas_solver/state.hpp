@@ -37,7 +37,8 @@ struct State {
         Es_p(g.nodes(), 0.0),
         row_a(g.nx + 1, 0.0),
         row_b(g.nx + 1, 0.0),
-        row_c(g.nx + 1, 0.0) {}
+        row_c(g.nx + 1, 0.0),
+        row_w(8 * (g.nx + 2), 0.0) {}
 
   std::vector<double> M, U, p, Vs0, V, Vp, phi, rho, T, e, c2;
   std::vector<double> p_pad;   ///< p in the padded node layout (zero ring)
@@ -48,6 +49,8 @@ struct State {
   /// at (step 8 starts at p = Es_p and skips that exp; any other p is recomputed)
   std::vector<double> Es, Es_p;
   std::vector<double> row_a, row_b, row_c;  ///< work arrays of one node row (step 8)
+  /// the upwind energy at the 4 corners of two element rows (energy_fluxes_upwind)
+  std::vector<double> row_w;
 };
 
 }  // namespace blast::gas

@@ -12,11 +12,6 @@
 
 namespace blast::gas {
 
-bool cpu_has_avx2() {
-  static const bool has = __builtin_cpu_supports("avx2") != 0;
-  return has;
-}
-
 RowKernel resolve(RowKernel k) {
   if (k == RowKernel::Auto) return cpu_has_avx2() ? RowKernel::Avx2 : RowKernel::Sse2;
   assert(k != RowKernel::Avx2 || cpu_has_avx2());  // the caller asked for what the CPU lacks
@@ -189,6 +184,15 @@ NodeResult solve(const Law& law, const Params& prm, const NodeInput& in) {
   return prm.step8.solver == Step8Solver::Newton ? newton(law, prm, in) : fixed_point(law, prm, in);
 }
 
+/// Sums over a row's nodes settled by the row kernel, in lanes.
+template <class L>
+struct RowSumsOf {
+  L iterations;      ///< summed Newton iterations
+  L max_iterations;  ///< the worst node's
+  L work;            ///< summed dW (J)
+};
+using RowSums = RowSumsOf<double>;
+
 /// A mask with every lane b.
 template <class L>
 [[gnu::always_inline]] inline auto mask_all(bool b) {
@@ -207,7 +211,8 @@ template <class L>
 /// settled; -1: no usable start); row_c: the bracket side of p_1 (1: g(p_old) > 0).
 template <class L, class Law, bool Compressible>
 [[gnu::always_inline]] inline void row_nodes(const Law& law, const Params& prm, State& s,
-                                             std::size_t n0, std::size_t i, double* pp) {
+                                             std::size_t n0, std::size_t i, double* pp,
+                                             RowSumsOf<L>& sum) {
   const std::size_t n = n0 + i;
   const double tol = prm.step8.tolerance;
   const L inf = splat<L>(std::numeric_limits<double>::infinity());
@@ -248,58 +253,75 @@ template <class L, class Law, bool Compressible>
   store(&s.c2[n], r.c2);
   if constexpr (Compressible) store(&s.Es[n], select(done0, E0, E1));
   store(&s.Es_p[n], select(set, pn, splat<L>(std::numeric_limits<double>::quiet_NaN())));
-  store(&s.row_a[i], select(set, select(done0, zero, one), minus_one));
+  const L its = select(set, select(done0, zero, one), minus_one);
+  store(&s.row_a[i], its);
+  sum.iterations += max_lanes(its, zero);  // settled nodes only
+  sum.max_iterations = max_lanes(sum.max_iterations, its);
+  sum.work += select(set, r.dW, zero);
   // not settled: the first iterate for the fallback when it is a usable start
   const auto warm = cached & inside & (abs_lanes(e1.g) < inf) & (in.M > zero);
   store(&s.row_b[i], select(set, r.dW, select(warm, p1, minus_one)));
   store(&s.row_c[i], select(above, one, zero));
 }
 
-/// row_nodes over the nodes n0 .. n0 + count - 1 of a row, in lanes of L (then one by one).
+/// row_nodes over the nodes n0 .. n0 + count - 1 of a row, in lanes of L (then one by one);
+/// returns the sums over the settled nodes.
 template <class L, class Law, bool Compressible>
-[[gnu::always_inline]] inline void newton_row_lanes(const Law& law_in, const Params& prm_in,
-                                                    State& s, std::size_t n0, std::size_t count,
-                                                    double* pp) {
+[[gnu::always_inline]] inline RowSums newton_row_lanes(const Law& law_in, const Params& prm_in,
+                                                       State& s, std::size_t n0, std::size_t count,
+                                                       double* pp) {
   const Law law = law_in;  // local copies: the stores cannot alias them
   const Params prm = prm_in;
   constexpr std::size_t w = kLaneWidth<L>;
+  RowSumsOf<L> lanes{splat<L>(0.0), splat<L>(0.0), splat<L>(0.0)};
   std::size_t i = 0;
-  for (; i + w <= count; i += w) row_nodes<L, Law, Compressible>(law, prm, s, n0, i, pp);
-  for (; i < count; ++i) row_nodes<double, Law, Compressible>(law, prm, s, n0, i, pp);
+  for (; i + w <= count; i += w) row_nodes<L, Law, Compressible>(law, prm, s, n0, i, pp, lanes);
+  RowSums sum{0.0, 0.0, 0.0};
+  for (; i < count; ++i) row_nodes<double, Law, Compressible>(law, prm, s, n0, i, pp, sum);
+  for (std::size_t k = 0; k < w; ++k) {
+    const auto lane = [&](const L& v) {
+      if constexpr (w > 1)
+        return v[k];
+      else
+        return v;
+    };
+    sum.iterations += lane(lanes.iterations);
+    sum.max_iterations = std::max(sum.max_iterations, lane(lanes.max_iterations));
+    sum.work += lane(lanes.work);
+  }
+  return sum;
 }
 
 /// newton_row_lanes in 4 lanes (AVX2, chosen at run time when the CPU has it). No FMA:
 /// the same roundings as the scalar solve (bit-for-bit, Gas.Step8Row.*).
 template <class Law, bool Compressible>
-__attribute__((target("avx2"))) void newton_row_avx2(const Law& law, const Params& prm, State& s,
-                                                     std::size_t n0, std::size_t count,
-                                                     double* pp) {
-  newton_row_lanes<v4d, Law, Compressible>(law, prm, s, n0, count, pp);
+__attribute__((target("avx2"))) RowSums newton_row_avx2(const Law& law, const Params& prm, State& s,
+                                                        std::size_t n0, std::size_t count,
+                                                        double* pp) {
+  return newton_row_lanes<v4d, Law, Compressible>(law, prm, s, n0, count, pp);
 }
 
 /// newton_row_lanes in 2 lanes (SSE2: every x86-64).
 template <class Law, bool Compressible>
-void newton_row_sse2(const Law& law, const Params& prm, State& s, std::size_t n0, std::size_t count,
-                     double* pp) {
-  newton_row_lanes<v2d, Law, Compressible>(law, prm, s, n0, count, pp);
+RowSums newton_row_sse2(const Law& law, const Params& prm, State& s, std::size_t n0,
+                        std::size_t count, double* pp) {
+  return newton_row_lanes<v2d, Law, Compressible>(law, prm, s, n0, count, pp);
 }
 
 /// The row kernel of step 8 chosen by prm.step8.row_kernel (Auto: AVX2 if the CPU has it).
 template <class Law, bool Compressible>
-void newton_row(const Law& law, const Params& prm, State& s, std::size_t n0, std::size_t count,
-                double* pp) {
+RowSums newton_row(const Law& law, const Params& prm, State& s, std::size_t n0, std::size_t count,
+                   double* pp) {
   switch (resolve(prm.step8.row_kernel)) {
     case RowKernel::Avx2:
-      newton_row_avx2<Law, Compressible>(law, prm, s, n0, count, pp);
-      break;
+      return newton_row_avx2<Law, Compressible>(law, prm, s, n0, count, pp);
     case RowKernel::Sse2:
-      newton_row_sse2<Law, Compressible>(law, prm, s, n0, count, pp);
-      break;
+      return newton_row_sse2<Law, Compressible>(law, prm, s, n0, count, pp);
     case RowKernel::Scalar:
     case RowKernel::Auto:  // not returned by resolve
-      newton_row_lanes<double, Law, Compressible>(law, prm, s, n0, count, pp);
       break;
   }
+  return newton_row_lanes<double, Law, Compressible>(law, prm, s, n0, count, pp);
 }
 
 template <class Law>
@@ -310,18 +332,16 @@ Step8Stats solve_all(const Law& law, const Grid& g, const Params& prm, State& s)
   for (std::size_t j = 0; j <= g.ny; ++j) {
     double* pp = &s.p_pad[g.pnode(0, j)];
     const std::size_t n0 = g.node(0, j);
-    if (fast && prm.inv_lambda > 0.0)
-      newton_row<Law, true>(law, prm, s, n0, g.nx + 1, pp);
-    else if (fast)
-      newton_row<Law, false>(law, prm, s, n0, g.nx + 1, pp);
+    if (fast) {
+      const RowSums rs = prm.inv_lambda > 0.0
+                             ? newton_row<Law, true>(law, prm, s, n0, g.nx + 1, pp)
+                             : newton_row<Law, false>(law, prm, s, n0, g.nx + 1, pp);
+      st.iterations += static_cast<long long>(rs.iterations);
+      st.max_iterations = std::max(st.max_iterations, static_cast<int>(rs.max_iterations));
+      st.work += rs.work;
+    }
     for (std::size_t i = 0; i <= g.nx; ++i) {
-      if (fast && s.row_a[i] >= 0.0) {  // settled by newton_row
-        const int it = static_cast<int>(s.row_a[i]);
-        st.iterations += it;
-        st.max_iterations = std::max(st.max_iterations, it);
-        st.work += s.row_b[i];
-        continue;
-      }
+      if (fast && s.row_a[i] >= 0.0) continue;  // settled by newton_row (counted above)
       const std::size_t n = n0 + i;
       const NodeInput in{s.M[n], s.U[n], s.V[n], s.Vs0[n], s.p[n], s.Vp[n]};
       // warm start from newton_row's first iterate when it left one (row_b >= 0)

@@ -29,6 +29,7 @@
 
 #include "gas_solver/eos/eos.hpp"
 #include "gas_solver/grid.hpp"
+#include "gas_solver/lanes.hpp"
 #include "gas_solver/params.hpp"
 #include "gas_solver/state.hpp"
 
@@ -61,8 +62,6 @@ struct Step8Stats {
   std::string failure;  ///< what went wrong, for the user
 };
 
-/// True when this CPU runs AVX2 (step 8's 4-lane rows).
-bool cpu_has_avx2();
 /// The row kernel that `k` means on this CPU (Auto: Avx2 or Sse2). Precondition: Avx2 only
 /// on a CPU that has it.
 RowKernel resolve(RowKernel k);

@@ -1,8 +1,10 @@
 #include "gas_solver/update.hpp"
 
 #include "gas_solver/element/h_matrix.hpp"
+#include "gas_solver/lanes.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cassert>
 #include <cmath>
 #include <limits>
@@ -26,8 +28,9 @@ void element_coefficients(const Grid& g, const Params& prm, State& s) {
       const double rho_e = 0.25 * (rho0[i] + rho0[i + 1] + rho1[i] + rho1[i + 1]);  // step 5
       // eq. 16: K = K_max dv_g/dv; the element's porosity is its smallest nodal one by
       // default, so that gas cannot leak into sealed rock (PHYSICS.md §3)
-      const double phi_e = use_min ? std::min(std::min(ph0[i], ph0[i + 1]), std::min(ph1[i], ph1[i + 1]))
-                                   : 0.25 * (ph0[i] + ph0[i + 1] + ph1[i] + ph1[i + 1]);
+      const double phi_e =
+          use_min ? std::min(std::min(ph0[i], ph0[i + 1]), std::min(ph1[i], ph1[i + 1]))
+                  : 0.25 * (ph0[i] + ph0[i + 1] + ph1[i] + ph1[i + 1]);
       const double ubar = 0.25 * (e0[i] + e0[i + 1] + e1[i] + e1[i + 1]);  // step 7
       c[i] = tk * phi_e * rho_e;  // step 6: H_e = c_e pattern (eq. 30 without a², PHYSICS.md §1.1)
       ce[i] = c[i] * ubar;
@@ -114,33 +117,118 @@ inline void upwind_element(const std::array<std::size_t, 4>& n, const std::array
   for (int k = 0; k < 4; ++k) r[n[k]] += hp[k] * (hp[k] > 0.0 ? e[n[k]] : e_in);
 }
 
+/// The upwind energy of elements i .. i + width(L) - 1 of row j (closed-form H) at their four
+/// corners: w_k = (H_e p)_k e_k for a node losing mass, (H_e p)_k e_in for one gaining it
+/// (upwind_element's values and sums, without control flow), into w[k][i + 1] for element i.
+template <class L>
+[[gnu::always_inline]] inline void upwind_elements(const double* pS, const double* pN,
+                                                   const double* eS, const double* eN,
+                                                   const double* c, double* const* w,
+                                                   std::size_t i) {
+  const auto& P = kClosedFormPattern;
+  const L zero = splat<L>(0.0);
+  const L p0 = load<L>(pS + i), p1 = load<L>(pS + i + 1);  // eq. 28 order
+  const L p2 = load<L>(pN + i), p3 = load<L>(pN + i + 1);
+  const L e0 = load<L>(eS + i), e1 = load<L>(eS + i + 1);
+  const L e2 = load<L>(eN + i), e3 = load<L>(eN + i + 1);
+  const L ce = load<L>(c + i);
+  // (H_e p)_a = c (pattern p)_a, summed in upwind_element's order
+  const L h0 = ce * ((((0.0 + P[0][0] * p0) + P[0][1] * p1) + P[0][2] * p2) + P[0][3] * p3);
+  const L h1 = ce * ((((0.0 + P[1][0] * p0) + P[1][1] * p1) + P[1][2] * p2) + P[1][3] * p3);
+  const L h2 = ce * ((((0.0 + P[2][0] * p0) + P[2][1] * p1) + P[2][2] * p2) + P[2][3] * p3);
+  const L h3 = ce * ((((0.0 + P[3][0] * p0) + P[3][1] * p1) + P[3][2] * p2) + P[3][3] * p3);
+  const auto x0 = h0 > zero, x1 = h1 > zero, x2 = h2 > zero, x3 = h3 > zero;  // outflow
+  const L o0 = select(x0, h0, zero), o1 = select(x1, h1, zero);
+  const L o2 = select(x2, h2, zero), o3 = select(x3, h3, zero);
+  const L out_m = ((o0 + o1) + o2) + o3;
+  const L out_u = (((0.0 + o0 * e0) + o1 * e1) + o2 * e2) + o3 * e3;
+  const auto flows = (ce != zero) & (out_m > zero);
+  const L e_in = out_u / select(flows, out_m, splat<L>(1.0));  // the outflow's mean energy
+  store(w[0] + 1 + i, select(flows, h0 * select(x0, e0, e_in), zero));
+  store(w[1] + 1 + i, select(flows, h1 * select(x1, e1, e_in), zero));
+  store(w[2] + 1 + i, select(flows, h2 * select(x2, e2, e_in), zero));
+  store(w[3] + 1 + i, select(flows, h3 * select(x3, e3, e_in), zero));
+}
+
+/// upwind_elements over a row of elements in lanes of L, then one by one.
+template <class L>
+[[gnu::always_inline]] inline void upwind_row_lanes(const double* pS, const double* pN,
+                                                    const double* eS, const double* eN,
+                                                    const double* c, double* const* w,
+                                                    std::size_t count) {
+  std::size_t i = 0;
+  for (; i + kLaneWidth<L> <= count; i += kLaneWidth<L>)
+    upwind_elements<L>(pS, pN, eS, eN, c, w, i);
+  for (; i < count; ++i) upwind_elements<double>(pS, pN, eS, eN, c, w, i);
+}
+
+/// upwind_row_lanes in 4 lanes (AVX2, no FMA: the scalar roundings).
+__attribute__((target("avx2"))) void upwind_row_avx2(const double* pS, const double* pN,
+                                                     const double* eS, const double* eN,
+                                                     const double* c, double* const* w,
+                                                     std::size_t count) {
+  upwind_row_lanes<v4d>(pS, pN, eS, eN, c, w, count);
+}
+
+/// The upwind energy of the elements of row j at their corners into w[k][1 .. nx] (w[k][0]
+/// and w[k][nx + 1] stay 0), in the widest lanes this CPU runs.
+void upwind_element_row(const Grid& g, const State& s, std::size_t j,
+                        const std::array<double*, 4>& w) {
+  const std::size_t nw = g.nx + 1;
+  const double *pS = &s.p[j * nw], *pN = &s.p[(j + 1) * nw];
+  const double *eS = &s.e[j * nw], *eN = &s.e[(j + 1) * nw];
+  const double* c = &s.coef[g.pelem(0, j)];
+  if (cpu_has_avx2())
+    upwind_row_avx2(pS, pN, eS, eN, c, w.data(), g.nx);
+  else
+    upwind_row_lanes<v2d>(pS, pN, eS, eN, c, w.data(), g.nx);
+}
+
+/// The upwind energy flux with the closed-form H as a per-row stencil: each element row's
+/// corner energies once (upwind_element_row, two rows kept), then every node gathers its four
+/// elements' in the order of the element scatter (the same sums, no clearing pass).
+void energy_fluxes_upwind_closed_form(const Grid& g, State& s) {
+  const std::size_t m = g.nx + 2;
+  std::array<double*, 4> below{}, above{};
+  for (std::size_t k = 0; k < 4; ++k) {
+    below[k] = &s.row_w[k * m];
+    above[k] = &s.row_w[(4 + k) * m];
+  }
+  std::fill(s.row_w.begin(), s.row_w.end(), 0.0);  // element row -1: nothing
+  for (std::size_t j = 0; j <= g.ny; ++j) {
+    if (j < g.ny)
+      upwind_element_row(g, s, j, above);
+    else
+      for (double* a : above) std::fill_n(a, m, 0.0);  // element row ny: nothing
+    double* r = &s.r[g.node(0, j)];
+    const double *b2 = below[2] + 1, *b3 = below[3], *a0 = above[0] + 1, *a1 = above[1];
+    // node (i, j): corner 3 of element (i-1, j-1), 2 of (i, j-1), 1 of (i-1, j), 0 of (i, j)
+    for (std::size_t i = 0; i <= g.nx; ++i) r[i] = (((0.0 + b3[i]) + b2[i]) + a1[i]) + a0[i];
+    std::swap(below, above);
+  }
+}
+
 }  // namespace
 
 void energy_fluxes_upwind(const Grid& g, const Params& prm, State& s) {
+  if (prm.h_form == HForm::ClosedForm) {
+    energy_fluxes_upwind_closed_form(g, s);
+    return;
+  }
   std::fill(s.r.begin(), s.r.end(), 0.0);
   for (std::size_t j = 0; j < g.ny; ++j)
     for (std::size_t i = 0; i < g.nx; ++i) {
       const std::array<std::size_t, 4> n{g.node(i, j), g.node(i + 1, j), g.node(i, j + 1),
                                          g.node(i + 1, j + 1)};  // eq. 28 order
       std::array<double, 4> hp{};
-      if (prm.h_form == HForm::ClosedForm) {
-        const double c = s.coef[g.pelem(i, j)];
-        if (c == 0.0) continue;
-        for (int a = 0; a < 4; ++a) {
-          double v = 0.0;
-          for (int b = 0; b < 4; ++b) v += kClosedFormPattern[a][b] * s.p[n[b]];
-          hp[a] = c * v;
-        }
-      } else {
-        std::array<double, 4> rho{}, K{};
-        for (int k = 0; k < 4; ++k) {
-          rho[k] = s.rho[n[k]];
-          K[k] = prm.permeability_max * s.phi[n[k]];
-        }
-        const ElementMatrix h = h_gauss(g.thickness, g.a, rho, K);
-        for (int a = 0; a < 4; ++a)
-          for (int b = 0; b < 4; ++b) hp[a] += h[a][b] * s.p[n[b]];
+      std::array<double, 4> rho{}, K{};
+      for (int k = 0; k < 4; ++k) {
+        rho[k] = s.rho[n[k]];
+        K[k] = prm.permeability_max * s.phi[n[k]];
       }
+      const ElementMatrix h = h_gauss(g.thickness, g.a, rho, K);
+      for (int a = 0; a < 4; ++a)
+        for (int b = 0; b < 4; ++b) hp[a] += h[a][b] * s.p[n[b]];
       upwind_element(n, hp, s.e, s.r);
     }
 }

@@ -6,6 +6,10 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+#include <iostream>
+#include <vector>
+
 namespace blast::gas {
 namespace {
 
@@ -16,7 +20,8 @@ TEST(HMatrix, ClosedFormEqualsGaussForUniformDensityAndPermeability) {
     const ElementMatrix hg = h_gauss(t, a, {rho, rho, rho, rho}, {K, K, K, K});
     for (int i = 0; i < 4; ++i)
       for (int j = 0; j < 4; ++j)
-        EXPECT_NEAR(hc[i][j], hg[i][j], 4e-16 * t * rho * K) << "a " << a << " (" << i << "," << j << ")";
+        EXPECT_NEAR(hc[i][j], hg[i][j], 4e-16 * t * rho * K)
+            << "a " << a << " (" << i << "," << j << ")";
   }
 }
 
@@ -56,6 +61,64 @@ TEST(HMatrix, StencilGatherEqualsElementScatter) {
     EXPECT_NEAR(r[n], s.r[n], 1e-14 * 30);
   }
   EXPECT_NEAR(testing::sum(q), 0.0, 1e-13);
+}
+
+/// The upwind energy flux element by element (docs/GAS.md: nodes losing mass lose energy at
+/// their own specific energy, nodes gaining it gain the outflow's mean), scattered.
+std::vector<double> upwind_scatter(const Grid& g, const State& s) {
+  std::vector<double> r(g.nodes(), 0.0);
+  for (std::size_t j = 0; j < g.ny; ++j)
+    for (std::size_t i = 0; i < g.nx; ++i) {
+      const std::array<std::size_t, 4> n{g.node(i, j), g.node(i + 1, j), g.node(i, j + 1),
+                                         g.node(i + 1, j + 1)};
+      const double c = s.coef[g.pelem(i, j)];
+      if (c == 0.0) continue;
+      std::array<double, 4> hp{};
+      double out_m = 0.0, out_u = 0.0;
+      for (int a = 0; a < 4; ++a) {
+        double v = 0.0;
+        for (int b = 0; b < 4; ++b) v += kClosedFormPattern[a][b] * s.p[n[b]];
+        hp[a] = c * v;
+        if (hp[a] > 0.0) {
+          out_m += hp[a];
+          out_u += hp[a] * s.e[n[a]];
+        }
+      }
+      if (out_m <= 0.0) continue;
+      for (int k = 0; k < 4; ++k) r[n[k]] += hp[k] * (hp[k] > 0.0 ? s.e[n[k]] : out_u / out_m);
+    }
+  return r;
+}
+
+TEST(HMatrix, UpwindEnergyStencilEqualsElementScatterBitForBit) {
+  // the per-row stencil of energy_fluxes_upwind (SIMD lanes, two element rows kept) against
+  // the element scatter, with varying fields, sealed nodes (phi = 0: c_e = 0) and uniform
+  // patches (no flow), rows of 9 and 10 elements (lane tails)
+  for (const std::size_t n : {9u, 10u}) {
+    Grid g = testing::square_grid(n, 1.0);
+    g.ny = 5;
+    Params prm;
+    State s(g);
+    for (std::size_t k = 0; k < g.nodes(); ++k) {
+      const double x = static_cast<double>(k);
+      s.rho[k] = 50.0 + 40.0 * std::cos(0.3 * x);
+      s.phi[k] = k % 13 == 5 ? 0.0 : 0.2 + 0.1 * std::sin(0.7 * x);
+      s.e[k] = 1e6 * (2.0 + std::sin(1.3 * x));
+      s.p[k] = k < 2 * (g.nx + 1) ? 1e6 : 1e6 * (2.0 + std::sin(0.37 * x));  // flat bottom
+    }
+    pad_pressure(g, s);
+    element_coefficients(g, prm, s);
+    energy_fluxes_upwind(g, prm, s);
+    const std::vector<double> ref = upwind_scatter(g, s);
+    int flowing = 0;
+    for (std::size_t k = 0; k < g.nodes(); ++k) {
+      EXPECT_EQ(s.r[k], ref[k]) << "node " << k << ", " << n << " elements a row";
+      flowing += ref[k] != 0.0;
+    }
+    EXPECT_GT(flowing, static_cast<int>(g.nodes() / 2));
+    std::cout << "[ figures ] upwind stencil = scatter at all " << g.nodes() << " nodes ("
+              << flowing << " with flow)\n";
+  }
 }
 
 }  // namespace
