@@ -13,6 +13,9 @@
 // solid the gas's window-end values), or the prescribed pressure of a solid-only scene.
 // With solid.fracture.model = rankine the force loop carries the crack band and every step
 // ends with one split pass (docs/FRACTURE.md); the wetted edges grow with the crack faces.
+// Contact (solid.contact, docs/FDEM.md) is inside fem::Solid: it switches on at the first
+// split (or at once for a mesh in pieces or with walls), and the step is recomputed then.
+// Fragment outputs (fragments.csv, passing.csv, fragments.json) go beside solid.h5.
 #include "common/coupling/participant.hpp"
 #include "common/grid/solid_volume.hpp"
 #include "solid_solver/output.hpp"
@@ -39,9 +42,17 @@ json read_scene(const std::string& file) {
 }
 
 const std::vector<std::string> kScalars = {
-    "kinetic_energy",   "strain_energy", "external_work", "damping_work", "energy_error",
-    "momentum_x",       "momentum_y",    "time_step",     "total_steps",  "dissipated_energy",
-    "cracked_elements", "split_nodes",   "crack_edges",   "wetted_edges"};
+    "kinetic_energy",  "strain_energy",     "external_work",        "damping_work",
+    "energy_residual", "momentum_x",        "momentum_y",           "time_step",
+    "total_steps",     "dissipated_energy", "cracked_elements",     "split_nodes",
+    "crack_edges",     "wetted_edges",      "energy_balance_error", "mean_velocity_x",
+    "mean_velocity_y", "max_speed",         "contact_energy",       "friction_work",
+    "contact_pairs",   "fragments"};
+
+/// Equal sub-steps no longer than `bound` that land on the end of what is left (`left`).
+double sub_step(double left, double bound) {
+  return left / std::ceil(left / bound * (1 - 1e-12));
+}
 
 }  // namespace
 
@@ -63,10 +74,12 @@ int main(int argc, char** argv) {
     std::unique_ptr<blast::solid::loads::EdgeLoad> load;
     if (coupled) {
       load = std::make_unique<blast::solid::loads::GridPressureLoad>(
-          model.wetted, g, [&p](double t, std::span<double> out) {
+          model.wetted, g,
+          [&p](double t, std::span<double> out) {
             const double len = p->windowEnd() - p->windowStart();
             p->readDataAt("pressure", std::clamp(t - p->windowStart(), 0.0, len), out);
-          });
+          },
+          model.ambient);  // gauge pressure: the ambient is in equilibrium on the boundary
       if (model.prescribed.peak > 0)
         fmt::print("solid: solid.prescribed_pressure is ignored: the gas gives the pressure\n");
     } else if (model.prescribed.peak > 0) {
@@ -83,9 +96,17 @@ int main(int argc, char** argv) {
                  fracture->params().tensile_strength, fracture->params().fracture_energy,
                  2 * fracture->params().fracture_energy / fracture->params().tensile_strength);
     }
+    if (s.contact() != nullptr)
+      fmt::print(
+          "solid: contact, penalty {:.4g} Pa, friction {:.3g}, {}; dt with contact = {:.3e} s\n",
+          s.contact()->parameters().penalty, s.contact()->parameters().friction,
+          s.contact_searching() ? "searching from the start (pieces or walls)"
+                                : "switched on at the first split",
+          blast::solid::contact::stable_time_step(s.cfl_time_step(), model.young,
+                                                  s.contact()->parameters().penalty));
     fmt::print("solid: {} nodes, {} triangles, {} wetted edges, dt_cfl = {:.3e} s, {}\n", s.nodes(),
-               s.triangles(), model.wetted.size(), s.critical_time_step(),
-               coupled ? "pressure from the gas" : "solid-only");
+               s.triangles(), model.wetted.size(), s.cfl_time_step(),
+               coupled ? "pressure from the gas (minus the ambient)" : "solid-only");
 
     // 4. Initial data: the solid volume per G-node at the start.
     blast::grid::SolidVolumeMap mapping(g);
@@ -99,20 +120,21 @@ int main(int argc, char** argv) {
     // 6. Forces and output at the start (cycle 0).
     const std::filesystem::path folder = std::filesystem::path(p->sceneFile()).parent_path();
     blast::solid::Output output(folder / "solid.h5");
+    blast::solid::FragmentOutput pieces(folder);
     s.compute_forces(p->time(), true);
-    const double e0 = s.diagnostics().kinetic + s.diagnostics().strain;
+    const double e0 = s.diagnostics().kinetic + s.diagnostics().strain + s.diagnostics().contact;
     output.write(s, p->time());
+    pieces.write(s, p->time());
 
     // 7. The coupling loop: dt = min(own, what is left of the window); read; step; write;
     //    advance; output when the window just completed ends at an output time.
     std::uint64_t steps = 0, window = ~std::uint64_t{0};
     double dt_own = 0;
+    bool searching = s.contact_searching();
     while (p->isCouplingOngoing()) {
       if (p->windowIndex() != window) {  // equal sub-steps that land on the window end
         window = p->windowIndex();
-        const double cfl = model.safety * s.critical_time_step();
-        const double len = p->windowEnd() - p->windowStart();
-        dt_own = len / std::ceil(len / cfl * (1 - 1e-12));
+        dt_own = sub_step(p->windowEnd() - p->windowStart(), model.safety * s.critical_time_step());
       }
       const double left = p->maxTimeStepSize();
       const bool last = left <= dt_own * (1 + 1e-9);
@@ -122,10 +144,14 @@ int main(int argc, char** argv) {
       // (forces re-evaluated at time + dt when nodes split).
       if (fracture != nullptr) fracture->split(p->time() + dt);
       ++steps;
+      if (s.contact_searching() != searching && !last) {
+        // Contact switched on: the rest of the window in steps that honour its stiffness.
+        searching = true;
+        dt_own = sub_step(p->maxTimeStepSize() - dt, model.safety * s.critical_time_step());
+      }
       if (last) {
         const blast::solid::fem::Diagnostics d = s.diagnostics();
-        const double err =
-            d.kinetic_midstep + d.strain + d.dissipated - d.external_work + d.damping_work - e0;
+        const double residual = blast::solid::fem::energy_residual(d, e0);
         if (!s.finite() || !std::isfinite(d.kinetic) || !std::isfinite(d.strain)) {
           const std::string msg = fmt::format(
               "solid: the state is not finite at t = {:.6e} s (dt = {:.3e} s): an element "
@@ -143,7 +169,7 @@ int main(int argc, char** argv) {
                                  d.strain,
                                  d.external_work,
                                  d.damping_work,
-                                 err,
+                                 residual,
                                  d.momentum_x,
                                  d.momentum_y,
                                  dt,
@@ -153,16 +179,29 @@ int main(int argc, char** argv) {
                                  count([&] { return fracture->split_nodes(); }),
                                  count([&] { return fracture->crack_faces(); }),
                                  static_cast<double>(fracture != nullptr ? fracture->wetted().size()
-                                                                         : model.wetted.size())};
+                                                                         : model.wetted.size()),
+                                 blast::solid::fem::energy_balance_error(d, e0),
+                                 d.momentum_x / d.mass,
+                                 d.momentum_y / d.mass,
+                                 d.max_speed,
+                                 d.contact,
+                                 d.friction_work,
+                                 static_cast<double>(d.contact_pairs),
+                                 static_cast<double>(pieces.count(s))};
         for (std::size_t k = 0; k < kScalars.size(); ++k) p->writeScalar(kScalars[k], values[k]);
       }
       p->advance(dt);
-      if (p->requiresOutput()) output.write(s, p->time());
+      if (p->requiresOutput()) {
+        output.write(s, p->time());
+        pieces.write(s, p->time());
+      }
     }
 
-    // 8. Done.
+    // 8. Done: the fragments at the end (fragments.json) and their summary.
+    const std::string summary = pieces.finish(s, p->time());
     p->finalize();
     fmt::print("solid: finished after {} steps, {} outputs\n", steps, output.cycles());
+    fmt::print("solid: fragments: {}\n", summary);
     return 0;
   } catch (const std::exception& e) {
     fmt::print(stderr, "solid: {}\n", e.what());

@@ -1,6 +1,11 @@
 #include "solid_solver/output.hpp"
 
 #include "common/io/h5_file.hpp"
+#include "solid_solver/fragments/csv.hpp"
+#include "solid_solver/fragments/measure.hpp"
+
+#include <fstream>
+#include <stdexcept>
 
 #include <vector>
 
@@ -49,6 +54,41 @@ void Output::write(const fem::Solid& s, double time) {
     impl_->file.write(g + "/damage", std::span<const double>(impl_->stress.data(), nt), {nt});
   }
   impl_->file.flush();
+}
+
+FragmentOutput::FragmentOutput(std::filesystem::path folder) : folder_(std::move(folder)) {}
+
+std::int32_t FragmentOutput::count(const fem::Solid& s) {
+  if (version_ != s.mesh_version() || labels_.id.size() != s.triangles()) {
+    labels_ = fragments::label(s);
+    version_ = s.mesh_version();
+  }
+  return labels_.count;
+}
+
+fragments::Distribution FragmentOutput::write_files(const fem::Solid& s, double time) {
+  count(s);
+  const std::vector<fragments::Fragment> f = fragments::measure(s, labels_);
+  fragments::write_csv(folder_ / "fragments.csv", time, f, !first_);  // a new file first
+  first_ = false;
+  const fragments::Distribution d = fragments::distribution(f);
+  fragments::write_passing_csv(folder_ / "passing.csv", time, d);
+  return d;
+}
+
+void FragmentOutput::write(const fem::Solid& s, double time) {
+  write_files(s, time);
+}
+
+std::string FragmentOutput::finish(const fem::Solid& s, double time) {
+  const fragments::Distribution d = write_files(s, time);
+  nlohmann::json j = fragments::to_json(d);
+  j["time_s"] = time;
+  const std::filesystem::path file = folder_ / "fragments.json";
+  std::ofstream out(file);
+  out << j.dump(2) << "\n";
+  if (!out) throw std::runtime_error("cannot write " + file.string());
+  return fragments::summary(d);
 }
 
 }  // namespace blast::solid

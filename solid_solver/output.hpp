@@ -7,10 +7,13 @@
 #pragma once
 
 #include "solid_solver/fem/solid.hpp"
+#include "solid_solver/fragments/distribution.hpp"
+#include "solid_solver/fragments/label.hpp"
 
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <string>
 
 namespace blast::solid {
 
@@ -27,6 +30,28 @@ class Output {
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::uint64_t cycle_ = 0;
+};
+
+/// The fragment outputs of a run (docs/FRAGMENTS.md), in the results folder:
+/// fragments.csv (appended, one block of rows per output time), passing.csv (the latest
+/// passing curve with both fits) and, at the end, fragments.json (fragments::to_json with
+/// the time). The labels are recomputed only when the mesh changed (Solid::mesh_version).
+class FragmentOutput {
+ public:
+  explicit FragmentOutput(std::filesystem::path folder);
+  /// The number of fragments now (labels reused while the mesh has not changed).
+  std::int32_t count(const fem::Solid& s);
+  /// Appends the fragments at `time` to fragments.csv and rewrites passing.csv.
+  void write(const fem::Solid& s, double time);
+  /// The last output plus fragments.json; returns fragments::summary for the log.
+  std::string finish(const fem::Solid& s, double time);
+
+ private:
+  std::filesystem::path folder_;
+  fragments::Labels labels_;
+  std::uint64_t version_ = ~std::uint64_t{0};
+  bool first_ = true;
+  fragments::Distribution write_files(const fem::Solid& s, double time);
 };
 
 }  // namespace blast::solid

@@ -1,5 +1,6 @@
 #include "solid_solver/setup.hpp"
 
+#include "solid_solver/fragments/label.hpp"
 #include "solid_solver/material/law.hpp"
 #include "solid_solver/mesh/gmsh_mesh.hpp"
 
@@ -29,6 +30,24 @@ std::size_t apply_boundary(fem::Solid& s, const json& boundary) {
   }
   for (auto a : any) constrained += a;
   return constrained;
+}
+
+void attach_contact(Model& m, const json& cfg) {
+  const std::string model = cfg.at("model").get<std::string>();
+  std::vector<contact::Wall> walls;
+  for (const json& w : cfg.at("walls"))
+    walls.push_back({w.at("point")[0].get<double>(), w.at("point")[1].get<double>(),
+                     w.at("normal")[0].get<double>(), w.at("normal")[1].get<double>()});
+  const bool on = model == "on" || (model == "auto" && (m.fracture != nullptr || !walls.empty()));
+  if (!on) return;
+  contact::Parameters p;
+  p.penalty = cfg.at("penalty_factor").get<double>() * m.young;  // p = factor × E
+  p.friction = cfg.at("friction").get<double>();
+  const bool have_walls = !walls.empty();
+  m.contact = std::make_unique<contact::Contact>(p, std::move(walls));
+  // "A single intact body never searches for contact": only pieces or walls start it.
+  const bool pieces = fragments::label(m.solid->mesh().tri, m.solid->nodes()).count > 1;
+  m.solid->set_contact(m.contact.get(), m.young, pieces || have_walls);
 }
 
 Model build_model(const json& cfg, double thickness) {
@@ -79,6 +98,9 @@ Model build_model(const json& cfg, double thickness) {
                               mat.at("young").get<double>()};
     m.fracture = std::make_unique<fracture::Fracture>(s, fp, m.boundary, wet);
   }
+  m.ambient = cfg.at("ambient_pressure").get<double>();
+  m.young = mat.at("young").get<double>();
+  attach_contact(m, cfg.at("contact"));
   return m;
 }
 

@@ -2,6 +2,7 @@
 // boundary conditions, wetted edges, initial velocity.
 #pragma once
 
+#include "solid_solver/contact/contact.hpp"
 #include "solid_solver/fem/solid.hpp"
 #include "solid_solver/fracture/fracture.hpp"
 #include "solid_solver/loads/pressure.hpp"
@@ -23,12 +24,23 @@ struct Model {
   /// The fracture model (solid.fracture.model rankine), attached to *solid; null: none.
   /// Declared after `solid` so that it is destroyed first.
   std::unique_ptr<fracture::Fracture> fracture;
+  /// Contact (solid.contact.model on, or auto with fracture or walls), attached to *solid;
+  /// null: none. Destroyed before `solid`.
+  std::unique_ptr<contact::Contact> contact;
+  double ambient = 101325;  ///< Pa, solid.ambient_pressure (subtracted from the gas's)
+  double young = 0;         ///< Pa
 };
 
 /// `cfg` is the resolved scene["solid"]; `thickness` the grid's. With
 /// solid.fracture.model = rankine the fracture model is built and attached last (after the
-/// boundary conditions, so split nodes copy the constraints).
+/// boundary conditions, so split nodes copy the constraints). Contact (solid.contact) is
+/// attached after it: it searches from the start when the mesh is in several pieces
+/// (fragments::label) or walls are given, else from the first split.
 Model build_model(const nlohmann::json& cfg, double thickness);
+
+/// Builds solid.contact (`cfg`) for m and attaches it to m.solid (model on, or auto with
+/// fracture or walls); searching from the start when the mesh is in pieces or walls exist.
+void attach_contact(Model& m, const nlohmann::json& cfg);
 
 /// Applies solid.boundary (per side: free | fixed | roller) to `s`; returns the number of
 /// constrained nodes.

@@ -1,5 +1,8 @@
 #include "solid_solver/fem/solid.hpp"
 
+#include "solid_solver/contact/contact.hpp"
+#include "solid_solver/contact/contact_load.hpp"
+
 #include <algorithm>
 #include <cassert>
 #include <cmath>
@@ -82,6 +85,32 @@ std::int32_t Solid::split_node(std::int32_t node, std::span<const std::int32_t> 
   return n;
 }
 
+void Solid::set_contact(contact::Contact* c, double young, bool search_now) {
+  assert(c == nullptr || young > 0);
+  contact_ = c;
+  young_ = young;
+  searching_ = c != nullptr && search_now;
+  active_ = c != nullptr ? contact::triangles_with_free_edge(mesh_) : std::vector<std::uint8_t>{};
+  if (c != nullptr) c->invalidate();
+}
+
+void Solid::mesh_changed() {
+  ++mesh_version_;
+  if (contact_ == nullptr) return;
+  searching_ = true;  // the first split switches the search on
+  contact_->invalidate();
+}
+
+void Solid::add_contact_forces() {
+  contact_->add_forces(mesh_.tri, active_, x, y, vx, vy, thickness_, fx, fy);
+  const contact::Statistics& st = contact_->statistics();
+  contact_energy_ = contact_->energy();
+  friction_power_ = st.friction_power;
+  contact_pairs_ = st.in_contact;
+  wall_fx_ = wall_fy_ = 0;
+  for (const auto& w : contact_->wall_forces()) wall_fx_ += w[0], wall_fy_ += w[1];
+}
+
 void Solid::constrain(std::size_t node, bool cx, bool cy) {
   assert(node < nodes());
   if (cx) imx[node] = 0.0, vx[node] = 0.0;
@@ -89,6 +118,12 @@ void Solid::constrain(std::size_t node, bool cx, bool cy) {
 }
 
 double Solid::critical_time_step() const {
+  const double cfl = cfl_time_step();
+  if (!contact_searching()) return cfl;
+  return contact::stable_time_step(cfl, young_, contact_->parameters().penalty);
+}
+
+double Solid::cfl_time_step() const {
   double h2_min = std::numeric_limits<double>::infinity();
   for (std::size_t e = 0; e < mesh_.triangles(); ++e) {
     const auto [i, j, k] = mesh_.triangle(e);
@@ -124,6 +159,7 @@ void Solid::compute_forces(double t, bool energy) {
       },
       law_);
   if (energy) strain_ = u;
+  if (contact_searching()) add_contact_forces();  // internal: not in fex, fey
   for (std::size_t n = 0; n < nodes(); ++n) {
     fx[n] += fex[n];
     fy[n] += fey[n];
@@ -135,6 +171,8 @@ void Solid::step(double dt, double t_new, bool energy) {
   const std::size_t nn = nodes();
   const double h = 0.5 * dt;
   double work_old = 0.0, damp = 0.0;
+  wall_ix_ += h * wall_fx_;  // the walls' impulse in the first half kick
+  wall_iy_ += h * wall_fy_;
   // Half kick with a^n (damping at v^n), then drift.
   for (std::size_t n = 0; n < nn; ++n) {
     vx[n] += h * (fx[n] * imx[n] - (imx[n] > 0 ? damping * vx[n] : 0.0));
@@ -144,7 +182,12 @@ void Solid::step(double dt, double t_new, bool energy) {
     work_old += fex[n] * vx[n] + fey[n] * vy[n];
     damp += mass[n] * (vx[n] * vx[n] + vy[n] * vy[n]);
   }
+  wall_fx_ = wall_fy_ = 0;
   compute_forces(t_new, energy);
+  wall_ix_ += h * wall_fx_;  // and in the second
+  wall_iy_ += h * wall_fy_;
+  // Friction power at v^{n+1/2} (the velocities of the evaluation) over the step.
+  if (contact_searching()) friction_work_ -= dt * friction_power_;
   double work_new = 0.0;
   const double shrink = 1.0 / (1.0 + h * damping);
   for (std::size_t n = 0; n < nn; ++n) {
@@ -167,12 +210,32 @@ Diagnostics Solid::diagnostics() const {
     d.kinetic_midstep += 0.5 * mass[n] * (vx[n] * vx[n] + vy[n] * vy[n] - h2 * (ax * ax + ay * ay));
     d.momentum_x += mass[n] * vx[n];
     d.momentum_y += mass[n] * vy[n];
+    d.mass += mass[n];
+    d.max_speed = std::max(d.max_speed, vx[n] * vx[n] + vy[n] * vy[n]);
   }
+  d.max_speed = std::sqrt(d.max_speed);
+  d.contact_searching = contact_searching();
+  d.contact = d.contact_searching ? contact_energy_ : 0.0;
+  d.friction_work = friction_work_;
+  d.wall_impulse_x = wall_ix_;
+  d.wall_impulse_y = wall_iy_;
+  d.contact_pairs = d.contact_searching ? contact_pairs_ : 0;
   d.strain = strain_;
   d.external_work = external_work_;
   d.damping_work = damping_work_;
   d.dissipated = cracks_ != nullptr ? cracks_->dissipated_total : 0.0;
   return d;
+}
+
+double energy_residual(const Diagnostics& d, double initial) {
+  return d.kinetic_midstep + d.strain + d.dissipated + d.contact + d.damping_work +
+         d.friction_work - d.external_work - initial;
+}
+
+double energy_balance_error(const Diagnostics& d, double initial) {
+  const double scale =
+      std::max({std::abs(d.external_work), std::abs(initial), d.kinetic + d.strain, 1e-300});
+  return energy_residual(d, initial) / scale;
 }
 
 void Solid::cauchy_stress(std::span<double> out) const {

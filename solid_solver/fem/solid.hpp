@@ -8,6 +8,12 @@
 //   v^{n+1} = v^{n+1/2} + dt/2 a^{n+1}
 // with the optional mass-proportional damping force -alpha M v taken at the step's end
 // velocity (implicitly, so it never destabilises).
+//
+// Contact (docs/FDEM.md) is internal to the rock: the forces of contact::Contact go into
+// (fx, fy) but not into the external work; its energy and the friction it dissipates enter
+// the diagnostics. Only the triangles with a free edge take part (the mask follows the
+// splits), and a single intact body never searches: add_forces is called only once the mesh
+// is in pieces, has split nodes, or walls are given.
 #pragma once
 
 #include "solid_solver/fem/triangle_kernel.hpp"
@@ -18,6 +24,10 @@
 #include <cstdint>
 #include <span>
 #include <vector>
+
+namespace blast::solid::contact {
+class Contact;
+}
 
 namespace blast::solid::fem {
 
@@ -44,7 +54,22 @@ struct Diagnostics {
   double dissipated = 0;     ///< J dissipated by fracture (crack band), accumulated
   double momentum_x = 0;     ///< kg m/s
   double momentum_y = 0;
+  double mass = 0;            ///< kg, total
+  double max_speed = 0;       ///< m/s, the largest nodal speed
+  double contact = 0;         ///< J, contact energy (pairs + walls) at the last evaluation
+  double friction_work = 0;   ///< J dissipated by contact friction, accumulated (>= 0)
+  double wall_impulse_x = 0;  ///< N s, impulse of the rigid walls on the rock, accumulated
+  double wall_impulse_y = 0;
+  std::size_t contact_pairs = 0;   ///< triangle pairs in contact at the last evaluation
+  bool contact_searching = false;  ///< contact forces are being evaluated
 };
+
+/// J, the energy budget's residual: kinetic (mid-step) + strain + dissipated + contact +
+/// damping work + friction work - external work - `initial` (the energy at the start).
+double energy_residual(const Diagnostics& d, double initial);
+/// The residual relative to the largest of external work, initial energy, kinetic + strain
+/// (and 1e-300 J): what histories.csv publishes as energy_balance_error.
+double energy_balance_error(const Diagnostics& d, double initial);
 
 class Solid {
  public:
@@ -77,9 +102,35 @@ class Solid {
   std::int32_t split_node(std::int32_t node, std::span<const std::int32_t> triangles);
   double damping = 0.0;  ///< mass-proportional damping alpha (1/s)
 
+  // --- contact (docs/FDEM.md) ---------------------------------------------------------------
+  /// Attaches contact (not owned; nullptr: none). `young` (Pa) and the contact's penalty
+  /// give the time-step bound. The participating triangles are those with a free edge now.
+  /// With `search_now` (the mesh is in several pieces, or walls are given) the forces are
+  /// evaluated from the next compute_forces on; else from the first mesh_changed().
+  void set_contact(contact::Contact* c, double young, bool search_now);
+  contact::Contact* contact() { return contact_; }
+  const contact::Contact* contact() const { return contact_; }
+  /// Contact forces are being evaluated (attached and switched on).
+  bool contact_searching() const { return contact_ != nullptr && searching_; }
+  /// One flag per triangle: 1 when it has a free edge (takes part in contact).
+  std::span<const std::uint8_t> contact_mask() const { return active_; }
+  /// Triangle e got a free edge (a crack face): it takes part in contact from now on.
+  void mark_free_edge(std::size_t e) {
+    if (!active_.empty()) active_[e] = 1;
+  }
+  /// After a split pass that changed the mesh (call after mark_free_edge): switches the
+  /// contact search on and makes it rebuild its candidates; bumps mesh_version().
+  void mesh_changed();
+  /// Bumped by every mesh_changed() (fragment counts compare it).
+  std::uint64_t mesh_version() const { return mesh_version_; }
+
   // --- stepping ----------------------------------------------------------------------------
   /// Smallest element altitude over the P-wave speed, in the current configuration
   /// (PHYSICS.md §3: dt <= h_min / c_p); multiply by a safety factor < 1.
+  double cfl_time_step() const;
+  /// The stable step of the current state: cfl_time_step(), reduced by the contact
+  /// stiffness (contact::stable_time_step) while contact_searching(). Recompute it when the
+  /// search switches on (a split pass): it drops by sqrt(E / (E + 6 p)) then.
   double critical_time_step() const;
   /// Evaluates internal and external forces at the current positions and time t (call once
   /// before the first step). With `energy` it also updates diagnostics().strain.
@@ -115,6 +166,18 @@ class Solid {
   fracture::Cracks* cracks_ = nullptr;
   double strain_ = 0, external_work_ = 0, damping_work_ = 0;
   double last_dt_ = 0;
+  // contact
+  contact::Contact* contact_ = nullptr;
+  bool searching_ = false;
+  double young_ = 0;
+  std::vector<std::uint8_t> active_;  ///< per triangle: has a free edge
+  std::uint64_t mesh_version_ = 0;
+  double contact_energy_ = 0, friction_power_ = 0, friction_work_ = 0;
+  double wall_fx_ = 0, wall_fy_ = 0;  ///< N, total wall force at the last evaluation
+  double wall_ix_ = 0, wall_iy_ = 0;  ///< N s, accumulated
+  std::size_t contact_pairs_ = 0;
+
+  void add_contact_forces();
 };
 
 }  // namespace blast::solid::fem

@@ -308,6 +308,7 @@ SplitReport Fracture::split_nodes(double t) {
     refresh_boundary(split, r);
     refresh_wetted();
     if (load_ != nullptr) load_->set_edges(wetted_);
+    solid_.mesh_changed();  // contact: the search switches on, candidates rebuilt
     solid_.compute_forces(t, true);
   }
   return r;
@@ -335,6 +336,7 @@ void Fracture::refresh_boundary(const std::vector<std::int32_t>& split, SplitRep
         boundary_wet_.push_back(0);
         edge_mask_[t] |= static_cast<std::uint8_t>(1u << l);
         face_mask_[t] |= static_cast<std::uint8_t>(1u << l);
+        solid_.mark_free_edge(t);  // takes part in contact from now on
         ++r.new_faces;
         ++crack_faces_;
       }

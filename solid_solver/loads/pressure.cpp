@@ -2,7 +2,8 @@
 
 namespace blast::solid::loads {
 
-WettedEdges wetted_edges(const mesh::BoundaryEdges& edges, const std::array<bool, mesh::kSides>& wet) {
+WettedEdges wetted_edges(const mesh::BoundaryEdges& edges,
+                         const std::array<bool, mesh::kSides>& wet) {
   WettedEdges w;
   for (std::size_t k = 0; k < edges.size(); ++k)
     if (wet[static_cast<std::size_t>(edges.side[k])]) {
@@ -15,6 +16,7 @@ WettedEdges wetted_edges(const mesh::BoundaryEdges& edges, const std::array<bool
 void GridPressureLoad::add(const fem::Solid& s, double t, std::span<double> fx,
                            std::span<double> fy) {
   nodal_(t, p_);
+  for (double& v : p_) v -= ambient_;  // gauge: the ambient is in equilibrium on the boundary
   const std::span<const double> p = p_;
   add_pressure_forces(
       edges_, s.x.data(), s.y.data(),
@@ -26,8 +28,8 @@ void UniformPressureLoad::add(const fem::Solid& s, double t, std::span<double> f
                               std::span<double> fy) {
   const double p = p_(t);
   add_pressure_forces(
-      edges_, s.x.data(), s.y.data(), [p](double, double) { return p; }, s.thickness(),
-      fx.data(), fy.data());
+      edges_, s.x.data(), s.y.data(), [p](double, double) { return p; }, s.thickness(), fx.data(),
+      fy.data());
 }
 
 }  // namespace blast::solid::loads

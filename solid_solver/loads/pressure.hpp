@@ -59,23 +59,34 @@ class EdgeLoad : public fem::ExternalLoad {
   WettedEdges edges_;
 };
 
-/// The pressure of the G-grid nodes on the wetted edges. `nodal(t, p)` fills the G-node
-/// pressures at time t (from the gas, linear in time inside the window).
+/// The gauge pressure of the G-grid nodes on the wetted edges. `nodal(t, p)` fills the
+/// G-node pressures at time t (from the gas, linear in time inside the window); the edges
+/// carry p - `ambient` (solid.ambient_pressure: the surroundings act on the whole boundary
+/// and are in equilibrium), and 0 outside the G-grid (ambient there). So a gas at ambient
+/// pressure loads nothing.
 class GridPressureLoad : public EdgeLoad {
  public:
   using Nodal = std::function<void(double t, std::span<double> p)>;
-  GridPressureLoad(WettedEdges edges, const grid::Grid& g, Nodal nodal)
-      : EdgeLoad(std::move(edges)), grid_(g), nodal_(std::move(nodal)), p_(g.node_count(), 0.0) {}
+  GridPressureLoad(WettedEdges edges, const grid::Grid& g, Nodal nodal, double ambient = 0.0)
+      : EdgeLoad(std::move(edges)),
+        grid_(g),
+        nodal_(std::move(nodal)),
+        ambient_(ambient),
+        p_(g.node_count(), 0.0) {}
   void add(const fem::Solid& s, double t, std::span<double> fx, std::span<double> fy) override;
+  /// The gauge pressures of the last add (Pa, per G-node).
   std::span<const double> last_pressure() const { return p_; }
+  double ambient() const { return ambient_; }
 
  private:
   grid::Grid grid_;
   Nodal nodal_;
+  double ambient_;
   std::vector<double> p_;
 };
 
-/// A prescribed uniform pressure p(t) on the wetted edges (solid-only scenes).
+/// A prescribed uniform pressure p(t) on the wetted edges (solid-only scenes). It is an
+/// overpressure already: solid.ambient_pressure is not subtracted from it.
 class UniformPressureLoad : public EdgeLoad {
  public:
   UniformPressureLoad(WettedEdges edges, std::function<double(double)> p)

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 
 namespace blast::solid::fracture {
@@ -24,6 +25,8 @@ TEST(Fragmentation, ABlockBreaksIntoAtLeastFiftyFragments) {
   fem::Solid& s = *m.solid;
   Fracture& f = *m.fracture;
   s.compute_forces(0, true);
+  ASSERT_TRUE(s.contact() != nullptr) << "contact auto: on with fracture";
+  EXPECT_FALSE(s.contact_searching()) << "one intact body: no search before the first split";
   const double e0 = s.diagnostics().kinetic + s.diagnostics().strain;
   double t = 0;
   int steps = 0, passes = 0;
@@ -41,6 +44,11 @@ TEST(Fragmentation, ABlockBreaksIntoAtLeastFiftyFragments) {
   s.compute_forces(t, true);
   const fragments::Labels pieces = fragments::label(s.mesh().tri, s.nodes());
   const fem::Diagnostics d = s.diagnostics();
+  const double balance = fem::energy_balance_error(d, e0);
+  std::printf(
+      "fragmentation: contact %s, %zu pairs in contact at the end, contact energy %.4g J; "
+      "relative energy balance error %.3e\n",
+      s.contact_searching() ? "on" : "off", d.contact_pairs, d.contact, balance);
   std::printf(
       "fragmentation: %d steps to %.1e s, %d split passes, %zu cracked triangles of %zu, "
       "%zu split nodes, %zu crack faces, %d fragments; energy: kinetic %.4g + strain %.4g + "
@@ -52,6 +60,8 @@ TEST(Fragmentation, ABlockBreaksIntoAtLeastFiftyFragments) {
   EXPECT_GE(pieces.count, 50);
   EXPECT_TRUE(s.finite());
   EXPECT_LT(d.kinetic + d.strain + d.dissipated, 1.01 * e0);
+  EXPECT_TRUE(s.contact_searching());
+  EXPECT_LT(std::abs(balance), 2e-3) << "kinetic + strain + dissipated + contact = initial";
 }
 
 }  // namespace

@@ -52,7 +52,8 @@ TEST(HolePlate, CracksRadiallyFromThePressurisedHole) {
   f.set_load(&load);
   const std::size_t wet0 = f.wetted().size();
   s.compute_forces(0, true);
-  const double dt = m.safety * s.critical_time_step(), end = 6e-5;
+  double dt = m.safety * s.critical_time_step();
+  const double end = 6e-5;
   auto stats = [&](Stats& st) {
     const auto& b = f.boundary();
     // Components of the boundary through its nodes; which of them hold the hole wall.
@@ -82,10 +83,14 @@ TEST(HolePlate, CracksRadiallyFromThePressurisedHole) {
   Stats first;
   bool have_first = false;
   int steps = 0;
+  bool contact_on = s.contact_searching();
   for (double t = 0; t < end; t += dt, ++steps) {
     s.step(dt, t + dt, false);
     if (f.split(t + dt).new_faces > 0 && !have_first) stats(first), have_first = true;
+    if (s.contact_searching() != contact_on)  // the first split: the step honours contact
+      contact_on = true, dt = m.safety * s.critical_time_step();
   }
+  EXPECT_TRUE(contact_on) << "contact switched on by the splits";
   ASSERT_TRUE(s.finite());
   EXPECT_EQ(check_mesh(s, f.boundary()), "");
   Stats last;

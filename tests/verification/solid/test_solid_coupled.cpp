@@ -36,19 +36,29 @@ TEST(SolidOnly, PressurisedHoleSceneRunsThroughTheCoupler) {
   const Histories h = read_histories(dir / "results" / "histories.csv");
   ASSERT_EQ(h.rows.size(), 20u);  // windows of 1e-6 s to 2e-5 s
   int checked = 0;
-  for (const char* name : {"kinetic_energy", "strain_energy", "external_work", "damping_work",
-                           "energy_error", "momentum_x", "momentum_y", "time_step",
-                           "total_steps"}) {
+  for (const char* name :
+       {"kinetic_energy", "strain_energy", "external_work", "damping_work", "energy_residual",
+        "momentum_x", "momentum_y", "time_step", "total_steps", "energy_balance_error",
+        "mean_velocity_x", "mean_velocity_y", "max_speed", "contact_energy", "friction_work",
+        "contact_pairs", "fragments"}) {
     const std::size_t c = h.column(std::string("solid.") + name);
     for (const auto& row : h.rows) EXPECT_TRUE(std::isfinite(row[c])) << name;
     ++checked;
   }
-  EXPECT_EQ(checked, 9);
+  EXPECT_EQ(checked, 17);
+  EXPECT_EQ(h.last()[h.column("solid.fragments")], 1.0);  // one intact body
+  EXPECT_EQ(h.last()[h.column("solid.contact_pairs")], 0.0);
   const double work = h.last()[h.column("solid.external_work")];
   EXPECT_GT(work, 0.0);  // the pressure on the hole wall does work
-  for (const auto& row : h.rows)
-    EXPECT_LT(std::abs(row[h.column("solid.energy_error")]), 1e-5 * work)
+  for (const auto& row : h.rows) {
+    EXPECT_LT(std::abs(row[h.column("solid.energy_residual")]), 1e-5 * work)
         << "at t = " << row[h.column("time")];
+    EXPECT_LT(std::abs(row[h.column("solid.energy_balance_error")]), 1e-5)
+        << "at t = " << row[h.column("time")];
+  }
+  // The fragment outputs beside solid.h5.
+  for (const char* file : {"fragments.csv", "passing.csv", "fragments.json"})
+    EXPECT_TRUE(fs::exists(dir / "results" / file)) << file;
 
   // solid.h5: cycle 0 at t = 0, then every `every` to the end.
   const io::H5File f = io::H5File::open_read(dir / "results" / "solid.h5");
