@@ -38,6 +38,7 @@ struct State {
         row_a(g.nx + 1, 0.0),
         row_b(g.nx + 1, 0.0),
         row_c(g.nx + 1, 0.0),
+        row_d(g.nx + 1, 0.0),
         row_w(8 * (g.nx + 2), 0.0) {}
 
   std::vector<double> M, U, p, Vs0, V, Vp, phi, rho, T, e, c2;
@@ -48,7 +49,7 @@ struct State {
   /// exp(-Es_p / lambda) of eq. 34, cached by step 8 with the pressure Es_p it was computed
   /// at (step 8 starts at p = Es_p and skips that exp; any other p is recomputed)
   std::vector<double> Es, Es_p;
-  std::vector<double> row_a, row_b, row_c;  ///< work arrays of one node row (step 8)
+  std::vector<double> row_a, row_b, row_c, row_d;  ///< work arrays of one node row (step 8)
   /// the upwind energy at the 4 corners of two element rows (energy_fluxes_upwind)
   std::vector<double> row_w;
 };

@@ -9,6 +9,7 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 namespace blast::gas {
 
@@ -135,16 +136,16 @@ NodeResult newton(const Law& law, const Params& prm, const NodeInput& in) {
   return newton_from(law, prm, in, p, ev, 0, 0.0, std::numeric_limits<double>::infinity());
 }
 
-/// `newton` continued from its first iterate p1 (found by newton_row inside the bracket that
-/// g(p_old)'s sign gave: g(p_old) > 0 when `above`); the same iterates as `newton`.
+/// `newton` continued from its iterate number k >= 1, p_k (found by newton_row inside the
+/// bracket [lo, hi] of the iterates before it); the same iterates as `newton`.
 template <class Law>
-NodeResult newton_warm(const Law& law, const Params& prm, const NodeInput& in, double p1,
-                       bool above) {
-  const Eval ev = evaluate(law, prm, in, p1);
-  if (!std::isfinite(ev.g)) return result(ev, p1, 1, false);
-  if (small(ev.g, p1, prm.step8.tolerance)) return result(ev, p1, 1, true);
-  const double inf = std::numeric_limits<double>::infinity();
-  return newton_from(law, prm, in, p1, ev, 1, above ? 0.0 : in.p_old, above ? in.p_old : inf);
+NodeResult newton_warm(const Law& law, const Params& prm, const NodeInput& in, double pk, int k,
+                       double lo, double hi) {
+  const Eval ev = evaluate(law, prm, in, pk);
+  if (!std::isfinite(ev.g)) return result(ev, pk, k, false);
+  if (small(ev.g, pk, prm.step8.tolerance) || (std::isfinite(hi) && hi - lo <= 1e-15 * hi))
+    return result(ev, pk, k, true);
+  return newton_from(law, prm, in, pk, ev, k, lo, hi);
 }
 
 template <class Law>
@@ -199,16 +200,30 @@ template <class L>
   return splat<L>(0.0) == splat<L>(b ? 0.0 : 1.0);
 }
 
+/// True if any lane of the mask is set.
+template <class M>
+[[gnu::always_inline]] inline bool any_lane(M m) {
+  if constexpr (std::is_integral_v<M>) {
+    return m != 0;
+  } else {
+    bool any = false;
+    for (std::size_t k = 0; k < sizeof(M) / sizeof(m[0]); ++k) any = any || m[k] != 0;
+    return any;
+  }
+}
+
 /// The common case of `newton` for the nodes i .. i + width(L) - 1 of a row, without control
-/// flow (masks and selects): warm-started at p_old (the previous step's pressure, with the
-/// cached exp of eq. 34), taken for its first step. At every node: g at p_old, one Newton
-/// step if it stays inside the bracket, g there. A node is settled when g(p_old) or g(p_1)
-/// meets the tolerance (the same test and the same result as `newton`) and the new state is
-/// admissible; the others keep their inputs and are marked (row_a = -1) for the scalar
-/// safeguarded solve in `solve_all`, which continues from p_1 (row_b) when that iterate is
-/// inside the bracket. row_a: Newton iterations, as `newton` counts them (0: g(p_old) met the
-/// tolerance, 1: p_1 did; the rigid shortcut counts 1); row_b: dW (settled) or p_1 (not
-/// settled; -1: no usable start); row_c: the bracket side of p_1 (1: g(p_old) > 0).
+/// flow (masks and selects) but for one test: warm-started at p_old (the previous step's
+/// pressure, with the cached exp of eq. 34). At every node: g at p_old, one Newton step if it
+/// stays inside the bracket, g there; when a lane needs it, the second iterate of
+/// `newton_from` (bracket update, Newton or bisection/doubling, g there) for all lanes. A node
+/// is settled when an iterate meets `newton`'s convergence test (the same test and the same
+/// result) and the new state is admissible; the others keep their inputs and are left to the
+/// scalar safeguarded solve in `solve_all`, which continues from the last iterate.
+/// row_a: Newton iterations of a settled node, as `newton` counts them (0: g(p_old) met the
+/// tolerance, 1 or 2: that iterate did; the rigid shortcut counts 1), or -1 - k for a node not
+/// settled, k the iterate the fallback continues from (0: none, solve from p_old);
+/// row_b: dW (settled) or p_k; row_c, row_d: the bracket [lo, hi] of p_k.
 template <class L, class Law, bool Compressible>
 [[gnu::always_inline]] inline void row_nodes(const Law& law, const Params& prm, State& s,
                                              std::size_t n0, std::size_t i, double* pp,
@@ -216,7 +231,7 @@ template <class L, class Law, bool Compressible>
   const std::size_t n = n0 + i;
   const double tol = prm.step8.tolerance;
   const L inf = splat<L>(std::numeric_limits<double>::infinity());
-  const L zero = splat<L>(0.0), one = splat<L>(1.0), minus_one = splat<L>(-1.0);
+  const L zero = splat<L>(0.0), one = splat<L>(1.0), two = splat<L>(2.0);
   const bool mid = prm.work == Work::MidPoint;
   const bool isothermal = law.cv() == 0.0;
   const InputOf<L> in{load<L>(&s.M[n]),   load<L>(&s.U[n]), load<L>(&s.V[n]),
@@ -232,16 +247,51 @@ template <class L, class Law, bool Compressible>
                          : cached & (e0.dg == one) & (mid ? e0.Vp == in.Vp_old : mask_all<L>(true));
   const L p1 = p0 - e0.g / e0.dg;  // Newton
   const auto above = e0.g > zero;
-  const L lo = select(above, zero, p0), hi = select(above, p0, inf);  // the bracket
-  const auto inside = (p1 > lo) & (p1 < hi);
+  const L lo1 = select(above, zero, p0), hi1 = select(above, p0, inf);  // the bracket
+  const auto inside = (p1 > lo1) & (p1 < hi1);
   const L E1 = Compressible ? exp_lanes(-p1 * prm.inv_lambda) : one;  // eq. 34
   const EvalOf<L> e1 = evaluate_lanes(law, prm, in, p1, E1);
   const auto done1 = cached & inside & (abs_lanes(e1.g) <= tol * abs_lanes(p1));
   const auto use0 = done0 | rigid;
-  const EvalOf<L> r = pick(use0, e0, e1);
-  const L pn = select(done0, p0, select(rigid, e0.P, p1));
-  const auto set = (use0 | done1) & (in.M > zero) & (pn >= zero) & (pn < inf) &
-                   (isothermal ? mask_all<L>(true) : r.T > zero) & (abs_lanes(r.U) < inf);
+  EvalOf<L> r = pick(use0, e0, e1);
+  L pn = select(done0, p0, select(rigid, e0.P, p1));
+  L En = select(done0, E0, E1);
+  const auto admissible = [&](const EvalOf<L>& x, L px) {
+    return (in.M > zero) & (px >= zero) & (px < inf) &
+           (isothermal ? mask_all<L>(true) : x.T > zero) & (abs_lanes(x.U) < inf);
+  };
+  auto set = (use0 | done1) & admissible(r, pn);
+  L its = select(done0, zero, one);
+  // not settled: p_1 is the fallback's start when it is usable (inside, g finite)
+  const auto warm = cached & inside & (abs_lanes(e1.g) < inf) & (in.M > zero);
+  L pk = p1, lo = lo1, hi = hi1;
+  L level = select(warm, one, zero);
+  const auto need2 = warm & ((use0 | done1) == 0);
+  if (any_lane(need2)) {  // newton_from's iteration 2, in every lane
+    const auto g1pos = e1.g > zero;
+    const L lo2 = select(g1pos, lo1, select(lo1 < p1, p1, lo1));  // std::max(lo, p1)
+    const L hi2 = select(g1pos, select(p1 < hi1, p1, hi1), hi1);  // std::min(hi, p1)
+    const L step = p1 - e1.g / e1.dg;                             // Newton
+    const auto hi_finite = abs_lanes(hi2) < inf;
+    const L bisect =
+        select(hi_finite, 0.5 * (lo2 + hi2), max_lanes(2.0 * p1, lo2 + abs_lanes(e1.g)));
+    const L p2 = select((step > lo2) & (step < hi2), step, bisect);
+    const L E2 = Compressible ? exp_lanes(-p2 * prm.inv_lambda) : one;  // eq. 34
+    const EvalOf<L> e2 = evaluate_lanes(law, prm, in, p2, E2);
+    const auto done2 =
+        need2 & (abs_lanes(e2.g) < inf) &
+        ((abs_lanes(e2.g) <= tol * abs_lanes(p2)) | (hi_finite & (hi2 - lo2 <= 1e-15 * hi2)));
+    const auto set2 = done2 & admissible(e2, p2);
+    r = pick(done2, e2, r);
+    pn = select(done2, p2, pn);
+    En = select(done2, E2, En);
+    its = select(done2, two, its);
+    set = set | set2;
+    pk = select(need2, p2, pk);
+    lo = select(need2, lo2, lo);
+    hi = select(need2, hi2, hi);
+    level = select(need2, two, level);
+  }
   store(&s.p[n], select(set, pn, p0));
   store(&pp[i], select(set, pn, p0));
   store(&s.Vp[n], select(set, r.Vp, in.Vp_old));
@@ -251,17 +301,16 @@ template <class L, class Law, bool Compressible>
   store(&s.T[n], r.T);
   store(&s.e[n], r.U / in.M);
   store(&s.c2[n], r.c2);
-  if constexpr (Compressible) store(&s.Es[n], select(done0, E0, E1));
+  if constexpr (Compressible) store(&s.Es[n], En);
   store(&s.Es_p[n], select(set, pn, splat<L>(std::numeric_limits<double>::quiet_NaN())));
-  const L its = select(set, select(done0, zero, one), minus_one);
+  its = select(set, its, -one - level);
   store(&s.row_a[i], its);
   sum.iterations += max_lanes(its, zero);  // settled nodes only
   sum.max_iterations = max_lanes(sum.max_iterations, its);
   sum.work += select(set, r.dW, zero);
-  // not settled: the first iterate for the fallback when it is a usable start
-  const auto warm = cached & inside & (abs_lanes(e1.g) < inf) & (in.M > zero);
-  store(&s.row_b[i], select(set, r.dW, select(warm, p1, minus_one)));
-  store(&s.row_c[i], select(above, one, zero));
+  store(&s.row_b[i], select(set, r.dW, pk));
+  store(&s.row_c[i], lo);
+  store(&s.row_d[i], hi);
 }
 
 /// row_nodes over the nodes n0 .. n0 + count - 1 of a row, in lanes of L (then one by one);
@@ -344,10 +393,10 @@ Step8Stats solve_all(const Law& law, const Grid& g, const Params& prm, State& s)
       if (fast && s.row_a[i] >= 0.0) continue;  // settled by newton_row (counted above)
       const std::size_t n = n0 + i;
       const NodeInput in{s.M[n], s.U[n], s.V[n], s.Vs0[n], s.p[n], s.Vp[n]};
-      // warm start from newton_row's first iterate when it left one (row_b >= 0)
-      const NodeResult r = fast && s.row_b[i] >= 0.0
-                               ? newton_warm(law, prm, in, s.row_b[i], s.row_c[i] > 0.0)
-                               : solve(law, prm, in);
+      // warm start from newton_row's last iterate when it left one (row_a = -1 - k, k >= 1)
+      const int k = fast ? -1 - static_cast<int>(s.row_a[i]) : 0;
+      const NodeResult r = k >= 1 ? newton_warm(law, prm, in, s.row_b[i], k, s.row_c[i], s.row_d[i])
+                                  : solve(law, prm, in);
       st.iterations += r.iterations;
       st.max_iterations = std::max(st.max_iterations, r.iterations);
       st.work += r.dW;
