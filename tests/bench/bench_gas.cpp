@@ -6,6 +6,10 @@
 // updates, step 8). Implicit: backward-Euler steps of 100x the explicit bound; the cost is
 // reported per cell and Newton iteration. The state: Cook gas, Table 1 lambda, a Gaussian
 // pressure bump over a porous medium; "rigid" repeats the explicit case with lambda off.
+// Each explicit line also gives the thread's CPU time and the rate per CPU second: on a shared,
+// loaded machine the wall-clock rate falls with the load, the CPU-time rate much less.
+// `bench_gas eq34|rigid|implicit <n> [steps]` runs one case (for perf or valgrind: the
+// difference of two step counts gives the cost of a step without the set-up).
 #include "gas_solver/integrators/explicit.hpp"
 #include "gas_solver/integrators/implicit.hpp"
 
@@ -13,6 +17,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -20,6 +25,13 @@ namespace {
 
 using namespace blast::gas;
 using Clock = std::chrono::steady_clock;
+
+/// CPU time of this thread, s.
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 GasSolver make(std::size_t n, bool rigid) {
   Grid g;
@@ -42,21 +54,27 @@ GasSolver make(std::size_t n, bool rigid) {
   return gas;
 }
 
-double explicit_case(std::size_t n, bool rigid) {
+double explicit_case(std::size_t n, bool rigid, long steps_asked = 0) {
   GasSolver gas = make(n, rigid);
   const ExplicitIntegrator ex(0.9, 1000000000);
-  const long steps = std::max(5L, static_cast<long>(4e7 / static_cast<double>(gas.grid.nodes())));
+  const long steps =
+      steps_asked > 0
+          ? steps_asked
+          : std::max(5L, static_cast<long>(4e7 / static_cast<double>(gas.grid.nodes())));
   ex.step(gas, 0.9 * ExplicitIntegrator::bound(gas));  // warm-up
   gas.counters = {};
   const auto t0 = Clock::now();
+  const double c0 = cpu_seconds();
   for (long s = 0; s < steps; ++s) ex.step(gas, 0.9 * ExplicitIntegrator::bound(gas));
   const double sec = std::chrono::duration<double>(Clock::now() - t0).count();
+  const double cpu = cpu_seconds() - c0;
   const double updates = static_cast<double>(gas.grid.nodes()) * static_cast<double>(steps);
   fmt::print(
-      "explicit {:>5} {:>4}x{:<4} {:>8} steps {:8.3f} s  {:8.2f} M cell-updates/s  step 8: "
-      "{:.2f} it/node\n",
-      rigid ? "rigid" : "eq.34", n, n, steps, sec, updates / sec * 1e-6,
-      static_cast<double>(gas.counters.step8_iterations) / updates);
+      "explicit {:>5} {:>4}x{:<4} {:>8} steps {:8.3f} s  {:8.2f} M cell-updates/s  (CPU {:.3f} s: "
+      "{:.2f} M/s, {:.1f} ns per cell-update)  step 8: {:.3f} it/node, worst {}\n",
+      rigid ? "rigid" : "eq.34", n, n, steps, sec, updates / sec * 1e-6, cpu, updates / cpu * 1e-6,
+      cpu / updates * 1e9, static_cast<double>(gas.counters.step8_iterations) / updates,
+      gas.counters.step8_max_iterations);
   return updates / sec * 1e-6;
 }
 
@@ -91,14 +109,15 @@ ImplicitFigures implicit_case(std::size_t n) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  // optional: one case for profiling, `bench_gas eq34|rigid|implicit <n>`
-  if (argc == 3) {
+  // optional: one case for profiling, `bench_gas eq34|rigid|implicit <n> [steps]`
+  if (argc == 3 || argc == 4) {
     const std::string which = argv[1];
     const auto n = static_cast<std::size_t>(std::stoul(argv[2]));
+    const long steps = argc == 4 ? std::stol(argv[3]) : 0;
     if (which == "implicit")
       implicit_case(n);
     else
-      explicit_case(n, which == "rigid");
+      explicit_case(n, which == "rigid", steps);
     return 0;
   }
   std::vector<double> eq34, rigid;

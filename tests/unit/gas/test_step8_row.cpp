@@ -94,7 +94,7 @@ int expect_same_with(const Params& prm, const char* what, std::size_t nx) {
   const Step8Stats st = solve_pressures(cook, gr, prm, s);
   EXPECT_TRUE(st.ok) << st.failure;
   long long its = 0;
-  int max_its = 0;
+  int max_its = 0, second = 0, beyond = 0;
   double work = 0.0;
   for (std::size_t n = 0; n < gr.nodes(); ++n) {
     const NodeInput in{before.M[n],   before.U[n], before.V[n],
@@ -103,6 +103,8 @@ int expect_same_with(const Params& prm, const char* what, std::size_t nx) {
     EXPECT_TRUE(r.converged) << "node " << n;
     its += r.iterations;
     max_its = std::max(max_its, r.iterations);
+    second += r.iterations == 2;  // settled by the row's second iterate
+    beyond += r.iterations > 2;   // continued by the scalar fallback from it
     work += r.dW;
     EXPECT_TRUE(same(s.p[n], r.p)) << what << " node " << n;
     EXPECT_TRUE(same(s.Vp[n], r.Vp)) << what << " node " << n;
@@ -124,9 +126,14 @@ int expect_same_with(const Params& prm, const char* what, std::size_t nx) {
   EXPECT_EQ(st.iterations, its) << what;
   EXPECT_EQ(st.max_iterations, max_its) << what;
   EXPECT_TRUE(testing::near_rel(st.work, work, 1e-14)) << what;  // summed in another order
+  if (prm.inv_lambda > 0.0) {  // both paths of the second iterate are exercised
+    EXPECT_GT(second, 0) << what;
+    EXPECT_GT(beyond, 0) << what;
+  }
   std::cout << "[ figures ] " << what << ", " << gr.nx + 1 << " nodes a row, "
             << name(prm.step8.row_kernel) << ": " << st.iterations << " step-8 iterations over "
-            << gr.nodes() << " nodes, worst node " << st.max_iterations << "\n";
+            << gr.nodes() << " nodes, worst node " << st.max_iterations << "; " << second
+            << " settled at the 2nd iterate, " << beyond << " beyond\n";
   return max_its;
 }
 
