@@ -49,6 +49,9 @@ const std::vector<std::string> kScalars = {
     "mean_velocity_y", "max_speed",         "contact_energy",       "friction_work",
     "contact_pairs",   "fragments"};
 
+/// Steps between checks of the stable step inside a window (elements deform).
+constexpr std::uint64_t kCheckEvery = 8;
+
 /// Equal sub-steps no longer than `bound` that land on the end of what is left (`left`).
 double sub_step(double left, double bound) {
   return left / std::ceil(left / bound * (1 - 1e-12));
@@ -144,10 +147,12 @@ int main(int argc, char** argv) {
       // (forces re-evaluated at time + dt when nodes split).
       if (fracture != nullptr) fracture->split(p->time() + dt);
       ++steps;
-      if (s.contact_searching() != searching && !last) {
-        // Contact switched on: the rest of the window in steps that honour its stiffness.
-        searching = true;
-        dt_own = sub_step(p->maxTimeStepSize() - dt, model.safety * s.critical_time_step());
+      if (!last && (s.contact_searching() != searching || steps % kCheckEvery == 0)) {
+        // Contact switched on, or elements deformed: the rest of the window in steps that
+        // honour the bound of the current state (never longer than it).
+        searching = s.contact_searching();
+        const double bound = model.safety * s.critical_time_step();
+        if (dt_own > bound) dt_own = sub_step(p->maxTimeStepSize() - dt, bound);
       }
       if (last) {
         const blast::solid::fem::Diagnostics d = s.diagnostics();

@@ -75,6 +75,18 @@ std::int32_t Solid::split_node(std::int32_t node, std::span<const std::int32_t> 
   vx.push_back(vx[o]);
   vy.push_back(vy[o]);
   for (auto* v : {&fx, &fy, &fex, &fey}) v->push_back(0.0);
+  if (!fcx_.empty()) fcx_.push_back(0.0), fcy_.push_back(0.0);
+  const auto nu = static_cast<std::size_t>(n);
+  for (const std::int32_t t : triangles) {  // their internal forces go with them
+    const auto e = static_cast<std::size_t>(t);
+    double f[6];
+    element_forces(e, f);
+    for (std::size_t c = 0; c < 3; ++c)
+      if (mesh_.tri[3 * e + c] == n) {
+        fx[o] -= f[2 * c], fy[o] -= f[2 * c + 1];
+        fx[nu] += f[2 * c], fy[nu] += f[2 * c + 1];
+      }
+  }
   mass[o] -= share;
   mass.push_back(share);
   assert(mass[o] > 0 && share > 0);
@@ -101,8 +113,57 @@ void Solid::mesh_changed() {
   contact_->invalidate();
 }
 
+void Solid::element_forces(std::size_t e, double f[6]) const {
+  const ElementData el = elements();
+  double F[4], S[3];
+  deformation_gradient(el, e, x.data(), y.data(), F);
+  std::visit([&](const auto& law) { law.pk2(F, S); }, law_);
+  if (cracks_ != nullptr && cracks_->state[e] != fracture::Cracks::intact) {
+    // S = C : (E - e N⊗N) with the crack strain e of the last evaluation (cracks.hpp)
+    const double ecr = cracks_->strain[e], nx = cracks_->nx[e], ny = cracks_->ny[e];
+    S[0] -= ecr * (cracks_->lambda + 2 * cracks_->mu * nx * nx);
+    S[1] -= ecr * (cracks_->lambda + 2 * cracks_->mu * ny * ny);
+    S[2] -= ecr * 2 * cracks_->mu * nx * ny;
+  }
+  const double v = el.vol[e];  // f_a = -V₀ F S ∇₀N_a
+  const double p0 = v * (F[0] * S[0] + F[1] * S[2]), p1 = v * (F[0] * S[2] + F[1] * S[1]);
+  const double p2 = v * (F[2] * S[0] + F[3] * S[2]), p3 = v * (F[2] * S[2] + F[3] * S[1]);
+  const double b[3] = {el.b0[e], el.b1[e], el.b2[e]}, c[3] = {el.c0[e], el.c1[e], el.c2[e]};
+  for (std::size_t a = 0; a < 3; ++a) {
+    f[2 * a] = -(p0 * b[a] + p1 * c[a]);
+    f[2 * a + 1] = -(p2 * b[a] + p3 * c[a]);
+  }
+}
+
+void Solid::refresh_boundary_forces(double t) {
+  const std::size_t nn = nodes();
+  const bool contact = fc_in_f_;  // the contact part in (fx, fy) now (not yet at a switch-on)
+  assert(!contact || fcx_.size() == nn);
+  for (std::size_t n = 0; n < nn; ++n) {
+    fx[n] -= fex[n] + (contact ? fcx_[n] : 0.0);
+    fy[n] -= fey[n] + (contact ? fcy_[n] : 0.0);
+  }
+  add_boundary_forces(t);
+}
+
+void Solid::add_boundary_forces(double t) {
+  const std::size_t nn = nodes();
+  std::fill(fex.begin(), fex.end(), 0.0);
+  std::fill(fey.begin(), fey.end(), 0.0);
+  if (load_ != nullptr) load_->add(*this, t, fex, fey);
+  fc_in_f_ = contact_searching();
+  if (fc_in_f_) {  // internal to the rock: not in fex, fey (no external work)
+    add_contact_forces();
+    for (std::size_t n = 0; n < nn; ++n) fx[n] += fex[n] + fcx_[n], fy[n] += fey[n] + fcy_[n];
+  } else {
+    for (std::size_t n = 0; n < nn; ++n) fx[n] += fex[n], fy[n] += fey[n];
+  }
+}
+
 void Solid::add_contact_forces() {
-  contact_->add_forces(mesh_.tri, active_, x, y, vx, vy, thickness_, fx, fy);
+  fcx_.assign(nodes(), 0.0);
+  fcy_.assign(nodes(), 0.0);
+  contact_->add_forces(mesh_.tri, active_, x, y, vx, vy, thickness_, fcx_, fcy_);
   const contact::Statistics& st = contact_->statistics();
   contact_energy_ = contact_->energy();
   friction_power_ = st.friction_power;
@@ -140,9 +201,6 @@ double Solid::cfl_time_step() const {
 void Solid::compute_forces(double t, bool energy) {
   std::fill(fx.begin(), fx.end(), 0.0);
   std::fill(fy.begin(), fy.end(), 0.0);
-  std::fill(fex.begin(), fex.end(), 0.0);
-  std::fill(fey.begin(), fey.end(), 0.0);
-  if (load_ != nullptr) load_->add(*this, t, fex, fey);
   const ElementData el = elements();
   const double u = std::visit(
       [&](const auto& law) {
@@ -159,11 +217,7 @@ void Solid::compute_forces(double t, bool energy) {
       },
       law_);
   if (energy) strain_ = u;
-  if (contact_searching()) add_contact_forces();  // internal: not in fex, fey
-  for (std::size_t n = 0; n < nodes(); ++n) {
-    fx[n] += fex[n];
-    fy[n] += fey[n];
-  }
+  add_boundary_forces(t);
 }
 
 void Solid::step(double dt, double t_new, bool energy) {

@@ -97,9 +97,16 @@ class Solid {
   double volume(std::size_t e) const { return vol_[e]; }
   /// Node splitting: appends a copy of `node` (same reference and current position,
   /// velocity and constraints), re-points the listed triangles (which use `node`) to it and
-  /// moves their lumped share rho V₀ / 3 of the mass; mass and momentum are conserved.
-  /// Forces of both nodes are stale until the next compute_forces. Returns the new index.
+  /// moves their lumped share rho V₀ / 3 of the mass and their internal forces (elements do
+  /// not change when a node splits); mass and momentum are conserved. The external and
+  /// contact forces are stale until refresh_boundary_forces. Returns the new index.
   std::int32_t split_node(std::int32_t node, std::span<const std::int32_t> triangles);
+  /// After a split pass: the external load (new wetted edges) and contact (new mask) taken
+  /// again at time t, in place of their old part of (fx, fy); the internal part is kept.
+  void refresh_boundary_forces(double t);
+  /// Internal nodal forces of triangle e at the current positions (with the crack strain of
+  /// the last force evaluation), {fx_i, fy_i, fx_j, fy_j, fx_k, fy_k}; no state changes.
+  void element_forces(std::size_t e, double f[6]) const;
   double damping = 0.0;  ///< mass-proportional damping alpha (1/s)
 
   // --- contact (docs/FDEM.md) ---------------------------------------------------------------
@@ -176,8 +183,11 @@ class Solid {
   double wall_fx_ = 0, wall_fy_ = 0;  ///< N, total wall force at the last evaluation
   double wall_ix_ = 0, wall_iy_ = 0;  ///< N s, accumulated
   std::size_t contact_pairs_ = 0;
+  std::vector<double> fcx_, fcy_;  ///< contact part of (fx, fy) while searching
+  bool fc_in_f_ = false;           ///< (fcx_, fcy_) are in (fx, fy)
 
   void add_contact_forces();
+  void add_boundary_forces(double t);
 };
 
 }  // namespace blast::solid::fem

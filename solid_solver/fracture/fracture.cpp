@@ -308,8 +308,8 @@ SplitReport Fracture::split_nodes(double t) {
     refresh_boundary(split, r);
     refresh_wetted();
     if (load_ != nullptr) load_->set_edges(wetted_);
-    solid_.mesh_changed();  // contact: the search switches on, candidates rebuilt
-    solid_.compute_forces(t, true);
+    solid_.mesh_changed();              // contact: the search switches on, candidates rebuilt
+    solid_.refresh_boundary_forces(t);  // internal forces moved with the triangles
   }
   return r;
 }

@@ -53,7 +53,8 @@ class Fracture {
 
   /// Processes the triangles queued by the crack band since the last call: marks cracked
   /// edges, splits nodes, appends crack faces, updates the wetted edges and, when anything
-  /// split, re-evaluates the forces at time t. In builds with asserts it checks the fans of
+  /// split, refreshes the external and contact forces at time t (the internal ones move with
+  /// the triangles, fem::Solid::split_node). In builds with asserts it checks the fans of
   /// the split nodes after every split (check_fan).
   SplitReport split(double t);
   /// The load whose edges follow wetted() (not owned; nullptr: none).
