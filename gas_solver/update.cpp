@@ -11,30 +11,65 @@
 
 namespace blast::gas {
 
+namespace {
+
+/// Steps 5-7 for elements i .. i + width(L) - 1 of one row (the scalar loop's operations).
+template <class L>
+[[gnu::always_inline]] inline void coefficients_at(const double* const* rows, double tk,
+                                                   bool use_min, double* c, double* ce,
+                                                   std::size_t i) {
+  const double *rho0 = rows[0], *rho1 = rows[1], *ph0 = rows[2], *ph1 = rows[3];
+  const double *e0 = rows[4], *e1 = rows[5];
+  const auto min = [](L x, L y) { return select(y < x, y, x); };  // std::min(x, y)
+  const L r00 = load<L>(rho0 + i), r01 = load<L>(rho0 + i + 1);
+  const L r10 = load<L>(rho1 + i), r11 = load<L>(rho1 + i + 1);
+  const L rho_e = 0.25 * (((r00 + r01) + r10) + r11);  // step 5
+  const L f00 = load<L>(ph0 + i), f01 = load<L>(ph0 + i + 1);
+  const L f10 = load<L>(ph1 + i), f11 = load<L>(ph1 + i + 1);
+  // eq. 16: K = K_max dv_g/dv; the element's porosity is its smallest nodal one by
+  // default, so that gas cannot leak into sealed rock (PHYSICS.md §3)
+  const L phi_e = use_min ? min(min(f00, f01), min(f10, f11)) : 0.25 * (((f00 + f01) + f10) + f11);
+  const L ubar = 0.25 * (((load<L>(e0 + i) + load<L>(e0 + i + 1)) + load<L>(e1 + i)) +
+                         load<L>(e1 + i + 1));  // step 7
+  const L cc =
+      tk * phi_e * rho_e;  // step 6: H_e = c_e pattern (eq. 30 without a², PHYSICS.md §1.1)
+  store(c + i, cc);
+  store(ce + i, cc * ubar);
+}
+
+template <class L>
+[[gnu::always_inline]] inline void coefficients_row(const double* const* rows, double tk,
+                                                    bool use_min, double* c, double* ce,
+                                                    std::size_t count) {
+  std::size_t i = 0;
+  for (; i + kLaneWidth<L> <= count; i += kLaneWidth<L>)
+    coefficients_at<L>(rows, tk, use_min, c, ce, i);
+  for (; i < count; ++i) coefficients_at<double>(rows, tk, use_min, c, ce, i);
+}
+
+__attribute__((target("avx2"))) void coefficients_row_avx2(const double* const* rows, double tk,
+                                                           bool use_min, double* c, double* ce,
+                                                           std::size_t count) {
+  coefficients_row<v4d>(rows, tk, use_min, c, ce, count);
+}
+
+}  // namespace
+
 void element_coefficients(const Grid& g, const Params& prm, State& s) {
   const double tk = g.thickness * prm.permeability_max;
   const bool use_min = prm.element_porosity == ElementPorosity::Min;
   const std::size_t w = g.nx + 1;
+  const bool avx2 = cpu_has_avx2();
   for (std::size_t j = 0; j < g.ny; ++j) {
-    const double* rho0 = &s.rho[j * w];
-    const double* rho1 = &s.rho[(j + 1) * w];
-    const double* ph0 = &s.phi[j * w];
-    const double* ph1 = &s.phi[(j + 1) * w];
-    const double* e0 = &s.e[j * w];
-    const double* e1 = &s.e[(j + 1) * w];
+    const std::array<const double*, 6> rows{&s.rho[j * w], &s.rho[(j + 1) * w],
+                                            &s.phi[j * w], &s.phi[(j + 1) * w],
+                                            &s.e[j * w],   &s.e[(j + 1) * w]};
     double* c = &s.coef[g.pelem(0, j)];
     double* ce = &s.coef_e[g.pelem(0, j)];
-    for (std::size_t i = 0; i < g.nx; ++i) {
-      const double rho_e = 0.25 * (rho0[i] + rho0[i + 1] + rho1[i] + rho1[i + 1]);  // step 5
-      // eq. 16: K = K_max dv_g/dv; the element's porosity is its smallest nodal one by
-      // default, so that gas cannot leak into sealed rock (PHYSICS.md §3)
-      const double phi_e =
-          use_min ? std::min(std::min(ph0[i], ph0[i + 1]), std::min(ph1[i], ph1[i + 1]))
-                  : 0.25 * (ph0[i] + ph0[i + 1] + ph1[i] + ph1[i + 1]);
-      const double ubar = 0.25 * (e0[i] + e0[i + 1] + e1[i] + e1[i + 1]);  // step 7
-      c[i] = tk * phi_e * rho_e;  // step 6: H_e = c_e pattern (eq. 30 without a², PHYSICS.md §1.1)
-      ce[i] = c[i] * ubar;
-    }
+    if (avx2)
+      coefficients_row_avx2(rows.data(), tk, use_min, c, ce, g.nx);
+    else
+      coefficients_row<v2d>(rows.data(), tk, use_min, c, ce, g.nx);
   }
 }
 
@@ -43,35 +78,59 @@ void pad_pressure(const Grid& g, State& s) {
     std::copy_n(&s.p[g.node(0, j)], g.nx + 1, &s.p_pad[g.pnode(0, j)]);
 }
 
+namespace {
+
+/// The rows around node row j of fluxes_closed_form (padded layouts).
+struct FluxRows {
+  const double *pS, *pC, *pN, *cB, *cA, *dB, *dA;
+  double *q, *r;
+};
+
+/// (H p)_n and (Ubar H p)_n for nodes i .. i + width(L) - 1 of a row (the scalar operations).
+template <class L>
+[[gnu::always_inline]] inline void fluxes_at(const FluxRows& w, std::size_t i) {
+  constexpr double k6 = 1.0 / 6.0;
+  const L p = load<L>(w.pC + i), pE = load<L>(w.pC + i + 1), pW = load<L>(w.pC + i - 1);
+  const L pN = load<L>(w.pN + i), pS = load<L>(w.pS + i);
+  // rows of eq. 30 (corrected) for the node as corner 0, 1, 2, 3 of its four elements
+  const L tNE = 4 * p - pE - pN - 2 * load<L>(w.pN + i + 1);
+  const L tNW = 4 * p - pW - pN - 2 * load<L>(w.pN + i - 1);
+  const L tSE = 4 * p - pE - pS - 2 * load<L>(w.pS + i + 1);
+  const L tSW = 4 * p - pW - pS - 2 * load<L>(w.pS + i - 1);
+  store(w.q + i, k6 * (load<L>(w.cA + i) * tNE + load<L>(w.cA + i - 1) * tNW +
+                       load<L>(w.cB + i) * tSE + load<L>(w.cB + i - 1) * tSW));
+  store(w.r + i, k6 * (load<L>(w.dA + i) * tNE + load<L>(w.dA + i - 1) * tNW +
+                       load<L>(w.dB + i) * tSE + load<L>(w.dB + i - 1) * tSW));
+}
+
+template <class L>
+[[gnu::always_inline]] inline void fluxes_row(const FluxRows& w, std::size_t count) {
+  std::size_t i = 0;
+  for (; i + kLaneWidth<L> <= count; i += kLaneWidth<L>) fluxes_at<L>(w, i);
+  for (; i < count; ++i) fluxes_at<double>(w, i);
+}
+
+__attribute__((target("avx2"))) void fluxes_row_avx2(const FluxRows& w, std::size_t count) {
+  fluxes_row<v4d>(w, count);
+}
+
+}  // namespace
+
 void fluxes_closed_form(const Grid& g, State& s) {
   const std::size_t pw = g.padded_node_stride();
   const std::size_t ew = g.padded_element_stride();
-  constexpr double k6 = 1.0 / 6.0;
+  const bool avx2 = cpu_has_avx2();
   for (std::size_t j = 0; j <= g.ny; ++j) {
-    // rows of the padded arrays around node row j
-    const double* pS = &s.p_pad[g.pnode(0, j) - pw];
-    const double* pC = &s.p_pad[g.pnode(0, j)];
-    const double* pN = &s.p_pad[g.pnode(0, j) + pw];
-    // elements (i-1, j-1), (i, j-1) below and (i-1, j), (i, j) above node (i, j)
-    const double* cB = &s.coef[g.pelem(0, j) - ew];
-    const double* cA = &s.coef[g.pelem(0, j)];
-    const double* dB = &s.coef_e[g.pelem(0, j) - ew];
-    const double* dA = &s.coef_e[g.pelem(0, j)];
-    double* q = &s.q[g.node(0, j)];
-    double* r = &s.r[g.node(0, j)];
-    // the same rows shifted one to the west (valid memory: the padded ring)
-    const double *pSw = pS - 1, *pCw = pC - 1, *pNw = pN - 1;
-    const double *cBw = cB - 1, *cAw = cA - 1, *dBw = dB - 1, *dAw = dA - 1;
-    for (std::size_t i = 0; i <= g.nx; ++i) {
-      const double p = pC[i], pE = pC[i + 1], pW = pCw[i];
-      // rows of eq. 30 (corrected) for the node as corner 0, 1, 2, 3 of its four elements
-      const double tNE = 4 * p - pE - pN[i] - 2 * pN[i + 1];
-      const double tNW = 4 * p - pW - pN[i] - 2 * pNw[i];
-      const double tSE = 4 * p - pE - pS[i] - 2 * pS[i + 1];
-      const double tSW = 4 * p - pW - pS[i] - 2 * pSw[i];
-      q[i] = k6 * (cA[i] * tNE + cAw[i] * tNW + cB[i] * tSE + cBw[i] * tSW);
-      r[i] = k6 * (dA[i] * tNE + dAw[i] * tNW + dB[i] * tSE + dBw[i] * tSW);
-    }
+    // rows of the padded arrays around node row j; elements (i-1, j-1), (i, j-1) below and
+    // (i-1, j), (i, j) above node (i, j) (the west ones: index - 1, in the padded ring)
+    const FluxRows w{
+        &s.p_pad[g.pnode(0, j) - pw], &s.p_pad[g.pnode(0, j)], &s.p_pad[g.pnode(0, j) + pw],
+        &s.coef[g.pelem(0, j) - ew],  &s.coef[g.pelem(0, j)],  &s.coef_e[g.pelem(0, j) - ew],
+        &s.coef_e[g.pelem(0, j)],     &s.q[g.node(0, j)],      &s.r[g.node(0, j)]};
+    if (avx2)
+      fluxes_row_avx2(w, g.nx + 1);
+    else
+      fluxes_row<v2d>(w, g.nx + 1);
   }
 }
 
