@@ -39,6 +39,7 @@ void RunSummary::observe(const std::vector<double>& row) {
     max_abs_[k] = std::max(max_abs_[k], std::abs(v));
     last_[k] = v;
   }
+  last_row_ = row;
   if (gas_work_ >= 0) last_gas_work_ = row[static_cast<std::size_t>(gas_work_)];
   if (solid_work_ >= 0) last_solid_work_ = row[static_cast<std::size_t>(solid_work_)];
   any_ = true;
@@ -69,6 +70,27 @@ json RunSummary::to_json(double wall_seconds, const json& participants) const {
         {"relative_mismatch",
          scale > 0 ? std::abs(last_gas_work_ - last_solid_work_) / scale : 0.0}};
   }
+  if (any_ && column(columns_, "gas.energy_in") >= 0 &&
+      column(columns_, "solid.kinetic_energy") >= 0) {
+    // The terms of the budget; a term a participant does not publish counts as zero.
+    static const char* const kOut[] = {
+        "gas.internal_energy",     "gas.escaped_energy",  "gas.work_grains",
+        "solid.kinetic_energy",    "solid.strain_energy", "solid.contact_energy",
+        "solid.dissipated_energy", "solid.damping_work",  "solid.friction_work"};
+    const double in = last_row_[static_cast<std::size_t>(column(columns_, "gas.energy_in"))];
+    json terms = json::object();
+    double stored = 0;
+    for (const char* name : kOut) {
+      const std::ptrdiff_t c = column(columns_, name);
+      if (c < 0) continue;
+      const double v = last_row_[static_cast<std::size_t>(c)];
+      terms[name] = v;
+      stored += v;
+    }
+    out["energy_budget"] = {{"in", {{"gas.energy_in", in}}},
+                            {"out", terms},
+                            {"relative_error", in > 0 ? (in - stored) / in : 0.0}};
+  }
   return out;
 }
 
@@ -91,6 +113,15 @@ std::vector<std::string> RunSummary::lines(double wall_seconds, const json& part
         s["interface_work"]["gas_work"].get<double>(),
         s["interface_work"]["solid_external_work"].get<double>(),
         s["interface_work"]["relative_mismatch"].get<double>()));
+  if (s.contains("energy_budget")) {
+    const json& b = s["energy_budget"];
+    out.push_back(
+        fmt::format("  energy budget: in {:.6e} J (initial gas + released charge); "
+                    "relative error {:.3e}; at the end:",
+                    b["in"]["gas.energy_in"].get<double>(), b["relative_error"].get<double>()));
+    for (const auto& [name, v] : b["out"].items())
+      out.push_back(fmt::format("    {:<26} {:.6e} J", name, v.get<double>()));
+  }
   return out;
 }
 

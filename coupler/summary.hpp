@@ -1,7 +1,12 @@
 // blast::coupler — the end-of-run summary: wall time per component and the balance errors the
 // participants published (every scalar whose name ends in "_error"), largest over the run and
 // at the end; for a coupled gas–solid run also the interface energy check: the work the gas
-// did (gas.work) against the external work the solid received (solid.external_work).
+// did (gas.work) against the external work the solid received (solid.external_work), and
+// the energy budget of the whole scene: what came in (gas.energy_in: the gas's initial
+// internal energy and the chemical energy released) against where it is at the end (gas
+// internal energy, energy carried out of the G-mesh, work compressing the grains (eq. 34),
+// the rock's kinetic, strain, contact energies, the energy dissipated by cracking, damping
+// and friction). Its relative error includes the interface mismatch.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -27,6 +32,7 @@ class RunSummary {
   std::vector<double> max_abs_, last_;
   std::ptrdiff_t gas_work_ = -1, solid_work_ = -1;
   double last_gas_work_ = 0, last_solid_work_ = 0;
+  std::vector<double> last_row_;
   bool any_ = false;
 };
 

@@ -35,6 +35,20 @@ TEST(Summary, InterfaceWorkMismatchOfACoupledRun) {
   EXPECT_EQ(j["components"]["gas"]["steps"].get<std::uint64_t>(), 7u);
 }
 
+TEST(Summary, EnergyBudgetOfTheSceneFromTheLastRow) {
+  coupler::RunSummary s({"time", "gas.energy_in", "gas.internal_energy", "gas.escaped_energy",
+                         "solid.kinetic_energy", "solid.strain_energy", "solid.dissipated_energy"});
+  s.observe({1.0, 100.0, 100.0, 0.0, 0.0, 0.0, 0.0});
+  s.observe({2.0, 1000.0, 600.0, 100.0, 150.0, 100.0, 40.0});  // 10 J unaccounted for
+  const json j = s.to_json(1.0, json::object());
+  ASSERT_TRUE(j.contains("energy_budget")) << j.dump(2);
+  EXPECT_DOUBLE_EQ(j["energy_budget"]["relative_error"].get<double>(), 0.01);
+  EXPECT_EQ(j["energy_budget"]["out"].size(), 5u);
+  EXPECT_FALSE(coupler::RunSummary({"time", "gas.energy_in"})
+                   .to_json(1.0, json::object())
+                   .contains("energy_budget"));
+}
+
 TEST(Summary, RunJsonOfARealRunHasItAndTheLogPrintsIt) {
   const auto dir = scratch_dir("summary");
   const auto r =
