@@ -4,6 +4,9 @@
 // lane (no FMA contraction: the vector kernels are compiled for AVX2 without FMA, see
 // step8.cpp), so a vector kernel gives the scalar kernel's results bit for bit.
 //
+// Every helper taking or returning lanes by value is always_inline (also at -O0): a vector must
+// not cross a call between an AVX2 function and default-ISA code (the ABI differs, -Wpsabi).
+//
 // Masks: a comparison of doubles gives a bool, of vectors a vector of 0 / -1 integers;
 // combine masks with & and |, never with ! or ~ (write the opposite comparison instead).
 #pragma once
@@ -87,6 +90,12 @@ template <class T>
 template <class T>
 [[gnu::always_inline]] inline T max_lanes(T a, T b) {
   return select(a < b, b, a);
+}
+
+/// std::min(a, b) lane by lane: (b < a) ? b : a (the same result with NaN).
+template <class T>
+[[gnu::always_inline]] inline T min_lanes(T a, T b) {
+  return select(b < a, b, a);
 }
 
 }  // namespace blast::gas

@@ -200,6 +200,17 @@ template <class L>
   return splat<L>(0.0) == splat<L>(b ? 0.0 : 1.0);
 }
 
+/// The new state is admissible (as solve_all's checks): gas, p in [0, inf), T > 0 (unless
+/// isothermal), U finite. (A function, not a lambda: always inlined, also at -O0, so that no
+/// vector crosses a call between the AVX2 kernel and default-ISA code.)
+template <class L, class Law>
+[[gnu::always_inline]] inline auto admissible(const Law& law, const InputOf<L>& in,
+                                              const EvalOf<L>& x, L px) {
+  const L zero = splat<L>(0.0), inf = splat<L>(std::numeric_limits<double>::infinity());
+  return (in.M > zero) & (px >= zero) & (px < inf) &
+         (law.cv() == 0.0 ? mask_all<L>(true) : x.T > zero) & (abs_lanes(x.U) < inf);
+}
+
 /// True if any lane of the mask is set.
 template <class M>
 [[gnu::always_inline]] inline bool any_lane(M m) {
@@ -233,7 +244,6 @@ template <class L, class Law, bool Compressible>
   const L inf = splat<L>(std::numeric_limits<double>::infinity());
   const L zero = splat<L>(0.0), one = splat<L>(1.0), two = splat<L>(2.0);
   const bool mid = prm.work == Work::MidPoint;
-  const bool isothermal = law.cv() == 0.0;
   const InputOf<L> in{load<L>(&s.M[n]),   load<L>(&s.U[n]), load<L>(&s.V[n]),
                       load<L>(&s.Vs0[n]), load<L>(&s.p[n]), load<L>(&s.Vp[n])};
   const L p0 = in.p_old;
@@ -256,11 +266,7 @@ template <class L, class Law, bool Compressible>
   EvalOf<L> r = pick(use0, e0, e1);
   L pn = select(done0, p0, select(rigid, e0.P, p1));
   L En = select(done0, E0, E1);
-  const auto admissible = [&](const EvalOf<L>& x, L px) {
-    return (in.M > zero) & (px >= zero) & (px < inf) &
-           (isothermal ? mask_all<L>(true) : x.T > zero) & (abs_lanes(x.U) < inf);
-  };
-  auto set = (use0 | done1) & admissible(r, pn);
+  auto set = (use0 | done1) & admissible(law, in, r, pn);
   L its = select(done0, zero, one);
   // not settled: p_1 is the fallback's start when it is usable (inside, g finite)
   const auto warm = cached & inside & (abs_lanes(e1.g) < inf) & (in.M > zero);
@@ -281,7 +287,7 @@ template <class L, class Law, bool Compressible>
     const auto done2 =
         need2 & (abs_lanes(e2.g) < inf) &
         ((abs_lanes(e2.g) <= tol * abs_lanes(p2)) | (hi_finite & (hi2 - lo2 <= 1e-15 * hi2)));
-    const auto set2 = done2 & admissible(e2, p2);
+    const auto set2 = done2 & admissible(law, in, e2, p2);
     r = pick(done2, e2, r);
     pn = select(done2, p2, pn);
     En = select(done2, E2, En);

@@ -20,7 +20,6 @@ template <class L>
                                                    std::size_t i) {
   const double *rho0 = rows[0], *rho1 = rows[1], *ph0 = rows[2], *ph1 = rows[3];
   const double *e0 = rows[4], *e1 = rows[5];
-  const auto min = [](L x, L y) { return select(y < x, y, x); };  // std::min(x, y)
   const L r00 = load<L>(rho0 + i), r01 = load<L>(rho0 + i + 1);
   const L r10 = load<L>(rho1 + i), r11 = load<L>(rho1 + i + 1);
   const L rho_e = 0.25 * (((r00 + r01) + r10) + r11);  // step 5
@@ -28,7 +27,8 @@ template <class L>
   const L f10 = load<L>(ph1 + i), f11 = load<L>(ph1 + i + 1);
   // eq. 16: K = K_max dv_g/dv; the element's porosity is its smallest nodal one by
   // default, so that gas cannot leak into sealed rock (PHYSICS.md §3)
-  const L phi_e = use_min ? min(min(f00, f01), min(f10, f11)) : 0.25 * (((f00 + f01) + f10) + f11);
+  const L phi_e = use_min ? min_lanes(min_lanes(f00, f01), min_lanes(f10, f11))
+                          : 0.25 * (((f00 + f01) + f10) + f11);
   const L ubar = 0.25 * (((load<L>(e0 + i) + load<L>(e0 + i + 1)) + load<L>(e1 + i)) +
                          load<L>(e1 + i + 1));  // step 7
   const L cc =
