@@ -5,7 +5,8 @@
 // step8.cpp), so a vector kernel gives the scalar kernel's results bit for bit.
 //
 // Every helper taking or returning lanes by value is always_inline (also at -O0): a vector must
-// not cross a call between an AVX2 function and default-ISA code (the ABI differs, -Wpsabi).
+// not cross a call between an AVX2 function and default-ISA code (the ABI differs, -Wpsabi);
+// hence __builtin_bit_cast, not std::bit_cast (a function at -O0).
 //
 // Masks: a comparison of doubles gives a bool, of vectors a vector of 0 / -1 integers;
 // combine masks with & and |, never with ! or ~ (write the opposite comparison instead).
@@ -83,7 +84,7 @@ template <class T>
 template <class T>
 [[gnu::always_inline]] inline T abs_lanes(T x) {
   using U = typename LaneBits<T>::type;
-  return std::bit_cast<T>(std::bit_cast<U>(x) & ~(std::uint64_t{1} << 63));
+  return __builtin_bit_cast(T, __builtin_bit_cast(U, x) & ~(std::uint64_t{1} << 63));
 }
 
 /// std::max(a, b) lane by lane: (a < b) ? b : a (the same result with NaN).

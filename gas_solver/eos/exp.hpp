@@ -47,8 +47,8 @@ template <class T>
   const T p = c07 + r8 * c8d;
   // 2^k: the low bits of t hold k (two's complement); k + 1023 into the exponent field.
   // k in [-1022, 1023] after the clamp: the biased exponent lies in [1, 2046]
-  const U bits = (std::bit_cast<U>(t) + std::uint64_t{1023}) << 52;
-  return p * std::bit_cast<T>(bits);
+  const U bits = (__builtin_bit_cast(U, t) + std::uint64_t{1023}) << 52;
+  return p * __builtin_bit_cast(T, bits);
 }
 
 /// exp(x), one value (see above).
