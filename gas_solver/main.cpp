@@ -48,7 +48,8 @@ std::vector<std::string> scalar_names(const gas::GasScene& sc) {
                                  "released_mass", "peak_pressure", "mass_balance_error",
                                  "energy_balance_error", "substeps", "step8_iterations",
                                  "step8_max_iterations", "explicit_bound", "newton_iterations",
-                                 "linear_iterations", "burnt_nodes"};
+                                 "linear_iterations", "burnt_nodes", "released_energy",
+                                 "escaped_energy", "energy_in"};
   for (const gas::Probe& pr : sc.probes) names.push_back("probe_" + pr.name);
   return names;
 }
@@ -70,6 +71,10 @@ void publish(Participant& p, const gas::GasSolver& g, const gas::GasScene& sc) {
   p.writeScalar("newton_iterations", static_cast<double>(g.counters.newton_iterations));
   p.writeScalar("linear_iterations", static_cast<double>(g.counters.linear_iterations));
   p.writeScalar("burnt_nodes", static_cast<double>(g.detonation.burnt()));
+  // The scene's energy budget (coupler summary): what entered the gas, what left the G-mesh.
+  p.writeScalar("released_energy", g.balance.released_energy);
+  p.writeScalar("escaped_energy", g.balance.escaped_energy);
+  p.writeScalar("energy_in", g.balance.initial_energy + g.balance.released_energy);
   for (const gas::Probe& pr : sc.probes)
     p.writeScalar("probe_" + pr.name,
                   gas::interpolate(g.grid, g.s.p, pr.position[0], pr.position[1]));
