@@ -26,7 +26,8 @@
 //
 //   ∫_Omega phi_t dA = (|Omega| + ∮_{∂c ∩ t} phi_t (x - G_t)·n_c ds) / 3          (C4)
 //
-// (phi_t = 0 on ∂t), and |Omega| = ½ ∮_{∂Omega} (x - X0)·n ds over the clipped edges of both.
+// (phi_t = 0 on ∂t), and |Omega| from the polygon c ∩ t (robust when edges coincide, as
+// across a freshly split crack: docs/CONTACT.md §2).
 #pragma once
 
 #include "solid_solver/contact/potential.hpp"
@@ -53,10 +54,72 @@ inline constexpr double kOnLine = 1e-12;
 
 /// Sums of one direction (the edges of one triangle clipped against the other).
 struct EdgeSums {
-  double s_phi = 0;       ///< ∮ phi (x - G)·n ds over the clipped edges (C4)
-  double area2 = 0;       ///< ∮ (x - X0)·n ds over the clipped edges
-  double mx = 0, my = 0;  ///< ½ ∮ (x - X0)² n_x ds, ½ ∮ (y - Y0)² n_y ds
+  double s_phi = 0;  ///< ∮ phi (x - G)·n ds over the clipped edges (C4)
 };
+
+/// |Omega| and its first moments about the target's centroid, ∫ (x - G_t) dA, from the
+/// polygon c ∩ t itself (c clipped by t's three half-planes lambda_k >= 0, Sutherland–
+/// Hodgman on the barycentrics lam[j][k] = lambda^t_k(c_j), which are linear along c's
+/// edges). Not from ½∮(x - X0)·n ds over the clipped edges of both triangles: that sum
+/// cancels only if both clippings classify every piece of ∂Omega alike, and for edges that
+/// (nearly) coincide — the two sides of a freshly split crack, moved by round-off — one
+/// piece counted without its opposite gives (distance of X0 to the edge) × length, O(A),
+/// from a true overlap of zero. The polygon's area is continuous in the vertices: O(eps h²).
+struct Overlap {
+  double area = 0, mx = 0, my = 0;
+};
+
+inline Overlap overlap_polygon(const TriangleGeometry& c, const TriangleGeometry& t,
+                               const double lam[3][3]) {
+  // A triangle clipped by three half-planes has at most 6 vertices; 9 leave room.
+  double px[2][9], py[2][9], pl[2][9][3];
+  int n = 3, cur = 0;
+  for (int j = 0; j < 3; ++j) {
+    px[0][j] = c.x[j], py[0][j] = c.y[j];
+    for (int k = 0; k < 3; ++k) pl[0][j][k] = lam[j][k];
+  }
+  for (int k = 0; k < 3 && n > 0; ++k) {
+    const int nxt = 1 - cur;
+    int m = 0;
+    for (int i = 0; i < n; ++i) {
+      const int q = i + 1 == n ? 0 : i + 1;
+      const double u = pl[cur][i][k], v = pl[cur][q][k];
+      if (u >= 0) {
+        px[nxt][m] = px[cur][i], py[nxt][m] = py[cur][i];
+        for (int r = 0; r < 3; ++r) pl[nxt][m][r] = pl[cur][i][r];
+        ++m;
+      }
+      if ((u >= 0) != (v >= 0)) {  // the edge crosses lambda_k = 0
+        const double s = u / (u - v);
+        px[nxt][m] = px[cur][i] + s * (px[cur][q] - px[cur][i]);
+        py[nxt][m] = py[cur][i] + s * (py[cur][q] - py[cur][i]);
+        for (int r = 0; r < 3; ++r)
+          pl[nxt][m][r] = pl[cur][i][r] + s * (pl[cur][q][r] - pl[cur][i][r]);
+        pl[nxt][m][k] = 0.0;
+        ++m;
+      }
+    }
+    n = m;
+    cur = nxt;
+  }
+  Overlap o;
+  if (n < 3) return o;
+  // Shoelace about the first vertex O: A = ½ Σ cross_i, ∫ x' dA = ⅙ Σ (x'_i + x'_{i+1}) cross_i.
+  const double ox = px[cur][0], oy = py[cur][0];
+  double a2 = 0, sx = 0, sy = 0;
+  for (int i = 1; i + 1 < n; ++i) {
+    const double ax = px[cur][i] - ox, ay = py[cur][i] - oy;
+    const double bx = px[cur][i + 1] - ox, by = py[cur][i + 1] - oy;
+    const double cr = ax * by - ay * bx;
+    a2 += cr;
+    sx += (ax + bx) * cr;
+    sy += (ay + by) * cr;
+  }
+  o.area = 0.5 * a2;
+  o.mx = sx / 6.0 + (ox - t.gx) * o.area;  // ∫ (x - G_t) dA
+  o.my = sy / 6.0 + (oy - t.gy) * o.area;
+  return o;
+}
 
 /// phi of the other triangle at parameter s of an edge whose end barycentrics are l0, l1.
 inline double phi_on_edge(const double* l0, const double* l1, double s) {
@@ -66,11 +129,11 @@ inline double phi_on_edge(const double* l0, const double* l1, double s) {
 
 /// The edges of `c` clipped against `t` (lam[j][k] = lambda^t_k at c's vertex j): adds
 /// (C2) to c's forces (fcx, fcy), the boundary term of (C3) to t's (ftx, fty) and the sums.
-/// `pt` is p times the thickness; (X0, Y0) the origin of the area and moment integrals;
-/// `second`: the second of the two directions (it counts edges lying on each other).
+/// `pt` is p times the thickness; `second`: the second of the two directions (it counts edges lying
+/// on each other).
 inline void clip_edges(const TriangleGeometry& c, const TriangleGeometry& t, const double lam[3][3],
-                       double pt, double X0, double Y0, bool second, double* fcx, double* fcy,
-                       double* ftx, double* fty, EdgeSums& sums) {
+                       double pt, bool second, double* fcx, double* fcy, double* ftx, double* fty,
+                       EdgeSums& sums) {
   for (int e = 0; e < 3; ++e) {
     const int f = e == 2 ? 0 : e + 1;
     const double* l0 = lam[e];
@@ -140,12 +203,6 @@ inline void clip_edges(const TriangleGeometry& c, const TriangleGeometry& t, con
     }
     // (x - G)·n ds is constant along the edge: (P - G)·(dy, -dx) ds_param.
     sums.s_phi += ((c.x[e] - t.gx) * dy - (c.y[e] - t.gy) * dx) * (ip + iq);  // (C4)
-    const double len = hi - lo;
-    sums.area2 += ((c.x[e] - X0) * dy - (c.y[e] - Y0) * dx) * len;
-    const double ua = c.x[e] + lo * dx - X0, ub = c.x[e] + hi * dx - X0;
-    const double va = c.y[e] + lo * dy - Y0, vb = c.y[e] + hi * dy - Y0;
-    sums.mx += 0.5 * dy * len * (ua * ua + ua * ub + ub * ub) / 3.0;  // ∫ x dA = ½∮ x² n_x
-    sums.my -= 0.5 * dx * len * (va * va + va * vb + vb * vb) / 3.0;  // ∫ y dA = ½∮ y² n_y
   }
 }
 
@@ -170,10 +227,11 @@ inline bool pair_forces(const TriangleGeometry& c, const TriangleGeometry& t, do
   }
   for (int i = 0; i < 6; ++i) out.fx[i] = out.fy[i] = 0.0;
   detail::EdgeSums sc, st;
-  detail::clip_edges(c, t, lt, pt, t.gx, t.gy, false, out.fx, out.fy, out.fx + 3, out.fy + 3, sc);
-  detail::clip_edges(t, c, lc, pt, t.gx, t.gy, true, out.fx + 3, out.fy + 3, out.fx, out.fy, st);
-  const double area = 0.5 * (sc.area2 + st.area2);
+  const detail::Overlap omega = detail::overlap_polygon(c, t, lt);
+  const double area = omega.area;
   if (!(area > 0)) return false;
+  detail::clip_edges(c, t, lt, pt, false, out.fx, out.fy, out.fx + 3, out.fy + 3, sc);
+  detail::clip_edges(t, c, lc, pt, true, out.fx + 3, out.fy + 3, out.fx, out.fy, st);
   const double int_phi_t = (area + sc.s_phi) / 3.0;  // (C4)
   const double int_phi_c = (area + st.s_phi) / 3.0;
   for (int b = 0; b < 3; ++b) {  // (C3), the correction term, both ways
@@ -184,8 +242,8 @@ inline bool pair_forces(const TriangleGeometry& c, const TriangleGeometry& t, do
   }
   out.energy = pt * (int_phi_t + int_phi_c);  // (C1)
   out.area = area;
-  out.mx = sc.mx + st.mx;
-  out.my = sc.my + st.my;
+  out.mx = omega.mx;
+  out.my = omega.my;
   return true;
 }
 
