@@ -88,9 +88,9 @@ TEST(Example2GMeshes, GMesh1HasNoNodeInTheHoleSoTheRockSeesNoPressure) {
   EXPECT_EQ(r.last("gas.burnt_nodes"), 0.0);
   EXPECT_NEAR(r.max_abs("gas.peak_pressure"), 101325.0, 1e-6 * 101325.0);
   // The gas pressure is the ambient everywhere, which the rock is in equilibrium with: no
-  // load, no motion, no work.
-  EXPECT_EQ(r.max_abs("solid.external_work"), 0.0);
-  EXPECT_EQ(r.max_abs("solid.kinetic_energy"), 0.0);
+  // load, no motion, no work (to the round-off of p - p_ambient: a real blast is ~1e8 J).
+  EXPECT_LT(r.max_abs("solid.external_work"), 1e-9);
+  EXPECT_LT(r.max_abs("solid.kinetic_energy"), 1e-9);
 }
 
 TEST(Example2GMeshes, GMesh2HasOneNodeInTheHoleAndGMesh3Nine) {

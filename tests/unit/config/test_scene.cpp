@@ -47,7 +47,7 @@ std::string scene_error(const json& scene) {
 TEST(SceneSchema, FillsTheDefaultsOfSceneGridAndCoupling) {
   const json out = resolve_scene(minimal_scene(), "");
   EXPECT_EQ(out.at("scene"), json::parse(R"({
-    "name": "t", "start_time": 0.0, "end_time": 1e-3, "progress_interval": 2.0,
+    "name": "t", "description": "", "start_time": 0.0, "end_time": 1e-3, "progress_interval": 2.0,
     "output": { "folder": "", "every": 0.0, "history_every": 0.0 } })"));
   EXPECT_EQ(out.at("grid"), json::parse(R"({
     "origin": [0.0, 0.0], "cell_size": 0.1, "cells": [10, 20], "thickness": 1.0 })"));
