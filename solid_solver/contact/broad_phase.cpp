@@ -19,10 +19,15 @@ std::uint32_t bucket(std::int64_t ix, std::int64_t iy, std::uint64_t mask) {
   return static_cast<std::uint32_t>(k & mask);
 }
 
-bool share_node(const std::int32_t* p, const std::int32_t* q) {
-  for (int i = 0; i < 3; ++i)
-    if (p[i] == q[0] || p[i] == q[1] || p[i] == q[2]) return true;
-  return false;
+/// Two triangles joined along an edge (two common nodes) are conforming neighbours of the
+/// mesh: they cannot overlap unless one inverts, so they are never candidates. Triangles with
+/// one common node are candidates: the two faces of a crack still meet at its tip node, and
+/// they can close and interpenetrate about it (a fan that folds); excluding them let such an
+/// overlap build up unseen and count all at once when the tip split (Example 2).
+bool share_edge(const std::int32_t* p, const std::int32_t* q) {
+  int common = 0;
+  for (int i = 0; i < 3; ++i) common += p[i] == q[0] || p[i] == q[1] || p[i] == q[2];
+  return common >= 2;
 }
 
 }  // namespace
@@ -103,7 +108,7 @@ void BroadPhase::build(std::span<const Box> boxes, std::span<const std::int32_t>
 void BroadPhase::consider(std::int32_t p, std::int32_t q) {
   const auto up = static_cast<std::size_t>(p), uq = static_cast<std::size_t>(q);
   if (!overlap(sorted_boxes_[up], sorted_boxes_[uq])) return;
-  if (share_node(&sorted_nodes_[3 * up], &sorted_nodes_[3 * uq])) return;
+  if (share_edge(&sorted_nodes_[3 * up], &sorted_nodes_[3 * uq])) return;
   first_.push_back(p);
   second_.push_back(q);
 }

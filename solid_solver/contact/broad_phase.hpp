@@ -11,8 +11,9 @@
 // (-1,+1), (0,+1), (+1,+1)); otherwise (fragments flung far apart) the bins are hashed into
 // 2^k >= 2 N buckets and, for every triangle a, the (deduplicated) buckets of its 3 × 3 bins
 // are scanned for b > a; hash collisions only add candidates that the box test rejects.
-// Memory is O(N) either way and each pair is found once. Pairs that share a node are
-// excluded (they are joined by the mesh).
+// Memory is O(N) either way and each pair is found once. Pairs that share an edge (two
+// nodes) are excluded: they are conforming neighbours of the mesh. Pairs that share one node
+// are kept: the faces of a crack meet at its tip node and can interpenetrate about it.
 #pragma once
 
 #include <cstddef>
@@ -35,7 +36,7 @@ inline bool overlap(const Box& p, const Box& q) {
 class BroadPhase {
  public:
   /// Builds the candidate pairs: every pair of slots whose boxes overlap and whose
-  /// triangles share no node. `boxes` (already grown by the skin) and `nodes` (3 per box)
+  /// triangles share no edge (at most one node). `boxes` (already grown by the skin) and `nodes` (3 per box)
   /// are indexed by the same slot; `bin_factor` >= 1 scales the bin side. The pairs are
   /// given in the bins' order of the slots: position q stands for slot permutation()[q].
   void build(std::span<const Box> boxes, std::span<const std::int32_t> nodes, double bin_factor);

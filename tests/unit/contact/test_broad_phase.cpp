@@ -76,12 +76,12 @@ std::set<std::array<std::int32_t, 2>> brute_force(const Cloud& c, double skin) {
   for (std::size_t a = 0; a < n; ++a)
     for (std::size_t b = a + 1; b < n; ++b) {
       if (!c.active[a] || !c.active[b] || !overlap(box[a], box[b])) continue;
-      bool shared = false;
+      int shared = 0;  // common nodes; two (an edge): mesh neighbours, never candidates
       for (int i = 0; i < 3; ++i)
         for (int j = 0; j < 3; ++j)
-          shared |= c.tri[3 * a + static_cast<std::size_t>(i)] ==
+          shared += c.tri[3 * a + static_cast<std::size_t>(i)] ==
                     c.tri[3 * b + static_cast<std::size_t>(j)];
-      if (!shared) out.insert({static_cast<std::int32_t>(a), static_cast<std::int32_t>(b)});
+      if (shared < 2) out.insert({static_cast<std::int32_t>(a), static_cast<std::int32_t>(b)});
     }
   return out;
 }
@@ -126,27 +126,47 @@ TEST(ContactBroadPhase, FindsExactlyTheBruteForcePairs) {
       }
 }
 
-TEST(ContactBroadPhase, PairsSharingANodeAreExcluded) {
-  // Two overlapping triangles with a common node: no candidate, no force.
+TEST(ContactBroadPhase, PairsSharingAnEdgeAreExcludedPairsSharingOneNodeAreNot) {
+  // Two triangles folded over their common node (the faces of a crack closing about its tip)
+  // overlap: they are a candidate and push each other apart.
+  {
+    Cloud c;
+    c.x = {0, 1, 0, 0.9, 0.2};
+    c.y = {0, 0, 1, 0.8, 0.9};
+    c.tri = {0, 1, 2, 0, 3, 4};
+    c.active = {1, 1};
+    c.vx.assign(5, 0.0);
+    c.vy.assign(5, 0.0);
+    Contact contact({.penalty = 1e9, .skin = 0.1});
+    std::vector<double> fx, fy;
+    add(contact, c, fx, fy);
+    EXPECT_EQ(contact.statistics().candidates, 1u);
+    EXPECT_GT(contact.energy(), 0.0);
+  }
+  // Two overlapping triangles with a common edge (mesh neighbours, one folded over the
+  // other): no candidate, no force.
   Cloud c;
-  c.x = {0, 1, 0, 0.9, 0.2};
-  c.y = {0, 0, 1, 0.8, 0.9};
-  c.tri = {0, 1, 2, 0, 3, 4};
+  c.x = {0, 1, 0, 0.3};
+  c.y = {0, 0, 1, 0.4};
+  c.tri = {0, 1, 2, 0, 1, 3};
   c.active = {1, 1};
-  c.vx.assign(5, 0.0);
-  c.vy.assign(5, 0.0);
+  c.vx.assign(4, 0.0);
+  c.vy.assign(4, 0.0);
   Contact contact({.penalty = 1e9, .skin = 0.1});
   std::vector<double> fx, fy;
   add(contact, c, fx, fy);
   EXPECT_EQ(contact.statistics().candidates, 0u);
   EXPECT_EQ(contact.energy(), 0.0);
   for (double f : fx) EXPECT_EQ(f, 0.0);
-  // The same triangles with separate nodes do push each other.
-  c.x.push_back(0);
-  c.y.push_back(0);
-  c.vx.push_back(0);
-  c.vy.push_back(0);
-  c.tri[3] = 5;
+  // The same triangles with separate nodes (the edge split) do push each other.
+  for (const std::size_t n : {0u, 1u}) {
+    c.x.push_back(c.x[n]);
+    c.y.push_back(c.y[n]);
+    c.vx.push_back(0);
+    c.vy.push_back(0);
+  }
+  c.tri[3] = 4;
+  c.tri[4] = 5;
   add(contact, c, fx, fy);
   EXPECT_EQ(contact.statistics().in_contact, 1u);
   EXPECT_GT(contact.energy(), 0.0);
