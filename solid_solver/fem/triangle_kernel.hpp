@@ -13,7 +13,7 @@ namespace blast::solid::fem {
 
 /// Reference data of the triangles, precomputed once: ∇₀N_a = (b_a, c_a) and V₀.
 struct ElementData {
-  const std::int32_t* conn;  ///< 3 per triangle
+  const std::int32_t* conn;    ///< 3 per triangle
   const double *b0, *b1, *b2;  ///< dN_a/dX
   const double *c0, *c1, *c2;  ///< dN_a/dY
   const double* vol;           ///< A₀ t (m³)
@@ -32,6 +32,20 @@ inline void deformation_gradient(const ElementData& el, std::size_t e, const dou
   F[3] = y[i] * el.c0[e] + y[j] * el.c1[e] + y[k] * el.c2[e];
 }
 
+/// f_a -= V₀ P ∇₀N_a for the three nodes of triangle e, given V₀ P row-major (p0..p3).
+inline void scatter_internal_forces(const ElementData& el, std::size_t e, double p0, double p1,
+                                    double p2, double p3, double* fx, double* fy) {
+  const std::size_t i = static_cast<std::size_t>(el.conn[3 * e]);
+  const std::size_t j = static_cast<std::size_t>(el.conn[3 * e + 1]);
+  const std::size_t k = static_cast<std::size_t>(el.conn[3 * e + 2]);
+  fx[i] -= p0 * el.b0[e] + p1 * el.c0[e];
+  fy[i] -= p2 * el.b0[e] + p3 * el.c0[e];
+  fx[j] -= p0 * el.b1[e] + p1 * el.c1[e];
+  fy[j] -= p2 * el.b1[e] + p3 * el.c1[e];
+  fx[k] -= p0 * el.b2[e] + p1 * el.c2[e];
+  fy[k] -= p2 * el.b2[e] + p3 * el.c2[e];
+}
+
 /// Adds the internal forces of every triangle to (fx, fy); returns the strain energy when
 /// kEnergy (else 0).
 template <class Law, bool kEnergy>
@@ -43,16 +57,7 @@ double internal_forces(const Law& law, const ElementData& el, const double* x, c
     deformation_gradient(el, e, x, y, F);
     law.pk1(F, P);
     const double v = el.vol[e];
-    const std::size_t i = static_cast<std::size_t>(el.conn[3 * e]);
-    const std::size_t j = static_cast<std::size_t>(el.conn[3 * e + 1]);
-    const std::size_t k = static_cast<std::size_t>(el.conn[3 * e + 2]);
-    const double p0 = v * P[0], p1 = v * P[1], p2 = v * P[2], p3 = v * P[3];
-    fx[i] -= p0 * el.b0[e] + p1 * el.c0[e];
-    fy[i] -= p2 * el.b0[e] + p3 * el.c0[e];
-    fx[j] -= p0 * el.b1[e] + p1 * el.c1[e];
-    fy[j] -= p2 * el.b1[e] + p3 * el.c1[e];
-    fx[k] -= p0 * el.b2[e] + p1 * el.c2[e];
-    fy[k] -= p2 * el.b2[e] + p3 * el.c2[e];
+    scatter_internal_forces(el, e, v * P[0], v * P[1], v * P[2], v * P[3], fx, fy);
     if constexpr (kEnergy) energy += v * law.energy(F);
   }
   return energy;

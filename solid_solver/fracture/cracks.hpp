@@ -159,15 +159,7 @@ double internal_forces_cracking(const Law& law, const fem::ElementData& el, Crac
     const double v = el.vol[e];
     const double p0 = v * (F[0] * S[0] + F[1] * S[2]), p1 = v * (F[0] * S[2] + F[1] * S[1]);
     const double p2 = v * (F[2] * S[0] + F[3] * S[2]), p3 = v * (F[2] * S[2] + F[3] * S[1]);
-    const std::size_t i = static_cast<std::size_t>(el.conn[3 * e]);
-    const std::size_t j = static_cast<std::size_t>(el.conn[3 * e + 1]);
-    const std::size_t k = static_cast<std::size_t>(el.conn[3 * e + 2]);
-    fx[i] -= p0 * el.b0[e] + p1 * el.c0[e];
-    fy[i] -= p2 * el.b0[e] + p3 * el.c0[e];
-    fx[j] -= p0 * el.b1[e] + p1 * el.c1[e];
-    fy[j] -= p2 * el.b1[e] + p3 * el.c1[e];
-    fx[k] -= p0 * el.b2[e] + p1 * el.c2[e];
-    fy[k] -= p2 * el.b2[e] + p3 * el.c2[e];
+    fem::scatter_internal_forces(el, e, p0, p1, p2, p3, fx, fy);
     // Psi = W(E - e N⊗N) + sigma_n e / 2 = W(E) - e st / 2 (exact for St. Venant–Kirchhoff)
     if constexpr (kEnergy) energy += v * (law.energy(F) - 0.5 * ecr * st);
   }
