@@ -27,17 +27,7 @@ nlohmann::json breaking_block(double vx) {
 
 TEST(FdemContact, AnIntactBodySearchesNothingUntilItsFirstSplit) {
   // The plate of hole_plate.cpp: the pressure on its hole rises over 50 us.
-  const nlohmann::json solid = {
-      {"model", "fdem"},
-      {"geometry",
-       {{"type", "block_with_hole"},
-        {"size", {0.4, 0.4}},
-        {"hole", {{"shape", "circle"}, {"size", 0.05}}}}},
-      {"mesh", {{"element_size", 0.006}}},
-      {"material", {{"young", 28e9}, {"poisson", 0.1}, {"density", 4200}}},
-      {"wetted", {{"hole", true}}},
-      {"prescribed_pressure", {{"peak", 5e7}, {"rise_time", 5e-5}}},
-      {"fracture", {{"model", "rankine"}, {"tensile_strength", 5e6}, {"fracture_energy", 10}}}};
+  const nlohmann::json solid = testing::hole_plate_solid();
   Model m = testing::model_from_scene(solid);
   fem::Solid& s = *m.solid;
   loads::UniformPressureLoad load(m.fracture->wetted(), m.prescribed);

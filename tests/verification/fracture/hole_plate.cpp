@@ -32,17 +32,7 @@ struct Components {  // boundary edges joined at their nodes
 };
 
 TEST(HolePlate, CracksRadiallyFromThePressurisedHole) {
-  const nlohmann::json solid = {
-      {"model", "fdem"},
-      {"geometry",
-       {{"type", "block_with_hole"},
-        {"size", {0.4, 0.4}},
-        {"hole", {{"shape", "circle"}, {"size", 0.05}}}}},
-      {"mesh", {{"element_size", 0.006}}},
-      {"material", {{"young", 28e9}, {"poisson", 0.1}, {"density", 4200}}},
-      {"wetted", {{"hole", true}}},
-      {"prescribed_pressure", {{"peak", 5e7}, {"rise_time", 5e-5}}},
-      {"fracture", {{"model", "rankine"}, {"tensile_strength", 5e6}, {"fracture_energy", 10}}}};
+  const nlohmann::json solid = testing::hole_plate_solid();
   Model m = testing::model_from_scene(solid);
   ASSERT_TRUE(m.fracture);
   fem::Solid& s = *m.solid;

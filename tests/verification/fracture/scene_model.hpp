@@ -19,4 +19,19 @@ inline Model model_from_scene(const nlohmann::json& solid) {
   return build_model(r.at("solid"), 1.0);
 }
 
+/// The hole plate of hole_plate.cpp and fdem_contact.cpp: a 0.4 m block with a 0.05 m circular
+/// hole whose wall carries a pressure rising to 50 MPa over 50 us; f_t 5 MPa, G_f 10 N/m.
+inline nlohmann::json hole_plate_solid() {
+  return {{"model", "fdem"},
+          {"geometry",
+           {{"type", "block_with_hole"},
+            {"size", {0.4, 0.4}},
+            {"hole", {{"shape", "circle"}, {"size", 0.05}}}}},
+          {"mesh", {{"element_size", 0.006}}},
+          {"material", {{"young", 28e9}, {"poisson", 0.1}, {"density", 4200}}},
+          {"wetted", {{"hole", true}}},
+          {"prescribed_pressure", {{"peak", 5e7}, {"rise_time", 5e-5}}},
+          {"fracture", {{"model", "rankine"}, {"tensile_strength", 5e6}, {"fracture_energy", 10}}}};
+}
+
 }  // namespace blast::solid::testing
