@@ -18,36 +18,40 @@ namespace {
 // Everything below works in grid units, s = (x - x0) / a and t = (y - y0) / a, so that cell
 // (i, j) is [i, i+1] x [j, j+1] and its local coordinates are u = s - i, v = t - j.
 
-/// The moments ∫1, ∫u, ∫v, ∫uv of a piece of solid over its cell's local coordinates
-/// (signed as the triangle is oriented). The bilinear N_k (eq. 28) are combinations of them.
-struct Moments {
-  double m1 = 0, mu = 0, mv = 0, muv = 0;
-};
+using detail::Sums;
 
-/// Adds `w * moments` as ∫N over the four nodes of cell (i, j): eq. 28,
+inline void add(Sums& to, const Sums& m) {
+  to.r1 += m.r1;
+  to.ru += m.ru;
+  to.rv += m.rv;
+  to.ruv += m.ruv;
+}
+
+/// Adds `w * sums` as ∫N over the four nodes of cell (i, j): eq. 28,
 /// N = (1-u)(1-v), u(1-v), (1-u)v, uv at (i,j), (i+1,j), (i,j+1), (i+1,j+1).
-inline void scatter(double* out, std::size_t node_ij, std::size_t row, const Moments& m, double w) {
-  const double a = w * m.m1, u = w * m.mu, v = w * m.mv, uv = w * m.muv;
+inline void scatter(double* out, std::size_t node_ij, std::size_t row, const Sums& m, double w) {
+  const double a = w * 0.5 * m.r1, u = w * (1.0 / 6) * m.ru, v = w * (1.0 / 6) * m.rv,
+               uv = w * (1.0 / 24) * m.ruv;
   out[node_ij] += a - u - v + uv;
   out[node_ij + 1] += u - uv;
   out[node_ij + row] += v - uv;
   out[node_ij + row + 1] += uv;
 }
 
-/// The same moments in the local coordinates of a cell `du`, `dv` cells further on:
-/// u' = u - du, v' = v - dv.
-inline Moments shifted(const Moments& m, double du, double dv) {
-  return {m.m1, m.mu - du * m.m1, m.mv - dv * m.m1, m.muv - du * m.mv - dv * m.mu + du * dv * m.m1};
+/// The same sums in the local coordinates of the next cell along x (`axis` 0: u' = u - 1)
+/// or y (1: v' = v - 1): 6∫u' = 6∫u - 3 (2∫1), 24∫uv' = 24∫uv - 4 (6∫v), and so on.
+inline Sums shifted(const Sums& m, int axis) {
+  if (axis == 0) return {m.r1, m.ru - 3 * m.r1, m.rv, m.ruv - 4 * m.rv};
+  return {m.r1, m.ru, m.rv - 3 * m.r1, m.ruv - 4 * m.ru};
 }
 
-/// Moments of the triangle (u_k, v_k) (local coordinates), unsigned, in closed form: the
+/// Sums of the triangle (u_k, v_k) (local coordinates), unsigned, in closed form: the
 /// 3-point edge-midpoint rule is exact for degree 2, so ∫u = A Σu/3 and
 /// ∫uv = A (Σ u_k v_k + Σu Σv)/12.
-inline Moments triangle_moments(double u0, double v0, double u1, double v1, double u2, double v2) {
-  const double area = 0.5 * std::abs((u1 - u0) * (v2 - v0) - (u2 - u0) * (v1 - v0));
+inline Sums triangle_sums(double u0, double v0, double u1, double v1, double u2, double v2) {
+  const double area2 = std::abs((u1 - u0) * (v2 - v0) - (u2 - u0) * (v1 - v0));
   const double su = u0 + u1 + u2, sv = v0 + v1 + v2;
-  return {area, area * su * (1.0 / 3), area * sv * (1.0 / 3),
-          area * (u0 * v0 + u1 * v1 + u2 * v2 + su * sv) * (1.0 / 12)};
+  return {area2, area2 * su, area2 * sv, area2 * (u0 * v0 + u1 * v1 + u2 * v2 + su * sv)};
 }
 
 /// floor(s) for s in [-1, n + 1] (the callers clamp first: no overflow, no NaN).
@@ -100,10 +104,10 @@ inline void split(const Polygon& in, int axis, double cut, Polygon& lo, Polygon&
   assert(lo.n <= Polygon::kMax && hi.n <= Polygon::kMax);
 }
 
-/// Moments of a polygon in cell (i, j) by Green's theorem over its edges (exact for any
-/// polygon): with c_k = u_k v_{k+1} - u_{k+1} v_k, ∫1 = Σ c/2, ∫u = Σ (u_k + u_{k+1}) c/6,
+/// Sums of a polygon in cell (i, j) by Green's theorem over its edges (exact for any
+/// polygon, signed): with c_k = u_k v_{k+1} - u_{k+1} v_k, ∫1 = Σ c/2, ∫u = Σ (u_k + u_{k+1}) c/6,
 /// ∫uv = Σ (2 u_k v_k + u_k v_{k+1} + u_{k+1} v_k + 2 u_{k+1} v_{k+1}) c/24.
-inline Moments polygon_moments(const Polygon& p, double di, double dj) {
+inline Sums polygon_sums(const Polygon& p, double di, double dj) {
   double a = 0, su = 0, sv = 0, suv = 0;
   double u0 = p.c[0][p.n - 1] - di, v0 = p.c[1][p.n - 1] - dj;
   for (int k = 0; k < p.n; ++k) {
@@ -116,15 +120,15 @@ inline Moments polygon_moments(const Polygon& p, double di, double dj) {
     u0 = u1;
     v0 = v1;
   }
-  return {0.5 * a, su * (1.0 / 6), sv * (1.0 / 6), suv * (1.0 / 24)};
+  return {a, su, sv, suv};
 }
 
 /// The triangle `tri` (grid units) crosses grid lines or the grid's edge: cut it into
-/// strips by the lines s = i, each strip into cells by the lines t = j, and add each
-/// piece's share. Parts outside the grid are dropped. `w`: volume per unit of local area,
-/// signed so that the result is positive.
-void add_crossing(const Grid& g, const Polygon& tri, double w, double* out) {
-  const std::size_t row = static_cast<std::size_t>(g.nx + 1);
+/// strips by the lines s = i, each strip into cells by the lines t = j, and hand each piece
+/// inside the grid to `piece(i, j, sums)` (signed as `tri` is oriented). Parts outside the
+/// grid are dropped.
+template <class Piece>
+void add_crossing(const Grid& g, const Polygon& tri, Piece&& piece) {
   const auto nx = static_cast<double>(g.nx), ny = static_cast<double>(g.ny);
   const double smin = std::min({tri.c[0][0], tri.c[0][1], tri.c[0][2]});
   const double smax = std::max({tri.c[0][0], tri.c[0][1], tri.c[0][2]});
@@ -165,20 +169,19 @@ void add_crossing(const Grid& g, const Polygon& tri, double w, double* out) {
         strip.n = 0;
       }
       if (cell.n < 3) continue;
-      const Moments m = polygon_moments(cell, static_cast<double>(i), static_cast<double>(j));
-      scatter(out, g.node(i, j), row, m, w);
+      piece(i, j, polygon_sums(cell, static_cast<double>(i), static_cast<double>(j)));
     }
   }
 }
 
-/// The triangle with local coordinates (u_k, v_k) in cell (i, j) lies in that cell and the
-/// next one along `axis` (0: x, 1: y); bit k of `mask` says whether vertex k is in the next
-/// one (mask in 1..6). The vertex alone on its side cuts off a small triangle at the line
-/// u = 1 (or v = 1), whose moments are taken from the whole triangle's to give the other
-/// part's (no clipping). Unsigned moments, times `w`. Selections, no branches: the axis
-/// and the lone vertex are as good as random from one triangle to the next.
-void add_one_cut(const double u[3], const double v[3], int mask, int axis, std::size_t node_ij,
-                 std::size_t row, double w, double* out) {
+/// The triangle with local coordinates (u_k, v_k) in cell `here` lies in that cell and the
+/// next one along `axis` (0: x, 1: y), `there`; bit k of `mask` says whether vertex k is in
+/// the next one (mask in 1..6). The vertex alone on its side cuts off a small triangle at the
+/// line u = 1 (or v = 1), whose sums are taken from the whole triangle's to give the other
+/// part's (no clipping). Unsigned. Selections, no branches: the axis and the lone vertex are
+/// as good as random from one triangle to the next.
+void add_one_cut(const double u[3], const double v[3], int mask, int axis, Sums& here,
+                 Sums& there) {
   assert(mask >= 1 && mask <= 6 && (axis == 0 || axis == 1));
   static constexpr int kLone[8] = {0, 0, 1, 2, 2, 1, 0, 0};  // the vertex alone, by mask
   static constexpr int kNext[3] = {1, 2, 0}, kPrev[3] = {2, 0, 1};
@@ -192,14 +195,12 @@ void add_one_cut(const double u[3], const double v[3], int mask, int axis, std::
   const double l1 = ci / (ci - c1), l2 = ci / (ci - c2);  // the crossings, exactly on the line:
   const double x1u = y ? ui + l1 * (u[k1] - ui) : 1.0, x1v = y ? 1.0 : vi + l1 * (v[k1] - vi);
   const double x2u = y ? ui + l2 * (u[k2] - ui) : 1.0, x2v = y ? 1.0 : vi + l2 * (v[k2] - vi);
-  const Moments whole = triangle_moments(u[0], v[0], u[1], v[1], u[2], v[2]);
-  const Moments lone = triangle_moments(ui, vi, x1u, x1v, x2u, x2v);
-  const Moments rest = {whole.m1 - lone.m1, whole.mu - lone.mu, whole.mv - lone.mv,
-                        whole.muv - lone.muv};
-  const Moments& here = iso_above ? rest : lone;
-  const Moments& there = iso_above ? lone : rest;
-  scatter(out, node_ij, row, here, w);
-  scatter(out, node_ij + (y ? row : 1), row, shifted(there, y ? 0.0 : 1.0, y ? 1.0 : 0.0), w);
+  const Sums whole = triangle_sums(u[0], v[0], u[1], v[1], u[2], v[2]);
+  const Sums lone = triangle_sums(ui, vi, x1u, x1v, x2u, x2v);
+  const Sums rest = {whole.r1 - lone.r1, whole.ru - lone.ru, whole.rv - lone.rv,
+                     whole.ruv - lone.ruv};
+  add(here, iso_above ? rest : lone);
+  add(there, shifted(iso_above ? lone : rest, axis));
 }
 
 }  // namespace
@@ -212,12 +213,11 @@ void cell_integrals(const Grid& g, std::int64_t i, std::int64_t j, const double 
     tri.c[0][k] = (p[k][0] - g.x0) / g.a;
     tri.c[1][k] = (p[k][1] - g.y0) / g.a;
   }
-  const Moments m = polygon_moments(tri, static_cast<double>(i), static_cast<double>(j));
-  const double w = (m.m1 < 0 ? -1.0 : 1.0) * g.a * g.a;
-  out[0] = w * (m.m1 - m.mu - m.mv + m.muv);
-  out[1] = w * (m.mu - m.muv);
-  out[2] = w * (m.mv - m.muv);
-  out[3] = w * m.muv;
+  const Sums m = polygon_sums(tri, static_cast<double>(i), static_cast<double>(j));
+  const double w = (m.r1 < 0 ? -1.0 : 1.0) * g.a * g.a;
+  double n[4] = {0, 0, 0, 0};
+  scatter(n, 0, 2, m, w);  // the four nodes as a 2 x 2 block
+  for (int k = 0; k < 4; ++k) out[k] = n[k];
 }
 
 void solid_volume(const Grid& g, std::span<const double> x, std::span<const double> y,
@@ -230,6 +230,7 @@ void solid_volume_clipped(const Grid& g, std::span<const double> x, std::span<co
   assert(out.size() == g.node_count());
   std::fill(out.begin(), out.end(), 0.0);
   const double scale = g.a * g.a * g.thickness;
+  const std::size_t row = static_cast<std::size_t>(g.nx + 1);
   for (std::size_t e = 0; e < tri.size() / 3; ++e) {
     Polygon p;
     p.n = 3;
@@ -240,16 +241,23 @@ void solid_volume_clipped(const Grid& g, std::span<const double> x, std::span<co
     }
     const double area2 = (p.c[0][1] - p.c[0][0]) * (p.c[1][2] - p.c[1][0]) -
                          (p.c[0][2] - p.c[0][0]) * (p.c[1][1] - p.c[1][0]);
-    add_crossing(g, p, area2 < 0 ? -scale : scale, out.data());
+    const double w = area2 < 0 ? -scale : scale;
+    add_crossing(g, p, [&](std::int64_t i, std::int64_t j, const Sums& m) {
+      scatter(out.data(), g.node(i, j), row, m, w);
+    });
   }
 }
 
-SolidVolumeMap::SolidVolumeMap(const Grid& g) : grid_(g) {
+SolidVolumeMap::SolidVolumeMap(const Grid& g) : grid_(g), stride_(g.nx + 3) {
   if (g.nx >= std::numeric_limits<std::int32_t>::max() ||
       g.ny >= std::numeric_limits<std::int32_t>::max())
     throw std::invalid_argument("interface grid of " + std::to_string(g.nx) + " x " +
                                 std::to_string(g.ny) +
                                 " cells: the solid-volume mapping takes less than 2^31 a side");
+  // Cells i, j in [-1, n] (a ring outside the grid), and one spare column so that cells in
+  // the same row and no others differ by 1 (no wrap from the end of a row to the next).
+  cells_.resize(static_cast<std::size_t>(stride_ * (g.ny + 2)));
+  cut_.resize(kBatch);
 }
 
 void SolidVolumeMap::compute(std::span<const double> x, std::span<const double> y,
@@ -257,93 +265,93 @@ void SolidVolumeMap::compute(std::span<const double> x, std::span<const double> 
   assert(out.size() == grid_.node_count());
   assert(x.size() == y.size());
   assert(tri.size() % 3 == 0);
+  locate_nodes(x, y);  // 1. each node's cell, once
+  const auto first = static_cast<std::size_t>(box_[0] + 1 + stride_ * (box_[2] + 1));
+  const auto last = static_cast<std::size_t>(box_[1] + 1 + stride_ * (box_[3] + 1));
+  if (!x.empty()) std::fill(cells_.begin() + first, cells_.begin() + last + 1, Sums{});
+  add_triangles(tri);  // 2. every triangle into the sums of its cells
   std::fill(out.begin(), out.end(), 0.0);
-  locate_nodes(x, y);                                      // 1. each node's cell, once
-  const std::size_t n_cut = add_in_cell(tri, out.data());  // 2. triangles inside one cell
-  add_cut(tri, n_cut, out.data());                         // 3. the listed rest
+  cells_to_nodes(out.data());  // 3. the cells' sums to their nodes
 }
-
-namespace {
-inline std::int64_t pack(std::int32_t i, std::int32_t j) {
-  return static_cast<std::int64_t>(static_cast<std::uint32_t>(i)) |
-         static_cast<std::int64_t>(static_cast<std::uint64_t>(static_cast<std::uint32_t>(j)) << 32);
-}
-inline std::int32_t cell_i(std::int64_t ij) {
-  return static_cast<std::int32_t>(static_cast<std::uint32_t>(ij));
-}
-inline std::int32_t cell_j(std::int64_t ij) {
-  return static_cast<std::int32_t>(
-      static_cast<std::uint32_t>(static_cast<std::uint64_t>(ij) >> 32));
-}
-}  // namespace
 
 void SolidVolumeMap::locate_nodes(std::span<const double> x, std::span<const double> y) {
   const std::size_t n = x.size();
   nodes_.resize(n);
   const double x0 = grid_.x0, y0 = grid_.y0, inv_a = 1.0 / grid_.a;
   const auto nx = static_cast<double>(grid_.nx), ny = static_cast<double>(grid_.ny);
+  const auto stride = static_cast<double>(stride_);
   const double* const px = x.data();
   const double* const py = y.data();
   NodeInCell* const r = nodes_.data();
   std::size_t k = 0;
 #if defined(__SSE2__)
-  // (s, t) as one pair: clamp, truncate, floor, local coordinates; the two int32 of the
-  // floor are the packed cell i + 2^32 j as they stand (little-endian, as pack()).
+  // (s, t) as one pair: clamp, truncate, floor, local coordinates; the cell number as the
+  // exact double (i + 1) + stride (j + 1), and the box as the pairs' min and max.
   const __m128d origin = _mm_set_pd(y0, x0), scale = _mm_set1_pd(inv_a);
   const __m128d lo = _mm_set1_pd(-1.0), hi = _mm_set_pd(ny, nx), one = _mm_set1_pd(1.0);
+  const __m128d number = _mm_set_pd(stride, 1.0);
+  __m128d box_lo = hi, box_hi = lo;
   for (; k < n; ++k) {
     const __m128d st = _mm_mul_pd(_mm_sub_pd(_mm_set_pd(py[k], px[k]), origin), scale);
     const __m128d c = _mm_min_pd(_mm_max_pd(st, lo), hi);  // a NaN becomes -1 (max_pd)
     const __m128d tr = _mm_cvtepi32_pd(_mm_cvttpd_epi32(c));
     const __m128d fl = _mm_sub_pd(tr, _mm_and_pd(_mm_cmplt_pd(c, tr), one));
     _mm_storeu_pd(&r[k].u, _mm_sub_pd(st, fl));
-    _mm_storel_epi64(reinterpret_cast<__m128i*>(&r[k].ij), _mm_cvttpd_epi32(fl));
+    const __m128d ij = _mm_mul_pd(_mm_add_pd(fl, one), number);
+    r[k].cell = _mm_cvttsd_si64(_mm_add_sd(ij, _mm_unpackhi_pd(ij, ij)));
+    box_lo = _mm_min_pd(box_lo, fl);
+    box_hi = _mm_max_pd(box_hi, fl);
   }
-#endif
+  double b[4];
+  _mm_storeu_pd(b, box_lo);
+  _mm_storeu_pd(b + 2, box_hi);
+  box_[0] = static_cast<std::int64_t>(b[0]);
+  box_[1] = static_cast<std::int64_t>(b[2]);
+  box_[2] = static_cast<std::int64_t>(b[1]);
+  box_[3] = static_cast<std::int64_t>(b[3]);
+#else
+  box_[0] = box_[2] = grid_.nx + grid_.ny;
+  box_[1] = box_[3] = -1;
   for (; k < n; ++k) {
     const double s = (px[k] - x0) * inv_a, t = (py[k] - y0) * inv_a;
     const std::int32_t i = floor32(std::min(std::max(s, -1.0), nx));
     const std::int32_t j = floor32(std::min(std::max(t, -1.0), ny));
-    r[k] = {s - static_cast<double>(i), t - static_cast<double>(j), pack(i, j)};
+    r[k] = {s - static_cast<double>(i), t - static_cast<double>(j), (i + 1) + stride_ * (j + 1)};
+    box_[0] = std::min<std::int64_t>(box_[0], i);
+    box_[1] = std::max<std::int64_t>(box_[1], i);
+    box_[2] = std::min<std::int64_t>(box_[2], j);
+    box_[3] = std::max<std::int64_t>(box_[3], j);
   }
+#endif
 }
 
-std::size_t SolidVolumeMap::add_in_cell(std::span<const std::int32_t> tri, double* out) {
-  const Grid& g = grid_;
+void SolidVolumeMap::add_triangles(std::span<const std::int32_t> tri) {
   const std::size_t nt = tri.size() / 3;
-  if (cut_.size() < nt) cut_.resize(nt);         // once: the triangle count does not grow
-  const double scale = g.a * g.a * g.thickness;  // local (u, v) area -> volume
-  const std::size_t row = static_cast<std::size_t>(g.nx + 1);
   const NodeInCell* const r = nodes_.data();
   const std::int32_t* const pt = tri.data();
   std::int32_t* const cut = cut_.data();
+  Sums* const cells = cells_.data();
   std::size_t n_cut = 0;
 
-  // The sums 2A, 2A Σu, 2A Σv, 2A (Σ u_k v_k + Σu Σv) of the triangles inside the current
-  // cell (triangle_moments), handed to its four nodes when another cell begins.
-  std::int64_t cur = pack(-1, -1);  // the current cell, outside the grid
+  // The sums of the triangles inside the current cell, handed to the cell when another
+  // begins.
+  std::int64_t cur = 0;  // a cell outside the grid
   double a1 = 0, au = 0, av = 0, auv = 0;
-  const auto flush = [&] {
-    const std::int32_t i = cell_i(cur), j = cell_j(cur);
-    if (i >= 0 && j >= 0 && i < g.nx && j < g.ny)  // not outside the grid
-      scatter(out, g.node(i, j), row, {a1 * 0.5, au * (1.0 / 6), av * (1.0 / 6), auv * (1.0 / 24)},
-              scale);
-    a1 = au = av = auv = 0;
-  };
   for (std::size_t e = 0; e < nt; ++e) {
     const NodeInCell& p0 = r[pt[3 * e]];
     const NodeInCell& p1 = r[pt[3 * e + 1]];
     const NodeInCell& p2 = r[pt[3 * e + 2]];
     // Integer tests only, one branch (taken when the cell changes: rarely, in mesh order);
     // a triangle across lines must not branch (one in ten, at random).
-    const std::int64_t across = (p0.ij ^ p1.ij) | (p0.ij ^ p2.ij);  // 0: all in one cell
+    const std::int64_t across = (p0.cell ^ p1.cell) | (p0.cell ^ p2.cell);  // 0: in one cell
     cut[n_cut] = static_cast<std::int32_t>(e);  // kept if the triangle crosses a line
     n_cut += static_cast<std::size_t>(across != 0);
-    if ((across | static_cast<std::int64_t>(p0.ij == cur)) == 0) [[unlikely]] {
-      flush();  // the triangles have moved on to another cell
-      cur = p0.ij;
+    if ((across | static_cast<std::int64_t>(p0.cell == cur)) == 0) [[unlikely]] {
+      add(cells[cur], {a1, au, av, auv});  // the triangles have moved on to another cell
+      a1 = au = av = auv = 0;
+      cur = p0.cell;
     }
-    // Closed-form moments (triangle_moments), times 0 for a triangle across lines.
+    // Closed-form sums (triangle_sums), times 0 for a triangle across lines.
     const double d = std::abs((p1.u - p0.u) * (p2.v - p0.v) - (p2.u - p0.u) * (p1.v - p0.v));
     const double area2 = d * static_cast<double>(across == 0);
     const double su = p0.u + p1.u + p2.u, sv = p0.v + p1.v + p2.v;
@@ -351,57 +359,69 @@ std::size_t SolidVolumeMap::add_in_cell(std::span<const std::int32_t> tri, doubl
     au += area2 * su;
     av += area2 * sv;
     auv += area2 * (p0.u * p0.v + p1.u * p1.v + p2.u * p2.v + su * sv);
+    if (n_cut == kBatch) [[unlikely]] {  // add them while their nodes are in cache
+      add_cut(pt, cut, n_cut);
+      n_cut = 0;
+    }
   }
-  flush();
-  return n_cut;
+  add(cells[cur], {a1, au, av, auv});
+  add_cut(pt, cut, n_cut);
 }
 
-void SolidVolumeMap::add_cut(std::span<const std::int32_t> tri, std::size_t n_cut, double* out) {
+void SolidVolumeMap::add_cut(const std::int32_t* tri, const std::int32_t* list, std::size_t n) {
   const Grid& g = grid_;
-  const double scale = g.a * g.a * g.thickness;
-  const std::size_t row = static_cast<std::size_t>(g.nx + 1);
   const NodeInCell* const r = nodes_.data();
-  // Four interleaved runs through the list: consecutive cut triangles share nodes (they
-  // lie along the same grid line), and adding them one after the other would chain each
-  // update of `out` to the previous one's store.
-  const std::size_t quarter = (n_cut + 3) / 4;
-  for (std::size_t c4 = 0; c4 < 4 * quarter; ++c4) {
-    const std::size_t c = (c4 & 3) * quarter + (c4 >> 2);
-    if (c >= n_cut) continue;
-    const auto e = static_cast<std::size_t>(cut_[c]);
+  Sums* const cells = cells_.data();
+  for (std::size_t c = 0; c < n; ++c) {
+    const auto e = static_cast<std::size_t>(list[c]);
     const NodeInCell* q[3];
-    std::int32_t ci[3], cj[3];
+    std::int64_t cell[3];
     for (int k = 0; k < 3; ++k) {
       q[k] = &r[tri[3 * e + static_cast<std::size_t>(k)]];
-      ci[k] = cell_i(q[k]->ij);
-      cj[k] = cell_j(q[k]->ij);
+      cell[k] = q[k]->cell;
     }
-    const std::int32_t imin = std::min({ci[0], ci[1], ci[2]});
-    const std::int32_t imax = std::max({ci[0], ci[1], ci[2]});
-    const std::int32_t jmin = std::min({cj[0], cj[1], cj[2]});
-    const std::int32_t jmax = std::max({cj[0], cj[1], cj[2]});
-    // Local coordinates in cell (imin, jmin).
-    double u[3], v[3];
-    for (int k = 0; k < 3; ++k) {
-      u[k] = q[k]->u + (ci[k] - imin);
-      v[k] = q[k]->v + (cj[k] - jmin);
-    }
-    const bool inside = imin >= 0 && jmin >= 0 && imax < g.nx && jmax < g.ny;
-    if (inside && (imax - imin) + (jmax - jmin) == 1) [[likely]] {  // across one line
-      // above[k]: node k is in the next cell, (i + 1, j) or (i, j + 1).
-      const int base = imin + jmin;
-      const int mask =
-          (ci[0] + cj[0] - base) | (ci[1] + cj[1] - base) << 1 | (ci[2] + cj[2] - base) << 2;
-      add_one_cut(u, v, mask, jmax - jmin, imin + row * static_cast<std::size_t>(jmin), row, scale,
-                  out);
-    } else {  // several lines, the grid's edge: strips, then cells
+    const std::int64_t lo = std::min({cell[0], cell[1], cell[2]});
+    const std::int64_t hi = std::max({cell[0], cell[1], cell[2]});
+    const std::int64_t mid = cell[0] + cell[1] + cell[2] - lo - hi;
+    const int axis = hi - lo == 1 ? 0 : 1;
+    if ((hi - lo == 1 || hi - lo == stride_) && (mid == lo || mid == hi)) [[likely]] {
+      // Across one line: local coordinates in the lower cell; bit k of mask: node k in the
+      // upper one.
+      double u[3], v[3];
+      int mask = 0;
+      for (int k = 0; k < 3; ++k) {
+        const bool upper = cell[k] == hi;
+        u[k] = q[k]->u + static_cast<double>(upper && axis == 0);
+        v[k] = q[k]->v + static_cast<double>(upper && axis == 1);
+        mask |= static_cast<int>(upper) << k;
+      }
+      add_one_cut(u, v, mask, axis, cells[lo], cells[hi]);
+    } else {  // several lines: strips, then cells
       Polygon p;
       p.n = 3;
-      for (int k = 0; k < 3; ++k) p.c[0][k] = u[k] + imin, p.c[1][k] = v[k] + jmin;
-      const double area2 = (u[1] - u[0]) * (v[2] - v[0]) - (u[2] - u[0]) * (v[1] - v[0]);
-      add_crossing(g, p, area2 < 0 ? -scale : scale, out);
+      for (int k = 0; k < 3; ++k) {
+        p.c[0][k] = q[k]->u + static_cast<double>(cell[k] % stride_ - 1);
+        p.c[1][k] = q[k]->v + static_cast<double>(cell[k] / stride_ - 1);
+      }
+      const double area2 = (p.c[0][1] - p.c[0][0]) * (p.c[1][2] - p.c[1][0]) -
+                           (p.c[0][2] - p.c[0][0]) * (p.c[1][1] - p.c[1][0]);
+      const double sign = area2 < 0 ? -1.0 : 1.0;
+      add_crossing(g, p, [&](std::int64_t i, std::int64_t j, const Sums& m) {
+        add(cells[(i + 1) + stride_ * (j + 1)], {sign * m.r1, sign * m.ru, sign * m.rv, sign * m.ruv});
+      });
     }
   }
+}
+
+void SolidVolumeMap::cells_to_nodes(double* out) const {
+  const Grid& g = grid_;
+  const double scale = g.a * g.a * g.thickness;  // local (u, v) area -> volume
+  const std::size_t row = static_cast<std::size_t>(g.nx + 1);
+  for (std::int64_t j = std::max<std::int64_t>(0, box_[2]);
+       j <= std::min(g.ny - 1, box_[3]); ++j)
+    for (std::int64_t i = std::max<std::int64_t>(0, box_[0]);
+         i <= std::min(g.nx - 1, box_[1]); ++i)
+      scatter(out, g.node(i, j), row, cells_[(i + 1) + stride_ * (j + 1)], scale);
 }
 
 }  // namespace blast::grid

@@ -22,6 +22,15 @@
 
 namespace blast::grid {
 
+namespace detail {
+/// The moments of solid in one cell, in the cell's local coordinates (u, v), as the sums
+/// (2∫1, 6∫u, 6∫v, 24∫uv) that the closed forms give before their factors; signed as the
+/// pieces are oriented. The bilinear N_k (eq. 28) are combinations of ∫1, ∫u, ∫v, ∫uv.
+struct Sums {
+  double r1 = 0, ru = 0, rv = 0, ruv = 0;
+};
+}  // namespace detail
+
 /// Solid volume per G-node into `out` (node_count() doubles, overwritten).
 /// `x`, `y`: node coordinates of the triangle mesh; `tri`: 3 node indices per triangle, in
 /// either orientation (the area is taken unsigned).
@@ -40,25 +49,34 @@ class SolidVolumeMap {
                std::span<const std::int32_t> tri, std::span<double> out);
 
  private:
-  /// Fills nodes_ for the current positions.
-  void locate_nodes(std::span<const double> x, std::span<const double> y);
-  /// Adds the triangles whose three nodes share a cell; lists the others in cut_ and
-  /// returns how many.
-  std::size_t add_in_cell(std::span<const std::int32_t> tri, double* out);
-  /// Adds the first `n_cut` triangles of cut_: one cut across one line, else clipping.
-  void add_cut(std::span<const std::int32_t> tri, std::size_t n_cut, double* out);
-
-  Grid grid_;
-  /// A mesh node's cell (i, j) = floor of its grid coordinates clamped to [-1, n], packed
-  /// as i + 2^32 j (one compare tells whether two nodes share a cell), and its local
-  /// coordinates (u, v) there. One record per node: a triangle gathers each node once.
+  /// A mesh node's cell and its local coordinates (u, v) there. The cell is that of the
+  /// floor of its grid coordinates clamped to [-1, n] (a ring of cells outside the grid,
+  /// whose sums are dropped), numbered (i + 1) + stride_ (j + 1): one compare tells
+  /// whether two nodes share a cell. One record per node: a triangle gathers each once.
   struct NodeInCell {
     double u, v;
-    std::int64_t ij;
+    std::int64_t cell;
   };
+
+  /// Fills nodes_ for the current positions and box_ with the range of their cells.
+  void locate_nodes(std::span<const double> x, std::span<const double> y);
+  /// Adds every triangle to the sums of its cells: inside one cell in closed form, the
+  /// others by add_cut in small batches (while their nodes are still in cache).
+  void add_triangles(std::span<const std::int32_t> tri);
+  /// Adds the triangles `list[0..n)` that are not inside one cell.
+  void add_cut(const std::int32_t* tri, const std::int32_t* list, std::size_t n);
+  /// Hands the sums of the cells inside the grid to their four nodes (eq. 28).
+  void cells_to_nodes(double* out) const;
+
+  /// Triangles across lines are added in batches of this many (kept in cut_).
+  static constexpr std::size_t kBatch = 64;
+
+  Grid grid_;
+  std::int64_t stride_;          ///< cells per row of the numbering: nx + 2, and one spare
   std::vector<NodeInCell> nodes_;
-  /// The triangles whose nodes are not all in one cell, found by the first pass.
-  std::vector<std::int32_t> cut_;
+  std::vector<detail::Sums> cells_;  ///< per cell of the numbering; zeroed in box_ only
+  std::int64_t box_[4] = {};     ///< i_min, i_max, j_min, j_max of the nodes' cells
+  std::vector<std::int32_t> cut_;  ///< the current batch of triangles across lines
 };
 
 /// The reference: every triangle cut into strips along x, then cells along y, Green's
