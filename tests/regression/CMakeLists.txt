@@ -13,3 +13,10 @@ target_link_libraries(test_example2_gmeshes PRIVATE blast_test_support GTest::gt
 target_compile_definitions(test_example2_gmeshes PRIVATE BLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_example2_gmeshes coupler gas_solver solid_solver)
 gtest_discover_tests(test_example2_gmeshes PROPERTIES TIMEOUT 300)
+
+add_executable(test_example1_chamber test_example1_chamber.cpp)
+target_link_libraries(test_example1_chamber PRIVATE blast_test_support GTest::gtest_main
+                                                    blast_warnings)
+target_compile_definitions(test_example1_chamber PRIVATE BLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_example1_chamber coupler gas_solver solid_solver)
+gtest_discover_tests(test_example1_chamber PROPERTIES TIMEOUT 300)
