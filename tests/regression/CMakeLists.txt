@@ -14,6 +14,16 @@ target_compile_definitions(test_example2_gmeshes PRIVATE BLAST_SOURCE_DIR="${PRO
 add_dependencies(test_example2_gmeshes coupler gas_solver solid_solver)
 gtest_discover_tests(test_example2_gmeshes PROPERTIES TIMEOUT 300)
 
+# Example 2 on G-mesh 3 to 0.2 ms against tests/regression/data/example2_gmesh3_histories.csv
+# (regenerate: /usr/bin/python3 scripts/update_regression_reference.py).
+add_executable(test_example2_regression test_example2_regression.cpp)
+target_link_libraries(test_example2_regression PRIVATE blast_test_support GTest::gtest_main
+                                                       blast_warnings)
+target_compile_definitions(test_example2_regression PRIVATE
+                           BLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_example2_regression coupler gas_solver solid_solver)
+gtest_discover_tests(test_example2_regression PROPERTIES TIMEOUT 300)
+
 add_executable(test_example1_chamber test_example1_chamber.cpp)
 target_link_libraries(test_example1_chamber PRIVATE blast_test_support GTest::gtest_main
                                                     blast_warnings)
