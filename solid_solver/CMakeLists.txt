@@ -9,6 +9,7 @@ set(BLAST_SOLID_SOURCES
   material/law.cpp
   fem/solid.cpp
   loads/pressure.cpp
+  loads/grid_traction.cpp
   setup.cpp
   output.cpp)
 # The discrete half (paper §4): fracture/ (Rankine crack band, node splitting), contact/

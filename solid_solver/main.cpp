@@ -70,7 +70,7 @@ int main(int argc, char** argv) {
     const bool coupled = p->hasData("pressure");
 
     // 2. The model: mesh (Gmsh), material, boundary conditions, initial velocity.
-    blast::solid::Model model = blast::solid::build_model(cfg, g.thickness);
+    blast::solid::Model model = blast::solid::build_model(cfg, g.thickness, coupled);
     blast::solid::fem::Solid& s = *model.solid;
 
     // 3. Loads on the wetted edges: the gas pressure, or the prescribed one.
@@ -109,7 +109,10 @@ int main(int argc, char** argv) {
                                                   s.contact()->parameters().penalty));
     fmt::print("solid: {} nodes, {} triangles, {} wetted edges, dt_cfl = {:.3e} s, {}\n", s.nodes(),
                s.triangles(), model.wetted.size(), s.cfl_time_step(),
-               coupled ? "pressure from the gas (minus the ambient)" : "solid-only");
+               !coupled ? "solid-only"
+               : cfg.at("gas_load").get<std::string>() == "all_faces"
+                   ? "gas pressure (minus the ambient) on every boundary edge and crack face"
+                   : "gas pressure (minus the ambient) on the wetted edges");
 
     // 4. Initial data: the solid volume per G-node at the start.
     blast::grid::SolidVolumeMap mapping(g);

@@ -50,7 +50,7 @@ void attach_contact(Model& m, const json& cfg) {
   m.solid->set_contact(m.contact.get(), m.young, pieces || have_walls);
 }
 
-Model build_model(const json& cfg, double thickness) {
+Model build_model(const json& cfg, double thickness, bool gas) {
   const json& mat = cfg.at("material");
   const auto plane = mat.at("plane").get<std::string>() == "stress" ? material::Plane::stress
                                                                     : material::Plane::strain;
@@ -66,8 +66,13 @@ Model build_model(const json& cfg, double thickness) {
   m.boundary = mesh::boundary_edges(gen.mesh, gen.is_hole);
   std::array<bool, mesh::kSides>& wet = m.wet;
   const json& w = cfg.at("wetted");
+  // In a coupled run with solid.gas_load all_faces every boundary edge inside the G-grid
+  // carries the gas's gauge pressure: the exact conjugate of the mapping, so the gas's work is
+  // the rock's (loads/grid_traction.hpp; docs/PHYSICS-DECISIONS.md). Else the scene's sides.
+  const bool all_faces = gas && cfg.at("gas_load").get<std::string>() == "all_faces";
   for (std::size_t s = 0; s < mesh::kMeshSides; ++s)  // crack faces: fracture's rule
-    wet[s] = w.at(std::string(mesh::side_name(static_cast<mesh::Side>(s)))).get<bool>();
+    wet[s] = all_faces ||
+             w.at(std::string(mesh::side_name(static_cast<mesh::Side>(s)))).get<bool>();
   m.wetted = loads::wetted_edges(m.boundary, wet);
   m.solid = std::make_unique<fem::Solid>(std::move(gen.mesh), law, mat.at("density").get<double>(),
                                          thickness);
@@ -95,7 +100,7 @@ Model build_model(const json& cfg, double thickness) {
     const fracture::Params fp{fr.at("tensile_strength").get<double>(),
                               fr.at("fracture_energy").get<double>(),
                               fr.at("split_at").get<double>(), fr.at("wet_cracks").get<bool>(),
-                              mat.at("young").get<double>()};
+                              mat.at("young").get<double>(), all_faces};
     m.fracture = std::make_unique<fracture::Fracture>(s, fp, m.boundary, wet);
   }
   m.ambient = cfg.at("ambient_pressure").get<double>();

@@ -36,7 +36,9 @@ struct Model {
 /// boundary conditions, so split nodes copy the constraints). Contact (solid.contact) is
 /// attached after it: it searches from the start when the mesh is in several pieces
 /// (fragments::label) or walls are given, else from the first split.
-Model build_model(const nlohmann::json& cfg, double thickness);
+/// `gas`: a gas takes part (coupled run); then solid.gas_load all_faces wets every boundary
+/// edge and every crack face.
+Model build_model(const nlohmann::json& cfg, double thickness, bool gas = false);
 
 /// Builds solid.contact (`cfg`) for m and attaches it to m.solid (model on, or auto with
 /// fracture or walls); searching from the start when the mesh is in pieces or walls exist.

@@ -170,6 +170,13 @@ ObjectSchema fdem_solid_model() {
       .object("material", material_section(), Presence::Defaulted)
       .object("boundary", boundary_section(), Presence::Defaulted)
       .object("wetted", wetted_section(), Presence::Defaulted)
+      .string("gas_load", "all_faces", {"all_faces", "wetted"},
+              "which edges carry the gas pressure in a coupled run. all_faces: every boundary "
+              "edge of the rock, crack faces included, with the G-grid pressure integrated "
+              "exactly along it; this is the work-conjugate of the solid-volume mapping, so "
+              "the rock receives the work the gas does (docs/PHYSICS-DECISIONS.md). wetted: "
+              "only the solid.wetted sides and, with fracture.wet_cracks, the crack faces "
+              "joined to them. A solid-only scene's prescribed pressure acts on solid.wetted")
       .object("initial_velocity", initial_velocity(), Presence::Defaulted)
       .object("prescribed_pressure", prescribed_pressure(), Presence::Defaulted)
       .number("ambient_pressure", 101325.0, "Pa", Range::non_negative(),

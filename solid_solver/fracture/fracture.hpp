@@ -32,6 +32,9 @@ struct Params {
   double split_at = 1.0;           ///< split when w >= split_at * 2 G_f / f_t
   bool wet_cracks = true;          ///< crack faces joined to a wetted edge carry the pressure
   double young = 0;                ///< E (Pa) for the size bound; 0: lambda + 2 mu
+  /// Every crack face carries the pressure (solid.gas_load all_faces: the gas's pressure
+  /// field itself says where the gas is), whatever wet_cracks says.
+  bool wet_all_cracks = false;
 };
 
 /// What a split pass did.

@@ -1,5 +1,7 @@
 #include "solid_solver/loads/pressure.hpp"
 
+#include "solid_solver/loads/grid_traction.hpp"
+
 namespace blast::solid::loads {
 
 WettedEdges wetted_edges(const mesh::BoundaryEdges& edges,
@@ -17,11 +19,9 @@ void GridPressureLoad::add(const fem::Solid& s, double t, std::span<double> fx,
                            std::span<double> fy) {
   nodal_(t, p_);
   for (double& v : p_) v -= ambient_;  // gauge: the ambient is in equilibrium on the boundary
-  const std::span<const double> p = p_;
-  add_pressure_forces(
-      edges_, s.x.data(), s.y.data(),
-      [&](double px, double py) { return grid_.interpolate(p, px, py); },  // eq. 28, bilinear
-      s.thickness(), fx.data(), fy.data());
+  // Exactly integrated along each edge: the work-conjugate of the mapping (grid_traction.hpp).
+  add_grid_pressure_forces(edges_, s.x.data(), s.y.data(), grid_, p_, s.thickness(), fx.data(),
+                           fy.data());
 }
 
 void UniformPressureLoad::add(const fem::Solid& s, double t, std::span<double> fx,

@@ -1,7 +1,9 @@
-// blast::solid::loads — gas pressure on the wetted edges (DESIGN.md §4): the boundary edges
-// that gas can reach (hole walls; outer faces when the scene says so; crack faces in issue 5)
-// carry the follower traction -p n on the current configuration, p interpolated bilinearly
-// from the G-grid (eq. 28) at two Gauss points per edge, as consistent nodal forces.
+// blast::solid::loads — gas pressure on the wetted edges (DESIGN.md §4): the follower traction
+// -p n on the current configuration, as consistent nodal forces. Which edges are wetted is the
+// scene's choice (solid.gas_load): in a coupled run by default every boundary edge, crack
+// faces included, with p the bilinear G-grid pressure (eq. 28) integrated exactly
+// (grid_traction.hpp); else the solid.wetted sides and the crack faces joined to them. A
+// prescribed pressure (solid-only scenes) is integrated by 2-point Gauss per edge.
 #pragma once
 
 #include "common/grid/grid.hpp"
@@ -59,7 +61,8 @@ class EdgeLoad : public fem::ExternalLoad {
   WettedEdges edges_;
 };
 
-/// The gauge pressure of the G-grid nodes on the wetted edges. `nodal(t, p)` fills the
+/// The gauge pressure of the G-grid nodes on the wetted edges, integrated exactly along each
+/// edge (add_grid_pressure_forces, grid_traction.hpp). `nodal(t, p)` fills the
 /// G-node pressures at time t (from the gas, linear in time inside the window); the edges
 /// carry p - `ambient` (solid.ambient_pressure: the surroundings act on the whole boundary
 /// and are in equilibrium), and 0 outside the G-grid (ambient there). So a gas at ambient
