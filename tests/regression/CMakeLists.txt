@@ -30,3 +30,12 @@ target_link_libraries(test_example1_chamber PRIVATE blast_test_support GTest::gt
 target_compile_definitions(test_example1_chamber PRIVATE BLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_example1_chamber coupler gas_solver solid_solver)
 gtest_discover_tests(test_example1_chamber PROPERTIES TIMEOUT 300)
+
+# Example 2 on G-mesh 3 at 0.2 ms: the gas is in the cracks, the intact rock at ambient.
+add_executable(test_example2_gas_in_cracks test_example2_gas_in_cracks.cpp)
+target_link_libraries(test_example2_gas_in_cracks PRIVATE blast_common blast_test_support
+                                                          GTest::gtest_main blast_warnings)
+target_compile_definitions(test_example2_gas_in_cracks PRIVATE
+                           BLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_example2_gas_in_cracks coupler gas_solver solid_solver)
+gtest_discover_tests(test_example2_gas_in_cracks PROPERTIES TIMEOUT 300)
