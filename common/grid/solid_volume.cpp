@@ -3,13 +3,12 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <stdexcept>
 #include <string>
 
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
+#include <immintrin.h>
 
 namespace blast::grid {
 
@@ -18,6 +17,7 @@ namespace {
 // Everything below works in grid units, s = (x - x0) / a and t = (y - y0) / a, so that cell
 // (i, j) is [i, i+1] x [j, j+1] and its local coordinates are u = s - i, v = t - j.
 
+using detail::NodeInCell;
 using detail::Sums;
 
 inline void add(Sums& to, const Sums& m) {
@@ -57,12 +57,6 @@ inline Sums triangle_sums(double u0, double v0, double u1, double v1, double u2,
 /// floor(s) for s in [-1, n + 1] (the callers clamp first: no overflow, no NaN).
 inline std::int64_t floor_index(double s) {
   const auto i = static_cast<std::int64_t>(s);
-  return i - (s < static_cast<double>(i) ? 1 : 0);
-}
-
-/// The same in 32 bits (vectorises with SSE2), for s in [-1, n] with n < 2^31.
-inline std::int32_t floor32(double s) {
-  const auto i = static_cast<std::int32_t>(s);
   return i - (s < static_cast<double>(i) ? 1 : 0);
 }
 
@@ -203,6 +197,57 @@ void add_one_cut(const double u[3], const double v[3], int mask, int axis, Sums&
   add(there, shifted(iso_above ? lone : rest, axis));
 }
 
+
+// The node pass and the pass over the triangles inside one cell run four nodes or triangles
+// at a time in SIMD lanes (solid_volume_lanes.inc): AVX2 where the CPU has it, else SSE2.
+// Every helper taking or returning lanes is always_inline (also at -O0), so no vector
+// crosses a call between AVX2 and default-ISA code: the ABI note does not apply (GCC gives
+// it at the end of the file, so it is off from here to the end).
+#pragma GCC diagnostic ignored "-Wpsabi"
+using v2d = double __attribute__((vector_size(16)));
+using v4d = double __attribute__((vector_size(32)));
+using v4i = std::int64_t __attribute__((vector_size(32)));  ///< masks: 0 or -1 per lane
+using v4si = std::int32_t __attribute__((vector_size(16)));
+
+bool cpu_has_avx2() {
+  static const bool has = __builtin_cpu_supports("avx2") != 0;
+  return has;
+}
+
+/// The state of the pass over the triangles between its batches.
+struct InCellPass {
+  const NodeInCell* nodes;
+  const std::int32_t* tri;
+  std::size_t nt;
+  Sums* cells;
+  std::int32_t* cut;      ///< the batch of triangles across lines
+  std::size_t n_cut = 0;
+  double cur = 0;         ///< the current cell (0: outside the grid)
+  double acc[4][4] = {};  ///< its sums r1, ru, rv, ruv so far, one partial sum per lane
+};
+
+/// Hands the current cell's partial sums to the cell, in a fixed order, and starts again
+/// from zero.
+void flush(InCellPass& p) {
+  Sums& c = p.cells[static_cast<std::size_t>(p.cur)];
+  c.r1 += (p.acc[0][0] + p.acc[0][1]) + (p.acc[0][2] + p.acc[0][3]);
+  c.ru += (p.acc[1][0] + p.acc[1][1]) + (p.acc[1][2] + p.acc[1][3]);
+  c.rv += (p.acc[2][0] + p.acc[2][1]) + (p.acc[2][2] + p.acc[2][3]);
+  c.ruv += (p.acc[3][0] + p.acc[3][1]) + (p.acc[3][2] + p.acc[3][3]);
+  std::fill(&p.acc[0][0], &p.acc[0][0] + 16, 0.0);
+}
+
+namespace avx2 {
+#pragma GCC push_options
+#pragma GCC target("avx2")
+#include "common/grid/solid_volume_lanes.inc"
+#pragma GCC pop_options
+}  // namespace avx2
+
+namespace sse2 {
+#include "common/grid/solid_volume_lanes.inc"
+}  // namespace sse2
+
 }  // namespace
 
 void cell_integrals(const Grid& g, std::int64_t i, std::int64_t j, const double p[3][2],
@@ -248,7 +293,8 @@ void solid_volume_clipped(const Grid& g, std::span<const double> x, std::span<co
   }
 }
 
-SolidVolumeMap::SolidVolumeMap(const Grid& g) : grid_(g), stride_(g.nx + 3) {
+SolidVolumeMap::SolidVolumeMap(const Grid& g, Lanes lanes)
+    : grid_(g), avx2_(lanes == Lanes::best && cpu_has_avx2()), stride_(g.nx + 3) {
   if (g.nx >= std::numeric_limits<std::int32_t>::max() ||
       g.ny >= std::numeric_limits<std::int32_t>::max())
     throw std::invalid_argument("interface grid of " + std::to_string(g.nx) + " x " +
@@ -257,7 +303,7 @@ SolidVolumeMap::SolidVolumeMap(const Grid& g) : grid_(g), stride_(g.nx + 3) {
   // Cells i, j in [-1, n] (a ring outside the grid), and one spare column so that cells in
   // the same row and no others differ by 1 (no wrap from the end of a row to the next).
   cells_.resize(static_cast<std::size_t>(stride_ * (g.ny + 2)));
-  cut_.resize(kBatch);
+  cut_.resize(kBatch);  // the lanes write up to 3 slots past the count: kBatch >= 4
 }
 
 void SolidVolumeMap::compute(std::span<const double> x, std::span<const double> y,
@@ -280,92 +326,44 @@ void SolidVolumeMap::locate_nodes(std::span<const double> x, std::span<const dou
   const double x0 = grid_.x0, y0 = grid_.y0, inv_a = 1.0 / grid_.a;
   const auto nx = static_cast<double>(grid_.nx), ny = static_cast<double>(grid_.ny);
   const auto stride = static_cast<double>(stride_);
-  const double* const px = x.data();
-  const double* const py = y.data();
   NodeInCell* const r = nodes_.data();
-  std::size_t k = 0;
-#if defined(__SSE2__)
-  // (s, t) as one pair: clamp, truncate, floor, local coordinates; the cell number as the
-  // exact double (i + 1) + stride (j + 1), and the box as the pairs' min and max.
-  const __m128d origin = _mm_set_pd(y0, x0), scale = _mm_set1_pd(inv_a);
-  const __m128d lo = _mm_set1_pd(-1.0), hi = _mm_set_pd(ny, nx), one = _mm_set1_pd(1.0);
-  const __m128d number = _mm_set_pd(stride, 1.0);
-  __m128d box_lo = hi, box_hi = lo;
-  for (; k < n; ++k) {
-    const __m128d st = _mm_mul_pd(_mm_sub_pd(_mm_set_pd(py[k], px[k]), origin), scale);
-    const __m128d c = _mm_min_pd(_mm_max_pd(st, lo), hi);  // a NaN becomes -1 (max_pd)
-    const __m128d tr = _mm_cvtepi32_pd(_mm_cvttpd_epi32(c));
-    const __m128d fl = _mm_sub_pd(tr, _mm_and_pd(_mm_cmplt_pd(c, tr), one));
-    _mm_storeu_pd(&r[k].u, _mm_sub_pd(st, fl));
-    const __m128d ij = _mm_mul_pd(_mm_add_pd(fl, one), number);
-    r[k].cell = _mm_cvttsd_si64(_mm_add_sd(ij, _mm_unpackhi_pd(ij, ij)));
-    box_lo = _mm_min_pd(box_lo, fl);
-    box_hi = _mm_max_pd(box_hi, fl);
+  double box[4] = {nx, -1.0, ny, -1.0};  // i_min, i_max, j_min, j_max
+  const auto run = avx2_ ? avx2::locate_here : sse2::locate_here;
+  std::size_t k = run(x.data(), y.data(), n, x0, y0, inv_a, nx, ny, stride, r, box);
+  for (; k < n; ++k) {  // the last n % 4, as the lanes do them
+    const double s = (x[k] - x0) * inv_a, t = (y[k] - y0) * inv_a;
+    const double i = std::floor(std::min(s > -1.0 ? s : -1.0, nx));
+    const double j = std::floor(std::min(t > -1.0 ? t : -1.0, ny));
+    r[k] = {s - i, t - j, (i + 1.0) + stride * (j + 1.0)};
+    box[0] = std::min(box[0], i);
+    box[1] = std::max(box[1], i);
+    box[2] = std::min(box[2], j);
+    box[3] = std::max(box[3], j);
   }
-  double b[4];
-  _mm_storeu_pd(b, box_lo);
-  _mm_storeu_pd(b + 2, box_hi);
-  box_[0] = static_cast<std::int64_t>(b[0]);
-  box_[1] = static_cast<std::int64_t>(b[2]);
-  box_[2] = static_cast<std::int64_t>(b[1]);
-  box_[3] = static_cast<std::int64_t>(b[3]);
-#else
-  box_[0] = box_[2] = grid_.nx + grid_.ny;
-  box_[1] = box_[3] = -1;
-  for (; k < n; ++k) {
-    const double s = (px[k] - x0) * inv_a, t = (py[k] - y0) * inv_a;
-    const std::int32_t i = floor32(std::min(std::max(s, -1.0), nx));
-    const std::int32_t j = floor32(std::min(std::max(t, -1.0), ny));
-    r[k] = {s - static_cast<double>(i), t - static_cast<double>(j), (i + 1) + stride_ * (j + 1)};
-    box_[0] = std::min<std::int64_t>(box_[0], i);
-    box_[1] = std::max<std::int64_t>(box_[1], i);
-    box_[2] = std::min<std::int64_t>(box_[2], j);
-    box_[3] = std::max<std::int64_t>(box_[3], j);
-  }
-#endif
+  for (int c = 0; c < 4; ++c) box_[c] = static_cast<std::int64_t>(box[c]);
 }
 
 void SolidVolumeMap::add_triangles(std::span<const std::int32_t> tri) {
-  const std::size_t nt = tri.size() / 3;
-  const NodeInCell* const r = nodes_.data();
-  const std::int32_t* const pt = tri.data();
-  std::int32_t* const cut = cut_.data();
-  Sums* const cells = cells_.data();
-  std::size_t n_cut = 0;
-
-  // The sums of the triangles inside the current cell, handed to the cell when another
-  // begins.
-  std::int64_t cur = 0;  // a cell outside the grid
-  double a1 = 0, au = 0, av = 0, auv = 0;
-  for (std::size_t e = 0; e < nt; ++e) {
-    const NodeInCell& p0 = r[pt[3 * e]];
-    const NodeInCell& p1 = r[pt[3 * e + 1]];
-    const NodeInCell& p2 = r[pt[3 * e + 2]];
-    // Integer tests only, one branch (taken when the cell changes: rarely, in mesh order);
-    // a triangle across lines must not branch (one in ten, at random).
-    const std::int64_t across = (p0.cell ^ p1.cell) | (p0.cell ^ p2.cell);  // 0: in one cell
-    cut[n_cut] = static_cast<std::int32_t>(e);  // kept if the triangle crosses a line
-    n_cut += static_cast<std::size_t>(across != 0);
-    if ((across | static_cast<std::int64_t>(p0.cell == cur)) == 0) [[unlikely]] {
-      add(cells[cur], {a1, au, av, auv});  // the triangles have moved on to another cell
-      a1 = au = av = auv = 0;
-      cur = p0.cell;
-    }
-    // Closed-form sums (triangle_sums), times 0 for a triangle across lines.
-    const double d = std::abs((p1.u - p0.u) * (p2.v - p0.v) - (p2.u - p0.u) * (p1.v - p0.v));
-    const double area2 = d * static_cast<double>(across == 0);
-    const double su = p0.u + p1.u + p2.u, sv = p0.v + p1.v + p2.v;
-    a1 += area2;
-    au += area2 * su;
-    av += area2 * sv;
-    auv += area2 * (p0.u * p0.v + p1.u * p1.v + p2.u * p2.v + su * sv);
-    if (n_cut == kBatch) [[unlikely]] {  // add them while their nodes are in cache
-      add_cut(pt, cut, n_cut);
-      n_cut = 0;
+  InCellPass pass{nodes_.data(), tri.data(), tri.size() / 3, cells_.data(), cut_.data()};
+  const auto run = avx2_ ? avx2::add_in_cell_here : sse2::add_in_cell_here;
+  std::size_t e = 0;
+  while (e + 4 <= pass.nt) {
+    e = run(pass, e, kBatch);
+    add_cut(pass.tri, pass.cut, pass.n_cut);  // while their nodes are in cache
+  }
+  flush(pass);
+  for (; e < pass.nt; ++e) {  // the last nt % 4
+    const NodeInCell& p0 = nodes_[tri[3 * e]];
+    const NodeInCell& p1 = nodes_[tri[3 * e + 1]];
+    const NodeInCell& p2 = nodes_[tri[3 * e + 2]];
+    if (p0.cell == p1.cell && p0.cell == p2.cell)
+      add(cells_[static_cast<std::size_t>(p0.cell)],
+          triangle_sums(p0.u, p0.v, p1.u, p1.v, p2.u, p2.v));
+    else {
+      cut_[0] = static_cast<std::int32_t>(e);
+      add_cut(tri.data(), cut_.data(), 1);
     }
   }
-  add(cells[cur], {a1, au, av, auv});
-  add_cut(pt, cut, n_cut);
 }
 
 void SolidVolumeMap::add_cut(const std::int32_t* tri, const std::int32_t* list, std::size_t n) {
@@ -378,7 +376,7 @@ void SolidVolumeMap::add_cut(const std::int32_t* tri, const std::int32_t* list, 
     std::int64_t cell[3];
     for (int k = 0; k < 3; ++k) {
       q[k] = &r[tri[3 * e + static_cast<std::size_t>(k)]];
-      cell[k] = q[k]->cell;
+      cell[k] = static_cast<std::int64_t>(q[k]->cell);
     }
     const std::int64_t lo = std::min({cell[0], cell[1], cell[2]});
     const std::int64_t hi = std::max({cell[0], cell[1], cell[2]});

@@ -29,6 +29,15 @@ namespace detail {
 struct Sums {
   double r1 = 0, ru = 0, rv = 0, ruv = 0;
 };
+
+/// A mesh node's cell and its local coordinates (u, v) there. The cell is that of the
+/// floor of its grid coordinates clamped to [-1, n] (a ring of cells outside the grid,
+/// whose sums are dropped), numbered (i + 1) + stride (j + 1) and held as a double (an
+/// exact integer): one compare tells whether two nodes share a cell, also in SIMD lanes.
+/// One record per node: a triangle gathers each of its nodes once.
+struct NodeInCell {
+  double u, v, cell;
+};
 }  // namespace detail
 
 /// Solid volume per G-node into `out` (node_count() doubles, overwritten).
@@ -43,21 +52,15 @@ void solid_volume(const Grid& g, std::span<const double> x, std::span<const doub
 /// reference new nodes between calls).
 class SolidVolumeMap {
  public:
-  explicit SolidVolumeMap(const Grid& g);
+  /// The SIMD code of the passes that run in lanes: the best this CPU has (AVX2), or the
+  /// SSE2 of every x86-64. Both give the same result bit for bit (a test holds this).
+  enum class Lanes { best, sse2 };
+  explicit SolidVolumeMap(const Grid& g, Lanes lanes = Lanes::best);
   /// As solid_volume(grid, x, y, tri, out).
   void compute(std::span<const double> x, std::span<const double> y,
                std::span<const std::int32_t> tri, std::span<double> out);
 
  private:
-  /// A mesh node's cell and its local coordinates (u, v) there. The cell is that of the
-  /// floor of its grid coordinates clamped to [-1, n] (a ring of cells outside the grid,
-  /// whose sums are dropped), numbered (i + 1) + stride_ (j + 1): one compare tells
-  /// whether two nodes share a cell. One record per node: a triangle gathers each once.
-  struct NodeInCell {
-    double u, v;
-    std::int64_t cell;
-  };
-
   /// Fills nodes_ for the current positions and box_ with the range of their cells.
   void locate_nodes(std::span<const double> x, std::span<const double> y);
   /// Adds every triangle to the sums of its cells: inside one cell in closed form, the
@@ -72,8 +75,9 @@ class SolidVolumeMap {
   static constexpr std::size_t kBatch = 64;
 
   Grid grid_;
+  bool avx2_;                    ///< run the lanes' passes with AVX2
   std::int64_t stride_;          ///< cells per row of the numbering: nx + 2, and one spare
-  std::vector<NodeInCell> nodes_;
+  std::vector<detail::NodeInCell> nodes_;
   std::vector<detail::Sums> cells_;  ///< per cell of the numbering; zeroed in box_ only
   std::int64_t box_[4] = {};     ///< i_min, i_max, j_min, j_max of the nodes' cells
   std::vector<std::int32_t> cut_;  ///< the current batch of triangles across lines

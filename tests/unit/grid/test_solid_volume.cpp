@@ -8,6 +8,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <numeric>
 #include <random>
 
@@ -253,6 +254,37 @@ TEST(SolidVolume, FastPathsAgreeWithClippingEveryTriangle) {
 // same shifted by half a cell; every triangle is then inside one cell though its nodes lie on
 // lines (the floor puts them in different cells). Against the clipping and the exact node
 // volumes of the covered cells.
+// The passes in SIMD lanes run as AVX2 where the CPU has it and as SSE2 elsewhere: the same
+// operations in the same order, so the same result bit for bit, also for the last
+// triangles and nodes that do not fill four lanes and for triangles in random order (the
+// current cell changes inside a group of four).
+TEST(SolidVolume, LanesGiveTheSameResultOnEveryCpu) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Grid g{3 + trial % 7, 4 + trial % 5, -u(rng), -u(rng), 0.2 + u(rng), 1.0};
+    const int n = 3 + trial * 3;
+    TriMesh m = jittered_rectangle(g.x0 - 0.3, g.y0 - 0.2, 1.5 * g.a * static_cast<double>(g.nx),
+                                   1.2 * g.a * static_cast<double>(g.ny), n, n + 1, rng);
+    m.tri.resize(m.tri.size() - 3 * static_cast<std::size_t>(trial % 4));  // not groups of 4
+    if (trial % 2 == 1) {  // random order of the triangles
+      std::vector<std::array<std::int32_t, 3>> t(m.tri.size() / 3);
+      std::memcpy(t.data(), m.tri.data(), m.tri.size() * sizeof(std::int32_t));
+      std::shuffle(t.begin(), t.end(), rng);
+      std::memcpy(m.tri.data(), t.data(), m.tri.size() * sizeof(std::int32_t));
+    }
+    std::vector<double> best(g.node_count()), sse2(g.node_count()), ref(g.node_count());
+    SolidVolumeMap(g).compute(m.x, m.y, m.tri, best);
+    SolidVolumeMap(g, SolidVolumeMap::Lanes::sse2).compute(m.x, m.y, m.tri, sse2);
+    solid_volume_clipped(g, m.x, m.y, m.tri, ref);
+    const double cell = g.a * g.a * g.thickness;
+    for (std::size_t k = 0; k < best.size(); ++k) {
+      EXPECT_EQ(best[k], sse2[k]) << "trial " << trial << " node " << k;
+      EXPECT_NEAR(best[k], ref[k], 1e-13 * cell) << "trial " << trial << " node " << k;
+    }
+  }
+}
+
 TEST(SolidVolume, VerticesOnGridLinesAndCorners) {
   const Grid g{4, 3, -0.5, 0.25, 0.5, 1.5};
   for (double shift : {0.0, 0.25}) {
