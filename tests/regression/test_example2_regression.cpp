@@ -49,9 +49,11 @@ struct Column {
   const char* why;
 };
 
-// The tolerances come from measurements (at commit 7f78757, GCC 12.2, x86-64):
-// * the dev build (-O2 -g, asserts) and the release build (-O3, NDEBUG) give bit-identical
-//   histories, and so do two runs of one build;
+// The tolerances come from measurements (at commits 7f78757 and 415665a, GCC 12.2, x86-64):
+// * the dev build (-O2 -g, asserts), the release build (-O3, NDEBUG) and a debug build (-O0)
+//   give bit-identical histories, and so do two runs of one build;
+// * the mapping's new summation order (415665a) moved elastic-phase values by at most
+//   2.3e-10 relative and fracture-phase values by at most 7.3e-9, and flipped no element;
 // * round-off: E, f_t or the charge density times 1 + 1e-13 moves elastic-phase values by at
 //   most 5e-12 relative and fracture-phase values by at most 6e-9 (the cracking amplifies
 //   differences ~1e4-fold by 0.2 ms), and flips no element;
