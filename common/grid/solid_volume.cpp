@@ -38,13 +38,6 @@ inline void scatter(double* out, std::size_t node_ij, std::size_t row, const Sum
   out[node_ij + row + 1] += uv;
 }
 
-/// The same sums in the local coordinates of the next cell along x (`axis` 0: u' = u - 1)
-/// or y (1: v' = v - 1): 6∫u' = 6∫u - 3 (2∫1), 24∫uv' = 24∫uv - 4 (6∫v), and so on.
-inline Sums shifted(const Sums& m, int axis) {
-  if (axis == 0) return {m.r1, m.ru - 3 * m.r1, m.rv, m.ruv - 4 * m.rv};
-  return {m.r1, m.ru, m.rv - 3 * m.r1, m.ruv - 4 * m.ru};
-}
-
 /// Sums of the triangle (u_k, v_k) (local coordinates), unsigned, in closed form: the
 /// 3-point edge-midpoint rule is exact for degree 2, so ∫u = A Σu/3 and
 /// ∫uv = A (Σ u_k v_k + Σu Σv)/12.
@@ -168,38 +161,8 @@ void add_crossing(const Grid& g, const Polygon& tri, Piece&& piece) {
   }
 }
 
-/// The triangle with local coordinates (u_k, v_k) in cell `here` lies in that cell and the
-/// next one along `axis` (0: x, 1: y), `there`; bit k of `mask` says whether vertex k is in
-/// the next one (mask in 1..6). The vertex alone on its side cuts off a small triangle at the
-/// line u = 1 (or v = 1), whose sums are taken from the whole triangle's to give the other
-/// part's (no clipping). Unsigned. Selections, no branches: the axis and the lone vertex are
-/// as good as random from one triangle to the next.
-void add_one_cut(const double u[3], const double v[3], int mask, int axis, Sums& here,
-                 Sums& there) {
-  assert(mask >= 1 && mask <= 6 && (axis == 0 || axis == 1));
-  static constexpr int kLone[8] = {0, 0, 1, 2, 2, 1, 0, 0};  // the vertex alone, by mask
-  static constexpr int kNext[3] = {1, 2, 0}, kPrev[3] = {2, 0, 1};
-  const int iso = kLone[mask];
-  const bool iso_above = ((mask >> iso) & 1) != 0;
-  const int k1 = kNext[iso], k2 = kPrev[iso];
-  const double ui = u[iso], vi = v[iso];
-  const bool y = axis != 0;
-  const double ci = (y ? vi : ui) - 1;  // signed distances to the line
-  const double c1 = (y ? v[k1] : u[k1]) - 1, c2 = (y ? v[k2] : u[k2]) - 1;
-  const double l1 = ci / (ci - c1), l2 = ci / (ci - c2);  // the crossings, exactly on the line:
-  const double x1u = y ? ui + l1 * (u[k1] - ui) : 1.0, x1v = y ? 1.0 : vi + l1 * (v[k1] - vi);
-  const double x2u = y ? ui + l2 * (u[k2] - ui) : 1.0, x2v = y ? 1.0 : vi + l2 * (v[k2] - vi);
-  const Sums whole = triangle_sums(u[0], v[0], u[1], v[1], u[2], v[2]);
-  const Sums lone = triangle_sums(ui, vi, x1u, x1v, x2u, x2v);
-  const Sums rest = {whole.r1 - lone.r1, whole.ru - lone.ru, whole.rv - lone.rv,
-                     whole.ruv - lone.ruv};
-  add(here, iso_above ? rest : lone);
-  add(there, shifted(iso_above ? lone : rest, axis));
-}
-
-
-// The node pass and the pass over the triangles inside one cell run four nodes or triangles
-// at a time in SIMD lanes (solid_volume_lanes.inc): AVX2 where the CPU has it, else SSE2.
+// The node pass, the pass over the triangles inside one cell and the triangles across one
+// line run four at a time in SIMD lanes (solid_volume_lanes.inc): AVX2 where the CPU has it, else SSE2.
 // Every helper taking or returning lanes is always_inline (also at -O0), so no vector
 // crosses a call between AVX2 and default-ISA code: the ABI note does not apply (GCC gives
 // it at the end of the file, so it is off from here to the end).
@@ -366,48 +329,28 @@ void SolidVolumeMap::add_triangles(std::span<const std::int32_t> tri) {
   }
 }
 
-void SolidVolumeMap::add_cut(const std::int32_t* tri, const std::int32_t* list, std::size_t n) {
+void SolidVolumeMap::add_cut(const std::int32_t* tri, std::int32_t* list, std::size_t n) {
   const Grid& g = grid_;
   const NodeInCell* const r = nodes_.data();
   Sums* const cells = cells_.data();
-  for (std::size_t c = 0; c < n; ++c) {
+  const auto run = avx2_ ? avx2::add_one_cut_here : sse2::add_one_cut_here;
+  const std::size_t n_other = run(r, tri, list, n, static_cast<double>(stride_), cells);
+  for (std::size_t c = 0; c < n_other; ++c) {  // several lines: strips, then cells
     const auto e = static_cast<std::size_t>(list[c]);
-    const NodeInCell* q[3];
-    std::int64_t cell[3];
+    Polygon p;
+    p.n = 3;
     for (int k = 0; k < 3; ++k) {
-      q[k] = &r[tri[3 * e + static_cast<std::size_t>(k)]];
-      cell[k] = static_cast<std::int64_t>(q[k]->cell);
+      const NodeInCell& q = r[tri[3 * e + static_cast<std::size_t>(k)]];
+      const auto cell = static_cast<std::int64_t>(q.cell);
+      p.c[0][k] = q.u + static_cast<double>(cell % stride_ - 1);
+      p.c[1][k] = q.v + static_cast<double>(cell / stride_ - 1);
     }
-    const std::int64_t lo = std::min({cell[0], cell[1], cell[2]});
-    const std::int64_t hi = std::max({cell[0], cell[1], cell[2]});
-    const std::int64_t mid = cell[0] + cell[1] + cell[2] - lo - hi;
-    const int axis = hi - lo == 1 ? 0 : 1;
-    if ((hi - lo == 1 || hi - lo == stride_) && (mid == lo || mid == hi)) [[likely]] {
-      // Across one line: local coordinates in the lower cell; bit k of mask: node k in the
-      // upper one.
-      double u[3], v[3];
-      int mask = 0;
-      for (int k = 0; k < 3; ++k) {
-        const bool upper = cell[k] == hi;
-        u[k] = q[k]->u + static_cast<double>(upper && axis == 0);
-        v[k] = q[k]->v + static_cast<double>(upper && axis == 1);
-        mask |= static_cast<int>(upper) << k;
-      }
-      add_one_cut(u, v, mask, axis, cells[lo], cells[hi]);
-    } else {  // several lines: strips, then cells
-      Polygon p;
-      p.n = 3;
-      for (int k = 0; k < 3; ++k) {
-        p.c[0][k] = q[k]->u + static_cast<double>(cell[k] % stride_ - 1);
-        p.c[1][k] = q[k]->v + static_cast<double>(cell[k] / stride_ - 1);
-      }
-      const double area2 = (p.c[0][1] - p.c[0][0]) * (p.c[1][2] - p.c[1][0]) -
-                           (p.c[0][2] - p.c[0][0]) * (p.c[1][1] - p.c[1][0]);
-      const double sign = area2 < 0 ? -1.0 : 1.0;
-      add_crossing(g, p, [&](std::int64_t i, std::int64_t j, const Sums& m) {
-        add(cells[(i + 1) + stride_ * (j + 1)], {sign * m.r1, sign * m.ru, sign * m.rv, sign * m.ruv});
-      });
-    }
+    const double area2 = (p.c[0][1] - p.c[0][0]) * (p.c[1][2] - p.c[1][0]) -
+                         (p.c[0][2] - p.c[0][0]) * (p.c[1][1] - p.c[1][0]);
+    const double sign = area2 < 0 ? -1.0 : 1.0;
+    add_crossing(g, p, [&](std::int64_t i, std::int64_t j, const Sums& m) {
+      add(cells[(i + 1) + stride_ * (j + 1)], {sign * m.r1, sign * m.ru, sign * m.rv, sign * m.ruv});
+    });
   }
 }
 

@@ -66,8 +66,8 @@ class SolidVolumeMap {
   /// Adds every triangle to the sums of its cells: inside one cell in closed form, the
   /// others by add_cut in small batches (while their nodes are still in cache).
   void add_triangles(std::span<const std::int32_t> tri);
-  /// Adds the triangles `list[0..n)` that are not inside one cell.
-  void add_cut(const std::int32_t* tri, const std::int32_t* list, std::size_t n);
+  /// Adds the triangles `list[0..n)` that are not inside one cell (`list` is reused).
+  void add_cut(const std::int32_t* tri, std::int32_t* list, std::size_t n);
   /// Hands the sums of the cells inside the grid to their four nodes (eq. 28).
   void cells_to_nodes(double* out) const;
 

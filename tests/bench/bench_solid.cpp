@@ -1,6 +1,6 @@
 // bench_solid — throughput of the solid solver (issue 4, Done-when 4). Run from a release
 // build:
-//   cmake --preset release -B build/release && cmake --build build/release --target bench_solid
+//   cmake --preset release && cmake --build --preset release --target bench_solid
 //   build/release/bin/bench_solid [--quick] [--map-only]
 // For 1e3, 1e4, 1e5 and 1e6 triangles of a Gmsh mesh of a 1 x 1 m block (elastic, no
 // contact) it prints triangle-steps per second of the central-difference step (one thread),
@@ -8,9 +8,12 @@
 // (once per window) on two G-grids of 24 x 24 cells:
 //   ex2:   the paper's Example 2, a = 1/12 m over 2 x 2 m (the block covers 12 x 12 cells);
 //   dense: a = 1/24 m over the block (twice as many triangles cross a grid line).
-// The mapping is given in ns per triangle and as a fraction of a window of 1, 2, 5 and 20
-// solid sub-steps (ex2 grid). Every time is the median of 5 repetitions. --map-only times
-// the mapping alone (no kernel, no shares) and checks it against the clipping reference.
+// The mapping is given in ns per triangle and as its share of the solid's cost of a window
+// of n = 1, 2, 5 and 20 solid sub-steps (ex2 grid): map / (n step + map), where step is one
+// whole solid step (forces and the central-difference update, Solid::step) and map is the
+// one SolidVolumeMap::compute of the window. Times are CPU seconds of this thread (the
+// machines are shared), each the median of 5 repetitions. --map-only times the mapping
+// alone (no kernel, no shares) and checks it against the clipping reference.
 #include "common/grid/solid_volume.hpp"
 #include "solid_solver/fem/solid.hpp"
 #include "solid_solver/mesh/gmsh_mesh.hpp"
@@ -18,30 +21,32 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <random>
 #include <vector>
 
 namespace {
 
 using namespace blast::solid;
-using Clock = std::chrono::steady_clock;
 
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
+/// CPU seconds of this thread: what another process on the shared machine does not add to.
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
 }
 
-/// Median over 5 repetitions of the time per call of `f`, each repetition `calls` calls.
+/// Median over 5 repetitions of the CPU time per call of `f`, each repetition `calls` calls.
 template <class F>
 double median_time(int calls, F&& f) {
   std::vector<double> t;
   for (int rep = 0; rep < 5; ++rep) {
-    const auto t0 = Clock::now();
+    const double t0 = cpu_seconds();
     for (int k = 0; k < calls; ++k) f();
-    t.push_back(seconds_since(t0) / calls);
+    t.push_back((cpu_seconds() - t0) / calls);
   }
   std::nth_element(t.begin(), t.begin() + 2, t.end());
   return t[2];
@@ -106,7 +111,8 @@ int main(int argc, char** argv) {
   fmt::print(
       "bench_solid: SVK plane strain, central differences, one thread; mapping on the\n"
       "Example 2 G-grid (24 x 24, a = 1/12 m) and a dense one (24 x 24 over the block);\n"
-      "medians of 5; map shares of a window of 1, 2, 5, 20 solid steps\n");
+      "CPU time of this thread, medians of 5. /n st: the mapping's share of the solid's cost\n"
+      "of a window of n steps, map / (n step + map), step = one whole Solid::step\n");
   fmt::print("{:>10} {:>7} {:>10} {:>8} | {:>8} {:>7} {:>6} {:>6} {:>6} {:>6} | {:>8} {:>7}\n",
              "triangles", "order", "M tri-st/s", "step ms", "map ms", "ns/tri", "/1 st", "/2 st",
              "/5 st", "/20 st", "dense ms", "ns/tri");
