@@ -219,6 +219,14 @@ def main():
     h = read_histories(hist)
     if not h:
         sys.exit(f"plot_results.py: {hist} has no rows")
+    # A run that failed still leaves its histories up to the failure: say so on every plot's
+    # console line rather than let a truncated history pass for a whole one.
+    status = run.get("status", "unknown (no run.json)")
+    if status != "completed":
+        print(f"plot_results.py: warning: the run's status is '{status}' "
+              f"({run.get('message', '')}); its histories end at t = {h['time'][-1]:.6g} s",
+              file=sys.stderr)
+        title += f" [run {status} at t = {h['time'][-1]:.3g} s]"
     plot_pressure(h, out, title)
     plot_velocity(h, run, out, title)
     plot_energy(h, out, title)
