@@ -61,6 +61,9 @@ struct Column {
 //   cracked elements and 3 of 115 fragments, and moves the energies by up to 4.3e-3;
 // * f_t times 1.05 moves the energies by 1-2 %, the cracked elements by up to 12 %, the crack
 //   edges by up to 75 %; the charge density times 1.05 moves everything by 5-35 %.
+// * after the gas load on crack faces (ffbbeb4), at 102439e: dev, release and -O0 still
+//   bit-identical; round-off moves values by <= 3e-10; f_t times 1 + 1e-4 flips 2 elements and
+//   moves the energies by <= 2.4e-4.
 // So: 1e-6 relative in the elastic phase, far above round-off (a change of E by 1e-6 already
 // moves the energies by 5.5e-7). In the fracture phase, room for a few flipped elements (another
 // compiler, libm or -march could flip them), about twice the 1e-4 experiment, and no more.
