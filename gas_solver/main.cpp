@@ -49,7 +49,7 @@ std::vector<std::string> scalar_names(const gas::GasScene& sc) {
                                  "energy_balance_error", "substeps", "step8_iterations",
                                  "step8_max_iterations", "explicit_bound", "newton_iterations",
                                  "linear_iterations", "burnt_nodes", "released_energy",
-                                 "escaped_energy", "energy_in"};
+                                 "escaped_energy", "energy_in", "step8_backward_work"};
   for (const gas::Probe& pr : sc.probes) names.push_back("probe_" + pr.name);
   return names;
 }
@@ -70,6 +70,7 @@ void publish(Participant& p, const gas::GasSolver& g, const gas::GasScene& sc) {
   p.writeScalar("explicit_bound", std::min(g.counters.last_bound, 1e300));
   p.writeScalar("newton_iterations", static_cast<double>(g.counters.newton_iterations));
   p.writeScalar("linear_iterations", static_cast<double>(g.counters.linear_iterations));
+  p.writeScalar("step8_backward_work", static_cast<double>(g.counters.step8_backward_work));
   p.writeScalar("burnt_nodes", static_cast<double>(g.detonation.burnt()));
   // The scene's energy budget (coupler summary): what entered the gas, what left the G-mesh.
   p.writeScalar("released_energy", g.balance.released_energy);

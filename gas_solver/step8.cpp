@@ -54,10 +54,11 @@ template <class Law, class L>
   const L dVp = select(floored, zero, Vs * prm.inv_lambda);
   const L rho = in.M / Vp;  // step 5
   const L drho = -rho / Vp * dVp;
-  const bool mid = prm.work == Work::MidPoint;
-  const L pw = mid ? 0.5 * (in.p_old + p) : in.p_old;  // paper: p_old (first order)
-  const L dW = pw * (Vp - in.Vp_old);                  // step 8, item 2
-  const L ddW = (mid ? 0.5 * (Vp - in.Vp_old) : zero) + pw * dVp;
+  const bool mid = prm.work == Work::MidPoint, back = prm.work == Work::Backward;
+  // paper: p_old (first order); back: the new p (the fallback, see params.hpp)
+  const L pw = mid ? 0.5 * (in.p_old + p) : back ? p : in.p_old;
+  const L dW = pw * (Vp - in.Vp_old);  // step 8, item 2
+  const L ddW = (mid ? 0.5 * (Vp - in.Vp_old) : back ? Vp - in.Vp_old : zero) + pw * dVp;
   const L U = in.U - dW;                 // step 8, item 2
   const L T = law.temperature(U, in.M);  // T = U/(c_v M)
   const L dT = -ddW * law.dT_dU(in.M);
@@ -379,6 +380,13 @@ RowSums newton_row(const Law& law, const Params& prm, State& s, std::size_t n0, 
   return newton_row_lanes<double, Law, Compressible>(law, prm, s, n0, count, pp);
 }
 
+/// A converged, finite, non-negative pressure with a positive temperature (or an isothermal
+/// gas with mass).
+inline bool usable(const NodeResult& r, const NodeInput& in, bool isothermal) {
+  return r.converged && std::isfinite(r.p) && r.p >= 0.0 &&
+         (r.T > 0.0 || (isothermal && in.M > 0.0)) && std::isfinite(r.U);
+}
+
 template <class Law>
 Step8Stats solve_all(const Law& law, const Grid& g, const Params& prm, State& s) {
   Step8Stats st;
@@ -401,8 +409,21 @@ Step8Stats solve_all(const Law& law, const Grid& g, const Params& prm, State& s)
       const NodeInput in{s.M[n], s.U[n], s.V[n], s.Vs0[n], s.p[n], s.Vp[n]};
       // warm start from newton_row's last iterate when it left one (row_a = -1 - k, k >= 1)
       const int k = fast ? -1 - static_cast<int>(s.row_a[i]) : 0;
-      const NodeResult r = k >= 1 ? newton_warm(law, prm, in, s.row_b[i], k, s.row_c[i], s.row_d[i])
-                                  : solve(law, prm, in);
+      NodeResult r = k >= 1 ? newton_warm(law, prm, in, s.row_b[i], k, s.row_c[i], s.row_d[i])
+                            : solve(law, prm, in);
+      if (!usable(r, in, isothermal) && prm.work == Work::MidPoint) {
+        // The pore volume grew so much in one step that p_old dVp / 2 exceeds U: the mid-point
+        // work has no root with T > 0. The backward work p dVp always has one (g(0) < 0 and
+        // g(U/dVp) > 0): take it at this node, and count it.
+        Params backward = prm;
+        backward.work = Work::Backward;
+        const NodeResult b = solve(law, backward, in);
+        if (usable(b, in, isothermal)) {
+          r = b;
+          ++st.backward_work_nodes;
+          if (st.first_backward_node == ~std::size_t{0}) st.first_backward_node = n;
+        }
+      }
       st.iterations += r.iterations;
       st.max_iterations = std::max(st.max_iterations, r.iterations);
       st.work += r.dW;
@@ -417,9 +438,7 @@ Step8Stats solve_all(const Law& law, const Grid& g, const Params& prm, State& s)
       s.c2[n] = r.c2;
       s.Es[n] = compression(prm, r.p);
       s.Es_p[n] = r.p;
-      const bool bad = !r.converged || !std::isfinite(r.p) || r.p < 0.0 ||
-                       !(r.T > 0.0 || (isothermal && in.M > 0.0)) || !std::isfinite(r.U);
-      if (bad && st.ok) {
+      if (!usable(r, in, isothermal) && st.ok) {
         st.ok = false;
         st.failed_node = n;
         st.failure = fmt::format(

@@ -57,6 +57,9 @@ struct Step8Stats {
   long long iterations = 0;  ///< summed over nodes
   int max_iterations = 0;    ///< worst node
   double work = 0.0;         ///< sum of dW: work done by the gas in this step (J)
+  /// Nodes where the mid-point work had no root and the backward work was taken (Work).
+  long backward_work_nodes = 0;
+  std::size_t first_backward_node = ~std::size_t{0};  ///< the first of them
   bool ok = true;
   std::size_t failed_node = 0;
   std::string failure;  ///< what went wrong, for the user
