@@ -67,6 +67,31 @@ TEST(GridTraction, NothingOutsideTheGrid) {
   EXPECT_EQ(fx[0], 0.0);
 }
 
+TEST(GridTraction, UniformPressureOnEveryBoundaryEdgeGivesNoNetForce) {
+  // The load of a coupled run (every boundary edge, hole and outer contour) under a uniform
+  // gas pressure, with edges crossing grid lines: the net force vanishes to round-off.
+  nlohmann::json geo = {{"type", "block_with_hole"}, {"size", {1.0, 1.0}}, {"centre", {0.0, 0.0}},
+                        {"hole", {{"shape", "circle"}, {"size", 0.3}, {"offset", {0.1, -0.05}}}}};
+  const mesh::GeneratedMesh gen = mesh::make_mesh(geo, 0.05, true);
+  const mesh::BoundaryEdges b = mesh::boundary_edges(gen.mesh, gen.is_hole);
+  WettedEdges w;
+  w.a = b.a;
+  w.b = b.b;
+  const grid::Grid g{13, 13, -0.61, -0.63, 0.0973, 1.0};  // covers the block, lines cut edges
+  const std::vector<double> p(g.node_count(), 3.7e8);
+  std::vector<double> fx(gen.mesh.nodes(), 0.0), fy(gen.mesh.nodes(), 0.0);
+  add_grid_pressure_forces(w, gen.mesh.x.data(), gen.mesh.y.data(), g, p, 1.0, fx.data(),
+                           fy.data());
+  double sx = 0, sy = 0, mag = 0;
+  for (std::size_t n = 0; n < fx.size(); ++n) {
+    sx += fx[n];
+    sy += fy[n];
+    mag += std::hypot(fx[n], fy[n]);
+  }
+  EXPECT_LT(std::abs(sx), 1e-14 * mag) << "sum of |f| " << mag;
+  EXPECT_LT(std::abs(sy), 1e-14 * mag) << "sum of |f| " << mag;
+}
+
 /// Σ_n p_n dVs,n/dε along the nodal motion δ, by a fourth-order central difference.
 double mapping_rate(const grid::Grid& g, const mesh::Mesh& m, std::span<const double> p,
                     const std::vector<double>& dx, const std::vector<double>& dy, double eps) {
