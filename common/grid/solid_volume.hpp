@@ -1,17 +1,18 @@
 // blast::grid — the solid volume per G-node, Vs,n(0) = t ∫_solid N_n dΩ (eq. 28, step 2 of
 // the paper's algorithm), computed exactly (DESIGN.md §4) from the moments ∫1, ∫u, ∫v, ∫uv
-// of each piece of solid in a cell (N_n is bilinear, so these four give ∫N_n exactly):
+// of the solid in each cell (N_n is bilinear, so these four give ∫N_n exactly), summed per
+// cell and handed to the cell's four nodes once at the end:
 //   * a triangle inside one cell (most of them): closed form (the 3-point edge-midpoint rule
-//     is exact for degree 2), summed per cell while consecutive triangles share it. This
-//     first pass is branch-free apart from the rare change of cell: a triangle across
-//     lines adds zero and is listed for the second pass, which does the two cases below;
+//     is exact for degree 2), four triangles at a time in SIMD lanes, summed in registers
+//     while consecutive triangles share the cell. A triangle across lines adds zero there
+//     and is listed; the list is done in batches, while its nodes are still in cache:
 //   * across one grid line: the small triangle that the line cuts off, and the rest as the
-//     whole minus it;
+//     whole minus it, also four at a time;
 //   * anything else: cut into strips by the x lines, each strip into cells by the y lines
 //     (Sutherland–Hodgman, fixed-size buffers), Green's theorem on each piece.
 //
-// Parts of triangles outside the grid are dropped: the sum over the nodes equals the
-// solid area inside the grid times the thickness, to round-off.
+// Parts of triangles outside the grid are dropped (their cells are a ring outside it): the
+// sum over the nodes equals the solid area inside the grid times the thickness, to round-off.
 #pragma once
 
 #include "common/grid/grid.hpp"
@@ -46,8 +47,7 @@ struct NodeInCell {
 void solid_volume(const Grid& g, std::span<const double> x, std::span<const double> y,
                   std::span<const std::int32_t> tri, std::span<double> out);
 
-/// The same, keeping its workspace (a few numbers per mesh node and one slot per triangle)
-/// between calls: the solid computes the mapping every window without allocating. Nothing
+/// The same, keeping its workspace (a few numbers per mesh node and per cell) between calls: the solid computes the mapping every window without allocating. Nothing
 /// depends on the connectivity of a previous call (nodes may be appended and triangles may
 /// reference new nodes between calls).
 class SolidVolumeMap {
