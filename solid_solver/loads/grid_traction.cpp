@@ -17,8 +17,8 @@ struct GridSegment {
 
 /// Adds ∫ (1 - λ) p_h and ∫ λ p_h over λ in [l0, l1] (the piece lies in cell (i, j)) to
 /// `ia`, `ib`: 2-point Gauss, exact because p_h is quadratic along a line inside a cell.
-void add_piece(const grid::Grid& g, std::span<const double> p, const GridSegment& e,
-               std::int64_t i, std::int64_t j, double l0, double l1, double& ia, double& ib) {
+void add_piece(const grid::Grid& g, std::span<const double> p, const GridSegment& e, std::int64_t i,
+               std::int64_t j, double l0, double l1, double& ia, double& ib) {
   const double p00 = p[g.node(i, j)], p10 = p[g.node(i + 1, j)];
   const double p01 = p[g.node(i, j + 1)], p11 = p[g.node(i + 1, j + 1)];
   const double half = 0.5 * (l1 - l0), mid = 0.5 * (l0 + l1);
@@ -26,8 +26,8 @@ void add_piece(const grid::Grid& g, std::span<const double> p, const GridSegment
     const double l = mid + half * xi;
     const double u = e.s0 + l * e.ds - static_cast<double>(i);
     const double v = e.t0 + l * e.dt - static_cast<double>(j);
-    const double ph = (1 - u) * (1 - v) * p00 + u * (1 - v) * p10 + (1 - u) * v * p01 +
-                      u * v * p11;  // eq. 28
+    const double ph =
+        (1 - u) * (1 - v) * p00 + u * (1 - v) * p10 + (1 - u) * v * p01 + u * v * p11;  // eq. 28
     ia += half * (1 - l) * ph;
     ib += half * l * ph;
   }
@@ -38,8 +38,10 @@ void add_piece(const grid::Grid& g, std::span<const double> p, const GridSegment
 void add_crossings(double c0, double dc, std::int64_t n, std::vector<double>& out) {
   if (dc == 0) return;
   const double c1 = c0 + dc;
-  const auto lo = std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor(std::min(c0, c1))) + 1);
-  const auto hi = std::min<std::int64_t>(n, static_cast<std::int64_t>(std::ceil(std::max(c0, c1))) - 1);
+  const auto lo =
+      std::max<std::int64_t>(0, static_cast<std::int64_t>(std::floor(std::min(c0, c1))) + 1);
+  const auto hi =
+      std::min<std::int64_t>(n, static_cast<std::int64_t>(std::ceil(std::max(c0, c1))) - 1);
   for (std::int64_t k = lo; k <= hi; ++k) {
     const double l = (static_cast<double>(k) - c0) / dc;
     if (l > 0 && l < 1) out.push_back(l);

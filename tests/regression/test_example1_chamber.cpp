@@ -5,36 +5,19 @@
 // at the probe in the middle of the chamber, and the peak against the constant-volume
 // explosion pressure of the charge, computed here from the Cook law (eq. 33, PHYSICS.md §1.6)
 // independently of the gas solver. What the run measures is in docs/EXAMPLES.md.
-#include "tests/support/run_process.hpp"
+#include "tests/support/scene_run.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 namespace blast::testing {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-
-struct Histories {
-  std::vector<std::string> columns;
-  std::vector<std::vector<double>> rows;
-  std::vector<double> column(const std::string& c) const {
-    for (std::size_t k = 0; k < columns.size(); ++k)
-      if (columns[k] == c) {
-        std::vector<double> v;
-        for (const auto& r : rows) v.push_back(r[k]);
-        return v;
-      }
-    ADD_FAILURE() << "no column " << c;
-    return {};
-  }
-};
 
 struct ChamberRun {
   json scene;
@@ -44,30 +27,13 @@ struct ChamberRun {
 
 const ChamberRun& example1() {
   static const ChamberRun run = [] {
-    ChamberRun out;
-    const fs::path dir = scratch_dir("example1-chamber");
-    std::ifstream in(fs::path(BLAST_SOURCE_DIR) / "configs/examples/example1-chamber.json");
-    out.scene = json::parse(in);
-    const double end = out.scene["scene"]["end_time"].get<double>();
-    out.scene["scene"]["output"] = {{"every", end}, {"folder", (dir / "results").string()}};
-    std::ofstream(dir / "scene.json") << out.scene.dump(2);
-    const ProcessResult r =
-        run_process({(bin_dir() / "coupler").string(), "--quiet", (dir / "scene.json").string()},
-                    std::chrono::seconds(240));
-    EXPECT_EQ(r.exit_code, 0) << r.output;
-    out.seconds = r.seconds;
-    std::ifstream h(dir / "results" / "histories.csv");
-    std::string line;
-    std::getline(h, line);
-    std::stringstream head(line);
-    for (std::string c; std::getline(head, c, ',');) out.h.columns.push_back(c);
-    while (std::getline(h, line)) {
-      std::vector<double> row;
-      std::stringstream ss(line);
-      for (std::string v; std::getline(ss, v, ',');) row.push_back(std::stod(v));
-      out.h.rows.push_back(row);
-    }
-    return out;
+    const SceneRun r =
+        run_scene(fs::path(BLAST_SOURCE_DIR) / "configs/examples/example1-chamber.json",
+                  "example1-chamber", [](json& s) {
+                    // fields at the start and the end only
+                    s["scene"]["output"]["every"] = s["scene"]["end_time"];
+                  });
+    return ChamberRun{r.scene, read_histories(r.results / "histories.csv"), r.process.seconds};
   }();
   return run;
 }
@@ -119,17 +85,21 @@ TEST(Example1Chamber, RisesAtOnceToAboutTheExplosionPressureThenDecaysToAmbient)
   for (const json& q : gas["probes"])
     if (q["name"] == "middle") probe = q;
   ASSERT_FALSE(probe.is_null());
-  const double dx = probe["position"][0].get<double>() - gas["explosive"]["initiation"][0].get<double>();
-  const double dy = probe["position"][1].get<double>() - gas["explosive"]["initiation"][1].get<double>();
+  const double dx =
+      probe["position"][0].get<double>() - gas["explosive"]["initiation"][0].get<double>();
+  const double dy =
+      probe["position"][1].get<double>() - gas["explosive"]["initiation"][1].get<double>();
   const double t_front = std::hypot(dx, dy) / gas["explosive"]["vod"].get<double>();
 
-  const std::size_t ipk = static_cast<std::size_t>(std::max_element(p.begin(), p.end()) - p.begin());
+  const std::size_t ipk =
+      static_cast<std::size_t>(std::max_element(p.begin(), p.end()) - p.begin());
   const double peak = p[ipk], t_peak = t[ipk];
   const double p_cv = constant_volume_pressure(gas);
-  std::printf("middle: peak %.1f MPa at %.4f ms (front at %.4f ms), constant-volume %.1f MPa, "
-              "%.2f MPa at %.2f ms (%.2f %% of the peak); run %.1f s\n",
-              peak * 1e-6, t_peak * 1e3, t_front * 1e3, p_cv * 1e-6, p.back() * 1e-6,
-              t.back() * 1e3, 100 * p.back() / peak, run.seconds);
+  std::printf(
+      "middle: peak %.1f MPa at %.4f ms (front at %.4f ms), constant-volume %.1f MPa, "
+      "%.2f MPa at %.2f ms (%.2f %% of the peak); run %.1f s\n",
+      peak * 1e-6, t_peak * 1e3, t_front * 1e3, p_cv * 1e-6, p.back() * 1e-6, t.back() * 1e3,
+      100 * p.back() / peak, run.seconds);
 
   // 1. A near-instant rise: the peak comes when the front passes, within 0.2 ms after it
   //    (the front crosses the whole 0.30 m chamber in 0.17 ms). Not before the front is one
@@ -162,8 +132,9 @@ TEST(Example1Chamber, RisesAtOnceToAboutTheExplosionPressureThenDecaysToAmbient)
   // The charge has vented: almost all the released gas left through the open boundary.
   const double released = run.h.column("gas.released_mass").back();
   const json& size = gas["explosive"]["region"]["size"];
-  EXPECT_NEAR(released, gas["explosive"]["density"].get<double>() * size[0].get<double>() *
-                            size[1].get<double>() * run.scene["grid"]["thickness"].get<double>(),
+  EXPECT_NEAR(released,
+              gas["explosive"]["density"].get<double>() * size[0].get<double>() *
+                  size[1].get<double>() * run.scene["grid"]["thickness"].get<double>(),
               1e-9);
   EXPECT_GT(run.h.column("gas.escaped_mass").back(), 0.9 * released);
 }

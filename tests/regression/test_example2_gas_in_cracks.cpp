@@ -10,14 +10,13 @@
 // permeability keeps gas out of sealed rock (PHYSICS.md §3) and the gas front has not left
 // the block.
 #include "common/io/h5_file.hpp"
-#include "tests/support/run_process.hpp"
+#include "tests/support/scene_run.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 
 namespace blast::testing {
 namespace {
@@ -32,20 +31,17 @@ struct NodeClasses {
 };
 
 TEST(Example2GasInCracks, GasReachesOpenCracksWhileIntactRockStaysAtAmbient) {
-  const fs::path dir = scratch_dir("example2-gas-in-cracks");
-  std::ifstream in(fs::path(BLAST_SOURCE_DIR) / "configs/examples/example2-gmesh3.json");
-  json scene = json::parse(in);
-  scene["scene"]["end_time"] = 2e-4;
-  scene["scene"]["output"]["every"] = 1e-4;
-  scene["scene"]["output"]["folder"] = (dir / "results").string();
-  const fs::path file = dir / "scene.json";
-  std::ofstream(file) << scene.dump(2);
-  const ProcessResult r = run_process({(bin_dir() / "coupler").string(), "--quiet", file.string()},
-                                      std::chrono::seconds(240));
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const SceneRun run =
+      run_scene(fs::path(BLAST_SOURCE_DIR) / "configs/examples/example2-gmesh3.json",
+                "example2-gas-in-cracks", [](json& s) {
+                  s["scene"]["end_time"] = 2e-4;
+                  s["scene"]["output"]["every"] = 1e-4;
+                });
+  ASSERT_EQ(run.process.exit_code, 0);
+  const json& scene = run.scene;
 
-  const io::H5File gas = io::H5File::open_read(dir / "results/gas.h5");
-  const io::H5File solid = io::H5File::open_read(dir / "results/solid.h5");
+  const io::H5File gas = io::H5File::open_read(run.results / "gas.h5");
+  const io::H5File solid = io::H5File::open_read(run.results / "solid.h5");
   const auto gsteps = gas.steps(), ssteps = solid.steps();
   ASSERT_EQ(gsteps.size(), 3u);
   ASSERT_EQ(ssteps.size(), 3u);
@@ -104,9 +100,8 @@ TEST(Example2GasInCracks, GasReachesOpenCracksWhileIntactRockStaysAtAmbient) {
   std::printf(
       "t = 0.2 ms, ambient %.6g Pa: cracked nodes %zu (%td above 2x ambient, max %.4g Pa), "
       "intact %zu (max %.6g Pa), free %zu (max %.6g Pa)\n",
-      ambient, classes.cracked.size(), above(classes.cracked, 2 * ambient),
-      max_of(classes.cracked), classes.intact.size(), max_of(classes.intact),
-      classes.free.size(), max_of(classes.free));
+      ambient, classes.cracked.size(), above(classes.cracked, 2 * ambient), max_of(classes.cracked),
+      classes.intact.size(), max_of(classes.intact), classes.free.size(), max_of(classes.free));
 
   // Both kinds of rock exist at 0.2 ms: the cracks are on their way through the block.
   ASSERT_GE(classes.cracked.size(), 20u);

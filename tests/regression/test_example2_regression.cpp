@@ -15,7 +15,7 @@
 //
 // When a physics change is intended, regenerate the reference (and commit it):
 //   /usr/bin/python3 scripts/update_regression_reference.py
-#include "tests/support/run_process.hpp"
+#include "tests/support/scene_run.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -96,50 +96,15 @@ const Column kColumns[] = {
 };
 // clang-format on
 
-struct Histories {
-  std::vector<std::string> columns;
-  std::vector<std::vector<double>> rows;
-  std::size_t index(const std::string& c) const {
-    const auto it = std::find(columns.begin(), columns.end(), c);
-    return it == columns.end() ? columns.size() : static_cast<std::size_t>(it - columns.begin());
-  }
-};
-
-/// A CSV with a header line; lines starting with '#' are comments.
-Histories read_csv(const fs::path& file) {
-  Histories h;
-  std::ifstream in(file);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty() || line[0] == '#') continue;
-    std::stringstream ss(line);
-    std::vector<std::string> cells;
-    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
-    if (h.columns.empty()) {
-      h.columns = cells;
-      continue;
-    }
-    std::vector<double> row;
-    for (const std::string& c : cells) row.push_back(std::stod(c));
-    h.rows.push_back(row);
-  }
-  return h;
-}
-
 /// Runs the shipped scene to kEndTime, `perturb` applied to it first; its histories.
-Histories run_scene(const std::string& name, const std::function<void(json&)>& perturb) {
-  const fs::path dir = scratch_dir("example2-regression-" + name);
-  std::ifstream in(fs::path(BLAST_SOURCE_DIR) / kScene);
-  json scene = json::parse(in);
-  scene["scene"]["end_time"] = kEndTime;
-  scene["scene"]["output"] = {{"every", kEndTime}, {"folder", (dir / "results").string()}};
-  perturb(scene);
-  std::ofstream(dir / "scene.json") << scene.dump(2);
-  const ProcessResult r =
-      run_process({(bin_dir() / "coupler").string(), "--quiet", (dir / "scene.json").string()},
-                  std::chrono::seconds(240));
-  EXPECT_EQ(r.exit_code, 0) << r.output;
-  return read_csv(dir / "results" / "histories.csv");
+Histories run_example(const std::string& name, const std::function<void(json&)>& perturb) {
+  const SceneRun run =
+      run_scene(fs::path(BLAST_SOURCE_DIR) / kScene, "example2-regression-" + name, [&](json& s) {
+        s["scene"]["end_time"] = kEndTime;
+        s["scene"]["output"]["every"] = kEndTime;
+        perturb(s);
+      });
+  return read_histories(run.results / "histories.csv");
 }
 
 struct Comparison {
@@ -202,7 +167,7 @@ Comparison compare(const Histories& run, const Histories& ref) {
 }
 
 const Histories& reference() {
-  static const Histories ref = read_csv(fs::path(BLAST_SOURCE_DIR) / kReference);
+  static const Histories ref = read_histories(fs::path(BLAST_SOURCE_DIR) / kReference);
   return ref;
 }
 
@@ -214,7 +179,7 @@ TEST(Example2Regression, HistoriesMatchTheStoredReference) {
                                  << "; generate it: " << kRegenerate;
   ASSERT_NEAR(ref.rows.back()[ref.index("time")], kEndTime, 1e-9 * kEndTime)
       << kReference << " does not end at the test's end time; regenerate it: " << kRegenerate;
-  const Comparison c = compare(run_scene("head", [](json&) {}), ref);
+  const Comparison c = compare(run_example("head", [](json&) {}), ref);
   ASSERT_TRUE(c.setup_error.empty()) << c.setup_error;
   for (const std::string& m : c.messages) ADD_FAILURE() << m;
   if (!c.messages.empty())
@@ -231,7 +196,7 @@ TEST(Example2Regression, FivePercentHigherTensileStrengthDoesNotMatchAfterTheFir
     json& f_t = s["solid"]["fracture"]["tensile_strength"];
     f_t = 1.05 * f_t.get<double>();
   };
-  const Comparison c = compare(run_scene("tensile-strength", stronger), reference());
+  const Comparison c = compare(run_example("tensile-strength", stronger), reference());
   ASSERT_TRUE(c.setup_error.empty()) << c.setup_error;
   EXPECT_EQ(c.checks, kColumnCount * reference().rows.size());
   // f_t plays no part before the first crack: the elastic phase still matches, ...
@@ -248,7 +213,7 @@ TEST(Example2Regression, FivePercentDenserChargeDoesNotMatchFromTheRelease) {
     json& rho = s["gas"]["explosive"]["density"];
     rho = 1.05 * rho.get<double>();
   };
-  const Comparison c = compare(run_scene("charge-density", denser), reference());
+  const Comparison c = compare(run_example("charge-density", denser), reference());
   ASSERT_TRUE(c.setup_error.empty()) << c.setup_error;
   EXPECT_EQ(c.checks, kColumnCount * reference().rows.size());
   EXPECT_GT(c.elastic_failures, 0u) << "the comparison cannot tell the charge from 1.05 times it";

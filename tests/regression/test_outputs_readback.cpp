@@ -2,7 +2,7 @@
 // solid.h5; every HDF5 dataset the XDMF file references exists, with the shape the XDMF
 // declares, and the topology's sizes agree with the geometry's and the attributes'.
 #include "common/io/h5_file.hpp"
-#include "tests/support/run_process.hpp"
+#include "tests/support/scene_run.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -47,17 +47,10 @@ std::vector<Reference> hdf_references(const std::string& xdmf) {
 }
 
 TEST(OutputsReadBack, EveryDatasetTheXdmfReferencesExistsWithItsShape) {
-  const fs::path dir = scratch_dir("outputs-read-back");
-  std::ifstream in(fs::path(BLAST_SOURCE_DIR) / "tests/regression/OutputsReadBack.json");
-  nlohmann::json scene = nlohmann::json::parse(in);
-  scene["scene"]["output"]["folder"] = (dir / "results").string();
-  const fs::path file = dir / "scene.json";
-  std::ofstream(file) << scene.dump(2);
-  const ProcessResult r = run_process({(bin_dir() / "coupler").string(), "--quiet", file.string()},
-                                      std::chrono::seconds(240));
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-
-  const fs::path results = dir / "results";
+  const SceneRun run = run_scene(
+      fs::path(BLAST_SOURCE_DIR) / "tests/regression/OutputsReadBack.json", "outputs-read-back");
+  ASSERT_EQ(run.process.exit_code, 0);
+  const fs::path& results = run.results;
   const std::string xdmf = read_text(results / "scene.xdmf");
   const std::vector<Reference> refs = hdf_references(xdmf);
   // Three output times (0, 5e-5, 1e-4 s), gas and solid fields at each.

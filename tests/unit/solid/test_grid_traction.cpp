@@ -70,7 +70,9 @@ TEST(GridTraction, NothingOutsideTheGrid) {
 TEST(GridTraction, UniformPressureOnEveryBoundaryEdgeGivesNoNetForce) {
   // The load of a coupled run (every boundary edge, hole and outer contour) under a uniform
   // gas pressure, with edges crossing grid lines: the net force vanishes to round-off.
-  nlohmann::json geo = {{"type", "block_with_hole"}, {"size", {1.0, 1.0}}, {"centre", {0.0, 0.0}},
+  nlohmann::json geo = {{"type", "block_with_hole"},
+                        {"size", {1.0, 1.0}},
+                        {"centre", {0.0, 0.0}},
                         {"hole", {{"shape", "circle"}, {"size", 0.3}, {"offset", {0.1, -0.05}}}}};
   const mesh::GeneratedMesh gen = mesh::make_mesh(geo, 0.05, true);
   const mesh::BoundaryEdges b = mesh::boundary_edges(gen.mesh, gen.is_hole);
@@ -150,15 +152,17 @@ Conjugacy conjugacy(const grid::Grid& g, const mesh::Mesh& m, unsigned seed) {
 }
 
 TEST(GridTraction, IsTheWorkConjugateOfTheMappingOnAHolePlateStickingOutOfTheGrid) {
-  nlohmann::json geo = {{"type", "block_with_hole"}, {"size", {1.0, 1.0}}, {"centre", {0.0, 0.0}},
+  nlohmann::json geo = {{"type", "block_with_hole"},
+                        {"size", {1.0, 1.0}},
+                        {"centre", {0.0, 0.0}},
                         {"hole", {{"shape", "circle"}, {"size", 0.3}, {"offset", {0.07, -0.05}}}}};
   const mesh::GeneratedMesh gen = mesh::make_mesh(geo, 0.06, true);
   // Cells of 0.11 m, the grid covering the block except strips on the left and at the top.
   const grid::Grid g{9, 10, -0.43, -0.57, 0.11, 0.3};
   for (unsigned seed : {1u, 2u, 3u}) {
     const Conjugacy c = conjugacy(g, gen.mesh, seed);
-    std::printf("seed %u: |f.d - (-sum p dVs)| / |sum p dVs| = %.2e exact, %.2e plain Gauss\n", seed,
-                c.exact, c.plain);
+    std::printf("seed %u: |f.d - (-sum p dVs)| / |sum p dVs| = %.2e exact, %.2e plain Gauss\n",
+                seed, c.exact, c.plain);
     EXPECT_LT(c.exact, 1e-8);
     EXPECT_GT(c.plain, 100 * c.exact) << "the plain rule should not be conjugate";
   }
