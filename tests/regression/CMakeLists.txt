@@ -39,3 +39,12 @@ target_compile_definitions(test_example2_gas_in_cracks PRIVATE
                            BLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_example2_gas_in_cracks coupler gas_solver solid_solver)
 gtest_discover_tests(test_example2_gas_in_cracks PROPERTIES TIMEOUT 300)
+
+# Example 2 on G-mesh 3 with a permeable rock: the gas vents through the cracks, the hole
+# pressure drops after it.
+add_executable(test_example2_venting test_example2_venting.cpp)
+target_link_libraries(test_example2_venting PRIVATE blast_test_support GTest::gtest_main
+                                                    blast_warnings)
+target_compile_definitions(test_example2_venting PRIVATE BLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_example2_venting coupler gas_solver solid_solver)
+gtest_discover_tests(test_example2_venting PROPERTIES TIMEOUT 300)
