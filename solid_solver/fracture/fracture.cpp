@@ -350,19 +350,23 @@ void Fracture::refresh_boundary(const std::vector<std::int32_t>& split, SplitRep
 
 void Fracture::refresh_wetted() {
   // Gas reaches a crack face when its boundary loop (boundary edges joined at their nodes)
-  // holds a wetted edge of the scene (a hole wall), or always with wet_all_cracks.
-  UnionFind uf(solid_.nodes());
-  for (std::size_t k = 0; k < boundary_.size(); ++k) uf.unite(boundary_.a[k], boundary_.b[k]);
-  std::vector<std::uint8_t> wet_root(solid_.nodes(), 0);
-  for (std::size_t k = 0; k < boundary_.size(); ++k)
-    if (boundary_wet_[k]) wet_root[static_cast<std::size_t>(uf.find(boundary_.a[k]))] = 1;
+  // holds a wetted edge of the scene (a hole wall), or always with wet_all_cracks (then the
+  // loops are not needed and not built).
+  const bool by_loop = params_.wet_cracks && !params_.wet_all_cracks;
+  UnionFind uf(by_loop ? solid_.nodes() : 0);
+  std::vector<std::uint8_t> wet_root(by_loop ? solid_.nodes() : 0, 0);
+  if (by_loop) {
+    for (std::size_t k = 0; k < boundary_.size(); ++k) uf.unite(boundary_.a[k], boundary_.b[k]);
+    for (std::size_t k = 0; k < boundary_.size(); ++k)
+      if (boundary_wet_[k]) wet_root[static_cast<std::size_t>(uf.find(boundary_.a[k]))] = 1;
+  }
   loads::WettedEdges w;
   for (std::size_t k = 0; k < boundary_.size(); ++k) {
     const bool crack = boundary_.side[k] == mesh::Side::crack;
-    const bool wet = boundary_wet_[k] ||
-                     (crack && (params_.wet_all_cracks ||
-                                (params_.wet_cracks &&
-                                 wet_root[static_cast<std::size_t>(uf.find(boundary_.a[k]))])));
+    const bool wet =
+        boundary_wet_[k] ||
+        (crack && (params_.wet_all_cracks ||
+                   (by_loop && wet_root[static_cast<std::size_t>(uf.find(boundary_.a[k]))])));
     if (wet) {
       w.a.push_back(boundary_.a[k]);
       w.b.push_back(boundary_.b[k]);
