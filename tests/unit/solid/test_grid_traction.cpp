@@ -4,6 +4,7 @@
 #include "common/grid/solid_volume.hpp"
 #include "solid_solver/loads/grid_traction.hpp"
 #include "solid_solver/mesh/gmsh_mesh.hpp"
+#include "tests/unit/solid/net_force.hpp"
 
 #include <gtest/gtest.h>
 
@@ -84,14 +85,7 @@ TEST(GridTraction, UniformPressureOnEveryBoundaryEdgeGivesNoNetForce) {
   std::vector<double> fx(gen.mesh.nodes(), 0.0), fy(gen.mesh.nodes(), 0.0);
   add_grid_pressure_forces(w, gen.mesh.x.data(), gen.mesh.y.data(), g, p, 1.0, fx.data(),
                            fy.data());
-  double sx = 0, sy = 0, mag = 0;
-  for (std::size_t n = 0; n < fx.size(); ++n) {
-    sx += fx[n];
-    sy += fy[n];
-    mag += std::hypot(fx[n], fy[n]);
-  }
-  EXPECT_LT(std::abs(sx), 1e-14 * mag) << "sum of |f| " << mag;
-  EXPECT_LT(std::abs(sy), 1e-14 * mag) << "sum of |f| " << mag;
+  testing::expect_no_net_force(fx, fy);
 }
 
 /// Σ_n p_n dVs,n/dε along the nodal motion δ, by a fourth-order central difference.

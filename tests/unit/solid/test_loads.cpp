@@ -3,6 +3,7 @@
 #include "common/grid/grid.hpp"
 #include "solid_solver/loads/pressure.hpp"
 #include "solid_solver/mesh/gmsh_mesh.hpp"
+#include "tests/unit/solid/net_force.hpp"
 
 #include <gtest/gtest.h>
 
@@ -21,7 +22,8 @@ TEST(PressureLoad, ConsistentForcesOfALinearPressureOnOneEdge) {
   w.b = {1};
   const double x[2] = {0, 2}, y[2] = {0, 0};
   double fx[2] = {0, 0}, fy[2] = {0, 0};
-  add_pressure_forces(w, x, y, [](double px, double) { return 1 + px; }, 1.0, fx, fy);
+  add_pressure_forces(
+      w, x, y, [](double px, double) { return 1 + px; }, 1.0, fx, fy);
   EXPECT_NEAR(fy[0], 5.0 / 3, 1e-14);
   EXPECT_NEAR(fy[1], 7.0 / 3, 1e-14);
   EXPECT_NEAR(fx[0], 0.0, 1e-15);
@@ -29,7 +31,9 @@ TEST(PressureLoad, ConsistentForcesOfALinearPressureOnOneEdge) {
 }
 
 TEST(PressureLoad, UniformPressureOnClosedContoursGivesNoNetForce) {
-  nlohmann::json geo = {{"type", "block_with_hole"}, {"size", {1.0, 1.0}}, {"centre", {0.0, 0.0}},
+  nlohmann::json geo = {{"type", "block_with_hole"},
+                        {"size", {1.0, 1.0}},
+                        {"centre", {0.0, 0.0}},
                         {"hole", {{"shape", "circle"}, {"size", 0.3}, {"offset", {0.1, -0.05}}}}};
   const mesh::GeneratedMesh gen = mesh::make_mesh(geo, 0.05, true);
   const mesh::BoundaryEdges edges = mesh::boundary_edges(gen.mesh, gen.is_hole);
@@ -48,21 +52,16 @@ TEST(PressureLoad, UniformPressureOnClosedContoursGivesNoNetForce) {
     add_pressure_forces(
         w, gen.mesh.x.data(), gen.mesh.y.data(),
         [&](double px, double py) { return g.interpolate(ps, px, py); }, 1.0, fx.data(), fy.data());
-    double sx = 0, sy = 0, mag = 0;
-    for (std::size_t n = 0; n < fx.size(); ++n) {
-      sx += fx[n];
-      sy += fy[n];
-      mag += std::hypot(fx[n], fy[n]);
-    }
-    EXPECT_LT(std::abs(sx), 1e-14 * mag) << "sum of |f| " << mag;
-    EXPECT_LT(std::abs(sy), 1e-14 * mag) << "sum of |f| " << mag;
+    testing::expect_no_net_force(fx, fy);
   }
   EXPECT_GT(std::count(edges.side.begin(), edges.side.end(), mesh::Side::hole), 10);
 }
 
 TEST(PressureLoad, HoleWallPressurePushesOutward) {
   // Net force on the half of a circular hole wall with x > 0 is p d t in +x (d: diameter).
-  nlohmann::json geo = {{"type", "block_with_hole"}, {"size", {1.0, 1.0}}, {"centre", {0.0, 0.0}},
+  nlohmann::json geo = {{"type", "block_with_hole"},
+                        {"size", {1.0, 1.0}},
+                        {"centre", {0.0, 0.0}},
                         {"hole", {{"shape", "circle"}, {"size", 0.2}, {"offset", {0.0, 0.0}}}}};
   const mesh::GeneratedMesh gen = mesh::make_mesh(geo, 0.01, false);
   const mesh::BoundaryEdges edges = mesh::boundary_edges(gen.mesh, gen.is_hole);
@@ -70,8 +69,9 @@ TEST(PressureLoad, HoleWallPressurePushesOutward) {
   wet[static_cast<std::size_t>(mesh::Side::hole)] = true;
   const WettedEdges w = wetted_edges(edges, wet);
   std::vector<double> fx(gen.mesh.nodes(), 0.0), fy(gen.mesh.nodes(), 0.0);
-  add_pressure_forces(w, gen.mesh.x.data(), gen.mesh.y.data(), [](double, double) { return 1.0; },
-                      2.0, fx.data(), fy.data());
+  add_pressure_forces(
+      w, gen.mesh.x.data(), gen.mesh.y.data(), [](double, double) { return 1.0; }, 2.0, fx.data(),
+      fy.data());
   double right = 0;
   for (std::size_t n = 0; n < fx.size(); ++n)
     if (gen.mesh.x[n] > 1e-9) right += fx[n];
