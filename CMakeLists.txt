@@ -1,5 +1,5 @@
 # blastsim: coupled FE/DE gas-solid simulation of rock blasting.
-# Top-level build. Folder = namespace = concept (DESIGN.md §9).
+# Top-level build. Folder = namespace = concept (docs/DESIGN.md §9).
 cmake_minimum_required(VERSION 3.25)
 project(blastsim VERSION 0.1.0 LANGUAGES C CXX)
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

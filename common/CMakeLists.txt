@@ -1,4 +1,4 @@
-# blast_common: config, coupling, grid, io, log (DESIGN.md §9). Each concept folder adds its
+# blast_common: config, coupling, grid, io, log (docs/DESIGN.md §9). Each concept folder adds its
 # own sources to this one library.
 add_library(blast_common STATIC)
 target_include_directories(blast_common PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)

@@ -7,7 +7,7 @@
 //   coupler --print-config configs/demo/linear-ode.json
 //   coupler --list-keys > docs/SCENE-KEYS.md
 //
-// Description: DESIGN.md §1–3. Exit status 0 when the run completed; 1 when the scene is
+// Description: docs/DESIGN.md §1–3. Exit status 0 when the run completed; 1 when the scene is
 // wrong (the message names the file and JSON path) or the run failed (it names the
 // participant and how it ended); 2 on bad command-line options.
 #include "common/config/scene.hpp"

@@ -1,6 +1,6 @@
 // blast::coupler — which participants a scene needs, and what each exchanges.
 //
-// A scene runs only what it needs (DESIGN.md §8): a `solid` section starts a solid
+// A scene runs only what it needs (docs/DESIGN.md §8): a `solid` section starts a solid
 // participant, a `gas` section a gas participant. The roles fix the exchanged fields:
 //   solid writes "solid_volume" (Vs,n(0) per G-node, m^3, eq. 28),
 //   gas   writes "pressure"     (p_n per G-node, Pa).
@@ -20,7 +20,7 @@ struct ParticipantSpec {
   std::string writes;                   ///< the field this role writes
 };
 
-/// The participants of a resolved scene, in serial order (gas first: DESIGN.md §3).
+/// The participants of a resolved scene, in serial order (gas first: docs/DESIGN.md §3).
 /// Executables: a bare name is looked up beside the coupler, then on PATH; a path is taken
 /// relative to the current directory. Throws config::ConfigError naming
 /// `<role>.executable` if one is missing or not executable.

@@ -1,4 +1,4 @@
-// blast::coupler — one coupled run of a resolved scene (DESIGN.md §1–3, §7).
+// blast::coupler — one coupled run of a resolved scene (docs/DESIGN.md §1–3, §7).
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -1,4 +1,4 @@
-# gas_solver: the detonation-gas participant (paper §3; DESIGN.md §5; docs/GAS.md).
+# gas_solver: the detonation-gas participant (paper §3; docs/DESIGN.md §5; docs/GAS.md).
 # blast_gas holds the physics, one concept per file; gas_solver is its participant main.
 add_library(blast_gas STATIC
   eos/eos.cpp

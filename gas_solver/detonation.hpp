@@ -1,4 +1,4 @@
-// blast::gas::Detonation — programmed burn of one charge (DESIGN.md §5).
+// blast::gas::Detonation — programmed burn of one charge (docs/DESIGN.md §5).
 //
 // The burn front runs from the initiation point at the velocity of detonation; node n burns
 // at t_n = t_0 + |x_n - x_init| / VOD. Its charge is the explosive's density times its share

@@ -36,7 +36,7 @@ struct Grid {
   std::size_t pelem(std::size_t i, std::size_t j) const { return (i + 1) + (nx + 2) * (j + 1); }
 
   /// V_n = ∫ N_n dΩ times the thickness: a² inside, a²/2 on an edge, a²/4 at a corner
-  /// (DESIGN.md §4).
+  /// (docs/DESIGN.md §4).
   std::vector<double> node_volumes() const;
 };
 

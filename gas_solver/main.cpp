@@ -1,5 +1,5 @@
 // gas_solver — the detonation-gas participant of blastsim: the paper's §3 (porous-medium gas
-// flow on the G-mesh) with the corrections of PHYSICS.md §1. See docs/GAS.md.
+// flow on the G-mesh) with the corrections of docs/PHYSICS.md §1. See docs/GAS.md.
 //
 // Sample runs (through the coupler, which starts this program):
 //   build/dev/bin/coupler configs/examples/gas-only-example2.json

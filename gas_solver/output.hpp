@@ -1,4 +1,4 @@
-// blast::gas — gas.h5 (DESIGN.md §7, layout of common/io/h5_file.hpp): root attributes kind
+// blast::gas — gas.h5 (docs/DESIGN.md §7, layout of common/io/h5_file.hpp): root attributes kind
 // "gas", origin[2], cell_size, cells[2]; per output step node fields of shape {ny+1, nx+1}
 // in SI units with a "unit" attribute.
 #pragma once

@@ -4,7 +4,7 @@
 //
 // One step from t to t + h, the paper's steps 1-14 (numbers in the code):
 //   5-7  element density, permeability (eq. 16) and mean specific energy
-//   6    H_e (eq. 30 corrected, PHYSICS.md §1.1, or Gauss)
+//   6    H_e (eq. 30 corrected, docs/PHYSICS.md §1.1, or Gauss)
 //   13   M -= h H p (eq. 26/31);  14  U -= h Ubar H p (eq. 32)
 //        the charge nodes the burn front reached release their mass and Q_e m
 //        the open boundary returns to ambient (escaped mass counted)

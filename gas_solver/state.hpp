@@ -1,4 +1,4 @@
-// blast::gas::State — the gas on the G-mesh as a structure of arrays (STYLE.md rule 5).
+// blast::gas::State — the gas on the G-mesh as a structure of arrays (docs/CONTRIBUTING.md rule 5).
 //
 // Per node n (coupling layout i + (nx+1) j): mass M, internal energy U, pressure p (eq. 26,
 // 32, 33), the solid volume at zero pressure Vs0 (eq. 28, from the solid or prescribed), the

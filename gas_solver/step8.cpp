@@ -50,7 +50,7 @@ template <class Law, class L>
   const L Vraw = in.V - Vs;  // step 4
   const L Vmin = prm.porosity_floor * in.V;
   const auto floored = Vraw < Vmin;
-  const L Vp = select(floored, Vmin, Vraw);  // porosity floor (PHYSICS.md §3)
+  const L Vp = select(floored, Vmin, Vraw);  // porosity floor (docs/PHYSICS.md §3)
   const L dVp = select(floored, zero, Vs * prm.inv_lambda);
   const L rho = in.M / Vp;  // step 5
   const L drho = -rho / Vp * dVp;
@@ -447,7 +447,7 @@ Step8Stats solve_all(const Law& law, const Grid& g, const Params& prm, State& s)
             prm.step8.solver == Step8Solver::Newton ? "newton" : "fixed-point", i, j, r.iterations,
             r.p, r.T, r.phi, in.M, in.U,
             prm.step8.solver == Step8Solver::FixedPoint
-                ? "; the paper's fixed-point iteration diverges at low porosity (PHYSICS.md "
+                ? "; the paper's fixed-point iteration diverges at low porosity (docs/PHYSICS.md "
                   "§1.4): set gas.step8.solver = \"newton\""
                 : "");
       }

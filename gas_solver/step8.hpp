@@ -9,15 +9,15 @@
 //     dW(p) = p_w (Vp(p) - Vp_old)                (step 8, item 2: work done by the gas)
 //     T(p) = (U - dW(p)) / (c_v M)                (step 8, item 2)
 // with p_w = p_old (the paper, first order in dt) or (p_old + p)/2 (mid-point, second
-// order; PHYSICS.md §4 C2; the default).
+// order; docs/PHYSICS.md §4 C2; the default).
 //
 // Solvers (gas.step8.solver):
-//  * "newton" (default): Newton on g with g' = 1 + (positive terms) >= 1 (PHYSICS.md §1.4),
+//  * "newton" (default): Newton on g with g' = 1 + (positive terms) >= 1 (docs/PHYSICS.md §1.4),
 //    safeguarded by a bracket [lo, hi] that every iterate tightens (g(0) <= 0 < g(hi));
 //    a step that leaves the bracket is replaced by bisection (or doubling while hi = inf).
 //  * "fixed-point": the paper's iteration p <- P(rho(p), T(p)). Its contraction factor is
 //    about (1-phi)/phi rho c_e²/lambda, so it diverges below phi ~ 0.25 with Table 1
-//    values (PHYSICS.md §1.4); kept selectable to show it.
+//    values (docs/PHYSICS.md §1.4); kept selectable to show it.
 // The Newton solve runs its first step for whole node rows without control flow, in SIMD
 // lanes (AVX2 x4 chosen at run time, SSE2 x2 otherwise; prm.step8.row_kernel), with the same
 // operations as the scalar solve (bit-for-bit); nodes not settled by that step continue in the

@@ -1,4 +1,4 @@
-// blast::gas — strong density types (PHYSICS.md §1.6).
+// blast::gas — strong density types (docs/PHYSICS.md §1.6).
 //
 // The Cook law (eq. 33) is written with the density in g/cm³; the rest of blastsim works in
 // SI (kg/m³). Fed kg/m³ where g/cm³ is meant, the co-volume term exp(-0.4 rho) vanishes and

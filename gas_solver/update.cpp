@@ -26,13 +26,13 @@ template <class L>
   const L f00 = load<L>(ph0 + i), f01 = load<L>(ph0 + i + 1);
   const L f10 = load<L>(ph1 + i), f11 = load<L>(ph1 + i + 1);
   // eq. 16: K = K_max dv_g/dv; the element's porosity is its smallest nodal one by
-  // default, so that gas cannot leak into sealed rock (PHYSICS.md §3)
+  // default, so that gas cannot leak into sealed rock (docs/PHYSICS.md §3)
   const L phi_e = use_min ? min_lanes(min_lanes(f00, f01), min_lanes(f10, f11))
                           : 0.25 * (((f00 + f01) + f10) + f11);
   const L ubar = 0.25 * (((load<L>(e0 + i) + load<L>(e0 + i + 1)) + load<L>(e1 + i)) +
                          load<L>(e1 + i + 1));  // step 7
   const L cc =
-      tk * phi_e * rho_e;  // step 6: H_e = c_e pattern (eq. 30 without a², PHYSICS.md §1.1)
+      tk * phi_e * rho_e;  // step 6: H_e = c_e pattern (eq. 30 without a², docs/PHYSICS.md §1.1)
   store(c + i, cc);
   store(ce + i, cc * ubar);
 }
@@ -323,7 +323,7 @@ double explicit_bound(const Grid& g, const Params& prm, const State& s) {
       const double *cBw = cB - 1, *cAw = cA - 1;
       for (std::size_t i = 0; i <= g.nx; ++i) {
         const double hnn = (4.0 / 6.0) * (cA[i] + cAw[i] + cB[i] + cBw[i]);
-        const double stiff = s.c2[n0 + i] * hnn;  // PHYSICS.md §3
+        const double stiff = s.c2[n0 + i] * hnn;  // docs/PHYSICS.md §3
         best = std::min(best, stiff > 0.0 ? s.Vp[n0 + i] / stiff : best);
       }
     }

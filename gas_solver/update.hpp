@@ -1,6 +1,6 @@
 // blast::gas — the flux kernels of one step: element coefficients (steps 5-7), the mass and
 // energy fluxes (H p)_n and (Ubar_e H p)_n assembled per node (eqs. 26, 31, 32), the mass and
-// energy updates (steps 13-14) and the explicit stability bound (PHYSICS.md §3).
+// energy updates (steps 13-14) and the explicit stability bound (docs/PHYSICS.md §3).
 //
 // The closed-form H (eq. 30 corrected) is applied as a 9-point stencil gathered per node
 // from the four surrounding elements' coefficients: one branch-free loop over the padded
@@ -15,7 +15,7 @@
 namespace blast::gas {
 
 /// Steps 5-7: per element rho_e (mean of the nodal densities), K_e = K_max phi_e (eq. 16,
-/// phi_e the min or mean nodal porosity, PHYSICS.md §3), Ubar_e (mean nodal specific
+/// phi_e the min or mean nodal porosity, docs/PHYSICS.md §3), Ubar_e (mean nodal specific
 /// energy, eq. 32); writes s.coef = t rho_e K_e and s.coef_e = coef Ubar_e.
 void element_coefficients(const Grid& g, const Params& prm, State& s);
 
@@ -33,7 +33,7 @@ void fluxes(const Grid& g, const Params& prm, State& s);
 /// Steps 13-14 / eqs. 31-32: M -= dt (H p), U -= dt (Ubar H p), from s.q and s.r.
 void update_mass_energy(State& s, double dt);
 
-/// The explicit bound of PHYSICS.md §3, per node: dt <= Vp_n / (c_e,n² H_nn) with H_nn the
+/// The explicit bound of docs/PHYSICS.md §3, per node: dt <= Vp_n / (c_e,n² H_nn) with H_nn the
 /// assembled diagonal of H. On a uniform grid this is 3 phi a²/(8 rho K c_e²) (positivity:
 /// the update is an M-matrix) and it is a Gershgorin bound on the stability limit anywhere.
 /// Needs s.coef (closed form) or the nodal fields (Gauss). +inf when nothing flows.

@@ -1,4 +1,4 @@
-# solid_solver: the FE/DE rock participant (paper §4, DESIGN.md §6).
+# solid_solver: the FE/DE rock participant (paper §4, docs/DESIGN.md §6).
 #   blast_solid   mesh/ (Gmsh, .msh), material/ (laws by name), fem/ (triangle kernel, model,
 #                 central differences), loads/ (wetted edges), fracture/, contact/,
 #                 fragments/, setup (scene -> model), output

@@ -1,6 +1,6 @@
 // solid_solver — the deformable rock of blastsim: explicit large-deformation triangles (total
 // Lagrangian, lumped mass, central differences), a participant of the coupled run
-// (DESIGN.md §6). It reads the gas pressure per G-node and writes the solid volume per
+// (docs/DESIGN.md §6). It reads the gas pressure per G-node and writes the solid volume per
 // G-node (eq. 28, exact clipping, common/grid).
 //
 // Sample runs (the coupler starts this program; it is not run by hand):

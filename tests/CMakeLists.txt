@@ -1,4 +1,4 @@
-# Four layers (STYLE.md rule 11): unit/, verification/, coupling/, regression/; and bench/,
+# Four layers (docs/CONTRIBUTING.md rule 11): unit/, verification/, coupling/, regression/; and bench/,
 # which holds benchmarks (never timed tests).
 include(GoogleTest)
 add_subdirectory(support)

@@ -1,4 +1,4 @@
-# blast::config — the declarative scene schema (DESIGN.md §8). Internal headers:
+# blast::config — the declarative scene schema (docs/DESIGN.md §8). Internal headers:
 # schema_internal.hpp, messages.hpp, json_file.hpp, scene_schema_sections.hpp.
 target_sources(blast_common PRIVATE
   did_you_mean.cpp

@@ -1,4 +1,4 @@
-// blast::config — the blastsim scene file (DESIGN.md §8).
+// blast::config — the blastsim scene file (docs/DESIGN.md §8).
 //
 // `scene_schema()` declares every key of a scene; its sections live one per file
 // (scene_schema_*.cpp). `load_scene` reads a scene file, resolves it against the schema and

@@ -7,7 +7,7 @@ namespace blast::config {
 namespace {
 
 ObjectSchema make_scene_schema() {
-  ObjectSchema schema("a blastsim scene (DESIGN.md §8); SI units throughout");
+  ObjectSchema schema("a blastsim scene (docs/DESIGN.md §8); SI units throughout");
   schema.object("scene", scene_section(), Presence::Required)
       .object("grid", grid_section(), Presence::Required)
       .object("coupling", coupling_section(), Presence::Required)

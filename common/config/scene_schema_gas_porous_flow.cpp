@@ -37,11 +37,11 @@ ObjectSchema explosive_section() {
 }
 
 ObjectSchema eos_cook() {
-  ObjectSchema c("the Cook co-volume law of eq. 33, rho in g/cm^3 inside (PHYSICS.md §1.6)");
+  ObjectSchema c("the Cook co-volume law of eq. 33, rho in g/cm^3 inside (docs/PHYSICS.md §1.6)");
   c.number("gas_constant", 360.0, "J/(kg K)", Range::positive(),
-              "gas constant R of the products (ANFO: 360, PHYSICS.md §2)")
+              "gas constant R of the products (ANFO: 360, docs/PHYSICS.md §2)")
       .number("cv", 1440.0, "J/(kg K)", Range::positive(),
-              "specific heat at constant volume of the products (PHYSICS.md §2)");
+              "specific heat at constant volume of the products (docs/PHYSICS.md §2)");
   return c;
 }
 
@@ -53,14 +53,14 @@ ObjectSchema eos_ideal() {
 }
 
 ObjectSchema eos_isothermal() {
-  ObjectSchema c("an isothermal ideal gas P = R T0 rho (verification, PHYSICS.md §4 G3/G4)");
+  ObjectSchema c("an isothermal ideal gas P = R T0 rho (verification, docs/PHYSICS.md §4 G3/G4)");
   c.number("gas_constant", 360.0, "J/(kg K)", Range::positive(), "gas constant R")
       .number("temperature", 293.15, "K", Range::positive(), "the fixed temperature T0");
   return c;
 }
 
 ObjectSchema explicit_integration() {
-  ObjectSchema e("forward Euler sub-steps under the bound of PHYSICS.md §3, recomputed each step");
+  ObjectSchema e("forward Euler sub-steps under the bound of docs/PHYSICS.md §3, recomputed each step");
   e.number("safety_factor", 0.9, "1", {0.0, 1.0, true, false},
               "sub-step = safety_factor times the stability bound (at most 1)")
       .integer("max_substeps", 1000000, Range::closed(1, 1e12),
@@ -85,7 +85,7 @@ ObjectSchema step8_section() {
   ObjectSchema s("step 8: the nodal pressure from g(p) = p - P(rho(p), T(p)) = 0");
   s.string("solver", "newton", {"newton", "fixed-point"},
            "safeguarded Newton (default), or the paper's fixed-point iteration, which diverges "
-           "at low porosity (PHYSICS.md §1.4)")
+           "at low porosity (docs/PHYSICS.md §1.4)")
       .number("tolerance", 1e-12, "1", Range::positive(), "relative tolerance on g(p)")
       .integer("max_iterations", 100, Range::closed(1, 100000), "iterations per node");
   return s;
@@ -134,7 +134,7 @@ ObjectSchema porous_flow_gas_model() {
               "K_max of eq. 16 (mu_g = 1 folded in; Table 1: 3e-8)")
       .string("element_porosity", "min", {"min", "mean"},
               "porosity of an element in eq. 16: smallest nodal (gas cannot leak into sealed "
-              "rock, PHYSICS.md §3) or mean nodal")
+              "rock, docs/PHYSICS.md §3) or mean nodal")
       .number("porosity_floor", 1e-3, "1", {0.0, 1.0, true, false},
               "the pore volume of a node never falls below this times its volume")
       .number("solid_compressibility", 1.2e10, "Pa", Range::non_negative(),
@@ -152,7 +152,7 @@ ObjectSchema porous_flow_gas_model() {
               "specific energy carried by the mass flux: each element's outflowing nodes' own "
               "(keeps U >= 0), or eq. 32's element mean (can drive U negative at a charge edge)")
       .string("h_matrix", "closed-form", {"closed-form", "gauss"},
-              "element matrix: eq. 30 without the a² (PHYSICS.md §1.1), or eq. 27 by 3x3 Gauss "
+              "element matrix: eq. 30 without the a² (docs/PHYSICS.md §1.1), or eq. 27 by 3x3 Gauss "
               "with density and permeability bilinear in the element")
       .variant("time_integration", "type",
                {{"explicit", explicit_integration()}, {"implicit", implicit_integration()}},

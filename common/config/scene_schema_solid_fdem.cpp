@@ -1,4 +1,4 @@
-// blast::config — the `solid` section of the FE/DE rock model (solid_solver; DESIGN.md §6).
+// blast::config — the `solid` section of the FE/DE rock model (solid_solver; docs/DESIGN.md §6).
 // docs/SOLID.md explains the choices; the solver reads exactly these keys.
 #include "common/config/scene_schema_sections.hpp"
 
@@ -112,12 +112,12 @@ ObjectSchema initial_velocity() {
 
 ObjectSchema fracture_section() {
   ObjectSchema f("Rankine strain softening with a crack band, and crack insertion by node "
-                 "splitting (paper §4; PHYSICS.md §1.2; docs/SOLID.md)");
+                 "splitting (paper §4; docs/PHYSICS.md §1.2; docs/SOLID.md)");
   f.string("model", "none", {"none", "rankine"},
            "none: the rock never cracks (no crack checks are made); rankine: a crack starts "
            "where the major principal stress reaches tensile_strength")
       .number("tensile_strength", 10e6, "Pa", Range::positive(),
-              "f_t; the paper's Table 1 gives none (PHYSICS.md §1.2): a few MPa to ~10 MPa fit "
+              "f_t; the paper's Table 1 gives none (docs/PHYSICS.md §1.2): a few MPa to ~10 MPa fit "
               "the rock; elements must be smaller than 2 E G_f / f_t^2")
       .number("fracture_energy", 250.0, "N/m", Range::positive(),
               "G_f, dissipated per unit crack area (paper Table 1), spread over the element's "
@@ -140,13 +140,13 @@ ObjectSchema wall() {
 
 ObjectSchema contact_section() {
   ObjectSchema c("contact between fragments and with rigid walls: binned search, penalty "
-                 "(potential) normal forces, optional Coulomb friction (DESIGN.md §6)");
+                 "(potential) normal forces, optional Coulomb friction (docs/DESIGN.md §6)");
   c.string("model", "auto", {"auto", "on", "off"},
            "auto: on when the rock can crack or walls are given; a single intact body never "
            "searches for contact")
       .number("penalty_factor", 10.0, "1", Range::positive(),
               "penalty p = penalty_factor * E; the time step shrinks by sqrt(E / (E + p)) "
-              "(PHYSICS.md §3)")
+              "(docs/PHYSICS.md §3)")
       .number("friction", 0.0, "1", Range::non_negative(), "Coulomb friction coefficient mu")
       .array("walls", wall(), 0, "rigid walls (none by default)");
   return c;

@@ -1,4 +1,4 @@
-// blast::config — declarative scene schema (DESIGN.md §8, STYLE.md rule 8).
+// blast::config — declarative scene schema (docs/DESIGN.md §8, docs/CONTRIBUTING.md rule 8).
 //
 // Every scene key is declared exactly once in code, with its default, unit, allowed range
 // and one line of documentation. `ObjectSchema::resolve` checks a user's JSON against the

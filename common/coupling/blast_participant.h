@@ -1,4 +1,4 @@
-/* blast_participant.h — the C interface of a blastsim participant (DESIGN.md §2).
+/* blast_participant.h — the C interface of a blastsim participant (docs/DESIGN.md §2).
  *
  * For solvers in C, Fortran (bind(C)) or Python (ctypes): link libblast_participant.so and
  * include this header; nothing else of blastsim is needed. It wraps the C++ class

@@ -1,4 +1,4 @@
-// blast::coupling — the plain-data layout of a run's shared-memory segment (DESIGN.md §2).
+// blast::coupling — the plain-data layout of a run's shared-memory segment (docs/DESIGN.md §2).
 //
 //   offset 0            SegmentHeader           magic, version, block sizes, grid, abort flag
 //   control_offset      ControlBlock[n]         one per participant: commands, replies, scalars

@@ -1,4 +1,4 @@
-// blast::coupling — coupling time windows and sub-cycling inside them (DESIGN.md §3).
+// blast::coupling — coupling time windows and sub-cycling inside them (docs/DESIGN.md §3).
 //
 // Window ends are computed from the start time and the window index, never accumulated, so
 // that 10^5 windows land where they should. Inside a window a participant takes sub-steps

@@ -1,4 +1,4 @@
-// blast::grid — the interface grid (G-mesh, DESIGN.md §4): square cells of side a,
+// blast::grid — the interface grid (G-mesh, docs/DESIGN.md §4): square cells of side a,
 // (nx+1)(ny+1) nodes, node (i, j) at index i + (nx+1) j, bilinear shape functions (eq. 28).
 #pragma once
 

@@ -1,5 +1,5 @@
 // blast::grid — the solid volume per G-node, Vs,n(0) = t ∫_solid N_n dΩ (eq. 28, step 2 of
-// the paper's algorithm), computed exactly (DESIGN.md §4) from the moments ∫1, ∫u, ∫v, ∫uv
+// the paper's algorithm), computed exactly (docs/DESIGN.md §4) from the moments ∫1, ∫u, ∫v, ∫uv
 // of the solid in each cell (N_n is bilinear, so these four give ∫N_n exactly), summed per
 // cell and handed to the cell's four nodes once at the end:
 //   * a triangle inside one cell (most of them): closed form (the 3-point edge-midpoint rule

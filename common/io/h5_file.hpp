@@ -1,4 +1,4 @@
-// blast::io — the HDF5 field files of a run (solid.h5, gas.h5; DESIGN.md §7).
+// blast::io — the HDF5 field files of a run (solid.h5, gas.h5; docs/DESIGN.md §7).
 //
 // Layout, the same for every participant, so that the coupler can describe every file in
 // one scene.xdmf without knowing the solver:

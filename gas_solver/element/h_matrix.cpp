@@ -11,7 +11,7 @@ constexpr std::array<double, 4> kEta{-1.0, -1.0, 1.0, 1.0};
 }  // namespace
 
 ElementMatrix h_closed_form(double thickness, double rho_e, double K_e) {
-  const double c = thickness * rho_e * K_e;  // eq. 30, without the spurious a² (PHYSICS.md §1.1)
+  const double c = thickness * rho_e * K_e;  // eq. 30, without the spurious a² (docs/PHYSICS.md §1.1)
   ElementMatrix h{};
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j) h[i][j] = c * kClosedFormPattern[i][j];

@@ -1,5 +1,5 @@
 // blast::gas — the equation-of-state models, chosen by name in the scene (gas.eos.type;
-// STYLE.md rule 10). A closed set held in a variant so that the per-node kernels are
+// docs/CONTRIBUTING.md rule 10). A closed set held in a variant so that the per-node kernels are
 // instantiated for each law and inlined (no virtual call per node).
 #pragma once
 

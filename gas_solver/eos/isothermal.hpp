@@ -1,4 +1,4 @@
-// blast::gas::IsothermalEos — P = R T0 rho at a fixed temperature T0 (PHYSICS.md §4, G3 and
+// blast::gas::IsothermalEos — P = R T0 rho at a fixed temperature T0 (docs/PHYSICS.md §4, G3 and
 // G4). The internal energy is carried (and conserved) but does not enter the pressure; it
 // is counted with c_v = 0, so U stays whatever the charges released.
 #pragma once

@@ -17,7 +17,7 @@ ExplicitIntegrator::ExplicitIntegrator(double safety, long max_substeps)
 
 double ExplicitIntegrator::bound(GasSolver& gas) {
   element_coefficients(gas.grid, gas.prm, gas.s);           // steps 5-7
-  return explicit_bound(gas.grid, gas.prm, gas.s);          // PHYSICS.md §3
+  return explicit_bound(gas.grid, gas.prm, gas.s);          // docs/PHYSICS.md §3
 }
 
 void ExplicitIntegrator::take(GasSolver& gas, double h, double t_new) {
@@ -33,7 +33,7 @@ void ExplicitIntegrator::step(GasSolver& gas, double h) const {
   gas.counters.last_bound = b;
   if (!(h <= b * (1.0 + 1e-12)))
     throw StabilityError(fmt::format(
-        "explicit gas step {:.6e} s exceeds the stability bound {:.6e} s (PHYSICS.md §3) by "
+        "explicit gas step {:.6e} s exceeds the stability bound {:.6e} s (docs/PHYSICS.md §3) by "
         "{:.3g}x: take smaller steps (gas.time_integration.safety_factor <= 1) or use "
         "gas.time_integration.type = \"implicit\"",
         h, b, h / b));
@@ -48,13 +48,13 @@ void ExplicitIntegrator::advance(GasSolver& gas, double dt) {
     gas.counters.last_bound = b;
     const double left = t_end - gas.t;
     double h = std::min(left, safety_ * b);
-    // land on the window end exactly; never leave a sliver (DESIGN.md §3)
+    // land on the window end exactly; never leave a sliver (docs/DESIGN.md §3)
     const bool last = left - h <= 1e-9 * dt;
     if (last) h = left;
     if (++n > max_substeps_)
       throw GasError(fmt::format(
           "explicit gas needs more than {} sub-steps in the window [{:.6e}, {:.6e}] s (bound "
-          "{:.3e} s): the gas is stiff (PHYSICS.md §3); use gas.time_integration.type = "
+          "{:.3e} s): the gas is stiff (docs/PHYSICS.md §3); use gas.time_integration.type = "
           "\"implicit\", or raise gas.time_integration.max_substeps",
           max_substeps_, t0, t_end, b));
     take(gas, h, last ? t_end : gas.t + h);

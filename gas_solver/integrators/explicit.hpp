@@ -1,5 +1,5 @@
 // blast::gas::ExplicitIntegrator — forward Euler on eqs. 31-32 (the paper's scheme),
-// sub-stepping each window under the bound of PHYSICS.md §3, recomputed before every
+// sub-stepping each window under the bound of docs/PHYSICS.md §3, recomputed before every
 // sub-step from the current state (porosity floor included): h = safety * bound.
 #pragma once
 
@@ -26,7 +26,7 @@ class ExplicitIntegrator final : public Integrator {
   /// One forward-Euler step of exactly h. Throws StabilityError, before changing anything,
   /// if h exceeds the bound (a step must never silently produce negative masses or NaN).
   void step(GasSolver& gas, double h) const;
-  /// The bound of PHYSICS.md §3 at the current state (computes the element coefficients).
+  /// The bound of docs/PHYSICS.md §3 at the current state (computes the element coefficients).
   static double bound(GasSolver& gas);
 
  private:

@@ -1,5 +1,5 @@
 // blast::gas::ImplicitIntegrator — backward Euler on the mass equation (eq. 26 with the
-// fluxes at the new time), for stiff gas (PHYSICS.md §3, "Remedies").
+// fluxes at the new time), for stiff gas (docs/PHYSICS.md §3, "Remedies").
 //
 // Unknowns: the nodal masses M. Residual F(M) = M - M^n + h H(rho(M)) p(M), with
 // rho = M/Vp and p = P(rho, T) at the pore volume and temperature of the step start

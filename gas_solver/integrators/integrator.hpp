@@ -1,5 +1,5 @@
 // blast::gas — time integrators of the gas, chosen by name (gas.time_integration.type;
-// STYLE.md rule 10): "explicit" (forward Euler sub-steps under the bound of PHYSICS.md §3)
+// docs/CONTRIBUTING.md rule 10): "explicit" (forward Euler sub-steps under the bound of docs/PHYSICS.md §3)
 // and "implicit" (backward Euler on the mass, Newton with a sparse CG solve).
 #pragma once
 

@@ -14,7 +14,7 @@ namespace blast::solid::contact {
 
 double stable_time_step(double cfl_step, double young, double penalty, double kappa) {
   assert(young > 0 && penalty >= 0 && kappa >= 0);
-  // PHYSICS.md §3 with the pair's stiffness 6 p th l / h in place of p (docs/CONTACT.md §5).
+  // docs/PHYSICS.md §3 with the pair's stiffness 6 p th l / h in place of p (docs/CONTACT.md §5).
   return cfl_step * std::sqrt(young / (young + kappa * penalty));
 }
 

@@ -1,4 +1,4 @@
-// blast::solid::contact — contact between fragments and with rigid walls (DESIGN.md §6,
+// blast::solid::contact — contact between fragments and with rigid walls (docs/DESIGN.md §6,
 // docs/CONTACT.md): binned O(N) search with a Verlet skin, Munjiza's potential contact
 // forces between triangles (exact gradient of a contact energy), optional regularised
 // Coulomb friction, penalty walls.
@@ -63,7 +63,7 @@ struct Statistics {
 inline constexpr double kContactStiffness = 6.0;
 
 /// The stable time step with penalty contact: the solid's CFL step (h_min / c_p) times
-/// sqrt(E / (E + kappa p)), kappa = kContactStiffness. PHYSICS.md §3 gives sqrt(E / (E + p))
+/// sqrt(E / (E + kappa p)), kappa = kContactStiffness. docs/PHYSICS.md §3 gives sqrt(E / (E + p))
 /// (kappa = 1); S5 shows it unstable at a safety of 0.9 (tests/verification/contact,
 /// docs/CONTACT.md §5-6). Multiply by the usual safety factor.
 double stable_time_step(double cfl_step, double young, double penalty,

@@ -195,7 +195,7 @@ double Solid::cfl_time_step() const {
     const double h2 = two_a * two_a / std::max({lij, ljk, lki});  // altitude² on the longest edge
     h2_min = std::min(h2_min, h2);
   }
-  return std::sqrt(h2_min) / c_p_;  // PHYSICS.md §3: dt <= h_min / c_p
+  return std::sqrt(h2_min) / c_p_;  // docs/PHYSICS.md §3: dt <= h_min / c_p
 }
 
 void Solid::compute_forces(double t, bool energy) {

@@ -1,5 +1,5 @@
 // blast::solid::fem — the deformable rock: total-Lagrangian triangles with lumped mass,
-// advanced by central differences (DESIGN.md §6).
+// advanced by central differences (docs/DESIGN.md §6).
 //
 // State as structure of arrays, one contiguous array per component, sized from the mesh
 // (node splitting will grow them). The integrator is the central-difference scheme in its
@@ -133,7 +133,7 @@ class Solid {
 
   // --- stepping ----------------------------------------------------------------------------
   /// Smallest element altitude over the P-wave speed, in the current configuration
-  /// (PHYSICS.md §3: dt <= h_min / c_p); multiply by a safety factor < 1.
+  /// (docs/PHYSICS.md §3: dt <= h_min / c_p); multiply by a safety factor < 1.
   double cfl_time_step() const;
   /// The stable step of the current state: cfl_time_step(), reduced by the contact
   /// stiffness (contact::stable_time_step) while contact_searching(). Recompute it when the

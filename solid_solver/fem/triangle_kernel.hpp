@@ -1,5 +1,5 @@
 // blast::solid::fem — the total-Lagrangian 3-node triangle: one short function per element,
-// called from one loop over structure-of-arrays data (STYLE.md rule 6). No allocation.
+// called from one loop over structure-of-arrays data (docs/CONTRIBUTING.md rule 6). No allocation.
 //
 //   F = Σ_a x_a ⊗ ∇₀N_a                      deformation gradient (constant per triangle)
 //   f_a = -V₀ P(F) ∇₀N_a                     internal nodal force, V₀ = A₀ t

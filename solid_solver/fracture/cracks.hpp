@@ -1,5 +1,5 @@
 // blast::solid::fracture — Rankine strain softening with a crack band (paper §4, Fig. 4;
-// PHYSICS.md §1.2; docs/FRACTURE.md), per triangle, in structure of arrays.
+// docs/PHYSICS.md §1.2; docs/FRACTURE.md), per triangle, in structure of arrays.
 //
 // Stress measure: the second Piola–Kirchhoff stress S in the material frame, so a rigid
 // rotation (S = 0) never cracks anything. A crack starts where the major principal value of S

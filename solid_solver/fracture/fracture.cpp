@@ -80,7 +80,7 @@ Fracture::Fracture(fem::Solid& s, const Params& p, mesh::BoundaryEdges boundary,
     if (boundary_.side[k] == mesh::Side::crack) face_mask_[t] |= static_cast<std::uint8_t>(1u << l);
   }
   refresh_wetted();
-  // PHYSICS.md §1.2: the crack band needs h < 2 E G_f / f_t² (else the local law snaps back).
+  // docs/PHYSICS.md §1.2: the crack band needs h < 2 E G_f / f_t² (else the local law snaps back).
   const double young = p.young > 0 ? p.young : s.lame().lambda + 2 * s.lame().mu;
   size_limit_ = 2 * young * p.fracture_energy / (p.tensile_strength * p.tensile_strength);
   for (std::size_t t = 0; t < nt; ++t)

@@ -1,5 +1,5 @@
 // blast::solid::fracture — the fracture model of a run: the crack band (cracks.hpp) and
-// crack insertion by node splitting (paper §4; DESIGN.md §6; docs/FRACTURE.md).
+// crack insertion by node splitting (paper §4; docs/DESIGN.md §6; docs/FRACTURE.md).
 //
 // Splitting, once per step (split()): each triangle whose opening reached split_at w_c
 // marks one of its edges as cracked, the edge best aligned with its crack in the current
@@ -74,7 +74,7 @@ class Fracture {
   std::size_t split_nodes() const { return split_nodes_; }
   std::size_t crack_faces() const { return crack_faces_; }
   std::size_t pending_cracked_edges() const { return pending_.size(); }
-  /// The element-size bound of the crack band, 2 E G_f / f_t² (PHYSICS.md §1.2), and the
+  /// The element-size bound of the crack band, 2 E G_f / f_t² (docs/PHYSICS.md §1.2), and the
   /// largest element size (longest edge) of the mesh.
   double size_limit() const { return size_limit_; }
   double largest_element() const { return largest_; }

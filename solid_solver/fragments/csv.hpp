@@ -1,5 +1,5 @@
 // blast::solid::fragments — fragments.csv (one row per fragment at an output time) and
-// passing.csv (the passing curve with both fits), DESIGN.md §7, columns in docs/FRAGMENTS.md.
+// passing.csv (the passing curve with both fits), docs/DESIGN.md §7, columns in docs/FRAGMENTS.md.
 #pragma once
 
 #include "solid_solver/fragments/distribution.hpp"

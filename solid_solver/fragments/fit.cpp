@@ -166,14 +166,14 @@ const char* status_name(FitStatus s) {
 
 double RosinRammler::operator()(double x) const {
   if (status != FitStatus::ok || !(x > 0)) return 0.0;
-  return 1 - std::exp(-std::numbers::ln2 * std::pow(x / x50, n));  // PHYSICS.md §5, Kuz-Ram
+  return 1 - std::exp(-std::numbers::ln2 * std::pow(x / x50, n));  // docs/PHYSICS.md §5, Kuz-Ram
 }
 
 double Swebrec::operator()(double x) const {
   if ((status != FitStatus::ok && status != FitStatus::not_converged) || !(x > 0)) return 0.0;
   if (x >= x_max) return 1.0;
   const double u = std::log(x_max / x) / std::log(x_max / x50);
-  return 1 / (1 + std::pow(u, b));  // PHYSICS.md §5, Swebrec
+  return 1 / (1 + std::pow(u, b));  // docs/PHYSICS.md §5, Swebrec
 }
 
 RosinRammler fit_rosin_rammler(const PassingCurve& c) {

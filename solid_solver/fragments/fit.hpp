@@ -1,5 +1,5 @@
 // blast::solid::fragments — fits of the passing curve by the two laws blasting engineers
-// quote (PHYSICS.md §5): Rosin-Rammler in the Kuz-Ram form and Swebrec. We fit the simulated
+// quote (docs/PHYSICS.md §5): Rosin-Rammler in the Kuz-Ram form and Swebrec. We fit the simulated
 // curve; we do not predict it from the blast design (docs/FRAGMENTS.md).
 #pragma once
 

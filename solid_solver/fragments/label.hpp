@@ -1,4 +1,4 @@
-// blast::solid::fragments — the fragments are the connected pieces of the mesh (DESIGN.md §6).
+// blast::solid::fragments — the fragments are the connected pieces of the mesh (docs/DESIGN.md §6).
 //
 // Two triangles belong to the same fragment when they share a node, directly or through a
 // chain of triangles. Node splitting (fracture) appends nodes and re-points triangles, so the

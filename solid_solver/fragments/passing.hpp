@@ -1,5 +1,5 @@
 // blast::solid::fragments — the mass-weighted passing curve P(x) and its percentiles
-// P20/P50/P80 (PHYSICS.md §5, docs/FRAGMENTS.md).
+// P20/P50/P80 (docs/PHYSICS.md §5, docs/FRAGMENTS.md).
 #pragma once
 
 #include "solid_solver/fragments/measure.hpp"

@@ -1,7 +1,7 @@
 // blast::solid::loads — the gas pressure of the G-grid on the rock's boundary edges, integrated
 // exactly: the work-conjugate of the solid-volume mapping (common/grid, eq. 28).
 //
-// The gas does the work dW = Σ_n p_n dVp,n = -Σ_n p_n dVs,n at its nodes (eq. 30, PHYSICS.md
+// The gas does the work dW = Σ_n p_n dVp,n = -Σ_n p_n dVs,n at its nodes (eq. 30, docs/PHYSICS.md
 // §1.1), with Vs,n = t ∫_{Ω ∩ G} N_n dΩ. Moving the rock's nodes by δx changes Vs,n by
 // t ∮_{∂Ω ∩ G} N_n (δx · n) ds (Reynolds' transport theorem on the boundary of the rock; the
 // interior edges of the mesh cancel), so the nodal forces that do exactly the gas's work are

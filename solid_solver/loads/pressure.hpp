@@ -1,4 +1,4 @@
-// blast::solid::loads — gas pressure on the wetted edges (DESIGN.md §4): the follower traction
+// blast::solid::loads — gas pressure on the wetted edges (docs/DESIGN.md §4): the follower traction
 // -p n on the current configuration, as consistent nodal forces. Which edges are wetted is the
 // scene's choice (solid.gas_load): in a coupled run by default every boundary edge, crack
 // faces included, with p the bilinear G-grid pressure (eq. 28) integrated exactly

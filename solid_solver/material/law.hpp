@@ -1,5 +1,5 @@
 // blast::solid::material — the material laws, registered by the name the scene uses
-// (solid.material.model; STYLE.md rule 10). The element kernels are templated on the law,
+// (solid.material.model; docs/CONTRIBUTING.md rule 10). The element kernels are templated on the law,
 // chosen once per step by std::visit, so no per-element dispatch.
 #pragma once
 

@@ -1,5 +1,5 @@
 // blast::solid::mesh — meshes from Gmsh: generated from the scene's geometry through the
-// Gmsh C++ API, or read from a user's .msh file (DESIGN.md §6).
+// Gmsh C++ API, or read from a user's .msh file (docs/DESIGN.md §6).
 //
 // Geometries (solid.geometry.type): rectangle, block_with_hole (square or circular hole),
 // walled_chamber (a rectangular cavity inside walls, one end optionally open), quarter_ring

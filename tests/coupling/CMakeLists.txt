@@ -1,5 +1,5 @@
 # The coupling runtime's own tests: test participants whose coupled answer is exact, and
-# GoogleTest cases that run the coupler on the scenes next to them (STYLE.md rule 13).
+# GoogleTest cases that run the coupler on the scenes next to them (docs/CONTRIBUTING.md rule 13).
 foreach(role solid gas)
   add_executable(blast_test_linear_${role} participants/linear_ode_participant.cpp)
   target_link_libraries(blast_test_linear_${role} PRIVATE blast_common blast_warnings)

@@ -1,5 +1,5 @@
 // Support for the coupled tests: each test Name.cpp loads its scene Name.json from this
-// folder (STYLE.md rule 13), adjusts it, runs the real coupler on it and reads the results.
+// folder (docs/CONTRIBUTING.md rule 13), adjusts it, runs the real coupler on it and reads the results.
 #pragma once
 
 #include "tests/support/run_process.hpp"

@@ -3,7 +3,7 @@
 // the first and last state. The paper's figure is a shape: "it almost instantly reaches a
 // peak ... and then gradually reduces to atmospheric pressure". The test asserts that shape
 // at the probe in the middle of the chamber, and the peak against the constant-volume
-// explosion pressure of the charge, computed here from the Cook law (eq. 33, PHYSICS.md §1.6)
+// explosion pressure of the charge, computed here from the Cook law (eq. 33, docs/PHYSICS.md §1.6)
 // independently of the gas solver. What the run measures is in docs/EXAMPLES.md.
 #include "tests/support/scene_run.hpp"
 
@@ -39,7 +39,7 @@ const ChamberRun& example1() {
 }
 
 /// Eq. 33, written out here (not the solver's): P = R rho T / (1 - rho exp(-0.4 rho)), rho in
-/// g/cm³ inside the co-volume term (PHYSICS.md §1.6).
+/// g/cm³ inside the co-volume term (docs/PHYSICS.md §1.6).
 double cook_pressure(double R, double rho_kg_m3, double T) {
   const double r = rho_kg_m3 * 1e-3;
   return R * rho_kg_m3 * T / (1.0 - r * std::exp(-0.4 * r));
@@ -62,7 +62,7 @@ double constant_volume_pressure(const json& gas) {
 }
 
 TEST(Example1Chamber, ConstantVolumePressureOfTheCharge) {
-  // PHYSICS.md §1.5: about 0.28-0.33 GPa at 240 kg/m³, Q_e 3.7 MJ/kg, R 360, c_v 1440.
+  // docs/PHYSICS.md §1.5: about 0.28-0.33 GPa at 240 kg/m³, Q_e 3.7 MJ/kg, R 360, c_v 1440.
   json gas = {{"eos", {{"gas_constant", 360.0}, {"cv", 1440.0}}},
               {"explosive", {{"density", 240.0}, {"heat", 3.7e6}}}};
   const double p = constant_volume_pressure(gas);

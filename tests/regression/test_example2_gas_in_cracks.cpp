@@ -7,7 +7,7 @@
 //   * free:    no rock at all (the space around the block).
 // The gas must have reached cracked nodes (pressure well above ambient at several of them),
 // while the intact rock and the space around the block stay at ambient: the min-porosity
-// permeability keeps gas out of sealed rock (PHYSICS.md §3) and the gas front has not left
+// permeability keeps gas out of sealed rock (docs/PHYSICS.md §3) and the gas front has not left
 // the block.
 #include "common/io/h5_file.hpp"
 #include "tests/support/scene_run.hpp"

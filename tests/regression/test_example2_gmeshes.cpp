@@ -1,4 +1,4 @@
-// Example 2 on the paper's three G-meshes (PHYSICS.md §1.3, paper §5.2): G-mesh 1 has no gas
+// Example 2 on the paper's three G-meshes (docs/PHYSICS.md §1.3, paper §5.2): G-mesh 1 has no gas
 // node in the hole, so no charge is released and the rock sees no load at all; G-mesh 2 has
 // one node in the hole (4, 4); G-mesh 3 has nine. Short runs of the shipped scenes
 // (configs/examples/example2-gmesh*.json) on a coarse rock mesh.

@@ -104,7 +104,7 @@ TEST(ContactPairFriction, BoundedByMuNOpposingTheSlipMomentumKept) {
 }
 
 TEST(ContactTimeStep, PenaltyFactor) {
-  // PHYSICS.md §3: sqrt(E / (E + p)), 0.3 for p = 10 E (kappa = 1); by default kappa = 6:
+  // docs/PHYSICS.md §3: sqrt(E / (E + p)), 0.3 for p = 10 E (kappa = 1); by default kappa = 6:
   // sqrt(1 / 61) = 0.128 for p = 10 E.
   EXPECT_NEAR(stable_time_step(1.0, 28e9, 280e9, 1.0), 0.30151134457776363, 1e-15);
   EXPECT_NEAR(stable_time_step(1.0, 28e9, 280e9), 0.12803687993289598, 1e-15);

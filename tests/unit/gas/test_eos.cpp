@@ -1,4 +1,4 @@
-// The equation of state: the Cook law's units (PHYSICS.md §1.6) and its derivatives.
+// The equation of state: the Cook law's units (docs/PHYSICS.md §1.6) and its derivatives.
 #include "gas_solver/eos/eos.hpp"
 #include "gas_solver/eos/exp.hpp"
 #include "tests/unit/gas/gas_test_util.hpp"
@@ -30,7 +30,7 @@ static_assert(!std::is_invocable_v<decltype(&CookEos::pressure), CookEos, double
 
 TEST(Eos, CookAt850KgPerM3IsTwoGPaNotTheSilentIdealGas) {
   const CookEos cook(360.0, 1440.0);
-  const double T = 3.7e6 / 1440.0;  // Q_e / c_v, PHYSICS.md §1.6
+  const double T = 3.7e6 / 1440.0;  // Q_e / c_v, docs/PHYSICS.md §1.6
   const double p = cook.pressure(Density_kg_m3{850.0}, T);
   // independently: rho = 0.85 g/cm³, alpha = exp(-0.34)
   const double expected = 360.0 * 850.0 * T / (1.0 - 0.85 * std::exp(-0.4 * 0.85));
@@ -46,7 +46,7 @@ TEST(Eos, CovolumeDenominatorNeverBelow0080) {
   double lowest = 1.0;
   for (int k = 0; k <= 10000; ++k)
     lowest = std::min(lowest, CookEos::covolume_denominator(Density_g_cm3{k * 1e-3}));
-  EXPECT_NEAR(lowest, 1.0 - 2.5 * std::exp(-1.0), 1e-12);  // 0.0803 at 2.5 g/cm³ (PHYSICS.md §1.6)
+  EXPECT_NEAR(lowest, 1.0 - 2.5 * std::exp(-1.0), 1e-12);  // 0.0803 at 2.5 g/cm³ (docs/PHYSICS.md §1.6)
 }
 
 TEST(Eos, DerivativesMatchFiniteDifferences) {
@@ -58,7 +58,7 @@ TEST(Eos, DerivativesMatchFiniteDifferences) {
     const double fd = (cook.pressure(Density_kg_m3{rho + h}, T) - cook.pressure(Density_kg_m3{rho - h}, T)) / (2 * h);
     EXPECT_TRUE(near_rel(e.dp_drho, fd, 1e-8)) << "rho " << rho;
     EXPECT_TRUE(near_rel(e.dp_dT, e.p / T, 1e-14));
-    // PHYSICS.md §3: c_e² = (gamma-1) e (1 - 0.4 rho² alpha)/(1 - rho alpha)², rho in g/cm³
+    // docs/PHYSICS.md §3: c_e² = (gamma-1) e (1 - 0.4 rho² alpha)/(1 - rho alpha)², rho in g/cm³
     const double r = rho * 1e-3, al = std::exp(-0.4 * r);
     EXPECT_TRUE(near_rel(e.dp_drho, 360.0 * T * (1 - 0.4 * r * r * al) / ((1 - r * al) * (1 - r * al)), 1e-13));
   }

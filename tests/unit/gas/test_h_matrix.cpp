@@ -1,5 +1,5 @@
-// Two code paths checked against each other (STYLE.md rule 11): the closed-form H of eq. 30
-// without the a² (PHYSICS.md §1.1) and the Gauss-integrated eq. 27.
+// Two code paths checked against each other (docs/CONTRIBUTING.md rule 11): the closed-form H of eq. 30
+// without the a² (docs/PHYSICS.md §1.1) and the Gauss-integrated eq. 27.
 #include "gas_solver/element/h_matrix.hpp"
 #include "gas_solver/update.hpp"
 #include "tests/unit/gas/gas_test_util.hpp"

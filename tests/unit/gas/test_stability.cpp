@@ -1,4 +1,4 @@
-// Stability of the integrators (PHYSICS.md §3): explicit under and over its bound, implicit far
+// Stability of the integrators (docs/PHYSICS.md §3): explicit under and over its bound, implicit far
 // above it.
 #include "gas_solver/integrators/explicit.hpp"
 #include "gas_solver/integrators/implicit.hpp"

@@ -1,5 +1,5 @@
-// Step 8: G1 (closed chamber, PHYSICS.md §4) and the divergence of the paper's fixed-point
-// iteration at low porosity (PHYSICS.md §1.4).
+// Step 8: G1 (closed chamber, docs/PHYSICS.md §4) and the divergence of the paper's fixed-point
+// iteration at low porosity (docs/PHYSICS.md §1.4).
 #include "gas_solver/integrators/explicit.hpp"
 #include "gas_solver/step8.hpp"
 #include "tests/unit/gas/gas_test_util.hpp"
@@ -93,7 +93,7 @@ TEST(Step8, FixedPointAndNewtonAgreeWhereTheFixedPointContracts) {
 TEST(Step8, MidPointWorkIsSecondOrderInTheVolumeChange) {
   // an adiabatic expansion of an ideal gas from V0 to V0 + 1 in n steps of step 8: the
   // mid-point work converges at O(1/n²), the paper's first-order work at O(1/n), to the
-  // exact adiabat p V^gamma = const (PHYSICS.md §4, C2)
+  // exact adiabat p V^gamma = const (docs/PHYSICS.md §4, C2)
   const double R = 360.0, cv = 1440.0, gamma = 1.0 + R / cv;
   const Eos ideal{IdealEos(R, cv)};
   const double V = 4.0, V0 = 1.0, M = 1.0, U0 = 1e6;

@@ -1,4 +1,4 @@
-// The solid volume per G-node (DESIGN.md §4): conservation to round-off on random meshes
+// The solid volume per G-node (docs/DESIGN.md §4): conservation to round-off on random meshes
 // and grids, each node's share against brute-force quadrature.
 #include "common/grid/solid_volume.hpp"
 

@@ -1,5 +1,5 @@
 // HDF5 field files and scene.xdmf: written, read back, and every dataset that the XDMF
-// refers to exists with the dimensions the XDMF declares (STYLE.md rule 14).
+// refers to exists with the dimensions the XDMF declares (docs/CONTRIBUTING.md rule 14).
 #include "common/io/h5_file.hpp"
 #include "common/io/xdmf.hpp"
 

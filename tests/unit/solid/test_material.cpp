@@ -53,7 +53,7 @@ TEST(Material, PlaneStressWaveSpeed) {
   // Plane stress: c_p² = E / (rho (1 - nu²)); plane strain: E (1-nu) / ((1+nu)(1-2nu) rho).
   const double E = 28e9, nu = 0.1, rho = 4200;
   EXPECT_NEAR(p_wave_speed(lame(E, nu, Plane::stress), rho), std::sqrt(E / (rho * (1 - nu * nu))), 1e-9);
-  EXPECT_NEAR(p_wave_speed(lame(E, nu, Plane::strain), rho), 2611.0, 1.0);  // PHYSICS.md §2
+  EXPECT_NEAR(p_wave_speed(lame(E, nu, Plane::strain), rho), 2611.0, 1.0);  // docs/PHYSICS.md §2
 }
 
 TEST(Material, FactoryKnowsTheLawsByName) {

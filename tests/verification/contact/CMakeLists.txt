@@ -1,4 +1,4 @@
-# S5 (PHYSICS.md §4): two bars colliding at ±v0, stepped by fem::Solid with contact.
+# S5 (docs/PHYSICS.md §4): two bars colliding at ±v0, stepped by fem::Solid with contact.
 add_executable(test_contact_verification s5_colliding_bars.cpp)
 target_link_libraries(test_contact_verification PRIVATE blast_solid blast_common
                                                         GTest::gtest_main blast_warnings)

@@ -1,4 +1,4 @@
-// S5 (PHYSICS.md §4): two equal bars colliding at ±v0. Each bar is a structured_rectangle
+// S5 (docs/PHYSICS.md §4): two equal bars colliding at ±v0. Each bar is a structured_rectangle
 // (length L, height H), merged into one Mesh with separate nodes, a small gap between them;
 // rollers on every node (u_y = 0): uniaxial strain, so the bar wave speed is the plane-strain
 // P-wave speed c = c_p = sqrt(E (1 - nu) / ((1 + nu)(1 - 2 nu) rho)). Stepped by fem::Solid
@@ -19,7 +19,7 @@
 namespace blast::solid::contact {
 namespace {
 
-constexpr double kE = 28e9, kNu = 0.1, kRho = 4200;  // rock (PHYSICS.md §2)
+constexpr double kE = 28e9, kNu = 0.1, kRho = 4200;  // rock (docs/PHYSICS.md §2)
 constexpr double kL = 1.0, kH = 0.04, kGap = 1e-4, kV0 = 1.0;
 constexpr int kNx = 50, kNy = 2;
 
@@ -128,8 +128,8 @@ TEST(S5CollidingBars, MomentumZeroContactLasts2LOverCVelocitiesSwapped) {
   for (int i = 0; i < 3; ++i)
     std::printf("p = %gE: halving dt divides the largest energy error by %.2f\n", factors[i],
                 err[i][0] / err[i][1]);
-  // For the record (docs/CONTACT.md §5): PHYSICS.md §3's factor sqrt(E / (E + p)), kappa = 1.
-  std::printf("PHYSICS.md §3's factor (kappa = 1), not asserted:\n");
+  // For the record (docs/CONTACT.md §5): docs/PHYSICS.md §3's factor sqrt(E / (E + p)), kappa = 1.
+  std::printf("docs/PHYSICS.md §3's factor (kappa = 1), not asserted:\n");
   print_header();
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 2; ++j) print(collide(factors[i], safeties[j], 1.0), 1.0);

@@ -1,4 +1,4 @@
-# Fracture verification: S4 of PHYSICS.md §4 (the crack-band bar), the pressurised plate
+# Fracture verification: S4 of docs/PHYSICS.md §4 (the crack-band bar), the pressurised plate
 # cracking radially from its hole, and a block breaking into fragments.
 add_executable(test_fracture_verification s4_crack_band.cpp hole_plate.cpp fragmentation.cpp
                                           fdem_contact.cpp)

@@ -1,4 +1,4 @@
-// S4 (PHYSICS.md §4): a bar in uniaxial tension (nu = 0, y fixed: one-dimensional), one
+// S4 (docs/PHYSICS.md §4): a bar in uniaxial tension (nu = 0, y fixed: one-dimensional), one
 // column of triangles 2 % weaker to localise, pulled slowly at its right end with light
 // mass-proportional damping (quasi-static). The dissipated energy equals G_f times the crack
 // area whatever the element size (three sizes spanning 4x), and the post-peak branch follows

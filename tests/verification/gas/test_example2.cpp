@@ -1,6 +1,6 @@
-// Example 2 of the paper on G-mesh 3 (PHYSICS.md §1.3): 24x24 cells over 2x2 m, a = 1/12 m,
+// Example 2 of the paper on G-mesh 3 (docs/PHYSICS.md §1.3): 24x24 cells over 2x2 m, a = 1/12 m,
 // the 0.33 m square hole in a rigid impermeable 1x1 m block, filled with ANFO (Table 1), Cook
-// EOS with R = 360 and c_v = 1440 J/(kg K) (PHYSICS.md §2). Once the charge has burnt and the
+// EOS with R = 360 and c_v = 1440 J/(kg K) (docs/PHYSICS.md §2). Once the charge has burnt and the
 // gas has equilibrated in the hole, the pressure is the constant-volume explosion pressure.
 #include "gas_solver/integrators/explicit.hpp"
 #include "gas_solver/scene.hpp"
@@ -27,7 +27,7 @@ TEST(Example2, ChargeOnGMesh3ReachesTheConstantVolumeExplosionPressure) {
   const double T = 3.7e6 / 1440.0;
   const double p_cv = 360.0 * 850.0 * T / (1.0 - 0.85 * std::exp(-0.4 * 0.85));
   const Diagnostics d = gas.diagnostics();
-  // the nine nodes in the hole (PHYSICS.md §1.3): 0 and +-1/12 in each direction
+  // the nine nodes in the hole (docs/PHYSICS.md §1.3): 0 and +-1/12 in each direction
   for (std::size_t j = 11; j <= 13; ++j)
     for (std::size_t i = 11; i <= 13; ++i)
       EXPECT_TRUE(testing::near_rel(gas.s.p[g.node(i, j)], p_cv, 0.01)) << "node " << i << "," << j;

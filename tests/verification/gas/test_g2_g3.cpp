@@ -1,4 +1,4 @@
-// G2 (conservation) and G3 (discrete eigenmode) of PHYSICS.md §4.
+// G2 (conservation) and G3 (discrete eigenmode) of docs/PHYSICS.md §4.
 #include "gas_solver/integrators/explicit.hpp"
 #include "gas_solver/update.hpp"
 #include "tests/unit/gas/gas_test_util.hpp"

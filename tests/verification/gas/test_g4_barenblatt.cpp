@@ -1,4 +1,4 @@
-// G4 (PHYSICS.md §4): the Barenblatt solution of rho_tau = Laplacian(rho²) through the whole
+// G4 (docs/PHYSICS.md §4): the Barenblatt solution of rho_tau = Laplacian(rho²) through the whole
 // solver (isothermal ideal gas, explicit integrator, element-mean density in H).
 #include "gas_solver/integrators/explicit.hpp"
 #include "tests/unit/gas/gas_test_util.hpp"

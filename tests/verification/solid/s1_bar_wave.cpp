@@ -1,4 +1,4 @@
-// S1 (PHYSICS.md §4): a smooth pulse travelling along a bar (nu = 0, rollers top and
+// S1 (docs/PHYSICS.md §4): a smooth pulse travelling along a bar (nu = 0, rollers top and
 // bottom: one-dimensional waves) converges at O(h²) in displacement, the time step a fixed
 // fraction of the CFL bound.
 #include "solid_solver/fem/solid.hpp"

@@ -1,4 +1,4 @@
-// S2 (PHYSICS.md §4): the patch test on an unstructured Gmsh mesh — a linear displacement
+// S2 (docs/PHYSICS.md §4): the patch test on an unstructured Gmsh mesh — a linear displacement
 // field leaves interior residuals at round-off — and the large-rotation check: a 90° rigid
 // rotation gives zero stress, a stretch followed by it gives the rotated stress.
 #include "solid_solver/fem/solid.hpp"

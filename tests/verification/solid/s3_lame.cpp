@@ -1,4 +1,4 @@
-// S3 (PHYSICS.md §4): the Lamé thick cylinder, plane strain, quarter model (rollers on the
+// S3 (docs/PHYSICS.md §4): the Lamé thick cylinder, plane strain, quarter model (rollers on the
 // symmetry planes), inner pressure on the wetted hole wall, meshed by Gmsh. Static answer
 // by dynamic relaxation (mass-proportional damping): observed displacement order 2 ± 0.3
 // over three refinements. Dynamic: the front reaches r at (r - a)/c_p within 2 element sizes.
@@ -34,7 +34,7 @@ Model lame_model(double h, double damping) {
   return build_model(resolved.at("solid"), 1.0);
 }
 
-double u_exact(double r) {  // PHYSICS.md §4, S3
+double u_exact(double r) {  // docs/PHYSICS.md §4, S3
   return (1 + nu) * p * a * a / (E * (b * b - a * a)) * ((1 - 2 * nu) * r + b * b / r);
 }
 

@@ -1,7 +1,7 @@
 // The solid-only scenes run through the real coupler, with no gas process:
 //   * configs/examples/solid-only-pressurised-hole.json at a short end time: exit 0,
 //     histories.csv, solid.h5 read back step by step, scene.xdmf;
-//   * configs/verification/solid-lame-dynamic.json (S3 dynamic, PHYSICS.md §4, through the
+//   * configs/verification/solid-lame-dynamic.json (S3 dynamic, docs/PHYSICS.md §4, through the
 //     scene file, the coupler and solid.h5): the front reaches a + c_p t within 2 element
 //     sizes, as in S3Lame.DynamicFrontArrivesAtTheWaveSpeed.
 #include "common/io/h5_file.hpp"
