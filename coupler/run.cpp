@@ -58,9 +58,9 @@ coupling::SegmentLayout segment_layout(const json& scene, const std::vector<Part
   coupling::SegmentLayout layout;
   layout.grid.nx = g.at("cells")[0].get<std::int64_t>();
   layout.grid.ny = g.at("cells")[1].get<std::int64_t>();
-  layout.grid.origin[0] = g.at("origin")[0].get<double>();
-  layout.grid.origin[1] = g.at("origin")[1].get<double>();
-  layout.grid.cell_size = g.at("cell_size").get<double>();
+  layout.grid.x0 = g.at("origin")[0].get<double>();
+  layout.grid.y0 = g.at("origin")[1].get<double>();
+  layout.grid.a = g.at("cell_size").get<double>();
   layout.grid.thickness = g.at("thickness").get<double>();
   const auto nodes = static_cast<std::size_t>((layout.grid.nx + 1) * (layout.grid.ny + 1));
   for (std::size_t i = 0; i < ps.size(); ++i) {

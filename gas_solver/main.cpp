@@ -31,13 +31,13 @@ namespace {
 using blast::coupling::Participant;
 namespace gas = blast::gas;
 
-gas::Grid grid_of(const blast::coupling::GridInfo& gi) {
+gas::Grid grid_of(const blast::grid::Grid& gi) {
   gas::Grid g;
   g.nx = static_cast<std::size_t>(gi.nx);
   g.ny = static_cast<std::size_t>(gi.ny);
-  g.x0 = gi.origin[0];
-  g.y0 = gi.origin[1];
-  g.a = gi.cell_size;
+  g.x0 = gi.x0;
+  g.y0 = gi.y0;
+  g.a = gi.a;
   g.thickness = gi.thickness;
   return g;
 }
@@ -110,7 +110,16 @@ int main(int argc, char** argv) {
     std::ranges::fill(p->writeData("pressure"), sc.params.ambient_pressure);
 
     // 4. Declare fields and scalars.
-    blast::coupling::Interface iface{{"pressure"}, {}, scalar_names(sc)};
+    using blast::coupling::ScalarRole;
+    blast::coupling::Interface iface{{"pressure"}, {}, {}, {"gas.h5"}};
+    for (const std::string& name : scalar_names(sc)) {
+      ScalarRole role = ScalarRole::Diagnostic;
+      if (name == "energy_in") role = ScalarRole::EnergyIn;
+      if (name == "internal_energy" || name == "escaped_energy") role = ScalarRole::EnergyOut;
+      if (name == "work") role = ScalarRole::InterfaceWorkDone;
+      if (name.ends_with("_balance_error")) role = ScalarRole::BalanceError;
+      iface.scalars.emplace_back(name, role);
+    }
     if (coupled) iface.reads.push_back("solid_volume");
     p->initialize(iface);
 

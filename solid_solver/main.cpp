@@ -66,7 +66,7 @@ int main(int argc, char** argv) {
     p.emplace(argc, argv);
     const json scene = read_scene(p->sceneFile());
     const json& cfg = scene.at("solid");
-    const auto g = blast::grid::Grid::from(p->grid());
+    const blast::grid::Grid g = p->grid();
     const bool coupled = p->hasData("pressure");
 
     // 2. The model: mesh (Gmsh), material, boundary conditions, initial velocity.
@@ -119,7 +119,17 @@ int main(int argc, char** argv) {
     mapping.compute(s.x, s.y, s.mesh().tri, p->writeData("solid_volume"));
 
     // 5. Declare fields and scalars; wait for the first window.
-    blast::coupling::Interface iface{{"solid_volume"}, {}, kScalars};
+    using blast::coupling::ScalarRole;
+    blast::coupling::Interface iface{{"solid_volume"}, {}, {}, {"solid.h5"}};
+    for (const std::string& name : kScalars) {
+      ScalarRole role = ScalarRole::Diagnostic;
+      if (name == "external_work") role = ScalarRole::InterfaceWorkReceived;
+      if (name == "energy_balance_error") role = ScalarRole::BalanceError;
+      for (const char* term : {"kinetic_energy", "strain_energy", "contact_energy",
+                               "dissipated_energy", "damping_work", "friction_work"})
+        if (name == term) role = ScalarRole::EnergyOut;
+      iface.scalars.emplace_back(name, role);
+    }
     if (coupled) iface.reads.push_back("pressure");
     p->initialize(iface);
 

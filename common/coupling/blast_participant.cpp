@@ -66,7 +66,7 @@ const char* blast_participant_name(const blast_participant* p) { return p->name.
 
 void blast_participant_grid(const blast_participant* p, blast_grid* grid) {
   const auto& g = p->impl->grid();
-  *grid = blast_grid{g.nx, g.ny, {g.origin[0], g.origin[1]}, g.cell_size, g.thickness};
+  *grid = blast_grid{g.nx, g.ny, {g.x0, g.y0}, g.a, g.thickness};
 }
 
 size_t blast_participant_node_count(const blast_participant* p) { return p->impl->nodeCount(); }
@@ -79,7 +79,9 @@ int blast_participant_initialize(blast_participant* p, const char* const* writes
                                  const char* const* reads, size_t n_reads,
                                  const char* const* scalars, size_t n_scalars) {
   return guarded(p, [&](auto& q) {
-    q.initialize({strings(writes, n_writes), strings(reads, n_reads), strings(scalars, n_scalars)});
+    const std::vector<std::string> names = strings(scalars, n_scalars);
+    q.initialize({strings(writes, n_writes), strings(reads, n_reads),
+                  std::vector<blast::coupling::Scalar>(names.begin(), names.end()), {}});
   });
 }
 

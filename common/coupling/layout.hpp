@@ -10,16 +10,19 @@
 // Changing anything in this file changes the layout: bump kProtocolVersion.
 #pragma once
 
+#include "common/grid/grid.hpp"
+
 #include <boost/interprocess/sync/interprocess_semaphore.hpp>
 
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 namespace blast::coupling {
 
 inline constexpr char kMagic[8] = {'B', 'L', 'A', 'S', 'T', 'S', 'H', 'M'};
-inline constexpr std::uint32_t kProtocolVersion = 1;
+inline constexpr std::uint32_t kProtocolVersion = 2;
 inline constexpr std::size_t kSlotAlignment = 64;
 inline constexpr std::size_t kNameLength = 32;
 inline constexpr std::size_t kMessageLength = 512;
@@ -27,7 +30,22 @@ inline constexpr std::size_t kMaxScalars = 64;
 inline constexpr std::size_t kScalarNameLength = 48;
 inline constexpr std::size_t kMaxParticipants = 4;
 inline constexpr std::size_t kMaxFields = 8;
+inline constexpr std::size_t kMaxFieldFiles = 4;
+inline constexpr std::size_t kFileNameLength = 64;
 
+/// What a published scalar means to the coupler's end-of-run summary (docs/COUPLING.md).
+/// The coupler knows no physics: it adds up whatever the participants declare.
+enum class ScalarRole : std::uint8_t {
+  Diagnostic = 0,             ///< a column of histories.csv, nothing more
+  BalanceError = 1,           ///< a relative balance error: its largest |.| and last value
+  EnergyIn = 2,               ///< energy that entered the scene so far (J): the budget's inflow
+  EnergyOut = 3,              ///< energy stored, dissipated or carried out so far (J)
+  InterfaceWorkDone = 4,      ///< work done on the other participants across the interface (J)
+  InterfaceWorkReceived = 5,  ///< work received from the other participants (J)
+};
+inline constexpr std::uint8_t kScalarRoleCount = 6;
+
+static_assert(std::is_trivially_copyable_v<grid::Grid> && std::is_standard_layout_v<grid::Grid>);
 static_assert(std::atomic<std::uint64_t>::is_always_lock_free);
 static_assert(std::atomic<std::uint32_t>::is_always_lock_free);
 static_assert(std::atomic<std::int64_t>::is_always_lock_free);
@@ -84,7 +102,11 @@ struct alignas(64) ControlBlock {
   std::uint32_t n_scalars;
   std::uint32_t reserved1;
   char scalar_names[kMaxScalars][kScalarNameLength];
+  std::uint8_t scalar_roles[kMaxScalars];  ///< ScalarRole of each scalar
   double scalar_values[kMaxScalars];
+  std::uint32_t n_field_files;  ///< HDF5 files this participant writes (in the results folder)
+  std::uint32_t reserved2;
+  char field_files[kMaxFieldFiles][kFileNameLength];
   char message[kMessageLength];  ///< why the participant failed, if it did
 
   boost::interprocess::interprocess_semaphore go{0};  ///< coupler -> participant: command ready
@@ -97,15 +119,6 @@ struct alignas(64) FieldDescriptor {
   std::uint32_t reserved;
   std::uint64_t count;  ///< number of doubles in one slot
   std::uint64_t slot_offset[2];  ///< byte offsets of the two slots from the segment start
-};
-
-/// The interface grid (the G-mesh), as the coupler read it from the scene.
-struct GridInfo {
-  std::int64_t nx;  ///< cells in x
-  std::int64_t ny;  ///< cells in y
-  double origin[2];  ///< lower-left corner (m)
-  double cell_size;  ///< side a of a square cell (m)
-  double thickness;  ///< out-of-plane thickness (m)
 };
 
 struct alignas(64) SegmentHeader {
@@ -124,7 +137,7 @@ struct alignas(64) SegmentHeader {
   std::atomic<std::uint32_t> abort_flag;  ///< non-zero: every process stops
   std::uint32_t reserved;
   char abort_message[kMessageLength];
-  GridInfo grid;
+  grid::Grid grid;  ///< the interface grid (G-mesh), as the coupler read it from the scene
   double start_time;
   double end_time;
   double timeout_seconds;  ///< coupling.timeout: a peer silent for this long is hung

@@ -141,20 +141,45 @@ struct Participant::Impl {
     header().wake.post();
   }
 
-  void declare_scalars(const std::vector<std::string>& names) {
-    if (names.size() > kMaxScalars)
+  void declare_scalars(const std::vector<Scalar>& scalars) {
+    if (scalars.size() > kMaxScalars)
       throw ProtocolError(fmt::format("participant '{}' declares {} scalars, at most {} fit",
-                                      role, names.size(), kMaxScalars));
+                                      role, scalars.size(), kMaxScalars));
     ControlBlock& c = cb();
-    for (std::size_t i = 0; i < names.size(); ++i) {
-      if (names[i].empty() || names[i].size() >= kScalarNameLength)
-        throw ProtocolError(fmt::format("scalar name '{}' must have 1 to {} characters", names[i],
+    scalar_names.clear();
+    for (std::size_t i = 0; i < scalars.size(); ++i) {
+      const std::string& name = scalars[i].name;
+      if (name.empty() || name.size() >= kScalarNameLength)
+        throw ProtocolError(fmt::format("scalar name '{}' must have 1 to {} characters", name,
                                         kScalarNameLength - 1));
-      copy_text(c.scalar_names[i], names[i]);
+      if (std::ranges::find(scalar_names, name) != scalar_names.end())
+        throw ProtocolError(fmt::format("participant '{}' declares scalar '{}' twice", role, name));
+      if (static_cast<std::uint8_t>(scalars[i].role) >= kScalarRoleCount)
+        throw ProtocolError(fmt::format("scalar '{}' has an unknown role {}", name,
+                                        static_cast<int>(scalars[i].role)));
+      copy_text(c.scalar_names[i], name);
+      c.scalar_roles[i] = static_cast<std::uint8_t>(scalars[i].role);
       c.scalar_values[i] = 0.0;
+      scalar_names.push_back(name);
     }
-    c.n_scalars = static_cast<std::uint32_t>(names.size());
-    scalar_names = names;
+    c.n_scalars = static_cast<std::uint32_t>(scalars.size());
+  }
+
+  void declare_field_files(const std::vector<std::string>& files) {
+    if (files.size() > kMaxFieldFiles)
+      throw ProtocolError(fmt::format("participant '{}' declares {} field files, at most {} fit",
+                                      role, files.size(), kMaxFieldFiles));
+    ControlBlock& c = cb();
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      const std::string& f = files[i];
+      const bool bare = f.find('/') == std::string::npos && f != "." && f != "..";
+      if (f.size() < 4 || f.size() >= kFileNameLength || !bare || !f.ends_with(".h5"))
+        throw ProtocolError(fmt::format(
+            "field file '{}' must be a bare file name of 4 to {} characters ending in .h5", f,
+            kFileNameLength - 1));
+      copy_text(c.field_files[i], f);
+    }
+    c.n_field_files = static_cast<std::uint32_t>(files.size());
   }
 
   void check_declared_fields(const Interface& iface) const {
@@ -187,11 +212,8 @@ Participant::~Participant() {
 }
 
 const std::string& Participant::name() const { return impl_->role; }
-const GridInfo& Participant::grid() const { return impl_->header().grid; }
-std::size_t Participant::nodeCount() const {
-  const GridInfo& g = grid();
-  return static_cast<std::size_t>((g.nx + 1) * (g.ny + 1));
-}
+const grid::Grid& Participant::grid() const { return impl_->header().grid; }
+std::size_t Participant::nodeCount() const { return grid().node_count(); }
 std::string Participant::sceneFile() const { return impl_->header().scene_file; }
 bool Participant::hasData(std::string_view field) const {
   return impl_->seg.find_field(field) >= 0;
@@ -201,6 +223,7 @@ void Participant::initialize(const Interface& iface) {
   if (impl_->initialized) throw ProtocolError("initialize() called twice");
   impl_->check_declared_fields(iface);
   impl_->declare_scalars(iface.scalars);
+  impl_->declare_field_files(iface.field_files);
   impl_->initialized = true;
   impl_->set_state(ParticipantState::Initialized);
   impl_->header().wake.post();

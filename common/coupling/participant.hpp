@@ -47,6 +47,7 @@
 #include "common/coupling/segment.hpp"
 
 #include <memory>
+#include <utility>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -61,11 +62,24 @@ class Aborted : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-/// What a participant writes and reads, and the scalars it publishes each window.
+/// One per-window scalar: its name (histories.csv column `<participant>.<name>`) and what it
+/// means to the end-of-run summary.
+struct Scalar {
+  Scalar(std::string n, ScalarRole r = ScalarRole::Diagnostic) : name(std::move(n)), role(r) {}
+  Scalar(const char* n, ScalarRole r = ScalarRole::Diagnostic) : name(n), role(r) {}
+  std::string name;  ///< 1 to 47 characters
+  ScalarRole role;
+};
+
+/// What a participant writes and reads, the scalars it publishes each window and the field
+/// files it writes.
 struct Interface {
   std::vector<std::string> writes;   ///< fields it writes, e.g. {"pressure"}
   std::vector<std::string> reads;    ///< fields it reads, e.g. {"solid_volume"}
-  std::vector<std::string> scalars;  ///< names of its per-window scalars (<= 64, <= 47 chars)
+  std::vector<Scalar> scalars;       ///< its per-window scalars (<= 64)
+  /// HDF5 files it writes into the results folder (bare names, <= 4, <= 63 characters,
+  /// ending in .h5); the coupler lists them in scene.xdmf. Empty: no field output.
+  std::vector<std::string> field_files;
 };
 
 class Participant {
@@ -82,7 +96,7 @@ class Participant {
 
   // --- about the run ----------------------------------------------------------------------
   const std::string& name() const;        ///< the role: "solid", "gas"
-  const GridInfo& grid() const;           ///< the interface grid (G-mesh)
+  const grid::Grid& grid() const;         ///< the interface grid (G-mesh)
   std::size_t nodeCount() const;          ///< (nx+1)(ny+1)
   std::string sceneFile() const;          ///< the resolved scene (JSON) of this run
   bool hasData(std::string_view field) const;  ///< does this run exchange that field?

@@ -41,7 +41,7 @@ struct SegmentLayout {
   };
   std::vector<std::string> participants;
   std::vector<Field> fields;
-  GridInfo grid{};
+  grid::Grid grid{};
   double start_time = 0.0;
   double end_time = 0.0;
   double timeout_seconds = 30.0;

@@ -2,8 +2,6 @@
 // (nx+1)(ny+1) nodes, node (i, j) at index i + (nx+1) j, bilinear shape functions (eq. 28).
 #pragma once
 
-#include "common/coupling/layout.hpp"
-
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -12,6 +10,8 @@
 
 namespace blast::grid {
 
+/// Plain, trivially copyable data: it is also the grid's record in the coupling segment
+/// (common/coupling/layout.hpp), so every process reads the same bits.
 struct Grid {
   std::int64_t nx = 1;    ///< cells in x
   std::int64_t ny = 1;    ///< cells in y
@@ -20,9 +20,6 @@ struct Grid {
   double a = 1.0;         ///< cell size, m
   double thickness = 1.0; ///< out-of-plane thickness, m
 
-  static Grid from(const coupling::GridInfo& g) {
-    return {g.nx, g.ny, g.origin[0], g.origin[1], g.cell_size, g.thickness};
-  }
   std::size_t node_count() const { return static_cast<std::size_t>((nx + 1) * (ny + 1)); }
   std::size_t node(std::int64_t i, std::int64_t j) const {
     return static_cast<std::size_t>(i + (nx + 1) * j);
