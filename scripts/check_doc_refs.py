@@ -1,0 +1,281 @@
+#!/usr/bin/env python3
+"""Check that no reference in the tree dangles.
+
+Usage: check_doc_refs.py [REPO_ROOT]       (default: the folder above this script)
+
+Scans every git-tracked text file (C/C++, CMake, shell, Python, JSON, Markdown) for
+
+  * references to files: paths ending in one of EXTENSIONS, written bare
+    (docs/GAS.md, solid_solver/setup.cpp), in Markdown links, relative to the citing
+    file's folder (GAS.md inside docs/), with brace lists (setup.{hpp,cpp}) or globs
+    (configs/verification/*.json). Each must exist relative to the repository root or to
+    the citing file's folder (a glob must match at least one tracked file);
+  * section citations: `§N` / `§N.M` right after a Markdown document's name
+    (docs/PHYSICS.md §1.4, DESIGN.md §1–3, §7) and `rule N` after CONTRIBUTING.md. The
+    document must have a heading that begins with that number ("## 4. ...", "### 1.4 ...",
+    "### Rule 5 ..." or "### 5. ..." for rules);
+  * paths that point outside the repository (../shared, /work/..., reference/...): always
+    an error, whatever they name.
+
+Names of the files a run produces (OUTPUT_NAMES) are outputs, not references. Exits 0 when
+everything resolves, 1 with one line per problem (file:line: reference: what is wrong).
+Standard library only; runs in well under a second on the whole tree.
+"""
+
+import os
+import re
+import subprocess
+import sys
+
+# The file kinds that are scanned (by suffix, or by whole name).
+SCANNED_SUFFIXES = (".c", ".h", ".cpp", ".hpp", ".inc", ".cmake", ".sh", ".py", ".json",
+                    ".md", ".in")
+SCANNED_NAMES = ("CMakeLists.txt",)
+
+# A reference is a path ending in one of these (longest first, so .hpp wins over .h).
+EXTENSIONS = ("xdmf", "cmake", "json", "hpp", "cpp", "inc", "csv", "txt", "md", "py", "sh",
+              "h5", "h", "c")
+
+# Names of files that a run, a test or a script writes (bare names, or the last component
+# of a path such as results/<name>/histories.csv). They are never looked up in the tree.
+OUTPUT_NAMES = {
+    # a run's results folder (docs/DESIGN.md §7)
+    "gas.h5", "solid.h5", "scene.xdmf", "histories.csv", "run.json",
+    "scene.resolved.json", "fragments.csv", "passing.csv", "fragments.json",
+    # a participant's log and what the tests write into their scratch folders
+    "scene.json", "resolved.json", "out.h5", "test.h5", "fields.h5", "tracer.h5",
+    "x.json", "my.h5", "my_gas.py", "my_gas.c", "my_gas.cpp",
+    # what scripts/sweep_example2.py writes
+    "sweep.csv", "sweep.md",
+    # scratch files the tests write, or deliberately leave missing, in temporary folders
+    "ok.json", "nope.json", "empty.json", "does_not_exist.json", "appended.csv",
+    "foreign.csv", "missing.csv", "missing.h5", "absent.h5",
+    # CMake's own files, generated in the build folder
+    "CTestTestfile.cmake", "compile_commands.json", "CMakeCache.txt",
+}
+
+# Files the build generates from a tracked template (configure_file), cited by their
+# generated path.
+GENERATED = {"common/version.hpp"}
+
+# Placeholders in usage lines and examples (`coupler SCENE.json`).
+PLACEHOLDERS = {"SCENE.json", "FILE.json", "Name.cpp", "Name.json"}
+
+# Path prefixes of things outside the repository that name no file of ours: system
+# headers and programs, shared memory, the build and results folders (made by a build or
+# a run, not tracked).
+FOREIGN_PREFIXES = ("/usr/", "/dev/", "/proc/", "/tmp/", "/etc/", "/opt/", "/bin/",
+                    "build/", "results/", "/path/to/")
+
+# Anything that leaves the repository: an error wherever it appears.
+OUTSIDE_RE = re.compile(r"(?<![\w.-])(?:/work/|(?:\.\./)+shared\b|reference/)")
+
+NAME_CHARS = r"[\w.\-{},*+]"
+PATH_RE = re.compile(
+    r"(?<![\w.\-/{}*<>$@])"                     # not in the middle of a longer token
+    r"(?P<path>/?(?:" + NAME_CHARS + r"+/)*"      # folders
+    + NAME_CHARS + r"*[\w}*]\.(?:" + "|".join(EXTENSIONS) + r"))"
+    r"(?![\w])")                                # the extension ends the token
+
+DOC_SECTION_RE = re.compile(
+    r"(?<![\w.\-])(?P<doc>(?:[\w.\-]+/)*[A-Z][\w\-]*\.md)"
+    r"(?:\]\([^)\s]*\))?"                       # a Markdown link: [X.md](X.md)
+    r"(?:'s)?"
+    r"(?P<sep>(?:[ \t\"]|\n[ \t]*(?://|#|\*|\")?)*)"  # may continue on the next line
+    r"(?P<cite>§\s*\d+(?:\.\d+)?(?:\s*[–-]\s*§?\d+(?:\.\d+)?)?"
+    r"(?:\s*(?:,|and)\s*§\s*\d+(?:\.\d+)?(?:\s*[–-]\s*§?\d+(?:\.\d+)?)?)*"
+    r"|rules?\s+\d+(?:\s*(?:,|and)\s*\d+)*)")
+NUMBER_RE = re.compile(r"\d+(?:\.\d+)?")
+HEADING_RE = re.compile(r"^#{1,6}\s+(?:§\s*)?(?:Rule\s+)?(\d+(?:\.\d+)?)(?=[.\s):—–-]|$)",
+                        re.MULTILINE)
+INCLUDE_RE = re.compile(r"^\s*#\s*include\s*[<\"]")
+PLACEHOLDER_RE = re.compile(r"[<>]|\bNAME\b|\bNN\b|\.\.\.")
+
+
+def tracked_files(root):
+    out = subprocess.run(["git", "-C", root, "ls-files", "-z"], check=True,
+                         capture_output=True).stdout.decode()
+    return [f for f in out.split("\0") if f]
+
+
+def scanned(path):
+    name = os.path.basename(path)
+    return name in SCANNED_NAMES or name.endswith(SCANNED_SUFFIXES)
+
+
+def expand_braces(path):
+    """a/{b,c}.hpp -> [a/b.hpp, a/c.hpp] (nested lists too)."""
+    m = re.search(r"\{([^{}]*)\}", path)
+    if not m:
+        return [path]
+    out = []
+    for alt in m.group(1).split(","):
+        out.extend(expand_braces(path[:m.start()] + alt + path[m.end():]))
+    return out
+
+
+class Tree:
+    """The tracked files and folders, for existence checks without touching the disk."""
+
+    def __init__(self, files):
+        self.files = set(files)
+        self.dirs = {""}
+        for f in files:
+            d = os.path.dirname(f)
+            while d and d not in self.dirs:
+                self.dirs.add(d)
+                d = os.path.dirname(d)
+        self.basenames = {os.path.basename(f) for f in files}
+        self.headings = {}
+
+    def exists(self, rel):
+        if any(c in rel for c in "*?["):
+            rx = re.compile("^" + re.escape(rel).replace(r"\*", "[^/]*") + "$")
+            return any(rx.match(f) for f in self.files)
+        return rel in self.files or rel in self.dirs
+
+    def resolve(self, ref, citing_dir):
+        """The repository path ref names, or None; '..' that leaves the tree is None too."""
+        for base in (citing_dir, ""):
+            rel = os.path.normpath(os.path.join(base, ref)) if ref else base
+            if rel.startswith(".."):
+                continue
+            rel = "" if rel == "." else rel
+            if self.exists(rel):
+                return rel
+        return None
+
+    def sections(self, root, doc):
+        if doc not in self.headings:
+            with open(os.path.join(root, doc), encoding="utf-8", errors="replace") as f:
+                self.headings[doc] = set(HEADING_RE.findall(f.read()))
+        return self.headings[doc]
+
+
+def cited_numbers(cite):
+    """'§1–3, §7' -> ['1', '2', '3', '7']; '§1.2' -> ['1.2']; 'rule 5' -> ['5']."""
+    out = []
+    for part in re.split(r"\s*(?:,|and)\s*", cite.replace("rules", "").replace("rule", "")):
+        nums = NUMBER_RE.findall(part)
+        if len(nums) == 2 and "." not in nums[0] + nums[1]:
+            out.extend(str(n) for n in range(int(nums[0]), int(nums[1]) + 1))
+        else:
+            out.extend(nums)
+    return out
+
+
+# What each language's comments and string literals look like. In these files only comments
+# (strict, like prose) and string literals (lenient: a program joins a bare name to a folder
+# of its own at run time) are scanned; code is the compiler's or CMake's to check.
+LEXERS = {
+    "c": re.compile(r'(?P<s>R"(?P<d>[^(\s"]*)\((?:.|\n)*?\)(?P=d)"|"(?:\\.|[^"\\\n])*"'
+                    r"|'(?:\\.|[^'\\\n])*')|(?P<c>//[^\n]*|/\*(?:.|\n)*?\*/)"),
+    "py": re.compile(r'(?P<s>"""(?:.|\n)*?"""|\'\'\'(?:.|\n)*?\'\'\''
+                     r'|"(?:\\.|[^"\\\n])*"|\'(?:\\.|[^\'\\\n])*\')|(?P<c>#[^\n]*)'),
+    "cmake": re.compile(r'(?P<s>"(?:\\.|[^"\\])*")|(?P<c>#[^\n]*)'),
+}
+
+
+def language(path):
+    name = os.path.basename(path)
+    if name == "CMakeLists.txt" or name.endswith(".cmake"):
+        return "cmake"
+    if name.endswith(".py"):
+        return "py"
+    if name.endswith((".c", ".h", ".cpp", ".hpp", ".inc", ".in")):
+        return "c"
+    return None                                 # Markdown, JSON, shell: every character
+
+
+def masked(text, lang):
+    """(strict, lenient): copies of text of the same length and lines, with everything but
+    the comments (strict) or the string literals (lenient) blanked out."""
+    if lang is None:
+        return text, ""
+    keep = {"c": [], "s": []}
+    for m in LEXERS[lang].finditer(text):
+        keep["s" if m.group("s") is not None else "c"].append(m.span())
+    out = []
+    for kind in ("c", "s"):
+        chars = [ch if ch == "\n" else " " for ch in text]
+        for a, b in keep[kind]:
+            chars[a:b] = text[a:b]
+        out.append("".join(chars))
+    return out[0], out[1]
+
+
+def check_paths(tree, path, text, lenient, problems):
+    """lenient: a bare name (no folder) resolves to any tracked file of that name."""
+    citing_dir = os.path.dirname(path)
+    for number, line in enumerate(text.splitlines(), 1):
+        if not line.strip():
+            continue
+        for m in OUTSIDE_RE.finditer(line):
+            what = line[m.start():].split()[0].strip("`'\"()[],;")
+            problems.append(f"{path}:{number}: {what}: points outside the repository")
+        if INCLUDE_RE.match(line):
+            continue                            # the compiler checks #include lines
+        for m in PATH_RE.finditer(line):
+            ref = m.group("path").lstrip("*+")
+            name = os.path.basename(ref)
+            if (PLACEHOLDER_RE.search(ref) or name in OUTPUT_NAMES or ref in PLACEHOLDERS or ref in GENERATED
+                    or ref.startswith(FOREIGN_PREFIXES) or ref.startswith("./build/")):
+                continue
+            if ref.startswith("/") and not (line[max(m.start() - 1, 0)] in "\"'}"
+                                            and ref.split("/")[1] in tree.dirs):
+                continue                        # an absolute path of the system
+            if lenient and "/" not in ref and name in tree.basenames:
+                continue
+            candidates = expand_braces(ref.lstrip("/"))
+            missing = [c for c in candidates if tree.resolve(c, citing_dir) is None]
+            if missing:
+                problems.append(f"{path}:{number}: {ref}: no such file in the repository "
+                                f"(looked in ./ and {citing_dir or '.'}/)")
+
+
+def check_sections(root, tree, path, text, problems):
+    citing_dir = os.path.dirname(path)
+    for m in DOC_SECTION_RE.finditer(text):
+        doc = tree.resolve(m.group("doc"), citing_dir)
+        if doc is None or not doc.endswith(".md"):
+            continue                            # a missing document is reported by check_paths
+        cite = m.group("cite")
+        if cite.startswith("rule") and not doc.endswith("CONTRIBUTING.md"):
+            continue
+        have = tree.sections(root, doc)
+        for n in cited_numbers(cite):
+            if n not in have:
+                number = text.count("\n", 0, m.start("cite")) + 1
+                kind = "rule " if cite.startswith("rule") else "§"
+                problems.append(f"{path}:{number}: {m.group('doc')} {kind}{n}: {doc} has no "
+                                f"heading that begins with {n}")
+
+
+def main(argv):
+    root = os.path.abspath(argv[1] if len(argv) > 1 else
+                           os.path.join(os.path.dirname(__file__), ".."))
+    files = tracked_files(root)
+    tree = Tree(files)
+    problems = []
+    for path in files:
+        if not scanned(path) or not os.path.isfile(os.path.join(root, path)):
+            continue
+        with open(os.path.join(root, path), encoding="utf-8", errors="replace") as f:
+            text = f.read()
+        strict, lenient = masked(text, language(path))
+        check_paths(tree, path, strict, False, problems)
+        check_paths(tree, path, lenient, True, problems)
+        check_sections(root, tree, path, text if language(path) is None else
+                       "".join(a if a != " " else b for a, b in zip(strict, lenient)),
+                       problems)
+    for p in problems:
+        print(p)
+    if problems:
+        print(f"check_doc_refs: {len(problems)} dangling reference(s) in {root}")
+        return 1
+    print(f"check_doc_refs: {len(files)} tracked files, every reference resolves")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
