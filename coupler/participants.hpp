@@ -1,9 +1,11 @@
-// blast::coupler — which participants a scene needs, and what each exchanges.
+// blast::coupler — the participants of a resolved scene and what each exchanges.
 //
-// A scene runs only what it needs (docs/DESIGN.md §8): a `solid` section starts a solid
-// participant, a `gas` section a gas participant. The roles fix the exchanged fields:
-//   solid writes "solid_volume" (Vs,n(0) per G-node, m^3, eq. 28),
-//   gas   writes "pressure"     (p_n per G-node, Pa).
+// The coupler knows no model: every top-level section of a scene other than the core ones
+// (`scene`, `grid`, `coupling`) is a participant, named by its section. Its resolved keys
+// say everything the coupler needs (docs/COUPLING.md): the program (`executable`, looked up
+// as docs/COUPLING.md says, and `arguments` put before the protocol's own), the fields it
+// writes (`writes`, from its model's description) and its place in the serial-explicit
+// window (`order`, lower first; ties by name).
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -15,19 +17,24 @@
 namespace blast::coupler {
 
 struct ParticipantSpec {
-  std::string role;                     ///< "solid" or "gas": the scene section
-  std::filesystem::path executable;     ///< resolved, existing, executable
-  std::string writes;                   ///< the field this role writes
+  std::string name;                    ///< the scene section, e.g. "gas"
+  std::filesystem::path executable;    ///< resolved, existing, executable
+  std::vector<std::string> arguments;  ///< given before the protocol's options
+  std::vector<std::string> writes;     ///< fields it writes
+  std::int64_t order = 0;              ///< place in the serial-explicit window
 };
 
-/// The participants of a resolved scene, in serial order (gas first: docs/DESIGN.md §3).
-/// Executables: a bare name is looked up beside the coupler, then on PATH; a path is taken
-/// relative to the current directory. Throws config::ConfigError naming
-/// `<role>.executable` if one is missing or not executable.
+/// True for the sections every scene has, which are not participants.
+bool is_core_section(const std::string& key);
+
+/// The participants of a resolved scene, in serial order. Throws config::ConfigError naming
+/// `<name>.executable` if a program is missing or not executable, or `<name>.writes` if two
+/// participants write the same field.
 std::vector<ParticipantSpec> participants_of(const nlohmann::json& scene,
                                              const std::filesystem::path& coupler_dir);
 
-/// The field written by `role`.
-std::string field_written_by(const std::string& role);
+/// The command line of a participant: its arguments, then the protocol's three options.
+std::vector<std::string> command_line(const ParticipantSpec& p, const std::string& segment,
+                                      const std::filesystem::path& resolved_scene);
 
 }  // namespace blast::coupler

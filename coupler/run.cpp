@@ -15,8 +15,10 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <ctime>
 #include <fstream>
 #include <optional>
@@ -39,8 +41,9 @@ std::string now_iso8601() {
   return fmt::format("{:%Y-%m-%dT%H:%M:%S}", fmt::localtime(t));
 }
 
-/// The stages of one window: serial-explicit runs gas, then solid (which then sees the
-/// gas's window-end values); parallel-explicit runs both at once on window-start data.
+/// The stages of one window (docs/DESIGN.md §3): serial-explicit runs the participants one
+/// after the other in their order (each later one sees the earlier ones' window-end values);
+/// parallel-explicit runs all at once on window-start data.
 std::vector<std::vector<std::size_t>> window_stages(const std::string& scheme, std::size_t n) {
   std::vector<std::vector<std::size_t>> stages;
   if (scheme == "parallel-explicit") {
@@ -62,10 +65,10 @@ coupling::SegmentLayout segment_layout(const json& scene, const std::vector<Part
   layout.grid.y0 = g.at("origin")[1].get<double>();
   layout.grid.a = g.at("cell_size").get<double>();
   layout.grid.thickness = g.at("thickness").get<double>();
-  const auto nodes = static_cast<std::size_t>((layout.grid.nx + 1) * (layout.grid.ny + 1));
   for (std::size_t i = 0; i < ps.size(); ++i) {
-    layout.participants.push_back(ps[i].role);
-    layout.fields.push_back({ps[i].writes, static_cast<std::uint32_t>(i), nodes});
+    layout.participants.push_back(ps[i].name);
+    for (const std::string& field : ps[i].writes)
+      layout.fields.push_back({field, static_cast<std::uint32_t>(i), layout.grid.node_count()});
   }
   layout.start_time = scene.at("scene").at("start_time").get<double>();
   layout.end_time = scene.at("scene").at("end_time").get<double>();
@@ -74,22 +77,52 @@ coupling::SegmentLayout segment_layout(const json& scene, const std::vector<Part
   return layout;
 }
 
+/// Writes `j` to `file`; throws naming the file if any byte did not reach it.
 void write_json(const fs::path& file, const json& j) {
   std::ofstream out(file);
   out << j.dump(2) << "\n";
+  out.close();
+  if (!out)
+    throw std::runtime_error(
+        fmt::format("cannot write '{}': {}", file.string(), std::strerror(errno)));
+}
+
+/// The scalars participant i declared: their count, checked (a participant is not trusted).
+std::uint32_t declared_scalars(const coupling::Segment& seg, std::uint32_t i) {
+  const auto& cb = seg.control(i);
+  if (cb.n_scalars > coupling::kMaxScalars)
+    throw RunFailed(fmt::format("participant '{}' declared {} scalars, at most {} fit: the run "
+                                "is stopped",
+                                cb.name, cb.n_scalars, coupling::kMaxScalars));
+  for (std::uint32_t s = 0; s < cb.n_scalars; ++s)
+    if (cb.scalar_roles[s] >= coupling::kScalarRoleCount)
+      throw RunFailed(fmt::format("participant '{}' declared scalar {} with unknown role {}",
+                                  cb.name, s, cb.scalar_roles[s]));
+  return cb.n_scalars;
 }
 
 /// Columns of histories.csv: time, window, then each participant's scalars and step counts.
-std::vector<std::string> history_columns(const coupling::Segment& seg) {
-  std::vector<std::string> cols{"time", "window"};
+std::vector<Column> history_columns(const coupling::Segment& seg) {
+  std::vector<Column> cols{{"time"}, {"window"}};
   for (std::uint32_t i = 0; i < seg.header().n_participants; ++i) {
     const auto& cb = seg.control(i);
-    for (std::uint32_t s = 0; s < cb.n_scalars; ++s)
-      cols.push_back(fmt::format("{}.{}", cb.name, cb.scalar_names[s]));
-    cols.push_back(fmt::format("{}.steps", cb.name));
-    cols.push_back(fmt::format("{}.min_step", cb.name));
+    const std::string name(cb.name, ::strnlen(cb.name, coupling::kNameLength));
+    for (std::uint32_t s = 0; s < declared_scalars(seg, i); ++s)
+      cols.push_back({fmt::format("{}.{}", name,
+                                  std::string(cb.scalar_names[s],
+                                              ::strnlen(cb.scalar_names[s],
+                                                        coupling::kScalarNameLength))),
+                      static_cast<coupling::ScalarRole>(cb.scalar_roles[s])});
+    cols.push_back({name + ".steps"});
+    cols.push_back({name + ".min_step"});
   }
   return cols;
+}
+
+std::vector<std::string> names_of(const std::vector<Column>& cols) {
+  std::vector<std::string> names;
+  for (const Column& c : cols) names.push_back(c.name);
+  return names;
 }
 
 /// The row for the window just completed; throws RunFailed on a non-finite scalar.
@@ -97,7 +130,7 @@ std::vector<double> history_row(const coupling::Segment& seg, double t, std::uin
   std::vector<double> row{t, static_cast<double>(window)};
   for (std::uint32_t i = 0; i < seg.header().n_participants; ++i) {
     const auto& cb = seg.control(i);
-    for (std::uint32_t s = 0; s < cb.n_scalars; ++s) {
+    for (std::uint32_t s = 0; s < declared_scalars(seg, i); ++s) {
       const double v = cb.scalar_values[s];
       if (!std::isfinite(v))
         throw RunFailed(fmt::format(
@@ -140,7 +173,7 @@ json participant_report(const coupling::Segment& seg, const std::vector<ChildPro
   json out = json::object();
   for (std::size_t i = 0; i < children.size(); ++i) {
     const auto& cb = seg.control(i);
-    out[specs[i].role] = {{"executable", specs[i].executable.string()},
+    out[specs[i].name] = {{"executable", specs[i].executable.string()},
                           {"pid", children[i].pid()},
                           {"log", children[i].log().string()},
                           {"exit", children[i].describe_exit()},
@@ -150,10 +183,25 @@ json participant_report(const coupling::Segment& seg, const std::vector<ChildPro
   return out;
 }
 
-/// scene.xdmf over whatever field files the participants wrote (none: no file).
-void write_scene_xdmf(const fs::path& results) {
-  const std::vector<fs::path> files{results / "gas.h5", results / "solid.h5"};
-  if (!fs::exists(files[0]) && !fs::exists(files[1])) return;
+/// The field files the participants declared at initialisation, as paths in `results`.
+std::vector<fs::path> declared_field_files(const coupling::Segment& seg, const fs::path& results) {
+  std::vector<fs::path> files;
+  for (std::uint32_t i = 0; i < seg.header().n_participants; ++i) {
+    const auto& cb = seg.control(i);
+    const std::uint32_t n = std::min<std::uint32_t>(cb.n_field_files, coupling::kMaxFieldFiles);
+    for (std::uint32_t k = 0; k < n; ++k) {
+      const std::string name(cb.field_files[k], ::strnlen(cb.field_files[k], coupling::kFileNameLength));
+      if (name.empty() || name.find('/') != std::string::npos || name == "." || name == "..")
+        continue;  // the participant library refuses these; a forged one is skipped
+      files.push_back(results / name);
+    }
+  }
+  return files;
+}
+
+/// scene.xdmf over the field files the participants declared (none written: no file).
+void write_scene_xdmf(const fs::path& results, const std::vector<fs::path>& files) {
+  if (std::ranges::none_of(files, [](const fs::path& f) { return fs::exists(f); })) return;
   try {
     const std::size_t steps = io::write_xdmf(results / "scene.xdmf", files);
     spdlog::info("wrote {} ({} output times): open it in ParaView",
@@ -161,6 +209,145 @@ void write_scene_xdmf(const fs::path& results) {
   } catch (const std::exception& e) {
     spdlog::error("cannot write scene.xdmf: {}", e.what());
   }
+}
+
+/// Phase 2: the results folder, with the resolved scene the participants read.
+fs::path prepare_results(const json& scene, const RunOptions& options) {
+  const fs::path results = options.results.empty() ? results_folder(scene) : options.results;
+  fs::create_directories(results / "logs");
+  write_json(results / "scene.resolved.json", scene);
+  return results;
+}
+
+/// Phase 3: a fresh segment; stale ones of dead runs are removed first.
+coupling::Segment create_segment(const json& scene, const std::vector<ParticipantSpec>& specs,
+                                 const fs::path& resolved) {
+  for (const auto& name : coupling::Segment::remove_stale())
+    spdlog::warn("removed stale coupling segment /dev/shm/{} of a run that died", name);
+  coupling::Segment seg = coupling::Segment::create(segment_layout(scene, specs, resolved));
+  spdlog::info("coupling segment /dev/shm/{} ({} bytes)", seg.name(), seg.header().total_bytes);
+  return seg;
+}
+
+/// Phase 4: one process per participant, its output in logs/<name>.log.
+std::vector<ChildProcess> start_participants(const std::vector<ParticipantSpec>& specs,
+                                             const coupling::Segment& seg,
+                                             const fs::path& results) {
+  std::vector<ChildProcess> children;
+  for (const auto& s : specs) {
+    children.push_back(ChildProcess::spawn(s.name, s.executable,
+                                           command_line(s, seg.name(), results / "scene.resolved.json"),
+                                           results / "logs" / (s.name + ".log")));
+    spdlog::info("started participant '{}' (pid {}): {}", s.name, children.back().pid(),
+                 s.executable.string());
+  }
+  return children;
+}
+
+/// What the supervised part of a run ended with.
+struct Outcome {
+  std::uint64_t windows_done = 0;
+  std::uint64_t windows_planned = 0;
+  std::optional<std::string> failure;
+  std::optional<RunSummary> summary;
+};
+
+/// The window loop's settings, read once from the resolved scene.
+struct WindowPlan {
+  coupling::TimeWindows windows;
+  std::string scheme;
+  double start, output_every, history_every, progress_interval;
+
+  static WindowPlan of(const json& scene) {
+    const json& sc = scene.at("scene");
+    const json& cp = scene.at("coupling");
+    const double t0 = sc.at("start_time").get<double>();
+    return {coupling::TimeWindows(t0, sc.at("end_time").get<double>(), cp.at("window").get<double>()),
+            cp.at("scheme").get<std::string>(), t0, sc.at("output").at("every").get<double>(),
+            sc.at("output").at("history_every").get<double>(),
+            sc.at("progress_interval").get<double>()};
+  }
+};
+
+/// Phase 6: every window, stage by stage; a history row at the history times.
+void run_windows(const WindowPlan& plan, Supervisor& sup, const coupling::Segment& seg,
+                 std::size_t n, HistoryWriter& histories, Outcome& outcome, bool quiet) {
+  const auto& w = plan.windows;
+  Progress progress(plan.progress_interval, quiet, w.begin(0), w.end(w.count() - 1), w.count());
+  const auto stages = window_stages(plan.scheme, n);
+  for (std::uint64_t k = 0; k < w.count(); ++k) {
+    const double t0 = w.begin(k), t1 = w.end(k);
+    const bool last = k + 1 == w.count();
+    const bool output = (plan.output_every > 0 && passes_event(t0, t1, plan.start, plan.output_every)) || last;
+    for (std::size_t st = 0; st < stages.size(); ++st) {
+      const std::uint32_t f = (output ? coupling::kWriteOutput : 0u) |
+                              (st > 0 ? coupling::kEndDataReady : 0u);
+      for (std::size_t i : stages[st]) sup.command(i, Command::Advance, k, t0, t1, f);
+      sup.wait_for(stages[st], ParticipantState::WindowDone, k);
+    }
+    outcome.windows_done = k + 1;
+    if (last || passes_event(t0, t1, plan.start, plan.history_every)) {
+      const std::vector<double> row = history_row(seg, t1, k);
+      histories.row(row);
+      outcome.summary->observe(row);
+    }
+    progress.update(t1, outcome.windows_done, last);
+  }
+}
+
+/// Phases 5-7: handshake, windows, finish. Failures end up in outcome.failure.
+Outcome supervise(const json& scene, const RunOptions& options, const coupling::Segment& seg,
+                  Supervisor& sup, std::size_t n, const fs::path& results) {
+  Outcome outcome;
+  std::vector<std::size_t> everyone;
+  for (std::size_t i = 0; i < n; ++i) everyone.push_back(i);
+  try {
+    const WindowPlan plan = WindowPlan::of(scene);
+    outcome.windows_planned = plan.windows.count();
+    // 5. Handshake: every participant declares its fields, scalars and field files.
+    sup.wait_for(everyone, ParticipantState::Initialized);
+    const std::vector<Column> columns = history_columns(seg);
+    HistoryWriter histories(results / "histories.csv", names_of(columns));
+    outcome.summary.emplace(columns);
+    // 6. The windows.
+    run_windows(plan, sup, seg, n, histories, outcome, options.quiet);
+    // 7. Finish: every participant leaves its loop and exits 0.
+    for (std::size_t i : everyone) sup.command(i, Command::Finish);
+    sup.wait_for(everyone, ParticipantState::Finalized);
+    sup.wait_all_exited(std::chrono::seconds(10));
+  } catch (const RunFailed& e) {
+    outcome.failure = e.what();
+  } catch (const std::exception& e) {
+    outcome.failure = fmt::format("coupler error: {}", e.what());
+  }
+  return outcome;
+}
+
+/// Phase 8: run.json (the resolved scene, versions, wall times, counts), scene.xdmf, and the
+/// last lines of the log. Returns the exit code.
+int report(const json& scene, const std::string& started, double wall, const Outcome& outcome,
+           const json& participants, const std::string& segment, const fs::path& results,
+           const std::vector<fs::path>& field_files) {
+  json run = {{"blastsim", {{"version", kVersion}, {"git", kGitDescribe}}},
+              {"started", started},
+              {"status", outcome.failure ? "failed" : "completed"},
+              {"message", outcome.failure.value_or("")},
+              {"segment", segment},
+              {"scheme", scene.at("coupling").at("scheme")},
+              {"windows", {{"planned", outcome.windows_planned}, {"completed", outcome.windows_done}}},
+              {"wall_seconds", wall},
+              {"participants", participants},
+              {"scene", scene}};
+  if (outcome.summary) run["summary"] = outcome.summary->to_json(wall, participants);
+  write_json(results / "run.json", run);
+  write_scene_xdmf(results, field_files);
+  if (outcome.failure) return 1;
+  spdlog::info("completed {} windows in {:.2f} s wall; results in {}", outcome.windows_done, wall,
+               results.string());
+  if (outcome.summary)
+    for (const std::string& line : outcome.summary->lines(wall, participants))
+      spdlog::info("{}", line);
+  return 0;
 }
 
 }  // namespace
@@ -174,121 +361,30 @@ fs::path results_folder(const json& scene) {
 int run_scene(const json& scene, const RunOptions& options) {
   const auto wall_start = Clock::now();
   const std::string started = now_iso8601();
-
-  // 1. Participants the scene needs (checks executables before anything starts).
+  // 1. The participants the scene names (checks executables before anything starts).
   const std::vector<ParticipantSpec> specs = participants_of(scene, options.coupler_dir);
-
-  // 2. Results folder, with the resolved scene the participants read.
-  const fs::path results = options.results.empty() ? results_folder(scene) : options.results;
-  fs::create_directories(results / "logs");
-  const fs::path resolved = results / "scene.resolved.json";
-  write_json(resolved, scene);
-
-  // 3. A fresh segment; stale ones of dead runs are removed first.
-  for (const auto& name : coupling::Segment::remove_stale())
-    spdlog::warn("removed stale coupling segment /dev/shm/{} of a run that died", name);
-  coupling::Segment seg = coupling::Segment::create(segment_layout(scene, specs, resolved));
-  spdlog::info("coupling segment /dev/shm/{} ({} bytes)", seg.name(), seg.header().total_bytes);
-
-  // 4. Start the participants.
-  std::vector<ChildProcess> children;
-  for (const auto& s : specs) {
-    children.push_back(ChildProcess::spawn(
-        s.role, s.executable, {"--blast-segment", seg.name(), "--blast-participant", s.role,
-                                       "--blast-scene", fs::absolute(resolved).string()},
-        results / "logs" / (s.role + ".log")));
-    spdlog::info("started participant '{}' (pid {}): {}", s.role, children.back().pid(),
-                 s.executable.string());
-  }
-
-  const json& coupling_cfg = scene.at("coupling");
-  Supervisor sup(seg, children, coupling_cfg.at("timeout").get<double>(),
-                 coupling_cfg.at("startup_timeout").get<double>());
-  std::vector<std::size_t> everyone;
-  for (std::size_t i = 0; i < children.size(); ++i) everyone.push_back(i);
-
-  const json& sc = scene.at("scene");
-  const double t_start = sc.at("start_time").get<double>();
-  const double t_end = sc.at("end_time").get<double>();
-  const coupling::TimeWindows windows(t_start, t_end, coupling_cfg.at("window").get<double>());
-  const std::string scheme = coupling_cfg.at("scheme").get<std::string>();
-  const double output_every = sc.at("output").at("every").get<double>();
-  const double history_every = sc.at("output").at("history_every").get<double>();
-
-  std::uint64_t windows_done = 0;
-  std::optional<std::string> failure;
-  std::optional<RunSummary> summary;
-  try {
-    // 5. Handshake: every participant declares its fields and scalars.
-    sup.wait_for(everyone, ParticipantState::Initialized);
-    HistoryWriter histories(results / "histories.csv", history_columns(seg));
-    summary.emplace(history_columns(seg));
-    Progress progress(sc.at("progress_interval").get<double>(), options.quiet, t_start, t_end,
-                      windows.count());
-
-    // 6. The windows.
-    const auto stages = window_stages(scheme, children.size());
-    for (std::uint64_t k = 0; k < windows.count(); ++k) {
-      const double t0 = windows.begin(k), t1 = windows.end(k);
-      const bool last = k + 1 == windows.count();
-      std::uint32_t flags = (passes_event(t0, t1, t_start, output_every) && output_every > 0) || last
-                                ? coupling::kWriteOutput
-                                : 0u;
-      for (std::size_t st = 0; st < stages.size(); ++st) {
-        const std::uint32_t f = flags | (st > 0 ? coupling::kEndDataReady : 0u);
-        for (std::size_t i : stages[st]) sup.command(i, Command::Advance, k, t0, t1, f);
-        sup.wait_for(stages[st], ParticipantState::WindowDone, k);
-      }
-      windows_done = k + 1;
-      if (last || passes_event(t0, t1, t_start, history_every)) {
-        const std::vector<double> row = history_row(seg, t1, k);
-        histories.row(row);
-        summary->observe(row);
-      }
-      progress.update(t1, windows_done, last);
-    }
-
-    // 7. Finish: every participant leaves its loop and exits 0.
-    for (std::size_t i : everyone) sup.command(i, Command::Finish);
-    sup.wait_for(everyone, ParticipantState::Finalized);
-    sup.wait_all_exited(std::chrono::seconds(10));
-  } catch (const RunFailed& e) {
-    failure = e.what();
-  } catch (const std::exception& e) {
-    failure = fmt::format("coupler error: {}", e.what());
-  }
-
+  // 2.-4. Results folder, segment, processes.
+  const fs::path results = prepare_results(scene, options);
+  coupling::Segment seg = create_segment(scene, specs, results / "scene.resolved.json");
+  std::vector<ChildProcess> children = start_participants(specs, seg, results);
+  const json& cp = scene.at("coupling");
+  Supervisor sup(seg, children, cp.at("timeout").get<double>(),
+                 cp.at("startup_timeout").get<double>());
+  // 5.-7. Handshake, windows, finish; on failure every process is stopped.
+  const Outcome outcome = supervise(scene, options, seg, sup, children.size(), results);
   std::string ending;
-  if (failure) ending = sup.abort(*failure, std::chrono::milliseconds(1000));
-
-  // 8. run.json: the resolved scene, versions, wall times, counts.
-  const double wall = seconds_since(wall_start);
+  if (outcome.failure) ending = sup.abort(*outcome.failure, std::chrono::milliseconds(1000));
+  // 8. Report; the segment goes, whatever happened.
   const json participants = participant_report(seg, children, specs);
-  json report = {{"blastsim", {{"version", kVersion}, {"git", kGitDescribe}}},
-                 {"started", started},
-                 {"status", failure ? "failed" : "completed"},
-                 {"message", failure.value_or("")},
-                 {"segment", seg.name()},
-                 {"scheme", scheme},
-                 {"windows", {{"planned", windows.count()}, {"completed", windows_done}}},
-                 {"wall_seconds", wall},
-                 {"participants", participants},
-                 {"scene", scene}};
-  if (summary) report["summary"] = summary->to_json(wall, participants);
-  write_json(results / "run.json", report);
+  const std::vector<fs::path> field_files = declared_field_files(seg, results);
   seg.remove();
-  write_scene_xdmf(results);
-
-  if (failure) {
-    spdlog::error("run failed: {}", *failure);
+  const int code = report(scene, started, seconds_since(wall_start), outcome, participants,
+                          seg.name(), results, field_files);
+  if (outcome.failure) {
+    spdlog::error("run failed: {}", *outcome.failure);
     spdlog::error("how the participants ended:\n{}", ending);
-    return 1;
   }
-  spdlog::info("completed {} windows in {:.2f} s wall; results in {}", windows_done, wall,
-               results.string());
-  if (summary)
-    for (const std::string& line : summary->lines(wall, participants)) spdlog::info("{}", line);
-  return 0;
+  return code;
 }
 
 }  // namespace blast::coupler

@@ -8,28 +8,26 @@
 
 namespace blast::coupler {
 
+using coupling::ScalarRole;
 using json = nlohmann::json;
 
-namespace {
-
-bool ends_with(const std::string& s, const std::string& tail) {
-  return s.size() >= tail.size() && s.compare(s.size() - tail.size(), tail.size(), tail) == 0;
-}
-
-std::ptrdiff_t column(const std::vector<std::string>& cols, const std::string& name) {
-  const auto it = std::find(cols.begin(), cols.end(), name);
-  return it == cols.end() ? -1 : it - cols.begin();
-}
-
-}  // namespace
-
-RunSummary::RunSummary(std::vector<std::string> columns) : columns_(std::move(columns)) {
-  for (std::size_t c = 0; c < columns_.size(); ++c)
-    if (ends_with(columns_[c], "_error")) error_columns_.push_back(c);
+RunSummary::RunSummary(std::vector<Column> columns) : columns_(std::move(columns)) {
+  error_columns_ = columns_with(ScalarRole::BalanceError);
   max_abs_.assign(error_columns_.size(), 0.0);
   last_.assign(error_columns_.size(), 0.0);
-  gas_work_ = column(columns_, "gas.work");
-  solid_work_ = column(columns_, "solid.external_work");
+}
+
+std::vector<std::size_t> RunSummary::columns_with(ScalarRole role) const {
+  std::vector<std::size_t> out;
+  for (std::size_t c = 0; c < columns_.size(); ++c)
+    if (columns_[c].role == role) out.push_back(c);
+  return out;
+}
+
+double RunSummary::sum_last(const std::vector<std::size_t>& cols) const {
+  double sum = 0.0;
+  for (std::size_t c : cols) sum += last_row_[c];
+  return sum;
 }
 
 void RunSummary::observe(const std::vector<double>& row) {
@@ -40,57 +38,62 @@ void RunSummary::observe(const std::vector<double>& row) {
     last_[k] = v;
   }
   last_row_ = row;
-  if (gas_work_ >= 0) last_gas_work_ = row[static_cast<std::size_t>(gas_work_)];
-  if (solid_work_ >= 0) last_solid_work_ = row[static_cast<std::size_t>(solid_work_)];
-  any_ = true;
+}
+
+json RunSummary::interface_work() const {
+  const auto done = columns_with(ScalarRole::InterfaceWorkDone);
+  const auto received = columns_with(ScalarRole::InterfaceWorkReceived);
+  if (last_row_.empty() || done.empty() || received.empty()) return nullptr;
+  // The same energy seen from the two sides of the interface; they differ by the mapping
+  // and the time interpolation of the exchanged fields.
+  const double w_done = sum_last(done), w_received = sum_last(received);
+  const double scale = std::max(std::abs(w_done), std::abs(w_received));
+  json j = {{"done", w_done},
+            {"received", w_received},
+            {"relative_mismatch", scale > 0 ? std::abs(w_done - w_received) / scale : 0.0}};
+  for (std::size_t c : done) j["done_by"][columns_[c].name] = last_row_[c];
+  for (std::size_t c : received) j["received_by"][columns_[c].name] = last_row_[c];
+  return j;
+}
+
+json RunSummary::energy_budget() const {
+  const auto in_cols = columns_with(ScalarRole::EnergyIn);
+  const auto out_cols = columns_with(ScalarRole::EnergyOut);
+  if (last_row_.empty() || in_cols.empty() || out_cols.empty()) return nullptr;
+  json in = json::object(), out = json::object();
+  for (std::size_t c : in_cols) in[columns_[c].name] = last_row_[c];
+  for (std::size_t c : out_cols) out[columns_[c].name] = last_row_[c];
+  double stored = sum_last(out_cols);
+  // Work done across the interface with no participant to receive it left the scene.
+  if (columns_with(ScalarRole::InterfaceWorkReceived).empty())
+    for (std::size_t c : columns_with(ScalarRole::InterfaceWorkDone)) {
+      out[columns_[c].name] = last_row_[c];
+      stored += last_row_[c];
+    }
+  const double energy_in = sum_last(in_cols);
+  return {{"in", in},
+          {"out", out},
+          {"in_total", energy_in},
+          {"relative_error", energy_in > 0 ? (energy_in - stored) / energy_in : 0.0}};
 }
 
 json RunSummary::to_json(double wall_seconds, const json& participants) const {
   json out;
   out["wall_seconds"] = wall_seconds;
   json comp = json::object();
-  for (const auto& [role, p] : participants.items()) {
+  for (const auto& [name, p] : participants.items()) {
     const double cs = p.value("compute_seconds", 0.0);
-    comp[role] = {{"compute_seconds", cs},
+    comp[name] = {{"compute_seconds", cs},
                   {"share_of_wall", wall_seconds > 0 ? cs / wall_seconds : 0.0},
                   {"steps", p.value("steps", std::uint64_t{0})}};
   }
   out["components"] = comp;
   json errors = json::object();
   for (std::size_t k = 0; k < error_columns_.size(); ++k)
-    errors[columns_[error_columns_[k]]] = {{"max_abs", max_abs_[k]}, {"final", last_[k]}};
+    errors[columns_[error_columns_[k]].name] = {{"max_abs", max_abs_[k]}, {"final", last_[k]}};
   out["balance_errors"] = errors;
-  if (any_ && gas_work_ >= 0 && solid_work_ >= 0) {
-    // The gas's work on the rock and the rock's external work are the same energy seen from
-    // the two sides of the interface; they differ by the mapping and the time interpolation.
-    const double scale = std::max(std::abs(last_gas_work_), std::abs(last_solid_work_));
-    out["interface_work"] = {
-        {"gas_work", last_gas_work_},
-        {"solid_external_work", last_solid_work_},
-        {"relative_mismatch",
-         scale > 0 ? std::abs(last_gas_work_ - last_solid_work_) / scale : 0.0}};
-  }
-  if (any_ && column(columns_, "gas.energy_in") >= 0 &&
-      column(columns_, "solid.kinetic_energy") >= 0) {
-    // The terms of the budget; a term a participant does not publish counts as zero.
-    static const char* const kOut[] = {
-        "gas.internal_energy",     "gas.escaped_energy",  "gas.work_grains",
-        "solid.kinetic_energy",    "solid.strain_energy", "solid.contact_energy",
-        "solid.dissipated_energy", "solid.damping_work",  "solid.friction_work"};
-    const double in = last_row_[static_cast<std::size_t>(column(columns_, "gas.energy_in"))];
-    json terms = json::object();
-    double stored = 0;
-    for (const char* name : kOut) {
-      const std::ptrdiff_t c = column(columns_, name);
-      if (c < 0) continue;
-      const double v = last_row_[static_cast<std::size_t>(c)];
-      terms[name] = v;
-      stored += v;
-    }
-    out["energy_budget"] = {{"in", {{"gas.energy_in", in}}},
-                            {"out", terms},
-                            {"relative_error", in > 0 ? (in - stored) / in : 0.0}};
-  }
+  if (json w = interface_work(); !w.is_null()) out["interface_work"] = w;
+  if (json b = energy_budget(); !b.is_null()) out["energy_budget"] = b;
   return out;
 }
 
@@ -98,8 +101,8 @@ std::vector<std::string> RunSummary::lines(double wall_seconds, const json& part
   const json s = to_json(wall_seconds, participants);
   std::vector<std::string> out;
   out.push_back(fmt::format("summary: {:.2f} s wall", wall_seconds));
-  for (const auto& [role, c] : s["components"].items())
-    out.push_back(fmt::format("  {:<6} {:9.3f} s computing ({:5.1f} % of wall), {} steps", role,
+  for (const auto& [name, c] : s["components"].items())
+    out.push_back(fmt::format("  {:<6} {:9.3f} s computing ({:5.1f} % of wall), {} steps", name,
                               c["compute_seconds"].get<double>(),
                               100.0 * c["share_of_wall"].get<double>(),
                               c["steps"].get<std::uint64_t>()));
@@ -108,19 +111,17 @@ std::vector<std::string> RunSummary::lines(double wall_seconds, const json& part
                               e["max_abs"].get<double>(), e["final"].get<double>()));
   if (s.contains("interface_work"))
     out.push_back(fmt::format(
-        "  interface work: gas did {:.6e} J, the solid received {:.6e} J (relative mismatch "
-        "{:.3e})",
-        s["interface_work"]["gas_work"].get<double>(),
-        s["interface_work"]["solid_external_work"].get<double>(),
+        "  interface work: done {:.6e} J, received {:.6e} J (relative mismatch {:.3e})",
+        s["interface_work"]["done"].get<double>(), s["interface_work"]["received"].get<double>(),
         s["interface_work"]["relative_mismatch"].get<double>()));
   if (s.contains("energy_budget")) {
     const json& b = s["energy_budget"];
-    out.push_back(
-        fmt::format("  energy budget: in {:.6e} J (initial gas + released charge); "
-                    "relative error {:.3e}; at the end:",
-                    b["in"]["gas.energy_in"].get<double>(), b["relative_error"].get<double>()));
+    out.push_back(fmt::format("  energy budget: in {:.6e} J; relative error {:.3e}; in and at the end:",
+                              b["in_total"].get<double>(), b["relative_error"].get<double>()));
+    for (const auto& [name, v] : b["in"].items())
+      out.push_back(fmt::format("    in  {:<26} {:.6e} J", name, v.get<double>()));
     for (const auto& [name, v] : b["out"].items())
-      out.push_back(fmt::format("    {:<26} {:.6e} J", name, v.get<double>()));
+      out.push_back(fmt::format("    out {:<26} {:.6e} J", name, v.get<double>()));
   }
   return out;
 }

@@ -21,7 +21,7 @@ SegmentLayout layout_for(std::int64_t nx, std::int64_t ny) {
   l.participants = {"gas", "solid"};
   const auto nodes = static_cast<std::size_t>((nx + 1) * (ny + 1));
   l.fields = {{"pressure", 0, nodes}, {"solid_volume", 1, nodes}};
-  l.grid = {nx, ny, {-1.0, -1.0}, 2.0 / static_cast<double>(nx), 1.0};
+  l.grid = {nx, ny, -1.0, -1.0, 2.0 / static_cast<double>(nx), 1.0};
   l.start_time = 0.0;
   l.end_time = 1e-3;
   return l;
