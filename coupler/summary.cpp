@@ -70,11 +70,11 @@ json RunSummary::energy_budget() const {
       out[columns_[c].name] = last_row_[c];
       stored += last_row_[c];
     }
-  const double energy_in = sum_last(in_cols);
+  const double total_in = sum_last(in_cols);
   return {{"in", in},
           {"out", out},
-          {"in_total", energy_in},
-          {"relative_error", energy_in > 0 ? (energy_in - stored) / energy_in : 0.0}};
+          {"in_total", total_in},
+          {"relative_error", total_in > 0 ? (total_in - stored) / total_in : 0.0}};
 }
 
 json RunSummary::to_json(double wall_seconds, const json& participants) const {

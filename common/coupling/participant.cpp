@@ -46,6 +46,10 @@ struct Participant::Impl {
   std::uint32_t flags = 0;
   bool output_due = false;  ///< the window advance() just completed is an output time
   std::vector<std::string> scalar_names;
+  /// The fields this participant declared it writes, and whether writeData() handed out
+  /// each one's slot in the current window (a field left alone keeps its values).
+  std::vector<std::size_t> written_fields;
+  std::vector<bool> touched;
   std::uint64_t steps_total = 0;
   double compute_seconds = 0.0;
   Clock::time_point compute_since = Clock::now();
@@ -129,7 +133,23 @@ struct Participant::Impl {
     throw ProtocolError(fmt::format("unknown command {} from the coupler", c.command));
   }
 
+  /// A written field whose slot was not asked for in this window keeps the values it had at
+  /// the window start (without this the partner would read those of two windows ago: the
+  /// slots alternate).
+  void carry_unwritten_fields() {
+    for (std::size_t k = 0; k < written_fields.size(); ++k) {
+      if (!touched[k]) {
+        const std::size_t f = written_fields[k];
+        const auto from = seg.slot(f, static_cast<int>(window % 2));
+        const auto to = seg.slot(f, static_cast<int>((window + 1) % 2));
+        std::copy(from.begin(), from.end(), to.begin());
+      }
+      touched[k] = false;
+    }
+  }
+
   void publish_window() {
+    carry_unwritten_fields();
     ControlBlock& c = cb();
     steps_total += clock.steps();
     c.steps_in_window = clock.steps();
@@ -192,6 +212,21 @@ struct Participant::Impl {
                         role, w));
     }
     for (const auto& r : iface.reads) (void)partner_slot(r, 0);
+    for (std::uint32_t f = 0; f < header().n_fields; ++f) {
+      const FieldDescriptor& d = seg.field(f);
+      if (d.writer == static_cast<std::uint32_t>(me) &&
+          std::ranges::find(iface.writes, std::string_view(d.name)) == iface.writes.end())
+        throw ProtocolError(fmt::format(
+            "the scene says participant '{}' writes field '{}' ({}.writes), but it does not "
+            "declare it in initialize()",
+            role, d.name, role));
+    }
+  }
+
+  void track_written_fields() {
+    for (std::uint32_t f = 0; f < header().n_fields; ++f)
+      if (seg.field(f).writer == static_cast<std::uint32_t>(me)) written_fields.push_back(f);
+    touched.assign(written_fields.size(), false);
   }
 };
 
@@ -224,6 +259,7 @@ void Participant::initialize(const Interface& iface) {
   impl_->check_declared_fields(iface);
   impl_->declare_scalars(iface.scalars);
   impl_->declare_field_files(iface.field_files);
+  impl_->track_written_fields();
   impl_->initialized = true;
   impl_->set_state(ParticipantState::Initialized);
   impl_->header().wake.post();
@@ -313,6 +349,8 @@ std::span<double> Participant::writeData(std::string_view field) {
   if (impl_->seg.field(static_cast<std::size_t>(f)).writer != static_cast<std::uint32_t>(impl_->me))
     throw ProtocolError(fmt::format("participant '{}' may not write field '{}'", name(), field));
   const int s = impl_->initialized ? static_cast<int>((impl_->window + 1) % 2) : 0;
+  const auto it = std::ranges::find(impl_->written_fields, static_cast<std::size_t>(f));
+  if (it != impl_->written_fields.end()) impl_->touched[it - impl_->written_fields.begin()] = true;
   return impl_->seg.slot(static_cast<std::size_t>(f), s);
 }
 

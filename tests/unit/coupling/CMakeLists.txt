@@ -1,3 +1,3 @@
-add_executable(test_coupling_unit test_segment.cpp test_time_windows.cpp)
+add_executable(test_coupling_unit test_segment.cpp test_time_windows.cpp test_participant.cpp)
 target_link_libraries(test_coupling_unit PRIVATE blast_common GTest::gtest_main blast_warnings)
 gtest_discover_tests(test_coupling_unit)
