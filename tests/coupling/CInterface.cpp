@@ -27,12 +27,12 @@ void expect_same_as_cpp(const std::string& name, const std::string& external) {
   ASSERT_EQ(a.rows.size(), b.rows.size());
   ASSERT_GT(a.rows.size(), 50u);
   for (const char* col : {"gas.first", "gas.last", "gas.mean", "solid.first", "solid.last"}) {
-    const std::size_t ia = a.column(col), ib = b.column(col);
+    const std::size_t ia = column_of(a, col), ib = column_of(b, col);
     for (std::size_t k = 0; k < a.rows.size(); ++k)
       ASSERT_NEAR(a.rows[k][ia], b.rows[k][ib], 1e-13 * (1.0 + std::abs(a.rows[k][ia])))
           << name << ": " << col << " in window " << k;
   }
-  EXPECT_GT(std::abs(a.last()[a.column("gas.mean")]), 1e-3);  // the gas really was driven
+  EXPECT_GT(std::abs(a.last("gas.mean")), 1e-3);  // the gas really was driven
 }
 
 TEST(CInterface, CGasParticipantMatchesTheCppOne) {

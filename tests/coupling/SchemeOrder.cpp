@@ -37,7 +37,7 @@ double end_error(const nlohmann::json& base, const std::string& scheme, double w
   const auto& s = scene["solid"];
   const auto& g = scene["gas"];
   const double T = scene["scene"]["end_time"];
-  EXPECT_DOUBLE_EQ(h.last()[h.column("time")], T);
+  EXPECT_DOUBLE_EQ(h.last("time"), T);
   double worst = 0.0;
   for (const char* node : {"first", "last"}) {
     const double k = std::string(node) == "first" ? 1.0 : 1.0 + s["node_spread"].get<double>();
@@ -45,8 +45,8 @@ double end_error(const nlohmann::json& base, const std::string& scheme, double w
     const auto z = exact(s["rate"].get<double>() * k, s["gain"].get<double>() * k,
                          g["gain"].get<double>() * kg, g["rate"].get<double>() * kg,
                          s["initial"], g["initial"], T);
-    worst = std::max(worst, std::abs(h.last()[h.column(std::string("solid.") + node)] - z[0]));
-    worst = std::max(worst, std::abs(h.last()[h.column(std::string("gas.") + node)] - z[1]));
+    worst = std::max(worst, std::abs(h.last(std::string("solid.") + node) - z[0]));
+    worst = std::max(worst, std::abs(h.last(std::string("gas.") + node) - z[1]));
   }
   return worst;
 }

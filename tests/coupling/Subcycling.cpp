@@ -30,15 +30,15 @@ TEST(Subcycling, ParticipantsLandOnEveryWindowEndOf1e5Windows) {
   // Window lengths t_{k+1} - t_k carry the round-off of the absolute time (ulp(1 s) =
   // 2.2e-16 s), and so does the short last sub-step; a sliver would be off by ~1e-7 s.
   const double round_off = 4.0 * std::numeric_limits<double>::epsilon() * 1.0;
-  const std::size_t time = h.column("time"), window = h.column("window");
+  const std::size_t time = column_of(h, "time"), window = column_of(h, "window");
   for (std::size_t k = 0; k < h.rows.size(); ++k) {
     const auto& row = h.rows[k];
     ASSERT_EQ(row[window], static_cast<double>(k));
     ASSERT_EQ(row[time], k + 1 == h.rows.size() ? 1.0 : t0 + static_cast<double>(k + 1) * W)
         << "window " << k << " did not end where it should";
     for (const auto& e : expect) {
-      ASSERT_EQ(row[h.column(e.role + ".steps")], e.steps) << e.role << ", window " << k;
-      ASSERT_NEAR(row[h.column(e.role + ".min_step")], e.min_step, round_off)
+      ASSERT_EQ(row[column_of(h, e.role + ".steps")], e.steps) << e.role << ", window " << k;
+      ASSERT_NEAR(row[column_of(h, e.role + ".min_step")], e.min_step, round_off)
           << e.role << ", window " << k << ": a sliver step";
     }
   }

@@ -15,34 +15,10 @@ nlohmann::json load_test_scene(const std::string& name) {
   return nlohmann::json::parse(in);
 }
 
-std::size_t Histories::column(const std::string& name) const {
-  for (std::size_t i = 0; i < columns.size(); ++i)
-    if (columns[i] == name) return i;
-  throw std::runtime_error("histories.csv has no column " + name);
-}
-
-Histories read_histories(const fs::path& file) {
-  std::ifstream in(file);
-  if (!in) throw std::runtime_error("cannot read " + file.string());
-  Histories h;
-  std::string line;
-  std::getline(in, line);
-  std::stringstream header(line);
-  for (std::string c; std::getline(header, c, ',');) h.columns.push_back(c);
-  while (std::getline(in, line)) {
-    std::vector<double> row;
-    row.reserve(h.columns.size());
-    const char* p = line.c_str();
-    char* end = nullptr;
-    for (;;) {
-      row.push_back(std::strtod(p, &end));
-      if (*end != ',') break;
-      p = end + 1;
-    }
-    if (row.size() != h.columns.size()) throw std::runtime_error("ragged row in " + file.string());
-    h.rows.push_back(std::move(row));
-  }
-  return h;
+std::size_t column_of(const Histories& h, const std::string& name) {
+  const std::size_t k = h.index(name);
+  if (k == h.columns.size()) throw std::runtime_error("histories.csv has no column " + name);
+  return k;
 }
 
 fs::path write_scene(const nlohmann::json& scene, const fs::path& dir) {

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "tests/support/run_process.hpp"
+#include "tests/support/scene_run.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -16,14 +17,8 @@ namespace blast::testing {
 /// The scene `tests/coupling/<name>.json`.
 nlohmann::json load_test_scene(const std::string& name);
 
-/// histories.csv as columns of numbers.
-struct Histories {
-  std::vector<std::string> columns;
-  std::vector<std::vector<double>> rows;
-  const std::vector<double>& last() const { return rows.back(); }
-  std::size_t column(const std::string& name) const;  ///< throws if absent
-};
-Histories read_histories(const std::filesystem::path& file);
+/// The index of column `name` of `h` (tests/support/scene_run.hpp); throws if absent.
+std::size_t column_of(const Histories& h, const std::string& name);
 
 /// Writes `scene` (results folder forced into `dir`) to dir/scene.json; returns its path.
 std::filesystem::path write_scene(const nlohmann::json& scene, const std::filesystem::path& dir);

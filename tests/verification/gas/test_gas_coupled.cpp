@@ -21,12 +21,12 @@ TEST(GasOnly, Example2SceneRunsThroughTheCoupler) {
   const ProcessResult r = run_coupler(file, std::chrono::seconds(120));
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const Histories h = read_histories(dir / "results" / "histories.csv");
-  const double peak = h.last()[h.column("gas.peak_pressure")];
+  const double peak = h.last("gas.peak_pressure");
   EXPECT_GT(peak, 1.5e9);
   EXPECT_LT(peak, 2.5e9);
-  EXPECT_LT(std::abs(h.last()[h.column("gas.mass_balance_error")]), 1e-12);
-  EXPECT_LT(std::abs(h.last()[h.column("gas.energy_balance_error")]), 1e-12);
-  EXPECT_GT(h.last()[h.column("gas.probe_centre")], 1.5e9);
+  EXPECT_LT(std::abs(h.last("gas.mass_balance_error")), 1e-12);
+  EXPECT_LT(std::abs(h.last("gas.energy_balance_error")), 1e-12);
+  EXPECT_GT(h.last("gas.probe_centre"), 1.5e9);
   const io::H5File f = io::H5File::open_read(dir / "results" / "gas.h5");
   EXPECT_EQ(f.attribute_string("/", "kind"), "gas");
   const auto steps = f.steps();

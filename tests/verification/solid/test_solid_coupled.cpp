@@ -41,20 +41,20 @@ TEST(SolidOnly, PressurisedHoleSceneRunsThroughTheCoupler) {
         "momentum_x", "momentum_y", "time_step", "total_steps", "energy_balance_error",
         "mean_velocity_x", "mean_velocity_y", "max_speed", "contact_energy", "friction_work",
         "contact_pairs", "fragments"}) {
-    const std::size_t c = h.column(std::string("solid.") + name);
+    const std::size_t c = column_of(h, std::string("solid.") + name);
     for (const auto& row : h.rows) EXPECT_TRUE(std::isfinite(row[c])) << name;
     ++checked;
   }
   EXPECT_EQ(checked, 17);
-  EXPECT_EQ(h.last()[h.column("solid.fragments")], 1.0);  // one intact body
-  EXPECT_EQ(h.last()[h.column("solid.contact_pairs")], 0.0);
-  const double work = h.last()[h.column("solid.external_work")];
+  EXPECT_EQ(h.last("solid.fragments"), 1.0);  // one intact body
+  EXPECT_EQ(h.last("solid.contact_pairs"), 0.0);
+  const double work = h.last("solid.external_work");
   EXPECT_GT(work, 0.0);  // the pressure on the hole wall does work
   for (const auto& row : h.rows) {
-    EXPECT_LT(std::abs(row[h.column("solid.energy_residual")]), 1e-5 * work)
-        << "at t = " << row[h.column("time")];
-    EXPECT_LT(std::abs(row[h.column("solid.energy_balance_error")]), 1e-5)
-        << "at t = " << row[h.column("time")];
+    EXPECT_LT(std::abs(row[column_of(h, "solid.energy_residual")]), 1e-5 * work)
+        << "at t = " << row[column_of(h, "time")];
+    EXPECT_LT(std::abs(row[column_of(h, "solid.energy_balance_error")]), 1e-5)
+        << "at t = " << row[column_of(h, "time")];
   }
   // The fragment outputs beside solid.h5.
   for (const char* file : {"fragments.csv", "passing.csv", "fragments.json"})
