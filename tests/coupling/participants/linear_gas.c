@@ -1,14 +1,41 @@
 /* The gas half of the linear test model (linear_ode.hpp), written in C against
- * blast_participant.h only: what a third-party gas solver in C does. Its parameters are
- * the defaults of the scene's linear-ode gas (rate 1500 1/s, gain 800 1/s, spread 0.5,
- * initial 0, step 7e-7 s), so that a run with it must reproduce a run with the C++ one. */
+ * blast_participant.h only: what a third-party gas solver in C does (docs/COUPLING.md).
+ * It describes its keys (--describe), reads them from its scene section with the option
+ * readers, declares scalars with their roles, and must reproduce the C++ participant of the
+ * same model window by window (tests/coupling/CInterface.cpp).
+ *
+ * Besides the C++ participant's scalars (first, last, mean) it publishes a budget of its ODE,
+ * u' = -r u + g f, summed over the nodes: what came in (the initial values and the integral
+ * of g f, exact for f linear in a sub-step), what is held (u) and what decayed (the integral
+ * of r u by the trapezoidal rule), and the relative balance error, which the coupler's
+ * end-of-run summary adds up as an energy budget. */
 #include "common/coupling/blast_participant.h"
 
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 
-static const double kRate = 1500.0, kGain = 800.0, kSpread = 0.5, kStep = 7.0e-7;
+/* The --describe document: one model, the keys of its scene section with their defaults. */
+static const char* const kDescription =
+    "{\"blastsim_describe\": 1, \"models\": {\"linear-ode\": {"
+    "\"doc\": \"per G-node n the linear ODE dy/dt = gain_n x - rate_n y, x being the solid "
+    "field; rate_n = rate (1 + node_spread n/(N-1)), gain_n likewise (written in C)\","
+    "\"writes\": [\"pressure\"], \"order\": 0,"
+    "\"keys\": {\"doc\": \"the linear-ode gas in C\", \"keys\": ["
+    "{\"key\": \"rate\", \"kind\": \"number\", \"doc\": \"decay rate\", \"default\": 1500,"
+    " \"unit\": \"1/s\", \"range\": {\"min\": 0, \"max\": null}},"
+    "{\"key\": \"gain\", \"kind\": \"number\", \"doc\": \"gain on the solid field\","
+    " \"default\": 800, \"unit\": \"1/s\"},"
+    "{\"key\": \"initial\", \"kind\": \"number\", \"doc\": \"initial value\", \"default\": 0},"
+    "{\"key\": \"node_spread\", \"kind\": \"number\", \"doc\": \"growth of rate_n along the "
+    "nodes\", \"default\": 0.5, \"range\": {\"min\": 0, \"max\": 10}},"
+    "{\"key\": \"time_step\", \"kind\": \"number\", \"doc\": \"own sub-step\","
+    " \"default\": 7e-6, \"unit\": \"s\", \"range\": {\"min\": 0, \"max\": null,"
+    " \"min_exclusive\": true}}]}}}}";
+
+typedef struct model {
+  double rate, gain, spread, initial, step;
+} model;
 
 /* Exact solution of u' = -r u + g f(t) over [0, h], f linear from f0 to f1. */
 static double exact_step(double u0, double r, double g, double f0, double f1, double h) {
@@ -26,46 +53,84 @@ static double exact_step(double u0, double r, double g, double f0, double f1, do
 
 static int fail(blast_participant* p, const char* what) {
   fprintf(stderr, "gas (C): %s: %s\n", what, blast_participant_last_error(p));
+  blast_participant_abort(p, blast_participant_last_error(p));
   blast_participant_destroy(p);
   return 1;
 }
 
+/* The model's keys, from this participant's section of the resolved scene. */
+static int read_model(blast_participant* p, model* m) {
+  return blast_participant_option_double(p, "rate", &m->rate) ||
+         blast_participant_option_double(p, "gain", &m->gain) ||
+         blast_participant_option_double(p, "node_spread", &m->spread) ||
+         blast_participant_option_double(p, "initial", &m->initial) ||
+         blast_participant_option_double(p, "time_step", &m->step);
+}
+
+/* Declares the budget's scalars with their roles; first, last, mean go to initialize. */
+static int declare_scalars(blast_participant* p) {
+  return blast_participant_declare_scalar(p, "source", BLAST_SCALAR_ENERGY_IN) ||
+         blast_participant_declare_scalar(p, "held", BLAST_SCALAR_ENERGY_OUT) ||
+         blast_participant_declare_scalar(p, "decayed", BLAST_SCALAR_ENERGY_OUT) ||
+         blast_participant_declare_scalar(p, "balance_error", BLAST_SCALAR_BALANCE_ERROR);
+}
+
 int main(int argc, char** argv) {
-  /* 1. Attach. */
-  blast_participant* p = blast_participant_create(argc, (const char* const*)argv);
+  const char* const* args = (const char* const*)argv;
+  const int described = blast_describe_if_asked(argc, args, kDescription);
+  if (described != 0) return described == 1 ? 0 : 1;
+
+  /* 1. Attach; read the model. */
+  blast_participant* p = blast_participant_create(argc, args);
   if (!p) return 1;
+  model m;
+  if (read_model(p, &m)) return fail(p, "reading the scene section");
   const size_t n = blast_participant_node_count(p);
-  double* y = calloc(n, sizeof(double));
+  double* y = malloc(n * sizeof(double));
   double* f0 = calloc(n, sizeof(double));
   double* f1 = calloc(n, sizeof(double));
+  double source = 0.0, decayed = 0.0;
 
   /* 2. Initial data, then declare fields and scalars. */
   double* w = blast_participant_write_data(p, "pressure");
-  for (size_t i = 0; i < n; ++i) w[i] = y[i];
+  for (size_t i = 0; i < n; ++i) {
+    w[i] = y[i] = m.initial;
+    source += m.initial;
+  }
   const char* writes[] = {"pressure"};
   const char* reads[] = {"solid_volume"};
   const char* scalars[] = {"first", "last", "mean"};
+  if (declare_scalars(p)) return fail(p, "declare_scalar");
   if (blast_participant_initialize(p, writes, 1, reads, 1, scalars, 3)) return fail(p, "initialize");
 
   /* 3. The coupling loop. */
   while (blast_participant_is_coupling_ongoing(p)) {
     const double left = blast_participant_max_time_step_size(p);
-    const double dt = kStep < left ? kStep : left;
+    const double dt = m.step < left ? m.step : left;
     const double tau0 = blast_participant_time(p) - blast_participant_window_start(p);
     if (blast_participant_read_data_at(p, "solid_volume", tau0, f0, n) ||
         blast_participant_read_data_at(p, "solid_volume", tau0 + dt, f1, n))
       return fail(p, "read");
-    double sum = 0.0;
+    double held = 0.0;
     for (size_t i = 0; i < n; ++i) {
-      const double s = n > 1 ? 1.0 + kSpread * (double)i / (double)(n - 1) : 1.0;
-      y[i] = exact_step(y[i], kRate * s, kGain * s, f0[i], f1[i], dt);
-      sum += y[i];
+      const double s = n > 1 ? 1.0 + m.spread * (double)i / (double)(n - 1) : 1.0;
+      const double r = m.rate * s, g = m.gain * s, u0 = y[i];
+      y[i] = exact_step(u0, r, g, f0[i], f1[i], dt);
+      source += g * 0.5 * (f0[i] + f1[i]) * dt;
+      decayed += r * 0.5 * (u0 + y[i]) * dt;
+      held += y[i];
     }
-    w = blast_participant_write_data(p, "pressure");
+    w = blast_participant_write_data(p, "pressure");  /* every value, every window */
     for (size_t i = 0; i < n; ++i) w[i] = y[i];
-    blast_participant_write_scalar(p, "first", y[0]);
-    blast_participant_write_scalar(p, "last", y[n - 1]);
-    blast_participant_write_scalar(p, "mean", sum / (double)n);
+    if (blast_participant_write_scalar(p, "first", y[0]) ||
+        blast_participant_write_scalar(p, "last", y[n - 1]) ||
+        blast_participant_write_scalar(p, "mean", held / (double)n) ||
+        blast_participant_write_scalar(p, "source", source) ||
+        blast_participant_write_scalar(p, "held", held) ||
+        blast_participant_write_scalar(p, "decayed", decayed) ||
+        blast_participant_write_scalar(p, "balance_error",
+                                       (source - held - decayed) / fmax(fabs(source), 1e-300)))
+      return fail(p, "write_scalar");
     if (blast_participant_advance(p, dt)) return fail(p, "advance");
   }
 

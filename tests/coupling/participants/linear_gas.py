@@ -1,16 +1,46 @@
 #!/usr/bin/env python3
-"""The gas half of the linear test model (linear_ode.hpp) in Python, through ctypes and the C
-interface blast_participant.h: what a third-party gas solver in Python does. Parameters are
-the defaults of the scene's linear-ode gas, so a run with it must reproduce the C++ one.
+"""The gas half of the linear test model (linear_ode.hpp) in Python, on the binding
+common/coupling/python/blastsim_participant.py: what a third-party gas solver in Python does
+(docs/COUPLING.md). A scene runs it with
 
-The library is found through the environment variable BLAST_PARTICIPANT_LIBRARY (the path of
-libblast_participant.so)."""
+    "gas": {"executable": "python3", "arguments": ["path/to/linear_gas.py"], "rate": 1500}
+
+(blastsim_participant must be importable: beside this file, or on PYTHONPATH, e.g.
+build/<preset>/lib where a build copies it beside the library). It answers --describe, so the
+coupler checks its keys and fills in their defaults; with "describe": false in its section
+it reads the same keys from the unchecked "options" object instead. It must reproduce the
+C++ participant of the same model window by window (tests/coupling/CInterface.cpp), and
+publishes the same budget of its ODE as linear_gas.c."""
 import ctypes
 import math
-import os
 import sys
 
-RATE, GAIN, SPREAD, STEP = 1500.0, 800.0, 0.5, 7.0e-7
+import blastsim_participant as bp
+
+# The --describe document: one model, the keys of its scene section with their defaults.
+DESCRIPTION = {
+    "blastsim_describe": 1,
+    "models": {
+        "linear-ode": {
+            "doc": "per G-node n the linear ODE dy/dt = gain_n x - rate_n y, x being the solid "
+                   "field; rate_n = rate (1 + node_spread n/(N-1)), gain_n likewise (Python)",
+            "writes": ["pressure"],
+            "order": 0,
+            "keys": {"doc": "the linear-ode gas in Python", "keys": [
+                {"key": "rate", "kind": "number", "doc": "decay rate", "default": 1500.0,
+                 "unit": "1/s", "range": {"min": 0, "max": None}},
+                {"key": "gain", "kind": "number", "doc": "gain on the solid field",
+                 "default": 800.0, "unit": "1/s"},
+                {"key": "initial", "kind": "number", "doc": "initial value", "default": 0.0},
+                {"key": "node_spread", "kind": "number", "doc": "growth of rate_n along the nodes",
+                 "default": 0.5, "range": {"min": 0, "max": 10}},
+                {"key": "time_step", "kind": "number", "doc": "own sub-step", "default": 7e-6,
+                 "unit": "s", "range": {"min": 0, "max": None, "min_exclusive": True}},
+            ]},
+        }
+    },
+}
+DEFAULTS = {k["key"]: k["default"] for k in DESCRIPTION["models"]["linear-ode"]["keys"]["keys"]}
 
 
 def exact_step(u0, r, g, f0, f1, h):
@@ -25,81 +55,63 @@ def exact_step(u0, r, g, f0, f1, h):
     return u0 * math.exp(-rh) + g * (f0 * phi1 + (f1 - f0) * phi2)
 
 
-def load_library():
-    lib = ctypes.CDLL(os.environ["BLAST_PARTICIPANT_LIBRARY"])
-    P, D, S, I = ctypes.c_void_p, ctypes.c_double, ctypes.c_size_t, ctypes.c_int
-    strings = ctypes.POINTER(ctypes.c_char_p)
-    doubles = ctypes.POINTER(ctypes.c_double)
-    signatures = {
-        "blast_participant_create": (P, [I, strings]),
-        "blast_participant_destroy": (None, [P]),
-        "blast_participant_last_error": (ctypes.c_char_p, [P]),
-        "blast_participant_node_count": (S, [P]),
-        "blast_participant_initialize": (I, [P, strings, S, strings, S, strings, S]),
-        "blast_participant_is_coupling_ongoing": (I, [P]),
-        "blast_participant_max_time_step_size": (D, [P]),
-        "blast_participant_time": (D, [P]),
-        "blast_participant_window_start": (D, [P]),
-        "blast_participant_read_data_at": (I, [P, ctypes.c_char_p, D, doubles, S]),
-        "blast_participant_write_data": (doubles, [P, ctypes.c_char_p]),
-        "blast_participant_write_scalar": (I, [P, ctypes.c_char_p, D]),
-        "blast_participant_advance": (I, [P, D]),
-        "blast_participant_finalize": (I, [P]),
-    }
-    for name, (restype, argtypes) in signatures.items():
-        f = getattr(lib, name)
-        f.restype, f.argtypes = restype, argtypes
-    return lib
+def read_model(p):
+    """The model's keys: checked and completed by the coupler (describe true), or as given
+    in the section's "options" (describe false), with this file's defaults."""
+    prefix = "" if p.option_bool("describe", True) else "options."
+    return {key: p.option_double(prefix + key, default) for key, default in DEFAULTS.items()}
 
 
-def c_strings(items):
-    return (ctypes.c_char_p * len(items))(*[s.encode() for s in items])
+def run(p):
+    m = read_model(p)
+    n = p.node_count
+    y = [m["initial"]] * n
+    f0, f1 = (ctypes.c_double * n)(), (ctypes.c_double * n)()  # reused every sub-step
+    source, decayed = sum(y), 0.0
+    # 2. Initial data, then declare fields and scalars.
+    w = p.write_data("pressure")
+    w[:] = y
+    p.declare_scalar("source", bp.ENERGY_IN)
+    p.declare_scalar("held", bp.ENERGY_OUT)
+    p.declare_scalar("decayed", bp.ENERGY_OUT)
+    p.declare_scalar("balance_error", bp.BALANCE_ERROR)
+    p.initialize(writes=["pressure"], reads=["solid_volume"], scalars=["first", "last", "mean"])
+    # 3. The coupling loop.
+    while p.is_coupling_ongoing():
+        dt = min(m["time_step"], p.max_time_step_size())
+        tau0 = p.time - p.window_start
+        p.read_data_at("solid_volume", tau0, f0)
+        p.read_data_at("solid_volume", tau0 + dt, f1)
+        held = 0.0
+        for i in range(n):
+            s = 1.0 + m["node_spread"] * i / (n - 1) if n > 1 else 1.0
+            r, g, u0 = m["rate"] * s, m["gain"] * s, y[i]
+            y[i] = exact_step(u0, r, g, f0[i], f1[i], dt)
+            source += g * 0.5 * (f0[i] + f1[i]) * dt
+            decayed += r * 0.5 * (u0 + y[i]) * dt
+            held += y[i]
+        p.write_data("pressure")[:] = y  # every value, every window
+        p.write_scalar("first", y[0])
+        p.write_scalar("last", y[-1])
+        p.write_scalar("mean", held / n)
+        p.write_scalar("source", source)
+        p.write_scalar("held", held)
+        p.write_scalar("decayed", decayed)
+        p.write_scalar("balance_error", (source - held - decayed) / max(abs(source), 1e-300))
+        p.advance(dt)
+    # 4. Done.
+    p.finalize()
 
 
 def main():
-    lib = load_library()
-    # 1. Attach.
-    argv = c_strings(sys.argv)
-    p = lib.blast_participant_create(len(sys.argv), argv)
-    if not p:
+    if bp.describe_if_asked(DESCRIPTION):
+        return 0
+    try:
+        with bp.Participant() as p:  # 1. Attach (the --blast-* options of sys.argv).
+            run(p)
+    except bp.BlastError as e:
+        print(f"gas (Python): {e.message}", file=sys.stderr)
         return 1
-
-    def check(status, what):
-        if status != 0:
-            print(f"gas (Python): {what}: {lib.blast_participant_last_error(p).decode()}",
-                  file=sys.stderr)
-            sys.exit(1)
-
-    n = lib.blast_participant_node_count(p)
-    y = [0.0] * n
-    f0, f1 = (ctypes.c_double * n)(), (ctypes.c_double * n)()
-    # 2. Initial data, then declare fields and scalars.
-    w = lib.blast_participant_write_data(p, b"pressure")
-    for i in range(n):
-        w[i] = y[i]
-    scalars = ["first", "last", "mean"]
-    check(lib.blast_participant_initialize(p, c_strings(["pressure"]), 1,
-                                           c_strings(["solid_volume"]), 1,
-                                           c_strings(scalars), len(scalars)), "initialize")
-    # 3. The coupling loop.
-    while lib.blast_participant_is_coupling_ongoing(p):
-        dt = min(STEP, lib.blast_participant_max_time_step_size(p))
-        tau0 = lib.blast_participant_time(p) - lib.blast_participant_window_start(p)
-        check(lib.blast_participant_read_data_at(p, b"solid_volume", tau0, f0, n), "read")
-        check(lib.blast_participant_read_data_at(p, b"solid_volume", tau0 + dt, f1, n), "read")
-        for i in range(n):
-            s = 1.0 + SPREAD * i / (n - 1) if n > 1 else 1.0
-            y[i] = exact_step(y[i], RATE * s, GAIN * s, f0[i], f1[i], dt)
-        w = lib.blast_participant_write_data(p, b"pressure")
-        for i in range(n):
-            w[i] = y[i]
-        lib.blast_participant_write_scalar(p, b"first", y[0])
-        lib.blast_participant_write_scalar(p, b"last", y[-1])
-        lib.blast_participant_write_scalar(p, b"mean", sum(y) / n)
-        check(lib.blast_participant_advance(p, dt), "advance")
-    # 4. Done.
-    check(lib.blast_participant_finalize(p), "finalize")
-    lib.blast_participant_destroy(p)
     return 0
 
 
