@@ -44,37 +44,71 @@ ChildProcess ChildProcess::spawn(std::string name, const std::filesystem::path& 
   if (log_fd < 0)
     throw std::runtime_error(fmt::format("cannot open log file '{}': {}", log.string(),
                                          std::strerror(errno)));
+  // exec's errno comes back through a pipe that a successful exec closes (O_CLOEXEC).
+  int report[2];
+  if (::pipe2(report, O_CLOEXEC) != 0) {
+    ::close(log_fd);
+    throw std::runtime_error(
+        fmt::format("cannot start '{}': pipe failed: {}", name, std::strerror(errno)));
+  }
   const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) {
     ::close(log_fd);
+    ::close(report[0]);
+    ::close(report[1]);
     throw std::runtime_error(fmt::format("cannot start '{}': fork failed: {}", name,
                                          std::strerror(errno)));
   }
   if (pid == 0) {
     // Child: only async-signal-safe calls until exec.
+    ::close(report[0]);
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);
     if (::getppid() != parent) ::_exit(126);
     // Its own process group: a Ctrl-C in the terminal reaches only the coupler, which then
-    // stops the participants in order instead of having them die mid-write.
+    // stops the participants in order instead of having them die mid-write; and stop()
+    // ends the whole group, so that what a wrapper script started ends with the run.
     ::setpgid(0, 0);
     ::dup2(log_fd, STDOUT_FILENO);
     ::dup2(log_fd, STDERR_FILENO);
     ::execv(argv[0], argv.data());
-    const char msg[] = "blastsim coupler: exec failed\n";
-    [[maybe_unused]] auto n = ::write(STDERR_FILENO, msg, sizeof msg - 1);
+    const int err = errno;
+    [[maybe_unused]] auto n = ::write(report[1], &err, sizeof err);
     ::_exit(127);
   }
   ::close(log_fd);
+  ::close(report[1]);
+  int exec_errno = 0;
+  ssize_t got = 0;
+  do got = ::read(report[0], &exec_errno, sizeof exec_errno);
+  while (got < 0 && errno == EINTR);
+  ::close(report[0]);
+  if (got == static_cast<ssize_t>(sizeof exec_errno)) {
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    throw std::runtime_error(fmt::format("cannot start participant '{}': exec of '{}' failed: {}",
+                                         name, executable.string(), std::strerror(exec_errno)));
+  }
+  ::setpgid(pid, pid);  // also from this side: no race with a kill of the group
   return ChildProcess(std::move(name), pid, log);
 }
 
 bool ChildProcess::poll() {
   if (exited() || pid_ <= 0) return true;
+  // Look before reaping: while the child is a zombie its pid, which is also its process
+  // group's id, cannot be reused, so what it left running in its group is ended safely.
+  siginfo_t info{};
+  if (::waitid(P_PID, static_cast<id_t>(pid_), &info, WEXITED | WNOHANG | WNOWAIT) != 0 ||
+      info.si_pid != pid_)
+    return false;
+  end_group();
   int status = 0;
-  const pid_t r = ::waitpid(pid_, &status, WNOHANG);
-  if (r == pid_) status_ = status;
+  if (::waitpid(pid_, &status, 0) == pid_) status_ = status;
   return exited();
+}
+
+void ChildProcess::end_group() const {
+  if (pid_ > 0) ::kill(-pid_, SIGKILL);  // ESRCH when nobody is left: fine
 }
 
 bool ChildProcess::succeeded() const {
@@ -97,6 +131,7 @@ void ChildProcess::stop(std::chrono::milliseconds grace) {
   while (!poll() && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   if (exited()) return;
+  end_group();
   ::kill(pid_, SIGKILL);
   int status = 0;
   if (::waitpid(pid_, &status, 0) == pid_) status_ = status;

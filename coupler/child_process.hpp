@@ -13,8 +13,9 @@ namespace blast::coupler {
 
 class ChildProcess {
  public:
-  /// Starts `executable args...` with stdout and stderr appended to `log`. The child dies
-  /// with the coupler (PR_SET_PDEATHSIG). Throws std::runtime_error if it cannot start.
+  /// Starts `executable args...` in a process group of its own, with stdout and stderr
+  /// appended to `log`. The child dies with the coupler (PR_SET_PDEATHSIG). Throws
+  /// std::runtime_error if it cannot start, with exec's reason (errno).
   static ChildProcess spawn(std::string name, const std::filesystem::path& executable,
                             const std::vector<std::string>& args,
                             const std::filesystem::path& log);
@@ -33,18 +34,21 @@ class ChildProcess {
   pid_t pid() const { return pid_; }
   const std::filesystem::path& log() const { return log_; }
 
-  /// Reaps the child if it has exited (non-blocking). True once it has exited.
+  /// Reaps the child if it has exited (non-blocking), after ending every process left in its
+  /// process group (what a wrapper script started). True once it has exited.
   bool poll();
   bool exited() const { return status_.has_value(); }
   /// Exited with status 0.
   bool succeeded() const;
   /// "exited with status 3", "was killed by signal 9 (SIGKILL)", "is running".
   std::string describe_exit() const;
-  /// Waits up to `grace` for the child to exit by itself, then kills it (SIGKILL) and reaps.
+  /// Waits up to `grace` for the child to exit by itself, then kills it and its process group
+  /// (SIGKILL) and reaps.
   void stop(std::chrono::milliseconds grace);
 
  private:
   ChildProcess(std::string name, pid_t pid, std::filesystem::path log);
+  void end_group() const;  ///< SIGKILL to every process of the child's group
   std::string name_;
   pid_t pid_ = -1;
   std::filesystem::path log_;
