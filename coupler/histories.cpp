@@ -7,29 +7,45 @@
 #include <cstring>
 #include <stdexcept>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 namespace blast::coupler {
 
 HistoryWriter::HistoryWriter(const std::filesystem::path& file, std::vector<std::string> columns)
-    : columns_(columns.size()) {
-  file_ = std::fopen(file.c_str(), "w");
-  if (file_ == nullptr)
+    : path_(file), columns_(columns.size()) {
+  fd_ = ::open(file.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0)
     throw std::runtime_error(
         fmt::format("cannot write '{}': {}", file.string(), std::strerror(errno)));
-  fmt::print(file_, "{}\n", fmt::join(columns, ","));
+  write_line(fmt::format("{}\n", fmt::join(columns, ",")));
 }
 
 HistoryWriter::~HistoryWriter() {
-  if (file_ != nullptr) std::fclose(file_);
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void HistoryWriter::write_line(const std::string& line) {
+  std::size_t done = 0;
+  while (done < line.size()) {
+    const ssize_t n = ::write(fd_, line.data() + done, line.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0)
+      throw std::runtime_error(fmt::format("cannot write '{}': {}", path_.string(),
+                                           n < 0 ? std::strerror(errno) : "nothing written"));
+    done += static_cast<std::size_t>(n);
+  }
 }
 
 void HistoryWriter::row(const std::vector<double>& values) {
   assert(values.size() == columns_);
+  std::string line;
+  line.reserve(24 * values.size());
   for (std::size_t i = 0; i < values.size(); ++i)
-    fmt::print(file_, "{}{:.17g}", i == 0 ? "" : ",", values[i]);
-  std::fputc('\n', file_);
+    fmt::format_to(std::back_inserter(line), "{}{:.17g}", i == 0 ? "" : ",", values[i]);
+  line.push_back('\n');
+  write_line(line);
   ++rows_;
 }
-
-void HistoryWriter::flush() { std::fflush(file_); }
 
 }  // namespace blast::coupler

@@ -1,7 +1,10 @@
 // blast::coupler — histories.csv: one row per coupling window (or per history interval).
+//
+// Each row reaches the file whole, in one write(2), as soon as it is complete: a run that is
+// killed leaves every row it finished and never half a row. Every write is checked; a failed
+// one (disk full, file size limit) throws naming the file.
 #pragma once
 
-#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -17,11 +20,12 @@ class HistoryWriter {
 
   /// One row: `values` in the order of the columns given at construction.
   void row(const std::vector<double>& values);
-  void flush();
   std::size_t rows() const { return rows_; }
 
  private:
-  std::FILE* file_ = nullptr;
+  void write_line(const std::string& line);
+  std::filesystem::path path_;
+  int fd_ = -1;
   std::size_t columns_ = 0;
   std::size_t rows_ = 0;
 };

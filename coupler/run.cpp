@@ -7,6 +7,7 @@
 #include "coupler/child_process.hpp"
 #include "coupler/histories.hpp"
 #include "coupler/participants.hpp"
+#include "coupler/results_lock.hpp"
 #include "coupler/schedule.hpp"
 #include "coupler/summary.hpp"
 #include "coupler/supervisor.hpp"
@@ -22,6 +23,8 @@
 #include <ctime>
 #include <fstream>
 #include <optional>
+
+#include <unistd.h>
 
 namespace blast::coupler {
 namespace fs = std::filesystem;
@@ -77,14 +80,22 @@ coupling::SegmentLayout segment_layout(const json& scene, const std::vector<Part
   return layout;
 }
 
-/// Writes `j` to `file`; throws naming the file if any byte did not reach it.
+/// Writes `j` to `file` atomically (a temporary file renamed over it, so a reader sees the
+/// old or the new text, never a part); throws naming the file if any byte did not reach it.
 void write_json(const fs::path& file, const json& j) {
-  std::ofstream out(file);
-  out << j.dump(2) << "\n";
-  out.close();
-  if (!out)
-    throw std::runtime_error(
-        fmt::format("cannot write '{}': {}", file.string(), std::strerror(errno)));
+  const fs::path tmp = file.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    out << j.dump(2) << "\n";
+    out.close();
+    if (!out)
+      throw std::runtime_error(
+          fmt::format("cannot write '{}': {}", tmp.string(), std::strerror(errno)));
+  }
+  std::error_code ec;
+  fs::rename(tmp, file, ec);
+  if (ec)
+    throw std::runtime_error(fmt::format("cannot write '{}': {}", file.string(), ec.message()));
 }
 
 /// The scalars participant i declared: their count, checked (a participant is not trusted).
@@ -211,11 +222,20 @@ void write_scene_xdmf(const fs::path& results, const std::vector<fs::path>& file
   }
 }
 
-/// Phase 2: the results folder, with the resolved scene the participants read.
-fs::path prepare_results(const json& scene, const RunOptions& options) {
+/// Phase 2: the results folder, locked for this run, with the resolved scene the
+/// participants read and a run.json that says "running" until the run's own report replaces
+/// it (a killed run never shows an older run's report).
+fs::path prepare_results(const json& scene, const RunOptions& options, ResultsLock& lock,
+                         const std::string& started) {
   const fs::path results = options.results.empty() ? results_folder(scene) : options.results;
   fs::create_directories(results / "logs");
+  lock = ResultsLock::acquire(results);
   write_json(results / "scene.resolved.json", scene);
+  write_json(results / "run.json", {{"blastsim", {{"version", kVersion}, {"git", kGitDescribe}}},
+                                    {"started", started},
+                                    {"status", "running"},
+                                    {"coupler_pid", ::getpid()},
+                                    {"scene", scene}});
   return results;
 }
 
@@ -332,6 +352,7 @@ int report(const json& scene, const std::string& started, double wall, const Out
               {"started", started},
               {"status", outcome.failure ? "failed" : "completed"},
               {"message", outcome.failure.value_or("")},
+              {"coupler_pid", ::getpid()},
               {"segment", segment},
               {"scheme", scene.at("coupling").at("scheme")},
               {"windows", {{"planned", outcome.windows_planned}, {"completed", outcome.windows_done}}},
@@ -364,7 +385,8 @@ int run_scene(const json& scene, const RunOptions& options) {
   // 1. The participants the scene names (checks executables before anything starts).
   const std::vector<ParticipantSpec> specs = participants_of(scene, options.coupler_dir);
   // 2.-4. Results folder, segment, processes.
-  const fs::path results = prepare_results(scene, options);
+  ResultsLock lock;
+  const fs::path results = prepare_results(scene, options, lock, started);
   coupling::Segment seg = create_segment(scene, specs, results / "scene.resolved.json");
   std::vector<ChildProcess> children = start_participants(specs, seg, results);
   const json& cp = scene.at("coupling");
