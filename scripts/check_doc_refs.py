@@ -44,7 +44,8 @@ OUTPUT_NAMES = {
     "scene.resolved.json", "fragments.csv", "passing.csv", "fragments.json",
     # a participant's log and what the tests write into their scratch folders
     "scene.json", "resolved.json", "out.h5", "test.h5", "fields.h5", "tracer.h5",
-    "x.json", "my.h5", "my_gas.py", "my_gas.c", "my_gas.cpp",
+    "x.json", "my.h5", "my_gas.py", "my_gas.c", "my_gas.cpp", "my_gas.h5",
+    "x.h5", "x.txt",                            # names a test expects to be refused
     # what scripts/sweep_example2.py writes
     "sweep.csv", "sweep.md",
     # scratch files the tests write, or deliberately leave missing, in temporary folders
@@ -65,7 +66,10 @@ PLACEHOLDERS = {"SCENE.json", "FILE.json", "Name.cpp", "Name.json"}
 # headers and programs, shared memory, the build and results folders (made by a build or
 # a run, not tracked).
 FOREIGN_PREFIXES = ("/usr/", "/dev/", "/proc/", "/tmp/", "/etc/", "/opt/", "/bin/",
-                    "build/", "results/", "/path/to/")
+                    "build/", "results/", "/path/to/", "path/to/")
+
+# This script's own documentation shows references that must not resolve.
+SELF = "scripts/check_doc_refs.py"
 
 # Anything that leaves the repository: an error wherever it appears.
 OUTSIDE_RE = re.compile(r"(?<![\w.-])(?:/work/|(?:\.\./)+shared\b|reference/)")
@@ -77,11 +81,13 @@ PATH_RE = re.compile(
     + NAME_CHARS + r"*[\w}*]\.(?:" + "|".join(EXTENSIONS) + r"))"
     r"(?![\w])")                                # the extension ends the token
 
-DOC_SECTION_RE = re.compile(
-    r"(?<![\w.\-])(?P<doc>(?:[\w.\-]+/)*[A-Z][\w\-]*\.md)"
-    r"(?:\]\([^)\s]*\))?"                       # a Markdown link: [X.md](X.md)
-    r"(?:'s)?"
-    r"(?P<sep>(?:[ \t\"]|\n[ \t]*(?://|#|\*|\")?)*)"  # may continue on the next line
+# A document's name ends at ".md"; the citation follows it, perhaps after a Markdown link
+# ([X.md](X.md) §1), a possessive ('s) or a line break inside a comment or a string literal.
+DOC_END_RE = re.compile(r"\.md\b")
+DOC_NAME_RE = re.compile(r"(?:[\w.\-]+/)*[A-Z][\w\-]*$")
+CITE_RE = re.compile(
+    r"(?:\]\([^)\s]*\))?(?:'s)?"
+    r"[ \t\"]*(?:\n[ \t]*(?://|#|\*|\")?[ \t\"]*)?"
     r"(?P<cite>§\s*\d+(?:\.\d+)?(?:\s*[–-]\s*§?\d+(?:\.\d+)?)?"
     r"(?:\s*(?:,|and)\s*§\s*\d+(?:\.\d+)?(?:\s*[–-]\s*§?\d+(?:\.\d+)?)?)*"
     r"|rules?\s+\d+(?:\s*(?:,|and)\s*\d+)*)")
@@ -89,6 +95,7 @@ NUMBER_RE = re.compile(r"\d+(?:\.\d+)?")
 HEADING_RE = re.compile(r"^#{1,6}\s+(?:§\s*)?(?:Rule\s+)?(\d+(?:\.\d+)?)(?=[.\s):—–-]|$)",
                         re.MULTILINE)
 INCLUDE_RE = re.compile(r"^\s*#\s*include\s*[<\"]")
+INCLUDE_LINE_RE = re.compile(r"^[ \t]*#[ \t]*include[^\n]*", re.MULTILINE)
 PLACEHOLDER_RE = re.compile(r"[<>]|\bNAME\b|\bNN\b|\.\.\.")
 
 
@@ -117,7 +124,8 @@ def expand_braces(path):
 class Tree:
     """The tracked files and folders, for existence checks without touching the disk."""
 
-    def __init__(self, files):
+    def __init__(self, root, files):
+        self.root = root
         self.files = set(files)
         self.dirs = {""}
         for f in files:
@@ -187,21 +195,29 @@ def language(path):
     return None                                 # Markdown, JSON, shell: every character
 
 
+def blank(text, start, end):
+    """text[start:end] reduced to its line breaks, between spaces."""
+    return " " + "\n" * text.count("\n", start, end) + " "
+
+
 def masked(text, lang):
-    """(strict, lenient): copies of text of the same length and lines, with everything but
-    the comments (strict) or the string literals (lenient) blanked out."""
+    """(strict, lenient): copies of text with the same lines, with everything but the
+    comments (strict) or the string literals (lenient) blanked out (a blanked stretch keeps
+    only its line breaks). #include lines are blanked in both: the compiler checks them."""
     if lang is None:
         return text, ""
-    keep = {"c": [], "s": []}
+    if lang == "c":
+        text = INCLUDE_LINE_RE.sub(" ", text)
+    pieces = {"c": [], "s": []}
+    last = {"c": 0, "s": 0}
     for m in LEXERS[lang].finditer(text):
-        keep["s" if m.group("s") is not None else "c"].append(m.span())
-    out = []
+        kind = "s" if m.group("s") is not None else "c"
+        pieces[kind].append(blank(text, last[kind], m.start()))
+        pieces[kind].append(m.group())
+        last[kind] = m.end()
     for kind in ("c", "s"):
-        chars = [ch if ch == "\n" else " " for ch in text]
-        for a, b in keep[kind]:
-            chars[a:b] = text[a:b]
-        out.append("".join(chars))
-    return out[0], out[1]
+        pieces[kind].append(blank(text, last[kind], len(text)))
+    return "".join(pieces["c"]), "".join(pieces["s"])
 
 
 def check_paths(tree, path, text, lenient, problems):
@@ -229,25 +245,37 @@ def check_paths(tree, path, text, lenient, problems):
             candidates = expand_braces(ref.lstrip("/"))
             missing = [c for c in candidates if tree.resolve(c, citing_dir) is None]
             if missing:
+                untracked = any(os.path.exists(os.path.join(tree.root, c.lstrip("/")))
+                                or os.path.exists(os.path.join(tree.root, citing_dir, c))
+                                for c in missing)
                 problems.append(f"{path}:{number}: {ref}: no such file in the repository "
-                                f"(looked in ./ and {citing_dir or '.'}/)")
+                                f"(looked in ./ and {citing_dir or '.'}/"
+                                + ("; it exists but git does not track it" if untracked else "")
+                                + ")")
 
 
 def check_sections(root, tree, path, text, problems):
     citing_dir = os.path.dirname(path)
-    for m in DOC_SECTION_RE.finditer(text):
-        doc = tree.resolve(m.group("doc"), citing_dir)
+    for end in DOC_END_RE.finditer(text):
+        name = DOC_NAME_RE.search(text, max(0, end.start() - 200), end.start())
+        cite = CITE_RE.match(text, end.end())
+        if not name or not cite:
+            continue
+        if name.start() > 0 and text[name.start() - 1] in "\w.-":
+            continue
+        doc_name = text[name.start():end.end()]
+        doc = tree.resolve(doc_name, citing_dir)
         if doc is None or not doc.endswith(".md"):
             continue                            # a missing document is reported by check_paths
-        cite = m.group("cite")
-        if cite.startswith("rule") and not doc.endswith("CONTRIBUTING.md"):
+        cited = cite.group("cite")
+        if cited.startswith("rule") and not doc.endswith("CONTRIBUTING.md"):
             continue
         have = tree.sections(root, doc)
-        for n in cited_numbers(cite):
+        for n in cited_numbers(cited):
             if n not in have:
-                number = text.count("\n", 0, m.start("cite")) + 1
-                kind = "rule " if cite.startswith("rule") else "§"
-                problems.append(f"{path}:{number}: {m.group('doc')} {kind}{n}: {doc} has no "
+                number = text.count("\n", 0, cite.start("cite")) + 1
+                kind = "rule " if cited.startswith("rule") else "§"
+                problems.append(f"{path}:{number}: {doc_name} {kind}{n}: {doc} has no "
                                 f"heading that begins with {n}")
 
 
@@ -255,19 +283,19 @@ def main(argv):
     root = os.path.abspath(argv[1] if len(argv) > 1 else
                            os.path.join(os.path.dirname(__file__), ".."))
     files = tracked_files(root)
-    tree = Tree(files)
+    tree = Tree(root, files)
     problems = []
     for path in files:
-        if not scanned(path) or not os.path.isfile(os.path.join(root, path)):
+        if path == SELF or not scanned(path) or not os.path.isfile(os.path.join(root, path)):
             continue
         with open(os.path.join(root, path), encoding="utf-8", errors="replace") as f:
             text = f.read()
         strict, lenient = masked(text, language(path))
         check_paths(tree, path, strict, False, problems)
         check_paths(tree, path, lenient, True, problems)
-        check_sections(root, tree, path, text if language(path) is None else
-                       "".join(a if a != " " else b for a, b in zip(strict, lenient)),
-                       problems)
+        for part in (strict, lenient):
+            if ".md" in part:
+                check_sections(root, tree, path, part, problems)
     for p in problems:
         print(p)
     if problems:
