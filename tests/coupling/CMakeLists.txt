@@ -5,13 +5,13 @@ foreach(role solid gas)
   target_link_libraries(blast_test_linear_${role} PRIVATE blast_common blast_warnings)
 endforeach()
 
-# The same model through the C interface (blast_participant.h), as a third-party solver
-# written in C would use it.
+# The same model through the C interface (common/coupling/blast_participant.h), as a
+# third-party solver written in C would use it.
 add_executable(blast_test_linear_gas_c participants/linear_gas.c)
 target_link_libraries(blast_test_linear_gas_c PRIVATE blast_participant m blast_warnings)
 
 add_executable(test_coupled_runs coupled_run.cpp SchemeOrder.cpp Subcycling.cpp Faults.cpp
-                                 BadScenes.cpp CInterface.cpp CommandLine.cpp Outputs.cpp
+                                 BadScenes.cpp CommandLine.cpp Outputs.cpp
                                  Summary.cpp)
 target_link_libraries(test_coupled_runs PRIVATE blast_coupler blast_common blast_test_support GTest::gtest_main
                                                 blast_warnings)
@@ -20,3 +20,14 @@ target_compile_definitions(test_coupled_runs PRIVATE BLAST_SOURCE_DIR="${PROJECT
 add_dependencies(test_coupled_runs coupler blast_test_linear_solid blast_test_linear_gas
                                    blast_test_linear_gas_c blast_participant)
 gtest_discover_tests(test_coupled_runs PROPERTIES TIMEOUT 600)
+
+# The C interface and the Python binding, linked as a third-party solver links them: against
+# libblast_participant.so only (blast_common holds the same classes).
+add_executable(test_c_interface CInterface.cpp coupled_run.cpp)
+target_link_libraries(test_c_interface PRIVATE blast_participant blast_test_support
+                                               GTest::gtest_main blast_warnings)
+target_compile_definitions(test_c_interface PRIVATE BLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                  BLAST_PARTICIPANT_LIBRARY="$<TARGET_FILE:blast_participant>")
+add_dependencies(test_c_interface coupler blast_test_linear_solid blast_test_linear_gas
+                                  blast_test_linear_gas_c)
+gtest_discover_tests(test_c_interface PROPERTIES TIMEOUT 600)

@@ -1,5 +1,5 @@
-/* The gas half of the linear test model (linear_ode.hpp), written in C against
- * blast_participant.h only: what a third-party gas solver in C does (docs/COUPLING.md).
+/* The gas half of the linear test model (tests/coupling/participants/linear_ode.hpp), written
+ * in C against common/coupling/blast_participant.h only: what a third-party gas solver in C does (docs/COUPLING.md).
  * It describes its keys (--describe), reads them from its scene section with the option
  * readers, declares scalars with their roles, and must reproduce the C++ participant of the
  * same model window by window (tests/coupling/CInterface.cpp).

@@ -1,9 +1,10 @@
 #!/usr/bin/env python3
-"""The gas half of the linear test model (linear_ode.hpp) in Python, on the binding
-common/coupling/python/blastsim_participant.py: what a third-party gas solver in Python does
-(docs/COUPLING.md). A scene runs it with
+"""The gas half of the linear test model (tests/coupling/participants/linear_ode.hpp) in
+Python, on the binding common/coupling/python/blastsim_participant.py: what a third-party gas
+solver in Python does (docs/COUPLING.md). A scene runs it with
 
-    "gas": {"executable": "python3", "arguments": ["path/to/linear_gas.py"], "rate": 1500}
+    "gas": {"executable": "python3",
+            "arguments": ["tests/coupling/participants/linear_gas.py"], "rate": 1500}
 
 (blastsim_participant must be importable: beside this file, or on PYTHONPATH, e.g.
 build/<preset>/lib where a build copies it beside the library). It answers --describe, so the
