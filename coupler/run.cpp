@@ -104,11 +104,11 @@ std::uint32_t declared_scalars(const coupling::Segment& seg, std::uint32_t i) {
   if (cb.n_scalars > coupling::kMaxScalars)
     throw RunFailed(fmt::format("participant '{}' declared {} scalars, at most {} fit: the run "
                                 "is stopped",
-                                cb.name, cb.n_scalars, coupling::kMaxScalars));
+                                coupling::text_of(cb.name), cb.n_scalars, coupling::kMaxScalars));
   for (std::uint32_t s = 0; s < cb.n_scalars; ++s)
     if (cb.scalar_roles[s] >= coupling::kScalarRoleCount)
       throw RunFailed(fmt::format("participant '{}' declared scalar {} with unknown role {}",
-                                  cb.name, s, cb.scalar_roles[s]));
+                                  coupling::text_of(cb.name), s, cb.scalar_roles[s]));
   return cb.n_scalars;
 }
 
@@ -117,12 +117,9 @@ std::vector<Column> history_columns(const coupling::Segment& seg) {
   std::vector<Column> cols{{"time"}, {"window"}};
   for (std::uint32_t i = 0; i < seg.header().n_participants; ++i) {
     const auto& cb = seg.control(i);
-    const std::string name(cb.name, ::strnlen(cb.name, coupling::kNameLength));
+    const std::string name = coupling::text_of(cb.name);
     for (std::uint32_t s = 0; s < declared_scalars(seg, i); ++s)
-      cols.push_back({fmt::format("{}.{}", name,
-                                  std::string(cb.scalar_names[s],
-                                              ::strnlen(cb.scalar_names[s],
-                                                        coupling::kScalarNameLength))),
+      cols.push_back({fmt::format("{}.{}", name, coupling::text_of(cb.scalar_names[s])),
                       static_cast<coupling::ScalarRole>(cb.scalar_roles[s])});
     cols.push_back({name + ".steps"});
     cols.push_back({name + ".min_step"});
@@ -147,7 +144,8 @@ std::vector<double> history_row(const coupling::Segment& seg, double t, std::uin
         throw RunFailed(fmt::format(
             "participant '{}' published {}.{} = {} at t = {:.6e} s (window {}): the run is "
             "stopped",
-            cb.name, cb.name, cb.scalar_names[s], v, t, window));
+            coupling::text_of(cb.name), coupling::text_of(cb.name),
+            coupling::text_of(cb.scalar_names[s]), v, t, window));
       row.push_back(v);
     }
     row.push_back(static_cast<double>(cb.steps_in_window));
@@ -201,7 +199,7 @@ std::vector<fs::path> declared_field_files(const coupling::Segment& seg, const f
     const auto& cb = seg.control(i);
     const std::uint32_t n = std::min<std::uint32_t>(cb.n_field_files, coupling::kMaxFieldFiles);
     for (std::uint32_t k = 0; k < n; ++k) {
-      const std::string name(cb.field_files[k], ::strnlen(cb.field_files[k], coupling::kFileNameLength));
+      const std::string name = coupling::text_of(cb.field_files[k]);
       if (name.empty() || name.find('/') != std::string::npos || name == "." || name == "..")
         continue;  // the participant library refuses these; a forged one is skipped
       files.push_back(results / name);

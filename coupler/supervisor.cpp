@@ -42,7 +42,7 @@ std::string Supervisor::failure_report(std::size_t i, const std::string& what) c
   const ChildProcess& c = children_[i];
   const auto& cb = seg_.control(i);
   std::string msg = fmt::format("participant '{}' (pid {}) {}", c.name(), c.pid(), what);
-  if (cb.message[0] != '\0') msg += fmt::format(": {}", cb.message);
+  if (const std::string why = coupling::text_of(cb.message); !why.empty()) msg += ": " + why;
   const auto& t = cb;
   msg += fmt::format(" [while {} in window {}, t = {:.6e} .. {:.6e} s]",
                      state_name(state_of(t)), t.window_index, t.window_start, t.window_end);

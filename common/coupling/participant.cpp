@@ -86,11 +86,15 @@ struct Participant::Impl {
   void check_run(std::uint64_t& coupler_beat, Clock::time_point& coupler_seen) {
     beat();
     const SegmentHeader& h = header();
-    if (h.abort_flag.load() != 0) throw Aborted(fmt::format("run aborted: {}", h.abort_message));
+    if (h.abort_flag.load() != 0) throw Aborted(fmt::format("run aborted: {}", text_of(h.abort_message)));
     if (!process_alive(h.creator_pid)) {
-      seg.remove();  // nobody else will: leave nothing behind in /dev/shm
-      throw Aborted(fmt::format("the coupler (pid {}) is gone; removed segment '{}'",
-                                h.creator_pid, seg.name()));
+      // Nobody else will remove it: leave nothing behind in /dev/shm; but only a segment
+      // named as the coupler names them, never any file the participant was pointed at.
+      const bool ours = seg.name().rfind(Segment::prefix(), 0) == 0 &&
+                        seg.name().find(fmt::format("{}-", h.creator_pid)) != std::string::npos;
+      if (ours) seg.remove();
+      throw Aborted(fmt::format("the coupler (pid {}) is gone{}", h.creator_pid,
+                                ours ? fmt::format("; removed segment '{}'", seg.name()) : ""));
     }
     const std::uint64_t b = h.coupler_heartbeat.load();
     const auto now = Clock::now();
@@ -249,7 +253,7 @@ Participant::~Participant() {
 const std::string& Participant::name() const { return impl_->role; }
 const grid::Grid& Participant::grid() const { return impl_->header().grid; }
 std::size_t Participant::nodeCount() const { return grid().node_count(); }
-std::string Participant::sceneFile() const { return impl_->header().scene_file; }
+std::string Participant::sceneFile() const { return text_of(impl_->header().scene_file); }
 bool Participant::hasData(std::string_view field) const {
   return impl_->seg.find_field(field) >= 0;
 }
@@ -280,7 +284,7 @@ void Participant::advance(double dt) {
   if (!impl_->ongoing) throw ProtocolError("advance() outside the coupling loop");
   impl_->beat();
   const SegmentHeader& h = impl_->header();
-  if (h.abort_flag.load() != 0) throw Aborted(fmt::format("run aborted: {}", h.abort_message));
+  if (h.abort_flag.load() != 0) throw Aborted(fmt::format("run aborted: {}", text_of(h.abort_message)));
   impl_->output_due = false;
   if (!impl_->clock.advance(dt)) return;
   impl_->output_due = (impl_->flags & kWriteOutput) != 0;

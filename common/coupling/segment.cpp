@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cctype>
+#include <cmath>
 #include <cstdlib>
 #include <cerrno>
 #include <csignal>
@@ -63,9 +64,84 @@ void check_layout_request(const SegmentLayout& layout) {
   if (layout.fields.size() > kMaxFields)
     throw ProtocolError(fmt::format("a segment holds at most {} fields, asked for {}",
                                     kMaxFields, layout.fields.size()));
+  if (layout.scene_file.size() >= sizeof(SegmentHeader::scene_file))
+    throw ProtocolError(fmt::format(
+        "the resolved scene's path has {} characters, at most {} fit in the segment: choose a "
+        "shorter results folder (--results or scene.output.folder)",
+        layout.scene_file.size(), sizeof(SegmentHeader::scene_file) - 1));
   for (const auto& f : layout.fields)
     if (f.writer >= layout.participants.size())
       throw ProtocolError(fmt::format("field '{}' has no writer participant {}", f.name, f.writer));
+}
+
+/// A block of `count` items of `size` bytes at `offset` lies inside a segment of `total`.
+bool inside(std::uint64_t offset, std::uint64_t count, std::uint64_t size, std::uint64_t total) {
+  if (offset > total || (size != 0 && count > (total - offset) / size)) return false;
+  return offset + count * size <= total;
+}
+
+template <std::size_t N>
+bool terminated(const char (&text)[N]) {
+  return std::memchr(text, '\0', N) != nullptr;
+}
+
+/// Everything of a mapped segment's header, control blocks and field table that another
+/// process wrote, checked before any of it is used (the sizes of the blocks are checked by
+/// the caller).
+void validate_contents(const Segment& seg, std::size_t mapped) {
+  const SegmentHeader& h = seg.header();
+  const std::string& name = seg.name();
+  auto refuse = [&](const std::string& what) {
+    throw ProtocolError(fmt::format("segment '{}' is damaged or forged: {}", name, what));
+  };
+  if (h.total_bytes > mapped)
+    throw ProtocolError(fmt::format("segment '{}' is truncated: {} bytes mapped, {} declared",
+                                    name, mapped, h.total_bytes));
+  if (h.n_participants < 1 || h.n_participants > kMaxParticipants)
+    refuse(fmt::format("n_participants = {} (1 to {})", h.n_participants, kMaxParticipants));
+  if (h.n_fields > kMaxFields) refuse(fmt::format("n_fields = {} (at most {})", h.n_fields, kMaxFields));
+  if (h.control_offset % kSlotAlignment != 0 || h.control_offset < sizeof(SegmentHeader) ||
+      !inside(h.control_offset, h.n_participants, sizeof(ControlBlock), h.total_bytes))
+    refuse(fmt::format("control_offset = {} for {} participants in {} bytes", h.control_offset,
+                       h.n_participants, h.total_bytes));
+  if (h.field_table_offset % kSlotAlignment != 0 ||
+      h.field_table_offset < h.control_offset + h.n_participants * sizeof(ControlBlock) ||
+      !inside(h.field_table_offset, h.n_fields, sizeof(FieldDescriptor), h.total_bytes))
+    refuse(fmt::format("field_table_offset = {} for {} fields in {} bytes", h.field_table_offset,
+                       h.n_fields, h.total_bytes));
+  const grid::Grid& g = h.grid;
+  if (g.nx < 1 || g.ny < 1 || g.nx > 100'000'000 || g.ny > 100'000'000 ||
+      (g.nx + 1) > 100'000'000 / (g.ny + 1))
+    refuse(fmt::format("grid of {} x {} cells", g.nx, g.ny));
+  if (!std::isfinite(g.x0) || !std::isfinite(g.y0) || !(g.a > 0) || !std::isfinite(g.a) ||
+      !(g.thickness > 0) || !std::isfinite(g.thickness))
+    refuse(fmt::format("grid origin ({}, {}), cell size {}, thickness {}", g.x0, g.y0, g.a,
+                       g.thickness));
+  if (!std::isfinite(h.start_time) || !std::isfinite(h.end_time) || !(h.end_time > h.start_time))
+    refuse(fmt::format("time span [{}, {}] s", h.start_time, h.end_time));
+  if (!(h.timeout_seconds > 0) || !std::isfinite(h.timeout_seconds))
+    refuse(fmt::format("timeout {} s", h.timeout_seconds));
+  if (h.creator_pid <= 0) refuse(fmt::format("creator pid {}", h.creator_pid));
+  if (!terminated(h.scene_file) || !terminated(h.abort_message))
+    refuse("a text of the header has no end (no NUL)");
+  for (std::uint32_t i = 0; i < h.n_participants; ++i) {
+    const ControlBlock& c = seg.control(i);
+    if (!terminated(c.name) || c.name[0] == '\0') refuse(fmt::format("participant {} has no name", i));
+  }
+  for (std::uint32_t i = 0; i < h.n_fields; ++i) {
+    const FieldDescriptor& f = seg.field(i);
+    if (!terminated(f.name) || f.name[0] == '\0') refuse(fmt::format("field {} has no name", i));
+    if (f.writer >= h.n_participants)
+      refuse(fmt::format("field '{}' has writer {} of {} participants", f.name, f.writer,
+                         h.n_participants));
+    if (f.count != g.node_count())
+      refuse(fmt::format("field '{}' has {} values for {} grid nodes", f.name, f.count, g.node_count()));
+    for (const std::uint64_t at : f.slot_offset)
+      if (at % kSlotAlignment != 0 || at < h.field_table_offset ||
+          !inside(at, std::max<std::uint64_t>(f.count, 1), sizeof(double), h.total_bytes))
+        refuse(fmt::format("field '{}' has a slot at offset {} for {} values in {} bytes", f.name,
+                           at, f.count, h.total_bytes));
+  }
 }
 
 }  // namespace
@@ -240,9 +316,7 @@ Segment Segment::attach(const std::string& name, const LayoutExpectation& expect
   check_size("header", h.header_bytes, expect.header_bytes);
   check_size("control block", h.control_bytes, expect.control_bytes);
   check_size("field descriptor", h.field_descriptor_bytes, expect.field_descriptor_bytes);
-  if (h.total_bytes > seg.region_.get_size())
-    throw ProtocolError(fmt::format("segment '{}' is truncated: {} bytes mapped, {} declared",
-                                    name, seg.region_.get_size(), h.total_bytes));
+  validate_contents(seg, seg.region_.get_size());
   return seg;
 }
 

@@ -52,7 +52,10 @@ class Segment {
  public:
   /// Creates and lays out a new segment with a unique name (coupler side).
   static Segment create(const SegmentLayout& layout);
-  /// Maps an existing segment and checks its header against `expect` (participant side).
+  /// Maps an existing segment and checks its header against `expect` (participant side),
+  /// then every count, offset, size, name, time and grid value in it, so that nothing a
+  /// forged or damaged segment holds can make this process read outside the mapping or
+  /// compute with nonsense: ProtocolError names the field and its value.
   static Segment attach(const std::string& name, const LayoutExpectation& expect = {});
 
   Segment(Segment&&) noexcept;
@@ -95,6 +98,15 @@ class Segment {
 
 /// True if process `pid` exists (it may belong to another user).
 bool process_alive(std::int64_t pid);
+
+/// The text of a fixed char array that another process wrote: up to its first NUL, never
+/// past its end (a forged array without a NUL must not be read beyond).
+template <std::size_t N>
+std::string text_of(const char (&src)[N]) {
+  std::size_t n = 0;
+  while (n < N && src[n] != '\0') ++n;
+  return std::string(src, n);
+}
 
 /// Copies `text` into a fixed char array, truncating and always terminating.
 template <std::size_t N>
