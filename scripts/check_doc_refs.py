@@ -10,10 +10,11 @@ Scans every git-tracked text file (C/C++, CMake, shell, Python, JSON, Markdown) 
     file's folder (GAS.md inside docs/), with brace lists (setup.{hpp,cpp}) or globs
     (configs/verification/*.json). Each must exist relative to the repository root or to
     the citing file's folder (a glob must match at least one tracked file);
-  * section citations: `§N` / `§N.M` right after a Markdown document's name
-    (docs/PHYSICS.md §1.4, DESIGN.md §1–3, §7) and `rule N` after CONTRIBUTING.md. The
-    document must have a heading that begins with that number ("## 4. ...", "### 1.4 ...",
-    "### Rule 5 ..." or "### 5. ..." for rules);
+  * section citations right after a Markdown document's name: `§N` / `§N.M`
+    (docs/PHYSICS.md §1.4, DESIGN.md §1–3, §7), `rule N` after CONTRIBUTING.md, or a quoted
+    heading (CONTRIBUTING.md, "Adding a gas model"). The document must have a heading that
+    begins with that number ("## 4. ...", "### 1.4 ...", "### 5. ..." or "### Rule 5 ..."
+    for rules) or with that text;
   * paths that point outside the repository (../shared, /work/..., reference/...): always
     an error, whatever they name.
 
@@ -91,7 +92,9 @@ CITE_RE = re.compile(
     r"(?P<cite>§\s*\d+(?:\.\d+)?(?:\s*[–-]\s*§?\d+(?:\.\d+)?)?"
     r"(?:\s*(?:,|and)\s*§\s*\d+(?:\.\d+)?(?:\s*[–-]\s*§?\d+(?:\.\d+)?)?)*"
     r"|rules?\s+\d+(?:\s*(?:,|and)\s*\d+)*)")
+TITLE_RE = re.compile(r",?[ \t]+\"(?P<title>[A-Z][^\"\n/]{2,60})\"")
 NUMBER_RE = re.compile(r"\d+(?:\.\d+)?")
+TITLE_LINE_RE = re.compile(r"^#{1,6}[ \t]+(?:[\d.]+[ \t]+)?(.+?)[ \t]*$", re.MULTILINE)
 HEADING_RE = re.compile(r"^#{1,6}\s+(?:§\s*)?(?:Rule\s+)?(\d+(?:\.\d+)?)(?=[.\s):—–-]|$)",
                         re.MULTILINE)
 INCLUDE_RE = re.compile(r"^\s*#\s*include\s*[<\"]")
@@ -153,11 +156,20 @@ class Tree:
                 return rel
         return None
 
-    def sections(self, root, doc):
+    def _read(self, root, doc):
         if doc not in self.headings:
             with open(os.path.join(root, doc), encoding="utf-8", errors="replace") as f:
-                self.headings[doc] = set(HEADING_RE.findall(f.read()))
+                text = f.read()
+            self.headings[doc] = (set(HEADING_RE.findall(text)), TITLE_LINE_RE.findall(text))
         return self.headings[doc]
+
+    def sections(self, root, doc):
+        """The numbers that begin the document's headings: {"1", "1.2", ...}."""
+        return self._read(root, doc)[0]
+
+    def titles(self, root, doc):
+        """The text of the document's headings, without their numbers."""
+        return self._read(root, doc)[1]
 
 
 def cited_numbers(cite):
@@ -254,12 +266,22 @@ def check_paths(tree, path, text, lenient, problems):
                                 + ")")
 
 
+def check_title(root, tree, path, text, doc_name, doc, title, problems):
+    """docs/X.md, "A heading": X.md must have a heading that begins with that text."""
+    want = title.group("title").lower()
+    if not any(t.lower().startswith(want) for t in tree.titles(root, doc)):
+        number = text.count("\n", 0, title.start("title")) + 1
+        problems.append(f'{path}:{number}: {doc_name} "{title.group("title")}": {doc} has '
+                        "no heading that begins with it")
+
+
 def check_sections(root, tree, path, text, problems):
     citing_dir = os.path.dirname(path)
     for end in DOC_END_RE.finditer(text):
         name = DOC_NAME_RE.search(text, max(0, end.start() - 200), end.start())
         cite = CITE_RE.match(text, end.end())
-        if not name or not cite:
+        title = TITLE_RE.match(text, end.end())
+        if not name or not (cite or title):
             continue
         if name.start() > 0 and text[name.start() - 1] in "\w.-":
             continue
@@ -267,6 +289,9 @@ def check_sections(root, tree, path, text, problems):
         doc = tree.resolve(doc_name, citing_dir)
         if doc is None or not doc.endswith(".md"):
             continue                            # a missing document is reported by check_paths
+        if title:
+            check_title(root, tree, path, text, doc_name, doc, title, problems)
+            continue
         cited = cite.group("cite")
         if cited.startswith("rule") and not doc.endswith("CONTRIBUTING.md"):
             continue
