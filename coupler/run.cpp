@@ -59,7 +59,7 @@ std::vector<std::vector<std::size_t>> window_stages(const std::string& scheme, s
 }
 
 coupling::SegmentLayout segment_layout(const json& scene, const std::vector<ParticipantSpec>& ps,
-                                       const fs::path& resolved_scene) {
+                                       const fs::path& resolved_scene, std::uint64_t scene_hash) {
   const json& g = scene.at("grid");
   coupling::SegmentLayout layout;
   layout.grid.nx = g.at("cells")[0].get<std::int64_t>();
@@ -77,16 +77,19 @@ coupling::SegmentLayout segment_layout(const json& scene, const std::vector<Part
   layout.end_time = scene.at("scene").at("end_time").get<double>();
   layout.timeout_seconds = scene.at("coupling").at("timeout").get<double>();
   layout.scene_file = fs::absolute(resolved_scene).string();
+  layout.scene_hash = scene_hash;
   return layout;
 }
 
 /// Writes `j` to `file` atomically (a temporary file renamed over it, so a reader sees the
 /// old or the new text, never a part); throws naming the file if any byte did not reach it.
-void write_json(const fs::path& file, const json& j) {
+/// Returns the text written.
+std::string write_json(const fs::path& file, const json& j) {
   const fs::path tmp = file.string() + ".tmp";
+  const std::string text = j.dump(2) + "\n";
   {
-    std::ofstream out(tmp, std::ios::trunc);
-    out << j.dump(2) << "\n";
+    std::ofstream out(tmp, std::ios::trunc | std::ios::binary);
+    out << text;
     out.close();
     if (!out)
       throw std::runtime_error(
@@ -96,6 +99,7 @@ void write_json(const fs::path& file, const json& j) {
   fs::rename(tmp, file, ec);
   if (ec)
     throw std::runtime_error(fmt::format("cannot write '{}': {}", file.string(), ec.message()));
+  return text;
 }
 
 /// The scalars participant i declared: their count, checked (a participant is not trusted).
@@ -221,14 +225,14 @@ void write_scene_xdmf(const fs::path& results, const std::vector<fs::path>& file
 }
 
 /// Phase 2: the results folder, locked for this run, with the resolved scene the
-/// participants read and a run.json that says "running" until the run's own report replaces
-/// it (a killed run never shows an older run's report).
+/// participants read (its hash goes into the segment) and a run.json that says "running"
+/// until the run's own report replaces it (a killed run never shows an older run's report).
 fs::path prepare_results(const json& scene, const RunOptions& options, ResultsLock& lock,
-                         const std::string& started) {
+                         const std::string& started, std::uint64_t& scene_hash) {
   const fs::path results = options.results.empty() ? results_folder(scene) : options.results;
   fs::create_directories(results / "logs");
   lock = ResultsLock::acquire(results);
-  write_json(results / "scene.resolved.json", scene);
+  scene_hash = coupling::fnv1a64(write_json(results / "scene.resolved.json", scene));
   write_json(results / "run.json", {{"blastsim", {{"version", kVersion}, {"git", kGitDescribe}}},
                                     {"started", started},
                                     {"status", "running"},
@@ -239,10 +243,11 @@ fs::path prepare_results(const json& scene, const RunOptions& options, ResultsLo
 
 /// Phase 3: a fresh segment; stale ones of dead runs are removed first.
 coupling::Segment create_segment(const json& scene, const std::vector<ParticipantSpec>& specs,
-                                 const fs::path& resolved) {
+                                 const fs::path& resolved, std::uint64_t scene_hash) {
   for (const auto& name : coupling::Segment::remove_stale())
     spdlog::warn("removed stale coupling segment /dev/shm/{} of a run that died", name);
-  coupling::Segment seg = coupling::Segment::create(segment_layout(scene, specs, resolved));
+  coupling::Segment seg =
+      coupling::Segment::create(segment_layout(scene, specs, resolved, scene_hash));
   spdlog::info("coupling segment /dev/shm/{} ({} bytes)", seg.name(), seg.header().total_bytes);
   return seg;
 }
@@ -384,8 +389,10 @@ int run_scene(const json& scene, const RunOptions& options) {
   const std::vector<ParticipantSpec> specs = participants_of(scene, options.coupler_dir);
   // 2.-4. Results folder, segment, processes.
   ResultsLock lock;
-  const fs::path results = prepare_results(scene, options, lock, started);
-  coupling::Segment seg = create_segment(scene, specs, results / "scene.resolved.json");
+  std::uint64_t scene_hash = 0;
+  const fs::path results = prepare_results(scene, options, lock, started, scene_hash);
+  coupling::Segment seg =
+      create_segment(scene, specs, results / "scene.resolved.json", scene_hash);
   std::vector<ChildProcess> children = start_participants(specs, seg, results);
   const json& cp = scene.at("coupling");
   Supervisor sup(seg, children, cp.at("timeout").get<double>(),

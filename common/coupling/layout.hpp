@@ -141,7 +141,7 @@ struct alignas(64) SegmentHeader {
   double start_time;
   double end_time;
   double timeout_seconds;  ///< coupling.timeout: a peer silent for this long is hung
-  double reserved2;
+  std::uint64_t scene_hash;  ///< fnv1a64 of the resolved scene file's bytes; 0: not checked
   char scene_file[1024];  ///< the resolved scene (JSON) the participants may read
   boost::interprocess::interprocess_semaphore wake{0};  ///< participants -> coupler
 };

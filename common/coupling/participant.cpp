@@ -10,6 +10,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 
 #include <unistd.h>
 
@@ -59,9 +61,26 @@ struct Participant::Impl {
     me = seg.find_participant(role);
     if (me < 0)
       throw ProtocolError(fmt::format("segment '{}' has no participant named '{}'", segment, role));
+    check_scene_file();
     cb().pid = ::getpid();
     cb().state = static_cast<std::uint32_t>(ParticipantState::Attached);
     beat();
+  }
+
+  /// The scene file must be byte for byte the one the coupler resolved for this run.
+  void check_scene_file() const {
+    const std::uint64_t want = header().scene_hash;
+    if (want == 0) return;
+    const std::string file = text_of(header().scene_file);
+    std::ifstream in(file, std::ios::binary);
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (!in.good() && !in.eof())
+      throw ProtocolError(fmt::format("cannot read the run's scene file '{}'", file));
+    if (fnv1a64(bytes) != want)
+      throw ProtocolError(fmt::format(
+          "the scene file '{}' is not the one the coupler resolved for this run (its contents "
+          "changed after the coupler wrote it): is another run writing the same results folder?",
+          file));
   }
 
   SegmentHeader& header() const { return seg.header(); }

@@ -268,6 +268,7 @@ Segment Segment::create(const SegmentLayout& layout) {
   h->end_time = layout.end_time;
   h->timeout_seconds = layout.timeout_seconds;
   copy_text(h->scene_file, layout.scene_file);
+  h->scene_hash = layout.scene_hash;
 
   for (std::size_t i = 0; i < layout.participants.size(); ++i) {
     auto* c = new (base + off.control + i * sizeof(ControlBlock)) ControlBlock{};

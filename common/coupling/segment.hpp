@@ -46,7 +46,19 @@ struct SegmentLayout {
   double end_time = 0.0;
   double timeout_seconds = 30.0;
   std::string scene_file;
+  std::uint64_t scene_hash = 0;  ///< fnv1a64 of scene_file's bytes (0: participants do not check)
 };
+
+/// The 64-bit FNV-1a hash of `bytes`: how a participant checks that the scene file it reads
+/// is the one the coupler resolved (not a stale copy, not another run's).
+inline std::uint64_t fnv1a64(std::string_view bytes) {
+  std::uint64_t h = 0xcbf29ce484222325ull;
+  for (const char c : bytes) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 0x100000001b3ull;
+  }
+  return h;
+}
 
 class Segment {
  public:
