@@ -1,7 +1,18 @@
 #!/usr/bin/env bash
 # Installs blastsim's build and run dependencies from Debian 12 packages. A no-op when they
 # are all present. Needs root (or sudo) only when something is missing.
+#   --with-reader (or BLAST_INSTALL_READER=1): also ParaView 5.11 and its Python modules, the
+#   real XDMF reader with which tests/unit/io/xdmf_reader_check.py opens scene.xdmf (skipped
+#   without it). python3-paraview replaces python3-vtk9, which lacks the XDMF readers.
 set -euo pipefail
+
+with_reader="${BLAST_INSTALL_READER:-0}"
+for arg in "$@"; do
+  case "$arg" in
+    --with-reader) with_reader=1 ;;
+    *) echo "install-deps: unknown option '$arg' (the only one is --with-reader)" >&2; exit 2 ;;
+  esac
+done
 
 packages=(
   cmake ninja-build g++ pkg-config git
@@ -15,6 +26,7 @@ packages=(
   libfmt-dev libspdlog-dev # formatting and logging
   python3 python3-matplotlib python3-h5py python3-numpy  # plots of the results
 )
+if [ "$with_reader" = 1 ]; then packages+=(paraview python3-paraview); fi
 
 missing=()
 for p in "${packages[@]}"; do
