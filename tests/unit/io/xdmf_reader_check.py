@@ -180,7 +180,7 @@ def main(argv):
         return 2
     folder = os.path.abspath(args[0])  # vtkXdmf3Reader misplaces the HDF5 files of a relative one
     xdmf = os.path.join(folder, "scene.xdmf")
-    paths = {k: os.path.join(folder, f"{k}.h5") for k in ("gas", "solid")}
+    paths = {k: os.path.join(folder, k + ".h5") for k in ("gas", "solid")}
     files = {k: h5py.File(p, "r") if os.path.exists(p) else None for k, p in paths.items()}
     if not check(os.path.exists(xdmf), f"{xdmf} is missing"):
         print("\n".join(failures))
