@@ -5,13 +5,15 @@
 // Sample runs:
 //   coupler configs/demo/linear-ode.json
 //   coupler --print-config configs/demo/linear-ode.json
-//   coupler --list-keys > docs/SCENE-KEYS.md
+//   coupler --list-keys --describe-executable gas=gas_solver --describe-executable solid=solid_solver
+//   (scripts/update-scene-keys.sh writes that to docs/SCENE-KEYS.md)
 //
 // Description: docs/DESIGN.md §1–3. Exit status 0 when the run completed; 1 when the scene is
 // wrong (the message names the file and JSON path) or the run failed (it names the
 // participant and how it ended); 2 on bad command-line options.
 #include "common/config/scene.hpp"
 #include "common/version.hpp"
+#include "coupler/describe.hpp"
 #include "coupler/run.hpp"
 #include "coupler/supervisor.hpp"
 
@@ -40,16 +42,39 @@ std::filesystem::path own_directory() {
   return std::filesystem::canonical("/proc/self/exe").parent_path();
 }
 
+/// --list-keys: the core keys, the generic participant keys and, per SECTION=EXE given,
+/// that section's keys as EXE describes them.
+int list_keys(const std::vector<std::string>& described, const blast::config::Describer& describer) {
+  std::vector<blast::config::DescribedSection> sections;
+  for (const std::string& spec : described) {
+    const auto eq = spec.find('=');
+    if (eq == std::string::npos || eq == 0 || eq + 1 == spec.size()) {
+      std::cerr << "coupler: --describe-executable takes SECTION=EXE, got '" << spec << "'\n";
+      return 2;
+    }
+    const std::string section = spec.substr(0, eq), exe = spec.substr(eq + 1);
+    sections.push_back({section, exe, describer.describe(section, exe, {})});
+  }
+  std::cout << "| key | type | default | unit | allowed | description |\n"
+            << "|---|---|---|---|---|---|\n";
+  blast::config::document_scene(std::cout, sections);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"blastsim coupler: runs a coupled gas-solid blasting scene"};
   std::string scene_file;
   std::string results;
-  bool print_config = false, list_keys = false, quiet = false;
+  std::vector<std::string> described;
+  bool print_config = false, keys = false, quiet = false;
   app.add_option("scene", scene_file, "scene file (JSON)");
   app.add_flag("--print-config", print_config, "print the resolved scene and exit");
-  app.add_flag("--list-keys", list_keys, "print every scene key (Markdown table) and exit");
+  app.add_flag("--list-keys", keys, "print the scene keys (Markdown table) and exit");
+  app.add_option("--describe-executable", described,
+                 "with --list-keys: also the keys of participant SECTION as program EXE describes "
+                 "them (SECTION=EXE, repeatable)");
   app.add_option("--results", results, "results folder (default: scene.output.folder)");
   app.add_flag("-q,--quiet", quiet, "no progress lines");
   app.set_version_flag("--version", std::string(blast::kVersion) + " (" + blast::kGitDescribe + ")");
@@ -59,18 +84,14 @@ int main(int argc, char** argv) {
   spdlog::set_pattern("[%H:%M:%S] [coupler] %^%v%$");
   try {
     // 1. Documentation of the scene format needs no scene.
-    if (list_keys) {
-      std::cout << "| key | type | default | unit | allowed | description |\n"
-                << "|---|---|---|---|---|---|\n";
-      blast::config::scene_schema().document(std::cout);
-      return 0;
-    }
+    const blast::coupler::ProcessDescriber describer(own_directory());
+    if (keys) return list_keys(described, describer);
     if (scene_file.empty()) {
       std::cerr << "coupler: give a scene file (coupler SCENE.json); see --help\n";
       return 2;
     }
     // 2. Read and validate the scene; echo it.
-    const nlohmann::json scene = blast::config::load_scene(scene_file);
+    const nlohmann::json scene = blast::config::load_scene(scene_file, describer);
     if (print_config) {
       std::cout << scene.dump(2) << "\n";
       return 0;

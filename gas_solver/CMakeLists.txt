@@ -1,5 +1,9 @@
 # gas_solver: the detonation-gas participant (paper §3; docs/DESIGN.md §5; docs/GAS.md).
-# blast_gas holds the physics, one concept per file; gas_solver is its participant main.
+# blast_gas holds the physics, one concept per file; gas_solver is its participant main;
+# blast_gas_schema the model's scene keys (--describe), without the physics.
+add_library(blast_gas_schema STATIC schema.cpp)
+target_link_libraries(blast_gas_schema PUBLIC blast_common PRIVATE blast_warnings)
+
 add_library(blast_gas STATIC
   eos/eos.cpp
   element/h_matrix.cpp
@@ -16,7 +20,7 @@ add_library(blast_gas STATIC
   integrators/factory.cpp
   scene.cpp
   output.cpp)
-target_link_libraries(blast_gas PUBLIC blast_common PRIVATE blast_warnings)
+target_link_libraries(blast_gas PUBLIC blast_common blast_gas_schema PRIVATE blast_warnings)
 # the kernels call exp() per node: no errno, so that it can be inlined and vectorised
 target_compile_options(blast_gas PRIVATE -fno-math-errno)
 # step 8's rows and the upwind energy flux run in AVX2 lanes (target attribute, chosen at run time) from always-inline

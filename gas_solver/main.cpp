@@ -15,6 +15,7 @@
 #include "gas_solver/integrators/integrator.hpp"
 #include "gas_solver/output.hpp"
 #include "gas_solver/scene.hpp"
+#include "gas_solver/schema.hpp"
 #include "gas_solver/solver.hpp"
 
 #include <fmt/format.h>
@@ -93,6 +94,7 @@ void check_finite(const gas::GasSolver& g) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (blast::gas::describe_if_asked(argc, argv)) return 0;  // --describe: the model's keys
   std::optional<Participant> p;
   try {
     // 1. Attach to the run.

@@ -1,7 +1,7 @@
 // blast::gas::Params — the numerical and physical constants of the porous-flow gas model, as
-// resolved from the scene section gas (common/config/scene_schema_gas_porous_flow.cpp,
-// where every key has its default, unit and doc). Plain data so that the tests can build a
-// model without a scene file.
+// resolved from the scene section gas (gas_solver/schema.cpp declares the keys, taking their
+// defaults from here, with unit and doc). Plain data so that the tests can build a model
+// without a scene file.
 #pragma once
 
 #include <limits>
@@ -30,10 +30,13 @@ struct Step8Options {
   int max_iterations = 100;
 };
 
+/// lambda of eq. 34 (Pa; Table 1): the scene's gas.solid_compressibility by default.
+inline constexpr double kSolidCompressibility = 1.2e10;
+
 struct Params {
   double permeability_max = 3e-8;       ///< K_max, m²/(Pa s) (mu_g = 1 folded in, as the paper)
   double porosity_floor = 1e-3;         ///< the pore volume never falls below floor * V
-  double inv_lambda = 1.0 / 1.2e10;     ///< 1/lambda of eq. 34, 1/Pa; 0: incompressible solid
+  double inv_lambda = 1.0 / kSolidCompressibility;  ///< 1/lambda of eq. 34, 1/Pa; 0: incompressible solid
   double ambient_pressure = 101325.0;   ///< Pa
   double ambient_temperature = 293.15;  ///< K
   bool open_boundary = false;           ///< open: boundary nodes held at the ambient state

@@ -1,6 +1,6 @@
 // blast::gas — the resolved scene section `gas` (model "porous-flow") turned into the
-// solver's objects. The keys, defaults, units and ranges are declared once in
-// common/config/scene_schema_gas_porous_flow.cpp; here they are only read.
+// solver's objects. The keys, units and ranges are declared once in gas_solver/schema.cpp
+// (defaults from params.hpp and detonation.hpp); here they are only read.
 #pragma once
 
 #include "gas_solver/detonation.hpp"

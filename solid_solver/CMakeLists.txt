@@ -3,6 +3,7 @@
 #                 central differences), loads/ (wetted edges), fracture/, contact/,
 #                 fragments/, setup (scene -> model), output
 #   solid_solver  the participant's main
+#   blast_solid_schema  the model's scene keys (--describe), without Gmsh or the physics
 set(BLAST_SOLID_SOURCES
   mesh/mesh.cpp
   mesh/gmsh_mesh.cpp
@@ -18,8 +19,12 @@ set(BLAST_SOLID_SOURCES
 foreach(part fracture contact fragments)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${part}/sources.cmake OPTIONAL)
 endforeach()
+add_library(blast_solid_schema STATIC schema.cpp)
+target_link_libraries(blast_solid_schema PUBLIC blast_common PRIVATE blast_warnings)
+
 add_library(blast_solid STATIC ${BLAST_SOLID_SOURCES})
-target_link_libraries(blast_solid PUBLIC blast_common blast_gmsh PRIVATE blast_warnings)
+target_link_libraries(blast_solid PUBLIC blast_common blast_gmsh blast_solid_schema
+                      PRIVATE blast_warnings)
 
 add_executable(solid_solver main.cpp)
 target_link_libraries(solid_solver PRIVATE blast_solid blast_warnings)

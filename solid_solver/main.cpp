@@ -20,6 +20,7 @@
 #include "common/grid/solid_volume.hpp"
 #include "solid_solver/output.hpp"
 #include "solid_solver/setup.hpp"
+#include "solid_solver/schema.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -60,6 +61,7 @@ double sub_step(double left, double bound) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (blast::solid::describe_if_asked(argc, argv)) return 0;  // --describe: the model's keys
   std::optional<Participant> p;
   try {
     // 1. Attach to the run; learn the grid and whether a gas takes part.

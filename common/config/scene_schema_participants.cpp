@@ -1,91 +1,128 @@
-// blast::config — the `solid` and `gas` sections: one alternative per model, selected by
-// the section's "model" key.
+// blast::config — a participant section: the generic keys every participant has (they belong
+// to the coupling protocol, not to a model) and, when its executable describes itself, the
+// keys of its model.
+#include "common/config/messages.hpp"
+#include "common/config/scene.hpp"
 #include "common/config/scene_schema_sections.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
 
 namespace blast::config {
 
 namespace {
 
-const char* const kExecutableDoc = "program to run; a bare name is looked up beside the coupler";
+using nlohmann::json;
 
-/// What differs between the solid and the gas test participant.
-struct LinearOdeDefaults {
-  const char* doc;
-  const char* executable;
-  double rate;
-  double gain;
-  double initial;
-  double time_step;
-};
+/// The keys the coupler reserves in every participant section.
+const std::vector<std::string> kReserved{"model",  "executable", "arguments",
+                                         "describe", "writes",   "order"};
 
-/// Fault injection, for the tests of the coupling runtime.
-ObjectSchema fault_section() {
-  ObjectSchema fault("fault injection, for tests of the coupling runtime");
-  fault
-      .number("hang_at", -1.0, "s", Range::any(),
-              "simulated time at which the participant stops responding; negative: never")
-      .number("exit_at", -1.0, "s", Range::any(),
-              "simulated time at which it exits with status 3; negative: never")
-      .integer("protocol_version", 0, Range::closed(0, 1000000),
-               "pretend to speak this protocol version; 0: the real one");
-  return fault;
+/// `writes` and `order`, with the description's values as defaults (or required).
+ObjectSchema protocol_keys(Default writes, Default order) {
+  ObjectSchema keys;
+  keys.strings("writes", std::move(writes),
+               "interface fields this participant writes; default: what its executable describes")
+      .integer("order", std::move(order), Range::closed(-1e6, 1e6),
+               "its place in a serial-explicit window, lower first; default: what its executable "
+               "describes");
+  return keys;
 }
 
-/// A test participant integrating one linear ODE per G-node.
-ObjectSchema linear_ode_model(const LinearOdeDefaults& d) {
-  ObjectSchema model(d.doc);
-  model.string("executable", d.executable, {}, kExecutableDoc)
-      .number("rate", d.rate, "1/s", Range::non_negative(),
-              "rate in the ODE above; rate_n grows from it along the nodes")
-      .number("gain", d.gain, "1/s", Range::any(),
-              "gain in the ODE above, on the other participant's field")
-      .number("initial", d.initial, "1", Range::any(), "initial value at every node")
-      .number("node_spread", 0.5, "1", Range::closed(0, 10),
-              "relative growth of rate_n from the first to the last node")
-      .number("time_step", d.time_step, "s", Range::positive(), "own sub-step inside each window")
-      .object("fault", fault_section(), Presence::Defaulted);
-  return model;
+/// The user's launch keys only: the rest of the section is checked once the model is known.
+json launch_part(const json& value) {
+  if (!value.is_object()) return value;  // the schema says what is wrong with it
+  json out = json::object();
+  for (const std::string& key : launch_keys().key_names())
+    if (value.contains(key)) out[key] = value.at(key);
+  return out;
 }
 
-/// A gas solver of a third party, speaking the coupling protocol.
-ObjectSchema external_gas_model() {
-  ObjectSchema model("a third-party gas solver, driven through the coupling protocol");
-  model.string("executable", Required{}, {}, kExecutableDoc)
-      .free_object("options", "passed to the solver as given, not checked here");
-  return model;
+void check_not_reserved(const std::string& section, const std::string& executable,
+                        const std::string& model, const ObjectSchema& keys) {
+  for (const std::string& key : keys.key_names()) {
+    if (std::find(kReserved.begin(), kReserved.end(), key) == kReserved.end()) continue;
+    const std::string path = section + ".executable";
+    throw ConfigError(
+        path, fmt::format("{}: model '{}' of '{}' declares the key '{}', which every participant "
+                          "section reserves ({}); rename it in that program's description",
+                          path, model, executable, key, detail::join(kReserved, ", ")));
+  }
+}
+
+/// Each written field names a segment slot: 1 to 31 characters.
+void check_writes(const json& resolved, const std::string& section) {
+  const json& writes = resolved.at("writes");
+  for (std::size_t i = 0; i < writes.size(); ++i) {
+    const auto& name = writes[i].get_ref<const std::string&>();
+    if (!name.empty() && name.size() < 32) continue;
+    const std::string path = detail::element_path(section + ".writes", i);
+    throw ConfigError(path, fmt::format("{} = {}: a field name has 1 to 31 characters", path,
+                                        detail::format_value(writes[i])));
+  }
 }
 
 }  // namespace
 
-std::map<std::string, ObjectSchema> solid_models() {
-  const LinearOdeDefaults linear_ode{
-      "a test participant: per G-node n the linear ODE dx/dt = -rate_n x + gain_n y, y being "
-      "the gas field; rate_n = rate (1 + node_spread n/(N-1))",
-      "blast_test_linear_solid",
-      2000.0,
-      1000.0,
-      1.0,
-      3e-7};
-  std::map<std::string, ObjectSchema> models;
-  models.emplace("linear-ode", linear_ode_model(linear_ode));
-  models.emplace("fdem", fdem_solid_model());
-  return models;
+ObjectSchema launch_keys() {
+  ObjectSchema keys;
+  keys.string("executable", Required{}, {},
+              "program to run: a bare name is looked up beside the coupler, then on PATH; a "
+              "name with a '/' is taken from the current directory")
+      .strings("arguments", json::array(),
+               "given to the program before the coupler's own (and before --describe)")
+      .boolean("describe", true,
+               "ask the program what it implements (EXE arguments --describe) and check this "
+               "section against its model's keys; false: writes and order are required and "
+               "options passes unchecked");
+  return keys;
 }
 
-std::map<std::string, ObjectSchema> gas_models() {
-  const LinearOdeDefaults linear_ode{
-      "a test participant: per G-node n the linear ODE dy/dt = gain_n x - rate_n y, x being "
-      "the solid field; rate_n = rate (1 + node_spread n/(N-1))",
-      "blast_test_linear_gas",
-      1500.0,
-      800.0,
-      0.0,
-      7e-6};
-  std::map<std::string, ObjectSchema> models;
-  models.emplace("linear-ode", linear_ode_model(linear_ode));
-  models.emplace("external", external_gas_model());
-  models.emplace("porous-flow", porous_flow_gas_model());
-  return models;
+ObjectSchema undescribed_participant_schema() {
+  ObjectSchema schema("a participant whose program is not asked for its keys (describe false)");
+  schema.extend(launch_keys())
+      .extend(protocol_keys(Required{}, Required{}))
+      .free_object("options", "passed to the program as given, not checked here");
+  return schema;
+}
+
+ObjectSchema described_participant_schema(const std::string& section,
+                                          const std::string& executable,
+                                          const Description& description) {
+  std::map<std::string, ObjectSchema> alternatives;
+  for (const auto& [name, model] : description) {
+    check_not_reserved(section, executable, name, model.keys);
+    ObjectSchema alternative(model.doc);
+    alternative.extend(launch_keys())
+        .extend(protocol_keys(json(model.writes), json(model.order)))
+        .extend(model.keys);
+    alternatives.emplace(name, std::move(alternative));
+  }
+  const std::string only = description.size() == 1 ? description.begin()->first : "";
+  ObjectSchema holder;
+  holder.variant(section, "model", std::move(alternatives), Presence::Required, only,
+                 fmt::format("participant '{}': program '{}' and the keys of its model", section,
+                             executable));
+  return holder;
+}
+
+json resolve_participant(const std::string& section, const json& value,
+                         const Describer& describer) {
+  const json launch = launch_keys().resolve(launch_part(value), section);
+  json resolved;
+  if (!launch.at("describe").get<bool>()) {
+    resolved = undescribed_participant_schema().resolve(value, section);
+  } else {
+    const std::string executable = launch.at("executable").get<std::string>();
+    const Description description = describer.describe(
+        section, executable, launch.at("arguments").get<std::vector<std::string>>());
+    resolved = described_participant_schema(section, executable, description)
+                   .resolve(json{{section, value}})
+                   .at(section);
+  }
+  check_writes(resolved, section);
+  return resolved;
 }
 
 }  // namespace blast::config

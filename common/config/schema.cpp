@@ -192,4 +192,20 @@ ObjectSchema& ObjectSchema::free_object(std::string key, std::string doc) {
   return *this;
 }
 
+ObjectSchema& ObjectSchema::strings(std::string key, Default def, std::string doc) {
+  add_key(impl_->keys, scalar(Kind::Strings, std::move(key), std::move(def), std::move(doc)));
+  return *this;
+}
+
+ObjectSchema& ObjectSchema::extend(const ObjectSchema& other) {
+  for (const KeySpec& spec : other.impl_->keys) add_key(impl_->keys, spec);
+  return *this;
+}
+
+std::vector<std::string> ObjectSchema::key_names() const {
+  std::vector<std::string> names;
+  for (const KeySpec& spec : impl_->keys) names.push_back(spec.key);
+  return names;
+}
+
 }  // namespace blast::config

@@ -63,6 +63,9 @@ enum class Presence {
 };
 
 class ObjectSchema;
+namespace detail {
+struct SchemaAccess;
+}
 
 /// One declared key of an object. Built through ObjectSchema's declaration methods.
 struct KeySpec;
@@ -99,6 +102,15 @@ class ObjectSchema {
                       std::string doc);
   /// An object passed through unvalidated (options for third-party solvers). Absent: {}.
   ObjectSchema& free_object(std::string key, std::string doc);
+  /// An array of strings (the participant sections' `arguments`, `writes`), each one of
+  /// `choices` unless empty. Not part of the model document format (docs/DESIGN.md §8):
+  /// only the scene's own keys use it.
+  ObjectSchema& strings(std::string key, Default def, std::string doc);
+  /// Appends every key of `other` (a key declared in both: a bug of ours).
+  ObjectSchema& extend(const ObjectSchema& other);
+
+  /// The declared keys' names, in declaration order.
+  std::vector<std::string> key_names() const;
 
   // --- use ------------------------------------------------------------------------------
   /// Checks `input` against the declaration and returns it with every default filled in.
@@ -112,7 +124,18 @@ class ObjectSchema {
 
   const std::string& doc() const;
 
+  // --- as a document ----------------------------------------------------------------------
+  /// The schema as the JSON document of `EXE --describe` (common/config/describe.hpp):
+  /// {"doc": "...", "keys": [{"key": ..., "kind": ..., "doc": ..., ...}, ...]}.
+  nlohmann::json to_json() const;
+  /// The schema of a document written by to_json (or by hand, by a third party). Hostile
+  /// input: anything malformed (wrong kinds, unknown members, a default failing its own
+  /// checks, nesting deeper than 32, absurd sizes) throws ConfigError whose message names
+  /// `origin` and the JSON path inside the document ("keys[2].range.min").
+  static ObjectSchema from_json(const nlohmann::json& document, const std::string& origin);
+
  private:
+  friend struct detail::SchemaAccess;
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -50,6 +50,8 @@ std::string type_column(const KeySpec& spec) {
       return "array of objects";
     case Kind::FreeObject:
       return "object, free-form";
+    case Kind::Strings:
+      return "string[]";
   }
   return "";
 }

@@ -12,7 +12,18 @@
 namespace blast::config {
 
 /// What kind of value a declared key holds.
-enum class Kind { Number, Integer, String, Boolean, Vector, Object, Variant, Array, FreeObject };
+enum class Kind {
+  Number,
+  Integer,
+  String,
+  Boolean,
+  Vector,
+  Object,
+  Variant,
+  Array,
+  FreeObject,
+  Strings,  ///< an array of strings: the scene's own keys only (not in model documents)
+};
 
 /// One declared key. Which fields matter depends on `kind`.
 struct KeySpec {
@@ -40,6 +51,12 @@ struct ObjectSchema::Impl {
 };
 
 namespace detail {
+
+/// The declarations behind an ObjectSchema (schema_json.cpp builds them from a document).
+struct SchemaAccess {
+  static std::vector<KeySpec>& keys(ObjectSchema& s) { return s.impl_->keys; }
+  static const std::vector<KeySpec>& keys(const ObjectSchema& s) { return s.impl_->keys; }
+};
 
 /// Resolves the value `value` given for `spec` at `path` (schema_resolve.cpp).
 nlohmann::json resolve_present(const KeySpec& spec, const nlohmann::json& value,

@@ -175,6 +175,13 @@ json resolve_array(const KeySpec& spec, const json& value, const std::string& pa
   return out;
 }
 
+json resolve_strings(const KeySpec& spec, const json& value, const std::string& path) {
+  if (!value.is_array()) fail_type(path, expectation(spec), value);
+  for (std::size_t i = 0; i < value.size(); ++i)
+    if (!value[i].is_string()) fail_type(element_path(path, i), "a string", value[i]);
+  return value;
+}
+
 json resolve_free_object(const json& value, const std::string& path) {
   if (!value.is_object()) fail_type(path, "an object", value);
   return value;
@@ -225,6 +232,8 @@ json detail::resolve_present(const KeySpec& spec, const json& value, const std::
       return resolve_array(spec, value, path);
     case Kind::FreeObject:
       return resolve_free_object(value, path);
+    case Kind::Strings:
+      return resolve_strings(spec, value, path);
   }
   return value;  // unreachable: every Kind is handled above
 }
@@ -250,6 +259,8 @@ std::string detail::type_name(const KeySpec& spec) {
       return "an object";
     case Kind::Array:
       return "an array of objects";
+    case Kind::Strings:
+      return "an array of strings";
   }
   return "a value";  // unreachable
 }

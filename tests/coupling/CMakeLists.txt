@@ -1,8 +1,24 @@
 # The coupling runtime's own tests: test participants whose coupled answer is exact, and
 # GoogleTest cases that run the coupler on the scenes next to them (docs/CONTRIBUTING.md rule 13).
+# Its keys (--describe), also linked by the config tests that resolve scenes in-process.
+add_library(blast_linear_ode_schema STATIC participants/linear_ode_schema.cpp)
+target_link_libraries(blast_linear_ode_schema PUBLIC blast_common PRIVATE blast_warnings)
 foreach(role solid gas)
   add_executable(blast_test_linear_${role} participants/linear_ode_participant.cpp)
-  target_link_libraries(blast_test_linear_${role} PRIVATE blast_common blast_warnings)
+  target_link_libraries(blast_test_linear_${role} PRIVATE blast_common blast_linear_ode_schema
+                                                          blast_warnings)
+  target_compile_definitions(blast_test_linear_${role} PRIVATE BLAST_LINEAR_ODE_SIDE="${role}")
+endforeach()
+
+# A model in a folder of its own (participants/<name>/CMakeLists.txt): adding the folder is
+# the whole change (docs/CONTRIBUTING.md, "Adding a gas model"). Each folder's targets go into
+# BLAST_TEST_PARTICIPANTS, which the coupled-run tests depend on.
+set(BLAST_TEST_PARTICIPANTS "")
+file(GLOB participant_folders CONFIGURE_DEPENDS
+     ${CMAKE_CURRENT_SOURCE_DIR}/participants/*/CMakeLists.txt)
+foreach(folder_list ${participant_folders})
+  get_filename_component(folder ${folder_list} DIRECTORY)
+  add_subdirectory(${folder})
 endforeach()
 
 # The same model through the C interface (common/coupling/blast_participant.h), as a
@@ -18,7 +34,8 @@ target_link_libraries(test_coupled_runs PRIVATE blast_coupler blast_common blast
 target_compile_definitions(test_coupled_runs PRIVATE BLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                   BLAST_PARTICIPANT_LIBRARY="$<TARGET_FILE:blast_participant>")
 add_dependencies(test_coupled_runs coupler blast_test_linear_solid blast_test_linear_gas
-                                   blast_test_linear_gas_c blast_participant)
+                                   blast_test_linear_gas_c blast_participant
+                                   ${BLAST_TEST_PARTICIPANTS})
 gtest_discover_tests(test_coupled_runs PROPERTIES TIMEOUT 600)
 
 # The C interface and the Python binding, linked as a third-party solver links them: against

@@ -7,6 +7,7 @@
 // speak another protocol version.
 #include "common/coupling/participant.hpp"
 #include "tests/coupling/participants/linear_ode.hpp"
+#include "tests/coupling/participants/linear_ode_schema.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -40,6 +41,7 @@ json read_json(const std::string& file) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (blast::testing::describe_if_asked(argc, argv, BLAST_LINEAR_ODE_SIDE)) return 0;
   const std::string role = option(argc, argv, "--blast-participant");
   const json cfg = read_json(option(argc, argv, "--blast-scene")).at(role);
   const json& fault = cfg.at("fault");

@@ -1,5 +1,6 @@
 // Every scene shipped under configs/ must resolve.
 #include "common/config/scene.hpp"
+#include "tests/unit/config/describers.hpp"
 
 #include <gtest/gtest.h>
 
@@ -28,7 +29,7 @@ TEST(ShippedScenes, AllResolve) {
   if (scenes.empty()) GTEST_SKIP() << "no scene files under " BLAST_SOURCE_DIR "/configs yet";
   for (const fs::path& scene : scenes) {
     try {
-      (void)load_scene(scene);
+      (void)load_scene(scene, test::bundled());
     } catch (const ConfigError& e) {
       ADD_FAILURE() << e.what();
     }

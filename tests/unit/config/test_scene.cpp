@@ -1,7 +1,9 @@
-// The scene schema (scene_schema*.cpp) and the checks resolve_scene adds across keys.
+// The scene schema (scene_schema*.cpp), the participant sections resolved against what their
+// programs describe (in memory here: describers.hpp) and the checks resolve_scene adds.
 #include "common/config/scene.hpp"
 
 #include "tests/unit/config/config_error.hpp"
+#include "tests/unit/config/describers.hpp"
 
 #include <gtest/gtest.h>
 
@@ -19,8 +21,22 @@ json minimal_scene() {
     "scene":    { "name": "t", "end_time": 1e-3 },
     "grid":     { "cell_size": 0.1, "cells": [10, 20] },
     "coupling": { "window": 1e-6 },
-    "solid":    { "model": "linear-ode" }
+    "solid":    { "model": "linear-ode", "executable": "blast_test_linear_solid" }
   })");
+}
+
+/// The gas side of the linear-ode test participant.
+json linear_gas() {
+  return {{"model", "linear-ode"}, {"executable", "blast_test_linear_gas"}};
+}
+
+/// A program that is not asked for its keys.
+json undescribed_gas() {
+  return {{"executable", "my_gas"}, {"describe", false}, {"writes", {"pressure"}}, {"order", 0}};
+}
+
+json resolve(const json& scene, const std::string& origin = "") {
+  return resolve_scene(scene, origin, test::bundled());
 }
 
 /// minimal_scene() with `value` set at the JSON pointer `pointer`.
@@ -39,13 +55,13 @@ json without(const std::string& pointer) {
 }
 
 std::string scene_error(const json& scene) {
-  return error_of([&] { (void)resolve_scene(scene, ""); }).what();
+  return error_of([&] { (void)resolve(scene); }).what();
 }
 
 // --- defaults ---------------------------------------------------------------------------------
 
 TEST(SceneSchema, FillsTheDefaultsOfSceneGridAndCoupling) {
-  const json out = resolve_scene(minimal_scene(), "");
+  const json out = resolve(minimal_scene(), "");
   EXPECT_EQ(out.at("scene"), json::parse(R"({
     "name": "t", "description": "", "start_time": 0.0, "end_time": 1e-3, "progress_interval": 2.0,
     "output": { "folder": "", "every": 0.0, "history_every": 0.0 } })"));
@@ -57,42 +73,119 @@ TEST(SceneSchema, FillsTheDefaultsOfSceneGridAndCoupling) {
 }
 
 TEST(SceneSchema, FillsTheDefaultsOfTheLinearOdeSolid) {
-  EXPECT_EQ(resolve_scene(minimal_scene(), "").at("solid"), json::parse(R"({
-    "model": "linear-ode", "executable": "blast_test_linear_solid", "rate": 2000.0,
+  EXPECT_EQ(resolve(minimal_scene(), "").at("solid"), json::parse(R"({
+    "model": "linear-ode", "executable": "blast_test_linear_solid", "arguments": [],
+    "describe": true, "writes": ["solid_volume"], "order": 1, "rate": 2000.0,
     "gain": 1000.0, "initial": 1.0, "node_spread": 0.5, "time_step": 3e-7,
     "fault": { "hang_at": -1.0, "exit_at": -1.0, "protocol_version": 0 } })"));
 }
 
 TEST(SceneSchema, FillsTheDefaultsOfTheLinearOdeGas) {
-  const json out = resolve_scene(with("/gas", {{"model", "linear-ode"}}), "");
+  const json out = resolve(with("/gas", linear_gas()), "");
   EXPECT_EQ(out.at("gas"), json::parse(R"({
-    "model": "linear-ode", "executable": "blast_test_linear_gas", "rate": 1500.0,
+    "model": "linear-ode", "executable": "blast_test_linear_gas", "arguments": [],
+    "describe": true, "writes": ["pressure"], "order": 0, "rate": 1500.0,
     "gain": 800.0, "initial": 0.0, "node_spread": 0.5, "time_step": 7e-6,
     "fault": { "hang_at": -1.0, "exit_at": -1.0, "protocol_version": 0 } })"));
 }
 
-TEST(SceneSchema, ResolvesAnExternalGasSolver) {
-  const json out = resolve_scene(
-      with("/gas", {{"model", "external"}, {"executable", "my_gas"}, {"options", {{"cfl", 0.5}}}}),
-      "");
+TEST(SceneSchema, PassesTheOptionsOfAnUndescribedProgramUnchecked) {
+  json gas = undescribed_gas();
+  gas["options"] = json::parse(R"({"cfl": 0.5, "anything": {"goes": true}})");
+  const json out = resolve(with("/gas", gas), "");
   EXPECT_EQ(out.at("gas"), json::parse(R"({
-    "model": "external", "executable": "my_gas", "options": { "cfl": 0.5 } })"));
-  EXPECT_EQ(scene_error(with("/gas", {{"model", "external"}})),
-            "missing required key 'gas.executable' (a string): program to run; a bare name is "
-            "looked up beside the coupler");
+    "executable": "my_gas", "arguments": [], "describe": false, "writes": ["pressure"],
+    "order": 0, "options": { "cfl": 0.5, "anything": { "goes": true } } })"));
+  EXPECT_EQ(scene_error(with("/gas", {{"describe", false}})),
+            "missing required key 'gas.executable' (a string): program to run: a bare name is "
+            "looked up beside the coupler, then on PATH; a name with a '/' is taken from the "
+            "current directory");
+  gas.erase("writes");
+  EXPECT_EQ(scene_error(with("/gas", gas)),
+            "missing required key 'gas.writes' (an array of strings): interface fields this "
+            "participant writes; default: what its executable describes");
+  gas["writes"] = {"pressure"};
+  gas["rate"] = 1.0;
+  EXPECT_EQ(scene_error(with("/gas", gas)),
+            "unknown key 'gas.rate'; allowed keys: executable, arguments, describe, writes, order, "
+            "options");
+}
+
+TEST(SceneSchema, TheModelKeyMayBeLeftOutWhenTheProgramHasOne) {
+  json scene = minimal_scene();
+  scene["solid"].erase("model");
+  EXPECT_EQ(resolve(scene).at("solid"), resolve(minimal_scene()).at("solid"));
+  scene["gas"] = {{"executable", "multi_gas"}};
+  EXPECT_EQ(scene_error(scene),
+            "missing required key 'gas.model' (a string, one of: linear-ode, porous-flow): "
+            "selects the kind of 'gas'; each kind has its own keys");
+}
+
+TEST(SceneSchema, TheSceneMayOverrideWritesAndOrder) {
+  json scene = with("/gas", linear_gas());
+  scene["gas"]["order"] = 5;
+  scene["solid"]["writes"] = {"solid_volume", "extra"};
+  const json out = resolve(scene);
+  EXPECT_EQ(out.at("gas").at("order"), 5);
+  EXPECT_EQ(out.at("solid").at("writes"), json::parse(R"(["solid_volume", "extra"])"));
+  scene["gas"]["writes"] = {"extra"};
+  EXPECT_EQ(scene_error(scene),
+            "solid.writes: field 'extra' is written by 'gas' already; each field has one writer");
+  EXPECT_EQ(scene_error(with("/solid/writes", {std::string(32, 'f')})),
+            R"(solid.writes[0] = "ffffffffffffffffffffffffffffffff": a field name has 1 to 31 )"
+            "characters");
+}
+
+TEST(SceneSchema, AnyOtherTopLevelKeyIsAParticipant) {
+  json scene = minimal_scene();
+  scene["heat-2"] = {{"executable", "blast_test_linear_gas"}};
+  EXPECT_EQ(resolve(scene).at("heat-2").at("writes"), json::parse(R"(["pressure"])"));
+  EXPECT_EQ(scene_error(with("/Gas", linear_gas())),
+            "top-level key 'Gas' is neither a core section (scene, grid, coupling) nor a "
+            "participant's name (1 to 31 characters of a-z, 0-9, '_', '-')");
+  EXPECT_EQ(scene_error(with("/" + std::string(32, 'p'), linear_gas())).substr(0, 48),
+            "top-level key 'pppppppppppppppppppppppppppppppp'");
+  for (const char* name : {"p1", "p2", "p3", "p4"}) scene[name] = undescribed_gas();
+  EXPECT_EQ(scene_error(scene),
+            "the scene has 6 participant sections (heat-2, p1, p2, p3, p4, solid); at most 4 can "
+            "take part in a run");
+}
+
+TEST(SceneSchema, NamesTheExecutableOfAProgramItDoesNotKnow) {
+  const ConfigError e = error_of([] { (void)resolve(with("/solid/executable", "blast_test_linear_sold")); });
+  EXPECT_EQ(e.path(), "solid.executable");
+  EXPECT_NE(std::string(e.what()).find("did you mean 'blast_test_linear_solid'?"), std::string::npos)
+      << e.what();
+}
+
+TEST(SceneSchema, RefusesAModelThatDeclaresAGenericKey) {
+  Description d;
+  ObjectSchema keys("a model that claims the coupler's key");
+  keys.integer("order", 3, Range::any(), "its own order");
+  d.emplace("greedy", ModelDescription{"greedy", {"f"}, 0, keys});
+  const InProcessDescriber describer({{"greedy_exe", d}});
+  const ConfigError e = error_of([&] {
+    (void)resolve_scene(with("/gas", {{"executable", "greedy_exe"}}), "", describer);
+  });
+  EXPECT_EQ(e.path(), "gas.executable");
+  EXPECT_EQ(std::string(e.what()),
+            "gas.executable: model 'greedy' of 'greedy_exe' declares the key 'order', which every "
+            "participant section reserves (model, executable, arguments, describe, writes, order); "
+            "rename it in that program's description");
 }
 
 TEST(SceneSchema, RunsAGasOnlyScene) {
-  json scene = with("/gas", {{"model", "linear-ode"}});
+  json scene = with("/gas", linear_gas());
   scene.erase("solid");
-  EXPECT_FALSE(resolve_scene(scene, "").contains("solid"));
+  EXPECT_FALSE(resolve(scene, "").contains("solid"));
 }
 
 TEST(SceneSchema, ResolvingAResolvedSceneChangesNothing) {
-  json scene = with("/gas", {{"model", "external"}, {"executable", "g"}});
+  json scene = with("/gas", undescribed_gas());
+  scene["porous"] = {{"executable", "gas_solver"}, {"writes", {"pressure_2"}}};
   scene["solid"]["fault"] = {{"exit_at", 1e-4}};
-  const json once = resolve_scene(scene, "");
-  EXPECT_EQ(resolve_scene(once, ""), once);
+  const json once = resolve(scene, "");
+  EXPECT_EQ(resolve(once, ""), once);
 }
 
 // --- the errors the users will meet most ------------------------------------------------------
@@ -108,6 +201,10 @@ TEST(SceneSchema, SuggestsTheKeyMeantByATypo) {
             "unknown key 'solid.time_stpe'; did you mean 'solid.time_step'?");
   EXPECT_EQ(scene_error(with("/solid/fault/hang", 1.0)),
             "unknown key 'solid.fault.hang'; did you mean 'solid.fault.hang_at'?");
+  EXPECT_EQ(scene_error(with("/gas", {{"executable", "gas_solver"}, {"permeabilty_max", 1e-8}})),
+            "unknown key 'gas.permeabilty_max'; did you mean 'gas.permeability_max'?");
+  EXPECT_EQ(scene_error(with("/solid/executabel", "x")),
+            "unknown key 'solid.executabel'; did you mean 'solid.executable'?");
 }
 
 TEST(SceneSchema, RejectsAWrongType) {
@@ -167,20 +264,20 @@ TEST(SceneSchema, RejectsAnUnknownScheme) {
 
 TEST(SceneSchema, RejectsAnUnknownModel) {
   EXPECT_EQ(scene_error(with("/solid/model", "linear-od")),
-            "solid.model: 'linear-od' is not one of: fdem, linear-ode; did you mean 'linear-ode'?");
-  EXPECT_EQ(scene_error(with("/gas", {{"model", "externel"}})),
-            "gas.model: 'externel' is not one of: external, linear-ode, porous-flow; did you mean "
-            "'external'?");
+            "solid.model: 'linear-od' is not one of: linear-ode; did you mean 'linear-ode'?");
+  EXPECT_EQ(scene_error(with("/gas", {{"executable", "multi_gas"}, {"model", "porous-flo"}})),
+            "gas.model: 'porous-flo' is not one of: linear-ode, porous-flow; did you mean "
+            "'porous-flow'?");
   EXPECT_EQ(
-      scene_error(with("/gas", json::object())),
-      "missing required key 'gas.model' (a string, one of: external, linear-ode, porous-flow): "
+      scene_error(with("/gas", {{"executable", "multi_gas"}})),
+      "missing required key 'gas.model' (a string, one of: linear-ode, porous-flow): "
       "selects the kind of 'gas'; each kind has its own keys");
 }
 
 // --- checks across keys -------------------------------------------------------------------------
 
 TEST(SceneChecks, RequireTheEndAfterTheStart) {
-  const ConfigError e = error_of([] { (void)resolve_scene(with("/scene/start_time", 2e-3), ""); });
+  const ConfigError e = error_of([] { (void)resolve(with("/scene/start_time", 2e-3), ""); });
   EXPECT_EQ(e.path(), "scene.end_time");
   EXPECT_STREQ(e.what(),
                "scene.end_time (0.001 s) must be greater than scene.start_time (0.002 s)");
@@ -190,9 +287,9 @@ TEST(SceneChecks, RequireTheEndAfterTheStart) {
 
 TEST(SceneChecks, RequireTheWindowToFitInTheSimulatedTime) {
   json scene = with("/coupling/window", 1e-3);
-  EXPECT_NO_THROW((void)resolve_scene(scene, ""));
+  EXPECT_NO_THROW((void)resolve(scene, ""));
   scene["scene"]["start_time"] = 0.5e-3;
-  const ConfigError e = error_of([&] { (void)resolve_scene(scene, ""); });
+  const ConfigError e = error_of([&] { (void)resolve(scene, ""); });
   EXPECT_EQ(e.path(), "coupling.window");
   EXPECT_STREQ(e.what(),
                "coupling.window (0.001 s) must not exceed the simulated time scene.end_time - "
@@ -200,24 +297,26 @@ TEST(SceneChecks, RequireTheWindowToFitInTheSimulatedTime) {
 }
 
 TEST(SceneChecks, RequireASolidOrAGas) {
-  const ConfigError e = error_of([] { (void)resolve_scene(without("/solid"), ""); });
+  const ConfigError e = error_of([] { (void)resolve(without("/solid"), ""); });
   EXPECT_EQ(e.path(), "");
-  EXPECT_STREQ(e.what(), "the scene has neither a 'solid' nor a 'gas' section: nothing to run");
+  EXPECT_STREQ(e.what(), "the scene has neither a 'solid' nor a 'gas' section, nor any other "
+                         "participant section: nothing to run");
 }
 
 TEST(SceneChecks, LimitTheNumberOfGridNodes) {
-  EXPECT_NO_THROW((void)resolve_scene(with("/grid/cells", {9999, 9999}), ""));  // 1e8 nodes
+  EXPECT_NO_THROW((void)resolve(with("/grid/cells", {9999, 9999}), ""));  // 1e8 nodes
   EXPECT_EQ(scene_error(with("/grid/cells", {10000, 9999})),
             "grid.cells [10000, 9999] gives 100010000 grid nodes, (nx+1)(ny+1); at most "
             "100000000 are allowed: use fewer, larger cells");
 }
 
 TEST(SceneChecks, NameTheOriginOfTheScene) {
-  const ConfigError e = error_of([] { (void)resolve_scene(without("/solid"), "configs/x.json"); });
+  const ConfigError e = error_of([] { (void)resolve(without("/solid"), "configs/x.json"); });
   EXPECT_EQ(e.path(), "");
   EXPECT_STREQ(
       e.what(),
-      "configs/x.json: the scene has neither a 'solid' nor a 'gas' section: nothing to run");
+      "configs/x.json: the scene has neither a 'solid' nor a 'gas' section, nor any other "
+      "participant section: nothing to run");
 }
 
 // --- documentation -------------------------------------------------------------------------------
@@ -243,16 +342,22 @@ void collect_paths(const json& object, const std::string& prefix, std::vector<st
 
 TEST(SceneSchema, DocumentsEveryKeyPath) {
   std::ostringstream out;
-  scene_schema().document(out);
+  std::vector<DescribedSection> sections;
+  for (const auto& [section, exe] : {std::pair{"solid", "blast_test_linear_solid"},
+                                     std::pair{"gas", "blast_test_linear_gas"}})
+    sections.push_back({section, exe, test::bundled().describe(section, exe, {})});
+  document_scene(out, sections);
   const std::string doc = out.str();
   std::vector<std::string> paths;
-  collect_paths(resolve_scene(with("/gas", {{"model", "linear-ode"}}), ""), "", paths);
-  collect_paths(resolve_scene(with("/gas", {{"model", "external"}, {"executable", "g"}}), ""), "",
-                paths);
+  collect_paths(resolve(with("/gas", linear_gas()), ""), "", paths);
   EXPECT_GT(paths.size(), 40u);
   for (const std::string& path : paths) {
     EXPECT_NE(doc.find("| " + path + " |"), std::string::npos) << path << " is not documented";
   }
+  for (const char* key : {"executable", "arguments", "describe", "writes", "order", "options"})
+    EXPECT_NE(doc.find(std::string("| <participant>(describe=false).") + key + " |"),
+              std::string::npos)
+        << key;
   EXPECT_NE(doc.find("| coupling.window | number | required | s | (0, inf) | length of a coupling "
                      "time window |\n"),
             std::string::npos)

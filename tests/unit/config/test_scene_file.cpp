@@ -3,6 +3,7 @@
 #include "common/config/scene.hpp"
 
 #include "tests/unit/config/config_error.hpp"
+#include "tests/unit/config/describers.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -20,7 +21,7 @@ const char* const kScene = R"({
   "scene":    { "name": "t", "end_time": 1e-3 },
   "grid":     { "cell_size": 0.1, "cells": [10, 10] },
   "coupling": { "window": 1e-6 },
-  "solid":    { "model": "linear-ode" }
+  "solid":    { "model": "linear-ode", "executable": "blast_test_linear_solid" }
 }
 )";
 
@@ -43,14 +44,14 @@ class SceneFile : public ::testing::Test {
   }
 
   std::string load_error(const fs::path& file) const {
-    return error_of([&] { (void)load_scene(file); }).what();
+    return error_of([&] { (void)load_scene(file, test::bundled()); }).what();
   }
 
   fs::path dir_;
 };
 
 TEST_F(SceneFile, LoadsAValidScene) {
-  const nlohmann::json scene = load_scene(write("ok.json", kScene));
+  const nlohmann::json scene = load_scene(write("ok.json", kScene), test::bundled());
   EXPECT_EQ(scene.at("scene").at("name"), "t");
   EXPECT_EQ(scene.at("coupling").at("scheme"), "serial-explicit");
 }
@@ -59,7 +60,7 @@ TEST_F(SceneFile, PrefixesSchemaErrorsWithTheFileName) {
   std::string text = kScene;
   text.replace(text.find("1e-6"), 4, "-1e-6");
   const fs::path file = write("x.json", text);
-  const ConfigError e = error_of([&] { (void)load_scene(file); });
+  const ConfigError e = error_of([&] { (void)load_scene(file, test::bundled()); });
   EXPECT_EQ(e.path(), "coupling.window");
   EXPECT_EQ(std::string(e.what()),
             file.string() + ": coupling.window must be in (0, inf) s, got -1e-06");
@@ -97,7 +98,7 @@ TEST_F(SceneFile, RejectsAKeyGivenTwice) {
   std::string text = kScene;
   text.replace(text.find("\"name\": \"t\""), 11, R"("name": "t", "name": "u")");
   const fs::path file = write("x.json", text);
-  const ConfigError e = error_of([&] { (void)load_scene(file); });
+  const ConfigError e = error_of([&] { (void)load_scene(file, test::bundled()); });
   EXPECT_EQ(e.path(), "scene.name");
   EXPECT_EQ(std::string(e.what()),
             file.string() + ": key 'scene.name' is given twice; keep only one");

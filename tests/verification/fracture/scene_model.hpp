@@ -3,19 +3,22 @@
 #pragma once
 
 #include "common/config/scene.hpp"
+#include "solid_solver/schema.hpp"
 #include "solid_solver/setup.hpp"
 
 #include <nlohmann/json.hpp>
 
 namespace blast::solid::testing {
 
-inline Model model_from_scene(const nlohmann::json& solid) {
+inline Model model_from_scene(nlohmann::json solid) {
+  solid["executable"] = "solid_solver";
   nlohmann::json scene = {
       {"scene", {{"name", "fracture-test"}, {"end_time", 1e-4}}},
       {"grid", {{"origin", {-1.0, -1.0}}, {"cell_size", 0.1}, {"cells", {20, 20}}}},
       {"coupling", {{"scheme", "serial-explicit"}, {"window", 1e-6}}},
       {"solid", solid}};
-  const nlohmann::json r = config::resolve_scene(scene, "fracture-test");
+  const config::InProcessDescriber describer({{"solid_solver", description()}});
+  const nlohmann::json r = config::resolve_scene(scene, "fracture-test", describer);
   return build_model(r.at("solid"), 1.0);
 }
 

@@ -3,6 +3,7 @@
 // by dynamic relaxation (mass-proportional damping): observed displacement order 2 ± 0.3
 // over three refinements. Dynamic: the front reaches r at (r - a)/c_p within 2 element sizes.
 #include "common/config/scene.hpp"
+#include "solid_solver/schema.hpp"
 #include "solid_solver/setup.hpp"
 
 #include <gtest/gtest.h>
@@ -23,6 +24,7 @@ Model lame_model(double h, double damping) {
       {"coupling", {{"window", 1e-3}}},
       {"solid",
        {{"model", "fdem"},
+        {"executable", "solid_solver"},
         {"geometry", {{"type", "quarter_ring"}, {"inner_radius", a}, {"outer_radius", b}}},
         {"mesh", {{"element_size", h}}},
         {"material", {{"young", E}, {"poisson", nu}, {"density", rho}}},
@@ -30,7 +32,8 @@ Model lame_model(double h, double damping) {
         {"wetted", {{"hole", true}}},
         {"prescribed_pressure", {{"peak", p}}},
         {"damping", damping}}}};
-  const nlohmann::json resolved = config::resolve_scene(scene, "S3");
+  const config::InProcessDescriber describer({{"solid_solver", description()}});
+  const nlohmann::json resolved = config::resolve_scene(scene, "S3", describer);
   return build_model(resolved.at("solid"), 1.0);
 }
 

@@ -1,13 +1,19 @@
-// blast::config — the `solid` section of the FE/DE rock model (solid_solver; docs/DESIGN.md §6).
-// docs/SOLID.md explains the choices; the solver reads exactly these keys.
-#include "common/config/scene_schema_sections.hpp"
+// blast::solid — the keys of the FE/DE rock model (model "fdem"; docs/DESIGN.md §6), which
+// solid_solver prints with --describe. docs/SOLID.md explains the choices; setup.cpp reads
+// exactly these keys. The fracture and contact defaults come from their own structs.
+#include "solid_solver/schema.hpp"
 
-#include <limits>
+#include "solid_solver/contact/contact.hpp"
+#include "solid_solver/fracture/fracture.hpp"
 
-namespace blast::config {
+namespace blast::solid {
 
 namespace {
 
+using config::ObjectSchema;
+using config::Presence;
+using config::Range;
+using config::Required;
 using nlohmann::json;
 
 ObjectSchema rectangle() {
@@ -111,21 +117,22 @@ ObjectSchema initial_velocity() {
 }
 
 ObjectSchema fracture_section() {
+  const fracture::Params defaults;
   ObjectSchema f("Rankine strain softening with a crack band, and crack insertion by node "
                  "splitting (paper §4; docs/PHYSICS.md §1.2; docs/SOLID.md)");
   f.string("model", "none", {"none", "rankine"},
            "none: the rock never cracks (no crack checks are made); rankine: a crack starts "
            "where the major principal stress reaches tensile_strength")
-      .number("tensile_strength", 10e6, "Pa", Range::positive(),
+      .number("tensile_strength", defaults.tensile_strength, "Pa", Range::positive(),
               "f_t; the paper's Table 1 gives none (docs/PHYSICS.md §1.2): a few MPa to ~10 MPa fit "
               "the rock; elements must be smaller than 2 E G_f / f_t^2")
-      .number("fracture_energy", 250.0, "N/m", Range::positive(),
+      .number("fracture_energy", defaults.fracture_energy, "N/m", Range::positive(),
               "G_f, dissipated per unit crack area (paper Table 1), spread over the element's "
               "width across the crack (crack band)")
-      .number("split_at", 1.0, "1", Range{0.0, 1.0, true, false},
+      .number("split_at", defaults.split_at, "1", Range{0.0, 1.0, true, false},
               "the element's edges are split when its crack opening reaches this fraction of "
               "the opening at which the stress vanishes, 2 G_f / f_t")
-      .boolean("wet_cracks", true,
+      .boolean("wet_cracks", defaults.wet_cracks,
                "crack faces become wetted when they join a wetted boundary (gas can reach them)");
   return f;
 }
@@ -147,14 +154,14 @@ ObjectSchema contact_section() {
       .number("penalty_factor", 10.0, "1", Range::positive(),
               "penalty p = penalty_factor * E; the time step shrinks by sqrt(E / (E + p)) "
               "(docs/PHYSICS.md §3)")
-      .number("friction", 0.0, "1", Range::non_negative(), "Coulomb friction coefficient mu")
+      .number("friction", contact::Parameters{}.friction, "1", Range::non_negative(), "Coulomb friction coefficient mu")
       .array("walls", wall(), 0, "rigid walls (none by default)");
   return c;
 }
 
 }  // namespace
 
-ObjectSchema fdem_solid_model() {
+ObjectSchema fdem_schema() {
   ObjectSchema model("the combined finite/discrete element rock model (solid_solver)");
   std::map<std::string, ObjectSchema> geometries;
   geometries.emplace("rectangle", rectangle());
@@ -162,9 +169,7 @@ ObjectSchema fdem_solid_model() {
   geometries.emplace("walled_chamber", walled_chamber());
   geometries.emplace("quarter_ring", quarter_ring());
   geometries.emplace("msh", msh_file());
-  model.string("executable", "solid_solver", {},
-               "program to run; a bare name is looked up beside the coupler")
-      .variant("geometry", "type", std::move(geometries), Presence::Defaulted, "block_with_hole",
+  model.variant("geometry", "type", std::move(geometries), Presence::Defaulted, "block_with_hole",
                "the rock's shape, meshed by Gmsh, or a user's mesh")
       .object("mesh", mesh_section(), Presence::Defaulted)
       .object("material", material_section(), Presence::Defaulted)
@@ -191,4 +196,16 @@ ObjectSchema fdem_solid_model() {
   return model;
 }
 
-}  // namespace blast::config
+config::Description description() {
+  ObjectSchema keys = fdem_schema();
+  std::string doc = keys.doc();
+  config::Description d;
+  d.emplace("fdem", config::ModelDescription{std::move(doc), {"solid_volume"}, 1, std::move(keys)});
+  return d;
+}
+
+bool describe_if_asked(int argc, const char* const* argv) {
+  return config::describe_if_asked(argc, argv, description);
+}
+
+}  // namespace blast::solid

@@ -1,10 +1,19 @@
-// blast::config — the `gas` section of the paper's detonation-gas model (gas_solver; §3).
-// Read by gas_solver/scene.cpp; what each key does is explained in docs/GAS.md.
-#include "common/config/scene_schema_sections.hpp"
+// blast::gas — the keys of the paper's detonation-gas model (model "porous-flow", paper §3),
+// which gas_solver prints with --describe. Read by gas_solver/scene.cpp; what each key does
+// is explained in docs/GAS.md. Numerical defaults come from the solver's own structs
+// (params.hpp, detonation.hpp).
+#include "gas_solver/schema.hpp"
 
-namespace blast::config {
+#include "gas_solver/detonation.hpp"
+#include "gas_solver/params.hpp"
+
+namespace blast::gas {
 namespace {
 
+using config::ObjectSchema;
+using config::Presence;
+using config::Range;
+using config::Required;
 using nlohmann::json;
 
 ObjectSchema rectangle_region() {
@@ -25,14 +34,14 @@ ObjectSchema explosive_section() {
   ObjectSchema e("the charge: where it is, what it is, where it is initiated");
   e.variant("region", "type", {{"rectangle", rectangle_region()}, {"circle", circle_region()}},
             Presence::Required, "", "the region the explosive fills")
-      .number("density", 850.0, "kg/m^3", {0.0, 1e4, true, false},
+      .number("density", Charge{}.density, "kg/m^3", {0.0, 1e4, true, false},
               "loading density of the explosive (ANFO: 850, Table 1)")
-      .number("vod", 1725.0, "m/s", Range::positive(),
+      .number("vod", Charge{}.vod, "m/s", Range::positive(),
               "velocity of detonation: speed of the burn front from the initiation point")
-      .number("heat", 3.7e6, "J/kg", Range::positive(),
+      .number("heat", Charge{}.heat, "J/kg", Range::positive(),
               "heat of explosion Q_e released as internal energy when the front passes")
-      .vector("initiation", json::array({0.0, 0.0}), 2, "m", Range::any(), "initiation point")
-      .number("initiation_time", 0.0, "s", Range::non_negative(), "time of initiation");
+      .vector("initiation", json(Charge{}.initiation), 2, "m", Range::any(), "initiation point")
+      .number("initiation_time", Charge{}.initiation_time, "s", Range::non_negative(), "time of initiation");
   return e;
 }
 
@@ -86,8 +95,9 @@ ObjectSchema step8_section() {
   s.string("solver", "newton", {"newton", "fixed-point"},
            "safeguarded Newton (default), or the paper's fixed-point iteration, which diverges "
            "at low porosity (docs/PHYSICS.md §1.4)")
-      .number("tolerance", 1e-12, "1", Range::positive(), "relative tolerance on g(p)")
-      .integer("max_iterations", 100, Range::closed(1, 100000), "iterations per node");
+      .number("tolerance", Step8Options{}.tolerance, "1", Range::positive(),
+              "relative tolerance on g(p)")
+      .integer("max_iterations", Step8Options{}.max_iterations, Range::closed(1, 100000), "iterations per node");
   return s;
 }
 
@@ -121,27 +131,26 @@ ObjectSchema block_with_hole() {
 
 }  // namespace
 
-ObjectSchema porous_flow_gas_model() {
+ObjectSchema porous_flow_schema() {
+  const Params defaults;
   ObjectSchema model("detonation gas flowing through the cracked rock as a porous medium "
                      "(gas_solver, paper §3)");
-  model.string("executable", "gas_solver", {},
-               "program to run; a bare name is looked up beside the coupler")
-      .object("explosive", explosive_section(), Presence::Optional)
+  model.object("explosive", explosive_section(), Presence::Optional)
       .variant("eos", "type",
                {{"cook", eos_cook()}, {"ideal", eos_ideal()}, {"isothermal", eos_isothermal()}},
                Presence::Defaulted, "cook", "equation of state of the detonation products")
-      .number("permeability_max", 3e-8, "m^2/(Pa s)", Range::non_negative(),
+      .number("permeability_max", defaults.permeability_max, "m^2/(Pa s)", Range::non_negative(),
               "K_max of eq. 16 (mu_g = 1 folded in; Table 1: 3e-8)")
       .string("element_porosity", "min", {"min", "mean"},
               "porosity of an element in eq. 16: smallest nodal (gas cannot leak into sealed "
               "rock, docs/PHYSICS.md §3) or mean nodal")
-      .number("porosity_floor", 1e-3, "1", {0.0, 1.0, true, false},
+      .number("porosity_floor", defaults.porosity_floor, "1", {0.0, 1.0, true, false},
               "the pore volume of a node never falls below this times its volume")
-      .number("solid_compressibility", 1.2e10, "Pa", Range::non_negative(),
+      .number("solid_compressibility", kSolidCompressibility, "Pa", Range::non_negative(),
               "lambda of eq. 34, Vs(p) = Vs(0) exp(-p/lambda) (Table 1: 1.2e10); 0: rigid solid")
-      .number("ambient_pressure", 101325.0, "Pa", Range::non_negative(),
+      .number("ambient_pressure", defaults.ambient_pressure, "Pa", Range::non_negative(),
               "pressure of the gas initially in the pores and outside an open boundary")
-      .number("ambient_temperature", 293.15, "K", Range::positive(),
+      .number("ambient_temperature", defaults.ambient_temperature, "K", Range::positive(),
               "temperature of the ambient gas")
       .string("boundary", "closed", {"closed", "open"},
               "outer boundary of the G-mesh: no flux, or held at ambient (escaped mass counted)")
@@ -167,4 +176,16 @@ ObjectSchema porous_flow_gas_model() {
   return model;
 }
 
-}  // namespace blast::config
+config::Description description() {
+  ObjectSchema keys = porous_flow_schema();
+  std::string doc = keys.doc();
+  config::Description d;
+  d.emplace("porous-flow", config::ModelDescription{std::move(doc), {"pressure"}, 0, std::move(keys)});
+  return d;
+}
+
+bool describe_if_asked(int argc, const char* const* argv) {
+  return config::describe_if_asked(argc, argv, description);
+}
+
+}  // namespace blast::gas
