@@ -5,9 +5,9 @@
 
 namespace blast::gas {
 
-OpenBoundary::OpenBoundary(const Grid& g, const Params& prm, const Eos& eos) {
-  for (std::size_t j = 0; j <= g.ny; ++j)
-    for (std::size_t i = 0; i <= g.nx; ++i)
+OpenBoundary::OpenBoundary(const grid::Grid& g, const Params& prm, const Eos& eos) {
+  for (std::int64_t j = 0; j <= g.ny; ++j)
+    for (std::int64_t i = 0; i <= g.nx; ++i)
       if (g.on_boundary(i, j)) nodes_.push_back(g.node(i, j));
   rho_a_ = prm.ambient_pressure > 0.0 ? density_at(eos, prm.ambient_pressure, prm.ambient_temperature)
                                       : 0.0;

@@ -6,8 +6,8 @@
 //    counted as escaped.
 #pragma once
 
+#include "common/grid/grid.hpp"
 #include "gas_solver/eos/eos.hpp"
-#include "gas_solver/grid.hpp"
 #include "gas_solver/params.hpp"
 #include "gas_solver/state.hpp"
 
@@ -18,7 +18,7 @@ namespace blast::gas {
 class OpenBoundary {
  public:
   OpenBoundary() = default;
-  OpenBoundary(const Grid& g, const Params& prm, const Eos& eos);
+  OpenBoundary(const grid::Grid& g, const Params& prm, const Eos& eos);
 
   struct Escaped {
     double mass = 0.0;

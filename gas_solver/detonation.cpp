@@ -7,13 +7,13 @@
 
 namespace blast::gas {
 
-Detonation::Detonation(const Grid& g, const Charge& c) : heat_(c.heat) {
+Detonation::Detonation(const grid::Grid& g, const Charge& c) : heat_(c.heat) {
   const std::vector<double> share =
       std::visit([&](const auto& region) { return node_integrals(g, region); }, c.region);
-  mass_.assign(g.nodes(), 0.0);
+  mass_.assign(g.node_count(), 0.0);
   std::vector<std::pair<double, std::size_t>> burn;
-  for (std::size_t j = 0; j <= g.ny; ++j)
-    for (std::size_t i = 0; i <= g.nx; ++i) {
+  for (std::int64_t j = 0; j <= g.ny; ++j)
+    for (std::int64_t i = 0; i <= g.nx; ++i) {
       const std::size_t n = g.node(i, j);
       if (share[n] <= 0.0) continue;
       mass_[n] = c.density * share[n];

@@ -8,8 +8,8 @@
 // Q_e m_n (the heat of explosion) as internal energy.
 #pragma once
 
+#include "common/grid/grid.hpp"
 #include "gas_solver/geometry.hpp"
-#include "gas_solver/grid.hpp"
 #include "gas_solver/state.hpp"
 
 #include <array>
@@ -30,7 +30,7 @@ struct Charge {
 class Detonation {
  public:
   Detonation() = default;
-  Detonation(const Grid& g, const Charge& c);
+  Detonation(const grid::Grid& g, const Charge& c);
 
   struct Released {
     double mass = 0.0;

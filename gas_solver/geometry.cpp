@@ -32,28 +32,28 @@ double hat_integral(double xn, double a, double lo, double hi) {
   return a * unit_hat_integral((lo - xn) / a, (hi - xn) / a);
 }
 
-std::vector<double> node_integrals(const Grid& g, const Rectangle& r) {
-  std::vector<double> out(g.nodes(), 0.0);
+std::vector<double> node_integrals(const grid::Grid& g, const Rectangle& r) {
+  std::vector<double> out(g.node_count(), 0.0);
   const double xl = r.centre[0] - 0.5 * r.size[0], xh = r.centre[0] + 0.5 * r.size[0];
   const double yl = r.centre[1] - 0.5 * r.size[1], yh = r.centre[1] + 0.5 * r.size[1];
   // the grid's own extent clips the hats of boundary nodes
   const double gxl = g.x(0), gxh = g.x(g.nx), gyl = g.y(0), gyh = g.y(g.ny);
   std::vector<double> fx(g.nx + 1), fy(g.ny + 1);
-  for (std::size_t i = 0; i <= g.nx; ++i)
+  for (std::int64_t i = 0; i <= g.nx; ++i)
     fx[i] = hat_integral(g.x(i), g.a, std::max(xl, gxl), std::min(xh, gxh));
-  for (std::size_t j = 0; j <= g.ny; ++j)
+  for (std::int64_t j = 0; j <= g.ny; ++j)
     fy[j] = hat_integral(g.y(j), g.a, std::max(yl, gyl), std::min(yh, gyh));
-  for (std::size_t j = 0; j <= g.ny; ++j)
-    for (std::size_t i = 0; i <= g.nx; ++i) out[g.node(i, j)] = fx[i] * fy[j] * g.thickness;
+  for (std::int64_t j = 0; j <= g.ny; ++j)
+    for (std::int64_t i = 0; i <= g.nx; ++i) out[g.node(i, j)] = fx[i] * fy[j] * g.thickness;
   return out;
 }
 
-std::vector<double> node_integrals(const Grid& g, const Circle& c) {
-  std::vector<double> out(g.nodes(), 0.0);
+std::vector<double> node_integrals(const grid::Grid& g, const Circle& c) {
+  std::vector<double> out(g.node_count(), 0.0);
   const double R = c.radius, xc = c.centre[0], yc = c.centre[1];
   const double gyl = g.y(0), gyh = g.y(g.ny);
   // one column of cells [x_i, x_i+1] at a time; nodes i and i+1 get h_i(x), h_i+1(x)
-  for (std::size_t i = 0; i < g.nx; ++i) {
+  for (std::int64_t i = 0; i < g.nx; ++i) {
     const double lo = std::max(g.x(i), xc - R), hi = std::min(g.x(i + 1), xc + R);
     if (hi <= lo) continue;
     // x = xc + R sin(theta): dx = R cos(theta) dtheta, smooth at the circle's extremes
@@ -71,9 +71,9 @@ std::vector<double> node_integrals(const Grid& g, const Circle& c) {
         if (yhi <= ylo) continue;
         const double hx0 = (g.x(i + 1) - x) / g.a, hx1 = (x - g.x(i)) / g.a;
         // the hats in y that overlap [ylo, yhi]
-        const auto jlo = static_cast<std::size_t>(std::max(0.0, std::floor((ylo - g.y0) / g.a)));
-        const auto jhi = std::min(g.ny, static_cast<std::size_t>(std::ceil((yhi - g.y0) / g.a)));
-        for (std::size_t j = jlo; j <= jhi; ++j) {
+        const auto jlo = static_cast<std::int64_t>(std::max(0.0, std::floor((ylo - g.y0) / g.a)));
+        const auto jhi = std::min(g.ny, static_cast<std::int64_t>(std::ceil((yhi - g.y0) / g.a)));
+        for (std::int64_t j = jlo; j <= jhi; ++j) {
           const double fy = hat_integral(g.y(j), g.a, ylo, yhi) * w * g.thickness;
           out[g.node(i, j)] += hx0 * fy;
           out[g.node(i + 1, j)] += hx1 * fy;

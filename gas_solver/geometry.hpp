@@ -12,7 +12,7 @@
 // (tests/unit/gas/test_geometry.cpp).
 #pragma once
 
-#include "gas_solver/grid.hpp"
+#include "common/grid/grid.hpp"
 
 #include <array>
 #include <vector>
@@ -32,8 +32,8 @@ struct Circle {
 double hat_integral(double xn, double a, double lo, double hi);
 
 /// ∫ N_n over the rectangle (clipped to the grid), times the thickness; nodes() values.
-std::vector<double> node_integrals(const Grid& g, const Rectangle& r);
-std::vector<double> node_integrals(const Grid& g, const Circle& c);
+std::vector<double> node_integrals(const grid::Grid& g, const Rectangle& r);
+std::vector<double> node_integrals(const grid::Grid& g, const Circle& c);
 
 /// True if the point lies in the closed region.
 bool contains(const Rectangle& r, double x, double y);

@@ -9,11 +9,11 @@ namespace blast::gas {
 
 struct GasOutput::Impl {
   io::H5File file;
-  Grid grid;
+  grid::Grid grid;
   std::vector<double> porosity;
 };
 
-GasOutput::GasOutput(const std::filesystem::path& file, const Grid& g)
+GasOutput::GasOutput(const std::filesystem::path& file, const grid::Grid& g)
     : impl_(std::make_unique<Impl>(Impl{io::H5File::create(file, "gas"), g, {}})) {
   const std::array<double, 2> origin{g.x0, g.y0};
   const std::array<double, 2> cells{static_cast<double>(g.nx), static_cast<double>(g.ny)};
@@ -27,8 +27,9 @@ GasOutput::~GasOutput() = default;
 
 void GasOutput::write(const GasSolver& gas, std::uint64_t cycle, double time) {
   io::H5File& f = impl_->file;
-  const Grid& g = impl_->grid;
-  const std::vector<std::uint64_t> shape{g.ny + 1, g.nx + 1};
+  const grid::Grid& g = impl_->grid;
+  const std::vector<std::uint64_t> shape{static_cast<std::uint64_t>(g.ny + 1),
+                                        static_cast<std::uint64_t>(g.nx + 1)};
   const std::string step = f.begin_step(cycle, time);
   const State& s = gas.s;
   impl_->porosity.resize(s.Vp.size());

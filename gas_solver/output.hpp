@@ -13,7 +13,7 @@ namespace blast::gas {
 
 class GasOutput {
  public:
-  GasOutput(const std::filesystem::path& file, const Grid& g);
+  GasOutput(const std::filesystem::path& file, const grid::Grid& g);
   ~GasOutput();
   GasOutput(const GasOutput&) = delete;
   GasOutput& operator=(const GasOutput&) = delete;

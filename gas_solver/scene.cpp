@@ -16,7 +16,7 @@ std::array<double, 2> vec2(const nlohmann::json& j) { return {j.at(0).get<double
 
 }  // namespace
 
-GasScene read_gas_scene(const nlohmann::json& gas, const Grid& g) {
+GasScene read_gas_scene(const nlohmann::json& gas, const grid::Grid& g) {
   GasScene sc{Params{}, make_eos(gas.at("eos")), std::nullopt, gas.at("time_integration"), {},
               gas.at("prescribed_solid")};
   Params& p = sc.params;
@@ -55,12 +55,10 @@ GasScene read_gas_scene(const nlohmann::json& gas, const Grid& g) {
     c.initiation_time = e.at("initiation_time").get<double>();
     sc.charge = c;
   }
-  const double tol = 1e-9 * g.a;
   for (std::size_t k = 0; k < gas.at("probes").size(); ++k) {
     const auto& pr = gas.at("probes")[k];
     Probe probe{pr.at("name").get<std::string>(), vec2(pr.at("position"))};
-    if (probe.position[0] < g.x(0) - tol || probe.position[0] > g.x(g.nx) + tol ||
-        probe.position[1] < g.y(0) - tol || probe.position[1] > g.y(g.ny) + tol)
+    if (!g.contains(probe.position[0], probe.position[1]))
       throw std::invalid_argument(fmt::format(
           "gas.probes[{}].position = [{}, {}] m lies outside the grid [{}, {}] x [{}, {}] m", k,
           probe.position[0], probe.position[1], g.x(0), g.x(g.nx), g.y(0), g.y(g.ny)));
@@ -69,10 +67,10 @@ GasScene read_gas_scene(const nlohmann::json& gas, const Grid& g) {
   return sc;
 }
 
-std::vector<double> prescribed_solid_volume(const nlohmann::json& cfg, const Grid& g) {
+std::vector<double> prescribed_solid_volume(const nlohmann::json& cfg, const grid::Grid& g) {
   const std::string type = cfg.at("type").get<std::string>();
-  const std::vector<double> V = g.node_volumes();
-  std::vector<double> vs(g.nodes(), 0.0);
+  const std::vector<double> V = grid::node_volumes(g);
+  std::vector<double> vs(g.node_count(), 0.0);
   if (type == "uniform") {
     const double phi = cfg.at("porosity").get<double>();
     for (std::size_t n = 0; n < vs.size(); ++n) vs[n] = (1.0 - phi) * V[n];
@@ -91,16 +89,6 @@ std::vector<double> prescribed_solid_volume(const nlohmann::json& cfg, const Gri
     for (std::size_t n = 0; n < vs.size(); ++n) vs[n] = std::clamp(vs[n] - hole[n], 0.0, V[n]);
   }
   return vs;
-}
-
-double interpolate(const Grid& g, const std::vector<double>& f, double x, double y) {
-  const double sx = std::clamp((x - g.x0) / g.a, 0.0, static_cast<double>(g.nx));
-  const double sy = std::clamp((y - g.y0) / g.a, 0.0, static_cast<double>(g.ny));
-  const auto i = std::min(static_cast<std::size_t>(sx), g.nx - 1);
-  const auto j = std::min(static_cast<std::size_t>(sy), g.ny - 1);
-  const double u = sx - static_cast<double>(i), v = sy - static_cast<double>(j);
-  return (1 - u) * (1 - v) * f[g.node(i, j)] + u * (1 - v) * f[g.node(i + 1, j)] +
-         (1 - u) * v * f[g.node(i, j + 1)] + u * v * f[g.node(i + 1, j + 1)];
 }
 
 }  // namespace blast::gas

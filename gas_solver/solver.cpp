@@ -11,7 +11,7 @@
 
 namespace blast::gas {
 
-GasSolver::GasSolver(const Grid& g, const Params& p, const Eos& e,
+GasSolver::GasSolver(const grid::Grid& g, const Params& p, const Eos& e,
                      const std::optional<Charge>& charge)
     : grid(g), prm(p), eos(e), s(g) {
   if (charge) detonation = Detonation(g, *charge);

@@ -11,10 +11,10 @@
 //   2-4, 8  the new porosity (solid volume from the solid, eq. 34) and the new pressure
 #pragma once
 
+#include "common/grid/grid.hpp"
 #include "gas_solver/boundary.hpp"
 #include "gas_solver/detonation.hpp"
 #include "gas_solver/eos/eos.hpp"
-#include "gas_solver/grid.hpp"
 #include "gas_solver/params.hpp"
 #include "gas_solver/state.hpp"
 
@@ -60,7 +60,7 @@ struct Counters {
 
 class GasSolver {
  public:
-  GasSolver(const Grid& g, const Params& prm, const Eos& eos,
+  GasSolver(const grid::Grid& g, const Params& prm, const Eos& eos,
             const std::optional<Charge>& charge);
 
   /// Step 1: the ambient state everywhere (p_a, T_a) for the solid volume Vs0 at time t0.
@@ -79,7 +79,7 @@ class GasSolver {
   Diagnostics diagnostics() const;
   double ambient_density() const { return rho_a_; }
 
-  Grid grid;
+  grid::Grid grid;
   Params prm;
   Eos eos;
   State s;

@@ -9,32 +9,32 @@
 // with the element's mean specific energy (eq. 32). Everything is allocated once.
 #pragma once
 
-#include "gas_solver/grid.hpp"
+#include "gas_solver/padded.hpp"
 
 #include <vector>
 
 namespace blast::gas {
 
 struct State {
-  explicit State(const Grid& g)
-      : M(g.nodes()),
-        U(g.nodes()),
-        p(g.nodes()),
-        Vs0(g.nodes()),
-        V(g.node_volumes()),
-        Vp(g.nodes()),
-        phi(g.nodes()),
-        rho(g.nodes()),
-        T(g.nodes()),
-        e(g.nodes()),
-        c2(g.nodes()),
-        p_pad(g.padded_nodes(), 0.0),
-        coef(g.padded_elements(), 0.0),
-        coef_e(g.padded_elements(), 0.0),
-        q(g.nodes(), 0.0),
-        r(g.nodes(), 0.0),
-        Es(g.nodes(), 1.0),
-        Es_p(g.nodes(), 0.0),
+  explicit State(const grid::Grid& g)
+      : M(g.node_count()),
+        U(g.node_count()),
+        p(g.node_count()),
+        Vs0(g.node_count()),
+        V(grid::node_volumes(g)),
+        Vp(g.node_count()),
+        phi(g.node_count()),
+        rho(g.node_count()),
+        T(g.node_count()),
+        e(g.node_count()),
+        c2(g.node_count()),
+        p_pad(padded_nodes(g), 0.0),
+        coef(padded_elements(g), 0.0),
+        coef_e(padded_elements(g), 0.0),
+        q(g.node_count(), 0.0),
+        r(g.node_count(), 0.0),
+        Es(g.node_count(), 1.0),
+        Es_p(g.node_count(), 0.0),
         row_a(g.nx + 1, 0.0),
         row_b(g.nx + 1, 0.0),
         row_c(g.nx + 1, 0.0),

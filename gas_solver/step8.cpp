@@ -2,6 +2,7 @@
 
 #include "gas_solver/eos/exp.hpp"
 #include "gas_solver/lanes.hpp"
+#include "gas_solver/padded.hpp"
 
 #include <fmt/format.h>
 
@@ -388,12 +389,12 @@ inline bool usable(const NodeResult& r, const NodeInput& in, bool isothermal) {
 }
 
 template <class Law>
-Step8Stats solve_all(const Law& law, const Grid& g, const Params& prm, State& s) {
+Step8Stats solve_all(const Law& law, const grid::Grid& g, const Params& prm, State& s) {
   Step8Stats st;
   const bool isothermal = law.cv() == 0.0;
   const bool fast = prm.step8.solver == Step8Solver::Newton;
-  for (std::size_t j = 0; j <= g.ny; ++j) {
-    double* pp = &s.p_pad[g.pnode(0, j)];
+  for (std::int64_t j = 0; j <= g.ny; ++j) {
+    double* pp = &s.p_pad[pnode(g, 0, j)];
     const std::size_t n0 = g.node(0, j);
     if (fast) {
       const RowSums rs = prm.inv_lambda > 0.0
@@ -403,7 +404,7 @@ Step8Stats solve_all(const Law& law, const Grid& g, const Params& prm, State& s)
       st.max_iterations = std::max(st.max_iterations, static_cast<int>(rs.max_iterations));
       st.work += rs.work;
     }
-    for (std::size_t i = 0; i <= g.nx; ++i) {
+    for (std::int64_t i = 0; i <= g.nx; ++i) {
       if (fast && s.row_a[i] >= 0.0) continue;  // settled by newton_row (counted above)
       const std::size_t n = n0 + i;
       const NodeInput in{s.M[n], s.U[n], s.V[n], s.Vs0[n], s.p[n], s.Vp[n]};
@@ -462,7 +463,7 @@ NodeResult solve_node(const Eos& eos, const Params& prm, const NodeInput& in) {
   return std::visit([&](const auto& law) { return solve(law, prm, in); }, eos);
 }
 
-Step8Stats solve_pressures(const Eos& eos, const Grid& g, const Params& prm, State& s) {
+Step8Stats solve_pressures(const Eos& eos, const grid::Grid& g, const Params& prm, State& s) {
   return std::visit([&](const auto& law) { return solve_all(law, g, prm, s); }, eos);
 }
 

@@ -27,8 +27,8 @@
 // silent NaN.
 #pragma once
 
+#include "common/grid/grid.hpp"
 #include "gas_solver/eos/eos.hpp"
-#include "gas_solver/grid.hpp"
 #include "gas_solver/lanes.hpp"
 #include "gas_solver/params.hpp"
 #include "gas_solver/state.hpp"
@@ -71,6 +71,6 @@ RowKernel resolve(RowKernel k);
 
 /// Step 8 at every node: reads s.M, s.U, s.V, s.Vs0 and the old s.p, s.Vp; writes s.p,
 /// s.Vp, s.phi, s.rho, s.T, s.e, s.c2, s.U (after the work), and s.p_pad.
-Step8Stats solve_pressures(const Eos& eos, const Grid& g, const Params& prm, State& s);
+Step8Stats solve_pressures(const Eos& eos, const grid::Grid& g, const Params& prm, State& s);
 
 }  // namespace blast::gas

@@ -2,6 +2,7 @@
 
 #include "gas_solver/element/h_matrix.hpp"
 #include "gas_solver/lanes.hpp"
+#include "gas_solver/padded.hpp"
 
 #include <algorithm>
 #include <array>
@@ -55,17 +56,17 @@ __attribute__((target("avx2"))) void coefficients_row_avx2(const double* const* 
 
 }  // namespace
 
-void element_coefficients(const Grid& g, const Params& prm, State& s) {
+void element_coefficients(const grid::Grid& g, const Params& prm, State& s) {
   const double tk = g.thickness * prm.permeability_max;
   const bool use_min = prm.element_porosity == ElementPorosity::Min;
   const std::size_t w = g.nx + 1;
   const bool avx2 = cpu_has_avx2();
-  for (std::size_t j = 0; j < g.ny; ++j) {
+  for (std::int64_t j = 0; j < g.ny; ++j) {
     const std::array<const double*, 6> rows{&s.rho[j * w], &s.rho[(j + 1) * w],
                                             &s.phi[j * w], &s.phi[(j + 1) * w],
                                             &s.e[j * w],   &s.e[(j + 1) * w]};
-    double* c = &s.coef[g.pelem(0, j)];
-    double* ce = &s.coef_e[g.pelem(0, j)];
+    double* c = &s.coef[pelem(g, 0, j)];
+    double* ce = &s.coef_e[pelem(g, 0, j)];
     if (avx2)
       coefficients_row_avx2(rows.data(), tk, use_min, c, ce, g.nx);
     else
@@ -73,9 +74,9 @@ void element_coefficients(const Grid& g, const Params& prm, State& s) {
   }
 }
 
-void pad_pressure(const Grid& g, State& s) {
-  for (std::size_t j = 0; j <= g.ny; ++j)
-    std::copy_n(&s.p[g.node(0, j)], g.nx + 1, &s.p_pad[g.pnode(0, j)]);
+void pad_pressure(const grid::Grid& g, State& s) {
+  for (std::int64_t j = 0; j <= g.ny; ++j)
+    std::copy_n(&s.p[g.node(0, j)], g.nx + 1, &s.p_pad[pnode(g, 0, j)]);
 }
 
 namespace {
@@ -116,17 +117,17 @@ __attribute__((target("avx2"))) void fluxes_row_avx2(const FluxRows& w, std::siz
 
 }  // namespace
 
-void fluxes_closed_form(const Grid& g, State& s) {
-  const std::size_t pw = g.padded_node_stride();
-  const std::size_t ew = g.padded_element_stride();
+void fluxes_closed_form(const grid::Grid& g, State& s) {
+  const std::size_t pw = padded_node_stride(g);
+  const std::size_t ew = padded_element_stride(g);
   const bool avx2 = cpu_has_avx2();
-  for (std::size_t j = 0; j <= g.ny; ++j) {
+  for (std::int64_t j = 0; j <= g.ny; ++j) {
     // rows of the padded arrays around node row j; elements (i-1, j-1), (i, j-1) below and
     // (i-1, j), (i, j) above node (i, j) (the west ones: index - 1, in the padded ring)
     const FluxRows w{
-        &s.p_pad[g.pnode(0, j) - pw], &s.p_pad[g.pnode(0, j)], &s.p_pad[g.pnode(0, j) + pw],
-        &s.coef[g.pelem(0, j) - ew],  &s.coef[g.pelem(0, j)],  &s.coef_e[g.pelem(0, j) - ew],
-        &s.coef_e[g.pelem(0, j)],     &s.q[g.node(0, j)],      &s.r[g.node(0, j)]};
+        &s.p_pad[pnode(g, 0, j) - pw], &s.p_pad[pnode(g, 0, j)], &s.p_pad[pnode(g, 0, j) + pw],
+        &s.coef[pelem(g, 0, j) - ew],  &s.coef[pelem(g, 0, j)],  &s.coef_e[pelem(g, 0, j) - ew],
+        &s.coef_e[pelem(g, 0, j)],     &s.q[g.node(0, j)],      &s.r[g.node(0, j)]};
     if (avx2)
       fluxes_row_avx2(w, g.nx + 1);
     else
@@ -134,11 +135,11 @@ void fluxes_closed_form(const Grid& g, State& s) {
   }
 }
 
-void fluxes_gauss(const Grid& g, const Params& prm, State& s) {
+void fluxes_gauss(const grid::Grid& g, const Params& prm, State& s) {
   std::fill(s.q.begin(), s.q.end(), 0.0);
   std::fill(s.r.begin(), s.r.end(), 0.0);
-  for (std::size_t j = 0; j < g.ny; ++j)
-    for (std::size_t i = 0; i < g.nx; ++i) {
+  for (std::int64_t j = 0; j < g.ny; ++j)
+    for (std::int64_t i = 0; i < g.nx; ++i) {
       const std::array<std::size_t, 4> n{g.node(i, j), g.node(i + 1, j), g.node(i, j + 1),
                                          g.node(i + 1, j + 1)};  // eq. 28 order
       std::array<double, 4> rho{}, K{};
@@ -231,12 +232,12 @@ __attribute__((target("avx2"))) void upwind_row_avx2(const double* pS, const dou
 
 /// The upwind energy of the elements of row j at their corners into w[k][1 .. nx] (w[k][0]
 /// and w[k][nx + 1] stay 0), in the widest lanes this CPU runs.
-void upwind_element_row(const Grid& g, const State& s, std::size_t j,
+void upwind_element_row(const grid::Grid& g, const State& s, std::size_t j,
                         const std::array<double*, 4>& w) {
   const std::size_t nw = g.nx + 1;
   const double *pS = &s.p[j * nw], *pN = &s.p[(j + 1) * nw];
   const double *eS = &s.e[j * nw], *eN = &s.e[(j + 1) * nw];
-  const double* c = &s.coef[g.pelem(0, j)];
+  const double* c = &s.coef[pelem(g, 0, j)];
   if (cpu_has_avx2())
     upwind_row_avx2(pS, pN, eS, eN, c, w.data(), g.nx);
   else
@@ -246,7 +247,7 @@ void upwind_element_row(const Grid& g, const State& s, std::size_t j,
 /// The upwind energy flux with the closed-form H as a per-row stencil: each element row's
 /// corner energies once (upwind_element_row, two rows kept), then every node gathers its four
 /// elements' in the order of the element scatter (the same sums, no clearing pass).
-void energy_fluxes_upwind_closed_form(const Grid& g, State& s) {
+void energy_fluxes_upwind_closed_form(const grid::Grid& g, State& s) {
   const std::size_t m = g.nx + 2;
   std::array<double*, 4> below{}, above{};
   for (std::size_t k = 0; k < 4; ++k) {
@@ -254,7 +255,7 @@ void energy_fluxes_upwind_closed_form(const Grid& g, State& s) {
     above[k] = &s.row_w[(4 + k) * m];
   }
   std::fill(s.row_w.begin(), s.row_w.end(), 0.0);  // element row -1: nothing
-  for (std::size_t j = 0; j <= g.ny; ++j) {
+  for (std::int64_t j = 0; j <= g.ny; ++j) {
     if (j < g.ny)
       upwind_element_row(g, s, j, above);
     else
@@ -262,21 +263,21 @@ void energy_fluxes_upwind_closed_form(const Grid& g, State& s) {
     double* r = &s.r[g.node(0, j)];
     const double *b2 = below[2] + 1, *b3 = below[3], *a0 = above[0] + 1, *a1 = above[1];
     // node (i, j): corner 3 of element (i-1, j-1), 2 of (i, j-1), 1 of (i-1, j), 0 of (i, j)
-    for (std::size_t i = 0; i <= g.nx; ++i) r[i] = (((0.0 + b3[i]) + b2[i]) + a1[i]) + a0[i];
+    for (std::int64_t i = 0; i <= g.nx; ++i) r[i] = (((0.0 + b3[i]) + b2[i]) + a1[i]) + a0[i];
     std::swap(below, above);
   }
 }
 
 }  // namespace
 
-void energy_fluxes_upwind(const Grid& g, const Params& prm, State& s) {
+void energy_fluxes_upwind(const grid::Grid& g, const Params& prm, State& s) {
   if (prm.h_form == HForm::ClosedForm) {
     energy_fluxes_upwind_closed_form(g, s);
     return;
   }
   std::fill(s.r.begin(), s.r.end(), 0.0);
-  for (std::size_t j = 0; j < g.ny; ++j)
-    for (std::size_t i = 0; i < g.nx; ++i) {
+  for (std::int64_t j = 0; j < g.ny; ++j)
+    for (std::int64_t i = 0; i < g.nx; ++i) {
       const std::array<std::size_t, 4> n{g.node(i, j), g.node(i + 1, j), g.node(i, j + 1),
                                          g.node(i + 1, j + 1)};  // eq. 28 order
       std::array<double, 4> hp{};
@@ -292,7 +293,7 @@ void energy_fluxes_upwind(const Grid& g, const Params& prm, State& s) {
     }
 }
 
-void fluxes(const Grid& g, const Params& prm, State& s) {
+void fluxes(const grid::Grid& g, const Params& prm, State& s) {
   if (prm.h_form == HForm::ClosedForm)
     fluxes_closed_form(g, s);
   else
@@ -312,16 +313,16 @@ void update_mass_energy(State& s, double dt) {
   }
 }
 
-double explicit_bound(const Grid& g, const Params& prm, const State& s) {
+double explicit_bound(const grid::Grid& g, const Params& prm, const State& s) {
   double best = std::numeric_limits<double>::infinity();
-  const std::size_t ew = g.padded_element_stride();
+  const std::size_t ew = padded_element_stride(g);
   if (prm.h_form == HForm::ClosedForm) {
-    for (std::size_t j = 0; j <= g.ny; ++j) {
-      const double* cB = &s.coef[g.pelem(0, j) - ew];
-      const double* cA = &s.coef[g.pelem(0, j)];
+    for (std::int64_t j = 0; j <= g.ny; ++j) {
+      const double* cB = &s.coef[pelem(g, 0, j) - ew];
+      const double* cA = &s.coef[pelem(g, 0, j)];
       const std::size_t n0 = g.node(0, j);
       const double *cBw = cB - 1, *cAw = cA - 1;
-      for (std::size_t i = 0; i <= g.nx; ++i) {
+      for (std::int64_t i = 0; i <= g.nx; ++i) {
         const double hnn = (4.0 / 6.0) * (cA[i] + cAw[i] + cB[i] + cBw[i]);
         const double stiff = s.c2[n0 + i] * hnn;  // docs/PHYSICS.md §3
         best = std::min(best, stiff > 0.0 ? s.Vp[n0 + i] / stiff : best);
@@ -330,9 +331,9 @@ double explicit_bound(const Grid& g, const Params& prm, const State& s) {
     return best;
   }
   // Gauss: the diagonal of each element matrix
-  std::vector<double> diag(g.nodes(), 0.0);
-  for (std::size_t j = 0; j < g.ny; ++j)
-    for (std::size_t i = 0; i < g.nx; ++i) {
+  std::vector<double> diag(g.node_count(), 0.0);
+  for (std::int64_t j = 0; j < g.ny; ++j)
+    for (std::int64_t i = 0; i < g.nx; ++i) {
       const std::array<std::size_t, 4> n{g.node(i, j), g.node(i + 1, j), g.node(i, j + 1),
                                          g.node(i + 1, j + 1)};
       std::array<double, 4> rho{}, K{};

@@ -8,7 +8,7 @@
 // element by element (scatter), for verification and for strongly varying fields.
 #pragma once
 
-#include "gas_solver/grid.hpp"
+#include "common/grid/grid.hpp"
 #include "gas_solver/params.hpp"
 #include "gas_solver/state.hpp"
 
@@ -17,18 +17,18 @@ namespace blast::gas {
 /// Steps 5-7: per element rho_e (mean of the nodal densities), K_e = K_max phi_e (eq. 16,
 /// phi_e the min or mean nodal porosity, docs/PHYSICS.md §3), Ubar_e (mean nodal specific
 /// energy, eq. 32); writes s.coef = t rho_e K_e and s.coef_e = coef Ubar_e.
-void element_coefficients(const Grid& g, const Params& prm, State& s);
+void element_coefficients(const grid::Grid& g, const Params& prm, State& s);
 
 /// (H p)_n into s.q and (Ubar H p)_n into s.r, closed form, from s.coef, s.coef_e, s.p_pad.
-void fluxes_closed_form(const Grid& g, State& s);
+void fluxes_closed_form(const grid::Grid& g, State& s);
 /// The same with the Gauss-integrated H_e (rho and K bilinear in the element), from the
 /// nodal s.rho, s.phi, s.e and s.p.
-void fluxes_gauss(const Grid& g, const Params& prm, State& s);
+void fluxes_gauss(const grid::Grid& g, const Params& prm, State& s);
 /// (H p)_n split per element into outflow at the node's own specific energy and inflow at
 /// the outflow's mean (upwind; replaces eq. 32's element mean, docs/GAS.md), into s.r.
-void energy_fluxes_upwind(const Grid& g, const Params& prm, State& s);
+void energy_fluxes_upwind(const grid::Grid& g, const Params& prm, State& s);
 /// Dispatches on prm.h_form, then prm.energy_flux.
-void fluxes(const Grid& g, const Params& prm, State& s);
+void fluxes(const grid::Grid& g, const Params& prm, State& s);
 
 /// Steps 13-14 / eqs. 31-32: M -= dt (H p), U -= dt (Ubar H p), from s.q and s.r.
 void update_mass_energy(State& s, double dt);
@@ -37,9 +37,9 @@ void update_mass_energy(State& s, double dt);
 /// assembled diagonal of H. On a uniform grid this is 3 phi a²/(8 rho K c_e²) (positivity:
 /// the update is an M-matrix) and it is a Gershgorin bound on the stability limit anywhere.
 /// Needs s.coef (closed form) or the nodal fields (Gauss). +inf when nothing flows.
-double explicit_bound(const Grid& g, const Params& prm, const State& s);
+double explicit_bound(const grid::Grid& g, const Params& prm, const State& s);
 
 /// Copies s.p into the padded layout s.p_pad (the ring stays zero).
-void pad_pressure(const Grid& g, State& s);
+void pad_pressure(const grid::Grid& g, State& s);
 
 }  // namespace blast::gas

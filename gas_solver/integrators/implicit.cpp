@@ -1,6 +1,7 @@
 #include "gas_solver/integrators/implicit.hpp"
 
 #include "gas_solver/integrators/explicit.hpp"
+#include "gas_solver/padded.hpp"
 #include "gas_solver/update.hpp"
 
 #include <fmt/format.h>
@@ -29,9 +30,9 @@ void pressures_at_frozen_T(const Eos& eos, State& s, const Eigen::VectorXd& M) {
 
 }  // namespace
 
-void ImplicitIntegrator::prepare(const Grid& g) {
-  if (nodes_ == g.nodes()) return;
-  nodes_ = g.nodes();
+void ImplicitIntegrator::prepare(const grid::Grid& g) {
+  if (nodes_ == g.node_count()) return;
+  nodes_ = g.node_count();
   const auto N = static_cast<Eigen::Index>(nodes_);
   A_.resize(g.nx, g.ny);
   F_.resize(N);
@@ -44,17 +45,17 @@ void ImplicitIntegrator::prepare(const Grid& g) {
   dirichlet_.assign(nodes_, 0);
 }
 
-void ImplicitIntegrator::assemble(const Grid& g, const State& s, double h) {
+void ImplicitIntegrator::assemble(const grid::Grid& g, const State& s, double h) {
   // A = C^-1 + h H: H from the closed-form element coefficients (eq. 30 corrected),
   // gathered per node from its four elements (the padded ring of coefficients is zero, so
   // entries to nodes outside vanish); Dirichlet nodes eliminated symmetrically
-  const std::size_t ew = g.padded_element_stride();
+  const std::size_t ew = padded_element_stride(g);
   const std::size_t w = g.nx + 1;
   constexpr double k6 = 1.0 / 6.0;
-  for (std::size_t j = 0; j <= g.ny; ++j)
-    for (std::size_t i = 0; i <= g.nx; ++i) {
+  for (std::int64_t j = 0; j <= g.ny; ++j)
+    for (std::int64_t i = 0; i <= g.nx; ++i) {
       const std::size_t n = g.node(i, j), pn = A_.at(i, j);
-      const std::size_t e = g.pelem(i, j);
+      const std::size_t e = pelem(g, i, j);
       const double cNE = s.coef[e], cNW = s.coef[e - 1], cSE = s.coef[e - ew],
                    cSW = s.coef[e - ew - 1];
       // stencil (di, dj) -> H entry; index (dj+1)*3 + (di+1)
@@ -89,7 +90,7 @@ void ImplicitIntegrator::step(GasSolver& gas, double h) {
 }
 
 void ImplicitIntegrator::step_to(GasSolver& gas, double h, double t_new) {
-  const Grid& g = gas.grid;
+  const grid::Grid& g = gas.grid;
   State& s = gas.s;
   if (gas.prm.h_form != HForm::ClosedForm)
     throw GasError("gas.time_integration.type = \"implicit\" needs gas.h_matrix = \"closed-form\"");
@@ -131,12 +132,12 @@ void ImplicitIntegrator::step_to(GasSolver& gas, double h, double t_new) {
     assemble(g, s, h);
     mg_.setup(A_);
     b_pad_.assign(A_.size(), 0.0);
-    for (std::size_t j = 0; j <= g.ny; ++j)
-      for (std::size_t i = 0; i <= g.nx; ++i)
+    for (std::int64_t j = 0; j <= g.ny; ++j)
+      for (std::int64_t i = 0; i <= g.nx; ++i)
         b_pad_[A_.at(i, j)] = -F_[static_cast<Eigen::Index>(g.node(i, j))];
     const PcgResult lin = pcg(A_, mg_, b_pad_, z_pad_, opt_.linear_tolerance, 1000);
-    for (std::size_t j = 0; j <= g.ny; ++j)
-      for (std::size_t i = 0; i <= g.nx; ++i)
+    for (std::int64_t j = 0; j <= g.ny; ++j)
+      for (std::int64_t i = 0; i <= g.nx; ++i)
         z_[static_cast<Eigen::Index>(g.node(i, j))] = z_pad_[A_.at(i, j)];
     gas.counters.linear_iterations += lin.iterations;
     ++gas.counters.newton_iterations;

@@ -43,8 +43,8 @@ class ImplicitIntegrator final : public Integrator {
 
  private:
   void step_to(GasSolver& gas, double h, double t_new);
-  void prepare(const Grid& g);
-  void assemble(const Grid& g, const State& s, double h);
+  void prepare(const grid::Grid& g);
+  void assemble(const grid::Grid& g, const State& s, double h);
 
   ImplicitOptions opt_;
   std::size_t nodes_ = 0;

@@ -6,11 +6,11 @@
 // Levels: the G-mesh, then grids of half as many cells while both counts are even and the
 // level has more than kCoarsestNodes nodes. Operators: Galerkin, A_c = P^T A P with the
 // bilinear prolongation P (coarse node (I, J) on fine node (2I, 2J)); each level a general
-// symmetric 9-point stencil, stored per node in the padded layout of Grid (a ring of zeros:
-// the stencil loops need no boundary branches). Smoothing: one forward Gauss-Seidel sweep
-// before and one backward sweep after the coarse correction (so the V-cycle is a symmetric
-// positive-definite operator, as CG needs); the coarsest level is solved directly (Eigen's
-// sparse Cholesky).
+// symmetric 9-point stencil, stored per node in the padded node layout (gas_solver/padded.hpp:
+// a ring of zeros, so the stencil loops need no boundary branches). Smoothing: one forward
+// Gauss-Seidel sweep before and one backward sweep after the coarse correction (so the
+// V-cycle is a symmetric positive-definite operator, as CG needs); the coarsest level is
+// solved directly (Eigen's sparse Cholesky).
 #pragma once
 
 #include <Eigen/SparseCholesky>

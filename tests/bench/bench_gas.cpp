@@ -34,13 +34,13 @@ double cpu_seconds() {
 }
 
 GasSolver make(std::size_t n, bool rigid) {
-  Grid g;
+  blast::grid::Grid g;
   g.nx = g.ny = n;
   g.a = 1.0 / static_cast<double>(n);
   Params prm;
   if (rigid) prm.inv_lambda = 0.0;
   GasSolver gas(g, prm, Eos{CookEos(360.0, 1440.0)}, std::nullopt);
-  std::vector<double> vs = g.node_volumes();
+  std::vector<double> vs = blast::grid::node_volumes(g);
   for (double& v : vs) v *= 0.5;
   gas.initialise(vs, 0.0);
   for (std::size_t j = 0; j <= n; ++j)
@@ -60,7 +60,7 @@ double explicit_case(std::size_t n, bool rigid, long steps_asked = 0) {
   const long steps =
       steps_asked > 0
           ? steps_asked
-          : std::max(5L, static_cast<long>(4e7 / static_cast<double>(gas.grid.nodes())));
+          : std::max(5L, static_cast<long>(4e7 / static_cast<double>(gas.grid.node_count())));
   ex.step(gas, 0.9 * ExplicitIntegrator::bound(gas));  // warm-up
   gas.counters = {};
   const auto t0 = Clock::now();
@@ -68,7 +68,7 @@ double explicit_case(std::size_t n, bool rigid, long steps_asked = 0) {
   for (long s = 0; s < steps; ++s) ex.step(gas, 0.9 * ExplicitIntegrator::bound(gas));
   const double sec = std::chrono::duration<double>(Clock::now() - t0).count();
   const double cpu = cpu_seconds() - c0;
-  const double updates = static_cast<double>(gas.grid.nodes()) * static_cast<double>(steps);
+  const double updates = static_cast<double>(gas.grid.node_count()) * static_cast<double>(steps);
   fmt::print(
       "explicit {:>5} {:>4}x{:<4} {:>8} steps {:8.3f} s  {:8.2f} M cell-updates/s  (CPU {:.3f} s: "
       "{:.2f} M/s, {:.1f} ns per cell-update)  step 8: {:.3f} it/node, worst {}\n",
@@ -94,7 +94,7 @@ ImplicitFigures implicit_case(std::size_t n) {
     im.step(gas, h);
     sec += std::chrono::duration<double>(Clock::now() - t0).count();
   }
-  const double cells = static_cast<double>(gas.grid.nodes());
+  const double cells = static_cast<double>(gas.grid.node_count());
   const double newton = static_cast<double>(gas.counters.newton_iterations);
   fmt::print(
       "implicit       {:>4}x{:<4} {:>8} steps {:8.3f} s  {:8.2f} M cell-updates/s  {:.1f} "

@@ -10,8 +10,8 @@
 
 namespace blast::gas::testing {
 
-inline Grid square_grid(std::size_t n, double side, double x0 = 0.0, double y0 = 0.0) {
-  Grid g;
+inline grid::Grid square_grid(std::int64_t n, double side, double x0 = 0.0, double y0 = 0.0) {
+  grid::Grid g;
   g.nx = g.ny = n;
   g.a = side / static_cast<double>(n);
   g.x0 = x0;

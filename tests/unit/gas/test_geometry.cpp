@@ -13,7 +13,7 @@ namespace {
 using testing::near_rel;
 
 TEST(Geometry, RectangleIntegralsSumToItsAreaAndAreExact) {
-  const Grid g = testing::square_grid(24, 2.0, -1.0, -1.0);
+  const grid::Grid g = testing::square_grid(24, 2.0, -1.0, -1.0);
   const auto v = node_integrals(g, Rectangle{{0.0, 0.0}, {0.33, 0.33}});
   EXPECT_TRUE(near_rel(testing::sum(v), 0.33 * 0.33, 1e-14));
   // the centre node: (∫ hat over [-0.165, 0.165])², a = 1/12
@@ -27,7 +27,7 @@ TEST(Geometry, RectangleIntegralsSumToItsAreaAndAreExact) {
 }
 
 TEST(Geometry, CircleIntegralsSumToPiRSquared) {
-  const Grid g = testing::square_grid(20, 2.0, -1.0, -1.0);
+  const grid::Grid g = testing::square_grid(20, 2.0, -1.0, -1.0);
   const auto v = node_integrals(g, Circle{{0.03, -0.02}, 0.41});
   EXPECT_TRUE(near_rel(testing::sum(v), std::numbers::pi * 0.41 * 0.41, 1e-12));
   for (double x : v) EXPECT_GE(x, 0.0);
@@ -36,7 +36,7 @@ TEST(Geometry, CircleIntegralsSumToPiRSquared) {
 }
 
 TEST(Geometry, BlockWithHoleLeavesTheHoleAndTheOutsideToTheGas) {
-  const Grid g = testing::square_grid(24, 2.0, -1.0, -1.0);
+  const grid::Grid g = testing::square_grid(24, 2.0, -1.0, -1.0);
   const auto vs = prescribed_solid_volume(
       {{"type", "block-with-hole"}, {"centre", {0.0, 0.0}}, {"size", {1.0, 1.0}},
        {"hole_shape", "square"}, {"hole_size", 0.33}}, g);

@@ -40,11 +40,11 @@ TEST(HMatrix, RowsSumToZeroAndSymmetricForVaryingFields) {
 TEST(HMatrix, StencilGatherEqualsElementScatter) {
   // the per-node 9-point gather (fluxes_closed_form) against element-by-element Gauss H
   // with uniform porosity and density: same (H p) to round-off
-  const Grid g = testing::square_grid(7, 1.0);
+  const grid::Grid g = testing::square_grid(7, 1.0);
   Params prm;
   prm.permeability_max = 2.0;
   State s(g);
-  for (std::size_t n = 0; n < g.nodes(); ++n) {
+  for (std::size_t n = 0; n < g.node_count(); ++n) {
     s.rho[n] = 3.0;
     s.phi[n] = 0.4;
     s.e[n] = 1.5;
@@ -56,7 +56,7 @@ TEST(HMatrix, StencilGatherEqualsElementScatter) {
   const std::vector<double> q = s.q, r = s.r;
   prm.h_form = HForm::Gauss;
   fluxes_gauss(g, prm, s);
-  for (std::size_t n = 0; n < g.nodes(); ++n) {
+  for (std::size_t n = 0; n < g.node_count(); ++n) {
     EXPECT_NEAR(q[n], s.q[n], 1e-14 * 20);
     EXPECT_NEAR(r[n], s.r[n], 1e-14 * 30);
   }
@@ -65,13 +65,13 @@ TEST(HMatrix, StencilGatherEqualsElementScatter) {
 
 /// The upwind energy flux element by element (docs/GAS.md: nodes losing mass lose energy at
 /// their own specific energy, nodes gaining it gain the outflow's mean), scattered.
-std::vector<double> upwind_scatter(const Grid& g, const State& s) {
-  std::vector<double> r(g.nodes(), 0.0);
-  for (std::size_t j = 0; j < g.ny; ++j)
-    for (std::size_t i = 0; i < g.nx; ++i) {
+std::vector<double> upwind_scatter(const grid::Grid& g, const State& s) {
+  std::vector<double> r(g.node_count(), 0.0);
+  for (std::int64_t j = 0; j < g.ny; ++j)
+    for (std::int64_t i = 0; i < g.nx; ++i) {
       const std::array<std::size_t, 4> n{g.node(i, j), g.node(i + 1, j), g.node(i, j + 1),
                                          g.node(i + 1, j + 1)};
-      const double c = s.coef[g.pelem(i, j)];
+      const double c = s.coef[pelem(g, i, j)];
       if (c == 0.0) continue;
       std::array<double, 4> hp{};
       double out_m = 0.0, out_u = 0.0;
@@ -95,28 +95,29 @@ TEST(HMatrix, UpwindEnergyStencilEqualsElementScatterBitForBit) {
   // the element scatter, with varying fields, sealed nodes (phi = 0: c_e = 0) and uniform
   // patches (no flow), rows of 9 and 10 elements (lane tails)
   for (const std::size_t n : {9u, 10u}) {
-    Grid g = testing::square_grid(n, 1.0);
+    grid::Grid g = testing::square_grid(n, 1.0);
     g.ny = 5;
     Params prm;
     State s(g);
-    for (std::size_t k = 0; k < g.nodes(); ++k) {
+    for (std::size_t k = 0; k < g.node_count(); ++k) {
       const double x = static_cast<double>(k);
       s.rho[k] = 50.0 + 40.0 * std::cos(0.3 * x);
       s.phi[k] = k % 13 == 5 ? 0.0 : 0.2 + 0.1 * std::sin(0.7 * x);
       s.e[k] = 1e6 * (2.0 + std::sin(1.3 * x));
-      s.p[k] = k < 2 * (g.nx + 1) ? 1e6 : 1e6 * (2.0 + std::sin(0.37 * x));  // flat bottom
+      const bool bottom = k < static_cast<std::size_t>(2 * (g.nx + 1));  // flat bottom
+      s.p[k] = bottom ? 1e6 : 1e6 * (2.0 + std::sin(0.37 * x));
     }
     pad_pressure(g, s);
     element_coefficients(g, prm, s);
     energy_fluxes_upwind(g, prm, s);
     const std::vector<double> ref = upwind_scatter(g, s);
     int flowing = 0;
-    for (std::size_t k = 0; k < g.nodes(); ++k) {
+    for (std::size_t k = 0; k < g.node_count(); ++k) {
       EXPECT_EQ(s.r[k], ref[k]) << "node " << k << ", " << n << " elements a row";
       flowing += ref[k] != 0.0;
     }
-    EXPECT_GT(flowing, static_cast<int>(g.nodes() / 2));
-    std::cout << "[ figures ] upwind stencil = scatter at all " << g.nodes() << " nodes ("
+    EXPECT_GT(flowing, static_cast<int>(g.node_count() / 2));
+    std::cout << "[ figures ] upwind stencil = scatter at all " << g.node_count() << " nodes ("
               << flowing << " with flow)\n";
   }
 }

@@ -11,7 +11,7 @@ namespace blast::gas {
 namespace {
 
 GasSolver box() {
-  const Grid g = testing::square_grid(4, 1.0);
+  const grid::Grid g = testing::square_grid(4, 1.0);
   Params prm;
   prm.ambient_pressure = 1e5;
   return GasSolver(g, prm, Eos{CookEos(360.0, 1440.0)}, std::nullopt);
@@ -19,11 +19,11 @@ GasSolver box() {
 
 TEST(SolidVolumeInput, OverlapOfContactIsClampedToTheNodeVolumeAndRecorded) {
   GasSolver gas = box();
-  std::vector<double> vs = gas.grid.node_volumes();
+  std::vector<double> vs = grid::node_volumes(gas.grid);
   for (double& v : vs) v *= 0.5;
   gas.initialise(vs, 0.0);
   EXPECT_EQ(gas.max_overlap(), 0.0);
-  const std::vector<double> V = gas.grid.node_volumes();
+  const std::vector<double> V = grid::node_volumes(gas.grid);
   vs[7] = V[7] * 1.002;  // 0.2 % overlap at one node
   gas.set_solid_volume(vs);
   EXPECT_NEAR(gas.max_overlap(), 0.002, 1e-12);
@@ -32,10 +32,10 @@ TEST(SolidVolumeInput, OverlapOfContactIsClampedToTheNodeVolumeAndRecorded) {
 
 TEST(SolidVolumeInput, InterpenetrationAndBadValuesAreRefusedNamingTheNode) {
   GasSolver gas = box();
-  std::vector<double> vs = gas.grid.node_volumes();
+  std::vector<double> vs = grid::node_volumes(gas.grid);
   for (double& v : vs) v *= 0.5;
   gas.initialise(vs, 0.0);
-  const std::vector<double> V = gas.grid.node_volumes();
+  const std::vector<double> V = grid::node_volumes(gas.grid);
   for (const double bad : {V[6] * 1.6, -0.1 * V[6], std::numeric_limits<double>::quiet_NaN()}) {
     std::vector<double> w = vs;
     w[6] = bad;  // node (1, 1) of the 5x5 nodes

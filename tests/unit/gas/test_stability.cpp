@@ -15,21 +15,21 @@ namespace {
 /// A 16x16 closed box, porosity 0.5 (and 0.05 in one corner block, floor-limited cells
 /// included), Cook gas with a Gaussian bump and a checkerboard on top: the highest mode of
 /// the stencil is excited from the start.
-GasSolver rough_gas(std::size_t n = 16) {
-  const Grid g = testing::square_grid(n, 1.0);
+GasSolver rough_gas(std::int64_t n = 16) {
+  const grid::Grid g = testing::square_grid(n, 1.0);
   Params prm;
   prm.ambient_pressure = 1e5;
   GasSolver gas(g, prm, Eos{CookEos(360.0, 1440.0)}, std::nullopt);
-  std::vector<double> vs(g.nodes());
-  const std::vector<double> V = g.node_volumes();
-  for (std::size_t j = 0; j <= g.ny; ++j)
-    for (std::size_t i = 0; i <= g.nx; ++i) {
+  std::vector<double> vs(g.node_count());
+  const std::vector<double> V = grid::node_volumes(g);
+  for (std::int64_t j = 0; j <= g.ny; ++j)
+    for (std::int64_t i = 0; i <= g.nx; ++i) {
       const bool tight = i < n / 4 && j < n / 4;
       vs[g.node(i, j)] = (tight ? (i + j == 0 ? 1.0 : 0.95) : 0.5) * V[g.node(i, j)];
     }
   gas.initialise(vs, 0.0);
-  for (std::size_t j = 0; j <= g.ny; ++j)
-    for (std::size_t i = 0; i <= g.nx; ++i) {
+  for (std::int64_t j = 0; j <= g.ny; ++j)
+    for (std::int64_t i = 0; i <= g.nx; ++i) {
       const std::size_t k = g.node(i, j);
       const double r2 = std::pow(g.x(i) - 0.6, 2) + std::pow(g.y(j) - 0.5, 2);
       const double rho = 50.0 + 700.0 * std::exp(-r2 / 0.03) * (1.0 + 0.3 * ((i + j) % 2 ? 1 : -1));

@@ -13,20 +13,20 @@ using testing::near_rel;
 
 TEST(Step8, G1ClosedChamberPressureIsTheEosOfMOverVAndConvergesAtOnce) {
   // a closed 6x6 chamber, uniform charge burnt at t = 0, rigid walls: nothing flows
-  const Grid g = testing::square_grid(6, 0.6);
+  const grid::Grid g = testing::square_grid(6, 0.6);
   Params prm;
   prm.ambient_pressure = 0.0;
   prm.inv_lambda = 0.0;
   const CookEos cook(360.0, 1440.0);
   Charge c{Rectangle{{0.3, 0.3}, {0.6, 0.6}}, 850.0, 1e30, 3.7e6, {0.3, 0.3}, 0.0};
   GasSolver gas(g, prm, Eos{cook}, c);
-  const std::vector<double> vs(g.nodes(), 0.0);
+  const std::vector<double> vs(g.node_count(), 0.0);
   gas.initialise(vs, 1.0);  // initiated at t = 0 < t0: every node burnt at the start
-  ASSERT_EQ(gas.detonation.burnt(), g.nodes());
+  ASSERT_EQ(gas.detonation.burnt(), g.node_count());
   ExplicitIntegrator ex(0.9, 1000000);
   gas.counters = {};
   ex.advance(gas, 1e-4);
-  for (std::size_t n = 0; n < g.nodes(); ++n) {
+  for (std::size_t n = 0; n < g.node_count(); ++n) {
     const double rho = gas.s.M[n] / gas.s.V[n];
     const double T = gas.s.U[n] / (1440.0 * gas.s.M[n]);
     EXPECT_TRUE(near_rel(gas.s.p[n], cook.pressure(Density_kg_m3{rho}, T), 1e-12));

@@ -21,9 +21,9 @@ namespace blast::gas {
 namespace {
 
 /// A 30x3-cell state whose nodes cover the cases of step 8 (see the switch below).
-State mixed_state(const Grid& g, const Params& prm) {
+State mixed_state(const grid::Grid& g, const Params& prm) {
   State s(g);
-  for (std::size_t n = 0; n < g.nodes(); ++n) {
+  for (std::size_t n = 0; n < g.node_count(); ++n) {
     const double V = s.V[n];
     const double k = static_cast<double>(n % 7);
     double phi0 = 0.05 + 0.1 * k;            // zero-pressure porosity
@@ -87,7 +87,7 @@ const char* name(RowKernel k) {
 /// Returns the worst node's iteration count.
 int expect_same_with(const Params& prm, const char* what, std::size_t nx) {
   const Eos cook{CookEos(360.0, 1440.0)};
-  Grid gr = testing::square_grid(nx, 3.0);
+  grid::Grid gr = testing::square_grid(nx, 3.0);
   gr.ny = 3;
   State s = mixed_state(gr, prm);
   const State before = s;
@@ -96,7 +96,7 @@ int expect_same_with(const Params& prm, const char* what, std::size_t nx) {
   long long its = 0;
   int max_its = 0, second = 0, beyond = 0;
   double work = 0.0;
-  for (std::size_t n = 0; n < gr.nodes(); ++n) {
+  for (std::size_t n = 0; n < gr.node_count(); ++n) {
     const NodeInput in{before.M[n],   before.U[n], before.V[n],
                        before.Vs0[n], before.p[n], before.Vp[n]};
     const NodeResult r = solve_node(cook, prm, in);
@@ -116,7 +116,7 @@ int expect_same_with(const Params& prm, const char* what, std::size_t nx) {
     if (in.M > 0.0) {
       EXPECT_TRUE(same(s.e[n], r.U / in.M)) << what << " node " << n;
     }
-    EXPECT_EQ(s.p_pad[gr.pnode(n % (gr.nx + 1), n / (gr.nx + 1))], s.p[n]);
+    EXPECT_EQ(s.p_pad[pnode(gr, n % (gr.nx + 1), n / (gr.nx + 1))], s.p[n]);
     // the cache of eq. 34 holds exp(-p/lambda) at the new pressure
     EXPECT_EQ(s.Es_p[n], s.p[n]) << what << " node " << n;
     if (prm.inv_lambda > 0.0) {
@@ -132,7 +132,7 @@ int expect_same_with(const Params& prm, const char* what, std::size_t nx) {
   }
   std::cout << "[ figures ] " << what << ", " << gr.nx + 1 << " nodes a row, "
             << name(prm.step8.row_kernel) << ": " << st.iterations << " step-8 iterations over "
-            << gr.nodes() << " nodes, worst node " << st.max_iterations << "; " << second
+            << gr.node_count() << " nodes, worst node " << st.max_iterations << "; " << second
             << " settled at the 2nd iterate, " << beyond << " beyond\n";
   return max_its;
 }

@@ -12,7 +12,7 @@ namespace blast::gas {
 namespace {
 
 TEST(Example2, ChargeOnGMesh3ReachesTheConstantVolumeExplosionPressure) {
-  const Grid g = testing::square_grid(24, 2.0, -1.0, -1.0);
+  const grid::Grid g = testing::square_grid(24, 2.0, -1.0, -1.0);
   Params prm;
   prm.inv_lambda = 0.0;       // rigid rock
   prm.open_boundary = true;   // the outside of the block is open air

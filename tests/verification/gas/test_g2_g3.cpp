@@ -15,13 +15,13 @@ using std::numbers::pi;
 TEST(G2, MassAndEnergyConservedToRoundOff) {
   // a closed box with a burning charge, porous rock (Table 1 lambda), Gauss and closed-form H
   for (const HForm form : {HForm::ClosedForm, HForm::Gauss}) {
-    const Grid g = testing::square_grid(12, 1.0, -0.5, -0.5);
+    const grid::Grid g = testing::square_grid(12, 1.0, -0.5, -0.5);
     Params prm;
     prm.h_form = form;
     prm.permeability_max = 3e-6;
     GasSolver gas(g, prm, Eos{CookEos(360.0, 1440.0)},
                   Charge{Circle{{0.0, 0.0}, 0.2}, 850.0, 1725.0, 3.7e6, {0.0, 0.0}, 0.0});
-    std::vector<double> vs = g.node_volumes();
+    std::vector<double> vs = grid::node_volumes(g);
     for (std::size_t n = 0; n < vs.size(); ++n) vs[n] *= 0.3 + 0.4 * std::sin(0.7 * static_cast<double>(n)) * std::sin(0.7 * static_cast<double>(n));
     gas.initialise(vs, 0.0);
     ExplicitIntegrator(0.9, 1000000).advance(gas, 2e-4);
@@ -37,20 +37,21 @@ TEST(G2, MassAndEnergyConservedToRoundOff) {
 /// The linearised problem of G3: phi = 1, V_n lumped, H = t rho0 K pattern with
 /// t rho0 K c² = D = 1, p = c² rho. One forward-Euler step with the solver's own kernels.
 struct LinearG3 {
-  Grid g;
+  grid::Grid g;
   State s;
   LinearG3(std::size_t n) : g(testing::square_grid(n, 1.0)), s(g) {
     for (std::size_t e = 0; e < s.coef.size(); ++e) s.coef[e] = 0.0;
-    for (std::size_t j = 0; j < g.ny; ++j)
-      for (std::size_t i = 0; i < g.nx; ++i) s.coef[g.pelem(i, j)] = 1.0;  // D = 1
+    for (std::int64_t j = 0; j < g.ny; ++j)
+      for (std::int64_t i = 0; i < g.nx; ++i) s.coef[pelem(g, i, j)] = 1.0;  // D = 1
   }
   void set_mode(int k, int l) {
-    for (std::size_t j = 0; j <= g.ny; ++j)
-      for (std::size_t i = 0; i <= g.nx; ++i)
+    for (std::int64_t j = 0; j <= g.ny; ++j)
+      for (std::int64_t i = 0; i <= g.nx; ++i)
         s.M[g.node(i, j)] = s.V[g.node(i, j)] * std::cos(k * pi * g.x(i)) * std::cos(l * pi * g.y(j));
   }
   void step(double dt) {
-    for (std::size_t n = 0; n < g.nodes(); ++n) s.p[n] = s.M[n] / s.V[n];  // p = c² rho, c = 1
+    for (std::size_t n = 0; n < g.node_count(); ++n)
+      s.p[n] = s.M[n] / s.V[n];  // p = c² rho, c = 1
     pad_pressure(g, s);
     fluxes_closed_form(g, s);  // eq. 30 corrected, per-node gather
     update_mass_energy(s, dt); // eq. 31

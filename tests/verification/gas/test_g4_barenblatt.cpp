@@ -23,23 +23,23 @@ struct Result {
 
 Result run(std::size_t n) {
   const double L = 1.1;
-  const Grid g = testing::square_grid(n, 2 * L, -L, -L);
+  const grid::Grid g = testing::square_grid(n, 2 * L, -L, -L);
   Params prm;
   prm.permeability_max = 1.0;
   prm.ambient_pressure = 0.0;
   prm.inv_lambda = 0.0;
   GasSolver gas(g, prm, Eos{IsothermalEos(1.0, 1.0)}, std::nullopt);
-  gas.initialise(std::vector<double>(g.nodes(), 0.0), 0.0);
+  gas.initialise(std::vector<double>(g.node_count(), 0.0), 0.0);
   const double tau0 = 0.01, tau1 = 0.04;
-  for (std::size_t j = 0; j <= g.ny; ++j)
-    for (std::size_t i = 0; i <= g.nx; ++i)
+  for (std::int64_t j = 0; j <= g.ny; ++j)
+    for (std::int64_t i = 0; i <= g.nx; ++i)
       gas.s.M[g.node(i, j)] = barenblatt(std::hypot(g.x(i), g.y(j)), tau0) * gas.s.V[g.node(i, j)];
   gas.finish_step(2 * tau0);
   ExplicitIntegrator(0.9, 10000000).advance(gas, 2 * (tau1 - tau0));
   double l1 = 0.0, r_num = 0.0;
   const double threshold = 1e-3 * barenblatt(0.0, tau1);
-  for (std::size_t j = 0; j <= g.ny; ++j)
-    for (std::size_t i = 0; i <= g.nx; ++i) {
+  for (std::int64_t j = 0; j <= g.ny; ++j)
+    for (std::int64_t i = 0; i <= g.nx; ++i) {
       const std::size_t k = g.node(i, j);
       const double r = std::hypot(g.x(i), g.y(j));
       l1 += gas.s.V[k] * std::abs(gas.s.rho[k] - barenblatt(r, tau1));
