@@ -10,7 +10,5 @@ target_compile_definitions(blast_common PUBLIC SPDLOG_FMT_EXTERNAL)
 configure_file(version.hpp.in ${PROJECT_BINARY_DIR}/generated/common/version.hpp @ONLY)
 
 foreach(concept config coupling grid io)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${concept}/CMakeLists.txt)
-    add_subdirectory(${concept})
-  endif()
+  add_subdirectory(${concept})
 endforeach()

@@ -5,8 +5,8 @@ add_executable(bench_coupling bench_coupling.cpp)
 target_link_libraries(bench_coupling PRIVATE blast_coupler blast_warnings)
 
 # One file per component: gas.cmake (bench_gas), solid.cmake (bench_solid, bench_mapping).
-include(${CMAKE_CURRENT_SOURCE_DIR}/gas.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/solid.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/gas.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/solid.cmake)
 # contact.cmake (bench_contact), fracture.cmake (bench_fdem: the whole solver with fracture).
-include(${CMAKE_CURRENT_SOURCE_DIR}/contact.cmake OPTIONAL)
-include(${CMAKE_CURRENT_SOURCE_DIR}/fracture.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/contact.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/fracture.cmake)

@@ -1,6 +1,5 @@
-# Unit tests, one folder per concept, mirroring the sources.
+# Unit tests, one folder per concept, mirroring the sources. A folder listed here that is
+# missing fails the configure (its tests are not dropped silently).
 foreach(concept config coupling grid io gas solid fracture contact fragments)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${concept}/CMakeLists.txt)
-    add_subdirectory(${concept})
-  endif()
+  add_subdirectory(${concept})
 endforeach()

@@ -1,6 +1,5 @@
 # Verification against exact solutions (docs/PHYSICS.md §4), asserting observed orders.
+# A folder listed here that is missing fails the configure.
 foreach(component gas solid fracture contact)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
-    add_subdirectory(${component})
-  endif()
+  add_subdirectory(${component})
 endforeach()
