@@ -7,7 +7,6 @@ target_link_libraries(blast_gas_schema PUBLIC blast_common PRIVATE blast_warning
 add_library(blast_gas STATIC
   eos/eos.cpp
   element/h_matrix.cpp
-  grid.cpp
   geometry.cpp
   update.cpp
   step8.cpp
