@@ -3,9 +3,9 @@
 // (defaults from params.hpp and detonation.hpp); here they are only read.
 #pragma once
 
+#include "common/grid/grid.hpp"
 #include "gas_solver/detonation.hpp"
 #include "gas_solver/eos/eos.hpp"
-#include "gas_solver/grid.hpp"
 #include "gas_solver/integrators/integrator.hpp"
 #include "gas_solver/params.hpp"
 
@@ -35,13 +35,10 @@ struct GasScene {
 
 /// From the resolved gas section. Throws std::invalid_argument naming the key on a value
 /// the schema cannot check alone (a probe outside the grid).
-GasScene read_gas_scene(const nlohmann::json& gas, const Grid& g);
+GasScene read_gas_scene(const nlohmann::json& gas, const grid::Grid& g);
 
 /// Vs,n(0) of gas.prescribed_solid (gas-only scenes): none -> 0; uniform -> (1-phi) V_n;
 /// block-with-hole -> ∫ N_n over the block minus ∫ N_n over the hole (geometry.hpp).
-std::vector<double> prescribed_solid_volume(const nlohmann::json& cfg, const Grid& g);
-
-/// Bilinear interpolation of a node field at (x, y). Precondition: inside the grid.
-double interpolate(const Grid& g, const std::vector<double>& field, double x, double y);
+std::vector<double> prescribed_solid_volume(const nlohmann::json& cfg, const grid::Grid& g);
 
 }  // namespace blast::gas
