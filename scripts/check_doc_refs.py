@@ -37,23 +37,18 @@ SCANNED_NAMES = ("CMakeLists.txt",)
 EXTENSIONS = ("xdmf", "cmake", "json", "hpp", "cpp", "inc", "csv", "txt", "md", "py", "sh",
               "h5", "h", "c")
 
-# Names of files that a run, a test or a script writes (bare names, or the last component
-# of a path such as results/<name>/histories.csv). They are never looked up in the tree.
+# Names of files that a run writes, or that examples in the docs and tests make up (bare
+# names, or the last component of a path such as results/<name>/histories.csv). They are
+# never looked up in the tree.
 OUTPUT_NAMES = {
     # a run's results folder (docs/DESIGN.md §7)
     "gas.h5", "solid.h5", "scene.xdmf", "histories.csv", "run.json",
     "scene.resolved.json", "fragments.csv", "passing.csv", "fragments.json",
-    # a participant's log and what the tests write into their scratch folders
-    "scene.json", "resolved.json", "out.h5", "test.h5", "fields.h5", "tracer.h5",
-    "x.json", "my.h5", "my_gas.py", "my_gas.c", "my_gas.cpp", "my_gas.h5",
-    "x.h5", "x.txt",                            # names a test expects to be refused
-    # what scripts/sweep_example2.py writes
-    "sweep.csv", "sweep.md",
-    # scratch files the tests write, or deliberately leave missing, in temporary folders
-    "ok.json", "nope.json", "empty.json", "does_not_exist.json", "appended.csv",
-    "foreign.csv", "missing.csv", "missing.h5", "absent.h5",
-    # CMake's own files, generated in the build folder
-    "CTestTestfile.cmake", "compile_commands.json", "CMakeCache.txt",
+    # the scene a test writes into its scratch folder
+    "scene.json",
+    # made-up names in examples: a user's scene (README's error messages), a user's solver
+    # and its field file (docs/COUPLING.md), a field file a test expects to be refused
+    "x.json", "my_gas.py", "my_gas.h5", "x.h5",
 }
 
 # Files the build generates from a tracked template (configure_file), cited by their
@@ -185,8 +180,9 @@ def cited_numbers(cite):
 
 
 # What each language's comments and string literals look like. In these files only comments
-# (strict, like prose) and string literals (lenient: a program joins a bare name to a folder
-# of its own at run time) are scanned; code is the compiler's or CMake's to check.
+# (strict, like prose) and string literals (lenient: a bare name there is one the program
+# joins to a folder of its own at run time) are scanned; code is the compiler's or CMake's
+# to check.
 LEXERS = {
     "c": re.compile(r'(?P<s>R"(?P<d>[^(\s"]*)\((?:.|\n)*?\)(?P=d)"|"(?:\\.|[^"\\\n])*"'
                     r"|'(?:\\.|[^'\\\n])*')|(?P<c>//[^\n]*|/\*(?:.|\n)*?\*/)"),
@@ -233,7 +229,8 @@ def masked(text, lang):
 
 
 def check_paths(tree, path, text, lenient, problems):
-    """lenient: a bare name (no folder) resolves to any tracked file of that name."""
+    """lenient (string literals): only paths with a folder are looked up; a bare name is data
+    the program puts in a folder of its choosing (a scratch folder, a results folder)."""
     citing_dir = os.path.dirname(path)
     for number, line in enumerate(text.splitlines(), 1):
         if not line.strip():
@@ -252,8 +249,8 @@ def check_paths(tree, path, text, lenient, problems):
             if ref.startswith("/") and not (line[max(m.start() - 1, 0)] in "\"'}"
                                             and ref.split("/")[1] in tree.dirs):
                 continue                        # an absolute path of the system
-            if lenient and "/" not in ref and name in tree.basenames:
-                continue
+            if lenient and "/" not in ref:
+                continue                        # a bare name in a string: the program's folder
             candidates = expand_braces(ref.lstrip("/"))
             missing = [c for c in candidates if tree.resolve(c, citing_dir) is None]
             if missing:
