@@ -268,7 +268,6 @@ int blast_participant_initialize(blast_participant* p, const char* const* writes
                                  const char* const* reads, size_t n_reads,
                                  const char* const* scalars, size_t n_scalars) {
   return guarded(p, [&](auto& q) {
-    check_before_initialize(*p, "initialize");
     q.initialize({strings(writes, n_writes), strings(reads, n_reads),
                   scalars_of(*p, strings(scalars, n_scalars)), p->field_files});
     p->initialized = true;

@@ -41,7 +41,9 @@ class CApi : public ::testing::Test {
   void SetUp() override {
     const fs::path dir = scratch_dir("c-api");
     scene_ = dir / "scene.resolved.json";
-    std::ofstream(scene_) << json{{"scene", {{"name", "c-api"}}}, {"gas", kGasSection}}.dump(2);
+    json gas = kGasSection;
+    gas["long"] = std::string(300, 'x');  // longer than the Python binding's first buffer
+    std::ofstream(scene_) << json{{"scene", {{"name", "c-api"}}}, {"gas", gas}}.dump(2);
     coupling::SegmentLayout layout;
     layout.grid.nx = 2;
     layout.grid.ny = 1;
@@ -177,6 +179,39 @@ TEST_F(CApi, ABadFieldFileIsRefusedByInitialize) {
             BLAST_PROTOCOL_ERROR);
   EXPECT_EQ(error(), "field file '../gas.h5' must be a bare file name of 4 to 63 characters "
                      "ending in .h5");
+}
+
+/// The Python binding's option readers, in a process that attaches to this test's segment.
+const char* const kPythonOptions = R"(
+import sys
+import blastsim_participant as bp
+p = bp.Participant()
+assert p.name == "gas" and p.node_count == 6, (p.name, p.node_count)
+assert p.option_double("options.probes.0.x") == 0.1
+assert p.option_int("rate") == 1500
+assert p.option_bool("flag") is True and p.option_bool("absent", False) is False
+assert p.option_string("options.probes.1.name") == "far"
+assert p.option_string("long") == "x" * 300
+assert p.option_count("options") == 2
+assert p.option_double("options.rat", 7.0) == 7.0
+for path, kind, text in [("options.rat", bp.OptionMissing, "gas.options.rat: missing"),
+                         ("name", bp.OptionWrongType, "gas.name is a string")]:
+    try:
+        p.option_double(path)
+        sys.exit("no error for " + path)
+    except kind as e:
+        assert e.message.startswith(text), e.message
+print("python options ok")
+)";
+
+TEST_F(CApi, PythonOptionReadersReadTheSameAndRaiseWithTheMessage) {
+  ::setenv("PYTHONPATH", (std::string(BLAST_SOURCE_DIR) + "/common/coupling/python").c_str(), 1);
+  ::setenv("BLAST_PARTICIPANT_LIBRARY", BLAST_PARTICIPANT_LIBRARY, 1);
+  const auto r = run_process({"/usr/bin/env", "python3", "-c", kPythonOptions, "--blast-segment",
+                              seg_->name(), "--blast-participant", "gas"},
+                             std::chrono::seconds(30));
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("python options ok"), std::string::npos) << r.output;
 }
 
 TEST(CApiDescribe, PrintsTheDocumentOnlyWhenAsked) {
