@@ -29,6 +29,15 @@ std::string data_item(const std::string& file, const std::string& path,
       integer ? "Int" : "Float", dims_text(shape), file, path);
 }
 
+/// Three numbers in the XDMF text, z y x, as doubles: a reader takes an XML DataItem without
+/// a Precision as floats (VTK's do), which puts a grid of cell size 1/12 m 6e-8 m off.
+std::string xml_triple(double z, double y, double x) {
+  return fmt::format(
+      "<DataItem Format=\"XML\" NumberType=\"Float\" Precision=\"8\" Dimensions=\"3\">"
+      "{:.17g} {:.17g} {:.17g}</DataItem>",
+      z, y, x);
+}
+
 const char* attribute_type(const std::vector<std::uint64_t>& shape, bool structured) {
   const std::size_t rank = structured ? 2 : 1;  // the gas grid's node arrays are 2-D
   if (shape.size() == rank) return "Scalar";
@@ -52,11 +61,10 @@ std::string gas_grid(const H5File& f, const std::string& block_name, const std::
       "          <Time Value=\"{:.17g}\"/>\n"
       "          <Topology TopologyType=\"3DCoRectMesh\" Dimensions=\"1 {} {}\"/>\n"
       "          <Geometry GeometryType=\"ORIGIN_DXDYDZ\">\n"
-      "            <DataItem Format=\"XML\" Dimensions=\"3\">0 {:.17g} {:.17g}</DataItem>\n"
-      "            <DataItem Format=\"XML\" Dimensions=\"3\">{:.17g} {:.17g} {:.17g}"
-      "</DataItem>\n"
+      "            {}\n            {}\n"
       "          </Geometry>\n",
-      block_name, time, ny, nx, origin.at(1), origin.at(0), a, a, a);  // dz: any, one layer
+      block_name, time, ny, nx, xml_triple(0.0, origin.at(1), origin.at(0)),
+      xml_triple(a, a, a));  // dz: any, one layer
   for (const auto& name : f.datasets(step.group)) {
     const std::string path = step.group + "/" + name;
     const auto shape = f.shape(path);

@@ -3,7 +3,8 @@
 // writer, and the scene.xdmf that the coupler writes over them (coupler/run.cpp).
 //
 // Every number differs along x and y (grid origin, cells, node values, mesh position), so a
-// reader that swaps the axes or puts the grid in another plane is caught. The solid's last
+// reader that swaps the axes or puts the grid in another plane is caught; none of the grid's
+// is a float (single precision), so one read as a float is caught too. The solid's last
 // output time differs from the gas's by 1e-14 relative: the XDMF shows them as one time.
 //
 // Usage: xdmf_scene_fixture FOLDER
@@ -23,7 +24,7 @@ using blast::io::H5File;
 constexpr int kSteps = 3;
 constexpr double kDt = 2.5e-5;  // s between output times
 constexpr std::int64_t kNx = 8, kNy = 5;
-constexpr double kX0 = -1.5, kY0 = -0.75, kCell = 0.25;  // m
+constexpr double kX0 = -1.3, kY0 = -0.7, kCell = 0.1;  // m, none of them a float
 
 /// gas.h5: the root attributes of gas_solver/output.cpp and two node arrays per step.
 void write_gas(const fs::path& file) {
@@ -51,8 +52,8 @@ void write_gas(const fs::path& file) {
 /// solid.h5: a 3 x 2 node patch of 4 triangles inside the gas grid, moving +x step by step.
 void write_solid(const fs::path& file) {
   H5File f = H5File::create(file, "solid");
-  const std::vector<double> x0 = {-0.5, -0.25, -0.1, -0.25, 0.2, -0.25,
-                                  -0.5, 0.375, -0.1, 0.375, 0.2, 0.375};
+  const std::vector<double> x0 = {-1.2, -0.6, -1.0, -0.6, -0.8, -0.6,
+                                  -1.2, -0.35, -1.0, -0.35, -0.8, -0.35};
   const std::vector<std::int64_t> conn = {0, 1, 4, 0, 4, 3, 1, 2, 5, 1, 5, 4};
   const std::uint64_t nn = x0.size() / 2, nt = conn.size() / 3;
   for (int s = 0; s < kSteps; ++s) {
