@@ -9,7 +9,11 @@
 // prescribed solid when no solid runs), advances mass, energy and pressure with its own
 // stable sub-steps inside each coupling window, writes the pressure per G-node (field
 // "pressure"), publishes its diagnostics per window and writes gas.h5 at the output times.
-// The loop is the participant loop of common/coupling/participant.hpp, step by step.
+//
+// main is the participant loop of common/coupling/participant.hpp in named phases:
+//   1. attach  2. scene and model  3. initial data  4. interface  5. the gas at the start
+//   6. coupling loop (dt = min(own, maxTimeStepSize); read; step; write; advance; checkpoint
+//   and output)  7. finalize and report.
 #include "common/config/schema.hpp"
 #include "common/coupling/participant.hpp"
 #include "gas_solver/integrators/integrator.hpp"
@@ -23,6 +27,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,166 +35,206 @@
 namespace {
 
 using blast::coupling::Participant;
+using blast::coupling::ScalarRole;
 namespace gas = blast::gas;
 
-gas::Grid grid_of(const blast::grid::Grid& gi) {
-  gas::Grid g;
-  g.nx = static_cast<std::size_t>(gi.nx);
-  g.ny = static_cast<std::size_t>(gi.ny);
-  g.x0 = gi.x0;
-  g.y0 = gi.y0;
-  g.a = gi.a;
-  g.thickness = gi.thickness;
-  return g;
+/// What the published scalars are taken from at a window end.
+struct WindowEnd {
+  const gas::GasSolver& solver;
+  const gas::Diagnostics& d;
+};
+
+/// One per-window scalar: histories.csv column gas.<name>, its role in the coupler's
+/// summary, and its value.
+struct PublishedScalar {
+  std::string name;
+  ScalarRole role;
+  std::function<double(const WindowEnd&)> value;
+};
+
+/// The gas's scalars, in the order of the histories.csv columns; one probe_<name> per
+/// gas.probes entry last.
+std::vector<PublishedScalar> scalar_table(const gas::GasScene& scene) {
+  using Window = const WindowEnd&;
+  const auto count = [](auto n) { return static_cast<double>(n); };
+  std::vector<PublishedScalar> table{
+      {"mass", ScalarRole::Diagnostic, [](Window w) { return w.d.mass; }},
+      {"internal_energy", ScalarRole::EnergyOut, [](Window w) { return w.d.energy; }},
+      {"work", ScalarRole::InterfaceWorkDone, [](Window w) { return w.d.work; }},
+      {"escaped_mass", ScalarRole::Diagnostic, [](Window w) { return w.d.escaped_mass; }},
+      {"released_mass", ScalarRole::Diagnostic, [](Window w) { return w.d.released_mass; }},
+      {"peak_pressure", ScalarRole::Diagnostic, [](Window w) { return w.d.peak_pressure; }},
+      {"mass_balance_error", ScalarRole::BalanceError, [](Window w) { return w.d.mass_error; }},
+      {"energy_balance_error", ScalarRole::BalanceError, [](Window w) { return w.d.energy_error; }},
+      {"substeps", ScalarRole::Diagnostic,
+       [count](Window w) { return count(w.solver.counters.substeps); }},
+      {"step8_iterations", ScalarRole::Diagnostic,
+       [count](Window w) { return count(w.solver.counters.step8_iterations); }},
+      {"step8_max_iterations", ScalarRole::Diagnostic,
+       [count](Window w) { return count(w.solver.counters.step8_max_iterations); }},
+      {"explicit_bound", ScalarRole::Diagnostic,
+       [](Window w) { return std::min(w.solver.counters.last_bound, 1e300); }},
+      {"newton_iterations", ScalarRole::Diagnostic,
+       [count](Window w) { return count(w.solver.counters.newton_iterations); }},
+      {"linear_iterations", ScalarRole::Diagnostic,
+       [count](Window w) { return count(w.solver.counters.linear_iterations); }},
+      {"burnt_nodes", ScalarRole::Diagnostic,
+       [count](Window w) { return count(w.solver.detonation.burnt()); }},
+      // The scene's energy budget (coupler summary): what entered the gas, what left the G-mesh.
+      {"released_energy", ScalarRole::Diagnostic,
+       [](Window w) { return w.solver.balance.released_energy; }},
+      {"escaped_energy", ScalarRole::EnergyOut,
+       [](Window w) { return w.solver.balance.escaped_energy; }},
+      {"energy_in", ScalarRole::EnergyIn,
+       [](Window w) { return w.solver.balance.initial_energy + w.solver.balance.released_energy; }},
+      {"step8_backward_work", ScalarRole::Diagnostic,
+       [count](Window w) { return count(w.solver.counters.step8_backward_work); }},
+  };
+  for (const gas::Probe& probe : scene.probes)
+    table.push_back({"probe_" + probe.name, ScalarRole::Diagnostic,
+                     [x = probe.position[0], y = probe.position[1]](Window w) {
+                       return w.solver.grid.interpolate(w.solver.s.p, x, y);
+                     }});
+  return table;
 }
 
-/// The per-window scalars (histories.csv columns gas.<name>).
-std::vector<std::string> scalar_names(const gas::GasScene& sc) {
-  std::vector<std::string> names{"mass", "internal_energy", "work", "escaped_mass",
-                                 "released_mass", "peak_pressure", "mass_balance_error",
-                                 "energy_balance_error", "substeps", "step8_iterations",
-                                 "step8_max_iterations", "explicit_bound", "newton_iterations",
-                                 "linear_iterations", "burnt_nodes", "released_energy",
-                                 "escaped_energy", "energy_in", "step8_backward_work"};
-  for (const gas::Probe& pr : sc.probes) names.push_back("probe_" + pr.name);
-  return names;
-}
-
-void publish(Participant& p, const gas::GasSolver& g, const gas::GasScene& sc) {
-  const gas::Diagnostics d = g.diagnostics();
-  p.writeScalar("mass", d.mass);
-  p.writeScalar("internal_energy", d.energy);
-  p.writeScalar("work", d.work);
-  p.writeScalar("escaped_mass", d.escaped_mass);
-  p.writeScalar("released_mass", d.released_mass);
-  p.writeScalar("peak_pressure", d.peak_pressure);
-  p.writeScalar("mass_balance_error", d.mass_error);
-  p.writeScalar("energy_balance_error", d.energy_error);
-  p.writeScalar("substeps", static_cast<double>(g.counters.substeps));
-  p.writeScalar("step8_iterations", static_cast<double>(g.counters.step8_iterations));
-  p.writeScalar("step8_max_iterations", static_cast<double>(g.counters.step8_max_iterations));
-  p.writeScalar("explicit_bound", std::min(g.counters.last_bound, 1e300));
-  p.writeScalar("newton_iterations", static_cast<double>(g.counters.newton_iterations));
-  p.writeScalar("linear_iterations", static_cast<double>(g.counters.linear_iterations));
-  p.writeScalar("step8_backward_work", static_cast<double>(g.counters.step8_backward_work));
-  p.writeScalar("burnt_nodes", static_cast<double>(g.detonation.burnt()));
-  // The scene's energy budget (coupler summary): what entered the gas, what left the G-mesh.
-  p.writeScalar("released_energy", g.balance.released_energy);
-  p.writeScalar("escaped_energy", g.balance.escaped_energy);
-  p.writeScalar("energy_in", g.balance.initial_energy + g.balance.released_energy);
-  for (const gas::Probe& pr : sc.probes)
-    p.writeScalar("probe_" + pr.name,
-                  gas::interpolate(g.grid, g.s.p, pr.position[0], pr.position[1]));
+/// 4. The interface: the pressure written, the solid volume read (coupled), the scalars.
+blast::coupling::Interface interface(const std::vector<PublishedScalar>& scalars, bool coupled) {
+  blast::coupling::Interface iface{{"pressure"}, {}, {}, {"gas.h5"}};
+  for (const PublishedScalar& scalar : scalars)
+    iface.scalars.emplace_back(scalar.name, scalar.role);
+  if (coupled) iface.reads.emplace_back("solid_volume");
+  return iface;
 }
 
 /// No NaN leaves this process unreported.
-void check_finite(const gas::GasSolver& g) {
-  for (std::size_t n = 0; n < g.s.p.size(); ++n)
-    if (!std::isfinite(g.s.p[n]) || !std::isfinite(g.s.M[n]) || !std::isfinite(g.s.U[n]))
+void check_finite(const gas::GasSolver& solver) {
+  for (std::size_t n = 0; n < solver.s.p.size(); ++n)
+    if (!std::isfinite(solver.s.p[n]) || !std::isfinite(solver.s.M[n]) ||
+        !std::isfinite(solver.s.U[n]))
       throw gas::GasError(fmt::format(
           "non-finite gas state at G-node ({}, {}) at t = {:.6e} s: p = {}, M = {}, U = {}",
-          n % (g.grid.nx + 1), n / (g.grid.nx + 1), g.t, g.s.p[n], g.s.M[n], g.s.U[n]));
+          n % (solver.grid.nx + 1), n / (solver.grid.nx + 1), solver.t, solver.s.p[n],
+          solver.s.M[n], solver.s.U[n]));
+}
+
+/// 5. The solid volume at the start: the solid's (coupled), else the scene's prescribed one.
+std::vector<double> initial_solid_volume(const Participant& participant, const gas::GasScene& scene,
+                                         const blast::grid::Grid& grid, bool coupled) {
+  if (!coupled) return gas::prescribed_solid_volume(scene.prescribed_solid, grid);
+  const std::span<const double> read = participant.readData("solid_volume");
+  return {read.begin(), read.end()};
+}
+
+/// What the coupling loop works on.
+struct GasLoop {
+  gas::GasSolver& solver;
+  gas::Integrator& integrator;
+  gas::GasOutput& output;
+  const std::vector<PublishedScalar>& scalars;
+  bool coupled;
+  std::vector<double> solid_volume;          ///< m³ per G-node, read each sub-step (coupled)
+  std::optional<gas::GasSolver> checkpoint;  ///< implicit coupling: the window start
+  std::uint64_t cycle = 0;                   ///< output cycles written after the first
+};
+
+/// 6. One pass of the loop: checkpoint; dt = min(own stable step, what is left of the
+/// window); read; step; write; advance; restore; output.
+void couple_one_step(Participant& participant, GasLoop& loop) {
+  gas::GasSolver& solver = loop.solver;
+  if (participant.requiresWritingCheckpoint()) loop.checkpoint = solver;
+  if (participant.time() == participant.windowStart()) solver.counters = {};
+  const double window = participant.windowEnd() - participant.windowStart();
+  const double dt = std::min(loop.integrator.max_step(solver), participant.maxTimeStepSize());
+  const bool window_end = participant.maxTimeStepSize() - dt <= 1e-9 * window;
+  if (loop.coupled) {  // read: the solid volume at the sub-step's end (step 12)
+    participant.readDataAt("solid_volume", participant.time() - participant.windowStart() + dt,
+                           loop.solid_volume);
+    solver.set_solid_volume(loop.solid_volume);
+  }
+  loop.integrator.advance(solver, dt);  // step (paper steps 5-8 and 13-14)
+  check_finite(solver);
+  if (window_end) {  // write: pressure and scalars on the window's last sub-step
+    std::ranges::copy(solver.s.p, participant.writeData("pressure").begin());
+    const gas::Diagnostics d = solver.diagnostics();
+    for (const PublishedScalar& scalar : loop.scalars)
+      participant.writeScalar(scalar.name, scalar.value({solver, d}));
+  }
+  // the largest window the gas could take next without sub-cycling
+  participant.setMaxNextWindow(loop.integrator.max_step(solver));
+  participant.advance(dt);
+  solver.t = participant.time();  // the coupler's clock is the reference (no drift)
+  if (participant.requiresReadingCheckpoint() && loop.checkpoint) solver = *loop.checkpoint;
+  // output when the window just completed ends at an output time
+  if (participant.requiresOutput()) loop.output.write(solver, ++loop.cycle, participant.time());
+}
+
+void report_start(const gas::GasScene& scene, const blast::grid::Grid& grid,
+                  const gas::GasSolver& solver, const gas::Integrator& integrator, bool coupled) {
+  fmt::print(
+      "gas: porous-flow on {}x{} cells (a = {:.6g} m), eos {}, {} integration, {} "
+      "solid, charge {:.6g} kg on {} nodes\n",
+      grid.nx, grid.ny, grid.a,
+      scene.eos.index() == 0   ? "cook"
+      : scene.eos.index() == 1 ? "ideal"
+                               : "isothermal",
+      integrator.name(), coupled ? "coupled" : "prescribed", solver.detonation.total_mass(),
+      solver.detonation.charge_nodes());
+}
+
+void report_end(const gas::GasSolver& solver, double time) {
+  const gas::Diagnostics d = solver.diagnostics();
+  fmt::print(
+      "gas: finished at t = {:.6e} s; mass {:.6e} kg, peak pressure {:.6e} Pa, mass "
+      "balance {:.2e}, energy balance {:.2e}\n",
+      time, d.mass, d.peak_pressure, d.mass_error, d.energy_error);
+  if (solver.max_overlap() > 0)
+    fmt::print(
+        "gas: the solid volume exceeded a node's volume by up to {:.3e} of it (fragments "
+        "overlapping in penalty contact); it was clamped to the node volume\n",
+        solver.max_overlap());
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   if (blast::gas::describe_if_asked(argc, argv)) return 0;  // --describe: the model's keys
-  std::optional<Participant> p;
+  std::optional<Participant> attached;
   try {
     // 1. Attach to the run.
-    p.emplace(argc, argv);
-
-    // 2. The interface grid, the scene and this side's model (keys: scene_schema_gas_porous_flow).
-    const gas::Grid grid = grid_of(p->grid());
-    const std::filesystem::path scene_file = p->sceneFile();
-    const nlohmann::json scene = blast::config::load_json_file(scene_file);
-    const gas::GasScene sc = gas::read_gas_scene(scene.at("gas"), grid);
-    const bool coupled = p->hasData("solid_volume");
-    const std::size_t n = p->nodeCount();
-
+    Participant& participant = attached.emplace(argc, argv);
+    // 2. The interface grid, the scene and this side's model (keys: gas_solver/schema.cpp).
+    const blast::grid::Grid grid = participant.grid();
+    const std::filesystem::path scene_file = participant.sceneFile();
+    const gas::GasScene scene =
+        gas::read_gas_scene(blast::config::load_json_file(scene_file).at("gas"), grid);
+    const bool coupled = participant.hasData("solid_volume");
+    const std::vector<PublishedScalar> scalars = scalar_table(scene);
     // 3. Initial data: the ambient pressure everywhere (no charge has burnt yet).
-    std::ranges::fill(p->writeData("pressure"), sc.params.ambient_pressure);
-
-    // 4. Declare fields and scalars.
-    using blast::coupling::ScalarRole;
-    blast::coupling::Interface iface{{"pressure"}, {}, {}, {"gas.h5"}};
-    for (const std::string& name : scalar_names(sc)) {
-      ScalarRole role = ScalarRole::Diagnostic;
-      if (name == "energy_in") role = ScalarRole::EnergyIn;
-      if (name == "internal_energy" || name == "escaped_energy") role = ScalarRole::EnergyOut;
-      if (name == "work") role = ScalarRole::InterfaceWorkDone;
-      if (name.ends_with("_balance_error")) role = ScalarRole::BalanceError;
-      iface.scalars.emplace_back(name, role);
-    }
-    if (coupled) iface.reads.push_back("solid_volume");
-    p->initialize(iface);
-
+    std::ranges::fill(participant.writeData("pressure"), scene.params.ambient_pressure);
+    // 4. Declare fields, scalars and field files; wait for the first window.
+    participant.initialize(interface(scalars, coupled));
     // 5. The gas at the start (step 1) with the solid volume of the window start (step 2).
-    std::vector<double> vs = coupled ? std::vector<double>(p->readData("solid_volume").begin(),
-                                                           p->readData("solid_volume").end())
-                                     : gas::prescribed_solid_volume(sc.prescribed_solid, grid);
-    gas::GasSolver g(grid, sc.params, sc.eos, sc.charge);
-    g.initialise(vs, p->time());
-    const auto integrator = gas::make_integrator(sc.time_integration);
+    std::vector<double> solid_volume = initial_solid_volume(participant, scene, grid, coupled);
+    gas::GasSolver solver(grid, scene.params, scene.eos, scene.charge);
+    solver.initialise(solid_volume, participant.time());
+    const auto integrator = gas::make_integrator(scene.time_integration);
     gas::GasOutput output(scene_file.parent_path() / "gas.h5", grid);
-    std::uint64_t cycle = 0;
-    output.write(g, cycle, p->time());
-    fmt::print("gas: porous-flow on {}x{} cells (a = {:.6g} m), eos {}, {} integration, {} "
-               "solid, charge {:.6g} kg on {} nodes\n",
-               grid.nx, grid.ny, grid.a, sc.eos.index() == 0 ? "cook" : sc.eos.index() == 1 ? "ideal" : "isothermal",
-               integrator->name(), coupled ? "coupled" : "prescribed",
-               g.detonation.total_mass(), g.detonation.charge_nodes());
-    std::optional<gas::GasSolver> checkpoint;
-
+    output.write(solver, 0, participant.time());
+    report_start(scene, grid, solver, *integrator, coupled);
     // 6. The coupling loop.
-    while (p->isCouplingOngoing()) {
-      if (p->requiresWritingCheckpoint()) checkpoint = g;
-      if (p->time() == p->windowStart()) g.counters = {};
-      const double window = p->windowEnd() - p->windowStart();
-      // 6a. dt = min(own stable step, what is left of the window)
-      const double dt = std::min(integrator->max_step(g), p->maxTimeStepSize());
-      const bool window_end = p->maxTimeStepSize() - dt <= 1e-9 * window;
-      // 6b. read: the solid volume at the sub-step's end (step 12)
-      if (coupled) {
-        p->readDataAt("solid_volume", p->time() - p->windowStart() + dt, vs);
-        g.set_solid_volume(vs);
-      }
-      // 6c. step (paper steps 5-8 and 13-14)
-      integrator->advance(g, dt);
-      check_finite(g);
-      // 6d. write: pressure and diagnostics on the window's last sub-step
-      if (window_end) {
-        std::ranges::copy(g.s.p, p->writeData("pressure").begin());
-        publish(*p, g, sc);
-      }
-      // 6e. the largest window the gas could take next without sub-cycling
-      p->setMaxNextWindow(integrator->max_step(g));
-      p->advance(dt);
-      g.t = p->time();  // the coupler's clock is the reference (no drift)
-      if (p->requiresReadingCheckpoint() && checkpoint) g = *checkpoint;
-      // 6f. output when the window just completed ends at an output time
-      if (p->requiresOutput()) output.write(g, ++cycle, p->time());
-    }
-
-    // 7. Done.
-    p->finalize();
-    const gas::Diagnostics d = g.diagnostics();
-    fmt::print("gas: finished at t = {:.6e} s; mass {:.6e} kg, peak pressure {:.6e} Pa, mass "
-               "balance {:.2e}, energy balance {:.2e}\n",
-               p->time(), d.mass, d.peak_pressure, d.mass_error, d.energy_error);
-    if (g.max_overlap() > 0)
-      fmt::print("gas: the solid volume exceeded a node's volume by up to {:.3e} of it (fragments "
-                 "overlapping in penalty contact); it was clamped to the node volume\n",
-                 g.max_overlap());
-    (void)n;
+    GasLoop loop{solver, *integrator, output, scalars, coupled, std::move(solid_volume), {}, 0};
+    while (participant.isCouplingOngoing()) couple_one_step(participant, loop);
+    // 7. Finalize and report.
+    participant.finalize();
+    report_end(solver, participant.time());
     return 0;
   } catch (const blast::coupling::Aborted& e) {
     fmt::print(stderr, "gas: {}\n", e.what());
     return 1;
   } catch (const std::exception& e) {
     fmt::print(stderr, "gas: {}\n", e.what());
-    if (p) p->abort(fmt::format("gas_solver: {}", e.what()));
+    if (attached) attached->abort(fmt::format("gas_solver: {}", e.what()));
     return 1;
   }
 }

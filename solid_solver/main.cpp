@@ -16,11 +16,16 @@
 // Contact (solid.contact, docs/FDEM.md) is inside fem::Solid: it switches on at the first
 // split (or at once for a mesh in pieces or with walls), and the step is recomputed then.
 // Fragment outputs (fragments.csv, passing.csv, fragments.json) go beside solid.h5.
+//
+// main is the participant loop of common/coupling/participant.hpp in named phases:
+//   1. attach  2. scene and model  3. initial data  4. interface  5. coupling loop
+//   (dt = min(own, maxTimeStepSize); read through the load; step; write; advance; output)
+//   6. finalize and report.
 #include "common/coupling/participant.hpp"
 #include "common/grid/solid_volume.hpp"
 #include "solid_solver/output.hpp"
-#include "solid_solver/setup.hpp"
 #include "solid_solver/schema.hpp"
+#include "solid_solver/setup.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -34,21 +39,15 @@
 namespace {
 
 using blast::coupling::Participant;
+using blast::coupling::ScalarRole;
 using json = nlohmann::json;
+namespace solid = blast::solid;
 
 json read_scene(const std::string& file) {
   std::ifstream in(file);
   if (!in) throw std::runtime_error("cannot read the resolved scene " + file);
   return json::parse(in);
 }
-
-const std::vector<std::string> kScalars = {
-    "kinetic_energy",  "strain_energy",     "external_work",        "damping_work",
-    "energy_residual", "momentum_x",        "momentum_y",           "time_step",
-    "total_steps",     "dissipated_energy", "cracked_elements",     "split_nodes",
-    "crack_edges",     "wetted_edges",      "energy_balance_error", "mean_velocity_x",
-    "mean_velocity_y", "max_speed",         "contact_energy",       "friction_work",
-    "contact_pairs",   "fragments"};
 
 /// Steps between checks of the stable step inside a window (elements deform).
 constexpr std::uint64_t kCheckEvery = 8;
@@ -58,174 +57,266 @@ double sub_step(double left, double bound) {
   return left / std::ceil(left / bound * (1 - 1e-12));
 }
 
+/// The solid's own sub-stepping across the windows.
+struct Stepping {
+  std::uint64_t steps = 0;                   ///< sub-steps taken since the start
+  std::uint64_t window = ~std::uint64_t{0};  ///< the window dt_own was cut for
+  double dt_own = 0;                         ///< s, the equal sub-step of that window
+  bool searching = false;                    ///< contact searched at the last bound check
+};
+
+/// The field outputs: solid.h5 and the fragment files beside it.
+struct Outputs {
+  solid::Output fields;
+  solid::FragmentOutput pieces;
+  void write(const solid::fem::Solid& rock, double time) {
+    fields.write(rock, time);
+    pieces.write(rock, time);
+  }
+};
+
+/// What the published scalars are taken from at a window end.
+struct WindowEnd {
+  const solid::Model& model;
+  const solid::fem::Diagnostics& d;
+  double e0;  ///< J, kinetic + strain + contact energy at the start
+  double dt;  ///< s, the window's last sub-step
+  std::uint64_t steps;
+  solid::FragmentOutput& pieces;
+  /// A count of the fracture model; 0 without one.
+  template <class Get>
+  double fracture_count(Get get) const {
+    const solid::fracture::Fracture* f = model.fracture();
+    return f != nullptr ? static_cast<double>(get(*f)) : 0.0;
+  }
+};
+
+/// One per-window scalar: histories.csv column solid.<name>, its role in the coupler's
+/// summary, and its value.
+struct PublishedScalar {
+  const char* name;
+  ScalarRole role;
+  double (*value)(const WindowEnd&);
+};
+
+using Fracture = solid::fracture::Fracture;
+using Window = const WindowEnd&;
+/// The solid's scalars, in the order of the histories.csv columns.
+constexpr PublishedScalar kScalars[] = {
+    {"kinetic_energy", ScalarRole::EnergyOut, [](Window w) { return w.d.kinetic; }},
+    {"strain_energy", ScalarRole::EnergyOut, [](Window w) { return w.d.strain; }},
+    {"external_work", ScalarRole::InterfaceWorkReceived,
+     [](Window w) { return w.d.external_work; }},
+    {"damping_work", ScalarRole::EnergyOut, [](Window w) { return w.d.damping_work; }},
+    {"energy_residual", ScalarRole::Diagnostic,
+     [](Window w) { return solid::fem::energy_residual(w.d, w.e0); }},
+    {"momentum_x", ScalarRole::Diagnostic, [](Window w) { return w.d.momentum_x; }},
+    {"momentum_y", ScalarRole::Diagnostic, [](Window w) { return w.d.momentum_y; }},
+    {"time_step", ScalarRole::Diagnostic, [](Window w) { return w.dt; }},
+    {"total_steps", ScalarRole::Diagnostic, [](Window w) { return static_cast<double>(w.steps); }},
+    {"dissipated_energy", ScalarRole::EnergyOut, [](Window w) { return w.d.dissipated; }},
+    {"cracked_elements", ScalarRole::Diagnostic,
+     [](Window w) {
+       return w.fracture_count([](const Fracture& f) { return f.cracks().cracked_count; });
+     }},
+    {"split_nodes", ScalarRole::Diagnostic,
+     [](Window w) { return w.fracture_count([](const Fracture& f) { return f.split_nodes(); }); }},
+    {"crack_edges", ScalarRole::Diagnostic,
+     [](Window w) { return w.fracture_count([](const Fracture& f) { return f.crack_faces(); }); }},
+    {"wetted_edges", ScalarRole::Diagnostic,
+     [](Window w) {
+       const Fracture* f = w.model.fracture();
+       return static_cast<double>(f != nullptr ? f->wetted().size() : w.model.wetted.size());
+     }},
+    {"energy_balance_error", ScalarRole::BalanceError,
+     [](Window w) { return solid::fem::energy_balance_error(w.d, w.e0); }},
+    {"mean_velocity_x", ScalarRole::Diagnostic, [](Window w) { return w.d.momentum_x / w.d.mass; }},
+    {"mean_velocity_y", ScalarRole::Diagnostic, [](Window w) { return w.d.momentum_y / w.d.mass; }},
+    {"max_speed", ScalarRole::Diagnostic, [](Window w) { return w.d.max_speed; }},
+    {"contact_energy", ScalarRole::EnergyOut, [](Window w) { return w.d.contact; }},
+    {"friction_work", ScalarRole::EnergyOut, [](Window w) { return w.d.friction_work; }},
+    {"contact_pairs", ScalarRole::Diagnostic,
+     [](Window w) { return static_cast<double>(w.d.contact_pairs); }},
+    {"fragments", ScalarRole::Diagnostic,
+     [](Window w) { return static_cast<double>(w.pieces.count(*w.model.solid)); }},
+};
+
+// --- 2. the scene and the model ------------------------------------------------------------
+
+/// The load on the wetted edges, given to the Solid: the gas pressure (gauge: the ambient is
+/// in equilibrium on the boundary), or the prescribed one of a solid-only scene. The gas
+/// load reads through `participant`, which main keeps until after the model is gone.
+void attach_load(solid::Model& model, Participant& participant, bool coupled) {
+  std::unique_ptr<solid::loads::EdgeLoad> load;
+  if (coupled) {
+    load = std::make_unique<solid::loads::GridPressureLoad>(
+        model.wetted, participant.grid(),
+        [&participant](double t, std::span<double> out) {
+          const double len = participant.windowEnd() - participant.windowStart();
+          participant.readDataAt("pressure", std::clamp(t - participant.windowStart(), 0.0, len),
+                                 out);
+        },
+        model.ambient);
+    if (model.prescribed.peak > 0)
+      fmt::print("solid: solid.prescribed_pressure is ignored: the gas gives the pressure\n");
+  } else if (model.prescribed.peak > 0) {
+    load = std::make_unique<solid::loads::UniformPressureLoad>(model.wetted, model.prescribed);
+  }
+  solid::attach_load(model, std::move(load));
+}
+
+/// The model's lines of the log: fracture, contact, then mesh and load.
+void report_model(const solid::Model& model, const json& cfg, bool coupled) {
+  const solid::fem::Solid& rock = *model.solid;
+  if (const Fracture* fracture = model.fracture()) {
+    const solid::fracture::Params& fp = fracture->params();
+    if (!fracture->size_warning().empty())
+      fmt::print("solid: warning: {}\n", fracture->size_warning());
+    fmt::print("solid: Rankine crack band, f_t = {:.4g} Pa, G_f = {:.4g} N/m, w_c = {:.4g} m\n",
+               fp.tensile_strength, fp.fracture_energy,
+               2 * fp.fracture_energy / fp.tensile_strength);
+  }
+  if (const solid::contact::Contact* contact = model.contact())
+    fmt::print(
+        "solid: contact, penalty {:.4g} Pa, friction {:.3g}, {}; dt with contact = {:.3e} s\n",
+        contact->parameters().penalty, contact->parameters().friction,
+        rock.contact_searching() ? "searching from the start (pieces or walls)"
+                                 : "switched on at the first split",
+        solid::contact::stable_time_step(rock.cfl_time_step(), model.young,
+                                         contact->parameters().penalty));
+  fmt::print("solid: {} nodes, {} triangles, {} wetted edges, dt_cfl = {:.3e} s, {}\n",
+             rock.nodes(), rock.triangles(), model.wetted.size(), rock.cfl_time_step(),
+             !coupled ? "solid-only"
+             : cfg.at("gas_load").get<std::string>() == "all_faces"
+                 ? "gas pressure (minus the ambient) on every boundary edge and crack face"
+                 : "gas pressure (minus the ambient) on the wetted edges");
+}
+
+// --- 4. the interface ----------------------------------------------------------------------
+
+blast::coupling::Interface interface(bool coupled) {
+  blast::coupling::Interface iface{{"solid_volume"}, {}, {}, {"solid.h5"}};
+  for (const PublishedScalar& scalar : kScalars)
+    iface.scalars.emplace_back(scalar.name, scalar.role);
+  if (coupled) iface.reads.emplace_back("pressure");
+  return iface;
+}
+
+// --- 5. the coupling loop ------------------------------------------------------------------
+
+/// dt = min(own, what is left of the window): equal sub-steps that land on the window end.
+/// `last`: this sub-step ends the window.
+double next_step(const Participant& participant, const solid::Model& model, Stepping& stepping,
+                 bool& last) {
+  if (participant.windowIndex() != stepping.window) {
+    stepping.window = participant.windowIndex();
+    stepping.dt_own = sub_step(participant.windowEnd() - participant.windowStart(),
+                               model.safety * model.solid->critical_time_step());
+  }
+  const double left = participant.maxTimeStepSize();
+  last = left <= stepping.dt_own * (1 + 1e-9);
+  return last ? left : stepping.dt_own;
+}
+
+/// One sub-step to t_new (the load reads the pressure at t_new), then the split pass, then
+/// the bound check for the rest of the window (`left` after this sub-step).
+void step(solid::Model& model, Stepping& stepping, double dt, double t_new, bool last,
+          double left) {
+  solid::fem::Solid& rock = *model.solid;
+  rock.step(dt, t_new, last);
+  // Crack insertion once per step, after the step whose force loop queued the triangles
+  // (forces re-evaluated at t_new when nodes split).
+  if (Fracture* fracture = model.fracture()) fracture->split(t_new);
+  ++stepping.steps;
+  if (!last &&
+      (rock.contact_searching() != stepping.searching || stepping.steps % kCheckEvery == 0)) {
+    // Contact switched on, or elements deformed: the rest of the window in steps that
+    // honour the bound of the current state (never longer than it).
+    stepping.searching = rock.contact_searching();
+    const double bound = model.safety * rock.critical_time_step();
+    if (stepping.dt_own > bound) stepping.dt_own = sub_step(left, bound);
+  }
+}
+
+/// At the window end: the solid volume and the scalars. False (after abort) when the state
+/// is not finite.
+bool write_window_end(Participant& participant, const solid::Model& model,
+                      blast::grid::SolidVolumeMap& mapping, Outputs& out, double e0, double dt,
+                      std::uint64_t steps) {
+  const solid::fem::Solid& rock = *model.solid;
+  const solid::fem::Diagnostics d = rock.diagnostics();
+  if (!rock.finite() || !std::isfinite(d.kinetic) || !std::isfinite(d.strain)) {
+    const std::string msg = fmt::format(
+        "solid: the state is not finite at t = {:.6e} s (dt = {:.3e} s): an element "
+        "inverted or the step is unstable; try a smaller solid.time_step_safety",
+        participant.time() + dt, dt);
+    participant.abort(msg);
+    fmt::print(stderr, "{}\n", msg);
+    return false;
+  }
+  mapping.compute(rock.x, rock.y, rock.mesh().tri, participant.writeData("solid_volume"));
+  const WindowEnd window{model, d, e0, dt, steps, out.pieces};
+  for (const PublishedScalar& scalar : kScalars)
+    participant.writeScalar(scalar.name, scalar.value(window));
+  return true;
+}
+
+/// One pass of the loop: dt; read (through the load) and step; write; advance; output.
+bool couple_one_step(Participant& participant, solid::Model& model,
+                     blast::grid::SolidVolumeMap& mapping, Outputs& out, Stepping& stepping,
+                     double e0) {
+  bool last = false;
+  const double dt = next_step(participant, model, stepping, last);
+  step(model, stepping, dt, participant.time() + dt, last, participant.maxTimeStepSize() - dt);
+  if (last && !write_window_end(participant, model, mapping, out, e0, dt, stepping.steps))
+    return false;
+  participant.advance(dt);
+  if (participant.requiresOutput()) out.write(*model.solid, participant.time());
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (blast::solid::describe_if_asked(argc, argv)) return 0;  // --describe: the model's keys
-  std::optional<Participant> p;
+  std::optional<Participant> attached;
   try {
-    // 1. Attach to the run; learn the grid and whether a gas takes part.
-    p.emplace(argc, argv);
-    const json scene = read_scene(p->sceneFile());
+    // 1. Attach to the run; learn whether a gas takes part.
+    Participant& participant = attached.emplace(argc, argv);
+    const bool coupled = participant.hasData("pressure");
+    // 2. The scene and the model: mesh, material, boundary conditions, initial velocity,
+    //    fracture and contact (setup.hpp), and the load on the wetted edges.
+    const json scene = read_scene(participant.sceneFile());
     const json& cfg = scene.at("solid");
-    const blast::grid::Grid g = p->grid();
-    const bool coupled = p->hasData("pressure");
-
-    // 2. The model: mesh (Gmsh), material, boundary conditions, initial velocity.
-    blast::solid::Model model = blast::solid::build_model(cfg, g.thickness, coupled);
-    blast::solid::fem::Solid& s = *model.solid;
-
-    // 3. Loads on the wetted edges: the gas pressure, or the prescribed one.
-    std::unique_ptr<blast::solid::loads::EdgeLoad> load;
-    if (coupled) {
-      load = std::make_unique<blast::solid::loads::GridPressureLoad>(
-          model.wetted, g,
-          [&p](double t, std::span<double> out) {
-            const double len = p->windowEnd() - p->windowStart();
-            p->readDataAt("pressure", std::clamp(t - p->windowStart(), 0.0, len), out);
-          },
-          model.ambient);  // gauge pressure: the ambient is in equilibrium on the boundary
-      if (model.prescribed.peak > 0)
-        fmt::print("solid: solid.prescribed_pressure is ignored: the gas gives the pressure\n");
-    } else if (model.prescribed.peak > 0) {
-      load = std::make_unique<blast::solid::loads::UniformPressureLoad>(model.wetted,
-                                                                        model.prescribed);
-    }
-    s.set_load(load.get());
-    blast::solid::fracture::Fracture* fracture = model.fracture.get();
-    if (fracture != nullptr) {  // crack faces joined to a wetted edge join the load's edges
-      fracture->set_load(load.get());
-      if (!fracture->size_warning().empty())
-        fmt::print("solid: warning: {}\n", fracture->size_warning());
-      fmt::print("solid: Rankine crack band, f_t = {:.4g} Pa, G_f = {:.4g} N/m, w_c = {:.4g} m\n",
-                 fracture->params().tensile_strength, fracture->params().fracture_energy,
-                 2 * fracture->params().fracture_energy / fracture->params().tensile_strength);
-    }
-    if (s.contact() != nullptr)
-      fmt::print(
-          "solid: contact, penalty {:.4g} Pa, friction {:.3g}, {}; dt with contact = {:.3e} s\n",
-          s.contact()->parameters().penalty, s.contact()->parameters().friction,
-          s.contact_searching() ? "searching from the start (pieces or walls)"
-                                : "switched on at the first split",
-          blast::solid::contact::stable_time_step(s.cfl_time_step(), model.young,
-                                                  s.contact()->parameters().penalty));
-    fmt::print("solid: {} nodes, {} triangles, {} wetted edges, dt_cfl = {:.3e} s, {}\n", s.nodes(),
-               s.triangles(), model.wetted.size(), s.cfl_time_step(),
-               !coupled ? "solid-only"
-               : cfg.at("gas_load").get<std::string>() == "all_faces"
-                   ? "gas pressure (minus the ambient) on every boundary edge and crack face"
-                   : "gas pressure (minus the ambient) on the wetted edges");
-
-    // 4. Initial data: the solid volume per G-node at the start.
-    blast::grid::SolidVolumeMap mapping(g);
-    mapping.compute(s.x, s.y, s.mesh().tri, p->writeData("solid_volume"));
-
-    // 5. Declare fields and scalars; wait for the first window.
-    using blast::coupling::ScalarRole;
-    blast::coupling::Interface iface{{"solid_volume"}, {}, {}, {"solid.h5"}};
-    for (const std::string& name : kScalars) {
-      ScalarRole role = ScalarRole::Diagnostic;
-      if (name == "external_work") role = ScalarRole::InterfaceWorkReceived;
-      if (name == "energy_balance_error") role = ScalarRole::BalanceError;
-      for (const char* term : {"kinetic_energy", "strain_energy", "contact_energy",
-                               "dissipated_energy", "damping_work", "friction_work"})
-        if (name == term) role = ScalarRole::EnergyOut;
-      iface.scalars.emplace_back(name, role);
-    }
-    if (coupled) iface.reads.push_back("pressure");
-    p->initialize(iface);
-
-    // 6. Forces and output at the start (cycle 0).
-    const std::filesystem::path folder = std::filesystem::path(p->sceneFile()).parent_path();
-    blast::solid::Output output(folder / "solid.h5");
-    blast::solid::FragmentOutput pieces(folder);
-    s.compute_forces(p->time(), true);
-    const double e0 = s.diagnostics().kinetic + s.diagnostics().strain + s.diagnostics().contact;
-    output.write(s, p->time());
-    pieces.write(s, p->time());
-
-    // 7. The coupling loop: dt = min(own, what is left of the window); read; step; write;
-    //    advance; output when the window just completed ends at an output time.
-    std::uint64_t steps = 0, window = ~std::uint64_t{0};
-    double dt_own = 0;
-    bool searching = s.contact_searching();
-    while (p->isCouplingOngoing()) {
-      if (p->windowIndex() != window) {  // equal sub-steps that land on the window end
-        window = p->windowIndex();
-        dt_own = sub_step(p->windowEnd() - p->windowStart(), model.safety * s.critical_time_step());
-      }
-      const double left = p->maxTimeStepSize();
-      const bool last = left <= dt_own * (1 + 1e-9);
-      const double dt = last ? left : dt_own;
-      s.step(dt, p->time() + dt, last);  // reads the pressure at time + dt through the load
-      // Crack insertion once per step, after the step whose force loop queued the triangles
-      // (forces re-evaluated at time + dt when nodes split).
-      if (fracture != nullptr) fracture->split(p->time() + dt);
-      ++steps;
-      if (!last && (s.contact_searching() != searching || steps % kCheckEvery == 0)) {
-        // Contact switched on, or elements deformed: the rest of the window in steps that
-        // honour the bound of the current state (never longer than it).
-        searching = s.contact_searching();
-        const double bound = model.safety * s.critical_time_step();
-        if (dt_own > bound) dt_own = sub_step(p->maxTimeStepSize() - dt, bound);
-      }
-      if (last) {
-        const blast::solid::fem::Diagnostics d = s.diagnostics();
-        const double residual = blast::solid::fem::energy_residual(d, e0);
-        if (!s.finite() || !std::isfinite(d.kinetic) || !std::isfinite(d.strain)) {
-          const std::string msg = fmt::format(
-              "solid: the state is not finite at t = {:.6e} s (dt = {:.3e} s): an element "
-              "inverted or the step is unstable; try a smaller solid.time_step_safety",
-              p->time() + dt, dt);
-          p->abort(msg);
-          fmt::print(stderr, "{}\n", msg);
-          return 1;
-        }
-        mapping.compute(s.x, s.y, s.mesh().tri, p->writeData("solid_volume"));
-        const auto count = [&](auto f) {
-          return fracture != nullptr ? static_cast<double>(f()) : 0.0;
-        };
-        const double values[] = {d.kinetic,
-                                 d.strain,
-                                 d.external_work,
-                                 d.damping_work,
-                                 residual,
-                                 d.momentum_x,
-                                 d.momentum_y,
-                                 dt,
-                                 static_cast<double>(steps),
-                                 d.dissipated,
-                                 count([&] { return fracture->cracks().cracked_count; }),
-                                 count([&] { return fracture->split_nodes(); }),
-                                 count([&] { return fracture->crack_faces(); }),
-                                 static_cast<double>(fracture != nullptr ? fracture->wetted().size()
-                                                                         : model.wetted.size()),
-                                 blast::solid::fem::energy_balance_error(d, e0),
-                                 d.momentum_x / d.mass,
-                                 d.momentum_y / d.mass,
-                                 d.max_speed,
-                                 d.contact,
-                                 d.friction_work,
-                                 static_cast<double>(d.contact_pairs),
-                                 static_cast<double>(pieces.count(s))};
-        for (std::size_t k = 0; k < kScalars.size(); ++k) p->writeScalar(kScalars[k], values[k]);
-      }
-      p->advance(dt);
-      if (p->requiresOutput()) {
-        output.write(s, p->time());
-        pieces.write(s, p->time());
-      }
-    }
-
-    // 8. Done: the fragments at the end (fragments.json) and their summary.
-    const std::string summary = pieces.finish(s, p->time());
-    p->finalize();
-    fmt::print("solid: finished after {} steps, {} outputs\n", steps, output.cycles());
+    solid::Model model = solid::build_model(cfg, participant.grid().thickness, coupled);
+    attach_load(model, participant, coupled);
+    report_model(model, cfg, coupled);
+    solid::fem::Solid& rock = *model.solid;
+    // 3. Initial data: the solid volume per G-node at the start.
+    blast::grid::SolidVolumeMap mapping(participant.grid());
+    mapping.compute(rock.x, rock.y, rock.mesh().tri, participant.writeData("solid_volume"));
+    // 4. Declare fields, scalars and field files; wait for the first window.
+    participant.initialize(interface(coupled));
+    // 5. Forces and output at the start (cycle 0), then the coupling loop.
+    const std::filesystem::path folder =
+        std::filesystem::path(participant.sceneFile()).parent_path();
+    Outputs out{solid::Output(folder / "solid.h5"), solid::FragmentOutput(folder)};
+    rock.compute_forces(participant.time(), true);
+    const solid::fem::Diagnostics at_start = rock.diagnostics();
+    const double e0 = at_start.kinetic + at_start.strain + at_start.contact;
+    out.write(rock, participant.time());
+    Stepping stepping{.searching = rock.contact_searching()};
+    while (participant.isCouplingOngoing())
+      if (!couple_one_step(participant, model, mapping, out, stepping, e0)) return 1;
+    // 6. Done: the fragments at the end (fragments.json) and their summary.
+    const std::string summary = out.pieces.finish(rock, participant.time());
+    participant.finalize();
+    fmt::print("solid: finished after {} steps, {} outputs\n", stepping.steps, out.fields.cycles());
     fmt::print("solid: fragments: {}\n", summary);
     return 0;
   } catch (const std::exception& e) {
     fmt::print(stderr, "solid: {}\n", e.what());
-    if (p) p->abort(e.what());
+    if (attached) attached->abort(e.what());
     return 1;
   }
 }

@@ -36,18 +36,27 @@ void attach_contact(Model& m, const json& cfg) {
   const std::string model = cfg.at("model").get<std::string>();
   std::vector<contact::Wall> walls;
   for (const json& w : cfg.at("walls"))
-    walls.push_back({w.at("point")[0].get<double>(), w.at("point")[1].get<double>(),
-                     w.at("normal")[0].get<double>(), w.at("normal")[1].get<double>()});
-  const bool on = model == "on" || (model == "auto" && (m.fracture != nullptr || !walls.empty()));
+    walls.push_back({.px = w.at("point")[0].get<double>(),
+                     .py = w.at("point")[1].get<double>(),
+                     .nx = w.at("normal")[0].get<double>(),
+                     .ny = w.at("normal")[1].get<double>()});
+  const bool on =
+      model == "on" || (model == "auto" && (m.fracture() != nullptr || !walls.empty()));
   if (!on) return;
-  contact::Parameters p;
-  p.penalty = cfg.at("penalty_factor").get<double>() * m.young;  // p = factor × E
-  p.friction = cfg.at("friction").get<double>();
+  const contact::Parameters params{
+      .penalty = cfg.at("penalty_factor").get<double>() * m.young,  // p = factor × E
+      .friction = cfg.at("friction").get<double>()};
   const bool have_walls = !walls.empty();
-  m.contact = std::make_unique<contact::Contact>(p, std::move(walls));
   // "A single intact body never searches for contact": only pieces or walls start it.
   const bool pieces = fragments::label(m.solid->mesh().tri, m.solid->nodes()).count > 1;
-  m.solid->set_contact(m.contact.get(), m.young, pieces || have_walls);
+  m.solid->set_contact(std::make_unique<contact::Contact>(params, std::move(walls)), m.young,
+                       pieces || have_walls);
+}
+
+void attach_load(Model& m, std::unique_ptr<loads::EdgeLoad> load) {
+  loads::EdgeLoad* edge_load = m.solid->set_load(std::move(load));
+  // Not owned by the fracture model: the Solid owns both and destroys the fracture first.
+  if (m.fracture() != nullptr) m.fracture()->set_load(edge_load);
 }
 
 Model build_model(const json& cfg, double thickness, bool gas) {
@@ -70,38 +79,41 @@ Model build_model(const json& cfg, double thickness, bool gas) {
   // carries the gas's gauge pressure: the exact conjugate of the mapping, so the gas's work is
   // the rock's (loads/grid_traction.hpp; docs/PHYSICS-DECISIONS.md). Else the scene's sides.
   const bool all_faces = gas && cfg.at("gas_load").get<std::string>() == "all_faces";
-  for (std::size_t s = 0; s < mesh::kMeshSides; ++s)  // crack faces: fracture's rule
-    wet[s] = all_faces ||
-             w.at(std::string(mesh::side_name(static_cast<mesh::Side>(s)))).get<bool>();
+  for (std::size_t side = 0; side < mesh::kMeshSides; ++side)  // crack faces: fracture's rule
+    wet[side] = all_faces ||
+                w.at(std::string(mesh::side_name(static_cast<mesh::Side>(side)))).get<bool>();
   m.wetted = loads::wetted_edges(m.boundary, wet);
   m.solid = std::make_unique<fem::Solid>(std::move(gen.mesh), law, mat.at("density").get<double>(),
                                          thickness);
-  fem::Solid& s = *m.solid;
-  s.damping = cfg.at("damping").get<double>();
+  fem::Solid& solid = *m.solid;
+  solid.damping = cfg.at("damping").get<double>();
   m.safety = cfg.at("time_step_safety").get<double>();
 
   const json& iv = cfg.at("initial_velocity");
   const double ux = iv.at("uniform")[0].get<double>(), uy = iv.at("uniform")[1].get<double>();
   const double vr = iv.at("radial").get<double>();
   const double cx = iv.at("centre")[0].get<double>(), cy = iv.at("centre")[1].get<double>();
-  for (std::size_t n = 0; n < s.nodes(); ++n) {
-    const double dx = s.x[n] - cx, dy = s.y[n] - cy, r = std::hypot(dx, dy);
-    s.vx[n] = ux + (r > 0 ? vr * dx / r : 0.0);
-    s.vy[n] = uy + (r > 0 ? vr * dy / r : 0.0);
+  for (std::size_t n = 0; n < solid.nodes(); ++n) {
+    const double dx = solid.x[n] - cx, dy = solid.y[n] - cy, r = std::hypot(dx, dy);
+    solid.vx[n] = ux + (r > 0 ? vr * dx / r : 0.0);
+    solid.vy[n] = uy + (r > 0 ? vr * dy / r : 0.0);
   }
-  apply_boundary(s, cfg.at("boundary"));  // after the velocity: constrained components stay 0
+  apply_boundary(solid, cfg.at("boundary"));  // after the velocity: constrained components stay 0
 
   const json& pp = cfg.at("prescribed_pressure");
-  m.prescribed = {pp.at("peak").get<double>(), pp.at("rise_time").get<double>(),
-                  pp.at("decay_time").get<double>()};
+  m.prescribed = {.peak = pp.at("peak").get<double>(),
+                  .rise = pp.at("rise_time").get<double>(),
+                  .decay = pp.at("decay_time").get<double>()};
 
   const json& fr = cfg.at("fracture");
   if (fr.at("model").get<std::string>() == "rankine") {
-    const fracture::Params fp{fr.at("tensile_strength").get<double>(),
-                              fr.at("fracture_energy").get<double>(),
-                              fr.at("split_at").get<double>(), fr.at("wet_cracks").get<bool>(),
-                              mat.at("young").get<double>(), all_faces};
-    m.fracture = std::make_unique<fracture::Fracture>(s, fp, m.boundary, wet);
+    const fracture::Params fp{.tensile_strength = fr.at("tensile_strength").get<double>(),
+                              .fracture_energy = fr.at("fracture_energy").get<double>(),
+                              .split_at = fr.at("split_at").get<double>(),
+                              .wet_cracks = fr.at("wet_cracks").get<bool>(),
+                              .young = mat.at("young").get<double>(),
+                              .wet_all_cracks = all_faces};
+    solid.adopt_fracture(std::make_unique<fracture::Fracture>(solid, fp, m.boundary, wet));
   }
   m.ambient = cfg.at("ambient_pressure").get<double>();
   m.young = mat.at("young").get<double>();

@@ -14,21 +14,23 @@
 
 namespace blast::solid {
 
+/// The solid of a scene and what main needs beside it. The Solid owns its load, fracture
+/// model and contact (fem/solid.hpp); fracture() and contact() are views of them.
 struct Model {
+  /// On the heap: its fracture model refers to it, so it never moves with the Model.
   std::unique_ptr<fem::Solid> solid;
   mesh::BoundaryEdges boundary;
   loads::WettedEdges wetted;
   loads::PressurePulse prescribed;       ///< solid-only pressure history
   double safety = 0.9;                   ///< times the CFL bound
   std::array<bool, mesh::kSides> wet{};  ///< the wetted sides (solid.wetted)
-  /// The fracture model (solid.fracture.model rankine), attached to *solid; null: none.
-  /// Declared after `solid` so that it is destroyed first.
-  std::unique_ptr<fracture::Fracture> fracture;
-  /// Contact (solid.contact.model on, or auto with fracture or walls), attached to *solid;
-  /// null: none. Destroyed before `solid`.
-  std::unique_ptr<contact::Contact> contact;
   double ambient = 101325;  ///< Pa, solid.ambient_pressure (subtracted from the gas's)
   double young = 0;         ///< Pa
+
+  /// The fracture model (solid.fracture.model rankine); nullptr: none.
+  fracture::Fracture* fracture() const { return solid->fracture(); }
+  /// Contact (solid.contact.model on, or auto with fracture or walls); nullptr: none.
+  contact::Contact* contact() const { return solid->contact(); }
 };
 
 /// `cfg` is the resolved scene["solid"]; `thickness` the grid's. With
@@ -40,9 +42,13 @@ struct Model {
 /// edge and every crack face.
 Model build_model(const nlohmann::json& cfg, double thickness, bool gas = false);
 
-/// Builds solid.contact (`cfg`) for m and attaches it to m.solid (model on, or auto with
+/// Builds solid.contact (`cfg`) for m and gives it to m.solid (model on, or auto with
 /// fracture or walls); searching from the start when the mesh is in pieces or walls exist.
 void attach_contact(Model& m, const nlohmann::json& cfg);
+
+/// Gives `load` (nullptr: none) to m.solid, which owns it from now on; with fracture its
+/// edges follow the crack faces the rule wets (fracture::Fracture::set_load).
+void attach_load(Model& m, std::unique_ptr<loads::EdgeLoad> load);
 
 /// Applies solid.boundary (per side: free | fixed | roller) to `s`; returns the number of
 /// constrained nodes.

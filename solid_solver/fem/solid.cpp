@@ -2,6 +2,7 @@
 
 #include "solid_solver/contact/contact.hpp"
 #include "solid_solver/contact/contact_load.hpp"
+#include "solid_solver/fracture/fracture.hpp"
 
 #include <algorithm>
 #include <cassert>
@@ -40,6 +41,20 @@ Solid::Solid(mesh::Mesh m, material::Law law, double density, double thickness)
   for (std::size_t n = 0; n < nn; ++n) imx[n] = imy[n] = mass[n] > 0 ? 1.0 / mass[n] : 0.0;
   lame_ = std::visit([](const auto& l) { return l.c; }, law_);
   c_p_ = material::p_wave_speed(lame_, density_);
+}
+
+Solid::Solid(Solid&&) noexcept = default;
+
+Solid::~Solid() {
+  fracture_.reset();  // it detaches its crack band (set_fracture(nullptr)) from a whole Solid
+  contact_.reset();
+  load_.reset();
+}
+
+fracture::Fracture& Solid::adopt_fracture(std::unique_ptr<fracture::Fracture> f) {
+  assert(f != nullptr && cracks_ == &f->cracks() && "a fracture model built on this Solid");
+  fracture_ = std::move(f);
+  return *fracture_;
 }
 
 ElementData Solid::elements() const {
@@ -97,13 +112,14 @@ std::int32_t Solid::split_node(std::int32_t node, std::span<const std::int32_t> 
   return n;
 }
 
-void Solid::set_contact(contact::Contact* c, double young, bool search_now) {
+void Solid::set_contact(std::unique_ptr<contact::Contact> c, double young, bool search_now) {
   assert(c == nullptr || young > 0);
-  contact_ = c;
+  contact_ = std::move(c);
   young_ = young;
-  searching_ = c != nullptr && search_now;
-  active_ = c != nullptr ? contact::triangles_with_free_edge(mesh_) : std::vector<std::uint8_t>{};
-  if (c != nullptr) c->invalidate();
+  searching_ = contact_ != nullptr && search_now;
+  active_ = contact_ != nullptr ? contact::triangles_with_free_edge(mesh_)
+                                : std::vector<std::uint8_t>{};
+  if (contact_ != nullptr) contact_->invalidate();
 }
 
 void Solid::mesh_changed() {

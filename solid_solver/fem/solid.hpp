@@ -14,6 +14,11 @@
 // the diagnostics. Only the triangles with a free edge take part (the mask follows the
 // splits), and a single intact body never searches: add_forces is called only once the mesh
 // is in pieces, has split nodes, or walls are given.
+//
+// Ownership: the Solid owns what is attached to it — its external load (set_load), its
+// fracture model (adopt_fracture) and its contact (set_contact) — each moved in as a
+// unique_ptr; ~Solid destroys the fracture model first (it refers to the Solid and to the
+// load), so no lifetime depends on the order of the members.
 #pragma once
 
 #include "solid_solver/fem/triangle_kernel.hpp"
@@ -22,11 +27,16 @@
 #include "solid_solver/mesh/mesh.hpp"
 
 #include <cstdint>
+#include <memory>
 #include <span>
+#include <utility>
 #include <vector>
 
 namespace blast::solid::contact {
 class Contact;
+}
+namespace blast::solid::fracture {
+class Fracture;
 }
 
 namespace blast::solid::fem {
@@ -74,6 +84,13 @@ double energy_balance_error(const Diagnostics& d, double initial);
 class Solid {
  public:
   Solid(mesh::Mesh mesh, material::Law law, double density, double thickness);
+  /// Destroys the fracture model first, then the contact and the load.
+  ~Solid();
+  Solid(const Solid&) = delete;
+  Solid& operator=(const Solid&) = delete;
+  /// Only before a fracture model is built on it (fracture::Fracture refers to its Solid);
+  /// e.g. a Solid returned from a function that made it.
+  Solid(Solid&&) noexcept;
 
   const mesh::Mesh& mesh() const { return mesh_; }
   const material::Lame& lame() const { return lame_; }
@@ -87,9 +104,25 @@ class Solid {
   // --- set-up ------------------------------------------------------------------------------
   /// Constrains the x and/or y displacement of `node` (fixed, roller); its velocity there is 0.
   void constrain(std::size_t node, bool cx, bool cy);
-  void set_load(ExternalLoad* load) { load_ = load; }  ///< not owned; nullptr: none
-  /// Turns the Rankine crack band on (`c` sized to triangles(), not owned; nullptr: off).
-  /// Without it the forces are the elastic kernel's and no crack is ever checked.
+  /// Takes the external load (owned from now on, replacing any earlier one; nullptr: none)
+  /// and returns it, so that the caller may still configure it.
+  template <class Load>
+  Load* set_load(std::unique_ptr<Load> load) {
+    Load* kept = load.get();
+    load_ = std::move(load);
+    return kept;
+  }
+  ExternalLoad* load() { return load_.get(); }
+  /// Takes the fracture model built on this Solid (fracture::Fracture(*this, ...), which
+  /// attaches its crack band through set_fracture) and owns it from now on.
+  fracture::Fracture& adopt_fracture(std::unique_ptr<fracture::Fracture> f);
+  /// The adopted fracture model; nullptr: none (or one owned elsewhere, as in unit tests).
+  fracture::Fracture* fracture() { return fracture_.get(); }
+  const fracture::Fracture* fracture() const { return fracture_.get(); }
+  /// Turns the Rankine crack band on (`c` sized to triangles(); nullptr: off). `c` belongs to
+  /// the fracture::Fracture that calls this from its constructor and with nullptr from its
+  /// destructor, so it never outlives it. Without it the forces are the elastic kernel's
+  /// and no crack is ever checked.
   void set_fracture(fracture::Cracks* c);
   fracture::Cracks* cracks() { return cracks_; }
   const fracture::Cracks* cracks() const { return cracks_; }
@@ -110,13 +143,13 @@ class Solid {
   double damping = 0.0;  ///< mass-proportional damping alpha (1/s)
 
   // --- contact (docs/FDEM.md) ---------------------------------------------------------------
-  /// Attaches contact (not owned; nullptr: none). `young` (Pa) and the contact's penalty
-  /// give the time-step bound. The participating triangles are those with a free edge now.
+  /// Attaches contact (owned from now on; nullptr: none). `young` (Pa) and the contact's
+  /// penalty give the time-step bound. The participating triangles are those with a free edge now.
   /// With `search_now` (the mesh is in several pieces, or walls are given) the forces are
   /// evaluated from the next compute_forces on; else from the first mesh_changed().
-  void set_contact(contact::Contact* c, double young, bool search_now);
-  contact::Contact* contact() { return contact_; }
-  const contact::Contact* contact() const { return contact_; }
+  void set_contact(std::unique_ptr<contact::Contact> c, double young, bool search_now);
+  contact::Contact* contact() { return contact_.get(); }
+  const contact::Contact* contact() const { return contact_.get(); }
   /// Contact forces are being evaluated (attached and switched on).
   bool contact_searching() const { return contact_ != nullptr && searching_; }
   /// One flag per triangle: 1 when it has a free edge (takes part in contact).
@@ -169,12 +202,13 @@ class Solid {
   material::Lame lame_;
   double c_p_;
   std::vector<double> b0_, b1_, b2_, c0_, c1_, c2_, vol_;
-  ExternalLoad* load_ = nullptr;
-  fracture::Cracks* cracks_ = nullptr;
+  std::unique_ptr<ExternalLoad> load_;
+  std::unique_ptr<fracture::Fracture> fracture_;
+  fracture::Cracks* cracks_ = nullptr;  ///< the crack band of a fracture model (set_fracture)
   double strain_ = 0, external_work_ = 0, damping_work_ = 0;
   double last_dt_ = 0;
   // contact
-  contact::Contact* contact_ = nullptr;
+  std::unique_ptr<contact::Contact> contact_;
   bool searching_ = false;
   double young_ = 0;
   std::vector<std::uint8_t> active_;  ///< per triangle: has a free edge

@@ -37,19 +37,17 @@ void run(bool fracture_on, bool contact_on, int steps) {
   fem::Solid s(std::move(gen.mesh),
                material::StVenantKirchhoff{material::lame(28e9, 0.1, material::Plane::strain)},
                4200, 1.0);
-  loads::UniformPressureLoad load(loads::wetted_edges(edges, wet),
-                                  loads::PressurePulse{1e8, 2e-5, 0});
-  s.set_load(&load);
+  loads::EdgeLoad* edge_load = s.set_load(std::make_unique<loads::UniformPressureLoad>(
+      loads::wetted_edges(edges, wet), loads::PressurePulse{1e8, 2e-5, 0}));
   std::unique_ptr<fracture::Fracture> f;
   if (fracture_on) {
     f = std::make_unique<fracture::Fracture>(s, fracture::Params{5e6, 50, 1.0, true, 28e9}, edges,
                                              wet);
-    f->set_load(&load);
+    f->set_load(edge_load);
   }
-  std::unique_ptr<contact::Contact> c;
   if (contact_on) {
-    c = std::make_unique<contact::Contact>(contact::Parameters{.penalty = 10 * 28e9});
-    s.set_contact(c.get(), 28e9, false);  // one intact body: no search before a split
+    s.set_contact(std::make_unique<contact::Contact>(contact::Parameters{.penalty = 10 * 28e9}),
+                  28e9, false);  // one intact body: no search before a split
   }
   s.compute_forces(0, false);
   // The same time step in every run (the contact-stable one when contact may switch on),
@@ -79,7 +77,7 @@ void run(bool fracture_on, bool contact_on, int steps) {
         "crack faces, {} wetted edges",
         100.0 * static_cast<double>(split_ns) * 1e-9 / sec, f->cracks().cracked_count,
         f->split_nodes(), f->crack_faces(), f->wetted().size());
-  if (c)
+  if (const contact::Contact* c = s.contact())
     fmt::print("; contact {}: {} triangles, {} candidates, {} in contact, {} rebuilds",
                s.contact_searching() ? "searching" : "never searched", c->statistics().triangles,
                c->statistics().candidates, c->statistics().in_contact, c->statistics().rebuilds);

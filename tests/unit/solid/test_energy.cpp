@@ -82,10 +82,10 @@ TEST(Energy, PressureWorkEqualsEnergyGained) {
   const mesh::BoundaryEdges edges = mesh::boundary_edges(m, nullptr);
   std::array<bool, mesh::kSides> wet{};
   wet[static_cast<std::size_t>(mesh::Side::left)] = true;
-  loads::UniformPressureLoad load(loads::wetted_edges(edges, wet), loads::PressurePulse{1e7, 2e-5, 0});
   Solid s(std::move(m), material::StVenantKirchhoff{material::lame(28e9, 0.1, material::Plane::strain)},
           4200, 1.0);
-  s.set_load(&load);
+  s.set_load(std::make_unique<loads::UniformPressureLoad>(loads::wetted_edges(edges, wet),
+                                                          loads::PressurePulse{1e7, 2e-5, 0}));
   s.compute_forces(0.0, true);
   const double dt = 0.9 * s.critical_time_step();
   for (int k = 1; k <= 3000; ++k) s.step(dt, k * dt, k == 3000);

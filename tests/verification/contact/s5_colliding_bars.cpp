@@ -55,8 +55,7 @@ Outcome collide(double penalty_factor, double safety, double kappa) {
   }
   const double p = penalty_factor * kE;
   Contact contact({.penalty = p});
-  ContactLoad load(contact, triangles_with_free_edge(s.mesh()));
-  s.set_load(&load);
+  s.set_load(std::make_unique<ContactLoad>(contact, triangles_with_free_edge(s.mesh())));
   const double c = material::p_wave_speed(material::lame(kE, kNu, material::Plane::strain), kRho);
   const double dt = safety * stable_time_step(s.critical_time_step(), kE, p, kappa);
   const double t_end = kGap / (2 * kV0) + 2.6 * kL / c;
@@ -148,8 +147,7 @@ TEST(S5CollidingBars, BarBouncesOffAWallWithTheReportedImpulse) {
   }
   const double p = 10 * kE;
   Contact contact({.penalty = p}, {Wall{-kGap, 0.0, 1.0, 0.0}});
-  ContactLoad load(contact, triangles_with_free_edge(s.mesh()));
-  s.set_load(&load);
+  s.set_load(std::make_unique<ContactLoad>(contact, triangles_with_free_edge(s.mesh())));
   const double c = material::p_wave_speed(material::lame(kE, kNu, material::Plane::strain), kRho);
   const double dt = 0.9 * stable_time_step(s.critical_time_step(), kE, p);
   s.compute_forces(0.0, true);

@@ -30,10 +30,9 @@ TEST(FdemContact, AnIntactBodySearchesNothingUntilItsFirstSplit) {
   const nlohmann::json solid = testing::hole_plate_solid();
   Model m = testing::model_from_scene(solid);
   fem::Solid& s = *m.solid;
-  loads::UniformPressureLoad load(m.fracture->wetted(), m.prescribed);
-  s.set_load(&load);
-  m.fracture->set_load(&load);
-  ASSERT_TRUE(m.contact != nullptr) << "solid.contact.model auto: on with fracture";
+  attach_load(m,
+              std::make_unique<loads::UniformPressureLoad>(m.fracture()->wetted(), m.prescribed));
+  ASSERT_TRUE(m.contact() != nullptr) << "solid.contact.model auto: on with fracture";
   s.compute_forces(0, true);
   const double dt_intact = s.critical_time_step();
   EXPECT_EQ(dt_intact, s.cfl_time_step());
@@ -45,9 +44,9 @@ TEST(FdemContact, AnIntactBodySearchesNothingUntilItsFirstSplit) {
     s.step(dt, t + dt, false);
     t += dt;
     ++steps;
-    rebuilds_before = std::max(rebuilds_before, m.contact->statistics().rebuilds);
+    rebuilds_before = std::max(rebuilds_before, m.contact()->statistics().rebuilds);
     if (!s.contact_searching()) ++before;
-    m.fracture->split(t);
+    m.fracture()->split(t);
   }
   ASSERT_TRUE(s.contact_searching()) << "the first split switches contact on";
   const double dt_contact = s.critical_time_step();
@@ -56,14 +55,14 @@ TEST(FdemContact, AnIntactBodySearchesNothingUntilItsFirstSplit) {
     const double dt = m.safety * s.critical_time_step();
     s.step(dt, t + dt, false);
     t += dt;
-    m.fracture->split(t);
+    m.fracture()->split(t);
   }
-  const contact::Statistics& st = m.contact->statistics();
+  const contact::Statistics& st = m.contact()->statistics();
   std::printf(
       "fdem: %d steps without a contact search (%zu candidate builds), first split at %.3e s "
       "(%zu split nodes); 5 steps later %zu builds, %zu triangles with a free edge, %zu "
       "candidates; step %.3e -> %.3e s (ratio %.4f, sqrt(E/(E+6p)) = %.4f)\n",
-      before, rebuilds_before, t, m.fracture->split_nodes(), st.rebuilds, st.triangles,
+      before, rebuilds_before, t, m.fracture()->split_nodes(), st.rebuilds, st.triangles,
       st.candidates, dt_intact, dt_contact, dt_contact / s.cfl_time_step(), std::sqrt(1.0 / 61.0));
   EXPECT_GT(before, 10);
   EXPECT_EQ(rebuilds_before, 0u) << "no contact search before the first split";
@@ -88,15 +87,15 @@ TEST(FdemContact, AMeshInPiecesSearchesFromTheStart) {
                      {"penalty_factor", 10.0},
                      {"friction", 0.0},
                      {"walls", nlohmann::json::array()}});
-  EXPECT_TRUE(m.contact == nullptr) << "auto without fracture or walls: no contact";
+  EXPECT_TRUE(m.contact() == nullptr) << "auto without fracture or walls: no contact";
   attach_contact(m, {{"model", "on"},
                      {"penalty_factor", 10.0},
                      {"friction", 0.0},
                      {"walls", nlohmann::json::array()}});
-  ASSERT_TRUE(m.contact != nullptr);
+  ASSERT_TRUE(m.contact() != nullptr);
   EXPECT_TRUE(m.solid->contact_searching()) << "two bars: contact from the start";
   m.solid->compute_forces(0, true);
-  EXPECT_EQ(m.contact->statistics().rebuilds, 1u);
+  EXPECT_EQ(m.contact()->statistics().rebuilds, 1u);
 }
 
 TEST(FdemContact, FragmentsThrownAgainstAWallStayInFrontOfIt) {
@@ -116,7 +115,7 @@ TEST(FdemContact, FragmentsThrownAgainstAWallStayInFrontOfIt) {
     s.step(dt, t + dt, true);
     t += dt;
     ++steps;
-    m.fracture->split(t);
+    m.fracture()->split(t);
     for (std::size_t n = 0; n < s.nodes(); ++n) deepest = std::max(deepest, wall_x - s.x[n]);
     const fem::Diagnostics d = s.diagnostics();
     worst_balance = std::max(worst_balance, std::abs(fem::energy_balance_error(d, e0)));
@@ -132,7 +131,7 @@ TEST(FdemContact, FragmentsThrownAgainstAWallStayInFrontOfIt) {
       "kg m/s, wall impulse (%.6g, %.6g) N s (of |p0| = %.6g); mean velocity x %.3f -> %.3f "
       "m/s; contact energy %.4g J, %zu pairs; relative energy balance error: worst %.3e, "
       "end %.3e\n",
-      steps, t, hit, pieces, m.fracture->split_nodes(), deepest, dpx, dpy, d.wall_impulse_x,
+      steps, t, hit, pieces, m.fracture()->split_nodes(), deepest, dpx, dpy, d.wall_impulse_x,
       d.wall_impulse_y, std::abs(d0.momentum_x), d0.momentum_x / d0.mass, d.momentum_x / d.mass,
       d.contact, d.contact_pairs, worst_balance, fem::energy_balance_error(d, e0));
   EXPECT_GT(hit, 0.0) << "the block reaches the wall";
@@ -142,7 +141,7 @@ TEST(FdemContact, FragmentsThrownAgainstAWallStayInFrontOfIt) {
   EXPECT_NEAR(dpx, d.wall_impulse_x, 1e-9 * std::abs(d0.momentum_x));
   EXPECT_NEAR(dpy, d.wall_impulse_y, 1e-9 * std::abs(d0.momentum_x));
   EXPECT_LT(worst_balance, 5e-3);
-  EXPECT_EQ(check_mesh(s, m.fracture->boundary()), "");
+  EXPECT_EQ(check_mesh(s, m.fracture()->boundary()), "");
 }
 
 }  // namespace

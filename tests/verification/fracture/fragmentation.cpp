@@ -23,7 +23,7 @@ TEST(Fragmentation, ABlockBreaksIntoAtLeastFiftyFragments) {
       {"fracture", {{"model", "rankine"}, {"tensile_strength", 1e6}, {"fracture_energy", 5}}}};
   Model m = testing::model_from_scene(solid);
   fem::Solid& s = *m.solid;
-  Fracture& f = *m.fracture;
+  Fracture& f = *m.fracture();
   s.compute_forces(0, true);
   ASSERT_TRUE(s.contact() != nullptr) << "contact auto: on with fracture";
   EXPECT_FALSE(s.contact_searching()) << "one intact body: no search before the first split";

@@ -34,12 +34,10 @@ struct Components {  // boundary edges joined at their nodes
 TEST(HolePlate, CracksRadiallyFromThePressurisedHole) {
   const nlohmann::json solid = testing::hole_plate_solid();
   Model m = testing::model_from_scene(solid);
-  ASSERT_TRUE(m.fracture);
+  ASSERT_TRUE(m.fracture() != nullptr);
   fem::Solid& s = *m.solid;
-  Fracture& f = *m.fracture;
-  loads::UniformPressureLoad load(f.wetted(), m.prescribed);
-  s.set_load(&load);
-  f.set_load(&load);
+  Fracture& f = *m.fracture();
+  attach_load(m, std::make_unique<loads::UniformPressureLoad>(f.wetted(), m.prescribed));
   const std::size_t wet0 = f.wetted().size();
   s.compute_forces(0, true);
   double dt = m.safety * s.critical_time_step();

@@ -50,8 +50,7 @@ struct StaticError {
 StaticError static_error(double h) {
   Model m = lame_model(h, 0.0);
   fem::Solid& s = *m.solid;
-  loads::UniformPressureLoad load(m.wetted, m.prescribed);
-  s.set_load(&load);
+  s.set_load(std::make_unique<loads::UniformPressureLoad>(m.wetted, m.prescribed));
   // Dynamic relaxation: damping about twice the lowest frequency c_s / b, for a fixed number
   // of relaxation times so that the remaining transient is far below the discretisation error.
   const double cs = std::sqrt(E / (2 * (1 + nu)) / rho);
@@ -96,8 +95,8 @@ TEST(S3Lame, DynamicFrontArrivesAtTheWaveSpeed) {
   const double h = 0.02;
   Model m = lame_model(h, 0.0);
   fem::Solid& s = *m.solid;
-  loads::UniformPressureLoad load(m.wetted, m.prescribed);  // a step in pressure at t = 0
-  s.set_load(&load);
+  // a step in pressure at t = 0
+  s.set_load(std::make_unique<loads::UniformPressureLoad>(m.wetted, m.prescribed));
   const double lambda = E * nu / ((1 + nu) * (1 - 2 * nu)), mu = E / (2 * (1 + nu));
   const double cp = std::sqrt((lambda + 2 * mu) / rho);
   const double T = 0.5 / cp;  // the front should be at r = 1.5
