@@ -319,6 +319,23 @@ TEST(CInterface, PythonGasParticipantWithoutDescribeReadsItsOptions) {
   expect_same_as_cpp("python-options", gas);
 }
 
+TEST(CInterface, APythonGasThatFailsStopsTheRunWithItsMessage) {
+  ::setenv("BLAST_PARTICIPANT_LIBRARY", BLAST_PARTICIPANT_LIBRARY, 1);
+  ::setenv("PYTHONPATH", (std::string(BLAST_SOURCE_DIR) + "/common/coupling/python").c_str(), 1);
+  json scene = load_test_scene("CInterface");
+  json options = model_keys();
+  options["time_step"] = "short";  // unchecked (describe false): the solver finds out
+  scene["gas"] = {{"executable", "python3"}, {"arguments", {python_gas()}},
+                  {"describe", false},       {"writes", {"pressure"}},
+                  {"order", 0},              {"options", options}};
+  const auto dir = scratch_dir("python-gas-fails");
+  const auto r = run_coupler(write_scene(scene, dir), std::chrono::seconds(60));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.output.find("gas.options.time_step is a string (\"short\"), not a number"),
+            std::string::npos)
+      << r.output;
+}
+
 TEST(CInterface, AKeyTheCGasDoesNotDescribeIsRefused) {
   json scene = load_test_scene("CInterface");
   scene["gas"] = model_keys();

@@ -228,13 +228,17 @@ class Participant:
         return self
 
     def __exit__(self, kind, error, traceback):
-        if error is not None and self._p and not isinstance(error, (Aborted, ProtocolError)):
-            self.abort(f"{kind.__name__}: {error}")
+        if error is not None and self._p and not isinstance(error, Aborted):
+            try:
+                self.abort(f"{kind.__name__}: {error}")
+            except BlastError:
+                pass  # the run is already over; the original error propagates
         self.close()
         return False
 
     def __del__(self):
-        self.close()
+        if getattr(self, "_p", None):
+            self.close()
 
     def _check(self, status):
         if status != OK:
