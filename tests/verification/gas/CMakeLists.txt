@@ -5,7 +5,7 @@ target_link_libraries(test_gas_verification PRIVATE blast_gas blast_common GTest
                                                     blast_warnings)
 gtest_discover_tests(test_gas_verification TEST_PREFIX "Gas." PROPERTIES TIMEOUT 300)
 
-add_executable(test_gas_coupled test_gas_coupled.cpp ${PROJECT_SOURCE_DIR}/tests/coupling/coupled_run.cpp)
+add_executable(test_gas_coupled test_gas_coupled.cpp)
 target_link_libraries(test_gas_coupled PRIVATE blast_gas blast_common blast_test_support
                                                GTest::gtest_main blast_warnings)
 target_compile_definitions(test_gas_coupled PRIVATE BLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

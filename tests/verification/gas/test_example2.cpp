@@ -28,14 +28,16 @@ TEST(Example2, ChargeOnGMesh3ReachesTheConstantVolumeExplosionPressure) {
   const double p_cv = 360.0 * 850.0 * T / (1.0 - 0.85 * std::exp(-0.4 * 0.85));
   const Diagnostics d = gas.diagnostics();
   // the nine nodes in the hole (docs/PHYSICS.md §1.3): 0 and +-1/12 in each direction
-  for (std::size_t j = 11; j <= 13; ++j)
-    for (std::size_t i = 11; i <= 13; ++i)
+  for (std::int64_t j = 11; j <= 13; ++j)
+    for (std::int64_t i = 11; i <= 13; ++i)
       EXPECT_TRUE(testing::near_rel(gas.s.p[g.node(i, j)], p_cv, 0.01)) << "node " << i << "," << j;
   std::cout << "[ figures ] Example 2, mesh 3: centre p = " << gas.s.p[g.node(12, 12)]
             << " Pa, constant-volume p = " << p_cv << " Pa, peak " << d.peak_pressure
             << " Pa, charge " << gas.detonation.total_mass() << " kg, escaped "
             << d.escaped_mass << " kg, sub-steps " << gas.counters.substeps << "\n";
-  EXPECT_NEAR(p_cv, 2.0e9, 0.05e9);
+  // the solver's hole pressure is the paper's ~2 GPa, and the published peak is the hole's
+  EXPECT_NEAR(gas.s.p[g.node(12, 12)], 2.0e9, 0.05e9);
+  EXPECT_TRUE(testing::near_rel(d.peak_pressure, p_cv, 0.01));
   EXPECT_LT(std::abs(d.mass_error), 1e-12);
   EXPECT_LT(std::abs(d.energy_error), 1e-12);
   EXPECT_LT(std::abs(d.escaped_mass), 1e-9 * gas.detonation.total_mass());  // impermeable rock

@@ -5,8 +5,7 @@ target_link_libraries(test_solid_verification PRIVATE blast_solid blast_common G
 gtest_discover_tests(test_solid_verification PROPERTIES TIMEOUT 300)
 
 # The solid-only scenes through the real coupler (no gas process).
-add_executable(test_solid_coupled test_solid_coupled.cpp
-                                  ${PROJECT_SOURCE_DIR}/tests/coupling/coupled_run.cpp)
+add_executable(test_solid_coupled test_solid_coupled.cpp)
 target_link_libraries(test_solid_coupled PRIVATE blast_common blast_test_support
                                                  GTest::gtest_main blast_warnings)
 target_compile_definitions(test_solid_coupled PRIVATE BLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -5,35 +5,34 @@
 //     scene file, the coupler and solid.h5): the front reaches a + c_p t within 2 element
 //     sizes, as in S3Lame.DynamicFrontArrivesAtTheWaveSpeed.
 #include "common/io/h5_file.hpp"
-#include "tests/coupling/coupled_run.hpp"
+#include "tests/support/scene_run.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 
 namespace blast::testing {
 namespace {
 
 namespace fs = std::filesystem;
 
-nlohmann::json load_config(const std::string& file) {
-  std::ifstream in(fs::path(BLAST_SOURCE_DIR) / file);
-  return nlohmann::json::parse(in);
-}
+fs::path shipped(const std::string& file) { return fs::path(BLAST_SOURCE_DIR) / file; }
 
 TEST(SolidOnly, PressurisedHoleSceneRunsThroughTheCoupler) {
-  nlohmann::json scene = load_config("configs/examples/solid-only-pressurised-hole.json");
   const double end = 2e-5, every = 5e-6;
-  scene["scene"]["end_time"] = end;
-  scene["scene"]["output"]["every"] = every;
-  const fs::path dir = scratch_dir("SolidOnlyPressurisedHole");
-  const ProcessResult r = run_coupler(write_scene(scene, dir), std::chrono::seconds(120));
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const SceneRun run = run_scene(
+      shipped("configs/examples/solid-only-pressurised-hole.json"), "SolidOnlyPressurisedHole",
+      [&](nlohmann::json& scene) {
+        scene["scene"]["end_time"] = end;
+        scene["scene"]["output"]["every"] = every;
+      },
+      std::chrono::seconds(120));
+  ASSERT_EQ(run.process.exit_code, 0);
+  const fs::path& results = run.results;
 
   // histories.csv: one row per window, the solid's columns finite, energy balanced.
-  const Histories h = read_histories(dir / "results" / "histories.csv");
+  const Histories h = read_histories(results / "histories.csv");
   ASSERT_EQ(h.rows.size(), 20u);  // windows of 1e-6 s to 2e-5 s
   int checked = 0;
   for (const char* name :
@@ -41,7 +40,8 @@ TEST(SolidOnly, PressurisedHoleSceneRunsThroughTheCoupler) {
         "momentum_x", "momentum_y", "time_step", "total_steps", "energy_balance_error",
         "mean_velocity_x", "mean_velocity_y", "max_speed", "contact_energy", "friction_work",
         "contact_pairs", "fragments"}) {
-    const std::size_t c = column_of(h, std::string("solid.") + name);
+    const std::size_t c = h.index(std::string("solid.") + name);
+    ASSERT_LT(c, h.columns.size()) << "no column solid." << name;
     for (const auto& row : h.rows) EXPECT_TRUE(std::isfinite(row[c])) << name;
     ++checked;
   }
@@ -50,18 +50,20 @@ TEST(SolidOnly, PressurisedHoleSceneRunsThroughTheCoupler) {
   EXPECT_EQ(h.last("solid.contact_pairs"), 0.0);
   const double work = h.last("solid.external_work");
   EXPECT_GT(work, 0.0);  // the pressure on the hole wall does work
-  for (const auto& row : h.rows) {
-    EXPECT_LT(std::abs(row[column_of(h, "solid.energy_residual")]), 1e-5 * work)
-        << "at t = " << row[column_of(h, "time")];
-    EXPECT_LT(std::abs(row[column_of(h, "solid.energy_balance_error")]), 1e-5)
-        << "at t = " << row[column_of(h, "time")];
+  const std::vector<double> time = h.column("time"), residual = h.column("solid.energy_residual"),
+                            balance = h.column("solid.energy_balance_error");
+  ASSERT_EQ(residual.size(), time.size());
+  ASSERT_EQ(balance.size(), time.size());
+  for (std::size_t k = 0; k < time.size(); ++k) {
+    EXPECT_LT(std::abs(residual[k]), 1e-5 * work) << "at t = " << time[k];
+    EXPECT_LT(std::abs(balance[k]), 1e-5) << "at t = " << time[k];
   }
   // The fragment outputs beside solid.h5.
   for (const char* file : {"fragments.csv", "passing.csv", "fragments.json"})
-    EXPECT_TRUE(fs::exists(dir / "results" / file)) << file;
+    EXPECT_TRUE(fs::exists(results / file)) << file;
 
   // solid.h5: cycle 0 at t = 0, then every `every` to the end.
-  const io::H5File f = io::H5File::open_read(dir / "results" / "solid.h5");
+  const io::H5File f = io::H5File::open_read(results / "solid.h5");
   EXPECT_EQ(f.attribute_string("/", "kind"), "solid");
   const auto steps = f.steps();
   ASSERT_EQ(steps.size(), 5u);
@@ -101,22 +103,21 @@ TEST(SolidOnly, PressurisedHoleSceneRunsThroughTheCoupler) {
   };
   EXPECT_EQ(absmax(u0), 0.0);
   EXPECT_GT(absmax(u1), 0.0);
-  EXPECT_TRUE(fs::exists(dir / "results" / "scene.xdmf"));
+  EXPECT_TRUE(fs::exists(results / "scene.xdmf"));
 }
 
 TEST(SolidOnly, LameDynamicSceneFrontArrivesAtTheWaveSpeed) {
-  const nlohmann::json scene = load_config("configs/verification/solid-lame-dynamic.json");
-  const fs::path dir = scratch_dir("SolidLameDynamic");
-  const ProcessResult r = run_coupler(write_scene(scene, dir), std::chrono::seconds(120));
-  ASSERT_EQ(r.exit_code, 0) << r.output;
-  const auto& sol = scene.at("solid");
+  const SceneRun run = run_scene(shipped("configs/verification/solid-lame-dynamic.json"),
+                                 "SolidLameDynamic", {}, std::chrono::seconds(120));
+  ASSERT_EQ(run.process.exit_code, 0);
+  const auto& sol = run.scene.at("solid");
   const double a = sol.at("geometry").at("inner_radius"), b = sol.at("geometry").at("outer_radius");
   const double E = sol.at("material").at("young"), nu = sol.at("material").at("poisson");
   const double rho = sol.at("material").at("density"), p = sol.at("prescribed_pressure").at("peak");
   const double h = sol.at("mesh").at("element_size");
   const double lambda = E * nu / ((1 + nu) * (1 - 2 * nu)), mu = E / (2 * (1 + nu));
   const double cp = std::sqrt((lambda + 2 * mu) / rho);  // plane strain
-  const io::H5File f = io::H5File::open_read(dir / "results" / "solid.h5");
+  const io::H5File f = io::H5File::open_read(run.results / "solid.h5");
   int checked = 0;
   for (const auto& st : f.steps()) {
     const double expected = a + cp * st.time;
