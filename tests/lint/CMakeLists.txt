@@ -1,3 +1,7 @@
 # Checks of the source tree itself (no build products): one add_test per script.
 # Every file, section (§N) and rule a comment or document cites exists (scripts/check_doc_refs.py).
 add_test(NAME DocReferences COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_doc_refs.py ${PROJECT_SOURCE_DIR})
+# No function over 80 lines unless it says why (// long-function: <why>; docs/CONTRIBUTING.md
+# rule 3), scripts/check_function_length.py; and the checker's own tests on made-up sources.
+add_test(NAME FunctionLength COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_function_length.py ${PROJECT_SOURCE_DIR})
+add_test(NAME FunctionLengthChecker COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/lint/test_check_function_length.py)
