@@ -77,7 +77,8 @@ Model build_model(const json& cfg, double thickness, bool gas) {
   const json& w = cfg.at("wetted");
   // In a coupled run with solid.gas_load all_faces every boundary edge inside the G-grid
   // carries the gas's gauge pressure: the exact conjugate of the mapping, so the gas's work is
-  // the rock's (loads/grid_traction.hpp; docs/PHYSICS-DECISIONS.md). Else the scene's sides.
+  // the rock's (solid_solver/loads/grid_traction.hpp; docs/PHYSICS.md §7). Else the scene's
+  // sides.
   const bool all_faces = gas && cfg.at("gas_load").get<std::string>() == "all_faces";
   for (std::size_t side = 0; side < mesh::kMeshSides; ++side)  // crack faces: fracture's rule
     wet[side] = all_faces ||

@@ -135,7 +135,8 @@ void Solid::element_forces(std::size_t e, double f[6]) const {
   deformation_gradient(el, e, x.data(), y.data(), F);
   std::visit([&](const auto& law) { law.pk2(F, S); }, law_);
   if (cracks_ != nullptr && cracks_->state[e] != fracture::Cracks::intact) {
-    // S = C : (E - e N⊗N) with the crack strain e of the last evaluation (cracks.hpp)
+    // S = C : (E - e N⊗N) with the crack strain e of the last evaluation
+    // (solid_solver/fracture/cracks.hpp)
     const double ecr = cracks_->strain[e], nx = cracks_->nx[e], ny = cracks_->ny[e];
     S[0] -= ecr * (cracks_->lambda + 2 * cracks_->mu * nx * nx);
     S[1] -= ecr * (cracks_->lambda + 2 * cracks_->mu * ny * ny);
