@@ -90,11 +90,35 @@ void ImplicitIntegrator::step(GasSolver& gas, double h) {
 }
 
 void ImplicitIntegrator::step_to(GasSolver& gas, double h, double t_new) {
-  const grid::Grid& g = gas.grid;
-  State& s = gas.s;
   if (gas.prm.h_form != HForm::ClosedForm)
     throw GasError("gas.time_integration.type = \"implicit\" needs gas.h_matrix = \"closed-form\"");
-  prepare(g);
+  prepare(gas.grid);
+  const double m_scale = start_step(gas);
+  bool converged = false;
+  double res = 0.0;
+  for (int it = 0; it <= opt_.max_newton_iterations; ++it) {
+    res = residual(gas, h) / m_scale;
+    if (res <= opt_.newton_tolerance) {
+      converged = true;
+      break;
+    }
+    if (it == opt_.max_newton_iterations) break;
+    newton_update(gas, h);
+  }
+  if (!converged)
+    throw GasError(fmt::format(
+        "implicit gas step {:.6e} s at t = {:.6e} s: Newton did not converge in {} iterations "
+        "(residual {:.3e} > gas.time_integration.newton_tolerance = {:.3e}); reduce "
+        "gas.time_integration.max_step_factor",
+        h, gas.t, opt_.max_newton_iterations, res, opt_.newton_tolerance));
+  conservative_update(gas, h, m_scale);
+  gas.finish_step(t_new);
+  ++gas.counters.substeps;
+  gas.counters.min_step = gas.counters.min_step > 0.0 ? std::min(gas.counters.min_step, h) : h;
+}
+
+double ImplicitIntegrator::start_step(GasSolver& gas) {
+  const State& s = gas.s;
   const auto N = static_cast<Eigen::Index>(nodes_);
   for (Eigen::Index k = 0; k < N; ++k) {
     Mn_[k] = s.M[static_cast<std::size_t>(k)];
@@ -107,57 +131,58 @@ void ImplicitIntegrator::step_to(GasSolver& gas, double h, double t_new) {
       dirichlet_[n] = 1;
       Mk_[static_cast<Eigen::Index>(n)] = gas.open.ambient_mass(gas.prm, s, n);
     }
-  const double m_scale = std::max(Mn_.cwiseAbs().maxCoeff(), 1e-300);
-  bool converged = false;
-  double res = 0.0;
-  for (int it = 0; it <= opt_.max_newton_iterations; ++it) {
-    pressures_at_frozen_T(gas.eos, s, Mk_);
-    pad_pressure(g, s);
-    element_coefficients(g, gas.prm, s);  // rho_e of the iterate, Ubar_e of the step start
-    fluxes_closed_form(g, s);
-    for (Eigen::Index k = 0; k < N; ++k) {
-      const auto n = static_cast<std::size_t>(k);
-      F_[k] = dirichlet_[n] ? 0.0 : Mk_[k] - Mn_[k] + h * s.q[n];  // backward Euler, eq. 26
-    }
-    res = F_.cwiseAbs().maxCoeff() / m_scale;
-    if (res <= opt_.newton_tolerance) {
-      converged = true;
-      break;
-    }
-    if (it == opt_.max_newton_iterations) break;
-    for (Eigen::Index k = 0; k < N; ++k) {
-      const auto n = static_cast<std::size_t>(k);
-      Cinv_[k] = s.Vp[n] / s.c2[n];
-    }
-    assemble(g, s, h);
-    mg_.setup(A_);
-    b_pad_.assign(A_.size(), 0.0);
-    for (std::int64_t j = 0; j <= g.ny; ++j)
-      for (std::int64_t i = 0; i <= g.nx; ++i)
-        b_pad_[A_.at(i, j)] = -F_[static_cast<Eigen::Index>(g.node(i, j))];
-    const PcgResult lin = pcg(A_, mg_, b_pad_, z_pad_, opt_.linear_tolerance, 1000);
-    for (std::int64_t j = 0; j <= g.ny; ++j)
-      for (std::int64_t i = 0; i <= g.nx; ++i)
-        z_[static_cast<Eigen::Index>(g.node(i, j))] = z_pad_[A_.at(i, j)];
-    gas.counters.linear_iterations += lin.iterations;
-    ++gas.counters.newton_iterations;
-    // dM = C^-1 z, damped so that no mass turns negative
-    double theta = 1.0;
-    for (Eigen::Index k = 0; k < N; ++k) {
-      const double dM = Cinv_[k] * z_[k];
-      if (Mk_[k] + dM < 0.0) theta = std::min(theta, 0.9 * Mk_[k] / -dM);
-    }
-    for (Eigen::Index k = 0; k < N; ++k) Mk_[k] += theta * Cinv_[k] * z_[k];
+  return std::max(Mn_.cwiseAbs().maxCoeff(), 1e-300);
+}
+
+double ImplicitIntegrator::residual(GasSolver& gas, double h) {
+  const grid::Grid& g = gas.grid;
+  State& s = gas.s;
+  pressures_at_frozen_T(gas.eos, s, Mk_);
+  pad_pressure(g, s);
+  element_coefficients(g, gas.prm, s);  // rho_e of the iterate, Ubar_e of the step start
+  fluxes_closed_form(g, s);
+  const auto N = static_cast<Eigen::Index>(nodes_);
+  for (Eigen::Index k = 0; k < N; ++k) {
+    const auto n = static_cast<std::size_t>(k);
+    F_[k] = dirichlet_[n] ? 0.0 : Mk_[k] - Mn_[k] + h * s.q[n];  // backward Euler, eq. 26
   }
-  if (!converged)
-    throw GasError(fmt::format(
-        "implicit gas step {:.6e} s at t = {:.6e} s: Newton did not converge in {} iterations "
-        "(residual {:.3e} > gas.time_integration.newton_tolerance = {:.3e}); reduce "
-        "gas.time_integration.max_step_factor",
-        h, gas.t, opt_.max_newton_iterations, res, opt_.newton_tolerance));
+  return F_.cwiseAbs().maxCoeff();
+}
+
+void ImplicitIntegrator::newton_update(GasSolver& gas, double h) {
+  const grid::Grid& g = gas.grid;
+  const State& s = gas.s;
+  const auto N = static_cast<Eigen::Index>(nodes_);
+  for (Eigen::Index k = 0; k < N; ++k) {
+    const auto n = static_cast<std::size_t>(k);
+    Cinv_[k] = s.Vp[n] / s.c2[n];
+  }
+  assemble(g, s, h);
+  mg_.setup(A_);
+  b_pad_.assign(A_.size(), 0.0);
+  for (std::int64_t j = 0; j <= g.ny; ++j)
+    for (std::int64_t i = 0; i <= g.nx; ++i)
+      b_pad_[A_.at(i, j)] = -F_[static_cast<Eigen::Index>(g.node(i, j))];
+  const PcgResult lin = pcg(A_, mg_, b_pad_, z_pad_, opt_.linear_tolerance, 1000);
+  for (std::int64_t j = 0; j <= g.ny; ++j)
+    for (std::int64_t i = 0; i <= g.nx; ++i)
+      z_[static_cast<Eigen::Index>(g.node(i, j))] = z_pad_[A_.at(i, j)];
+  gas.counters.linear_iterations += lin.iterations;
+  ++gas.counters.newton_iterations;
+  // dM = C^-1 z, damped so that no mass turns negative
+  double theta = 1.0;
+  for (Eigen::Index k = 0; k < N; ++k) {
+    const double dM = Cinv_[k] * z_[k];
+    if (Mk_[k] + dM < 0.0) theta = std::min(theta, 0.9 * Mk_[k] / -dM);
+  }
+  for (Eigen::Index k = 0; k < N; ++k) Mk_[k] += theta * Cinv_[k] * z_[k];
+}
+
+void ImplicitIntegrator::conservative_update(GasSolver& gas, double h, double m_scale) {
   // conservative update with the converged pressure (mass and energy to round-off); the
   // energy flux with the step-start specific energies
-  if (gas.prm.energy_flux == EnergyFlux::Upwind) energy_fluxes_upwind(g, gas.prm, s);
+  State& s = gas.s;
+  if (gas.prm.energy_flux == EnergyFlux::Upwind) energy_fluxes_upwind(gas.grid, gas.prm, s);
   for (std::size_t n = 0; n < s.M.size(); ++n) {
     const auto k = static_cast<Eigen::Index>(n);
     s.M[n] = Mn_[k] - h * s.q[n];  // eq. 31 at the new time
@@ -169,9 +194,6 @@ void ImplicitIntegrator::step_to(GasSolver& gas, double h, double t_new) {
   }
   // step 8 starts from the step-start pressure and pore volume
   for (std::size_t n = 0; n < s.p.size(); ++n) s.p[n] = Pn_[static_cast<Eigen::Index>(n)];
-  gas.finish_step(t_new);
-  ++gas.counters.substeps;
-  gas.counters.min_step = gas.counters.min_step > 0.0 ? std::min(gas.counters.min_step, h) : h;
 }
 
 void ImplicitIntegrator::advance(GasSolver& gas, double dt) {

@@ -43,6 +43,15 @@ class ImplicitIntegrator final : public Integrator {
 
  private:
   void step_to(GasSolver& gas, double h, double t_new);
+  // the phases of step_to
+  /// Keeps the step-start state (M, U, p) and starts Newton from M; the mass scale.
+  double start_step(GasSolver& gas);
+  /// F(M_k) of backward Euler at the iterate M_k (pressures, coefficients, fluxes); max |F|.
+  double residual(GasSolver& gas, double h);
+  /// One Newton correction of M_k: (C^-1 + h H) z = -F by multigrid-preconditioned CG, damped.
+  void newton_update(GasSolver& gas, double h);
+  /// M and U of the new time from the converged fluxes; p back to the step start for step 8.
+  void conservative_update(GasSolver& gas, double h, double m_scale);
   void prepare(const grid::Grid& g);
   void assemble(const grid::Grid& g, const State& s, double h);
 

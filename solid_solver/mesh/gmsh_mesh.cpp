@@ -92,6 +92,118 @@ void set_size(double h) {
   gmsh::option::setNumber("Mesh.MeshSizeFromCurvature", 0);
 }
 
+namespace occ = gmsh::model::occ;
+using HoleTest = std::function<bool(double, double)>;
+
+/// A rectangle, or a block minus a square or circular hole (type block_with_hole), in the
+/// current model; the hole-wall test (none for a rectangle).
+HoleTest add_block(const json& geometry, const std::string& type, double h) {
+  const double lx = geometry.at("size")[0].get<double>(), ly = geometry.at("size")[1].get<double>();
+  const double cx = geometry.at("centre")[0].get<double>(), cy = geometry.at("centre")[1].get<double>();
+  const int block = occ::addRectangle(cx - lx / 2, cy - ly / 2, 0, lx, ly);
+  if (type != "block_with_hole") return {};
+  const json& hole = geometry.at("hole");
+  const double s = number(hole, "size");
+  const double hx = cx + hole.at("offset")[0].get<double>();
+  const double hy = cy + hole.at("offset")[1].get<double>();
+  const bool circle = hole.at("shape").get<std::string>() == "circle";
+  if (std::abs(hx - cx) + s / 2 >= lx / 2 || std::abs(hy - cy) + s / 2 >= ly / 2)
+    throw MeshError(fmt::format(
+        "solid.geometry.hole: a hole of size {} m at offset ({}, {}) m does not fit "
+        "inside the {} x {} m block", s, hx - cx, hy - cy, lx, ly));
+  const int tool = circle ? occ::addDisk(hx, hy, 0, s / 2, s / 2)
+                          : occ::addRectangle(hx - s / 2, hy - s / 2, 0, s, s);
+  gmsh::vectorpair res;
+  std::vector<gmsh::vectorpair> map;
+  occ::cut({{2, block}}, {{2, tool}}, res, map);
+  const double tol = 1e-6 * s;
+  if (circle)
+    return [=](double px, double py) { return std::hypot(px - hx, py - hy) <= s / 2 + tol + h; };
+  return [=](double px, double py) {
+    return std::abs(px - hx) <= s / 2 + tol && std::abs(py - hy) <= s / 2 + tol;
+  };
+}
+
+/// Walls of thickness `wall` around a rectangular cavity, open through the right wall when
+/// open_end = "right"; the cavity-wall test.
+HoleTest add_walled_chamber(const json& geometry) {
+  const double lx = geometry.at("inner_size")[0].get<double>();
+  const double ly = geometry.at("inner_size")[1].get<double>();
+  const double w = number(geometry, "wall");
+  const double cx = geometry.at("centre")[0].get<double>(), cy = geometry.at("centre")[1].get<double>();
+  const bool open = geometry.at("open_end").get<std::string>() == "right";
+  const int outer = occ::addRectangle(cx - lx / 2 - w, cy - ly / 2 - w, 0, lx + 2 * w, ly + 2 * w);
+  // An open right end: the cavity runs through the right wall.
+  const double cav_len = open ? lx + 2 * w : lx;
+  const int cavity = occ::addRectangle(cx - lx / 2, cy - ly / 2, 0, cav_len, ly);
+  gmsh::vectorpair res;
+  std::vector<gmsh::vectorpair> map;
+  occ::cut({{2, outer}}, {{2, cavity}}, res, map);
+  const double tol = 1e-6 * std::min(lx, ly);
+  return [=](double px, double py) {
+    return px >= cx - lx / 2 - tol && px <= cx - lx / 2 + cav_len + tol &&
+           std::abs(py - cy) <= ly / 2 + tol;
+  };
+}
+
+/// The quarter of the ring a <= r <= b in x, y >= 0; the inner-wall test.
+HoleTest add_quarter_ring(const json& geometry) {
+  const double a = number(geometry, "inner_radius"), b = number(geometry, "outer_radius");
+  if (b <= a)
+    throw MeshError(fmt::format("solid.geometry.outer_radius must be > inner_radius, got {} "
+                                "<= {} (m)", b, a));
+  const int big = occ::addDisk(0, 0, 0, b, b);
+  const int small = occ::addDisk(0, 0, 0, a, a);
+  const int box = occ::addRectangle(0, 0, 0, b, b);
+  gmsh::vectorpair ring, quarter;
+  std::vector<gmsh::vectorpair> map;
+  occ::cut({{2, big}}, {{2, small}}, ring, map);
+  occ::intersect(ring, {{2, box}}, quarter, map);
+  return [=](double px, double py) { return std::hypot(px, py) < 0.5 * (a + b); };
+}
+
+/// type "msh": the mesh file; every boundary edge off its bounding box counts as a hole wall.
+GeneratedMesh from_msh(const json& geometry) {
+  GeneratedMesh out;
+  out.mesh = read_msh(geometry.at("file").get<std::string>(), "solid.geometry.file");
+  const Box b = bounding_box(out.mesh);
+  const double tol = 1e-9 * std::max(b.xmax - b.xmin, b.ymax - b.ymin);
+  out.is_hole = [b, tol](double px, double py) {
+    return px > b.xmin + tol && px < b.xmax - tol && py > b.ymin + tol && py < b.ymax - tol;
+  };
+  return out;
+}
+
+/// The built-in geometries, meshed by Gmsh at element size h.
+GeneratedMesh generate(const json& geometry, const std::string& type, double h) {
+  const std::string what = fmt::format("solid.geometry (type '{}')", type);
+  GeneratedMesh out;
+  GmshSession session;
+  try {
+    if (type == "rectangle" || type == "block_with_hole")
+      out.is_hole = add_block(geometry, type, h);
+    else if (type == "walled_chamber")
+      out.is_hole = add_walled_chamber(geometry);
+    else if (type == "quarter_ring")
+      out.is_hole = add_quarter_ring(geometry);
+    else
+      throw MeshError(fmt::format("{}: unknown geometry type", what));  // schema forbids it
+    occ::synchronize();
+    set_size(h);
+    gmsh::model::mesh::generate(2);
+  } catch (const MeshError&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw MeshError(fmt::format("{}: Gmsh failed: {}", what, e.what()));
+  } catch (...) {
+    throw MeshError(fmt::format("{}: Gmsh failed to mesh the geometry at element size {} m",
+                                what, h));
+  }
+  out.mesh = extract(what);
+  make_counter_clockwise(out.mesh, what);
+  return out;
+}
+
 }  // namespace
 
 Mesh read_msh(const std::filesystem::path& file, const std::string& key) {
@@ -113,96 +225,7 @@ Mesh read_msh(const std::filesystem::path& file, const std::string& key) {
 
 GeneratedMesh make_mesh(const json& geometry, double h, bool reorder) {
   const std::string type = geometry.at("type").get<std::string>();
-  GeneratedMesh out;
-  if (type == "msh") {
-    out.mesh = read_msh(geometry.at("file").get<std::string>(), "solid.geometry.file");
-    const Box b = bounding_box(out.mesh);
-    const double tol = 1e-9 * std::max(b.xmax - b.xmin, b.ymax - b.ymin);
-    // Every boundary edge off the bounding box counts as a hole wall.
-    out.is_hole = [b, tol](double px, double py) {
-      return px > b.xmin + tol && px < b.xmax - tol && py > b.ymin + tol && py < b.ymax - tol;
-    };
-  } else {
-    const std::string what = fmt::format("solid.geometry (type '{}')", type);
-    GmshSession session;
-    try {
-      namespace occ = gmsh::model::occ;
-      if (type == "rectangle" || type == "block_with_hole") {
-        const double lx = geometry.at("size")[0].get<double>(), ly = geometry.at("size")[1].get<double>();
-        const double cx = geometry.at("centre")[0].get<double>(), cy = geometry.at("centre")[1].get<double>();
-        const int block = occ::addRectangle(cx - lx / 2, cy - ly / 2, 0, lx, ly);
-        if (type == "block_with_hole") {
-          const json& hole = geometry.at("hole");
-          const double s = number(hole, "size");
-          const double hx = cx + hole.at("offset")[0].get<double>();
-          const double hy = cy + hole.at("offset")[1].get<double>();
-          const bool circle = hole.at("shape").get<std::string>() == "circle";
-          if (std::abs(hx - cx) + s / 2 >= lx / 2 || std::abs(hy - cy) + s / 2 >= ly / 2)
-            throw MeshError(fmt::format(
-                "solid.geometry.hole: a hole of size {} m at offset ({}, {}) m does not fit "
-                "inside the {} x {} m block", s, hx - cx, hy - cy, lx, ly));
-          const int tool = circle ? occ::addDisk(hx, hy, 0, s / 2, s / 2)
-                                  : occ::addRectangle(hx - s / 2, hy - s / 2, 0, s, s);
-          gmsh::vectorpair res;
-          std::vector<gmsh::vectorpair> map;
-          occ::cut({{2, block}}, {{2, tool}}, res, map);
-          const double tol = 1e-6 * s;
-          out.is_hole = circle ? std::function<bool(double, double)>([=](double px, double py) {
-            return std::hypot(px - hx, py - hy) <= s / 2 + tol + h;
-          })
-                               : [=](double px, double py) {
-                                   return std::abs(px - hx) <= s / 2 + tol &&
-                                          std::abs(py - hy) <= s / 2 + tol;
-                                 };
-        }
-      } else if (type == "walled_chamber") {
-        const double lx = geometry.at("inner_size")[0].get<double>();
-        const double ly = geometry.at("inner_size")[1].get<double>();
-        const double w = number(geometry, "wall");
-        const double cx = geometry.at("centre")[0].get<double>(), cy = geometry.at("centre")[1].get<double>();
-        const bool open = geometry.at("open_end").get<std::string>() == "right";
-        const int outer = occ::addRectangle(cx - lx / 2 - w, cy - ly / 2 - w, 0, lx + 2 * w, ly + 2 * w);
-        // An open right end: the cavity runs through the right wall.
-        const double cav_len = open ? lx + 2 * w : lx;
-        const int cavity = occ::addRectangle(cx - lx / 2, cy - ly / 2, 0, cav_len, ly);
-        gmsh::vectorpair res;
-        std::vector<gmsh::vectorpair> map;
-        occ::cut({{2, outer}}, {{2, cavity}}, res, map);
-        const double tol = 1e-6 * std::min(lx, ly);
-        out.is_hole = [=](double px, double py) {
-          return px >= cx - lx / 2 - tol && px <= cx - lx / 2 + cav_len + tol &&
-                 std::abs(py - cy) <= ly / 2 + tol;
-        };
-      } else if (type == "quarter_ring") {
-        const double a = number(geometry, "inner_radius"), b = number(geometry, "outer_radius");
-        if (b <= a)
-          throw MeshError(fmt::format("solid.geometry.outer_radius must be > inner_radius, got {} "
-                                      "<= {} (m)", b, a));
-        const int big = occ::addDisk(0, 0, 0, b, b);
-        const int small = occ::addDisk(0, 0, 0, a, a);
-        const int box = occ::addRectangle(0, 0, 0, b, b);
-        gmsh::vectorpair ring, quarter;
-        std::vector<gmsh::vectorpair> map;
-        occ::cut({{2, big}}, {{2, small}}, ring, map);
-        occ::intersect(ring, {{2, box}}, quarter, map);
-        out.is_hole = [=](double px, double py) { return std::hypot(px, py) < 0.5 * (a + b); };
-      } else {
-        throw MeshError(fmt::format("{}: unknown geometry type", what));  // schema forbids it
-      }
-      occ::synchronize();
-      set_size(h);
-      gmsh::model::mesh::generate(2);
-    } catch (const MeshError&) {
-      throw;
-    } catch (const std::exception& e) {
-      throw MeshError(fmt::format("{}: Gmsh failed: {}", what, e.what()));
-    } catch (...) {
-      throw MeshError(fmt::format("{}: Gmsh failed to mesh the geometry at element size {} m",
-                                  what, h));
-    }
-    out.mesh = extract(what);
-    make_counter_clockwise(out.mesh, what);
-  }
+  GeneratedMesh out = type == "msh" ? from_msh(geometry) : generate(geometry, type, h);
   if (reorder) reorder_morton(out.mesh);
   return out;
 }
