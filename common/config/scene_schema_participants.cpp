@@ -23,10 +23,11 @@ const std::vector<std::string> kReserved{"model",  "executable", "arguments",
 ObjectSchema protocol_keys(Default writes, Default order) {
   ObjectSchema keys;
   keys.strings("writes", std::move(writes),
-               "interface fields this participant writes; default: what its executable describes")
+               "interface fields this participant writes (describe true: by default what its "
+               "program describes)")
       .integer("order", std::move(order), Range::closed(-1e6, 1e6),
-               "its place in a serial-explicit window, lower first; default: what its executable "
-               "describes");
+               "its place in a serial-explicit window, lower first (describe true: by default what "
+               "its program describes)");
   return keys;
 }
 
@@ -101,7 +102,8 @@ ObjectSchema described_participant_schema(const std::string& section,
   }
   const std::string only = description.size() == 1 ? description.begin()->first : "";
   ObjectSchema holder;
-  holder.variant(section, "model", std::move(alternatives), Presence::Required, only,
+  // Optional: a section is there only if the scene has it (the holder is never resolved empty).
+  holder.variant(section, "model", std::move(alternatives), Presence::Optional, only,
                  fmt::format("participant '{}': program '{}' and the keys of its model", section,
                              executable));
   return holder;

@@ -34,7 +34,7 @@ target_link_libraries(test_coupled_runs PRIVATE blast_coupler blast_common blast
 target_compile_definitions(test_coupled_runs PRIVATE BLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                   BLAST_PARTICIPANT_LIBRARY="$<TARGET_FILE:blast_participant>")
 add_dependencies(test_coupled_runs coupler blast_test_linear_solid blast_test_linear_gas
-                                   blast_test_linear_gas_c blast_participant
+                                   blast_test_linear_gas_c blast_participant gas_solver solid_solver
                                    ${BLAST_TEST_PARTICIPANTS})
 gtest_discover_tests(test_coupled_runs PROPERTIES TIMEOUT 600)
 

@@ -25,7 +25,8 @@ TEST(CommandLine, PrintConfigPrintsTheResolvedScene) {
 }
 
 TEST(CommandLine, ListKeysDocumentsEveryKey) {
-  const auto r = run_process({coupler(), "--list-keys"}, 20s);
+  const auto r = run_process(
+      {coupler(), "--list-keys", "--describe-executable", "solid=blast_test_linear_solid"}, 20s);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   for (const char* key : {"| scene.end_time |", "| grid.cell_size |", "| coupling.window |",
                           "| coupling.timeout |", "solid(model=linear-ode).time_step"})
@@ -33,7 +34,10 @@ TEST(CommandLine, ListKeysDocumentsEveryKey) {
 }
 
 TEST(CommandLine, SceneKeysDocumentIsCurrent) {
-  const auto r = run_process({coupler(), "--list-keys"}, 20s);
+  // As scripts/update-scene-keys.sh runs it: the core keys and the bundled models'.
+  const auto r = run_process({coupler(), "--list-keys", "--describe-executable", "gas=gas_solver",
+                              "--describe-executable", "solid=solid_solver"},
+                             20s);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   std::ifstream in(std::filesystem::path(BLAST_SOURCE_DIR) / "docs" / "SCENE-KEYS.md");
   std::stringstream doc;

@@ -103,7 +103,7 @@ TEST(SceneSchema, PassesTheOptionsOfAnUndescribedProgramUnchecked) {
   gas.erase("writes");
   EXPECT_EQ(scene_error(with("/gas", gas)),
             "missing required key 'gas.writes' (an array of strings): interface fields this "
-            "participant writes; default: what its executable describes");
+            "participant writes (describe true: by default what its program describes)");
   gas["writes"] = {"pressure"};
   gas["rate"] = 1.0;
   EXPECT_EQ(scene_error(with("/gas", gas)),
