@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -60,18 +61,22 @@ TEST(OutputsReadBack, EveryDatasetTheXdmfReferencesExistsWithItsShape) {
     ASSERT_TRUE(ref.file == "gas.h5" || ref.file == "solid.h5") << ref.file;
     const io::H5File h5 = io::H5File::open_read(results / ref.file);
     ASSERT_TRUE(h5.exists(ref.dataset)) << ref.file << ":" << ref.dataset;
-    EXPECT_EQ(h5.shape(ref.dataset), ref.dimensions) << ref.file << ":" << ref.dataset;
+    auto shape = h5.shape(ref.dataset);  // gas arrays: declared on the grid's one layer
+    if (ref.file == "gas.h5") shape.insert(shape.begin(), 1);
+    EXPECT_EQ(shape, ref.dimensions) << ref.file << ":" << ref.dataset;
     (ref.file == "gas.h5" ? gas : solid)++;
   }
   EXPECT_GT(gas, 0u);
   EXPECT_GT(solid, 0u);
 
-  // The times of the temporal collection are the output times of both files.
+  // The times of the temporal collections (one per file) are the output times of both files.
   const std::regex time_re(R"re(<Time Value="([^"]+)"/>)re");
   std::vector<double> times;
   for (auto it = std::sregex_iterator(xdmf.begin(), xdmf.end(), time_re);
        it != std::sregex_iterator(); ++it)
     times.push_back(std::stod((*it)[1]));
+  std::ranges::sort(times);
+  times.erase(std::unique(times.begin(), times.end()), times.end());
   ASSERT_EQ(times.size(), 3u) << xdmf;
   for (const char* f : {"gas.h5", "solid.h5"}) {
     const auto steps = io::H5File::open_read(results / f).steps();
