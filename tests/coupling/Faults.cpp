@@ -133,9 +133,10 @@ TEST(Faults, OtherProtocolVersionIsRefused) {
   EXPECT_NE(r.exit_code, 0) << r.output;
   EXPECT_EQ(r.signal, 0) << r.output;
   EXPECT_NE(r.output.find("participant 'gas'"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("protocol version mismatch: the coupler speaks protocol version 1, "
-                          "this participant speaks version 99"),
-            std::string::npos)
+  const std::string expected = "protocol version mismatch: the coupler speaks protocol version " +
+                               std::to_string(coupling::kProtocolVersion) +
+                               ", this participant speaks version 99";
+  EXPECT_NE(r.output.find(expected), std::string::npos)
       << r.output;
 }
 
