@@ -179,7 +179,7 @@ ObjectSchema fdem_schema() {
               "which edges carry the gas pressure in a coupled run. all_faces: every boundary "
               "edge of the rock, crack faces included, with the G-grid pressure integrated "
               "exactly along it; this is the work-conjugate of the solid-volume mapping, so "
-              "the rock receives the work the gas does (docs/PHYSICS-DECISIONS.md). wetted: "
+              "the rock receives the work the gas does (docs/PHYSICS.md §7). wetted: "
               "only the solid.wetted sides and, with fracture.wet_cracks, the crack faces "
               "joined to them. A solid-only scene's prescribed pressure acts on solid.wetted")
       .object("initial_velocity", initial_velocity(), Presence::Defaulted)

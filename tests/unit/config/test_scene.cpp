@@ -1,5 +1,6 @@
-// The scene schema (scene_schema*.cpp), the participant sections resolved against what their
-// programs describe (in memory here: describers.hpp) and the checks resolve_scene adds.
+// The scene schema (common/config/scene_schema.cpp and its sections), the participant sections
+// resolved against what their programs describe (in memory here: describers.hpp), and the checks
+// resolve_scene adds.
 #include "common/config/scene.hpp"
 
 #include "tests/unit/config/config_error.hpp"
