@@ -24,11 +24,91 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-enum class Support { cracked, intact, free };
-
 struct NodeClasses {
   std::vector<double> cracked, intact, free;  ///< gas pressures (Pa) per class
 };
+
+/// What the run wrote at 0.2 ms: the G-mesh, the gas pressures, the rock's mesh and damage.
+struct LastStep {
+  std::int64_t n = 0;  ///< cells a side
+  double a = 0, x0 = 0, y0 = 0;
+  double ambient = 0;  ///< the pressure of a corner node at the start, far from the charge
+  std::vector<double> p, xy, damage;
+  std::vector<std::int64_t> tri;
+};
+
+void read_last_step(const SceneRun& run, LastStep& out) {
+  const io::H5File gas = io::H5File::open_read(run.results / "gas.h5");
+  const io::H5File solid = io::H5File::open_read(run.results / "solid.h5");
+  const auto gsteps = gas.steps(), ssteps = solid.steps();
+  ASSERT_EQ(gsteps.size(), 3u);
+  ASSERT_EQ(ssteps.size(), 3u);
+  ASSERT_NEAR(gsteps.back().time, 2e-4, 1e-12);
+  out.ambient = gas.read_doubles(gsteps.front().group + "/pressure").front();
+  out.p = gas.read_doubles(gsteps.back().group + "/pressure");
+  out.xy = solid.read_doubles(ssteps.back().group + "/coordinates");
+  out.tri = solid.read_ints(ssteps.back().group + "/connectivity");
+  out.damage = solid.read_doubles(ssteps.back().group + "/damage");
+  const json& grid = run.scene["grid"];
+  out.n = grid["cells"][0].get<std::int64_t>();
+  out.a = grid["cell_size"].get<double>();
+  out.x0 = grid["origin"][0].get<double>();
+  out.y0 = grid["origin"][1].get<double>();
+  ASSERT_EQ(out.p.size(), static_cast<std::size_t>((out.n + 1) * (out.n + 1)));
+}
+
+/// Per G-cell: holds rock, holds a cracked element (by the elements' centroids).
+void cell_contents(const LastStep& st, std::vector<std::uint8_t>& rock,
+                   std::vector<std::uint8_t>& cracked) {
+  const std::int64_t n = st.n;
+  rock.assign(static_cast<std::size_t>(n * n), 0);
+  cracked.assign(rock.size(), 0);
+  for (std::size_t e = 0; e < st.damage.size(); ++e) {
+    double cx = 0, cy = 0;
+    for (std::size_t k = 0; k < 3; ++k) {
+      cx += st.xy[2 * static_cast<std::size_t>(st.tri[3 * e + k])] / 3;
+      cy += st.xy[2 * static_cast<std::size_t>(st.tri[3 * e + k]) + 1] / 3;
+    }
+    const auto i = static_cast<std::int64_t>(std::floor((cx - st.x0) / st.a));
+    const auto j = static_cast<std::int64_t>(std::floor((cy - st.y0) / st.a));
+    if (i < 0 || j < 0 || i >= n || j >= n) continue;
+    rock[static_cast<std::size_t>(i + n * j)] = 1;
+    if (st.damage[e] > 0) cracked[static_cast<std::size_t>(i + n * j)] = 1;
+  }
+}
+
+/// The pressures of the nodes whose support lies outside the original hole (0.33 x 0.33 m at
+/// the centre; a node's support is [x - a, x + a]²), by what their support holds.
+NodeClasses classify(const LastStep& st) {
+  std::vector<std::uint8_t> rock, cracked;
+  cell_contents(st, rock, cracked);
+  const std::int64_t n = st.n;
+  const double half_hole = 0.165, a = st.a;
+  NodeClasses classes;
+  for (std::int64_t j = 0; j <= n; ++j)
+    for (std::int64_t i = 0; i <= n; ++i) {
+      const double x = st.x0 + a * static_cast<double>(i), y = st.y0 + a * static_cast<double>(j);
+      if (std::max(std::abs(x), std::abs(y)) - a < half_hole) continue;  // touches the hole
+      bool has_rock = false, has_crack = false;
+      for (std::int64_t cj = j - 1; cj <= j; ++cj)
+        for (std::int64_t ci = i - 1; ci <= i; ++ci) {
+          if (ci < 0 || cj < 0 || ci >= n || cj >= n) continue;
+          has_rock = has_rock || rock[static_cast<std::size_t>(ci + n * cj)];
+          has_crack = has_crack || cracked[static_cast<std::size_t>(ci + n * cj)];
+        }
+      const double pn = st.p[static_cast<std::size_t>(i + (n + 1) * j)];
+      (has_crack ? classes.cracked : has_rock ? classes.intact : classes.free).push_back(pn);
+    }
+  return classes;
+}
+
+double max_of(const std::vector<double>& v) {
+  return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
+}
+
+std::ptrdiff_t above(const std::vector<double>& v, double limit) {
+  return std::count_if(v.begin(), v.end(), [&](double q) { return q > limit; });
+}
 
 TEST(Example2GasInCracks, GasReachesOpenCracksWhileIntactRockStaysAtAmbient) {
   const SceneRun run =
@@ -38,65 +118,10 @@ TEST(Example2GasInCracks, GasReachesOpenCracksWhileIntactRockStaysAtAmbient) {
                   s["scene"]["output"]["every"] = 1e-4;
                 });
   ASSERT_EQ(run.process.exit_code, 0);
-  const json& scene = run.scene;
-
-  const io::H5File gas = io::H5File::open_read(run.results / "gas.h5");
-  const io::H5File solid = io::H5File::open_read(run.results / "solid.h5");
-  const auto gsteps = gas.steps(), ssteps = solid.steps();
-  ASSERT_EQ(gsteps.size(), 3u);
-  ASSERT_EQ(ssteps.size(), 3u);
-  ASSERT_NEAR(gsteps.back().time, 2e-4, 1e-12);
-  const std::vector<double> p0 = gas.read_doubles(gsteps.front().group + "/pressure");
-  const std::vector<double> p = gas.read_doubles(gsteps.back().group + "/pressure");
-  const std::vector<double> xy = solid.read_doubles(ssteps.back().group + "/coordinates");
-  const std::vector<std::int64_t> tri = solid.read_ints(ssteps.back().group + "/connectivity");
-  const std::vector<double> damage = solid.read_doubles(ssteps.back().group + "/damage");
-
-  const auto n = scene["grid"]["cells"][0].get<std::int64_t>();
-  const double a = scene["grid"]["cell_size"].get<double>();
-  const double x0 = scene["grid"]["origin"][0].get<double>(), y0 = scene["grid"]["origin"][1];
-  ASSERT_EQ(p.size(), static_cast<std::size_t>((n + 1) * (n + 1)));
-  const double ambient = p0.front();  // a corner node, far from the charge
-
-  // Cells holding rock, and cells holding a cracked element, by the element's centroid.
-  std::vector<std::uint8_t> rock(static_cast<std::size_t>(n * n), 0), cracked(rock.size(), 0);
-  for (std::size_t e = 0; e < damage.size(); ++e) {
-    double cx = 0, cy = 0;
-    for (std::size_t k = 0; k < 3; ++k) {
-      cx += xy[2 * static_cast<std::size_t>(tri[3 * e + k])] / 3;
-      cy += xy[2 * static_cast<std::size_t>(tri[3 * e + k]) + 1] / 3;
-    }
-    const auto i = static_cast<std::int64_t>(std::floor((cx - x0) / a));
-    const auto j = static_cast<std::int64_t>(std::floor((cy - y0) / a));
-    if (i < 0 || j < 0 || i >= n || j >= n) continue;
-    rock[static_cast<std::size_t>(i + n * j)] = 1;
-    if (damage[e] > 0) cracked[static_cast<std::size_t>(i + n * j)] = 1;
-  }
-
-  // The original hole: 0.33 x 0.33 m at the centre. A node's support is [x - a, x + a]².
-  const double half_hole = 0.165;
-  NodeClasses classes;
-  for (std::int64_t j = 0; j <= n; ++j)
-    for (std::int64_t i = 0; i <= n; ++i) {
-      const double x = x0 + a * static_cast<double>(i), y = y0 + a * static_cast<double>(j);
-      if (std::max(std::abs(x), std::abs(y)) - a < half_hole) continue;  // touches the hole
-      bool has_rock = false, has_crack = false;
-      for (std::int64_t cj = j - 1; cj <= j; ++cj)
-        for (std::int64_t ci = i - 1; ci <= i; ++ci) {
-          if (ci < 0 || cj < 0 || ci >= n || cj >= n) continue;
-          has_rock = has_rock || rock[static_cast<std::size_t>(ci + n * cj)];
-          has_crack = has_crack || cracked[static_cast<std::size_t>(ci + n * cj)];
-        }
-      const double pn = p[static_cast<std::size_t>(i + (n + 1) * j)];
-      (has_crack ? classes.cracked : has_rock ? classes.intact : classes.free).push_back(pn);
-    }
-
-  const auto max_of = [](const std::vector<double>& v) {
-    return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
-  };
-  const auto above = [](const std::vector<double>& v, double limit) {
-    return std::count_if(v.begin(), v.end(), [&](double q) { return q > limit; });
-  };
+  LastStep st;
+  ASSERT_NO_FATAL_FAILURE(read_last_step(run, st));
+  const NodeClasses classes = classify(st);
+  const double ambient = st.ambient;
   std::printf(
       "t = 0.2 ms, ambient %.6g Pa: cracked nodes %zu (%td above 2x ambient, max %.4g Pa), "
       "intact %zu (max %.6g Pa), free %zu (max %.6g Pa)\n",

@@ -19,20 +19,8 @@ namespace fs = std::filesystem;
 
 fs::path shipped(const std::string& file) { return fs::path(BLAST_SOURCE_DIR) / file; }
 
-TEST(SolidOnly, PressurisedHoleSceneRunsThroughTheCoupler) {
-  const double end = 2e-5, every = 5e-6;
-  const SceneRun run = run_scene(
-      shipped("configs/examples/solid-only-pressurised-hole.json"), "SolidOnlyPressurisedHole",
-      [&](nlohmann::json& scene) {
-        scene["scene"]["end_time"] = end;
-        scene["scene"]["output"]["every"] = every;
-      },
-      std::chrono::seconds(120));
-  ASSERT_EQ(run.process.exit_code, 0);
-  const fs::path& results = run.results;
-
-  // histories.csv: one row per window, the solid's columns finite, energy balanced.
-  const Histories h = read_histories(results / "histories.csv");
+/// histories.csv: one row per window, the solid's columns finite, energy balanced.
+void expect_histories(const Histories& h) {
   ASSERT_EQ(h.rows.size(), 20u);  // windows of 1e-6 s to 2e-5 s
   int checked = 0;
   for (const char* name :
@@ -58,6 +46,47 @@ TEST(SolidOnly, PressurisedHoleSceneRunsThroughTheCoupler) {
     EXPECT_LT(std::abs(residual[k]), 1e-5 * work) << "at t = " << time[k];
     EXPECT_LT(std::abs(balance[k]), 1e-5) << "at t = " << time[k];
   }
+}
+
+/// Output step `k` of solid.h5 at time k `every`: a triangle mesh and finite node and cell
+/// fields of matching shapes.
+void expect_solid_step(const io::H5File& f, const io::StepInfo& step, std::size_t k,
+                       double every, double end) {
+  const std::string& s = step.group;
+  EXPECT_EQ(step.cycle, k);
+  EXPECT_NEAR(step.time, static_cast<double>(k) * every, 1e-12 * end) << s;
+  const auto xy = f.shape(s + "/coordinates");
+  ASSERT_EQ(xy.size(), 2u) << s;
+  ASSERT_EQ(xy[1], 2u) << s;
+  const std::uint64_t nodes = xy[0];
+  const auto conn_shape = f.shape(s + "/connectivity");
+  ASSERT_EQ(conn_shape.size(), 2u) << s;
+  ASSERT_EQ(conn_shape[1], 3u) << s;
+  const std::uint64_t cells = conn_shape[0];
+  EXPECT_GT(cells, 1000u) << s;
+  const std::vector<std::int64_t> conn = f.read_ints(s + "/connectivity");
+  ASSERT_EQ(conn.size(), 3 * cells);
+  EXPECT_GE(*std::min_element(conn.begin(), conn.end()), 0) << s;
+  EXPECT_LT(*std::max_element(conn.begin(), conn.end()), static_cast<std::int64_t>(nodes)) << s;
+  for (const char* name : {"displacement", "velocity"})
+    EXPECT_EQ(f.shape(s + "/" + name), (std::vector<std::uint64_t>{nodes, 2})) << s << name;
+  EXPECT_EQ(f.shape(s + "/stress"), (std::vector<std::uint64_t>{cells, 3})) << s;
+  for (const char* name : {"coordinates", "displacement", "velocity", "stress"})
+    for (double v : f.read_doubles(s + "/" + name)) ASSERT_TRUE(std::isfinite(v)) << s << name;
+}
+
+TEST(SolidOnly, PressurisedHoleSceneRunsThroughTheCoupler) {
+  const double end = 2e-5, every = 5e-6;
+  const SceneRun run = run_scene(
+      shipped("configs/examples/solid-only-pressurised-hole.json"), "SolidOnlyPressurisedHole",
+      [&](nlohmann::json& scene) {
+        scene["scene"]["end_time"] = end;
+        scene["scene"]["output"]["every"] = every;
+      },
+      std::chrono::seconds(120));
+  ASSERT_EQ(run.process.exit_code, 0);
+  const fs::path& results = run.results;
+  ASSERT_NO_FATAL_FAILURE(expect_histories(read_histories(results / "histories.csv")));
   // The fragment outputs beside solid.h5.
   for (const char* file : {"fragments.csv", "passing.csv", "fragments.json"})
     EXPECT_TRUE(fs::exists(results / file)) << file;
@@ -68,30 +97,10 @@ TEST(SolidOnly, PressurisedHoleSceneRunsThroughTheCoupler) {
   const auto steps = f.steps();
   ASSERT_EQ(steps.size(), 5u);
   for (std::size_t k = 0; k < steps.size(); ++k) {
-    const std::string& s = steps[k].group;
-    EXPECT_EQ(steps[k].cycle, k);
-    EXPECT_NEAR(steps[k].time, static_cast<double>(k) * every, 1e-12 * end) << s;
+    ASSERT_NO_FATAL_FAILURE(expect_solid_step(f, steps[k], k, every, end));
     if (k > 0) {
-      EXPECT_GT(steps[k].time, steps[k - 1].time) << s;
+      EXPECT_GT(steps[k].time, steps[k - 1].time) << steps[k].group;
     }
-    const auto xy = f.shape(s + "/coordinates");
-    ASSERT_EQ(xy.size(), 2u) << s;
-    ASSERT_EQ(xy[1], 2u) << s;
-    const std::uint64_t nodes = xy[0];
-    const auto conn_shape = f.shape(s + "/connectivity");
-    ASSERT_EQ(conn_shape.size(), 2u) << s;
-    ASSERT_EQ(conn_shape[1], 3u) << s;
-    const std::uint64_t cells = conn_shape[0];
-    EXPECT_GT(cells, 1000u) << s;
-    const std::vector<std::int64_t> conn = f.read_ints(s + "/connectivity");
-    ASSERT_EQ(conn.size(), 3 * cells);
-    EXPECT_GE(*std::min_element(conn.begin(), conn.end()), 0) << s;
-    EXPECT_LT(*std::max_element(conn.begin(), conn.end()), static_cast<std::int64_t>(nodes)) << s;
-    for (const char* name : {"displacement", "velocity"})
-      EXPECT_EQ(f.shape(s + "/" + name), (std::vector<std::uint64_t>{nodes, 2})) << s << name;
-    EXPECT_EQ(f.shape(s + "/stress"), (std::vector<std::uint64_t>{cells, 3})) << s;
-    for (const char* name : {"coordinates", "displacement", "velocity", "stress"})
-      for (double v : f.read_doubles(s + "/" + name)) ASSERT_TRUE(std::isfinite(v)) << s << name;
   }
   // The hole wall moves out: some displacement at the end, none at the start.
   const auto u0 = f.read_doubles(steps.front().group + "/displacement");
