@@ -1,5 +1,5 @@
 // blast::gas::Multigrid — a geometric multigrid V-cycle for the 9-point systems of the
-// implicit gas step (the SPD matrix C^-1 + h H of integrators/implicit.hpp, H the Q1
+// implicit gas step (the SPD matrix C^-1 + h H of gas_solver/integrators/implicit.hpp, H the Q1
 // stencil of eq. 30 with variable element coefficients), used as the preconditioner of a
 // conjugate gradient (pcg below), so that the iteration count hardly depends on the grid.
 //

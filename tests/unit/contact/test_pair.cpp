@@ -1,5 +1,5 @@
-// The pair forces (pair_kernel.hpp) on known triangles: a case by hand, random pairs
-// against the area-clipping reference (reference.hpp), finite differences of the energy,
+// The pair forces (solid_solver/contact/pair_kernel.hpp) on known triangles: a case by hand, random
+// pairs against the area-clipping reference (reference.hpp), finite differences of the energy,
 // equal-and-opposite and moment-free forces, no force without overlap.
 #include "solid_solver/contact/pair_kernel.hpp"
 

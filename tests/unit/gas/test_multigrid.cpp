@@ -1,4 +1,4 @@
-// The multigrid preconditioner of the implicit gas step (integrators/multigrid.hpp): the
+// The multigrid preconditioner of the implicit gas step (gas_solver/integrators/multigrid.hpp): the
 // levels; one V-cycle (Galerkin coarse operators) reduces the residual of A x = b by a
 // factor that does not grow with the grid; the preconditioned CG
 // needs nearly the same iteration count from 32² to 256² cells, with variable coefficients.

@@ -118,7 +118,8 @@ TEST(Step8, MidPointWorkIsSecondOrderInTheVolumeChange) {
   const double back = std::log2(error(Work::Backward, 20) / error(Work::Backward, 40));
   EXPECT_NEAR(mid, 2.0, 0.2);
   EXPECT_NEAR(first, 1.0, 0.2);
-  EXPECT_NEAR(back, 1.0, 0.2);  // the fallback (params.hpp): first order, like the paper's
+  // the fallback (gas_solver/params.hpp): first order, like the paper's
+  EXPECT_NEAR(back, 1.0, 0.2);
 }
 
 TEST(Step8, BackwardWorkHasARootWhereTheMidPointWorkHasNone) {

@@ -1,8 +1,8 @@
-// An undamped elastic run conserves total energy (Done-when 3 of issue 4): kinetic plus
-// strain energy within 0.1 % over 10^4 central-difference steps at the CFL bound times 0.9.
-// The kinetic energy is the scheme's own, (1/2) v^{n-1/2} M v^{n+1/2} (solid.hpp); the
-// whole-step one is printed beside it (it fluctuates by O((w dt)²) in the highest modes,
-// about 0.3 % here: docs/SOLID.md).
+// An undamped elastic run conserves total energy (Done-when 3 of issue 4): kinetic plus strain
+// energy within 0.1 % over 10^4 central-difference steps at the CFL bound times 0.9. The kinetic
+// energy is the scheme's own, (1/2) v^{n-1/2} M v^{n+1/2} (solid_solver/fem/solid.hpp); the
+// whole-step one is printed beside it (it fluctuates by O((w dt)²) in the highest modes, about
+// 0.3 % here: docs/SOLID.md).
 #include "solid_solver/fem/solid.hpp"
 #include "solid_solver/loads/pressure.hpp"
 

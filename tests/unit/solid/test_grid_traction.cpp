@@ -1,5 +1,5 @@
-// The G-grid pressure on the rock's boundary edges (loads/grid_traction.hpp): exact along
-// edges that cross grid lines, and the exact work-conjugate of the solid-volume mapping, so
+// The G-grid pressure on the rock's boundary edges (solid_solver/loads/grid_traction.hpp): exact
+// along edges that cross grid lines, and the exact work-conjugate of the solid-volume mapping, so
 // that the work the gas does at its nodes is the work the rock receives.
 #include "common/grid/solid_volume.hpp"
 #include "solid_solver/loads/grid_traction.hpp"

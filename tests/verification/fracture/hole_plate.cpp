@@ -1,7 +1,7 @@
-// A plate with a circular hole under a prescribed rising pressure on the hole wall (solid
-// only, solid.prescribed_pressure, the model built by setup.cpp from the scene): it cracks
-// radially from the hole. The crack faces start at the hole, run radially, and the wetted
-// edges grow with exactly the crack faces connected to the hole.
+// A plate with a circular hole under a prescribed rising pressure on the hole wall (solid only,
+// solid.prescribed_pressure, the model built by solid_solver/setup.cpp from the scene): it cracks
+// radially from the hole. The crack faces start at the hole, run radially, and the wetted edges
+// grow with exactly the crack faces connected to the hole.
 #include "scene_model.hpp"
 #include "solid_solver/fracture/fracture.hpp"
 

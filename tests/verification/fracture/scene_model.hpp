@@ -1,5 +1,5 @@
 // A solid model from an in-memory scene, resolved against the schema (defaults filled) and
-// built by setup.cpp as solid_solver builds it.
+// built by solid_solver/setup.cpp as solid_solver builds it.
 #pragma once
 
 #include "common/config/scene.hpp"
