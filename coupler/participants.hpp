@@ -24,12 +24,9 @@ struct ParticipantSpec {
   std::int64_t order = 0;              ///< place in the serial-explicit window
 };
 
-/// True for the sections every scene has, which are not participants.
-bool is_core_section(const std::string& key);
-
-/// The participants of a resolved scene, in serial order. Throws config::ConfigError naming
-/// `<name>.executable` if a program is missing or not executable, or `<name>.writes` if two
-/// participants write the same field.
+/// The participants of a resolved scene (config::resolve_scene has checked that each field
+/// has one writer), in serial order. Throws config::ConfigError naming `<name>.executable` if
+/// a program is missing or not executable.
 std::vector<ParticipantSpec> participants_of(const nlohmann::json& scene,
                                              const std::filesystem::path& coupler_dir);
 

@@ -60,11 +60,6 @@ void check_grid_size(const json& scene) {
   }
 }
 
-bool is_core(const std::string& key) {
-  const auto names = core_schema().key_names();
-  return std::find(names.begin(), names.end(), key) != names.end();
-}
-
 bool valid_section_name(const std::string& name) {
   return !name.empty() && name.size() <= kMaxSectionName &&
          std::all_of(name.begin(), name.end(), [](char c) {
@@ -90,7 +85,7 @@ std::map<std::string, json> split_sections(const json& scene, json& core) {
   std::map<std::string, json> participants;
   core = json::object();
   for (auto it = scene.begin(); it != scene.end(); ++it) {
-    if (is_core(it.key())) {
+    if (is_core_section(it.key())) {
       core[it.key()] = *it;
       continue;
     }
@@ -146,6 +141,11 @@ json resolve_checked(const json& scene, const Describer& describer) {
 }
 
 }  // namespace
+
+bool is_core_section(const std::string& key) {
+  const auto names = core_schema().key_names();
+  return std::find(names.begin(), names.end(), key) != names.end();
+}
 
 json resolve_scene(const json& scene, const std::string& origin, const Describer& describer) {
   try {

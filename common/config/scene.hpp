@@ -26,6 +26,9 @@ namespace blast::config {
 /// The declaration of the core sections (`scene`, `grid`, `coupling`).
 const ObjectSchema& core_schema();
 
+/// True for the top-level keys every scene has; every other top-level key is a participant.
+bool is_core_section(const std::string& key);
+
 /// The schema of participant section `section` whose executable describes itself as
 /// `description`: a variant on `model`, each model's keys plus the generic keys.
 /// A model declaring a generic key itself: ConfigError naming `<section>.executable`.

@@ -35,25 +35,41 @@ std::string option(int argc, char** argv, const std::string& name) {
 
 json read_json(const std::string& file) {
   std::ifstream in(file);
+  if (!in) throw std::runtime_error("cannot read the scene file " + file);
   return json::parse(in);
+}
+
+/// The fault injection's protocol version (0: the real one). It must be known before
+/// attaching, so it is read from the scene file on the command line, tolerantly: a scene
+/// that cannot be read here is reported after the attach, which checks the segment first.
+int fault_protocol_version(int argc, char** argv, const std::string& role) {
+  try {
+    return read_json(option(argc, argv, "--blast-scene"))
+        .at(role)
+        .at("fault")
+        .at("protocol_version")
+        .get<int>();
+  } catch (const std::exception&) {
+    return 0;
+  }
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
   if (blast::testing::describe_if_asked(argc, argv, BLAST_LINEAR_ODE_SIDE)) return 0;
-  const std::string role = option(argc, argv, "--blast-participant");
-  const json cfg = read_json(option(argc, argv, "--blast-scene")).at(role);
-  const json& fault = cfg.at("fault");
-  blast::coupling::LayoutExpectation expect;
-  if (fault.at("protocol_version").get<int>() > 0)
-    expect.protocol_version = fault.at("protocol_version").get<std::uint32_t>();
-
   std::optional<Participant> p;
+  std::string role = "linear-ode";
   try {
-    // 1. Attach to the run.
+    // 1. Attach to the run (the segment is checked before the scene file it names is read).
+    role = option(argc, argv, "--blast-participant");
+    const int version = fault_protocol_version(argc, argv, role);
+    blast::coupling::LayoutExpectation expect;
+    if (version > 0) expect.protocol_version = static_cast<std::uint32_t>(version);
     p.emplace(argc, argv, expect);
-    const bool solid = role == "solid";
+    const json cfg = read_json(p->sceneFile()).at(role);
+    const json& fault = cfg.at("fault");
+    const bool solid = std::string_view(BLAST_LINEAR_ODE_SIDE) == "solid";  // its side, not its name
     const std::string mine = solid ? "solid_volume" : "pressure";
     const std::string theirs = solid ? "pressure" : "solid_volume";
     const bool coupled = p->hasData(theirs);
@@ -68,7 +84,7 @@ int main(int argc, char** argv) {
     std::copy(u.begin(), u.end(), p->writeData(mine).begin());
 
     // 3. Declare fields and scalars.
-    blast::coupling::Interface iface{{mine}, {}, {"first", "last", "mean"}};
+    blast::coupling::Interface iface{{mine}, {}, {"first", "last", "mean"}, {}};
     if (coupled) iface.reads.push_back(theirs);
     p->initialize(iface);
 
