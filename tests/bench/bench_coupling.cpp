@@ -83,7 +83,7 @@ double raw_ping_pong(int trips) {
     const std::string mine = solid ? "solid_volume" : "pressure";
     const std::string theirs = solid ? "pressure" : "solid_volume";
     std::vector<double> state(p.nodeCount(), 1.0), input(p.nodeCount());
-    p.initialize({{mine}, {theirs}, {}});
+    p.initialize({{mine}, {theirs}, {}, {}});
     while (p.isCouplingOngoing()) {
       const auto in = p.readData(theirs);
       std::memcpy(input.data(), in.data(), in.size_bytes());
@@ -106,7 +106,7 @@ double window_cost(std::int64_t n, std::uint64_t windows) {
   layout.participants = {"gas", "solid"};
   const auto nodes = static_cast<std::size_t>((n + 1) * (n + 1));
   layout.fields = {{"pressure", 0, nodes}, {"solid_volume", 1, nodes}};
-  layout.grid = {n, n, {0.0, 0.0}, 1.0, 1.0};
+  layout.grid = {n, n, 0.0, 0.0, 1.0, 1.0};
   layout.start_time = 0.0;
   layout.end_time = static_cast<double>(windows);
   layout.timeout_seconds = 30.0;
