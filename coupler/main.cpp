@@ -10,7 +10,9 @@
 //
 // Description: docs/DESIGN.md §1–3. Exit status 0 when the run completed; 1 when the scene is
 // wrong (the message names the file and JSON path) or the run failed (it names the
-// participant and how it ended); 2 on bad command-line options.
+// participant and how it ended); 2 on bad command-line options; 128 + the signal when
+// SIGHUP, SIGINT or SIGTERM ended the run (cleanly: participants stopped, segment removed,
+// run.json "interrupted" with the signal, the last window and where each participant was).
 #include "common/config/scene.hpp"
 #include "common/version.hpp"
 #include "coupler/describe.hpp"
@@ -27,15 +29,16 @@
 
 namespace {
 
-void on_signal(int) { blast::coupler::Supervisor::interrupted = 1; }
+void on_signal(int sig) { blast::coupler::Supervisor::interrupted = sig; }
 
 void install_signal_handlers() {
   struct sigaction sa {};
   sa.sa_handler = on_signal;
   sigemptyset(&sa.sa_mask);
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
+  for (const int sig : {SIGINT, SIGTERM, SIGHUP}) sigaction(sig, &sa, nullptr);
   std::signal(SIGPIPE, SIG_IGN);
+  // A full disk or RLIMIT_FSIZE: writes fail with EFBIG and are reported naming the file.
+  std::signal(SIGXFSZ, SIG_IGN);
 }
 
 std::filesystem::path own_directory() {

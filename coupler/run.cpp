@@ -181,6 +181,16 @@ class Progress {
   Clock::time_point last_ = Clock::now();
 };
 
+/// Where a participant was when the report was made: its state, window, simulated time
+/// and sub-steps in that window (what an interrupted run's report needs).
+json position_of(const coupling::ControlBlock& cb) {
+  return {{"state", cb.state.load()},
+          {"window", cb.window_index},
+          {"time", cb.sim_time.load()},
+          {"substeps_in_window", cb.substeps_so_far.load()},
+          {"last_substep", cb.last_substep.load()}};
+}
+
 json participant_report(const coupling::Segment& seg, const std::vector<ChildProcess>& children,
                         const std::vector<ParticipantSpec>& specs) {
   json out = json::object();
@@ -191,7 +201,8 @@ json participant_report(const coupling::Segment& seg, const std::vector<ChildPro
                           {"log", children[i].log().string()},
                           {"exit", children[i].describe_exit()},
                           {"compute_seconds", cb.compute_seconds},
-                          {"steps", cb.steps_total}};
+                          {"steps", cb.steps_total},
+                          {"position", position_of(cb)}};
   }
   return out;
 }
@@ -272,6 +283,9 @@ struct Outcome {
   std::uint64_t windows_done = 0;
   std::uint64_t windows_planned = 0;
   std::optional<std::string> failure;
+  int signal = 0;  ///< the signal that interrupted the run; 0: none
+  std::optional<std::uint64_t> window;  ///< the last window started
+  Clock::time_point window_started;
   std::optional<RunSummary> summary;
 };
 
@@ -298,10 +312,25 @@ void run_windows(const WindowPlan& plan, Supervisor& sup, const coupling::Segmen
   const auto& w = plan.windows;
   Progress progress(plan.progress_interval, quiet, w.begin(0), w.end(w.count() - 1), w.count());
   const auto stages = window_stages(plan.scheme, n);
+  // A window longer than progress_interval: where each participant is (issue 14: a step
+  // that collapsed shows as a tiny last sub-step instead of silence).
+  auto last_line = Clock::now();
+  sup.on_slice([&] {
+    if (quiet || seconds_since(outcome.window_started) < plan.progress_interval ||
+        seconds_since(last_line) < plan.progress_interval)
+      return;
+    last_line = Clock::now();
+    for (std::size_t i = 0; i < n; ++i)
+      spdlog::info("  window {} for {:.1f} s: '{}' {}", *outcome.window,
+                   seconds_since(outcome.window_started), coupling::text_of(seg.control(i).name),
+                   sup.position(i));
+  });
   for (std::uint64_t k = 0; k < w.count(); ++k) {
     const double t0 = w.begin(k), t1 = w.end(k);
     const bool last = k + 1 == w.count();
     const bool output = (plan.output_every > 0 && passes_event(t0, t1, plan.start, plan.output_every)) || last;
+    outcome.window = k;
+    outcome.window_started = Clock::now();
     for (std::size_t st = 0; st < stages.size(); ++st) {
       const std::uint32_t f = (output ? coupling::kWriteOutput : 0u) |
                               (st > 0 ? coupling::kEndDataReady : 0u);
@@ -338,12 +367,31 @@ Outcome supervise(const json& scene, const RunOptions& options, const coupling::
     for (std::size_t i : everyone) sup.command(i, Command::Finish);
     sup.wait_for(everyone, ParticipantState::Finalized);
     sup.wait_all_exited(std::chrono::seconds(10));
+  } catch (const Interrupted& e) {
+    outcome.failure = e.what();
+    outcome.signal = e.signal;
   } catch (const RunFailed& e) {
     outcome.failure = e.what();
   } catch (const std::exception& e) {
     outcome.failure = fmt::format("coupler error: {}", e.what());
   }
   return outcome;
+}
+
+/// run.json's "interrupted": the signal, the last window started, the wall time spent in
+/// it and where each participant was.
+json interruption(const Outcome& outcome, const json& participants) {
+  const char* abbrev = sigabbrev_np(outcome.signal);
+  json where = json::object();
+  for (const auto& [name, p] : participants.items()) where[name] = p.at("position");
+  json out = {{"signal", fmt::format("SIG{}", abbrev ? abbrev : "?")},
+              {"signal_number", outcome.signal},
+              {"participants", where}};
+  if (outcome.window) {
+    out["window"] = *outcome.window;
+    out["window_wall_seconds"] = seconds_since(outcome.window_started);
+  }
+  return out;
 }
 
 /// Phase 8: run.json (the resolved scene, versions, wall times, counts), scene.xdmf, and the
@@ -353,7 +401,7 @@ int report(const json& scene, const std::string& started, double wall, const Out
            const std::vector<fs::path>& field_files) {
   json run = {{"blastsim", {{"version", kVersion}, {"git", kGitDescribe}}},
               {"started", started},
-              {"status", outcome.failure ? "failed" : "completed"},
+              {"status", outcome.signal ? "interrupted" : outcome.failure ? "failed" : "completed"},
               {"message", outcome.failure.value_or("")},
               {"coupler_pid", ::getpid()},
               {"segment", segment},
@@ -363,8 +411,11 @@ int report(const json& scene, const std::string& started, double wall, const Out
               {"participants", participants},
               {"scene", scene}};
   if (outcome.summary) run["summary"] = outcome.summary->to_json(wall, participants);
+  if (outcome.signal) run["interrupted"] = interruption(outcome, participants);
   write_json(results / "run.json", run);
   write_scene_xdmf(results, field_files);
+  // Interrupted: 128 + the signal, as a shell reports a process the signal ended.
+  if (outcome.signal) return 128 + outcome.signal;
   if (outcome.failure) return 1;
   spdlog::info("completed {} windows in {:.2f} s wall; results in {}", outcome.windows_done, wall,
                results.string());

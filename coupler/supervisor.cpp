@@ -36,23 +36,38 @@ Supervisor::Supervisor(coupling::Segment& segment, std::vector<ChildProcess>& ch
       children_(children),
       timeout_(timeout_seconds),
       startup_timeout_(startup_timeout_seconds),
-      watch_(children.size(), Watch{0, Clock::now()}) {}
+      watch_(children.size(), Watch{0, 0, 0, Clock::now()}) {}
 
 std::string Supervisor::failure_report(std::size_t i, const std::string& what) const {
   const ChildProcess& c = children_[i];
   const auto& cb = seg_.control(i);
   std::string msg = fmt::format("participant '{}' (pid {}) {}", c.name(), c.pid(), what);
   if (const std::string why = coupling::text_of(cb.message); !why.empty()) msg += ": " + why;
-  const auto& t = cb;
-  msg += fmt::format(" [while {} in window {}, t = {:.6e} .. {:.6e} s]",
-                     state_name(state_of(t)), t.window_index, t.window_start, t.window_end);
+  msg += fmt::format(" [window {}, t = {:.6e} .. {:.6e} s; it was {}]", cb.window_index,
+                     cb.window_start, cb.window_end, position(i));
   const std::string tail = tail_of_file(c.log(), 8);
   if (!tail.empty()) msg += fmt::format("\n  last lines of {}:\n{}", c.log().string(), tail);
   return msg;
 }
 
+std::string Supervisor::position(std::size_t i) const {
+  const auto& cb = seg_.control(i);
+  const ParticipantState s = state_of(cb);
+  if (s < ParticipantState::Initialized) {
+    const std::string stage = coupling::text_of(cb.startup_stage);
+    return fmt::format("{} (start-up{})", state_name(s), stage.empty() ? "" : ": " + stage);
+  }
+  return fmt::format("{} in window {}, t = {:.6e} s, {} sub-steps, last {:.3e} s", state_name(s),
+                     cb.window_index, cb.sim_time.load(), cb.substeps_so_far.load(),
+                     cb.last_substep.load());
+}
+
 void Supervisor::check_failed() const {
-  if (interrupted) throw RunFailed("interrupted by a signal (SIGINT or SIGTERM)");
+  if (const int sig = interrupted; sig != 0) {
+    const char* abbrev = sigabbrev_np(sig);
+    throw Interrupted(sig, fmt::format("interrupted by signal {} (SIG{})", sig,
+                                       abbrev ? abbrev : "?"));
+  }
   for (std::size_t i = 0; i < children_.size(); ++i)
     if (state_of(seg_.control(i)) == ParticipantState::Failed)
       throw RunFailed(failure_report(i, "failed"));
@@ -74,19 +89,37 @@ void Supervisor::check(ParticipantState target) {
       throw RunFailed(failure_report(i, child.exited() && child.succeeded()
                                             ? "exited before the run ended"
                                             : child.describe_exit()));
-    const std::uint64_t beat = cb.heartbeat.load();
-    if (beat != watch_[i].beat || s == ParticipantState::Finalized) {
-      watch_[i] = {beat, now};
-      continue;
-    }
-    const bool started = s >= ParticipantState::Initialized;
-    const double limit = started ? timeout_ : startup_timeout_;
-    const double silent = std::chrono::duration<double>(now - watch_[i].seen).count();
-    if (silent > limit)
-      throw RunFailed(failure_report(
-          i, fmt::format("shows no progress for {:.1f} s ({} = {} s): declared hung", silent,
-                         started ? "coupling.timeout" : "coupling.startup_timeout", limit)));
+    check_progress(i, now);
   }
+}
+
+/// The liveness rule (participant.hpp states it for the participant's side):
+/// * start-up (Spawned, Attached): progress is attaching and each startupProgress() report;
+///   two of them at most coupling.startup_timeout apart;
+/// * Running: progress is an advance() that moves the simulated time (the control block's
+///   `progress` counter; getters and the heartbeat do not count); at most coupling.timeout
+///   apart, counted from the command;
+/// * waiting for a command (Initialized, WindowDone) or Finalized: alive while its process is
+///   (checked in check()).
+void Supervisor::check_progress(std::size_t i, Clock::time_point now) {
+  const auto& cb = seg_.control(i);
+  const Watch seen_now{cb.progress.load(), cb.state.load(), cb.window_index, now};
+  Watch& w = watch_[i];
+  if (seen_now.progress != w.progress || seen_now.state != w.state || seen_now.window != w.window) {
+    w = seen_now;
+    return;
+  }
+  const auto s = static_cast<ParticipantState>(seen_now.state);
+  const bool starting = s < ParticipantState::Initialized;
+  if (!starting && s != ParticipantState::Running) return;
+  const double limit = starting ? startup_timeout_ : timeout_;
+  const double silent = std::chrono::duration<double>(now - w.seen).count();
+  if (silent > limit)
+    throw RunFailed(failure_report(
+        i, fmt::format("shows no progress for {:.1f} s ({} = {} s{}): declared hung", silent,
+                       starting ? "coupling.startup_timeout" : "coupling.timeout", limit,
+                       starting ? "; start-up progress is reported by startupProgress()"
+                                : "; only an advance() that moves its time is progress")));
 }
 
 void Supervisor::wait_for(const std::vector<std::size_t>& who, ParticipantState target,
@@ -104,10 +137,12 @@ void Supervisor::wait_for(const std::vector<std::size_t>& who, ParticipantState 
     bool woken = false;
     coupling::spin_wait(wake, woken);
     if (!woken) woken = coupling::timed_wait_slice(wake);
-    if (!woken || Clock::now() - last_check_ > coupling::kPollInterval)
+    if (!woken || Clock::now() - last_check_ > coupling::kPollInterval) {
       check(target);
-    else
+      if (on_slice_) on_slice_();
+    } else {
       check_failed();
+    }
   }
 }
 

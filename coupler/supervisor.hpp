@@ -12,6 +12,7 @@
 
 #include <chrono>
 #include <csignal>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -22,6 +23,13 @@ namespace blast::coupler {
 class RunFailed : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+/// The run was ended by a signal to the coupler (its number in `signal`).
+class Interrupted : public RunFailed {
+ public:
+  Interrupted(int sig, const std::string& what) : RunFailed(what), signal(sig) {}
+  int signal;
 };
 
 class Supervisor {
@@ -47,7 +55,14 @@ class Supervisor {
   /// Waits (bounded) for every process to exit after Finish; throws RunFailed if one fails.
   void wait_all_exited(std::chrono::milliseconds limit);
 
-  /// Set by SIGINT / SIGTERM: the run stops at the next check.
+  /// Called between two waiting slices (at most every 100 ms), e.g. for a progress line.
+  void on_slice(std::function<void()> f) { on_slice_ = std::move(f); }
+
+  /// Where participant i is: state, window, simulated time, sub-steps and last sub-step.
+  std::string position(std::size_t i) const;
+
+  /// The signal number set by SIGINT / SIGTERM / SIGHUP (main.cpp): the run stops at the
+  /// next check with Interrupted.
   static volatile std::sig_atomic_t interrupted;
 
  private:
@@ -59,10 +74,15 @@ class Supervisor {
   std::vector<ChildProcess>& children_;
   double timeout_;
   double startup_timeout_;
+  /// What the liveness rule watches of one participant: a change of any restarts its clock.
   struct Watch {
-    std::uint64_t beat = 0;
+    std::uint64_t progress = 0;
+    std::uint32_t state = 0;
+    std::uint64_t window = 0;
     std::chrono::steady_clock::time_point seen;
   };
+  void check_progress(std::size_t i, std::chrono::steady_clock::time_point now);
+  std::function<void()> on_slice_;
   std::vector<Watch> watch_;
   std::chrono::steady_clock::time_point last_check_ = std::chrono::steady_clock::now();
 };

@@ -49,6 +49,7 @@ static_assert(std::is_trivially_copyable_v<grid::Grid> && std::is_standard_layou
 static_assert(std::atomic<std::uint64_t>::is_always_lock_free);
 static_assert(std::atomic<std::uint32_t>::is_always_lock_free);
 static_assert(std::atomic<std::int64_t>::is_always_lock_free);
+static_assert(std::atomic<double>::is_always_lock_free);
 
 /// Life cycle of a participant as seen in its control block.
 enum class ParticipantState : std::uint32_t {
@@ -83,6 +84,15 @@ struct alignas(64) ControlBlock {
   std::atomic<std::int64_t> pid;  ///< set by the participant when it attaches
   std::atomic<std::uint32_t> state;  ///< ParticipantState
   std::atomic<std::uint64_t> heartbeat;  ///< bumped by the participant on every API call
+  /// Bumped only when the participant proves progress (the liveness rule of
+  /// coupler/supervisor.cpp): an advance() that moves its simulated time, a start-up report
+  /// (startupProgress), attaching. Getters never bump it.
+  std::atomic<std::uint64_t> progress;
+  // --- where the participant is inside the current window (updated by every advance()) ---
+  std::atomic<double> sim_time;                   ///< its simulated time (s)
+  std::atomic<std::uint64_t> substeps_so_far;     ///< sub-steps taken in the current window
+  std::atomic<double> last_substep;               ///< the last sub-step's dt (s)
+  char startup_stage[kScalarNameLength];          ///< the last startupProgress() text
 
   // --- command (coupler -> participant) ---
   std::uint32_t command;  ///< Command

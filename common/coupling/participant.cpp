@@ -9,6 +9,7 @@
 #include <cassert>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstring>
 #include <fstream>
 #include <iterator>
@@ -61,8 +62,12 @@ struct Participant::Impl {
     me = seg.find_participant(role);
     if (me < 0)
       throw ProtocolError(fmt::format("segment '{}' has no participant named '{}'", segment, role));
+    // A full disk or RLIMIT_FSIZE must make a write fail with EFBIG (reported by the solver,
+    // naming its file), not kill the process with SIGXFSZ mid-write.
+    std::signal(SIGXFSZ, SIG_IGN);
     check_scene_file();
     cb().pid = ::getpid();
+    cb().progress.fetch_add(1);
     cb().state = static_cast<std::uint32_t>(ParticipantState::Attached);
     beat();
   }
@@ -75,9 +80,9 @@ struct Participant::Impl {
     std::ifstream in(file, std::ios::binary);
     const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     if (!in.good() && !in.eof())
-      throw ProtocolError(fmt::format("cannot read the run's scene file '{}'", file));
+      fail(fmt::format("cannot read the run's scene file '{}'", file));
     if (fnv1a64(bytes) != want)
-      throw ProtocolError(fmt::format(
+      fail(fmt::format(
           "the scene file '{}' is not the one the coupler resolved for this run (its contents "
           "changed after the coupler wrote it): is another run writing the same results folder?",
           file));
@@ -86,17 +91,37 @@ struct Participant::Impl {
   SegmentHeader& header() const { return seg.header(); }
   ControlBlock& cb() const { return seg.control(static_cast<std::size_t>(me)); }
   void beat() { cb().heartbeat.fetch_add(1, std::memory_order_relaxed); }
+
+  /// A misuse of the library: its message goes into the control block before it is thrown,
+  /// so that the coupler's headline says what went wrong even if the participant exits
+  /// without abort() (the first error is kept; abort() may replace it).
+  [[noreturn]] void fail(const std::string& what) const {
+    ControlBlock& c = cb();
+    if (c.message[0] == '\0') copy_text(c.message, "protocol error: " + what);
+    throw ProtocolError(what);
+  }
+
+  /// Where the participant is inside its window, for the coupler's progress line and
+  /// run.json; and, when its simulated time moved, proof of progress (supervisor.cpp).
+  void record_position(double before, double dt) {
+    ControlBlock& c = cb();
+    const double now = clock.time();
+    c.sim_time = now;
+    c.substeps_so_far = clock.steps();
+    c.last_substep = dt;
+    if (now != before) c.progress.fetch_add(1);
+  }
   void set_state(ParticipantState s) { cb().state = static_cast<std::uint32_t>(s); }
 
   int field_index(std::string_view name) const {
     const int f = seg.find_field(name);
-    if (f < 0) throw ProtocolError(fmt::format("this run exchanges no field named '{}'", name));
+    if (f < 0) fail(fmt::format("this run exchanges no field named '{}'", name));
     return f;
   }
   std::span<const double> partner_slot(std::string_view name, int which) const {
     const int f = field_index(name);
     if (seg.field(static_cast<std::size_t>(f)).writer == static_cast<std::uint32_t>(me))
-      throw ProtocolError(fmt::format("participant '{}' reads field '{}', which it writes itself",
+      fail(fmt::format("participant '{}' reads field '{}', which it writes itself",
                                       role, name));
     return seg.slot(static_cast<std::size_t>(f), static_cast<int>((window + which) % 2));
   }
@@ -144,6 +169,8 @@ struct Participant::Impl {
         window = c.window_index;
         flags = c.flags;
         clock.begin(c.window_start, c.window_end);
+        c.sim_time = c.window_start;
+        c.substeps_so_far = 0;
         ongoing = true;
         set_state(ParticipantState::Running);
         return;
@@ -153,7 +180,7 @@ struct Participant::Impl {
       case Command::None:
         break;
     }
-    throw ProtocolError(fmt::format("unknown command {} from the coupler", c.command));
+    fail(fmt::format("unknown command {} from the coupler", c.command));
   }
 
   /// A written field whose slot was not asked for in this window keeps the values it had at
@@ -186,19 +213,19 @@ struct Participant::Impl {
 
   void declare_scalars(const std::vector<Scalar>& scalars) {
     if (scalars.size() > kMaxScalars)
-      throw ProtocolError(fmt::format("participant '{}' declares {} scalars, at most {} fit",
+      fail(fmt::format("participant '{}' declares {} scalars, at most {} fit",
                                       role, scalars.size(), kMaxScalars));
     ControlBlock& c = cb();
     scalar_names.clear();
     for (std::size_t i = 0; i < scalars.size(); ++i) {
       const std::string& name = scalars[i].name;
       if (name.empty() || name.size() >= kScalarNameLength)
-        throw ProtocolError(fmt::format("scalar name '{}' must have 1 to {} characters", name,
+        fail(fmt::format("scalar name '{}' must have 1 to {} characters", name,
                                         kScalarNameLength - 1));
       if (std::ranges::find(scalar_names, name) != scalar_names.end())
-        throw ProtocolError(fmt::format("participant '{}' declares scalar '{}' twice", role, name));
+        fail(fmt::format("participant '{}' declares scalar '{}' twice", role, name));
       if (static_cast<std::uint8_t>(scalars[i].role) >= kScalarRoleCount)
-        throw ProtocolError(fmt::format("scalar '{}' has an unknown role {}", name,
+        fail(fmt::format("scalar '{}' has an unknown role {}", name,
                                         static_cast<int>(scalars[i].role)));
       copy_text(c.scalar_names[i], name);
       c.scalar_roles[i] = static_cast<std::uint8_t>(scalars[i].role);
@@ -210,14 +237,14 @@ struct Participant::Impl {
 
   void declare_field_files(const std::vector<std::string>& files) {
     if (files.size() > kMaxFieldFiles)
-      throw ProtocolError(fmt::format("participant '{}' declares {} field files, at most {} fit",
+      fail(fmt::format("participant '{}' declares {} field files, at most {} fit",
                                       role, files.size(), kMaxFieldFiles));
     ControlBlock& c = cb();
     for (std::size_t i = 0; i < files.size(); ++i) {
       const std::string& f = files[i];
       const bool bare = f.find('/') == std::string::npos && f != "." && f != "..";
       if (f.size() < 4 || f.size() >= kFileNameLength || !bare || !f.ends_with(".h5"))
-        throw ProtocolError(fmt::format(
+        fail(fmt::format(
             "field file '{}' must be a bare file name of 4 to {} characters ending in .h5", f,
             kFileNameLength - 1));
       copy_text(c.field_files[i], f);
@@ -229,7 +256,7 @@ struct Participant::Impl {
     for (const auto& w : iface.writes) {
       const int f = field_index(w);
       if (seg.field(static_cast<std::size_t>(f)).writer != static_cast<std::uint32_t>(me))
-        throw ProtocolError(
+        fail(
             fmt::format("participant '{}' declares that it writes '{}', which another "
                         "participant writes",
                         role, w));
@@ -239,7 +266,7 @@ struct Participant::Impl {
       const FieldDescriptor& d = seg.field(f);
       if (d.writer == static_cast<std::uint32_t>(me) &&
           std::ranges::find(iface.writes, std::string_view(d.name)) == iface.writes.end())
-        throw ProtocolError(fmt::format(
+        fail(fmt::format(
             "the scene says participant '{}' writes field '{}' ({}.writes), but it does not "
             "declare it in initialize()",
             role, d.name, role));
@@ -278,7 +305,7 @@ bool Participant::hasData(std::string_view field) const {
 }
 
 void Participant::initialize(const Interface& iface) {
-  if (impl_->initialized) throw ProtocolError("initialize() called twice");
+  if (impl_->initialized) impl_->fail("initialize() called twice");
   impl_->check_declared_fields(iface);
   impl_->declare_scalars(iface.scalars);
   impl_->declare_field_files(iface.field_files);
@@ -295,25 +322,39 @@ bool Participant::isCouplingOngoing() const {
 }
 
 double Participant::maxTimeStepSize() const {
-  if (!impl_->ongoing) throw ProtocolError("maxTimeStepSize() outside the coupling loop");
+  if (!impl_->ongoing) impl_->fail("maxTimeStepSize() outside the coupling loop");
   return impl_->clock.remaining();
 }
 
 void Participant::advance(double dt) {
-  if (!impl_->ongoing) throw ProtocolError("advance() outside the coupling loop");
+  if (!impl_->ongoing) impl_->fail("advance() outside the coupling loop");
   impl_->beat();
   const SegmentHeader& h = impl_->header();
   if (h.abort_flag.load() != 0) throw Aborted(fmt::format("run aborted: {}", text_of(h.abort_message)));
   impl_->output_due = false;
-  if (!impl_->clock.advance(dt)) return;
+  const double before = impl_->clock.time();
+  bool window_done = false;
+  try {
+    window_done = impl_->clock.advance(dt);
+  } catch (const ProtocolError& e) {
+    impl_->fail(e.what());
+  }
+  impl_->record_position(before, dt);
+  if (!window_done) return;
   impl_->output_due = (impl_->flags & kWriteOutput) != 0;
   impl_->publish_window();
   impl_->wait_command();
 }
 
+void Participant::startupProgress(std::string_view what) {
+  impl_->beat();
+  copy_text(impl_->cb().startup_stage, what);
+  impl_->cb().progress.fetch_add(1);
+}
+
 void Participant::finalize() {
   if (impl_->finalized) return;
-  if (impl_->ongoing) throw ProtocolError("finalize() before the coupler ended the run");
+  if (impl_->ongoing) impl_->fail("finalize() before the coupler ended the run");
   impl_->finalized = true;
   impl_->set_state(ParticipantState::Finalized);
   impl_->header().wake.post();
@@ -346,7 +387,7 @@ bool Participant::isEndDataAvailable() const { return impl_->flags & kEndDataRea
 
 std::span<const double> Participant::readDataEnd(std::string_view field) const {
   if (!isEndDataAvailable())
-    throw ProtocolError(fmt::format(
+    impl_->fail(fmt::format(
         "readDataEnd('{}'): the partner's window-end values are not available in this scheme",
         field));
   return impl_->partner_slot(field, 1);
@@ -355,7 +396,7 @@ std::span<const double> Participant::readDataEnd(std::string_view field) const {
 void Participant::readDataAt(std::string_view field, double tau, std::span<double> out) const {
   const auto start = readData(field);
   if (out.size() != start.size())
-    throw ProtocolError(fmt::format("readDataAt('{}'): out has {} values, the field {}", field,
+    impl_->fail(fmt::format("readDataAt('{}'): out has {} values, the field {}", field,
                                     out.size(), start.size()));
   if (!isEndDataAvailable()) {
     std::copy(start.begin(), start.end(), out.begin());
@@ -370,7 +411,7 @@ void Participant::readDataAt(std::string_view field, double tau, std::span<doubl
 std::span<double> Participant::writeData(std::string_view field) {
   const int f = impl_->field_index(field);
   if (impl_->seg.field(static_cast<std::size_t>(f)).writer != static_cast<std::uint32_t>(impl_->me))
-    throw ProtocolError(fmt::format("participant '{}' may not write field '{}'", name(), field));
+    impl_->fail(fmt::format("participant '{}' may not write field '{}'", name(), field));
   const int s = impl_->initialized ? static_cast<int>((impl_->window + 1) % 2) : 0;
   const auto it = std::ranges::find(impl_->written_fields, static_cast<std::size_t>(f));
   if (it != impl_->written_fields.end()) impl_->touched[it - impl_->written_fields.begin()] = true;
@@ -381,7 +422,7 @@ void Participant::writeScalar(std::string_view scalar, double value) {
   const auto& names = impl_->scalar_names;
   const auto it = std::find(names.begin(), names.end(), scalar);
   if (it == names.end())
-    throw ProtocolError(fmt::format("scalar '{}' was not declared in initialize()", scalar));
+    impl_->fail(fmt::format("scalar '{}' was not declared in initialize()", scalar));
   impl_->cb().scalar_values[it - names.begin()] = value;
 }
 

@@ -34,10 +34,16 @@
 // `p.abort(message)` first so that the coupler can report why. A participant that is
 // destroyed without finalize() is reported as failed, so every process stops promptly.
 //
-// Liveness: every API call bumps the participant's heartbeat. The coupler declares a
-// participant hung when its heartbeat stands still for `coupling.timeout` seconds, so one
-// sub-step must never take that long. While waiting, a participant checks every 100 ms that
-// the coupler is alive and that no process has aborted the run.
+// Liveness (enforced in coupler/supervisor.cpp): while it runs a window, a participant
+// proves progress only by advance() calls that move its simulated time — getters do not
+// count — so one sub-step must never take `coupling.timeout` seconds. While it waits for a
+// command it is alive as long as its process is. Before initialize() it proves progress by
+// startupProgress() reports, at most `coupling.startup_timeout` seconds apart (attaching
+// counts as the first); one library call that can take longer (meshing a large geometry)
+// needs a larger coupling.startup_timeout in the scene. While waiting, a participant checks
+// every 100 ms that the coupler is alive and that no process has aborted the run.
+// A misuse of the library (ProtocolError) is written into the control block before it is
+// thrown, so the coupler reports it even when the participant exits without abort().
 //
 // Threading: one thread per participant calls the API. Spans stay valid until the next
 // advance(); they point straight into shared memory (no staging copy).
@@ -115,6 +121,10 @@ class Participant {
   /// on it exactly).
   void advance(double dt);
   void finalize();
+  /// Start-up progress (before initialize()): "meshing", "mapping set-up"... Each report
+  /// restarts the coupler's coupling.startup_timeout; `what` (<= 47 characters) is shown if
+  /// the participant is declared hung.
+  void startupProgress(std::string_view what);
   /// Reports a failure of this participant; the coupler stops the run and prints `message`.
   void abort(std::string_view message);
 

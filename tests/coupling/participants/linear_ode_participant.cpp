@@ -3,8 +3,9 @@
 // participant.hpp step by step, like every blastsim solver.
 //
 // Published scalars per window: the state at the first and last node and its mean.
-// Fault injection (scene key <role>.fault): hang at a time, exit at a time, or pretend to
-// speak another protocol version.
+// Fault injection (scene key <role>.fault): hang at a time, exit at a time, pretend to
+// speak another protocol version, only call getters from a time on, advance past the window
+// end, read a field of its choice, and exit on an error without abort().
 #include "common/coupling/participant.hpp"
 #include "tests/coupling/participants/linear_ode.hpp"
 #include "tests/coupling/participants/linear_ode_schema.hpp"
@@ -13,6 +14,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdlib>
 #include <fstream>
 #include <numeric>
@@ -51,6 +53,34 @@ int fault_protocol_version(int argc, char** argv, const std::string& role) {
         .get<int>();
   } catch (const std::exception&) {
     return 0;
+  }
+}
+
+/// The faults that misuse the library or only look busy: getters only (never advancing),
+/// an advance() past the window end, a read of the field fault.read_field.
+void inject_protocol_faults(Participant& p, const json& fault, const std::string& theirs,
+                            std::vector<double>& scratch) {
+  const double getters_at = fault.at("getters_at").get<double>();
+  if (getters_at >= 0 && p.time() >= getters_at)
+    for (;;) {  // looks busy, proves nothing: the coupler must declare it hung
+      (void)p.isCouplingOngoing();
+      (void)p.time();
+      (void)p.maxTimeStepSize();
+      if (p.hasData(theirs)) p.readDataAt(theirs, 0.0, scratch);
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  const double overrun_at = fault.at("overrun_at").get<double>();
+  if (overrun_at >= 0 && p.time() >= overrun_at) p.advance(2.0 * p.maxTimeStepSize() + 1e-12);
+  const std::string field = fault.at("read_field").get<std::string>();
+  if (!field.empty()) (void)p.readData(field);
+}
+
+/// Whether this participant reports its errors with abort() (fault.report_errors).
+bool report_errors(const Participant& p, const std::string& role) {
+  try {
+    return read_json(p.sceneFile()).at(role).at("fault").at("report_errors").get<bool>();
+  } catch (const std::exception&) {
+    return true;
   }
 }
 
@@ -110,6 +140,7 @@ int main(int argc, char** argv) {
       if (hang_at >= 0 && p->time() >= hang_at)
         for (;;) ::pause();  // stops responding: the coupler must detect it
       if (exit_at >= 0 && p->time() >= exit_at) std::_Exit(3);
+      inject_protocol_faults(*p, fault, theirs, f0);
       p->advance(dt);
       if (p->requiresOutput()) fmt::print("{}: output {} at t = {:.9e} s\n", role, ++outputs, p->time());
     }
@@ -119,7 +150,7 @@ int main(int argc, char** argv) {
     return 0;
   } catch (const std::exception& e) {
     fmt::print(stderr, "{}: {}\n", role, e.what());
-    if (p) p->abort(e.what());
+    if (p && report_errors(*p, role)) p->abort(e.what());
     return 1;
   }
 }

@@ -37,7 +37,17 @@ ObjectSchema fault_section() {
       .number("exit_at", -1.0, "s", Range::any(),
               "simulated time at which it exits with status 3; negative: never")
       .integer("protocol_version", 0, Range::closed(0, 1000000),
-               "pretend to speak this protocol version; 0: the real one");
+               "pretend to speak this protocol version; 0: the real one")
+      .number("getters_at", -1.0, "s", Range::any(),
+              "simulated time from which it only calls getters (never advances); negative: never")
+      .number("overrun_at", -1.0, "s", Range::any(),
+              "simulated time at which it advances past the window end; negative: never")
+      .string("read_field", "", {},
+              "a field it reads at the first sub-step (one the run does not exchange is a "
+              "protocol error); empty: none")
+      .boolean("report_errors", true,
+               "call abort(message) on an error; false: exit 1 without it, as a careless "
+               "solver does");
   return fault;
 }
 
