@@ -77,7 +77,8 @@ def main():
     if not os.access(coupler, os.X_OK):
         sys.exit(f"no coupler at {coupler}; build it or pass --build")
 
-    # 2. The shipped scene with the test's overrides (test_example2_regression.cpp, run_scene).
+    # 2. The shipped scene with the test's overrides (tests/regression/test_example2_regression.cpp,
+    #    run_scene).
     with open(os.path.join(ROOT, SCENE)) as f:
         scene = json.load(f)
     with tempfile.TemporaryDirectory(prefix="example2-reference-") as tmp:

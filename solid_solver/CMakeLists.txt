@@ -15,9 +15,10 @@ set(BLAST_SOLID_SOURCES
   output.cpp)
 # The discrete half (paper §4): fracture/ (Rankine crack band, node splitting), contact/
 # (binned search, potential contact, walls), fragments/ (pieces, sizes, fits). Each folder's
-# sources.cmake appends its files to BLAST_SOLID_SOURCES.
+# list (fracture/sources.cmake, contact/sources.cmake, fragments/sources.cmake) appends its
+# files to BLAST_SOLID_SOURCES; a lost one fails the configure.
 foreach(part fracture contact fragments)
-  include(${CMAKE_CURRENT_SOURCE_DIR}/${part}/sources.cmake OPTIONAL)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/${part}/sources.cmake)
 endforeach()
 add_library(blast_solid_schema STATIC schema.cpp)
 target_link_libraries(blast_solid_schema PUBLIC blast_common PRIVATE blast_warnings)
