@@ -8,6 +8,7 @@ target_sources(blast_common PRIVATE
   json_file.cpp
   messages.cpp
   scene.cpp
+  scene_limits.cpp
   scene_schema.cpp
   scene_schema_coupling.cpp
   scene_schema_grid.cpp

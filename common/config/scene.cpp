@@ -132,7 +132,10 @@ json resolve_checked(const json& scene, const Describer& describer) {
   json resolved = core_schema().resolve(core);
   check_time_span(resolved);
   check_window(resolved);
+  check_window_count(resolved);
+  check_run_name(resolved);
   check_grid_size(resolved);
+  check_grid_limits(resolved);
   check_participant_count(participants);
   for (const auto& [name, section] : participants)
     resolved[name] = resolve_participant(name, section, describer);

@@ -21,6 +21,19 @@ ObjectSchema launch_keys();
 /// `options` (free-form).
 ObjectSchema undescribed_participant_schema();
 
+// --- limits on quantities several keys give together (scene_limits.cpp) ------------------
+/// The grid's extent (origin + cells * cell_size within +-1e7 m, cells told apart) and its
+/// memory (grid_memory_estimate) against available_memory(): ConfigError naming the keys.
+void check_grid_limits(const nlohmann::json& scene);
+/// (end_time - start_time) / window at most 1e8 windows: ConfigError naming the keys.
+void check_window_count(const nlohmann::json& scene);
+/// scene.name names one folder under results/; scene.output.folder is a path.
+void check_run_name(const nlohmann::json& scene);
+/// Bytes of MemAvailable in /proc/meminfo; 0 if it cannot be read (then not checked).
+double available_memory();
+/// Bytes the grid of the resolved `scene` needs in the segment and the gas arrays.
+double grid_memory_estimate(const nlohmann::json& scene);
+
 /// Resolves participant section `section` (`value` as the user gave it), asking
 /// `describer` when its `describe` key is true.
 nlohmann::json resolve_participant(const std::string& section, const nlohmann::json& value,

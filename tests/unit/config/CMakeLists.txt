@@ -7,6 +7,7 @@ add_executable(test_config
   test_process_describer.cpp
   test_scene.cpp
   test_scene_file.cpp
+  test_scene_limits.cpp
   test_schema.cpp
   test_schema_json.cpp)
 target_link_libraries(test_config PRIVATE blast_common blast_coupler blast_gas_schema

@@ -2,6 +2,7 @@
 // resolved against what their programs describe (in memory here: describers.hpp), and the checks
 // resolve_scene adds.
 #include "common/config/scene.hpp"
+#include "common/config/scene_schema_sections.hpp"
 
 #include "tests/unit/config/config_error.hpp"
 #include "tests/unit/config/describers.hpp"
@@ -78,7 +79,8 @@ TEST(SceneSchema, FillsTheDefaultsOfTheLinearOdeSolid) {
     "model": "linear-ode", "executable": "blast_test_linear_solid", "arguments": [],
     "describe": true, "writes": ["solid_volume"], "order": 1, "rate": 2000.0,
     "gain": 1000.0, "initial": 1.0, "node_spread": 0.5, "time_step": 3e-7,
-    "fault": { "hang_at": -1.0, "exit_at": -1.0, "protocol_version": 0 } })"));
+    "fault": { "hang_at": -1.0, "exit_at": -1.0, "getters_at": -1.0, "overrun_at": -1.0,
+               "protocol_version": 0, "read_field": "", "report_errors": true } })"));
 }
 
 TEST(SceneSchema, FillsTheDefaultsOfTheLinearOdeGas) {
@@ -87,7 +89,8 @@ TEST(SceneSchema, FillsTheDefaultsOfTheLinearOdeGas) {
     "model": "linear-ode", "executable": "blast_test_linear_gas", "arguments": [],
     "describe": true, "writes": ["pressure"], "order": 0, "rate": 1500.0,
     "gain": 800.0, "initial": 0.0, "node_spread": 0.5, "time_step": 7e-6,
-    "fault": { "hang_at": -1.0, "exit_at": -1.0, "protocol_version": 0 } })"));
+    "fault": { "hang_at": -1.0, "exit_at": -1.0, "getters_at": -1.0, "overrun_at": -1.0,
+               "protocol_version": 0, "read_field": "", "report_errors": true } })"));
 }
 
 TEST(SceneSchema, PassesTheOptionsOfAnUndescribedProgramUnchecked) {
@@ -305,7 +308,12 @@ TEST(SceneChecks, RequireASolidOrAGas) {
 }
 
 TEST(SceneChecks, LimitTheNumberOfGridNodes) {
-  EXPECT_NO_THROW((void)resolve(with("/grid/cells", {9999, 9999}), ""));  // 1e8 nodes
+  // 1e8 nodes pass the node limit; whether they fit is the memory check's (test_scene_limits).
+  const json largest = with("/grid/cells", {9999, 9999});
+  if (grid_memory_estimate(largest) <= available_memory())
+    EXPECT_NO_THROW((void)resolve(largest, ""));
+  else
+    EXPECT_EQ(error_of([&] { (void)resolve(largest, ""); }).path(), "grid.cells");
   EXPECT_EQ(scene_error(with("/grid/cells", {10000, 9999})),
             "grid.cells [10000, 9999] gives 100010000 grid nodes, (nx+1)(ny+1); at most "
             "100000000 are allowed: use fewer, larger cells");
