@@ -11,7 +11,10 @@
 
 #include <csignal>
 #include <cstdio>
+#include <algorithm>
 #include <fstream>
+#include <iterator>
+#include <sstream>
 #include <thread>
 
 #include <sys/wait.h>
@@ -28,7 +31,12 @@ struct LiveRun {
   std::map<std::string, pid_t> pids;
   std::string segment;
 
-  LiveRun(const std::string& name, const nlohmann::json& scene) : dir(scratch_dir(name)) {
+  struct InFolder {
+    std::filesystem::path dir;  ///< an existing folder (kept: it may hold an earlier run)
+  };
+  LiveRun(const std::string& name, const nlohmann::json& scene)
+      : LiveRun(InFolder{scratch_dir(name)}, scene) {}
+  LiveRun(const InFolder& folder, const nlohmann::json& scene) : dir(folder.dir) {
     const auto file = write_scene(scene, dir);
     coupler = std::make_unique<BackgroundProcess>(
         std::vector<std::string>{(bin_dir() / "coupler").string(), file.string()},
@@ -107,22 +115,133 @@ TEST(Faults, ParticipantExitingMidRunIsReported) {
   expect_clean_failure(r, run, "gas", "exited with status 3", 1e9, 0.0);
 }
 
-TEST(Faults, InterruptStopsEveryProcessAndCleansUp) {
-  LiveRun run("interrupt", load_test_scene("Faults"));
-  std::this_thread::sleep_for(300ms);
-  ASSERT_EQ(::kill(run.coupler->pid(), SIGINT), 0);
+nlohmann::json run_json(const LiveRun& run) {
+  std::ifstream report(run.dir / "results" / "run.json");
+  EXPECT_TRUE(report.good()) << "no run.json in " << run.dir;
+  return report.good() ? nlohmann::json::parse(report) : nlohmann::json::object();
+}
+
+/// histories.csv has its header and whole rows only (as many fields as the header).
+void expect_whole_rows(const LiveRun& run) {
+  std::ifstream in(run.dir / "results" / "histories.csv");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  ASSERT_FALSE(text.empty());
+  EXPECT_EQ(text.back(), '\n') << "a cut last row";
+  std::istringstream lines(text);
+  std::string line;
+  std::getline(lines, line);
+  const auto columns = std::count(line.begin(), line.end(), ',');
+  while (std::getline(lines, line)) EXPECT_EQ(std::count(line.begin(), line.end(), ','), columns);
+}
+
+/// A signal to the coupler ends the run cleanly: exit 128 + signal, nothing left, and a
+/// run.json that says "interrupted", by what, in which window, and where each participant was.
+void signal_and_check(int sig, const std::string& name) {
+  LiveRun run("signal-" + name, load_test_scene("Faults"));
+  std::this_thread::sleep_for(500ms);
+  ASSERT_EQ(::kill(run.coupler->pid(), sig), 0);
   const ProcessResult r = run.coupler->wait(10s);
   EXPECT_LT(r.seconds, 20.0);
-  EXPECT_NE(r.output.find("interrupted by a signal"), std::string::npos) << r.output;
-  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.output.find("interrupted by signal " + std::to_string(sig) + " (" + name + ")"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.exit_code, 128 + sig) << r.output;
   EXPECT_EQ(r.signal, 0) << r.output;
   for (const auto& [role, pid] : run.pids) EXPECT_FALSE(alive(pid)) << role << " still runs";
   const auto left = segments_in_dev_shm();
   EXPECT_EQ(std::find(left.begin(), left.end(), run.segment), left.end());
-  // The report of a failed run is still written.
-  std::ifstream report(run.dir / "results" / "run.json");
-  ASSERT_TRUE(report.good());
-  EXPECT_EQ(nlohmann::json::parse(report)["status"], "failed");
+  const nlohmann::json report = run_json(run);
+  EXPECT_EQ(report.value("status", ""), "interrupted") << report.dump(1);
+  EXPECT_EQ(report.value("coupler_pid", 0), run.coupler->pid());
+  const nlohmann::json& why = report["interrupted"];
+  EXPECT_EQ(why.value("signal", ""), name) << why.dump(1);
+  EXPECT_GT(why.value("window", 0), 0) << why.dump(1);
+  EXPECT_GE(why.value("window_wall_seconds", -1.0), 0.0) << why.dump(1);
+  for (const std::string role : {"gas", "solid"}) {
+    const nlohmann::json& at = why["participants"][role];
+    EXPECT_TRUE(at.contains("time") && at.contains("substeps_in_window")) << why.dump(1);
+    EXPECT_GT(at.value("time", 0.0), 0.0) << why.dump(1);
+  }
+  expect_whole_rows(run);
+}
+
+TEST(Faults, InterruptStopsEveryProcessAndCleansUp) { signal_and_check(SIGINT, "SIGINT"); }
+TEST(Faults, TerminateStopsEveryProcessAndCleansUp) { signal_and_check(SIGTERM, "SIGTERM"); }
+TEST(Faults, HangupStopsEveryProcessAndCleansUp) { signal_and_check(SIGHUP, "SIGHUP"); }
+
+TEST(Faults, GetterOnlyParticipantIsDeclaredHung) {
+  nlohmann::json scene = load_test_scene("Faults");
+  scene["solid"]["fault"]["getters_at"] = 0.02;
+  const double timeout = scene["coupling"]["timeout"];
+  LiveRun run("getters", scene);
+  const ProcessResult r = run.coupler->wait(30s);
+  expect_clean_failure(r, run, "solid", "declared hung", 1e9, 0.0);
+  EXPECT_NE(r.output.find("only an advance() that moves its time is progress"),
+            std::string::npos)
+      << r.output;
+  EXPECT_GT(r.seconds, timeout);
+  EXPECT_LT(r.seconds, timeout + 10.0);
+}
+
+/// A misuse of the library by a participant that exits without abort(): the library's own
+/// message is the coupler's headline, not "stopped without finalize()".
+void library_error_and_check(const std::string& key, const nlohmann::json& value,
+                             const std::string& message) {
+  nlohmann::json scene = load_test_scene("Faults");
+  scene["gas"]["fault"][key] = value;
+  scene["gas"]["fault"]["report_errors"] = false;
+  LiveRun run("library-" + key, scene);
+  const ProcessResult r = run.coupler->wait(20s);
+  expect_clean_failure(r, run, "gas", message, 1e9, 0.0);
+  const std::string headline = r.output.substr(r.output.find("run failed: "));
+  EXPECT_NE(headline.find("participant 'gas'"), std::string::npos) << headline;
+  EXPECT_NE(headline.find("failed: protocol error: "), std::string::npos) << headline;
+  EXPECT_NE(headline.find(message), std::string::npos) << headline;
+  EXPECT_EQ(headline.find("without finalize()"), std::string::npos) << headline;
+}
+
+TEST(Faults, AdvancePastTheWindowEndIsTheHeadline) {
+  library_error_and_check("overrun_at", 0.01, "passes the window end");
+}
+TEST(Faults, ReadOfAFieldNotExchangedIsTheHeadline) {
+  library_error_and_check("read_field", "temperature",
+                          "this run exchanges no field named 'temperature'");
+}
+
+TEST(Faults, SecondCouplerOnTheSameResultsFolderIsRefusedNamingTheFirst) {
+  LiveRun run("two-couplers", load_test_scene("Faults"));
+  const ProcessResult second = run_coupler(run.dir / "scene.json", 20s);
+  EXPECT_NE(second.exit_code, 0) << second.output;
+  EXPECT_EQ(second.signal, 0) << second.output;
+  EXPECT_NE(second.output.find(std::to_string(run.coupler->pid())), std::string::npos)
+      << second.output;
+  EXPECT_EQ(run_json(run).value("coupler_pid", 0), run.coupler->pid());
+  ASSERT_EQ(::kill(run.coupler->pid(), SIGTERM), 0);
+  EXPECT_FALSE(run.coupler->wait(10s).timed_out);
+}
+
+TEST(Faults, RunJsonAfterAKilledCouplerIsThisRunsNotThePreviousOne) {
+  nlohmann::json scene = load_test_scene("Faults");
+  scene["scene"]["end_time"] = 1e-3;
+  const auto dir = scratch_dir("killed-coupler");
+  ASSERT_EQ(run_coupler(write_scene(scene, dir), 60s).exit_code, 0);  // the previous run
+  LiveRun run(LiveRun::InFolder{dir}, load_test_scene("Faults"));
+  std::this_thread::sleep_for(300ms);
+  ASSERT_EQ(::kill(run.coupler->pid(), SIGKILL), 0);
+  run.coupler->wait(5s);
+  const nlohmann::json report = run_json(run);
+  EXPECT_EQ(report.value("status", ""), "running");
+  EXPECT_EQ(report.value("coupler_pid", 0), run.coupler->pid());
+  // The participants die with it (or notice it is gone); its segment is gone once the next
+  // coupler has started.
+  const auto deadline = std::chrono::steady_clock::now() + 5s;
+  for (const auto& [role, pid] : run.pids)
+    while (alive(pid) && std::chrono::steady_clock::now() < deadline)
+      std::this_thread::sleep_for(20ms);
+  for (const auto& [role, pid] : run.pids) EXPECT_FALSE(alive(pid)) << role << " still runs";
+  EXPECT_EQ(run_coupler(write_scene(scene, scratch_dir("killed-coupler-next")), 60s).exit_code, 0);
+  const auto left = segments_in_dev_shm();
+  EXPECT_EQ(std::find(left.begin(), left.end(), run.segment), left.end());
 }
 
 TEST(Faults, OtherProtocolVersionIsRefused) {
