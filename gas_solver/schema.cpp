@@ -45,26 +45,32 @@ ObjectSchema explosive_section() {
   return e;
 }
 
+/// ANFO's detonation products (docs/PHYSICS.md §2): R from the products' 43.3 mol/kg, c_v for
+/// gamma about 1.25. The defaults of every equation of state that takes them.
+constexpr double kProductsGasConstant = 360.0;  // J/(kg K)
+constexpr double kProductsCv = 1440.0;          // J/(kg K)
+
 ObjectSchema eos_cook() {
   ObjectSchema c("the Cook co-volume law of eq. 33, rho in g/cm^3 inside (docs/PHYSICS.md §1.6)");
-  c.number("gas_constant", 360.0, "J/(kg K)", Range::positive(),
+  c.number("gas_constant", kProductsGasConstant, "J/(kg K)", Range::positive(),
               "gas constant R of the products (ANFO: 360, docs/PHYSICS.md §2)")
-      .number("cv", 1440.0, "J/(kg K)", Range::positive(),
+      .number("cv", kProductsCv, "J/(kg K)", Range::positive(),
               "specific heat at constant volume of the products (docs/PHYSICS.md §2)");
   return c;
 }
 
 ObjectSchema eos_ideal() {
   ObjectSchema c("the ideal gas P = R rho T");
-  c.number("gas_constant", 360.0, "J/(kg K)", Range::positive(), "gas constant R")
-      .number("cv", 1440.0, "J/(kg K)", Range::positive(), "specific heat at constant volume");
+  c.number("gas_constant", kProductsGasConstant, "J/(kg K)", Range::positive(), "gas constant R")
+      .number("cv", kProductsCv, "J/(kg K)", Range::positive(), "specific heat at constant volume");
   return c;
 }
 
 ObjectSchema eos_isothermal() {
   ObjectSchema c("an isothermal ideal gas P = R T0 rho (verification, docs/PHYSICS.md §4 G3/G4)");
-  c.number("gas_constant", 360.0, "J/(kg K)", Range::positive(), "gas constant R")
-      .number("temperature", 293.15, "K", Range::positive(), "the fixed temperature T0");
+  c.number("gas_constant", kProductsGasConstant, "J/(kg K)", Range::positive(), "gas constant R")
+      .number("temperature", Params{}.ambient_temperature, "K", Range::positive(),
+              "the fixed temperature T0 (default: the ambient temperature)");
   return c;
 }
 

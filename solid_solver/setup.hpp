@@ -22,9 +22,9 @@ struct Model {
   mesh::BoundaryEdges boundary;
   loads::WettedEdges wetted;
   loads::PressurePulse prescribed;       ///< solid-only pressure history
-  double safety = 0.9;                   ///< times the CFL bound
+  double safety{};  ///< times the CFL bound: solid.time_step_safety (default in schema.cpp)
   std::array<bool, mesh::kSides> wet{};  ///< the wetted sides (solid.wetted)
-  double ambient = 101325;  ///< Pa, solid.ambient_pressure (subtracted from the gas's)
+  double ambient{};  ///< Pa, solid.ambient_pressure (subtracted from the gas's; default in schema.cpp)
   double young = 0;         ///< Pa
 
   /// The fracture model (solid.fracture.model rankine); nullptr: none.
