@@ -6,6 +6,8 @@
 #include <hdf5.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <cassert>
 #include <functional>
 #include <numeric>
@@ -16,6 +18,12 @@ namespace fs = std::filesystem;
 namespace {
 
 static_assert(sizeof(hid_t) == sizeof(std::int64_t));
+
+// HDF5's own exit handler closes every file still open; on a file whose write failed (full
+// disk, RLIMIT_FSIZE) it crashes the process (SIGSEGV in H5F__close_cb after the run).
+// Every H5File closes its file itself and each output time is flushed (flush()), so the
+// handler adds nothing: it is switched off before the library's first use.
+[[maybe_unused]] const herr_t kNoExitHandler = H5dont_atexit();
 
 /// Closes an HDF5 handle when it goes out of scope.
 class Handle {
@@ -75,7 +83,8 @@ void write_dataset(hid_t file, const fs::path& fname, const std::string& path,
     Handle s(H5Screate(H5S_SCALAR), H5Sclose);
     Handle a(H5Acreate2(set.get(), "unit", type.get(), s.get(), H5P_DEFAULT, H5P_DEFAULT),
              H5Aclose);
-    check(H5Awrite(a.get(), type.get(), unit.data()), "cannot write unit of " + path);
+    check(H5Awrite(a.get(), type.get(), unit.data()),
+          fmt::format("{}: cannot write unit of {}", fname.string(), path));
   }
 }
 
@@ -128,7 +137,8 @@ std::string H5File::begin_step(std::uint64_t cycle, double time) {
   Handle g(H5Oopen(id_, group.c_str(), H5P_DEFAULT), H5Oclose);
   Handle a(H5Acreate2(g.get(), "cycle", H5T_NATIVE_INT64, s.get(), H5P_DEFAULT, H5P_DEFAULT),
            H5Aclose);
-  check(H5Awrite(a.get(), H5T_NATIVE_INT64, &c), "cannot write cycle of " + group);
+  check(H5Awrite(a.get(), H5T_NATIVE_INT64, &c),
+        fmt::format("{}: cannot write cycle of {}", path_.string(), group));
   attribute(group, "time", time);
   return group;
 }
@@ -175,7 +185,14 @@ void H5File::attribute(const std::string& object, const std::string& name,
         fmt::format("cannot write attribute {} of {}", name, object));
 }
 
-void H5File::flush() { H5Fflush(id_, H5F_SCOPE_GLOBAL); }
+void H5File::flush() {
+  // HDF5 keeps most of a step in its caches: this is where a full disk (EFBIG, ENOSPC) shows.
+  errno = 0;
+  if (H5Fflush(id_, H5F_SCOPE_GLOBAL) >= 0) return;
+  const int err = errno;
+  throw H5Error(fmt::format("cannot write HDF5 file '{}'{}: its last output time is incomplete",
+                            path_.string(), err != 0 ? fmt::format(" ({})", std::strerror(err)) : ""));
+}
 
 std::vector<std::string> H5File::datasets(const std::string& group) const {
   std::vector<std::string> names;

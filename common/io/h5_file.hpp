@@ -67,6 +67,9 @@ class H5File {
   void attribute(const std::string& object, const std::string& name,
                  std::span<const double> values);
   void attribute(const std::string& object, const std::string& name, std::string_view value);
+  /// Writes everything of this file to disk (call it after each output time, so that a
+  /// killed run leaves the file readable up to its last complete one); throws H5Error
+  /// naming the file if the disk refuses (full, RLIMIT_FSIZE).
   void flush();
 
   // --- reading (tests, scene.xdmf) --------------------------------------------------------
