@@ -23,7 +23,7 @@ struct Mutant {
   std::string description;  ///< what was changed where, for a failure's message
 };
 
-/// The scenes shipped under `configs` (every *.json below it), by path.
+/// The scenes shipped under `configs` (every JSON file below it), by path.
 std::vector<std::pair<std::filesystem::path, nlohmann::json>> shipped_scenes(
     const std::filesystem::path& configs);
 
