@@ -206,11 +206,13 @@ int main(int argc, char** argv) {
     // 2. The interface grid, the scene and this side's model (keys: gas_solver/schema.cpp).
     const blast::grid::Grid grid = participant.grid();
     const std::filesystem::path scene_file = participant.sceneFile();
+    participant.startupProgress("reading the gas scene");  // participant.hpp, "Liveness"
     const gas::GasScene scene =
         gas::read_gas_scene(blast::config::load_json_file(scene_file).at("gas"), grid);
     const bool coupled = participant.hasData("solid_volume");
     const std::vector<PublishedScalar> scalars = scalar_table(scene);
     // 3. Initial data: the ambient pressure everywhere (no charge has burnt yet).
+    participant.startupProgress("initial data");
     std::ranges::fill(participant.writeData("pressure"), scene.params.ambient_pressure);
     // 4. Declare fields, scalars and field files; wait for the first window.
     participant.initialize(interface(scalars, coupled));

@@ -288,13 +288,21 @@ int main(int argc, char** argv) {
     //    fracture and contact (setup.hpp), and the load on the wetted edges.
     const json scene = read_scene(participant.sceneFile());
     const json& cfg = scene.at("solid");
+    // Start-up progress (participant.hpp, "Liveness"): each report restarts the coupler's
+    // coupling.startup_timeout; meshing a large geometry needs a larger one.
+    participant.startupProgress("meshing and reordering");
     solid::Model model = solid::build_model(cfg, participant.grid().thickness, coupled);
+    participant.startupProgress("checking the mesh against the grid");
+    if (coupled) solid::check_overlaps_grid(*model.solid, participant.grid());
+    participant.startupProgress("load set-up");
     attach_load(model, participant, coupled);
     report_model(model, cfg, coupled);
     solid::fem::Solid& rock = *model.solid;
     // 3. Initial data: the solid volume per G-node at the start.
+    participant.startupProgress("mapping set-up");
     blast::grid::SolidVolumeMap mapping(participant.grid());
     mapping.compute(rock.x, rock.y, rock.mesh().tri, participant.writeData("solid_volume"));
+    participant.startupProgress("initial data done");
     // 4. Declare fields, scalars and field files; wait for the first window.
     participant.initialize(interface(coupled));
     // 5. Forces and output at the start (cycle 0), then the coupling loop.
