@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <numeric>
 #include <stdexcept>
 
 namespace blast::gas {
@@ -14,11 +15,97 @@ namespace {
 
 std::array<double, 2> vec2(const nlohmann::json& j) { return {j.at(0).get<double>(), j.at(1).get<double>()}; }
 
+bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
+
+/// Two probes of one name would share one histories column (gas.probe_<name>): refused.
+void check_probe_names(const std::vector<Probe>& probes) {
+  for (std::size_t k = 0; k < probes.size(); ++k)
+    for (std::size_t l = 0; l < k; ++l)
+      if (probes[k].name == probes[l].name)
+        throw std::invalid_argument(fmt::format(
+            "gas.probes[{}].name and gas.probes[{}].name are both \"{}\": each probe gives the "
+            "histories column gas.probe_<name>, so the names must differ; rename one",
+            l, k, probes[k].name));
+}
+
+/// The node volumes V_n = a² t (steps 2-4 divide by them): finite and positive.
+void check_node_volume(const grid::Grid& g) {
+  const double v = g.a * g.a * g.thickness;
+  if (!finite_positive(v))
+    throw std::invalid_argument(fmt::format(
+        "grid.cell_size = {} m and grid.thickness = {} m give a G-cell volume of {} m³, which "
+        "is not a finite positive number: choose a cell size and thickness whose product "
+        "a² t fits a double (e.g. cell sizes below 1e100 m)",
+        g.a, g.thickness, v));
+}
+
+/// The charge as the solver will see it. Decisions (issue 12):
+/// * a charge region with no G-node share inside the grid burns nothing: refused;
+/// * an initiation point outside the charge but inside the grid is legitimate (a front
+///   coming from outside the charge): accepted;
+/// * an initiation point outside the grid is refused: no output shows it, and a front from
+///   far away reaches the charge only after d / vod (often after the end of the run, so
+///   nothing happens); put it on the grid and delay it with gas.explosive.initiation_time.
+/// The charge mass rho_e ∑ share, its energy Q_e m and the products' first state
+/// (rho_e, T = Q_e / c_v) and sound speed must be finite and positive.
+void check_charge(const Charge& c, const Eos& eos, const grid::Grid& g) {
+  const std::vector<double> share =
+      std::visit([&](const auto& region) { return node_integrals(g, region); }, c.region);
+  const double volume = std::accumulate(share.begin(), share.end(), 0.0);
+  if (!(volume > 0.0))
+    throw std::invalid_argument(fmt::format(
+        "gas.explosive.region has no G-node inside the grid [{}, {}] x [{}, {}] m: the charge "
+        "lies outside the G-mesh and would burn nothing; move gas.explosive.region.centre "
+        "onto the grid or enlarge the grid",
+        g.x(0), g.x(g.nx), g.y(0), g.y(g.ny)));
+  if (!g.contains(c.initiation[0], c.initiation[1]))
+    throw std::invalid_argument(fmt::format(
+        "gas.explosive.initiation = [{}, {}] m lies outside the grid [{}, {}] x [{}, {}] m: "
+        "put the initiation point on the grid (its edge for a front coming from outside) and "
+        "delay it with gas.explosive.initiation_time",
+        c.initiation[0], c.initiation[1], g.x(0), g.x(g.nx), g.y(0), g.y(g.ny)));
+  const double mass = c.density * volume, energy = c.heat * mass;
+  if (!finite_positive(mass) || !finite_positive(energy))
+    throw std::invalid_argument(fmt::format(
+        "gas.explosive.density = {} kg/m³ and gas.explosive.heat = {} J/kg give a charge mass "
+        "of {} kg and an energy of {} J on the grid: both must be finite and positive; use "
+        "physical values (ANFO: 850 kg/m³, 3.7e6 J/kg)",
+        c.density, c.heat, mass, energy));
+  const double cv = cv_of(eos);
+  const double T = cv > 0.0 ? c.heat / cv : 1.0;  // isothermal: its own T, any here
+  const EosPoint pt = std::visit(
+      [&](const auto& law) { return law.evaluate(Density_kg_m3{c.density}, T); }, eos);
+  if (!finite_positive(pt.p) || !finite_positive(pt.dp_drho) || !finite_positive(T))
+    throw std::invalid_argument(fmt::format(
+        "gas.explosive.density = {} kg/m³, gas.explosive.heat = {} J/kg and gas.eos give the "
+        "products a temperature of {} K, a pressure of {} Pa and a squared sound speed of {} "
+        "m²/s²: all must be finite and positive; use physical values",
+        c.density, c.heat, T, pt.p, pt.dp_drho));
+}
+
+/// The ambient gas of step 1: its density and internal energy per node, finite (positive
+/// where the ambient pressure is).
+void check_ambient(const Params& p, const Eos& eos, const grid::Grid& g) {
+  const double rho = p.ambient_pressure > 0.0
+                         ? density_at(eos, p.ambient_pressure, p.ambient_temperature)
+                         : 0.0;
+  const double M = rho * g.a * g.a * g.thickness;
+  const double U = std::visit(
+      [&](const auto& law) { return law.internal_energy(p.ambient_temperature, M); }, eos);
+  if (!std::isfinite(rho) || !std::isfinite(U) || U < 0.0 || (p.ambient_pressure > 0.0 && !(rho > 0.0)))
+    throw std::invalid_argument(fmt::format(
+        "gas.ambient_pressure = {} Pa and gas.ambient_temperature = {} K give an ambient "
+        "density of {} kg/m³ and an internal energy of {} J per G-node: they must be finite "
+        "(and positive with a positive pressure); use physical values",
+        p.ambient_pressure, p.ambient_temperature, rho, U));
+}
+
 }  // namespace
 
 GasScene read_gas_scene(const nlohmann::json& gas, const grid::Grid& g) {
   GasScene sc{Params{}, make_eos(gas.at("eos")), std::nullopt, gas.at("time_integration"), {},
               gas.at("prescribed_solid")};
+  check_node_volume(g);
   Params& p = sc.params;
   p.permeability_max = gas.at("permeability_max").get<double>();
   p.element_porosity = gas.at("element_porosity") == "min" ? ElementPorosity::Min : ElementPorosity::Mean;
@@ -40,6 +127,7 @@ GasScene read_gas_scene(const nlohmann::json& gas, const grid::Grid& g) {
         "gas.h_matrix = \"gauss\" is only available with gas.time_integration.type = "
         "\"explicit\"; use \"closed-form\"");
 
+  check_ambient(p, sc.eos, g);
   if (gas.contains("explosive")) {
     const auto& e = gas.at("explosive");
     Charge c;
@@ -53,6 +141,7 @@ GasScene read_gas_scene(const nlohmann::json& gas, const grid::Grid& g) {
     c.heat = e.at("heat").get<double>();
     c.initiation = vec2(e.at("initiation"));
     c.initiation_time = e.at("initiation_time").get<double>();
+    check_charge(c, sc.eos, g);
     sc.charge = c;
   }
   for (std::size_t k = 0; k < gas.at("probes").size(); ++k) {
@@ -64,6 +153,7 @@ GasScene read_gas_scene(const nlohmann::json& gas, const grid::Grid& g) {
           probe.position[0], probe.position[1], g.x(0), g.x(g.nx), g.y(0), g.y(g.ny)));
     sc.probes.push_back(probe);
   }
+  check_probe_names(sc.probes);
   return sc;
 }
 

@@ -34,9 +34,11 @@ void GasSolver::set_solid_volume(std::span<const double> Vs0) {
     constexpr double kMaxOverlap = 0.5;
     if (!std::isfinite(v) || v < -1e-12 * s.V[n] || v > s.V[n] * (1.0 + kMaxOverlap))
       throw GasError(fmt::format(
-          "solid_volume at G-node ({}, {}) is {:.6e} m³, outside [0, V_n = {:.6e}] m³{}",
-          n % (grid.nx + 1), n / (grid.nx + 1), v, s.V[n],
-          v > s.V[n] ? ": the solid's fragments interpenetrate (is solid.contact off?)" : ""));
+          "the field \"solid_volume\" at G-node ({}, {}) is {:.6e} m³, outside [0, (1 + {}) "
+          "V_n = {:.6e}] m³ (V_n = {:.6e} m³); the other participant (the solid) wrote it, the "
+          "gas did not compute it{}",
+          n % (grid.nx + 1), n / (grid.nx + 1), v, kMaxOverlap, (1.0 + kMaxOverlap) * s.V[n],
+          s.V[n], v > s.V[n] ? ": the solid's fragments interpenetrate (is solid.contact off?)" : ""));
     max_overlap_ = std::max(max_overlap_, v / s.V[n] - 1.0);
     s.Vs0[n] = std::clamp(v, 0.0, s.V[n]);  // step 2
   }

@@ -56,6 +56,7 @@ struct Counters {
   long linear_iterations = 0;  ///< implicit only
   double min_step = 0.0;
   double last_bound = 0.0;     ///< explicit bound at the last step (s)
+  double window_start = 0.0;   ///< t at the window's first sub-step (s; explicit)
 };
 
 class GasSolver {

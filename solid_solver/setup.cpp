@@ -4,11 +4,130 @@
 #include "solid_solver/material/law.hpp"
 #include "solid_solver/mesh/gmsh_mesh.hpp"
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <cmath>
+#include <fstream>
+#include <limits>
+#include <numbers>
+#include <stdexcept>
+#include <string>
 
 namespace blast::solid {
 
 using nlohmann::json;
+
+namespace {
+
+bool finite_positive(double v) { return std::isfinite(v) && v > 0.0; }
+
+std::array<double, 2> vec2(const json& j) { return {j.at(0).get<double>(), j.at(1).get<double>()}; }
+
+/// MemAvailable of /proc/meminfo in bytes; +inf where it cannot be read (not Linux).
+double mem_available() {
+  std::ifstream in("/proc/meminfo");
+  std::string key;
+  double kib = 0.0;
+  std::string unit;
+  while (in >> key >> kib >> unit)
+    if (key == "MemAvailable:") return kib * 1024.0;
+  return std::numeric_limits<double>::infinity();
+}
+
+/// The Lamé constants of solid.material: finite and positive (young near the edge of its
+/// range overflows them, sooner as poisson nears 0.5 in plane strain).
+void check_lame(const material::Lame& l, const json& mat) {
+  if (std::isfinite(l.lambda) && finite_positive(l.mu) && finite_positive(l.lambda + 2 * l.mu))
+    return;
+  throw std::invalid_argument(fmt::format(
+      "solid.material.young = {} Pa, solid.material.poisson = {} and solid.material.plane = "
+      "\"{}\" give the Lamé constants lambda = {} Pa, mu = {} Pa: they must be finite (mu > "
+      "0); lower solid.material.young (rock: 1e9 to 1e11 Pa) or solid.material.poisson",
+      mat.at("young").get<double>(), mat.at("poisson").get<double>(),
+      mat.at("plane").get<std::string>(), l.lambda, l.mu));
+}
+
+}  // namespace
+
+double geometry_area(const json& geometry) {
+  const std::string type = geometry.at("type").get<std::string>();
+  if (type == "rectangle" || type == "block_with_hole") {
+    const auto size = vec2(geometry.at("size"));
+    double area = size[0] * size[1];
+    if (type == "block_with_hole") {
+      const double h = geometry.at("hole").at("size").get<double>();
+      area -= geometry.at("hole").at("shape") == "circle" ? std::numbers::pi * h * h / 4 : h * h;
+    }
+    return area;
+  }
+  if (type == "walled_chamber") {
+    const auto in = vec2(geometry.at("inner_size"));
+    const double w = geometry.at("wall").get<double>();
+    return (in[0] + 2 * w) * (in[1] + 2 * w) - in[0] * in[1];
+  }
+  if (type == "quarter_ring") {
+    const double a = geometry.at("inner_radius").get<double>();
+    const double b = geometry.at("outer_radius").get<double>();
+    return std::numbers::pi * (b * b - a * a) / 4;
+  }
+  return 0.0;  // msh: the user's mesh, counted when read
+}
+
+double estimate_triangles(const json& geometry, double element_size) {
+  // Gmsh's triangles are near-equilateral of side element_size: sqrt(3)/4 h² each.
+  return geometry_area(geometry) / (std::sqrt(3.0) / 4.0 * element_size * element_size);
+}
+
+void check_mesh_estimate(const json& geometry, double element_size, double available) {
+  if (geometry.at("type") == "msh") return;
+  const double n = estimate_triangles(geometry, element_size);
+  const double bytes = n * kBytesPerTriangle;
+  if (std::isfinite(n) && n >= 1.0 && bytes <= available) return;
+  throw std::invalid_argument(fmt::format(
+      "solid.mesh.element_size = {} m on solid.geometry (type '{}', area {:.6g} m²) needs "
+      "about {:.3g} triangles, about {:.3g} bytes at {} bytes each{}: choose an element size "
+      "that gives between 1 triangle and what the memory holds (MemAvailable {:.3g} bytes)",
+      element_size, geometry.at("type").get<std::string>(), geometry_area(geometry), n, bytes,
+      kBytesPerTriangle, n < 1.0 ? ", fewer than one" : ", more than MemAvailable of /proc/meminfo",
+      available));
+}
+
+void check_derived(const Model& m, const json& cfg) {
+  const json& mat = cfg.at("material");
+  const fem::Solid& s = *m.solid;
+  if (s.mesh().triangles() == 0)
+    throw std::invalid_argument("solid.geometry and solid.mesh.element_size gave a mesh of no "
+                                "triangle: choose a smaller solid.mesh.element_size");
+  const double dt = s.cfl_time_step();
+  if (!finite_positive(dt))
+    throw std::invalid_argument(fmt::format(
+        "solid.material.young = {} Pa, solid.material.poisson = {}, solid.material.density = "
+        "{} kg/m³ and solid.mesh.element_size = {} m give a CFL time step of {} s (the smallest "
+        "altitude over the P-wave speed): it must be finite and positive; use values well "
+        "inside their ranges",
+        mat.at("young").get<double>(), mat.at("poisson").get<double>(),
+        mat.at("density").get<double>(), cfg.at("mesh").at("element_size").get<double>(), dt));
+  const double penalty = cfg.at("contact").at("penalty_factor").get<double>() * m.young;
+  if (!finite_positive(penalty))
+    throw std::invalid_argument(fmt::format(
+        "solid.contact.penalty_factor = {} times solid.material.young = {} Pa gives a contact "
+        "stiffness of {} Pa: it must be finite and positive; lower one of them",
+        cfg.at("contact").at("penalty_factor").get<double>(), m.young, penalty));
+}
+
+void check_overlaps_grid(const fem::Solid& s, const grid::Grid& g) {
+  const auto [x0, x1] = std::ranges::minmax(s.x);
+  const auto [y0, y1] = std::ranges::minmax(s.y);
+  // A coupled solid that overlaps no G-cell reads no pressure and writes no solid volume:
+  // the run would exchange nothing. Refused (a solid-only scene has no gas to miss).
+  if (x1 > g.x(0) && x0 < g.x(g.nx) && y1 > g.y(0) && y0 < g.y(g.ny)) return;
+  throw std::invalid_argument(fmt::format(
+      "the solid mesh of solid.geometry spans [{}, {}] x [{}, {}] m and overlaps no G-cell of "
+      "the grid [{}, {}] x [{}, {}] m (grid.origin, grid.cells, grid.cell_size): the gas and "
+      "the solid would exchange nothing; move solid.geometry (its centre) onto the grid",
+      x0, x1, y0, y1, g.x(0), g.x(g.nx), g.y(0), g.y(g.ny)));
+}
 
 std::size_t apply_boundary(fem::Solid& s, const json& boundary) {
   std::size_t constrained = 0;
@@ -65,8 +184,11 @@ Model build_model(const json& cfg, double thickness, bool gas) {
                                                                     : material::Plane::strain;
   const material::Lame lame =
       material::lame(mat.at("young").get<double>(), mat.at("poisson").get<double>(), plane);
+  check_lame(lame, mat);
   const material::Law law = material::make_law(mat.at("model").get<std::string>(), lame);
 
+  check_mesh_estimate(cfg.at("geometry"), cfg.at("mesh").at("element_size").get<double>(),
+                      mem_available());
   mesh::GeneratedMesh gen =
       mesh::make_mesh(cfg.at("geometry"), cfg.at("mesh").at("element_size").get<double>(),
                       cfg.at("mesh").at("order").get<std::string>() == "morton");
@@ -118,6 +240,7 @@ Model build_model(const json& cfg, double thickness, bool gas) {
   }
   m.ambient = cfg.at("ambient_pressure").get<double>();
   m.young = mat.at("young").get<double>();
+  check_derived(m, cfg);
   attach_contact(m, cfg.at("contact"));
   return m;
 }

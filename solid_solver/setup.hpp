@@ -2,6 +2,7 @@
 // boundary conditions, wetted edges, initial velocity.
 #pragma once
 
+#include "common/grid/grid.hpp"
 #include "solid_solver/contact/contact.hpp"
 #include "solid_solver/fem/solid.hpp"
 #include "solid_solver/fracture/fracture.hpp"
@@ -49,6 +50,24 @@ void attach_contact(Model& m, const nlohmann::json& cfg);
 /// Gives `load` (nullptr: none) to m.solid, which owns it from now on; with fracture its
 /// edges follow the crack faces the rule wets (fracture::Fracture::set_load).
 void attach_load(Model& m, std::unique_ptr<loads::EdgeLoad> load);
+
+/// The area (m²) of a generated solid.geometry (0 for type msh, a user's mesh).
+double geometry_area(const nlohmann::json& geometry);
+/// Triangles Gmsh will make of `geometry` at `element_size`: area over sqrt(3)/4 h².
+double estimate_triangles(const nlohmann::json& geometry, double element_size);
+/// Memory per triangle assumed for the estimate (bytes): Gmsh's mesh data while meshing and
+/// the solid's per-element arrays and fracture state afterwards, with room to spare.
+inline constexpr double kBytesPerTriangle = 2048.0;
+/// Refuses (std::invalid_argument naming solid.mesh.element_size, the estimate and the
+/// memory) a generated mesh of fewer than one triangle or of more than `available` bytes.
+/// Called before Gmsh runs.
+void check_mesh_estimate(const nlohmann::json& geometry, double element_size, double available);
+/// Refuses a model whose derived quantities are not finite and positive: the triangle
+/// count, the CFL step (from young, poisson, density, element size) and the contact
+/// stiffness (penalty_factor × young), naming the keys.
+void check_derived(const Model& m, const nlohmann::json& cfg);
+/// Coupled runs: refuses a solid mesh whose bounding box overlaps no G-cell of `g`.
+void check_overlaps_grid(const fem::Solid& s, const grid::Grid& g);
 
 /// Applies solid.boundary (per side: free | fixed | roller) to `s`; returns the number of
 /// constrained nodes.

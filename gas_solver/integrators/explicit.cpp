@@ -17,7 +17,15 @@ ExplicitIntegrator::ExplicitIntegrator(double safety, long max_substeps)
 
 double ExplicitIntegrator::bound(GasSolver& gas) {
   element_coefficients(gas.grid, gas.prm, gas.s);           // steps 5-7
-  return explicit_bound(gas.grid, gas.prm, gas.s);          // docs/PHYSICS.md §3
+  const double b = explicit_bound(gas.grid, gas.prm, gas.s);  // docs/PHYSICS.md §3
+  // +inf is legitimate (no flow: K_max = 0 or no porosity); NaN or <= 0 is not a step.
+  if (!(b > 0.0))
+    throw GasError(fmt::format(
+        "the explicit bound of the gas (docs/PHYSICS.md §3) is {} s at t = {:.6e} s: it comes "
+        "from gas.permeability_max = {} m^2/(Pa s), grid.cell_size = {} m and the gas state "
+        "(gas.eos, gas.explosive); use physical values",
+        b, gas.t, gas.prm.permeability_max, gas.grid.a));
+  return b;
 }
 
 void ExplicitIntegrator::take(GasSolver& gas, double h, double t_new) {
@@ -40,9 +48,22 @@ void ExplicitIntegrator::step(GasSolver& gas, double h) const {
   take(gas, h, gas.t + h);
 }
 
+void ExplicitIntegrator::check_substeps(GasSolver& gas, double b) const {
+  // Counted per coupling window (the caller resets gas.counters at each window start), as
+  // the key says: the coupler gives the gas one sub-step per advance() call.
+  if (gas.counters.substeps == 0) gas.counters.window_start = gas.t;
+  if (gas.counters.substeps < max_substeps_) return;
+  throw GasError(fmt::format(
+      "gas.time_integration.max_substeps = {}: the explicit gas has taken that many sub-steps "
+      "in the window from t = {:.6e} s and is at t = {:.6e} s, with an explicit bound of "
+      "{:.3e} s (docs/PHYSICS.md §3): the gas is stiff (gas.permeability_max = {} m^2/(Pa s)). "
+      "Use gas.time_integration.type = \"implicit\", a smaller coupling.window, or a larger "
+      "gas.time_integration.max_substeps",
+      max_substeps_, gas.counters.window_start, gas.t, b, gas.prm.permeability_max));
+}
+
 void ExplicitIntegrator::advance(GasSolver& gas, double dt) {
-  const double t0 = gas.t, t_end = gas.t + dt;
-  long n = 0;
+  const double t_end = gas.t + dt;
   while (gas.t < t_end) {
     const double b = bound(gas);
     gas.counters.last_bound = b;
@@ -51,12 +72,7 @@ void ExplicitIntegrator::advance(GasSolver& gas, double dt) {
     // land on the window end exactly; never leave a sliver (docs/DESIGN.md §3)
     const bool last = left - h <= 1e-9 * dt;
     if (last) h = left;
-    if (++n > max_substeps_)
-      throw GasError(fmt::format(
-          "explicit gas needs more than {} sub-steps in the window [{:.6e}, {:.6e}] s (bound "
-          "{:.3e} s): the gas is stiff (docs/PHYSICS.md §3); use gas.time_integration.type = "
-          "\"implicit\", or raise gas.time_integration.max_substeps",
-          max_substeps_, t0, t_end, b));
+    check_substeps(gas, b);
     take(gas, h, last ? t_end : gas.t + h);
   }
 }

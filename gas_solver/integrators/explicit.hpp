@@ -17,7 +17,8 @@ class StabilityError : public GasError {
 
 class ExplicitIntegrator final : public Integrator {
  public:
-  /// safety in (0, 1]; max_substeps per advance() before giving up with a clear error.
+  /// safety in (0, 1]; max_substeps per coupling window (gas.counters.substeps, which the
+  /// caller resets at each window start) before giving up with a clear error.
   ExplicitIntegrator(double safety, long max_substeps);
   std::string_view name() const override { return "explicit"; }
   void advance(GasSolver& gas, double dt) override;
@@ -32,6 +33,8 @@ class ExplicitIntegrator final : public Integrator {
  private:
   /// One step of h from coefficients already computed.
   static void take(GasSolver& gas, double h, double t_new);
+  /// Throws GasError naming gas.time_integration.max_substeps when the window has used them.
+  void check_substeps(GasSolver& gas, double b) const;
   double safety_;
   long max_substeps_;
 };

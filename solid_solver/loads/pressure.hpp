@@ -67,6 +67,11 @@ class EdgeLoad : public fem::ExternalLoad {
 /// carry p - `ambient` (solid.ambient_pressure: the surroundings act on the whole boundary
 /// and are in equilibrium), and 0 outside the G-grid (ambient there). So a gas at ambient
 /// pressure loads nothing.
+/// Refuses (std::runtime_error naming the field, the G-node (i, j), the value and the writer)
+/// a pressure field `p` read from the other participant with a non-finite value or an
+/// absolute pressure below -1e-9 max(`ambient`, 1 Pa) (round-off of a vacuum).
+void check_gas_pressure(const grid::Grid& g, std::span<const double> p, double ambient, double t);
+
 class GridPressureLoad : public EdgeLoad {
  public:
   using Nodal = std::function<void(double t, std::span<double> p)>;

@@ -44,6 +44,10 @@ TEST(SolidVolumeInput, InterpenetrationAndBadValuesAreRefusedNamingTheNode) {
       ADD_FAILURE() << "accepted " << bad;
     } catch (const GasError& e) {
       EXPECT_NE(std::string(e.what()).find("G-node (1, 1)"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("\"solid_volume\""), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("the other participant (the solid) wrote it"),
+                std::string::npos)
+          << e.what();
       if (bad > V[6]) {
         EXPECT_NE(std::string(e.what()).find("interpenetrate"), std::string::npos) << e.what();
       }
