@@ -368,6 +368,9 @@ int blast_participant_finalize(blast_participant* p) {
 int blast_participant_abort(blast_participant* p, const char* message) {
   return guarded(p, [&](auto& q) { q.abort(message); });
 }
+int blast_participant_startup_progress(blast_participant* p, const char* what) {
+  return guarded(p, [&](auto& q) { q.startupProgress(what); });
+}
 
 double blast_participant_time(const blast_participant* p) { return p->impl->time(); }
 double blast_participant_window_start(const blast_participant* p) {

@@ -176,6 +176,9 @@ int blast_participant_advance(blast_participant* p, double dt);
 int blast_participant_finalize(blast_participant* p);
 /* Reports a failure of this participant; the coupler stops the run and prints `message`. */
 int blast_participant_abort(blast_participant* p, const char* message);
+/* Start-up progress before initialize ("meshing", "mapping set-up"): each report restarts the
+ * coupler's coupling.startup_timeout (Participant::startupProgress in participant.hpp). */
+int blast_participant_startup_progress(blast_participant* p, const char* what);
 
 double blast_participant_time(const blast_participant* p);
 double blast_participant_window_start(const blast_participant* p);
