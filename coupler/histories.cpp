@@ -26,13 +26,18 @@ HistoryWriter::~HistoryWriter() {
 }
 
 void HistoryWriter::write_line(const std::string& line) {
+  const off_t start = ::lseek(fd_, 0, SEEK_CUR);
   std::size_t done = 0;
   while (done < line.size()) {
     const ssize_t n = ::write(fd_, line.data() + done, line.size() - done);
     if (n < 0 && errno == EINTR) continue;
-    if (n <= 0)
+    if (n <= 0) {
+      const int err = errno;
+      // A full disk cut the line: the file keeps its whole rows only.
+      if (start >= 0 && ::ftruncate(fd_, start) == 0) ::lseek(fd_, start, SEEK_SET);
       throw std::runtime_error(fmt::format("cannot write '{}': {}", path_.string(),
-                                           n < 0 ? std::strerror(errno) : "nothing written"));
+                                           n < 0 ? std::strerror(err) : "nothing written"));
+    }
     done += static_cast<std::size_t>(n);
   }
 }
