@@ -68,8 +68,8 @@ def scene_of(kind, folder, bindir):
     if kind == "example2":
         with open(os.path.join(SOURCE, "configs/examples/gas-only-example2.json")) as f:
             s = json.load(f)
-        s["scene"]["end_time"] = 4e-2
-        s["scene"]["output"]["every"] = 2e-3
+        s["scene"]["end_time"] = 0.25
+        s["scene"]["output"]["every"] = 1e-2
         s["scene"]["progress_interval"] = 0.2
         s["coupling"]["timeout"] = TIMEOUT
         s["coupling"]["startup_timeout"] = 10.0
