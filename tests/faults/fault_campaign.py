@@ -236,6 +236,7 @@ def one_fault(i, fault, kind, rng, bindir, work, env):
         g = int(open(gc).read() or 0)
         if g and running(g):
             left.append(g)
+    left = sorted(set(left))
     results = os.path.join(folder, "results")
     wrong = []
     try:
