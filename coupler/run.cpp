@@ -325,6 +325,7 @@ void run_windows(const WindowPlan& plan, Supervisor& sup, const coupling::Segmen
                    seconds_since(outcome.window_started), coupling::text_of(seg.control(i).name),
                    sup.position(i));
   });
+  struct Unset { Supervisor& s; ~Unset() { s.on_slice({}); } } unset{sup};  // it captures this frame
   for (std::uint64_t k = 0; k < w.count(); ++k) {
     const double t0 = w.begin(k), t1 = w.end(k);
     const bool last = k + 1 == w.count();
