@@ -100,9 +100,11 @@ void check_outcome(const testing::ProcessResult& r, const fs::path& file, const 
   if (r.timed_out) {
     ++counts.hangs;
     ADD_FAILURE() << m.description << ": still running after " << r.seconds << " s";
-  } else if (r.signal != 0) {
+  } else if (r.signal != 0 || r.output.find("Sanitizer") != std::string::npos ||
+             r.output.find("runtime error:") != std::string::npos) {  // asan preset: a report
     ++counts.crashes;
-    ADD_FAILURE() << m.description << ": killed by signal " << r.signal << "\n" << r.output;
+    ADD_FAILURE() << m.description << ": signal " << r.signal << " or sanitizer report\n"
+                  << r.output;
   } else if (r.exit_code == 0) {
     ++counts.accepted;
   } else {
