@@ -2,8 +2,8 @@
 // with a fixed seed, must each be accepted or refused with a message naming the file: no
 // crash, no hang (issue 12).
 //
-// Where the scenes go: 200 coupler launches took 66 s on this machine (the coupler asks
-// solid_solver --describe, 0.2 s, for most scenes), so 1000 would take about 330 s; so 1200 mutants are loaded in-process
+// Where the scenes go: 200 coupler launches took 34 to 66 s on this machine (the coupler asks
+// solid_solver --describe, 0.2 s, for most scenes), so 1000 would take 170 to 330 s; so 1200 mutants are loaded in-process
 // (config::load_scene with the in-process describer of tests/unit/config/describers.hpp: the
 // same file reading, limits and resolution as the coupler's) and 200 others through the real
 // `coupler --print-config FILE` (10 s limit each), whose exit code and message are checked.
