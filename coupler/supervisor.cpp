@@ -93,7 +93,7 @@ void Supervisor::check(ParticipantState target) {
   }
 }
 
-/// The liveness rule (participant.hpp states it for the participant's side):
+/// The liveness rule (common/coupling/participant.hpp states it for the participant's side):
 /// * start-up (Spawned, Attached): progress is attaching and each startupProgress() report;
 ///   two of them at most coupling.startup_timeout apart;
 /// * Running: progress is an advance() that moves the simulated time (the control block's

@@ -198,7 +198,8 @@ void report_end(const gas::GasSolver& solver, double time) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (blast::gas::describe_if_asked(argc, argv)) return 0;  // --describe: the model's keys
+  if (blast::config::describe_if_asked(argc, argv, blast::gas::description))
+    return 0;  // --describe: the model's keys
   std::optional<Participant> attached;
   try {
     // 1. Attach to the run.
@@ -206,7 +207,7 @@ int main(int argc, char** argv) {
     // 2. The interface grid, the scene and this side's model (keys: gas_solver/schema.cpp).
     const blast::grid::Grid grid = participant.grid();
     const std::filesystem::path scene_file = participant.sceneFile();
-    participant.startupProgress("reading the gas scene");  // participant.hpp, "Liveness"
+    participant.startupProgress("reading the gas scene");  // common/coupling/participant.hpp
     const gas::GasScene scene =
         gas::read_gas_scene(blast::config::load_json_file(scene_file).at("gas"), grid);
     const bool coupled = participant.hasData("solid_volume");

@@ -183,15 +183,7 @@ ObjectSchema porous_flow_schema() {
 }
 
 config::Description description() {
-  ObjectSchema keys = porous_flow_schema();
-  std::string doc = keys.doc();
-  config::Description d;
-  d.emplace("porous-flow", config::ModelDescription{std::move(doc), {"pressure"}, 0, std::move(keys)});
-  return d;
-}
-
-bool describe_if_asked(int argc, const char* const* argv) {
-  return config::describe_if_asked(argc, argv, description);
+  return config::single_model("porous-flow", {"pressure"}, 0, porous_flow_schema());
 }
 
 }  // namespace blast::gas

@@ -12,7 +12,4 @@ config::ObjectSchema porous_flow_schema();
 /// gas_solver's models: "porous-flow", writing "pressure", first in a serial window.
 config::Description description();
 
-/// `gas_solver ... --describe`: prints description() and returns true.
-bool describe_if_asked(int argc, const char* const* argv);
-
 }  // namespace blast::gas

@@ -278,7 +278,8 @@ bool couple_one_step(Participant& participant, solid::Model& model,
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (blast::solid::describe_if_asked(argc, argv)) return 0;  // --describe: the model's keys
+  if (blast::config::describe_if_asked(argc, argv, blast::solid::description))
+    return 0;  // --describe: the model's keys
   std::optional<Participant> attached;
   try {
     // 1. Attach to the run; learn whether a gas takes part.
@@ -288,7 +289,7 @@ int main(int argc, char** argv) {
     //    fracture and contact (setup.hpp), and the load on the wetted edges.
     const json scene = read_scene(participant.sceneFile());
     const json& cfg = scene.at("solid");
-    // Start-up progress (participant.hpp, "Liveness"): each report restarts the coupler's
+    // Start-up progress (common/coupling/participant.hpp, "Liveness"): each report restarts the coupler's
     // coupling.startup_timeout; meshing a large geometry needs a larger one.
     participant.startupProgress("meshing and reordering");
     solid::Model model = solid::build_model(cfg, participant.grid().thickness, coupled);

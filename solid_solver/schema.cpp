@@ -197,15 +197,7 @@ ObjectSchema fdem_schema() {
 }
 
 config::Description description() {
-  ObjectSchema keys = fdem_schema();
-  std::string doc = keys.doc();
-  config::Description d;
-  d.emplace("fdem", config::ModelDescription{std::move(doc), {"solid_volume"}, 1, std::move(keys)});
-  return d;
-}
-
-bool describe_if_asked(int argc, const char* const* argv) {
-  return config::describe_if_asked(argc, argv, description);
+  return config::single_model("fdem", {"solid_volume"}, 1, fdem_schema());
 }
 
 }  // namespace blast::solid

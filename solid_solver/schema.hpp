@@ -12,7 +12,4 @@ config::ObjectSchema fdem_schema();
 /// solid_solver's models: "fdem", writing "solid_volume", second in a serial window.
 config::Description description();
 
-/// `solid_solver ... --describe`: prints description() and returns true (Gmsh not started).
-bool describe_if_asked(int argc, const char* const* argv);
-
 }  // namespace blast::solid

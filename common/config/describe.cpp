@@ -163,4 +163,12 @@ Description InProcessDescriber::describe(const std::string& section,
   throw ConfigError(key, message);
 }
 
+Description single_model(const std::string& name, std::vector<std::string> writes,
+                         std::int64_t order, ObjectSchema keys) {
+  std::string doc = keys.doc();
+  Description d;
+  d.emplace(name, ModelDescription{std::move(doc), std::move(writes), order, std::move(keys)});
+  return d;
+}
+
 }  // namespace blast::config

@@ -38,6 +38,10 @@ struct ModelDescription {
 /// Every model of one executable, by model name (the section's `model` key).
 using Description = std::map<std::string, ModelDescription>;
 
+/// The description of an executable with one model, `name`, documented by its keys' doc.
+Description single_model(const std::string& name, std::vector<std::string> writes,
+                         std::int64_t order, ObjectSchema keys);
+
 /// The `--describe` document of `description`.
 nlohmann::json description_to_json(const Description& description);
 

@@ -31,19 +31,9 @@ void write_row(std::ostream& out, const std::vector<std::string>& cells) {
 
 std::string type_column(const KeySpec& spec) {
   switch (spec.kind) {
-    case Kind::Number:
-      return "number";
-    case Kind::Integer:
-      return "integer";
-    case Kind::String:
-      return "string";
-    case Kind::Boolean:
-      return "boolean";
     case Kind::Vector:
       return fmt::format("{}[{}]", spec.integers ? "integer" : "number",
                          spec.length == 0 ? "" : std::to_string(spec.length));
-    case Kind::Object:
-      return "object";
     case Kind::Variant:
       return fmt::format("object, variant on '{}'", spec.discriminator);
     case Kind::Array:
@@ -52,8 +42,9 @@ std::string type_column(const KeySpec& spec) {
       return "object, free-form";
     case Kind::Strings:
       return "string[]";
+    default:
+      return detail::kind_name(spec.kind);  // number, integer, string, boolean, object
   }
-  return "";
 }
 
 std::string default_text(const json& value) {

@@ -65,6 +65,9 @@ nlohmann::json resolve_present(const KeySpec& spec, const nlohmann::json& value,
 /// A variant's discriminator as a string key whose choices are the alternatives' names.
 KeySpec discriminator_spec(const KeySpec& variant);
 
+/// The kind's name in a schema document: "number", "free_object", ... (schema_json.cpp).
+const char* kind_name(Kind kind);
+
 /// "a number", "an array of 2 integers", ... (no unit).
 std::string type_name(const KeySpec& spec);
 

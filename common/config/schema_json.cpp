@@ -28,32 +28,6 @@ constexpr std::size_t kMaxText = 100000;      ///< characters of a doc or a unit
 
 // --- to_json ---------------------------------------------------------------------------------
 
-const char* kind_name(Kind kind) {
-  switch (kind) {
-    case Kind::Number:
-      return "number";
-    case Kind::Integer:
-      return "integer";
-    case Kind::String:
-      return "string";
-    case Kind::Boolean:
-      return "boolean";
-    case Kind::Vector:
-      return "vector";
-    case Kind::Object:
-      return "object";
-    case Kind::Variant:
-      return "variant";
-    case Kind::Array:
-      return "array";
-    case Kind::FreeObject:
-      return "free_object";
-    case Kind::Strings:
-      return "strings";
-  }
-  return "";
-}
-
 const char* presence_name(Presence p) {
   switch (p) {
     case Presence::Required:
@@ -87,7 +61,7 @@ json alternative_json(const ObjectSchema& alternative) {
 }
 
 json key_json(const KeySpec& spec) {
-  json out = {{"key", spec.key}, {"kind", kind_name(spec.kind)}, {"doc", spec.doc}};
+  json out = {{"key", spec.key}, {"kind", detail::kind_name(spec.kind)}, {"doc", spec.doc}};
   switch (spec.kind) {
     case Kind::Number:
       put_default(out, spec);
@@ -270,7 +244,7 @@ struct Reader {
 Kind kind_of_name(const Reader& r, const std::string& name, const std::string& path) {
   for (const Kind k : {Kind::Number, Kind::Integer, Kind::String, Kind::Boolean, Kind::Vector,
                        Kind::Object, Kind::Variant, Kind::Array, Kind::FreeObject, Kind::Strings})
-    if (name == kind_name(k)) return k;
+    if (name == detail::kind_name(k)) return k;
   r.fail(path, fmt::format("'{}' is not a kind (number, integer, string, boolean, vector, "
                            "object, variant, array, free_object)",
                            name));
@@ -435,5 +409,35 @@ ObjectSchema ObjectSchema::from_json(const json& document, const std::string& or
   Reader reader{origin};
   return reader.document(document, "");
 }
+
+namespace detail {
+
+const char* kind_name(Kind kind) {
+  switch (kind) {
+    case Kind::Number:
+      return "number";
+    case Kind::Integer:
+      return "integer";
+    case Kind::String:
+      return "string";
+    case Kind::Boolean:
+      return "boolean";
+    case Kind::Vector:
+      return "vector";
+    case Kind::Object:
+      return "object";
+    case Kind::Variant:
+      return "variant";
+    case Kind::Array:
+      return "array";
+    case Kind::FreeObject:
+      return "free_object";
+    case Kind::Strings:
+      return "strings";
+  }
+  return "";
+}
+
+}  // namespace detail
 
 }  // namespace blast::config

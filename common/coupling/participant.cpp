@@ -102,7 +102,7 @@ struct Participant::Impl {
   }
 
   /// Where the participant is inside its window, for the coupler's progress line and
-  /// run.json; and, when its simulated time moved, proof of progress (supervisor.cpp).
+  /// run.json; and, when its simulated time moved, proof of progress (coupler/supervisor.cpp).
   void record_position(double before, double dt) {
     ControlBlock& c = cb();
     const double now = clock.time();

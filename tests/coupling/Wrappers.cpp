@@ -1,6 +1,6 @@
 // A participant behind a wrapper shell script that starts the real one as a child (not
 // exec) and leaves a grandchild of its own in the background: nothing of it survives the
-// run, whether the run completes or the coupler is interrupted (child_process.cpp ends the
+// run, whether the run completes or the coupler is interrupted (coupler/child_process.cpp ends the
 // participant's whole process group).
 #include "tests/coupling/coupled_run.hpp"
 

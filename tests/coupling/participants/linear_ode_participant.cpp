@@ -1,6 +1,7 @@
-// A test participant of the coupling runtime: the linear ODE model of linear_ode.hpp, in
-// the role the coupler gives it ("solid" or "gas"). Its main follows the participant loop of
-// participant.hpp step by step, like every blastsim solver.
+// A test participant of the coupling runtime: the linear ODE model of
+// tests/coupling/participants/linear_ode.hpp, built once per side (BLAST_LINEAR_ODE_SIDE),
+// "solid" or "gas". Its main follows the participant loop of
+// common/coupling/participant.hpp step by step, like every blastsim solver.
 //
 // Published scalars per window: the state at the first and last node and its mean.
 // Fault injection (scene key <role>.fault): hang at a time, exit at a time, pretend to

@@ -26,7 +26,7 @@ std::vector<fs::path> shipped_scenes() {
 
 TEST(ShippedScenes, AllResolve) {
   const std::vector<fs::path> scenes = shipped_scenes();
-  if (scenes.empty()) GTEST_SKIP() << "no scene files under " BLAST_SOURCE_DIR "/configs yet";
+  ASSERT_FALSE(scenes.empty()) << "no scene files under " BLAST_SOURCE_DIR "/configs";
   for (const fs::path& scene : scenes) {
     try {
       (void)load_scene(scene, test::bundled());

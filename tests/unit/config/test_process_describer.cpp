@@ -6,6 +6,7 @@
 
 #include "tests/unit/config/config_error.hpp"
 #include "tests/unit/config/describers.hpp"
+#include "tests/unit/config/scratch_folder.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -21,17 +22,8 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using test::error_of;
 
-class ProcessDescriber : public ::testing::Test {
+class ProcessDescriber : public test::ScratchFolder {
  protected:
-  void SetUp() override {
-    const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    dir_ = fs::temp_directory_path() /
-           ("blast_test_describe_" + std::to_string(::getpid()) + "_" + test);
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   /// An executable shell script `name` in the test's folder; its path.
   std::string script(const std::string& name, const std::string& body) const {
     const fs::path file = dir_ / name;
@@ -55,8 +47,6 @@ class ProcessDescriber : public ::testing::Test {
   static bool says(const ConfigError& e, const std::string& fragment) {
     return std::string(e.what()).find(fragment) != std::string::npos;
   }
-
-  fs::path dir_;
 };
 
 TEST_F(ProcessDescriber, NamesTheExecutableThatIsMissing) {

@@ -4,6 +4,7 @@
 
 #include "tests/unit/config/config_error.hpp"
 #include "tests/unit/config/describers.hpp"
+#include "tests/unit/config/scratch_folder.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -26,28 +27,11 @@ const char* const kScene = R"({
 )";
 
 /// A fresh folder for each test, removed afterwards.
-class SceneFile : public ::testing::Test {
+class SceneFile : public test::ScratchFolder {
  protected:
-  void SetUp() override {
-    const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    dir_ = fs::temp_directory_path() /
-           ("blast_test_config_" + std::to_string(::getpid()) + "_" + test);
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path write(const std::string& name, const std::string& text) const {
-    const fs::path file = dir_ / name;
-    std::ofstream(file, std::ios::binary) << text;
-    return file;
-  }
-
   std::string load_error(const fs::path& file) const {
     return error_of([&] { (void)load_scene(file, test::bundled()); }).what();
   }
-
-  fs::path dir_;
 };
 
 TEST_F(SceneFile, LoadsAValidScene) {

@@ -7,6 +7,7 @@
 
 #include "tests/unit/config/config_error.hpp"
 #include "tests/unit/config/describers.hpp"
+#include "tests/unit/config/scratch_folder.hpp"
 
 #include <gtest/gtest.h>
 #include <sys/stat.h>
@@ -46,28 +47,13 @@ std::string nested(std::size_t depth) {
   return std::string(depth, '[') + "1" + std::string(depth, ']');
 }
 
-class HostileFile : public ::testing::Test {
+class HostileFile : public test::ScratchFolder {
  protected:
-  void SetUp() override {
-    const std::string test = ::testing::UnitTest::GetInstance()->current_test_info()->name();
-    dir_ = fs::temp_directory_path() /
-           ("blast_test_limits_" + std::to_string(::getpid()) + "_" + test);
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path write(const std::string& text) const {
-    const fs::path file = dir_ / "x.json";
-    std::ofstream(file, std::ios::binary) << text;
-    return file;
-  }
+  fs::path write(const std::string& text) const { return ScratchFolder::write("x.json", text); }
   ConfigError load_error(const fs::path& file) const {
     return error_of([&] { (void)load_scene(file, test::bundled()); });
   }
   std::string message(const std::string& text) const { return load_error(write(text)).what(); }
-
-  fs::path dir_;
 };
 
 TEST_F(HostileFile, RefusesNestingDeeperThan64BeforeBuildingIt) {

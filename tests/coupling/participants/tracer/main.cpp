@@ -19,7 +19,7 @@ using blast::coupling::Participant;
 using blast::coupling::ScalarRole;
 
 int main(int argc, char** argv) {
-  if (tracer::describe_if_asked(argc, argv)) return 0;
+  if (blast::config::describe_if_asked(argc, argv, tracer::description)) return 0;
   std::optional<Participant> p;
   try {
     // 1. Attach; 2. the run and this participant's section of the resolved scene.

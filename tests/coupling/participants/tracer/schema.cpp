@@ -22,20 +22,12 @@ ObjectSchema keys() {
 }  // namespace
 
 config::Description description() {
-  ObjectSchema k = keys();
-  std::string doc = k.doc();
-  config::Description out;
-  out.emplace("tracer", config::ModelDescription{std::move(doc), {Params{}.field}, 2, std::move(k)});
-  return out;
+  return config::single_model("tracer", {Params{}.field}, 2, keys());
 }
 
 Params params_of(const nlohmann::json& section) {
   return {section.at("field").get<std::string>(), section.at("source").get<double>(),
           section.at("rate").get<double>(), section.at("time_step").get<double>()};
-}
-
-bool describe_if_asked(int argc, const char* const* argv) {
-  return config::describe_if_asked(argc, argv, description);
 }
 
 }  // namespace blast::testing::tracer

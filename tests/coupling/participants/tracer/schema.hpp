@@ -14,7 +14,4 @@ config::Description description();
 /// The parameters of a resolved scene section.
 Params params_of(const nlohmann::json& section);
 
-/// `blast_test_tracer ... --describe`: prints description() and returns true.
-bool describe_if_asked(int argc, const char* const* argv);
-
 }  // namespace blast::testing::tracer
