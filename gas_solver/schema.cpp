@@ -10,10 +10,7 @@
 namespace blast::gas {
 namespace {
 
-using config::ObjectSchema;
-using config::Presence;
-using config::Range;
-using config::Required;
+using config::ObjectSchema, config::Presence, config::Range, config::Required;
 using nlohmann::json;
 
 ObjectSchema rectangle_region() {

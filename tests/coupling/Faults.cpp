@@ -93,18 +93,24 @@ void kill_and_check(const std::string& victim, const std::string& peer) {
 TEST(Faults, KillSolidStopsEveryoneWithin2s) { kill_and_check("solid", "gas"); }
 TEST(Faults, KillGasStopsEveryoneWithin2s) { kill_and_check("gas", "solid"); }
 
-TEST(Faults, HungParticipantIsDetectedAfterTheTimeout) {
+/// The solid stops making progress at t = `at` through fault `key`: the coupler declares it
+/// hung after the timeout, and promptly after it (the run itself takes ~0.1 s to t = 0.05),
+/// saying `why`. Returns the coupler's output.
+std::string hang_and_check(const std::string& key, double at, const std::string& why) {
   nlohmann::json scene = load_test_scene("Faults");
-  scene["solid"]["fault"]["hang_at"] = 0.05;
+  scene["solid"]["fault"][key] = at;
   const double timeout = scene["coupling"]["timeout"];
-  LiveRun run("hang", scene);
+  LiveRun run(key, scene);
   const ProcessResult r = run.coupler->wait(30s);
   expect_clean_failure(r, run, "solid", "declared hung", 1e9, 0.0);
-  EXPECT_NE(r.output.find("coupling.timeout = 1 s"), std::string::npos) << r.output;
-  expect_peer_exited_by_itself(r.output, "gas");
-  // Detected after the timeout, and promptly after it (the run itself takes ~0.1 s to t=0.05).
+  EXPECT_NE(r.output.find(why), std::string::npos) << r.output;
   EXPECT_GT(r.seconds, timeout);
   EXPECT_LT(r.seconds, timeout + 10.0);
+  return r.output;
+}
+
+TEST(Faults, HungParticipantIsDetectedAfterTheTimeout) {
+  expect_peer_exited_by_itself(hang_and_check("hang_at", 0.05, "coupling.timeout = 1 s"), "gas");
 }
 
 TEST(Faults, ParticipantExitingMidRunIsReported) {
@@ -170,17 +176,7 @@ TEST(Faults, TerminateStopsEveryProcessAndCleansUp) { signal_and_check(SIGTERM, 
 TEST(Faults, HangupStopsEveryProcessAndCleansUp) { signal_and_check(SIGHUP, "SIGHUP"); }
 
 TEST(Faults, GetterOnlyParticipantIsDeclaredHung) {
-  nlohmann::json scene = load_test_scene("Faults");
-  scene["solid"]["fault"]["getters_at"] = 0.02;
-  const double timeout = scene["coupling"]["timeout"];
-  LiveRun run("getters", scene);
-  const ProcessResult r = run.coupler->wait(30s);
-  expect_clean_failure(r, run, "solid", "declared hung", 1e9, 0.0);
-  EXPECT_NE(r.output.find("only an advance() that moves its time is progress"),
-            std::string::npos)
-      << r.output;
-  EXPECT_GT(r.seconds, timeout);
-  EXPECT_LT(r.seconds, timeout + 10.0);
+  hang_and_check("getters_at", 0.02, "only an advance() that moves its time is progress");
 }
 
 /// A misuse of the library by a participant that exits without abort(): the library's own

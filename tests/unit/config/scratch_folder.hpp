@@ -12,6 +12,15 @@
 
 namespace blast::config::test {
 
+/// The smallest valid scene, which the file tests write and edit.
+inline constexpr const char* kScene = R"({
+  "scene":    { "name": "t", "end_time": 1e-3 },
+  "grid":     { "cell_size": 0.1, "cells": [10, 10] },
+  "coupling": { "window": 1e-6 },
+  "solid":    { "model": "linear-ode", "executable": "blast_test_linear_solid" }
+}
+)";
+
 class ScratchFolder : public ::testing::Test {
  protected:
   void SetUp() override {

@@ -18,13 +18,7 @@ namespace {
 namespace fs = std::filesystem;
 using test::error_of;
 
-const char* const kScene = R"({
-  "scene":    { "name": "t", "end_time": 1e-3 },
-  "grid":     { "cell_size": 0.1, "cells": [10, 10] },
-  "coupling": { "window": 1e-6 },
-  "solid":    { "model": "linear-ode", "executable": "blast_test_linear_solid" }
-}
-)";
+using test::kScene;
 
 /// A fresh folder for each test, removed afterwards.
 class SceneFile : public test::ScratchFolder {

@@ -26,13 +26,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using test::error_of;
 
-const char* const kScene = R"({
-  "scene":    { "name": "t", "end_time": 1e-3 },
-  "grid":     { "cell_size": 0.1, "cells": [10, 10] },
-  "coupling": { "window": 1e-6 },
-  "solid":    { "model": "linear-ode", "executable": "blast_test_linear_solid" }
-}
-)";
+using test::kScene;
 
 /// `text` of kScene with `from` replaced by `to` (which must be there).
 std::string edited(const std::string& from, const std::string& to) {
