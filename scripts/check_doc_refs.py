@@ -15,8 +15,9 @@ Scans every git-tracked text file (C/C++, CMake, shell, Python, JSON, Markdown) 
     heading (CONTRIBUTING.md, "Adding a gas model"). The document must have a heading that
     begins with that number ("## 4. ...", "### 1.4 ...", "### 5. ..." or "### Rule 5 ..."
     for rules) or with that text;
-  * paths that point outside the repository (../shared, /work/..., reference/...): always
-    an error, whatever they name.
+  * paths that point outside the repository: a chain of ../ that climbs above the
+    repository root from the citing file's folder, or an absolute path into the folder that
+    holds the repository (its siblings): always an error, whatever they name.
 
 Names of the files a run produces (OUTPUT_NAMES) are outputs, not references. Exits 0 when
 everything resolves, 1 with one line per problem (file:line: reference: what is wrong).
@@ -67,8 +68,22 @@ FOREIGN_PREFIXES = ("/usr/", "/dev/", "/proc/", "/tmp/", "/etc/", "/opt/", "/bin
 # This script's own documentation shows references that must not resolve.
 SELF = "scripts/check_doc_refs.py"
 
-# Anything that leaves the repository: an error wherever it appears.
-OUTSIDE_RE = re.compile(r"(?<![\w.-])(?:/work/|(?:\.\./)+shared\b|reference/)")
+# A chain of ../ followed by a name: outside the repository when it climbs higher than the
+# citing file's folder is deep (outside_refs).
+UP_RE = re.compile(r"(?<![\w.-])((?:\.\./)+)[\w.\-]")
+
+
+def outside_refs(line, citing_dir, around):
+    """The references of `line` that leave the repository: ../ chains climbing above its root
+    from `citing_dir`, and absolute paths under `around` (the folder holding the repository,
+    with a trailing slash), the checkout's own path included, which a clone does not have."""
+    depth = len([p for p in citing_dir.split("/") if p])
+    found = [m.start() for m in UP_RE.finditer(line) if m.group(1).count("../") > depth]
+    at = line.find(around)
+    while at >= 0:
+        found.append(at)
+        at = line.find(around, at + 1)
+    return [line[i:].split()[0].strip("`'\"()[],;").rstrip(".:") for i in sorted(found)]
 
 NAME_CHARS = r"[\w.\-{},*+]"
 PATH_RE = re.compile(
@@ -124,6 +139,9 @@ class Tree:
 
     def __init__(self, root, files):
         self.root = root
+        # The folder holding the repository: an absolute path that starts with it names a
+        # sibling of the checkout, or the checkout's own path; a clone has neither.
+        self.around = os.path.dirname(root.rstrip("/")) + "/"
         self.files = set(files)
         self.dirs = {""}
         for f in files:
@@ -235,8 +253,7 @@ def check_paths(tree, path, text, lenient, problems):
     for number, line in enumerate(text.splitlines(), 1):
         if not line.strip():
             continue
-        for m in OUTSIDE_RE.finditer(line):
-            what = line[m.start():].split()[0].strip("`'\"()[],;")
+        for what in outside_refs(line, citing_dir, tree.around):
             problems.append(f"{path}:{number}: {what}: points outside the repository")
         if INCLUDE_RE.match(line):
             continue                            # the compiler checks #include lines

@@ -5,3 +5,5 @@ add_test(NAME DocReferences COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_
 # rule 3), scripts/check_function_length.py; and the checker's own tests on made-up sources.
 add_test(NAME FunctionLength COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check_function_length.py ${PROJECT_SOURCE_DIR})
 add_test(NAME FunctionLengthChecker COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/lint/test_check_function_length.py)
+# The reference checker's own tests on made-up repositories.
+add_test(NAME DocReferencesChecker COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/lint/test_check_doc_refs.py)
