@@ -16,8 +16,7 @@ Scans every git-tracked text file (C/C++, CMake, shell, Python, JSON, Markdown) 
     begins with that number ("## 4. ...", "### 1.4 ...", "### 5. ..." or "### Rule 5 ..."
     for rules) or with that text;
   * paths that point outside the repository: a chain of ../ that climbs above the
-    repository root from the citing file's folder, or an absolute path into the folder that
-    holds the repository (its siblings): always an error, whatever they name.
+    repository root from the citing file's folder: always an error, whatever it names.
 
 Names of the files a run produces (OUTPUT_NAMES) are outputs, not references. Exits 0 when
 everything resolves, 1 with one line per problem (file:line: reference: what is wrong).
@@ -66,23 +65,21 @@ FOREIGN_PREFIXES = ("/usr/", "/dev/", "/proc/", "/tmp/", "/etc/", "/opt/", "/bin
                     "build/", "results/", "/path/to/", "path/to/")
 
 # This script's own documentation shows references that must not resolve.
-SELF = "scripts/check_doc_refs.py"
+# The checker and its tests cite made-up files on purpose.
+SELF = ("scripts/check_doc_refs.py", "tests/lint/test_check_doc_refs.py")
 
 # A chain of ../ followed by a name: outside the repository when it climbs higher than the
 # citing file's folder is deep (outside_refs).
 UP_RE = re.compile(r"(?<![\w.-])((?:\.\./)+)[\w.\-]")
 
 
-def outside_refs(line, citing_dir, around):
-    """The references of `line` that leave the repository: ../ chains climbing above its root
-    from `citing_dir`, and absolute paths under `around` (the folder holding the repository,
-    with a trailing slash), the checkout's own path included, which a clone does not have."""
+def outside_refs(line, citing_dir):
+    """The references of `line` that leave the repository: ../ chains that climb above its
+    root from `citing_dir`. (Absolute paths are not judged here: where a checkout lives
+    differs from machine to machine; a cited absolute file that is not in the tree is
+    reported as dangling below.)"""
     depth = len([p for p in citing_dir.split("/") if p])
     found = [m.start() for m in UP_RE.finditer(line) if m.group(1).count("../") > depth]
-    at = line.find(around)
-    while at >= 0:
-        found.append(at)
-        at = line.find(around, at + 1)
     return [line[i:].split()[0].strip("`'\"()[],;").rstrip(".:") for i in sorted(found)]
 
 NAME_CHARS = r"[\w.\-{},*+]"
@@ -139,9 +136,6 @@ class Tree:
 
     def __init__(self, root, files):
         self.root = root
-        # The folder holding the repository: an absolute path that starts with it names a
-        # sibling of the checkout, or the checkout's own path; a clone has neither.
-        self.around = os.path.dirname(root.rstrip("/")) + "/"
         self.files = set(files)
         self.dirs = {""}
         for f in files:
@@ -253,7 +247,7 @@ def check_paths(tree, path, text, lenient, problems):
     for number, line in enumerate(text.splitlines(), 1):
         if not line.strip():
             continue
-        for what in outside_refs(line, citing_dir, tree.around):
+        for what in outside_refs(line, citing_dir):
             problems.append(f"{path}:{number}: {what}: points outside the repository")
         if INCLUDE_RE.match(line):
             continue                            # the compiler checks #include lines
@@ -325,7 +319,7 @@ def main(argv):
     tree = Tree(root, files)
     problems = []
     for path in files:
-        if path == SELF or not scanned(path) or not os.path.isfile(os.path.join(root, path)):
+        if path in SELF or not scanned(path) or not os.path.isfile(os.path.join(root, path)):
             continue
         with open(os.path.join(root, path), encoding="utf-8", errors="replace") as f:
             text = f.read()

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Tests of scripts/check_doc_refs.py on a made-up repository in a scratch folder: a citation
-that climbs above the repository or names a sibling of the checkout by absolute path is an
-error; a dangling file or section is an error; citations that resolve pass."""
+that climbs above the repository is an error; a dangling file or section is an error;
+citations that resolve pass."""
 import os
 import subprocess
 import sys
@@ -37,11 +37,6 @@ class CheckDocRefs(unittest.TestCase):
         rc, out = check({"docs/A.md": "See ../../notes/DESIGN.md.\n"})
         self.assertEqual(rc, 1, out)
         self.assertIn("../../notes/DESIGN.md: points outside the repository", out)
-
-    def test_an_absolute_path_beside_the_checkout_is_outside(self):
-        rc, out = check({"x.cpp": "// see <TOP>/other/PHYSICS.md\n"})
-        self.assertEqual(rc, 1, out)
-        self.assertIn("<top>/other/PHYSICS.md: points outside the repository", out)
 
     def test_a_missing_file_and_a_missing_section_are_dangling(self):
         rc, out = check({"docs/A.md": "# A\n## 1. One\n", "x.cpp": "// docs/A.md §3, docs/Z.md\n"})
