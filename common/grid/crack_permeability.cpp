@@ -1,0 +1,119 @@
+#include "common/grid/crack_permeability.hpp"
+
+#include <algorithm>
+#include <cassert>
+#include <cmath>
+#include <limits>
+
+namespace blast::grid {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Liang–Barsky: the parameter range [lo, hi] of P0 + s (P1 - P0), s in [0, 1], inside the
+/// grid's rectangle; false when the segment misses it.
+bool clip_to_grid(const Grid& g, const CrackSegment& c, double& lo, double& hi) {
+  const double d[2] = {c.x1 - c.x0, c.y1 - c.y0};
+  const double p0[2] = {c.x0, c.y0};
+  const double box_lo[2] = {g.x0, g.y0}, box_hi[2] = {g.x_max(), g.y_max()};
+  lo = 0.0;
+  hi = 1.0;
+  for (int k = 0; k < 2; ++k) {
+    if (d[k] == 0.0) {
+      if (p0[k] < box_lo[k] || p0[k] > box_hi[k]) return false;
+      continue;
+    }
+    double s0 = (box_lo[k] - p0[k]) / d[k], s1 = (box_hi[k] - p0[k]) / d[k];
+    if (s0 > s1) std::swap(s0, s1);
+    lo = std::max(lo, s0);
+    hi = std::min(hi, s1);
+  }
+  return lo < hi;
+}
+
+/// The grid lines x = origin + a k crossed by origin-relative coordinate p + s d, in the
+/// order the walk meets them: the parameter of the next one after `s`.
+struct LineWalk {
+  double p, d, origin, a;
+  std::int64_t k = 0;
+  std::int64_t step = 0;
+  void start(double s) {
+    if (d == 0.0) return;
+    const double u = (p + s * d - origin) / a;
+    step = d > 0 ? 1 : -1;
+    k = d > 0 ? static_cast<std::int64_t>(std::floor(u)) + 1
+              : static_cast<std::int64_t>(std::ceil(u)) - 1;
+  }
+  double next() const {
+    return d == 0.0 ? kInf : (origin + a * static_cast<double>(k) - p) / d;
+  }
+};
+
+/// Calls visit(i, j, length) for every piece of the segment inside a cell of the grid.
+template <class Visit>
+void walk_cells(const Grid& g, const CrackSegment& c, Visit&& visit) {
+  double lo = 0.0, hi = 0.0;
+  if (!clip_to_grid(g, c, lo, hi)) return;
+  const double dx = c.x1 - c.x0, dy = c.y1 - c.y0;
+  const double length = std::hypot(dx, dy);
+  LineWalk wx{c.x0, dx, g.x0, g.a}, wy{c.y0, dy, g.y0, g.a};
+  wx.start(lo);
+  wy.start(lo);
+  double s = lo;
+  while (s < hi) {
+    const double sx = wx.next(), sy = wy.next();
+    const double s_next = std::min({sx, sy, hi});
+    if (s_next > s) {
+      const double sm = 0.5 * (s + s_next);  // the piece's cell: the one of its midpoint
+      const auto i = std::clamp(
+          static_cast<std::int64_t>(std::floor((c.x0 + sm * dx - g.x0) / g.a)), std::int64_t{0},
+          g.nx - 1);
+      const auto j = std::clamp(
+          static_cast<std::int64_t>(std::floor((c.y0 + sm * dy - g.y0) / g.a)), std::int64_t{0},
+          g.ny - 1);
+      visit(i, j, (s_next - s) * length);
+    }
+    if (sx <= s_next) wx.k += wx.step;
+    if (sy <= s_next) wy.k += wy.step;
+    s = s_next;
+  }
+}
+
+}  // namespace
+
+void add_crack_segment(const Grid& g, const CrackSegment& c, std::span<double> kxx,
+                       std::span<double> kyy, std::span<double> kxy) {
+  assert(kxx.size() == g.node_count() && kyy.size() == g.node_count() &&
+         kxy.size() == g.node_count());
+  const double dx = c.x1 - c.x0, dy = c.y1 - c.y0;
+  const double length = std::hypot(dx, dy);
+  if (!(c.aperture_cubed > 0.0) || !(length > 0.0)) return;  // closed or empty: nothing flows
+  const double tx = dx / length, ty = dy / length;
+  const double per_length = c.aperture_cubed / (12.0 * g.a * g.a);  // cubic law over the cell
+  walk_cells(g, c, [&](std::int64_t i, std::int64_t j, double l) {
+    const std::size_t n = g.node(i, j);
+    const double f = per_length * l;
+    kxx[n] += f * tx * tx;
+    kyy[n] += f * ty * ty;
+    kxy[n] += f * tx * ty;
+  });
+}
+
+void crack_permeability(const Grid& g, std::span<const CrackSegment> segments,
+                        std::span<double> kxx, std::span<double> kyy, std::span<double> kxy) {
+  std::fill(kxx.begin(), kxx.end(), 0.0);
+  std::fill(kyy.begin(), kyy.end(), 0.0);
+  std::fill(kxy.begin(), kxy.end(), 0.0);
+  for (const CrackSegment& c : segments) add_crack_segment(g, c, kxx, kyy, kxy);
+}
+
+double length_in_cell(const Grid& g, const CrackSegment& c, std::int64_t i, std::int64_t j) {
+  double sum = 0.0;
+  walk_cells(g, c, [&](std::int64_t ci, std::int64_t cj, double l) {
+    if (ci == i && cj == j) sum += l;
+  });
+  return sum;
+}
+
+}  // namespace blast::grid
