@@ -3,46 +3,59 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <numeric>
 
 namespace blast::gas {
+namespace {
 
-Detonation::Detonation(const grid::Grid& g, const Charge& c) : heat_(c.heat) {
+/// The burns of one charge, unsorted.
+void add_burns(const grid::Grid& g, const Charge& c, std::uint32_t k,
+               std::vector<Detonation::Burn>& out) {
   const std::vector<double> share =
       std::visit([&](const auto& region) { return node_integrals(g, region); }, c.region);
-  mass_.assign(g.node_count(), 0.0);
-  std::vector<std::pair<double, std::size_t>> burn;
   for (std::int64_t j = 0; j <= g.ny; ++j)
     for (std::int64_t i = 0; i <= g.nx; ++i) {
       const std::size_t n = g.node(i, j);
       if (share[n] <= 0.0) continue;
-      mass_[n] = c.density * share[n];
+      const double m = c.density * share[n];
       const double d = std::hypot(g.x(i) - c.initiation[0], g.y(j) - c.initiation[1]);
-      burn.emplace_back(c.initiation_time + d / c.vod, n);  // the burn front at the VOD
+      out.push_back({c.initiation_time + d / c.vod, n, m, c.heat * m, k});  // front at the VOD
     }
-  std::sort(burn.begin(), burn.end());
-  for (const auto& [t, n] : burn) {
-    time_.push_back(t);
-    order_.push_back(n);
+}
+
+}  // namespace
+
+Detonation::Detonation(const grid::Grid& g, std::span<const Charge> charges)
+    : mass_(g.node_count(), 0.0), charge_mass_(charges.size(), 0.0) {
+  for (std::size_t k = 0; k < charges.size(); ++k)
+    add_burns(g, charges[k], static_cast<std::uint32_t>(k), burns_);
+  // by time; ties by charge and node, so that the order is the same on every machine
+  std::sort(burns_.begin(), burns_.end(), [](const Burn& a, const Burn& b) {
+    if (a.time != b.time) return a.time < b.time;
+    return a.charge != b.charge ? a.charge < b.charge : a.node < b.node;
+  });
+  for (const Burn& b : burns_) {
+    mass_[b.node] += b.mass;
+    charge_mass_[b.charge] += b.mass;
+    total_mass_ += b.mass;
+    total_energy_ += b.energy;
   }
-  total_mass_ = std::accumulate(mass_.begin(), mass_.end(), 0.0);
 }
 
 Detonation::Released Detonation::release_until(double t, State& s) {
   Released out;
-  while (next_ < order_.size() && time_[next_] <= t) {
-    const std::size_t n = order_[next_++];
-    s.M[n] += mass_[n];           // the explosive becomes gas at the node
-    s.U[n] += heat_ * mass_[n];   // and releases Q_e m_n
-    out.mass += mass_[n];
-    out.energy += heat_ * mass_[n];
+  while (next_ < burns_.size() && burns_[next_].time <= t) {
+    const Burn& b = burns_[next_++];
+    s.M[b.node] += b.mass;    // the explosive becomes gas at the node
+    s.U[b.node] += b.energy;  // and releases Q_e m
+    out.mass += b.mass;
+    out.energy += b.energy;
     ++out.nodes;
   }
   return out;
 }
 
 double Detonation::end_time() const {
-  return time_.empty() ? std::numeric_limits<double>::infinity() : time_.back();
+  return burns_.empty() ? std::numeric_limits<double>::infinity() : burns_.back().time;
 }
 
 }  // namespace blast::gas

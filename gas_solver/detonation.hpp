@@ -1,11 +1,15 @@
-// blast::gas::Detonation — programmed burn of one charge (docs/DESIGN.md §5).
+// blast::gas::Detonation — programmed burn of the scene's charges (docs/DESIGN.md §5,
+// docs/CHARGES.md).
 //
-// The burn front runs from the initiation point at the velocity of detonation; node n burns
-// at t_n = t_0 + |x_n - x_init| / VOD. Its charge is the explosive's density times its share
-// of the charge region, m_n = rho_e ∫ N_n over the region times the thickness (exact for
-// rectangles, quadrature for circles: geometry.hpp), so the charges sum to rho_e times the
-// region's area and thickness. When the front reaches a node the node gains m_n and
-// Q_e m_n (the heat of explosion) as internal energy.
+// Each charge k has its own region, explosive, initiation point x_k and initiation time t_k.
+// Its burn front runs from x_k at the charge's velocity of detonation: node n burns for
+// charge k at t_nk = t_k + |x_n - x_k| / VOD_k, never before t_k. Its charge is the
+// explosive's density times its share of the charge region, m_nk = rho_k ∫ N_n over the
+// region times the thickness (exact for rectangles, quadrature for circles: geometry.hpp),
+// so the charges of k sum to rho_k times the region's area and thickness. When the front of
+// charge k reaches node n the node gains m_nk and Q_k m_nk (the heat of explosion) as
+// internal energy. The charges burn independently: a node shared by two charges (decks in
+// neighbouring cells) receives each one's share at that charge's own burn time.
 #pragma once
 
 #include "common/grid/grid.hpp"
@@ -13,6 +17,8 @@
 #include "gas_solver/state.hpp"
 
 #include <array>
+#include <cstdint>
+#include <span>
 #include <variant>
 #include <vector>
 
@@ -30,31 +36,48 @@ struct Charge {
 class Detonation {
  public:
   Detonation() = default;
-  Detonation(const grid::Grid& g, const Charge& c);
+  Detonation(const grid::Grid& g, std::span<const Charge> charges);
+  Detonation(const grid::Grid& g, const Charge& c) : Detonation(g, std::span<const Charge>(&c, 1)) {}
 
+  /// One node's burn for one charge: when, where, how much.
+  struct Burn {
+    double time;          ///< s
+    std::size_t node;
+    double mass;          ///< kg
+    double energy;        ///< J
+    std::uint32_t charge; ///< index into the charges given
+  };
   struct Released {
     double mass = 0.0;
     double energy = 0.0;
     std::size_t nodes = 0;
   };
-  /// Releases every node whose burn time is <= t (once each).
+  /// Releases every burn whose time is <= t (once each).
   Released release_until(double t, State& s);
 
   double total_mass() const { return total_mass_; }
-  double total_energy() const { return total_mass_ * heat_; }
+  double total_energy() const { return total_energy_; }
+  /// Node burns released so far (all charges).
   std::size_t burnt() const { return next_; }
-  std::size_t charge_nodes() const { return order_.size(); }
-  /// Burn time of the last charge node (inf without a charge).
+  /// Node burns in all (a node in two charges' regions counts twice).
+  std::size_t charge_nodes() const { return burns_.size(); }
+  std::size_t charges() const { return charge_mass_.size(); }
+  /// The explosive mass of charge k (kg).
+  double charge_mass(std::size_t k) const { return charge_mass_[k]; }
+  /// Burn time of the last node of all charges (inf without a charge).
   double end_time() const;
+  /// The burns in the order they happen (time ascending).
+  const std::vector<Burn>& burns() const { return burns_; }
+  /// Explosive mass per node, all charges summed (0 outside every charge).
   const std::vector<double>& node_mass() const { return mass_; }
 
  private:
-  std::vector<std::size_t> order_;  ///< charge nodes by burn time
-  std::vector<double> time_;        ///< their burn times, ascending
-  std::vector<double> mass_;        ///< m_n for every node (0 outside the charge)
+  std::vector<Burn> burns_;
+  std::vector<double> mass_;
+  std::vector<double> charge_mass_;
   std::size_t next_ = 0;
-  double heat_ = 0.0;
   double total_mass_ = 0.0;
+  double total_energy_ = 0.0;
 };
 
 }  // namespace blast::gas

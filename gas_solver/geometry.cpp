@@ -92,4 +92,20 @@ bool contains(const Circle& c, double x, double y) {
   return std::hypot(x - c.centre[0], y - c.centre[1]) <= c.radius;
 }
 
+bool overlap(const Rectangle& a, const Rectangle& b) {
+  return std::abs(a.centre[0] - b.centre[0]) < 0.5 * (a.size[0] + b.size[0]) &&
+         std::abs(a.centre[1] - b.centre[1]) < 0.5 * (a.size[1] + b.size[1]);
+}
+
+bool overlap(const Circle& a, const Circle& b) {
+  return std::hypot(a.centre[0] - b.centre[0], a.centre[1] - b.centre[1]) < a.radius + b.radius;
+}
+
+bool overlap(const Rectangle& r, const Circle& c) {
+  // the rectangle's point nearest to the circle's centre
+  const double px = std::clamp(c.centre[0], r.centre[0] - 0.5 * r.size[0], r.centre[0] + 0.5 * r.size[0]);
+  const double py = std::clamp(c.centre[1], r.centre[1] - 0.5 * r.size[1], r.centre[1] + 0.5 * r.size[1]);
+  return std::hypot(px - c.centre[0], py - c.centre[1]) < c.radius;
+}
+
 }  // namespace blast::gas

@@ -39,4 +39,11 @@ std::vector<double> node_integrals(const grid::Grid& g, const Circle& c);
 bool contains(const Rectangle& r, double x, double y);
 bool contains(const Circle& c, double x, double y);
 
+/// True if the two regions share an area (touching edges do not count): two charges that
+/// overlap would put the explosive of both into the shared part.
+bool overlap(const Rectangle& a, const Rectangle& b);
+bool overlap(const Circle& a, const Circle& b);
+bool overlap(const Rectangle& r, const Circle& c);
+inline bool overlap(const Circle& c, const Rectangle& r) { return overlap(r, c); }
+
 }  // namespace blast::gas

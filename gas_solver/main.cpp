@@ -219,7 +219,7 @@ int main(int argc, char** argv) {
     participant.initialize(interface(scalars, coupled));
     // 5. The gas at the start (step 1) with the solid volume of the window start (step 2).
     std::vector<double> solid_volume = initial_solid_volume(participant, scene, grid, coupled);
-    gas::GasSolver solver(grid, scene.params, scene.eos, scene.charge);
+    gas::GasSolver solver(grid, scene.params, scene.eos, scene.charges);
     solver.initialise(solid_volume, participant.time());
     const auto integrator = gas::make_integrator(scene.time_integration);
     gas::GasOutput output(scene_file.parent_path() / "gas.h5", grid);

@@ -39,48 +39,101 @@ void check_node_volume(const grid::Grid& g) {
         g.a, g.thickness, v));
 }
 
-/// The charge as the solver will see it. Decisions (issue 12):
+/// The charge at `path` (gas.explosive or gas.charges[k]) as the solver will see it.
+/// Decisions (issue 12):
 /// * a charge region with no G-node share inside the grid burns nothing: refused;
 /// * an initiation point outside the charge but inside the grid is legitimate (a front
 ///   coming from outside the charge): accepted;
 /// * an initiation point outside the grid is refused: no output shows it, and a front from
 ///   far away reaches the charge only after d / vod (often after the end of the run, so
-///   nothing happens); put it on the grid and delay it with gas.explosive.initiation_time.
+///   nothing happens); put it on the grid and delay it with <path>.initiation_time.
 /// The charge mass rho_e ∑ share, its energy Q_e m and the products' first state
 /// (rho_e, T = Q_e / c_v) and sound speed must be finite and positive.
-void check_charge(const Charge& c, const Eos& eos, const grid::Grid& g) {
+void check_charge(const Charge& c, const Eos& eos, const grid::Grid& g, const std::string& path) {
   const std::vector<double> share =
       std::visit([&](const auto& region) { return node_integrals(g, region); }, c.region);
   const double volume = std::accumulate(share.begin(), share.end(), 0.0);
   if (!(volume > 0.0))
     throw std::invalid_argument(fmt::format(
-        "gas.explosive.region has no G-node inside the grid [{}, {}] x [{}, {}] m: the charge "
-        "lies outside the G-mesh and would burn nothing; move gas.explosive.region.centre "
+        "{0}.region has no G-node inside the grid [{1}, {2}] x [{3}, {4}] m: the charge "
+        "lies outside the G-mesh and would burn nothing; move {0}.region.centre "
         "onto the grid or enlarge the grid",
-        g.x(0), g.x(g.nx), g.y(0), g.y(g.ny)));
+        path, g.x(0), g.x(g.nx), g.y(0), g.y(g.ny)));
   if (!g.contains(c.initiation[0], c.initiation[1]))
     throw std::invalid_argument(fmt::format(
-        "gas.explosive.initiation = [{}, {}] m lies outside the grid [{}, {}] x [{}, {}] m: "
+        "{0}.initiation = [{1}, {2}] m lies outside the grid [{3}, {4}] x [{5}, {6}] m: "
         "put the initiation point on the grid (its edge for a front coming from outside) and "
-        "delay it with gas.explosive.initiation_time",
-        c.initiation[0], c.initiation[1], g.x(0), g.x(g.nx), g.y(0), g.y(g.ny)));
+        "delay it with {0}.initiation_time",
+        path, c.initiation[0], c.initiation[1], g.x(0), g.x(g.nx), g.y(0), g.y(g.ny)));
   const double mass = c.density * volume, energy = c.heat * mass;
   if (!finite_positive(mass) || !finite_positive(energy))
     throw std::invalid_argument(fmt::format(
-        "gas.explosive.density = {} kg/m³ and gas.explosive.heat = {} J/kg give a charge mass "
-        "of {} kg and an energy of {} J on the grid: both must be finite and positive; use "
+        "{0}.density = {1} kg/m³ and {0}.heat = {2} J/kg give a charge mass "
+        "of {3} kg and an energy of {4} J on the grid: both must be finite and positive; use "
         "physical values (ANFO: 850 kg/m³, 3.7e6 J/kg)",
-        c.density, c.heat, mass, energy));
+        path, c.density, c.heat, mass, energy));
   const double cv = cv_of(eos);
   const double T = cv > 0.0 ? c.heat / cv : 1.0;  // isothermal: its own T, any here
   const EosPoint pt = std::visit(
       [&](const auto& law) { return law.evaluate(Density_kg_m3{c.density}, T); }, eos);
   if (!finite_positive(pt.p) || !finite_positive(pt.dp_drho) || !finite_positive(T))
     throw std::invalid_argument(fmt::format(
-        "gas.explosive.density = {} kg/m³, gas.explosive.heat = {} J/kg and gas.eos give the "
-        "products a temperature of {} K, a pressure of {} Pa and a squared sound speed of {} "
+        "{0}.density = {1} kg/m³, {0}.heat = {2} J/kg and gas.eos give the "
+        "products a temperature of {3} K, a pressure of {4} Pa and a squared sound speed of {5} "
         "m²/s²: all must be finite and positive; use physical values",
-        c.density, c.heat, T, pt.p, pt.dp_drho));
+        path, c.density, c.heat, T, pt.p, pt.dp_drho));
+}
+
+/// Two charges that share an area would both put their explosive there: refused. Decks of
+/// one hole are separate regions with the stemming between them (docs/CHARGES.md).
+void check_charges_apart(const std::vector<Charge>& charges) {
+  for (std::size_t k = 0; k < charges.size(); ++k)
+    for (std::size_t l = 0; l < k; ++l)
+      if (std::visit([](const auto& a, const auto& b) { return overlap(a, b); },
+                     charges[l].region, charges[k].region))
+        throw std::invalid_argument(fmt::format(
+            "gas.charges[{}].region and gas.charges[{}].region overlap: the shared part would "
+            "hold the explosive of both; make the regions disjoint (decks of one hole are two "
+            "regions with the stemming between them, docs/CHARGES.md)",
+            l, k));
+}
+
+/// One charge object (gas.explosive or an item of gas.charges), read as the schema
+/// resolved it.
+Charge read_charge(const nlohmann::json& e) {
+  Charge c;
+  const auto& r = e.at("region");
+  if (r.at("type") == "rectangle")
+    c.region = Rectangle{vec2(r.at("centre")), vec2(r.at("size"))};
+  else
+    c.region = Circle{vec2(r.at("centre")), r.at("radius").get<double>()};
+  c.density = e.at("density").get<double>();
+  c.vod = e.at("vod").get<double>();
+  c.heat = e.at("heat").get<double>();
+  c.initiation = vec2(e.at("initiation"));
+  c.initiation_time = e.at("initiation_time").get<double>();
+  return c;
+}
+
+/// gas.explosive (the one-charge form) or gas.charges (several), never both.
+std::vector<Charge> read_charges(const nlohmann::json& gas, const Eos& eos, const grid::Grid& g) {
+  const nlohmann::json& list = gas.at("charges");
+  if (gas.contains("explosive") && !list.empty())
+    throw std::invalid_argument(fmt::format(
+        "gas.explosive and gas.charges ({} charges) are both given: gas.explosive is the "
+        "one-charge form of gas.charges; move gas.explosive into gas.charges or remove it",
+        list.size()));
+  std::vector<Charge> charges;
+  if (gas.contains("explosive")) {
+    charges.push_back(read_charge(gas.at("explosive")));
+    check_charge(charges.back(), eos, g, "gas.explosive");
+  }
+  for (std::size_t k = 0; k < list.size(); ++k) {
+    charges.push_back(read_charge(list[k]));
+    check_charge(charges.back(), eos, g, fmt::format("gas.charges[{}]", k));
+  }
+  check_charges_apart(charges);
+  return charges;
 }
 
 /// The ambient gas of step 1: its density and internal energy per node, finite (positive
@@ -103,7 +156,7 @@ void check_ambient(const Params& p, const Eos& eos, const grid::Grid& g) {
 }  // namespace
 
 GasScene read_gas_scene(const nlohmann::json& gas, const grid::Grid& g) {
-  GasScene sc{Params{}, make_eos(gas.at("eos")), std::nullopt, gas.at("time_integration"), {},
+  GasScene sc{Params{}, make_eos(gas.at("eos")), {}, gas.at("time_integration"), {},
               gas.at("prescribed_solid")};
   check_node_volume(g);
   Params& p = sc.params;
@@ -128,22 +181,7 @@ GasScene read_gas_scene(const nlohmann::json& gas, const grid::Grid& g) {
         "\"explicit\"; use \"closed-form\"");
 
   check_ambient(p, sc.eos, g);
-  if (gas.contains("explosive")) {
-    const auto& e = gas.at("explosive");
-    Charge c;
-    const auto& r = e.at("region");
-    if (r.at("type") == "rectangle")
-      c.region = Rectangle{vec2(r.at("centre")), vec2(r.at("size"))};
-    else
-      c.region = Circle{vec2(r.at("centre")), r.at("radius").get<double>()};
-    c.density = e.at("density").get<double>();
-    c.vod = e.at("vod").get<double>();
-    c.heat = e.at("heat").get<double>();
-    c.initiation = vec2(e.at("initiation"));
-    c.initiation_time = e.at("initiation_time").get<double>();
-    check_charge(c, sc.eos, g);
-    sc.charge = c;
-  }
+  sc.charges = read_charges(gas, sc.eos, g);
   for (std::size_t k = 0; k < gas.at("probes").size(); ++k) {
     const auto& pr = gas.at("probes")[k];
     Probe probe{pr.at("name").get<std::string>(), vec2(pr.at("position"))};

@@ -27,7 +27,7 @@ struct Probe {
 struct GasScene {
   Params params;
   Eos eos;
-  std::optional<Charge> charge;
+  std::vector<Charge> charges;  ///< gas.explosive (one) or gas.charges (several); none: []
   nlohmann::json time_integration;
   std::vector<Probe> probes;
   nlohmann::json prescribed_solid;

@@ -28,7 +28,7 @@ ObjectSchema circle_region() {
 }
 
 ObjectSchema explosive_section() {
-  ObjectSchema e("the charge: where it is, what it is, where it is initiated");
+  ObjectSchema e("a charge: where it is, what it is, where and when it is initiated");
   e.variant("region", "type", {{"rectangle", rectangle_region()}, {"circle", circle_region()}},
             Presence::Required, "", "the region the explosive fills")
       .number("density", Charge{}.density, "kg/m^3", {0.0, 1e4, true, false},
@@ -38,7 +38,8 @@ ObjectSchema explosive_section() {
       .number("heat", Charge{}.heat, "J/kg", Range::positive(),
               "heat of explosion Q_e released as internal energy when the front passes")
       .vector("initiation", json(Charge{}.initiation), 2, "m", Range::any(), "initiation point")
-      .number("initiation_time", Charge{}.initiation_time, "s", Range::non_negative(), "time of initiation");
+      .number("initiation_time", Charge{}.initiation_time, "s", Range::non_negative(),
+              "time of initiation: no node of this charge burns before it");
   return e;
 }
 
@@ -170,6 +171,9 @@ ObjectSchema porous_flow_schema() {
                {{"explicit", explicit_integration()}, {"implicit", implicit_integration()}},
                Presence::Defaulted, "explicit", "how the gas advances inside a window")
       .object("step8", step8_section(), Presence::Defaulted)
+      .array("charges", explosive_section(), 0,
+             "several charges, each as gas.explosive, with its own initiation point and time; "
+             "regions must not overlap (docs/CHARGES.md). Use either this or gas.explosive")
       .array("probes", probe(), 0, "points where the pressure is recorded each window")
       .variant("prescribed_solid", "type",
                {{"none", no_solid()}, {"uniform", uniform_solid()},

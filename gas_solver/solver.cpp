@@ -12,9 +12,9 @@
 namespace blast::gas {
 
 GasSolver::GasSolver(const grid::Grid& g, const Params& p, const Eos& e,
-                     const std::optional<Charge>& charge)
+                     std::span<const Charge> charges)
     : grid(g), prm(p), eos(e), s(g) {
-  if (charge) detonation = Detonation(g, *charge);
+  if (!charges.empty()) detonation = Detonation(g, charges);
   if (prm.open_boundary) open = OpenBoundary(g, prm, eos);
   rho_a_ = prm.ambient_pressure > 0.0
                ? density_at(eos, prm.ambient_pressure, prm.ambient_temperature)

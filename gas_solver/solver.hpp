@@ -62,7 +62,10 @@ struct Counters {
 class GasSolver {
  public:
   GasSolver(const grid::Grid& g, const Params& prm, const Eos& eos,
-            const std::optional<Charge>& charge);
+            std::span<const Charge> charges);
+  /// None or one charge.
+  GasSolver(const grid::Grid& g, const Params& p, const Eos& e, const std::optional<Charge>& charge)
+      : GasSolver(g, p, e, charge ? std::span<const Charge>(&*charge, 1) : std::span<const Charge>{}) {}
 
   /// Step 1: the ambient state everywhere (p_a, T_a) for the solid volume Vs0 at time t0.
   void initialise(std::span<const double> Vs0, double t0);
