@@ -203,12 +203,16 @@ void Contact::pair_forces(std::span<const double> x, std::span<const double> y,
         double ffx, ffy;
         friction_force(params_.friction, normal, nx / normal, ny / normal, vrx, vry,
                        params_.slip_velocity, ffx, ffy);
-        stats_.friction_power += ffx * vrx + ffy * vry;
+        stats_.friction_power_now += ffx * vrx + ffy * vry;
         for (int i = 0; i < 3; ++i) {
           p.fx[i] += lc[i] * ffx;
           p.fy[i] += lc[i] * ffy;
           p.fx[3 + i] -= lt[i] * ffx;
           p.fy[3 + i] -= lt[i] * ffy;
+          friction_fx_[node[i]] += lc[i] * ffx;
+          friction_fy_[node[i]] += lc[i] * ffy;
+          friction_fx_[node[3 + i]] -= lt[i] * ffx;
+          friction_fy_[node[3 + i]] -= lt[i] * ffy;
         }
       }
     }
@@ -217,6 +221,15 @@ void Contact::pair_forces(std::span<const double> x, std::span<const double> y,
       fy[node[i]] += p.fy[i];
     }
   }
+}
+
+double Contact::previous_friction_power(std::span<const double> vx,
+                                        std::span<const double> vy) const {
+  assert(vx.size() >= friction_fx_.size() && vy.size() >= friction_fy_.size());
+  double power = 0;
+  for (std::size_t n = 0; n < friction_fx_.size(); ++n)
+    power += friction_fx_[n] * vx[n] + friction_fy_[n] * vy[n];
+  return power;
 }
 
 void Contact::wall_forces(std::span<const double> x, std::span<const double> y,
@@ -238,7 +251,9 @@ void Contact::wall_forces(std::span<const double> x, std::span<const double> y,
         double ffx, ffy;
         friction_force(params_.friction, normal, wall.nx, wall.ny, vx[n], vy[n],
                        params_.slip_velocity, ffx, ffy);
-        stats_.friction_power += ffx * vx[n] + ffy * vy[n];
+        stats_.friction_power_now += ffx * vx[n] + ffy * vy[n];
+        friction_fx_[n] += ffx;
+        friction_fy_[n] += ffy;
         gx += ffx;
         gy += ffy;
       }
@@ -270,8 +285,15 @@ void Contact::add_forces(std::span<const std::int32_t> tri, std::span<const std:
     update_boxes(x, y);
   stats_.triangles = slot_triangle_.size();
   stats_.candidates = broad_.size();
+  // The last forces' friction at these velocities: the half kick after their evaluation.
+  const double power_before = previous_friction_power(vx, vy);
+  if (params_.friction > 0) {
+    friction_fx_.assign(x.size(), 0.0);
+    friction_fy_.assign(x.size(), 0.0);
+  }
   pair_forces(x, y, vx, vy, thickness, fx, fy);
   wall_forces(x, y, vx, vy, thickness, fx, fy);
+  stats_.friction_power = 0.5 * (power_before + stats_.friction_power_now);
 }
 
 }  // namespace blast::solid::contact

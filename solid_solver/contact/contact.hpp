@@ -52,8 +52,15 @@ struct Statistics {
   std::size_t rebuilds = 0;    ///< candidate-list builds since construction
   double energy = 0;           ///< J, contact energy of the pairs (C1)
   double wall_energy = 0;      ///< J, ½ p th d² summed over the nodes behind walls
-  /// W, power of the friction forces at the given velocities (<= 0): the energy budget
-  /// accumulates the dissipated -∫ power dt.
+  /// W, power of the friction forces of this call at the given velocities (<= 0).
+  double friction_power_now = 0;
+  /// W, the power over the step that ends with this call, for the energy budget's
+  /// dissipated -∫ power dt: the central-difference scheme applies a force in the two half
+  /// kicks around its evaluation, so over a step from v^{n+1/2} the friction forces do
+  /// dt/2 (power of the last call's forces + power of this call's, both at the given
+  /// velocities v^{n+1/2}), as the external load's trapezoidal work in fem::Solid::step. The
+  /// power at the evaluation alone (friction_power_now) misses dt/2 f·(v^{n+3/2} - v^{n+1/2}),
+  /// which sliding at low speed makes large: the borehole block's balance error was 10 %.
   double friction_power = 0;
 };
 
@@ -114,6 +121,8 @@ class Contact {
   void pair_forces(std::span<const double> x, std::span<const double> y, std::span<const double> vx,
                    std::span<const double> vy, double thickness, std::span<double> fx,
                    std::span<double> fy);
+  /// W, the friction forces of the last call at (vx, vy) (0 before any).
+  double previous_friction_power(std::span<const double> vx, std::span<const double> vy) const;
   void wall_forces(std::span<const double> x, std::span<const double> y, std::span<const double> vx,
                    std::span<const double> vy, double thickness, std::span<double> fx,
                    std::span<double> fy);
@@ -137,6 +146,7 @@ class Contact {
   BroadPhase broad_;
   std::vector<std::int32_t> permuted_;       ///< scratch of the renumbering
   std::vector<std::int32_t> hit_p_, hit_q_;  ///< candidates whose boxes overlap, this step
+  std::vector<double> friction_fx_, friction_fy_;  ///< N, friction part of the last forces
 };
 
 }  // namespace blast::solid::contact

@@ -307,7 +307,7 @@ SplitReport Fracture::split_nodes(double t) {
   if (!split.empty()) {
     refresh_boundary(split, r);
     refresh_wetted();
-    if (load_ != nullptr) load_->set_edges(wetted_);
+    if (load_ != nullptr) load_->set_edges(gas_boundary());
     solid_.mesh_changed();              // contact: the search switches on, candidates rebuilt
     solid_.refresh_boundary_forces(t);  // internal forces moved with the triangles
   }
@@ -349,31 +349,44 @@ void Fracture::refresh_boundary(const std::vector<std::int32_t>& split, SplitRep
 }
 
 void Fracture::refresh_wetted() {
-  // Gas reaches a crack face when its boundary loop (boundary edges joined at their nodes)
-  // holds a wetted edge of the scene (a hole wall), or always with wet_all_cracks (then the
-  // loops are not needed and not built).
+  // Gas reaches a crack face when its chain of crack faces (crack faces and wetted edges of
+  // the scene joined at their nodes) holds a wetted edge of the scene (a hole wall), or always
+  // with wet_all_cracks (then the chains are not needed and not built). Dry edges of the scene
+  // (the outer boundary) join nothing: gas that reached the outside through one crack does not
+  // enter another crack that starts from the outside (docs/FRACTURE.md, wetted rule).
   const bool by_loop = params_.wet_cracks && !params_.wet_all_cracks;
   UnionFind uf(by_loop ? solid_.nodes() : 0);
   std::vector<std::uint8_t> wet_root(by_loop ? solid_.nodes() : 0, 0);
   if (by_loop) {
-    for (std::size_t k = 0; k < boundary_.size(); ++k) uf.unite(boundary_.a[k], boundary_.b[k]);
+    for (std::size_t k = 0; k < boundary_.size(); ++k)
+      if (boundary_wet_[k] || boundary_.side[k] == mesh::Side::crack)
+        uf.unite(boundary_.a[k], boundary_.b[k]);
     for (std::size_t k = 0; k < boundary_.size(); ++k)
       if (boundary_wet_[k]) wet_root[static_cast<std::size_t>(uf.find(boundary_.a[k]))] = 1;
   }
   loads::WettedEdges w;
+  std::vector<std::uint8_t> flag(boundary_.size(), 0), face(boundary_.size(), 0);
   for (std::size_t k = 0; k < boundary_.size(); ++k) {
     const bool crack = boundary_.side[k] == mesh::Side::crack;
-    const bool wet =
-        boundary_wet_[k] ||
-        (crack && (params_.wet_all_cracks ||
-                   (by_loop && wet_root[static_cast<std::size_t>(uf.find(boundary_.a[k]))])));
-    if (wet) {
+    face[k] = crack;
+    flag[k] = boundary_wet_[k] ||
+              (crack && (params_.wet_all_cracks ||
+                         (by_loop && wet_root[static_cast<std::size_t>(uf.find(boundary_.a[k]))])));
+    if (flag[k]) {
       w.a.push_back(boundary_.a[k]);
       w.b.push_back(boundary_.b[k]);
     }
   }
   wetted_ = std::move(w);
+  mouths_ = loads::gas_boundary_mouths(boundary_.a, boundary_.b, flag, face, solid_.nodes());
   ++wetted_version_;
+}
+
+loads::WettedEdges Fracture::gas_boundary() const {
+  loads::WettedEdges g = wetted_;
+  g.a.insert(g.a.end(), mouths_.a.begin(), mouths_.a.end());
+  g.b.insert(g.b.end(), mouths_.b.begin(), mouths_.b.end());
+  return g;
 }
 
 std::string check_fan(const fem::Solid& s, std::int32_t node,

@@ -60,7 +60,7 @@ class Fracture {
   /// the triangles, fem::Solid::split_node). In builds with asserts it checks the fans of
   /// the split nodes after every split (check_fan).
   SplitReport split(double t);
-  /// The load whose edges follow wetted() (not owned; nullptr: none).
+  /// The load whose edges follow gas_boundary() (not owned; nullptr: none).
   void set_load(loads::EdgeLoad* load) { load_ = load; }
 
   const Params& params() const { return params_; }
@@ -69,6 +69,12 @@ class Fracture {
   const mesh::BoundaryEdges& boundary() const { return boundary_; }
   /// The wetted edges: the scene's wetted sides, plus the crack faces the rule wets.
   const loads::WettedEdges& wetted() const { return wetted_; }
+  /// The segments that close the gas boundary across the crack mouths where a wetted chain
+  /// meets a dry boundary edge (loads::gas_boundary_mouths); not mesh edges.
+  const loads::WettedEdges& mouths() const { return mouths_; }
+  /// What the load carries: wetted() followed by mouths(), a closed polygon, so a uniform
+  /// pressure on it has no resultant (the free block's momentum is conserved).
+  loads::WettedEdges gas_boundary() const;
   /// Bumped whenever wetted() changes (loads compare it to refresh their edges).
   std::uint64_t wetted_version() const { return wetted_version_; }
   std::size_t split_nodes() const { return split_nodes_; }
@@ -97,6 +103,7 @@ class Fracture {
   std::vector<std::uint8_t> boundary_wet_;    ///< the scene's wet flag per boundary edge
   std::array<bool, mesh::kSides> wet_sides_;
   loads::WettedEdges wetted_;
+  loads::WettedEdges mouths_;
   std::uint64_t wetted_version_ = 0;
   std::vector<std::vector<std::int32_t>> node_tris_;  ///< triangles around each node
   std::vector<std::uint8_t> edge_mask_;  ///< per triangle: bit l = local edge l on the boundary

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <stdexcept>
 
@@ -19,6 +20,42 @@ WettedEdges wetted_edges(const mesh::BoundaryEdges& edges,
       w.b.push_back(edges.b[k]);
     }
   return w;
+}
+
+WettedEdges gas_boundary_mouths(std::span<const std::int32_t> a, std::span<const std::int32_t> b,
+                                std::span<const std::uint8_t> wet,
+                                std::span<const std::uint8_t> crack, std::size_t nodes) {
+  assert(a.size() == b.size() && wet.size() == a.size() && crack.size() == a.size());
+  // balance[n] = wetted edges into n - wetted edges out of n: > 0 a chain end, < 0 a start;
+  // only the ends and starts on a crack count (the scene's own ends are its choice).
+  std::vector<std::int32_t> balance(nodes, 0), next(nodes, -1);
+  std::vector<std::uint8_t> on_crack(nodes, 0);
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    const auto i = static_cast<std::size_t>(a[k]), j = static_cast<std::size_t>(b[k]);
+    next[i] = b[k];
+    if (wet[k]) ++balance[j], --balance[i];
+    if (crack[k]) on_crack[i] = on_crack[j] = 1;
+  }
+  WettedEdges mouths;
+  for (std::size_t n = 0; n < nodes; ++n) {
+    if (!on_crack[n]) continue;
+    for (; balance[n] > 0; --balance[n]) {
+      // Along the boundary loop to the first crack node where a wetted chain starts.
+      auto cur = static_cast<std::int32_t>(n);
+      bool found = false;
+      for (std::size_t step = 0; step < a.size() && !found; ++step) {
+        cur = next[static_cast<std::size_t>(cur)];
+        if (cur < 0) break;
+        const auto c = static_cast<std::size_t>(cur);
+        found = on_crack[c] && balance[c] < 0;
+      }
+      if (!found) continue;  // a loop without such a start: nothing to close
+      ++balance[static_cast<std::size_t>(cur)];
+      mouths.a.push_back(static_cast<std::int32_t>(n));
+      mouths.b.push_back(cur);
+    }
+  }
+  return mouths;
 }
 
 void check_gas_pressure(const grid::Grid& g, std::span<const double> p, double ambient, double t) {

@@ -11,6 +11,7 @@
 #include "solid_solver/mesh/mesh.hpp"
 
 #include <array>
+#include <cstdint>
 #include <cmath>
 #include <functional>
 #include <span>
@@ -27,6 +28,22 @@ struct WettedEdges {
 /// The boundary edges on the sides marked in `wet` (indexed by mesh::Side).
 WettedEdges wetted_edges(const mesh::BoundaryEdges& edges,
                          const std::array<bool, mesh::kSides>& wet);
+
+/// The mouths that close the gas boundary across the cracks: where a chain of wetted
+/// boundary edges (a -> b, solid on the left) ends at a node on a crack face whose next
+/// boundary edge is dry (a dry crack face at the hole wall; the dry outer boundary where a
+/// wetted crack runs through), the segment from that end to the next crack node along the
+/// boundary loop where a wetted chain starts. Where the scene's wetted edges enclose the gas
+/// (a hole wall), the gas is then bounded by a closed polygon (wetted edges + mouths), so a
+/// uniform pressure on it has no resultant and no moment, as before any crack opened
+/// (docs/FDEM.md, "Gas boundary"); without the mouths an opening crack leaves the chain open
+/// by its gap, and the pressure pushes the free block by p th × gap. Ends of the scene's own
+/// (e.g. the corners of a wetted side) are not crack nodes and get no mouth.
+/// `a`, `b`: every boundary edge (at most one leaving each node, as after node splitting);
+/// `wet`, `crack`: one flag per boundary edge (wetted; a crack face); `nodes` the node count.
+WettedEdges gas_boundary_mouths(std::span<const std::int32_t> a, std::span<const std::int32_t> b,
+                                std::span<const std::uint8_t> wet,
+                                std::span<const std::uint8_t> crack, std::size_t nodes);
 
 /// Adds f_a = ∫ N_a (-p n) t ds for every wetted edge, by 2-point Gauss on the current edge:
 /// with n ds = (dy, -dx) dξ/2, f_a = -t/2 Σ_g N_a(ξ_g) p(x_g) (dy, -dx).

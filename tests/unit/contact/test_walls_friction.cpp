@@ -55,7 +55,7 @@ TEST(ContactWall, FrictionIsBoundedByMuNAndOpposesTheSlip) {
     EXPECT_LE(std::abs(s.fx[0]), mu * normal);
     EXPECT_NEAR(s.fx[0], -mu * normal * v / std::sqrt(v * v + vs * vs), 1e-9 * mu * normal);
     EXPECT_NEAR(s.fy[0], normal, 1e-9 * normal);
-    EXPECT_NEAR(c.statistics().friction_power, s.fx[0] * v, 1e-9 * std::abs(s.fx[0] * v));
+    EXPECT_NEAR(c.statistics().friction_power_now, s.fx[0] * v, 1e-9 * std::abs(s.fx[0] * v));
   }
 }
 
@@ -96,7 +96,7 @@ TEST(ContactPairFriction, BoundedByMuNOpposingTheSlipMomentumKept) {
     EXPECT_LT(tx, 0.0);  // opposes the slip (+x)
     EXPECT_NEAR(tx * n_x + ty * n_y, 0.0, 1e-9 * normal * friction);
     EXPECT_NEAR(friction, mu * normal * v / std::hypot(v, vs), 1e-9 * mu * normal);
-    EXPECT_LT(c.statistics().friction_power, 0.0);
+    EXPECT_LT(c.statistics().friction_power_now, 0.0);
     EXPECT_NEAR(sx, 0.0, 1e-12 * normal);
     EXPECT_NEAR(sy, 0.0, 1e-12 * normal);
     EXPECT_NEAR(m, 0.0, 1e-12 * normal);

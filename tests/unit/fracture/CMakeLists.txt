@@ -1,3 +1,3 @@
-add_executable(test_fracture test_split.cpp test_cracks.cpp)
+add_executable(test_fracture test_split.cpp test_cracks.cpp test_gas_boundary.cpp)
 target_link_libraries(test_fracture PRIVATE blast_solid blast_common GTest::gtest_main blast_warnings)
 gtest_discover_tests(test_fracture)
