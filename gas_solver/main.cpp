@@ -63,7 +63,8 @@ std::vector<PublishedScalar> scalar_table(const gas::GasScene& scene) {
       {"work", ScalarRole::InterfaceWorkDone, [](Window w) { return w.d.work; }},
       {"escaped_mass", ScalarRole::Diagnostic, [](Window w) { return w.d.escaped_mass; }},
       {"released_mass", ScalarRole::Diagnostic, [](Window w) { return w.d.released_mass; }},
-      {"peak_pressure", ScalarRole::Diagnostic, [](Window w) { return w.d.peak_pressure; }},
+      // the largest nodal pressure over the window's sub-steps (step 8 tracks it, docs/GAS.md)
+      {"peak_pressure", ScalarRole::Diagnostic, [](Window w) { return w.solver.s.peak_pressure; }},
       {"mass_balance_error", ScalarRole::BalanceError, [](Window w) { return w.d.mass_error; }},
       {"energy_balance_error", ScalarRole::BalanceError, [](Window w) { return w.d.energy_error; }},
       {"substeps", ScalarRole::Diagnostic,
@@ -87,8 +88,8 @@ std::vector<PublishedScalar> scalar_table(const gas::GasScene& scene) {
        [](Window w) { return w.solver.balance.escaped_energy; }},
       {"energy_in", ScalarRole::EnergyIn,
        [](Window w) { return w.solver.balance.initial_energy + w.solver.balance.released_energy; }},
-      {"step8_backward_work", ScalarRole::Diagnostic,
-       [count](Window w) { return count(w.solver.counters.step8_backward_work); }},
+      {"step8_isentropic_work", ScalarRole::Diagnostic,
+       [count](Window w) { return count(w.solver.counters.step8_isentropic_work); }},
   };
   for (const gas::Probe& probe : scene.probes)
     table.push_back({"probe_" + probe.name, ScalarRole::Diagnostic,
@@ -143,7 +144,10 @@ struct GasLoop {
 void couple_one_step(Participant& participant, GasLoop& loop) {
   gas::GasSolver& solver = loop.solver;
   if (participant.requiresWritingCheckpoint()) loop.checkpoint = solver;
-  if (participant.time() == participant.windowStart()) solver.counters = {};
+  if (participant.time() == participant.windowStart()) {
+    solver.counters = {};
+    solver.s.peak_pressure = 0.0;  // gas.peak_pressure: the maximum over this window's sub-steps
+  }
   const double window = participant.windowEnd() - participant.windowStart();
   const double dt = std::min(loop.integrator.max_step(solver), participant.maxTimeStepSize());
   const bool window_end = participant.maxTimeStepSize() - dt <= 1e-9 * window;

@@ -10,10 +10,10 @@ namespace blast::gas {
 
 enum class ElementPorosity { Min, Mean };  ///< porosity of an element for eq. 16
 enum class HForm { ClosedForm, Gauss };    ///< eq. 30 (corrected) or eq. 27 by Gauss
-/// Pressure in dW = p dVp (step 8, item 2): (p_old + p)/2, the paper's p_old, or the new p.
-/// Backward is not a scene choice: step 8 falls back to it at a node where the mid-point work
-/// has no root (the pore volume grew so much in one step that p_old dVp / 2 exceeds U).
-enum class Work { MidPoint, FirstOrder, Backward };
+/// The work dW of step 8, item 2: p dVp with (p_old + p)/2 or the paper's p_old, or the work
+/// along the gas's isentrope (gas_solver/eos/isentrope.hpp). Isentropic is not a scene choice:
+/// step 8 takes it at a node where p dVp has no root or a slope below 1/2 (docs/GAS.md).
+enum class Work { MidPoint, FirstOrder, Isentropic };
 enum class Step8Solver { Newton, FixedPoint };
 /// Specific energy carried by the mass flux: eq. 32's element mean, or each element's
 /// outflowing nodes' own (upwind; keeps U >= 0, docs/GAS.md).

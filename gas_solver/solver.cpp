@@ -80,15 +80,15 @@ void GasSolver::finish_step(double t_new) {
   counters.step8_iterations += st.iterations;
   counters.step8_max_iterations = std::max(counters.step8_max_iterations, st.max_iterations);
   balance.work += st.work;
-  counters.step8_backward_work += st.backward_work_nodes;
-  if (st.backward_work_nodes > 0 && !warned_backward_work_) {  // once per run, in the gas log
-    warned_backward_work_ = true;
+  counters.step8_isentropic_work += st.isentropic_work_nodes;
+  if (st.isentropic_work_nodes > 0 && !warned_isentropic_work_) {  // once per run, in the log
+    warned_isentropic_work_ = true;
     fmt::print(
-        "gas: at t = {:.6e} s, G-node ({}, {}): the pore volume grew so fast that the mid-point "
-        "work (p_old + p) dVp / 2 would exceed the node's energy; such nodes take the backward "
-        "work p dVp (counted per window in gas.step8_backward_work). Many of them mean the "
-        "coupling window is long for the rock's motion: shorten coupling.window\n",
-        t_new, st.first_backward_node % (grid.nx + 1), st.first_backward_node / (grid.nx + 1));
+        "gas: at t = {:.6e} s, G-node ({}, {}): the pore volume changed so much in one step that "
+        "the work (p_old + p) dVp / 2 has no usable root; such nodes take the work along the "
+        "isentrope (docs/GAS.md; counted per window in gas.step8_isentropic_work). Many of them "
+        "mean the coupling window is long for the rock's motion: shorten coupling.window\n",
+        t_new, st.first_isentropic_node % (grid.nx + 1), st.first_isentropic_node / (grid.nx + 1));
   }
   if (!st.ok) throw GasError(fmt::format("at t = {:.6e} s: {}", t_new, st.failure));
   t = t_new;

@@ -51,7 +51,7 @@ struct Counters {
   long substeps = 0;
   long long step8_iterations = 0;
   int step8_max_iterations = 0;
-  long step8_backward_work = 0;  ///< node solves that fell back to the backward work
+  long step8_isentropic_work = 0;  ///< node solves that took the work along the isentrope
   long newton_iterations = 0;  ///< implicit only
   long linear_iterations = 0;  ///< implicit only
   double min_step = 0.0;
@@ -96,7 +96,7 @@ class GasSolver {
  private:
   double rho_a_ = 0.0;
   double max_overlap_ = 0.0;
-  bool warned_backward_work_ = false;
+  bool warned_isentropic_work_ = false;
 };
 
 }  // namespace blast::gas

@@ -52,6 +52,9 @@ struct State {
   std::vector<double> row_a, row_b, row_c, row_d;  ///< work arrays of one node row (step 8)
   /// the upwind energy at the 4 corners of two element rows (energy_fluxes_upwind)
   std::vector<double> row_w;
+  /// the largest nodal pressure step 8 has produced since the caller last set it to 0 (Pa): the
+  /// peak over every sub-step, not only at window ends (gas.peak_pressure, docs/GAS.md)
+  double peak_pressure = 0.0;
 };
 
 }  // namespace blast::gas

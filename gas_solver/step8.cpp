@@ -1,6 +1,7 @@
 #include "gas_solver/step8.hpp"
 
 #include "gas_solver/eos/exp.hpp"
+#include "gas_solver/eos/isentrope.hpp"
 #include "gas_solver/lanes.hpp"
 #include "gas_solver/padded.hpp"
 
@@ -55,11 +56,10 @@ template <class Law, class L>
   const L dVp = select(floored, zero, Vs * prm.inv_lambda);
   const L rho = in.M / Vp;  // step 5
   const L drho = -rho / Vp * dVp;
-  const bool mid = prm.work == Work::MidPoint, back = prm.work == Work::Backward;
-  // paper: p_old (first order); back: the new p (the fallback, see params.hpp)
-  const L pw = mid ? 0.5 * (in.p_old + p) : back ? p : in.p_old;
-  const L dW = pw * (Vp - in.Vp_old);  // step 8, item 2
-  const L ddW = (mid ? 0.5 * (Vp - in.Vp_old) : back ? Vp - in.Vp_old : zero) + pw * dVp;
+  const bool mid = prm.work == Work::MidPoint;
+  const L pw = mid ? 0.5 * (in.p_old + p) : in.p_old;  // paper: p_old (first order)
+  const L dW = pw * (Vp - in.Vp_old);                  // step 8, item 2
+  const L ddW = (mid ? 0.5 * (Vp - in.Vp_old) : zero) + pw * dVp;
   const L U = in.U - dW;                 // step 8, item 2
   const L T = law.temperature(U, in.M);  // T = U/(c_v M)
   const L dT = -ddW * law.dT_dU(in.M);
@@ -71,10 +71,47 @@ template <class Law, class L>
           e.dp_drho, e.p};
 }
 
+/// The panels of isentropic_work for a node (docs/GAS.md, "Step 8 for any change of pore
+/// volume"): at most 0.05 in ln Vp each over the widest change of pore volume any p allows
+/// (Vp(0) in compression, the node's whole volume with eq. 34 in expansion), so that g stays one
+/// continuous function of p during the solve.
+inline int isentrope_panels(const Params& prm, const NodeInput& in) {
+  const double Vmin = prm.porosity_floor * in.V;
+  const double Vp0 = std::max(in.V - in.Vs0, Vmin);             // p = 0: Vs = Vs0 (eq. 34)
+  const double Vp_inf = prm.inv_lambda > 0.0 ? in.V : Vp0;       // p = inf: Vs = 0
+  const double span = std::max(std::abs(std::log(Vp0 / in.Vp_old)),
+                               std::abs(std::log(Vp_inf / in.Vp_old)));
+  return 1 + static_cast<int>(std::min(span / 0.05, 1e6));
+}
+
+/// g(p) and g'(p) with the work along the isentrope (Work::Isentropic): the same equations as
+/// evaluate_lanes but dW = isentropic_work(M, U, Vp_old -> Vp(p)), whose derivative in Vp is the
+/// pressure there (dU = -P dV), so g' has evaluate_lanes's form with ddW = P dVp/dp.
+template <class Law>
+inline Eval evaluate_isentropic(const Law& law, const Params& prm, const NodeInput& in, double p,
+                                double E) {
+  const double Vs = in.Vs0 * E;   // eq. 34 / step 3
+  const double Vraw = in.V - Vs;  // step 4
+  const double Vmin = prm.porosity_floor * in.V;
+  const bool floored = Vraw < Vmin;
+  const double Vp = floored ? Vmin : Vraw;  // porosity floor (docs/PHYSICS.md §3)
+  const double dVp = floored ? 0.0 : Vs * prm.inv_lambda;
+  const double rho = in.M / Vp;  // step 5
+  const double drho = -rho / Vp * dVp;
+  const double dW = isentropic_work(law, in.M, in.U, in.Vp_old, Vp, isentrope_panels(prm, in));
+  const double U = in.U - dW;  // step 8, item 2
+  const double T = law.temperature(U, in.M);
+  const EosPoint e = law.evaluate_lanes(rho, T);  // eq. 33 (step 8, item 3)
+  const double dT = -e.p * dVp * law.dT_dU(in.M);
+  return {p - e.p, 1.0 - e.dp_drho * drho - e.dp_dT * dT, Vp, std::max(0.0, Vraw / in.V),
+          rho,     T,   U, dW, e.dp_drho, e.p};
+}
+
 /// evaluate_lanes for one node.
 template <class Law>
 inline Eval evaluate_at(const Law& law, const Params& prm, const NodeInput& in, double p,
                         double E) {
+  if (prm.work == Work::Isentropic) return evaluate_isentropic(law, prm, in, p, E);
   return evaluate_lanes(law, prm, InputOf<double>{in.M, in.U, in.V, in.Vs0, in.p_old, in.Vp_old}, p,
                         E);
 }
@@ -94,8 +131,14 @@ template <class M, class L>
 }
 
 inline NodeResult result(const Eval& e, double p, int it, bool ok) {
-  return {p, e.Vp, e.phi, e.rho, e.T, e.U, e.dW, e.c2, it, ok};
+  return {p, e.Vp, e.phi, e.rho, e.T, e.U, e.dW, e.c2, it, ok, false};
 }
+
+/// The slope of g below which p dVp is not used (docs/GAS.md, "Step 8 for any change of pore
+/// volume"): with a rigid solid g' = 1 - Gamma dVp_mid/Vp, so g' < 1/2 means that the work term
+/// changes the pressure more than the pressure itself does (a compression of about 1 + 1/Gamma
+/// and more); at g' <= 0 p dVp has no root at all.
+inline constexpr double kMinWorkSlope = 0.5;
 
 inline bool small(double g, double p, double tol) {
   return std::abs(g) <= tol * std::abs(p);
@@ -125,15 +168,36 @@ NodeResult newton_from(const Law& law, const Params& prm, const NodeInput& in, d
 }
 
 template <class Law>
+NodeResult newton(const Law& law, const Params& prm, const NodeInput& in);
+
+/// `newton` with the work along the isentrope, flagged (Step8Stats counts these nodes).
+template <class Law>
+NodeResult newton_isentropic(const Law& law, const Params& prm, const NodeInput& in) {
+  Params iso = prm;
+  iso.work = Work::Isentropic;
+  NodeResult r = newton(law, iso, in);
+  r.isentropic = true;
+  return r;
+}
+
+/// The safeguarded Newton from p_old. g(0) <= 0 and, for the isentropic work, g(p) > 0 above the
+/// bound of docs/GAS.md ("Step 8 for any change of pore volume"), so that the doubling ends and
+/// the bracket holds a root.
+template <class Law>
 NodeResult newton(const Law& law, const Params& prm, const NodeInput& in) {
   const double tol = prm.step8.tolerance;
   double p = in.p_old;
   Eval ev = evaluate(law, prm, in, p);
+  // p dVp compressed so far that its slope falls below 1/2: the isentrope (checked first, as the
+  // row kernel does)
+  if (prm.work != Work::Isentropic && !(ev.dg >= kMinWorkSlope))
+    return newton_isentropic(law, prm, in);
   if (small(ev.g, p, tol)) return result(ev, p, 0, true);
-  // g has unit slope when nothing depends on p (rigid solid, unchanged pore volume): the
-  // root is P itself and the state just evaluated is already the new one. (Not for a pore
-  // volume at the floor of a compressible solid: at P it may leave the floor.)
-  if (ev.dg == 1.0 && prm.inv_lambda == 0.0 && (prm.work == Work::FirstOrder || ev.Vp == in.Vp_old))
+  // g has unit slope when nothing depends on p (rigid solid, unchanged pore volume or work that
+  // does not depend on p): the root is P itself and the state just evaluated is already the new
+  // one. (Not for a pore volume at the floor of a compressible solid: at P it may leave the floor.)
+  if (ev.dg == 1.0 && prm.inv_lambda == 0.0 &&
+      (prm.work != Work::MidPoint || ev.Vp == in.Vp_old))
     return result(ev, ev.P, 1, std::isfinite(ev.P));
   return newton_from(law, prm, in, p, ev, 0, 0.0, std::numeric_limits<double>::infinity());
 }
@@ -165,6 +229,25 @@ NodeResult fixed_point(const Law& law, const Params& prm, const NodeInput& in) {
   return result(evaluate(law, prm, in, p), p, prm.step8.max_iterations, false);
 }
 
+/// A converged, finite, non-negative pressure with a positive temperature (or an isothermal
+/// gas with mass).
+inline bool usable(const NodeResult& r, const NodeInput& in, bool isothermal) {
+  return r.converged && std::isfinite(r.p) && r.p >= 0.0 &&
+         (r.T > 0.0 || (isothermal && in.M > 0.0)) && std::isfinite(r.U);
+}
+
+/// r if usable, else (Newton with p dVp) the solve with the work along the isentrope, which always
+/// has a root (docs/GAS.md, "Step 8 for any change of pore volume"): e.g. the pore volume grew so
+/// much in one step that p_old dVp / 2 exceeds U, and p dVp has no root with T > 0.
+template <class Law>
+NodeResult with_isentrope(const Law& law, const Params& prm, const NodeInput& in, NodeResult r) {
+  if (usable(r, in, law.cv() == 0.0) || prm.step8.solver != Step8Solver::Newton ||
+      prm.work == Work::Isentropic || !(in.M > 0.0))
+    return r;
+  const NodeResult b = newton_isentropic(law, prm, in);
+  return usable(b, in, law.cv() == 0.0) ? b : r;
+}
+
 template <class Law>
 NodeResult solve(const Law& law, const Params& prm, const NodeInput& in) {
   if (in.M < 0.0) {  // negative mass: the step was too large; reported, never hidden
@@ -184,7 +267,8 @@ NodeResult solve(const Law& law, const Params& prm, const NodeInput& in) {
             0,
             true};
   }
-  return prm.step8.solver == Step8Solver::Newton ? newton(law, prm, in) : fixed_point(law, prm, in);
+  if (prm.step8.solver == Step8Solver::FixedPoint) return fixed_point(law, prm, in);
+  return with_isentrope(law, prm, in, newton(law, prm, in));
 }
 
 /// Sums over a row's nodes settled by the row kernel, in lanes.
@@ -252,18 +336,20 @@ template <class L, class Law, bool Compressible>
   const auto cached = load<L>(&s.Es_p[n]) == p0;
   const L E0 = Compressible ? load<L>(&s.Es[n]) : one;
   const EvalOf<L> e0 = evaluate_lanes(law, prm, in, p0, E0);
-  const auto done0 = cached & (abs_lanes(e0.g) <= tol * abs_lanes(p0));
+  // p dVp with a slope of g below 1/2 at p_old: left to the scalar solve (the isentrope)
+  const auto gentle = cached & (e0.dg >= splat<L>(kMinWorkSlope));
+  const auto done0 = gentle & (abs_lanes(e0.g) <= tol * abs_lanes(p0));
   // nothing depends on p (as in `newton`): the root is P itself
   const auto rigid = Compressible
                          ? mask_all<L>(false)
-                         : cached & (e0.dg == one) & (mid ? e0.Vp == in.Vp_old : mask_all<L>(true));
+                         : gentle & (e0.dg == one) & (mid ? e0.Vp == in.Vp_old : mask_all<L>(true));
   const L p1 = p0 - e0.g / e0.dg;  // Newton
   const auto above = e0.g > zero;
   const L lo1 = select(above, zero, p0), hi1 = select(above, p0, inf);  // the bracket
   const auto inside = (p1 > lo1) & (p1 < hi1);
   const L E1 = Compressible ? exp_lanes(-p1 * prm.inv_lambda) : one;  // eq. 34
   const EvalOf<L> e1 = evaluate_lanes(law, prm, in, p1, E1);
-  const auto done1 = cached & inside & (abs_lanes(e1.g) <= tol * abs_lanes(p1));
+  const auto done1 = gentle & inside & (abs_lanes(e1.g) <= tol * abs_lanes(p1));
   const auto use0 = done0 | rigid;
   EvalOf<L> r = pick(use0, e0, e1);
   L pn = select(done0, p0, select(rigid, e0.P, p1));
@@ -271,7 +357,7 @@ template <class L, class Law, bool Compressible>
   auto set = (use0 | done1) & admissible(law, in, r, pn);
   L its = select(done0, zero, one);
   // not settled: p_1 is the fallback's start when it is usable (inside, g finite)
-  const auto warm = cached & inside & (abs_lanes(e1.g) < inf) & (in.M > zero);
+  const auto warm = gentle & inside & (abs_lanes(e1.g) < inf) & (in.M > zero);
   L pk = p1, lo = lo1, hi = hi1;
   L level = select(warm, one, zero);
   const auto need2 = warm & ((use0 | done1) == 0);
@@ -381,22 +467,42 @@ RowSums newton_row(const Law& law, const Params& prm, State& s, std::size_t n0, 
   return newton_row_lanes<double, Law, Compressible>(law, prm, s, n0, count, pp);
 }
 
-/// A converged, finite, non-negative pressure with a positive temperature (or an isothermal
-/// gas with mass).
-inline bool usable(const NodeResult& r, const NodeInput& in, bool isothermal) {
-  return r.converged && std::isfinite(r.p) && r.p >= 0.0 &&
-         (r.T > 0.0 || (isothermal && in.M > 0.0)) && std::isfinite(r.U);
+/// What went wrong at node (i, j), for the user.
+inline std::string failure_message(const Params& prm, const NodeInput& in, const NodeResult& r,
+                                   std::int64_t i, std::int64_t j) {
+  return fmt::format(
+      "step 8 ({}) failed at G-node ({}, {}) after {} iterations: p = {:.6e} Pa, "
+      "T = {:.6e} K, porosity {:.4g}, M = {:.6e} kg, U = {:.6e} J{}",
+      prm.step8.solver == Step8Solver::Newton ? "newton" : "fixed-point", i, j, r.iterations, r.p,
+      r.T, r.phi, in.M, in.U,
+      prm.step8.solver == Step8Solver::FixedPoint
+          ? "; the paper's fixed-point iteration diverges at low porosity (docs/PHYSICS.md "
+            "§1.4): set gas.step8.solver = \"newton\""
+          : "");
+}
+
+/// The scalar solve of node n (column i of its row), warm-started from the row kernel's last
+/// iterate when it left one (row_a = -1 - k, k >= 1, when `rows`).
+template <class Law>
+NodeResult solve_scalar(const Law& law, const Params& prm, const State& s, std::size_t n,
+                        std::int64_t i, bool rows) {
+  const NodeInput in{s.M[n], s.U[n], s.V[n], s.Vs0[n], s.p[n], s.Vp[n]};
+  const int k = rows ? -1 - static_cast<int>(s.row_a[i]) : 0;
+  if (k < 1) return solve(law, prm, in);
+  return with_isentrope(law, prm, in,
+                        newton_warm(law, prm, in, s.row_b[i], k, s.row_c[i], s.row_d[i]));
 }
 
 template <class Law>
 Step8Stats solve_all(const Law& law, const grid::Grid& g, const Params& prm, State& s) {
   Step8Stats st;
   const bool isothermal = law.cv() == 0.0;
-  const bool fast = prm.step8.solver == Step8Solver::Newton;
+  // the row kernel: Newton with p dVp (Work::Isentropic is scalar only)
+  const bool rows = prm.step8.solver == Step8Solver::Newton && prm.work != Work::Isentropic;
   for (std::int64_t j = 0; j <= g.ny; ++j) {
     double* pp = &s.p_pad[pnode(g, 0, j)];
     const std::size_t n0 = g.node(0, j);
-    if (fast) {
+    if (rows) {
       const RowSums rs = prm.inv_lambda > 0.0
                              ? newton_row<Law, true>(law, prm, s, n0, g.nx + 1, pp)
                              : newton_row<Law, false>(law, prm, s, n0, g.nx + 1, pp);
@@ -405,25 +511,13 @@ Step8Stats solve_all(const Law& law, const grid::Grid& g, const Params& prm, Sta
       st.work += rs.work;
     }
     for (std::int64_t i = 0; i <= g.nx; ++i) {
-      if (fast && s.row_a[i] >= 0.0) continue;  // settled by newton_row (counted above)
+      if (rows && s.row_a[i] >= 0.0) continue;  // settled by newton_row (counted above)
       const std::size_t n = n0 + i;
       const NodeInput in{s.M[n], s.U[n], s.V[n], s.Vs0[n], s.p[n], s.Vp[n]};
-      // warm start from newton_row's last iterate when it left one (row_a = -1 - k, k >= 1)
-      const int k = fast ? -1 - static_cast<int>(s.row_a[i]) : 0;
-      NodeResult r = k >= 1 ? newton_warm(law, prm, in, s.row_b[i], k, s.row_c[i], s.row_d[i])
-                            : solve(law, prm, in);
-      if (!usable(r, in, isothermal) && prm.work == Work::MidPoint) {
-        // The pore volume grew so much in one step that p_old dVp / 2 exceeds U: the mid-point
-        // work has no root with T > 0. The backward work p dVp always has one (g(0) < 0 and
-        // g(U/dVp) > 0): take it at this node, and count it.
-        Params backward = prm;
-        backward.work = Work::Backward;
-        const NodeResult b = solve(law, backward, in);
-        if (usable(b, in, isothermal)) {
-          r = b;
-          ++st.backward_work_nodes;
-          if (st.first_backward_node == ~std::size_t{0}) st.first_backward_node = n;
-        }
+      const NodeResult r = solve_scalar(law, prm, s, n, i, rows);
+      if (r.isentropic) {
+        ++st.isentropic_work_nodes;
+        if (st.first_isentropic_node == ~std::size_t{0}) st.first_isentropic_node = n;
       }
       st.iterations += r.iterations;
       st.max_iterations = std::max(st.max_iterations, r.iterations);
@@ -442,17 +536,10 @@ Step8Stats solve_all(const Law& law, const grid::Grid& g, const Params& prm, Sta
       if (!usable(r, in, isothermal) && st.ok) {
         st.ok = false;
         st.failed_node = n;
-        st.failure = fmt::format(
-            "step 8 ({}) failed at G-node ({}, {}) after {} iterations: p = {:.6e} Pa, "
-            "T = {:.6e} K, porosity {:.4g}, M = {:.6e} kg, U = {:.6e} J{}",
-            prm.step8.solver == Step8Solver::Newton ? "newton" : "fixed-point", i, j, r.iterations,
-            r.p, r.T, r.phi, in.M, in.U,
-            prm.step8.solver == Step8Solver::FixedPoint
-                ? "; the paper's fixed-point iteration diverges at low porosity (docs/PHYSICS.md "
-                  "§1.4): set gas.step8.solver = \"newton\""
-                : "");
+        st.failure = failure_message(prm, in, r, i, j);
       }
     }
+    for (std::int64_t i = 0; i <= g.nx; ++i) st.peak_pressure = std::max(st.peak_pressure, pp[i]);
   }
   return st;
 }
@@ -464,7 +551,10 @@ NodeResult solve_node(const Eos& eos, const Params& prm, const NodeInput& in) {
 }
 
 Step8Stats solve_pressures(const Eos& eos, const grid::Grid& g, const Params& prm, State& s) {
-  return std::visit([&](const auto& law) { return solve_all(law, g, prm, s); }, eos);
+  const Step8Stats st =
+      std::visit([&](const auto& law) { return solve_all(law, g, prm, s); }, eos);
+  s.peak_pressure = std::max(s.peak_pressure, st.peak_pressure);
+  return st;
 }
 
 }  // namespace blast::gas

@@ -9,7 +9,12 @@
 //     dW(p) = p_w (Vp(p) - Vp_old)                (step 8, item 2: work done by the gas)
 //     T(p) = (U - dW(p)) / (c_v M)                (step 8, item 2)
 // with p_w = p_old (the paper, first order in dt) or (p_old + p)/2 (mid-point, second
-// order; docs/PHYSICS.md §4 C2; the default).
+// order; docs/PHYSICS.md §4 C2; the default). Where p dVp has no root or g' < 1/2 at p_old (a
+// compression by more than about 1 + 1/Gamma in one step, or an expansion whose work exceeds U),
+// dW is the work along the gas's isentrope, U(Vp) = U exp(-int Gamma d ln Vp)
+// (gas_solver/eos/isentrope.hpp), whose g has a root for every pore volume: g(0) <= 0 and g > 0
+// above a bound (docs/GAS.md, "Step 8 for any change of pore volume"). A node that rock sweeps
+// over keeps its gas at the porosity floor, compressed along that isentrope.
 //
 // Solvers (gas.step8.solver):
 //  * "newton" (default): Newton on g with g' = 1 + (positive terms) >= 1 (docs/PHYSICS.md §1.4),
@@ -48,6 +53,7 @@ struct NodeResult {
   double p, Vp, phi, rho, T, U, dW, c2;
   int iterations = 0;
   bool converged = false;
+  bool isentropic = false;  ///< dW along the isentrope (p dVp had no usable root)
 };
 
 /// Solves one node (the kernel of solve_pressures; public for the unit tests).
@@ -57,9 +63,10 @@ struct Step8Stats {
   long long iterations = 0;  ///< summed over nodes
   int max_iterations = 0;    ///< worst node
   double work = 0.0;         ///< sum of dW: work done by the gas in this step (J)
-  /// Nodes where the mid-point work had no root and the backward work was taken (Work).
-  long backward_work_nodes = 0;
-  std::size_t first_backward_node = ~std::size_t{0};  ///< the first of them
+  /// Nodes where p dVp had no usable root and the work along the isentrope was taken (Work).
+  long isentropic_work_nodes = 0;
+  std::size_t first_isentropic_node = ~std::size_t{0};  ///< the first of them
+  double peak_pressure = 0.0;  ///< the largest new nodal pressure (Pa)
   bool ok = true;
   std::size_t failed_node = 0;
   std::string failure;  ///< what went wrong, for the user
@@ -70,7 +77,7 @@ struct Step8Stats {
 RowKernel resolve(RowKernel k);
 
 /// Step 8 at every node: reads s.M, s.U, s.V, s.Vs0 and the old s.p, s.Vp; writes s.p,
-/// s.Vp, s.phi, s.rho, s.T, s.e, s.c2, s.U (after the work), and s.p_pad.
+/// s.Vp, s.phi, s.rho, s.T, s.e, s.c2, s.U (after the work), s.p_pad, and raises s.peak_pressure.
 Step8Stats solve_pressures(const Eos& eos, const grid::Grid& g, const Params& prm, State& s);
 
 }  // namespace blast::gas

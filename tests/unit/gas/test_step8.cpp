@@ -115,18 +115,18 @@ TEST(Step8, MidPointWorkIsSecondOrderInTheVolumeChange) {
   };
   const double mid = std::log2(error(Work::MidPoint, 20) / error(Work::MidPoint, 40));
   const double first = std::log2(error(Work::FirstOrder, 20) / error(Work::FirstOrder, 40));
-  const double back = std::log2(error(Work::Backward, 20) / error(Work::Backward, 40));
   EXPECT_NEAR(mid, 2.0, 0.2);
   EXPECT_NEAR(first, 1.0, 0.2);
-  // the fallback (gas_solver/params.hpp): first order, like the paper's
-  EXPECT_NEAR(back, 1.0, 0.2);
+  // the fallback (gas_solver/params.hpp): the work along the isentrope, exact for an ideal gas
+  EXPECT_LT(error(Work::Isentropic, 1), 1e-13);
+  EXPECT_LT(error(Work::Isentropic, 40), 1e-13);
 }
 
-TEST(Step8, BackwardWorkHasARootWhereTheMidPointWorkHasNone) {
+TEST(Step8, IsentropicWorkHasARootWhereTheMidPointWorkHasNone) {
   // An ideal gas whose pore volume grows 100-fold in one step: (p_old/2) dVp = 1.2e7 J
   // exceeds U = 1e6 J, so no pressure gives the mid-point work a positive temperature. The
-  // backward work p dVp has the root p = R U / (c_v Vp + R dVp) (from p Vp = M R T and
-  // c_v M T = U - p dVp), which the fallback of solve_pressures takes.
+  // work along the isentrope gives U_new = U (Vp_old / Vp)^(R/c_v) and p = (R/c_v) U_new / Vp,
+  // which step 8 takes (gas_solver/step8.hpp).
   const double R = 360.0, cv = 1440.0, M = 1.0, U = 1e6, Vp_old = 1e-3, Vp = 0.1;
   const double p_old = R * (M / Vp_old) * U / (cv * M);
   const Eos ideal{IdealEos(R, cv)};
@@ -134,16 +134,18 @@ TEST(Step8, BackwardWorkHasARootWhereTheMidPointWorkHasNone) {
   prm.inv_lambda = 0.0;
   prm.porosity_floor = 1e-6;
   const NodeInput in{M, U, Vp, 0.0, p_old, Vp_old};
+  prm.step8.solver = Step8Solver::FixedPoint;  // no fallback: the mid-point work alone
   const NodeResult mid = solve_node(ideal, prm, in);
   EXPECT_FALSE(mid.converged && mid.T > 0.0) << "p = " << mid.p << ", T = " << mid.T;
-  prm.work = Work::Backward;
-  const NodeResult back = solve_node(ideal, prm, in);
-  ASSERT_TRUE(back.converged);
-  const double dV = Vp - Vp_old;
-  EXPECT_TRUE(near_rel(back.p, R * U / (cv * Vp + R * dV), 1e-12)) << back.p;
-  EXPECT_GT(back.T, 0.0);
-  EXPECT_TRUE(near_rel(back.U + back.dW, U, 1e-14)) << "energy: U_new + dW = U";
-  EXPECT_TRUE(near_rel(back.dW, back.p * dV, 1e-14));
+  prm.step8.solver = Step8Solver::Newton;  // falls back to the isentrope
+  const NodeResult iso = solve_node(ideal, prm, in);
+  ASSERT_TRUE(iso.converged);
+  EXPECT_TRUE(iso.isentropic);
+  const double U_new = U * std::pow(Vp_old / Vp, R / cv);
+  EXPECT_TRUE(near_rel(iso.p, R / cv * U_new / Vp, 1e-13)) << iso.p;
+  EXPECT_GT(iso.T, 0.0);
+  EXPECT_TRUE(near_rel(iso.U + iso.dW, U, 1e-14)) << "energy: U_new + dW = U";
+  EXPECT_TRUE(near_rel(iso.U, U_new, 1e-13));
 }
 
 }  // namespace
