@@ -24,6 +24,7 @@ find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenMP 4.5 REQUIRED COMPONENTS CXX)  # GCC's libgomp: threads in the solid (docs/SOLID.md)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_path(GMSH_INCLUDE_DIR gmsh.h REQUIRED)
 find_library(GMSH_LIBRARY gmsh REQUIRED)
@@ -58,6 +59,10 @@ add_subdirectory(common)
 add_subdirectory(coupler)
 add_subdirectory(gas_solver)
 add_subdirectory(solid_solver)
+# The loops threaded with OpenMP (docs/SOLID.md, "Threads"): the solid's force and nodal
+# loops, the solid-volume mapping. The pragmas are in their .cpp files only.
+target_link_libraries(blast_solid PRIVATE OpenMP::OpenMP_CXX)
+target_link_libraries(blast_common PRIVATE OpenMP::OpenMP_CXX)
 
 if(BLAST_BUILD_TESTS)
   enable_testing()

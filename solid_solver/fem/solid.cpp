@@ -5,11 +5,121 @@
 #include "solid_solver/fracture/fracture.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cassert>
 #include <cmath>
 #include <limits>
 
+#include <omp.h>
+
 namespace blast::solid::fem {
+
+namespace {
+
+// Threads (docs/SOLID.md, "Threads"): OpenMP loops with a static schedule whose results do
+// not depend on how the work is shared (triangle_kernel.hpp: the sizes below which a loop
+// stays on one thread).
+
+/// Runs body(n0, n1, s) over the nodes [0, n) in blocks of kNodeBlock, each with its own
+/// K partial sums s (zeroed), and returns them added block by block in order: the same at
+/// every thread count (one block: the plain serial sum).
+template <std::size_t K, class Body>
+std::array<double, K> node_blocks(std::size_t n, std::vector<double>& partial, Body&& body) {
+  const std::size_t blocks = (n + kNodeBlock - 1) / kNodeBlock;
+  partial.resize(std::max<std::size_t>(1, K * blocks));
+  const auto nb = static_cast<std::int64_t>(blocks);
+#pragma omp parallel for schedule(static) if (nb >= kThreadNodeBlocks)
+  for (std::int64_t b = 0; b < nb; ++b) {
+    const auto i = static_cast<std::size_t>(b);
+    double* const s = partial.data() + K * i;
+    std::fill(s, s + K, 0.0);
+    body(i * kNodeBlock, std::min(n, (i + 1) * kNodeBlock), s);
+  }
+  std::array<double, K> total{};
+  if constexpr (K > 0)
+    for (std::size_t i = 0; i < blocks; ++i)
+      for (std::size_t k = 0; k < K; ++k) total[k] += partial[K * i + k];
+  return total;
+}
+
+/// The force loop runs on the threads: the mesh is large enough and there are several.
+bool threaded(std::size_t triangles) {
+  return static_cast<std::int64_t>(triangles) >= kThreadTriangles && omp_get_max_threads() > 1;
+}
+
+/// On one thread: each triangle's corner forces scattered to its nodes as they come, in
+/// element order (the order the gather of the threaded loop keeps); returns the energy.
+template <class Law, bool kEnergy>
+double serial_pass(const Law& law, const ElementData& el, fracture::Cracks* c, const double* x,
+                   const double* y, double* fx, double* fy) {
+  double energy = 0.0;
+  for (std::size_t e = 0; e < el.count; ++e) {
+    double g[6];
+    if (c == nullptr) {
+      const double u = elastic_triangle<Law, kEnergy>(law, el, e, x, y, g);
+      if constexpr (kEnergy) energy += u;
+    } else {
+      double F[4], S[3];
+      deformation_gradient(el, e, x, y, F);
+      law.pk2(F, S);
+      const double q =
+          fracture::takes_crack_path(*c, e, S) ? fracture::crack_path(*c, el, e, S) : 0.0;
+      pk2_corner_forces(el, e, F, S, g);
+      if constexpr (kEnergy) energy += el.vol[e] * (law.energy(F) - q);
+    }
+    scatter_corner_forces(el, e, g, fx, fy);
+  }
+  return energy;
+}
+
+/// The corner forces (and energies) of every triangle, elastic kernel.
+template <class Law, bool kEnergy>
+void elastic_pass(const Law& law, const ElementData& el, const double* x, const double* y,
+                  ForceWorkspace& w) {
+  const auto nt = static_cast<std::int64_t>(el.count);
+  double* const g = w.g.data();
+  double* const u = w.u.data();
+#pragma omp parallel for schedule(static)
+  for (std::int64_t e = 0; e < nt; ++e) {
+    const auto k = static_cast<std::size_t>(e);
+    const double energy = elastic_triangle<Law, kEnergy>(law, el, k, x, y, g + 6 * k);
+    if constexpr (kEnergy) u[k] = energy;
+  }
+}
+
+/// The same with the Rankine crack band: the triangles off the crack path (intact, below
+/// Rankine: reads only) on every thread, then those on it on one, in element order, since
+/// fracture::crack_path updates the totals and the split queue (fracture/cracks.hpp).
+template <class Law, bool kEnergy>
+void cracking_pass(const Law& law, const ElementData& el, fracture::Cracks& c, const double* x,
+                   const double* y, ForceWorkspace& w) {
+  const auto nt = static_cast<std::int64_t>(el.count);
+  double* const g = w.g.data();
+  double* const u = w.u.data();
+  std::uint8_t* const crack = w.crack.data();
+#pragma omp parallel for schedule(static)
+  for (std::int64_t e = 0; e < nt; ++e) {
+    const auto k = static_cast<std::size_t>(e);
+    double F[4], S[3];
+    deformation_gradient(el, k, x, y, F);
+    law.pk2(F, S);
+    crack[k] = fracture::takes_crack_path(c, k, S) ? 1 : 0;
+    if (crack[k] != 0) continue;
+    pk2_corner_forces(el, k, F, S, g + 6 * k);
+    if constexpr (kEnergy) u[k] = el.vol[k] * law.energy(F);
+  }
+  for (std::size_t k = 0; k < el.count; ++k) {
+    if (crack[k] == 0) continue;
+    double F[4], S[3];
+    deformation_gradient(el, k, x, y, F);
+    law.pk2(F, S);
+    const double q = fracture::crack_path(c, el, k, S);
+    pk2_corner_forces(el, k, F, S, g + 6 * k);
+    if constexpr (kEnergy) u[k] = el.vol[k] * (law.energy(F) - q);
+  }
+}
+
+}  // namespace
 
 Solid::Solid(mesh::Mesh m, material::Law law, double density, double thickness)
     : mesh_(std::move(m)), law_(law), density_(density), thickness_(thickness) {
@@ -75,6 +185,7 @@ std::int32_t Solid::split_node(std::int32_t node, std::span<const std::int32_t> 
   const auto o = static_cast<std::size_t>(node);
   assert(o < nodes());
   const std::int32_t n = mesh_.add_node(mesh_.x[o], mesh_.y[o]);
+  work_.corners_stale = true;  // the listed triangles' corners move to the new node
   double share = 0.0;
   for (const std::int32_t t : triangles) {
     const auto e = static_cast<std::size_t>(t);
@@ -216,56 +327,93 @@ double Solid::cfl_time_step() const {
 }
 
 void Solid::compute_forces(double t, bool energy) {
-  std::fill(fx.begin(), fx.end(), 0.0);
-  std::fill(fy.begin(), fy.end(), 0.0);
   const ElementData el = elements();
-  const double u = std::visit(
+  if (!threaded(el.count)) {
+    std::fill(fx.begin(), fx.end(), 0.0);
+    std::fill(fy.begin(), fy.end(), 0.0);
+    const double u = std::visit(
+        [&](const auto& law) {
+          using L = std::decay_t<decltype(law)>;
+          return energy ? serial_pass<L, true>(law, el, cracks_, x.data(), y.data(), fx.data(),
+                                               fy.data())
+                        : serial_pass<L, false>(law, el, cracks_, x.data(), y.data(), fx.data(),
+                                                fy.data());
+        },
+        law_);
+    if (energy) strain_ = u;
+  } else {
+    threaded_forces(el, energy);
+  }
+  add_boundary_forces(t);
+}
+
+void Solid::threaded_forces(const ElementData& el, bool energy) {
+  const std::size_t nn = nodes();
+  if (work_.corners_stale || work_.corners.nodes() != nn) {
+    work_.corners.build(el.conn, el.count, nn);
+    work_.corners_stale = false;
+  }
+  work_.g.resize(6 * el.count);
+  work_.u.resize(el.count);
+  if (cracks_ != nullptr) work_.crack.resize(el.count);
+  std::visit(
       [&](const auto& law) {
         using L = std::decay_t<decltype(law)>;
         if (cracks_ != nullptr)
-          return energy ? fracture::internal_forces_cracking<L, true>(
-                              law, el, *cracks_, x.data(), y.data(), fx.data(), fy.data())
-                        : fracture::internal_forces_cracking<L, false>(
-                              law, el, *cracks_, x.data(), y.data(), fx.data(), fy.data());
-        return energy ? internal_forces<std::decay_t<decltype(law)>, true>(
-                            law, el, x.data(), y.data(), fx.data(), fy.data())
-                      : internal_forces<std::decay_t<decltype(law)>, false>(
-                            law, el, x.data(), y.data(), fx.data(), fy.data());
+          return energy ? cracking_pass<L, true>(law, el, *cracks_, x.data(), y.data(), work_)
+                        : cracking_pass<L, false>(law, el, *cracks_, x.data(), y.data(), work_);
+        return energy ? elastic_pass<L, true>(law, el, x.data(), y.data(), work_)
+                      : elastic_pass<L, false>(law, el, x.data(), y.data(), work_);
       },
       law_);
-  if (energy) strain_ = u;
-  add_boundary_forces(t);
+  node_blocks<0>(nn, work_.partial, [&](std::size_t n0, std::size_t n1, double*) {
+    gather_corner_forces(work_.corners, work_.g.data(), n0, n1, fx.data(), fy.data());
+  });
+  if (energy) {  // in element order, as serial_pass adds them
+    double u = 0.0;
+    for (std::size_t e = 0; e < el.count; ++e) u += work_.u[e];
+    strain_ = u;
+  }
 }
 
 void Solid::step(double dt, double t_new, bool energy) {
   assert(dt > 0);
   const std::size_t nn = nodes();
   const double h = 0.5 * dt;
-  double work_old = 0.0, damp = 0.0;
   wall_ix_ += h * wall_fx_;  // the walls' impulse in the first half kick
   wall_iy_ += h * wall_fy_;
   // Half kick with a^n (damping at v^n), then drift.
-  for (std::size_t n = 0; n < nn; ++n) {
-    vx[n] += h * (fx[n] * imx[n] - (imx[n] > 0 ? damping * vx[n] : 0.0));
-    vy[n] += h * (fy[n] * imy[n] - (imy[n] > 0 ? damping * vy[n] : 0.0));
-    x[n] += dt * vx[n];
-    y[n] += dt * vy[n];
-    work_old += fex[n] * vx[n] + fey[n] * vy[n];
-    damp += mass[n] * (vx[n] * vx[n] + vy[n] * vy[n]);
-  }
+  const auto [work_old, damp] =
+      node_blocks<2>(nn, work_.partial, [&](std::size_t n0, std::size_t n1, double* s) {
+        double work = 0.0, power = 0.0;
+        for (std::size_t n = n0; n < n1; ++n) {
+          vx[n] += h * (fx[n] * imx[n] - (imx[n] > 0 ? damping * vx[n] : 0.0));
+          vy[n] += h * (fy[n] * imy[n] - (imy[n] > 0 ? damping * vy[n] : 0.0));
+          x[n] += dt * vx[n];
+          y[n] += dt * vy[n];
+          work += fex[n] * vx[n] + fey[n] * vy[n];
+          power += mass[n] * (vx[n] * vx[n] + vy[n] * vy[n]);
+        }
+        s[0] = work;
+        s[1] = power;
+      });
   wall_fx_ = wall_fy_ = 0;
   compute_forces(t_new, energy);
   wall_ix_ += h * wall_fx_;  // and in the second
   wall_iy_ += h * wall_fy_;
   // Friction power at v^{n+1/2} (the velocities of the evaluation) over the step.
   if (contact_searching()) friction_work_ -= dt * friction_power_;
-  double work_new = 0.0;
   const double shrink = 1.0 / (1.0 + h * damping);
-  for (std::size_t n = 0; n < nn; ++n) {
-    work_new += fex[n] * vx[n] + fey[n] * vy[n];
-    vx[n] = (vx[n] + h * fx[n] * imx[n]) * (imx[n] > 0 ? shrink : 1.0);
-    vy[n] = (vy[n] + h * fy[n] * imy[n]) * (imy[n] > 0 ? shrink : 1.0);
-  }
+  const auto [work_new] =
+      node_blocks<1>(nn, work_.partial, [&](std::size_t n0, std::size_t n1, double* s) {
+        double work = 0.0;
+        for (std::size_t n = n0; n < n1; ++n) {
+          work += fex[n] * vx[n] + fey[n] * vy[n];
+          vx[n] = (vx[n] + h * fx[n] * imx[n]) * (imx[n] > 0 ? shrink : 1.0);
+          vy[n] = (vy[n] + h * fy[n] * imy[n]) * (imy[n] > 0 ? shrink : 1.0);
+        }
+        s[0] = work;
+      });
   // Trapezoidal work of the external forces over dx = dt v^{n+1/2}.
   external_work_ += 0.5 * dt * (work_old + work_new);
   last_dt_ = dt;

@@ -219,9 +219,13 @@ class Solid {
   std::size_t contact_pairs_ = 0;
   std::vector<double> fcx_, fcy_;  ///< contact part of (fx, fy) while searching
   bool fc_in_f_ = false;           ///< (fcx_, fcy_) are in (fx, fy)
+  ForceWorkspace work_;            ///< of compute_forces and step (docs/SOLID.md, "Threads")
 
   void add_contact_forces();
   void add_boundary_forces(double t);
+  /// The internal forces on the threads (compute_forces on a large mesh; docs/SOLID.md,
+  /// "Threads"); energy: strain_ too.
+  void threaded_forces(const ElementData& el, bool energy);
 };
 
 }  // namespace blast::solid::fem

@@ -4,12 +4,26 @@
 //   F = Σ_a x_a ⊗ ∇₀N_a                      deformation gradient (constant per triangle)
 //   f_a = -V₀ P(F) ∇₀N_a                     internal nodal force, V₀ = A₀ t
 //   U = V₀ W(F)                              strain energy
+//
+// Threads (docs/SOLID.md, "Threads"): the loop over the triangles writes each triangle's
+// three corner forces to its own slots (no two threads write one place), and a loop over the
+// nodes gathers them through NodeCorners, in element order. That is the order the serial
+// scatter added them in, so the forces are the same bit for bit at every thread count.
 #pragma once
 
+#include <cassert>
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 namespace blast::solid::fem {
+
+/// Below these sizes a threaded loop of Solid stays on one thread: waking the others costs
+/// more than the work (measured with tests/bench/bench_threads.cpp, docs/SOLID.md "Threads").
+inline constexpr std::int64_t kThreadTriangles = 4096;  ///< triangles of a force loop
+inline constexpr std::size_t kNodeBlock =
+    2048;  ///< nodes a thread takes at a time, and a sum's block
+inline constexpr std::int64_t kThreadNodeBlocks = 2;  ///< blocks of a nodal loop
 
 /// Reference data of the triangles, precomputed once: ∇₀N_a = (b_a, c_a) and V₀.
 struct ElementData {
@@ -32,35 +46,100 @@ inline void deformation_gradient(const ElementData& el, std::size_t e, const dou
   F[3] = y[i] * el.c0[e] + y[j] * el.c1[e] + y[k] * el.c2[e];
 }
 
-/// f_a -= V₀ P ∇₀N_a for the three nodes of triangle e, given V₀ P row-major (p0..p3).
-inline void scatter_internal_forces(const ElementData& el, std::size_t e, double p0, double p1,
-                                    double p2, double p3, double* fx, double* fy) {
-  const std::size_t i = static_cast<std::size_t>(el.conn[3 * e]);
-  const std::size_t j = static_cast<std::size_t>(el.conn[3 * e + 1]);
-  const std::size_t k = static_cast<std::size_t>(el.conn[3 * e + 2]);
-  fx[i] -= p0 * el.b0[e] + p1 * el.c0[e];
-  fy[i] -= p2 * el.b0[e] + p3 * el.c0[e];
-  fx[j] -= p0 * el.b1[e] + p1 * el.c1[e];
-  fy[j] -= p2 * el.b1[e] + p3 * el.c1[e];
-  fx[k] -= p0 * el.b2[e] + p1 * el.c2[e];
-  fy[k] -= p2 * el.b2[e] + p3 * el.c2[e];
+/// V₀ P ∇₀N_a of triangle e's three corners a, given V₀ P row-major (p0..p3), into
+/// g[0..6) = {x, y of corner 0, corner 1, corner 2}: the force on node a is -g.
+inline void corner_forces(const ElementData& el, std::size_t e, double p0, double p1, double p2,
+                          double p3, double g[6]) {
+  g[0] = p0 * el.b0[e] + p1 * el.c0[e];
+  g[1] = p2 * el.b0[e] + p3 * el.c0[e];
+  g[2] = p0 * el.b1[e] + p1 * el.c1[e];
+  g[3] = p2 * el.b1[e] + p3 * el.c1[e];
+  g[4] = p0 * el.b2[e] + p1 * el.c2[e];
+  g[5] = p2 * el.b2[e] + p3 * el.c2[e];
 }
 
-/// Adds the internal forces of every triangle to (fx, fy); returns the strain energy when
-/// kEnergy (else 0).
+/// The elastic triangle e: its corner forces into g[0..6) (corner_forces) and, when
+/// kEnergy, its strain energy V₀ W(F) (else 0).
 template <class Law, bool kEnergy>
-double internal_forces(const Law& law, const ElementData& el, const double* x, const double* y,
-                       double* fx, double* fy) {
-  double energy = 0.0;
-  for (std::size_t e = 0; e < el.count; ++e) {
-    double F[4], P[4];
-    deformation_gradient(el, e, x, y, F);
-    law.pk1(F, P);
-    const double v = el.vol[e];
-    scatter_internal_forces(el, e, v * P[0], v * P[1], v * P[2], v * P[3], fx, fy);
-    if constexpr (kEnergy) energy += v * law.energy(F);
+double elastic_triangle(const Law& law, const ElementData& el, std::size_t e, const double* x,
+                        const double* y, double g[6]) {
+  double F[4], P[4];
+  deformation_gradient(el, e, x, y, F);
+  law.pk1(F, P);
+  const double v = el.vol[e];
+  corner_forces(el, e, v * P[0], v * P[1], v * P[2], v * P[3], g);
+  if constexpr (kEnergy) return v * law.energy(F);
+  return 0.0;
+}
+
+/// Corner forces (corner_forces) of triangle e from its second Piola–Kirchhoff stress
+/// S = {S11, S22, S12}: V₀ P = V₀ F S.
+inline void pk2_corner_forces(const ElementData& el, std::size_t e, const double F[4],
+                              const double S[3], double g[6]) {
+  const double v = el.vol[e];
+  const double p0 = v * (F[0] * S[0] + F[1] * S[2]), p1 = v * (F[0] * S[2] + F[1] * S[1]);
+  const double p2 = v * (F[2] * S[0] + F[3] * S[2]), p3 = v * (F[2] * S[2] + F[3] * S[1]);
+  corner_forces(el, e, p0, p1, p2, p3, g);
+}
+
+/// f_a -= g_a for the three nodes of triangle e (g from corner_forces): the scatter of the
+/// loop on one thread.
+inline void scatter_corner_forces(const ElementData& el, std::size_t e, const double g[6],
+                                  double* fx, double* fy) {
+  for (std::size_t a = 0; a < 3; ++a) {
+    const auto n = static_cast<std::size_t>(el.conn[3 * e + a]);
+    fx[n] -= g[2 * a];
+    fy[n] -= g[2 * a + 1];
   }
-  return energy;
+}
+
+/// Which triangle corners (3 e + a) each node has, in increasing order (compressed rows):
+/// node n's are corner[start[n] .. start[n + 1]). Built from the connectivity in two
+/// passes; a node split re-points corners, so it is rebuilt after one (Solid::split_node).
+struct NodeCorners {
+  std::vector<std::int32_t> start;   ///< nodes + 1
+  std::vector<std::int32_t> corner;  ///< 3 per triangle
+  std::vector<std::int32_t> fill;    ///< workspace of build, nodes
+
+  void build(const std::int32_t* conn, std::size_t triangles, std::size_t nodes) {
+    start.assign(nodes + 1, 0);
+    for (std::size_t k = 0; k < 3 * triangles; ++k) ++start[static_cast<std::size_t>(conn[k]) + 1];
+    for (std::size_t n = 0; n < nodes; ++n) start[n + 1] += start[n];
+    fill.assign(start.begin(), start.end() - 1);
+    corner.resize(3 * triangles);
+    for (std::size_t k = 0; k < 3 * triangles; ++k)  // in increasing k: sorted per node
+      corner[static_cast<std::size_t>(fill[static_cast<std::size_t>(conn[k])]++)] =
+          static_cast<std::int32_t>(k);
+  }
+  std::size_t nodes() const { return start.empty() ? 0 : start.size() - 1; }
+};
+
+/// The force loop's workspace (Solid::compute_forces), sized with the mesh and reused.
+struct ForceWorkspace {
+  NodeCorners corners;
+  bool corners_stale = true;        ///< the connectivity changed (a split): rebuild first
+  std::vector<double> g;            ///< corner forces, 6 per triangle
+  std::vector<double> u;            ///< strain energy per triangle (evaluations with energy)
+  std::vector<std::uint8_t> crack;  ///< per triangle: takes the crack path this evaluation
+  std::vector<double> partial;      ///< block sums of the nodal loops (Solid::step)
+};
+
+/// f_n = -Σ g of node n's corners, in element order, for the nodes [n0, n1): the same
+/// subtractions from 0 in the same order as a scatter over the triangles in order makes.
+inline void gather_corner_forces(const NodeCorners& nc, const double* g, std::size_t n0,
+                                 std::size_t n1, double* fx, double* fy) {
+  assert(n1 <= nc.nodes());
+  for (std::size_t n = n0; n < n1; ++n) {
+    double sx = 0.0, sy = 0.0;
+    for (auto k = static_cast<std::size_t>(nc.start[n]);
+         k < static_cast<std::size_t>(nc.start[n + 1]); ++k) {
+      const auto c = static_cast<std::size_t>(nc.corner[k]);
+      sx -= g[2 * c];
+      sy -= g[2 * c + 1];
+    }
+    fx[n] = sx;
+    fy[n] = sy;
+  }
 }
 
 }  // namespace blast::solid::fem

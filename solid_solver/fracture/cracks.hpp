@@ -137,33 +137,26 @@ inline double soften(Cracks& c, const fem::ElementData& el, std::size_t e, doubl
   return ecr;
 }
 
-/// Adds the internal forces of every triangle with the Rankine crack band (the intact
-/// triangles' cost is the elastic kernel's plus the criterion); returns the strain energy
-/// (elastic plus the recoverable crack energy) when kEnergy.
-template <class Law, bool kEnergy>
-double internal_forces_cracking(const Law& law, const fem::ElementData& el, Cracks& c,
-                                const double* x, const double* y, double* fx, double* fy) {
-  double energy = 0.0;
-  for (std::size_t e = 0; e < el.count; ++e) {
-    double F[4], S[3];
-    fem::deformation_gradient(el, e, x, y, F);
-    law.pk2(F, S);
-    double ecr = 0.0, st = 0.0;
-    if (c.state[e] == Cracks::intact && rankine_reached(S, c.strength[e])) initiate(c, el, e, S);
-    if (c.state[e] != Cracks::intact) {
-      const double nx = c.nx[e], ny = c.ny[e];
-      st = S[0] * nx * nx + S[1] * ny * ny + 2 * S[2] * nx * ny;
-      ecr = soften(c, el, e, S);
-    }
-    // P = F S
-    const double v = el.vol[e];
-    const double p0 = v * (F[0] * S[0] + F[1] * S[2]), p1 = v * (F[0] * S[2] + F[1] * S[1]);
-    const double p2 = v * (F[2] * S[0] + F[3] * S[2]), p3 = v * (F[2] * S[2] + F[3] * S[1]);
-    fem::scatter_internal_forces(el, e, p0, p1, p2, p3, fx, fy);
-    // Psi = W(E - e N⊗N) + sigma_n e / 2 = W(E) - e st / 2 (exact for St. Venant–Kirchhoff)
-    if constexpr (kEnergy) energy += v * (law.energy(F) - 0.5 * ecr * st);
+/// Triangle e takes the crack path for its trial stress S = pk2(F): it is cracked, or S
+/// reaches Rankine. Reads only: safe from several threads (fem::Solid's force loop).
+inline bool takes_crack_path(const Cracks& c, std::size_t e, const double S[3]) {
+  return c.state[e] != Cracks::intact || rankine_reached(S, c.strength[e]);
+}
+
+/// Triangle e on the crack path, trial stress S = pk2(F): starts its crack where S reaches
+/// Rankine, softens it and corrects S to C : (E - e N⊗N); returns e sigma_n / 2 (J/m³), the
+/// recoverable crack energy to take from W(F): Psi = W(E - e N⊗N) + sigma_n e / 2 =
+/// W(E) - e st / 2 (exact for St. Venant–Kirchhoff). Updates the totals and the split queue:
+/// one thread, triangles in increasing order (fem::Solid's force loop).
+inline double crack_path(Cracks& c, const fem::ElementData& el, std::size_t e, double S[3]) {
+  double ecr = 0.0, st = 0.0;
+  if (c.state[e] == Cracks::intact && rankine_reached(S, c.strength[e])) initiate(c, el, e, S);
+  if (c.state[e] != Cracks::intact) {
+    const double nx = c.nx[e], ny = c.ny[e];
+    st = S[0] * nx * nx + S[1] * ny * ny + 2 * S[2] * nx * ny;
+    ecr = soften(c, el, e, S);
   }
-  return energy;
+  return 0.5 * ecr * st;
 }
 
 }  // namespace blast::solid::fracture

@@ -1,0 +1,146 @@
+// Threads in the solid (docs/SOLID.md, "Threads"): a short fracturing run of the borehole
+// block (1 x 1 m, 0.1 m hole, 100 MPa pulse, E 50 GPa, nu 0.25, f_t 10 MPa, G_f 50 N/m) gives
+// the same bits run twice at one thread and twice at two, and the same bits at one thread as
+// at two (the design's promise: corner forces gathered in element order, sums in fixed node
+// blocks, the crack path on one thread in element order). The nodal forces gathered through
+// the node -> corner lists equal a plain scatter of the element forces after nodes split.
+#include "solid_solver/contact/contact.hpp"
+#include "solid_solver/fracture/fracture.hpp"
+#include "solid_solver/loads/pressure.hpp"
+#include "solid_solver/mesh/gmsh_mesh.hpp"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <vector>
+
+namespace {
+
+using namespace blast::solid;
+
+constexpr double kYoung = 50e9;
+
+/// The borehole block with fracture (and contact when asked), hole wall loaded.
+struct Borehole {
+  std::unique_ptr<fem::Solid> s;
+  std::unique_ptr<fracture::Fracture> f;
+
+  explicit Borehole(bool contact) {
+    const nlohmann::json geo = {
+        {"type", "block_with_hole"},
+        {"size", {1.0, 1.0}},
+        {"centre", {0.0, 0.0}},
+        {"hole", {{"shape", "circle"}, {"size", 0.1}, {"offset", {0.0, 0.0}}}}};
+    mesh::GeneratedMesh gen = mesh::make_mesh(geo, 0.0155, true);
+    const mesh::BoundaryEdges edges = mesh::boundary_edges(gen.mesh, gen.is_hole);
+    std::array<bool, mesh::kSides> wet{};
+    wet[static_cast<std::size_t>(mesh::Side::hole)] = true;
+    s = std::make_unique<fem::Solid>(
+        std::move(gen.mesh),
+        material::StVenantKirchhoff{material::lame(kYoung, 0.25, material::Plane::strain)}, 4200,
+        1.0);
+    loads::EdgeLoad* load = s->set_load(std::make_unique<loads::UniformPressureLoad>(
+        loads::wetted_edges(edges, wet), loads::PressurePulse{1e8, 2e-5, 1e-4}));
+    f = std::make_unique<fracture::Fracture>(
+        *s, fracture::Params{.tensile_strength = 10e6, .fracture_energy = 50, .young = kYoung},
+        edges, wet);
+    f->set_load(load);
+    if (contact)
+      s->set_contact(
+          std::make_unique<contact::Contact>(contact::Parameters{.penalty = 10 * kYoung}), kYoung,
+          false);
+  }
+
+  /// `steps` steps of 0.9 x the contact-stable step (the same in every run), split passes
+  /// after each, the energy every 10th.
+  void run(int steps) {
+    s->compute_forces(0, true);
+    const double dt = 0.9 * contact::stable_time_step(s->cfl_time_step(), kYoung, 10 * kYoung);
+    for (int k = 1; k <= steps; ++k) {
+      s->step(dt, k * dt, k % 10 == 0);
+      f->split(k * dt);
+    }
+  }
+};
+
+/// Everything a run leaves that the threads could change, as bits.
+struct Outcome {
+  std::vector<double> values;
+  std::size_t nodes = 0, cracked = 0, split = 0;
+};
+
+Outcome run_with(int threads, bool contact, int steps) {
+  omp_set_num_threads(threads);
+  Borehole b(contact);
+  b.run(steps);
+  omp_set_num_threads(1);
+  const fem::Solid& s = *b.s;
+  Outcome o;
+  for (const auto* v : {&s.x, &s.y, &s.vx, &s.vy, &s.fx, &s.fy})
+    o.values.insert(o.values.end(), v->begin(), v->end());
+  const fem::Diagnostics d = s.diagnostics();
+  o.values.insert(o.values.end(),
+                  {d.kinetic, d.kinetic_midstep, d.strain, d.external_work, d.dissipated,
+                   d.momentum_x, d.momentum_y, d.max_speed, d.contact});
+  o.nodes = s.nodes();
+  o.cracked = b.f->cracks().cracked_count;
+  o.split = b.f->split_nodes();
+  return o;
+}
+
+/// Index of the first value whose bits differ, or -1.
+long first_difference(const Outcome& a, const Outcome& b) {
+  if (a.values.size() != b.values.size()) return 0;
+  for (std::size_t i = 0; i < a.values.size(); ++i)
+    if (std::memcmp(&a.values[i], &b.values[i], sizeof(double)) != 0) return static_cast<long>(i);
+  return -1;
+}
+
+TEST(Threads, FracturingRunIsBitwiseTheSameAtOneAndTwoThreads) {
+  constexpr int kSteps = 300;  // ~7e-5 s: cracks from the hole, nodes split, contact on
+  const Outcome one_a = run_with(1, true, kSteps), one_b = run_with(1, true, kSteps);
+  const Outcome two_a = run_with(2, true, kSteps), two_b = run_with(2, true, kSteps);
+  // The run must reach the crack path and the splits, else it checks little.
+  ASSERT_GT(one_a.cracked, 50u);
+  ASSERT_GT(one_a.split, 0u);
+  EXPECT_EQ(first_difference(one_a, one_b), -1) << "1 thread, two runs";
+  EXPECT_EQ(first_difference(two_a, two_b), -1) << "2 threads, two runs";
+  EXPECT_EQ(first_difference(one_a, two_a), -1) << "1 thread against 2";
+  EXPECT_EQ(one_a.nodes, two_a.nodes);
+  EXPECT_EQ(one_a.cracked, two_a.cracked);
+}
+
+TEST(Threads, GatheredForcesEqualAScatterAfterSplits) {
+  omp_set_num_threads(2);
+  Borehole b(false);
+  b.run(300);
+  fem::Solid& s = *b.s;
+  const std::size_t nodes_before = s.mesh().nodes();
+  ASSERT_GT(b.f->split_nodes(), 0u) << "no node split: the lists were never rebuilt";
+  ASSERT_GE(s.triangles(), static_cast<std::size_t>(fem::kThreadTriangles));
+  s.compute_forces(300.0, false);
+  omp_set_num_threads(1);
+  std::vector<double> rx(s.nodes(), 0.0), ry(s.nodes(), 0.0);
+  for (std::size_t e = 0; e < s.triangles(); ++e) {
+    double f[6];
+    s.element_forces(e, f);
+    const auto [i, j, k] = s.mesh().triangle(e);
+    const std::size_t n[3] = {static_cast<std::size_t>(i), static_cast<std::size_t>(j),
+                              static_cast<std::size_t>(k)};
+    for (std::size_t c = 0; c < 3; ++c) rx[n[c]] += f[2 * c], ry[n[c]] += f[2 * c + 1];
+  }
+  double scale = 0.0, err = 0.0;
+  for (std::size_t n = 0; n < s.nodes(); ++n) {
+    scale = std::max({scale, std::abs(rx[n]), std::abs(ry[n])});
+    err =
+        std::max({err, std::abs(s.fx[n] - s.fex[n] - rx[n]), std::abs(s.fy[n] - s.fey[n] - ry[n])});
+  }
+  EXPECT_EQ(nodes_before, s.nodes());
+  EXPECT_LT(err, 1e-12 * scale) << "largest difference " << err << " N of " << scale << " N";
+}
+
+}  // namespace
