@@ -22,6 +22,7 @@ struct ParticipantSpec {
   std::vector<std::string> arguments;  ///< given before the protocol's options
   std::vector<std::string> writes;     ///< fields it writes
   std::int64_t order = 0;              ///< place in the serial-explicit window
+  bool checkpoint = false;             ///< saves and restores its state (implicit coupling)
 };
 
 /// The participants of a resolved scene (config::resolve_scene has checked that each field
@@ -29,6 +30,11 @@ struct ParticipantSpec {
 /// a program is missing or not executable.
 std::vector<ParticipantSpec> participants_of(const nlohmann::json& scene,
                                              const std::filesystem::path& coupler_dir);
+
+/// coupling.scheme "implicit" repeats windows from checkpoints: every participant must say
+/// it checkpoints (`<name>.checkpoint`, from its --describe). Else config::ConfigError naming
+/// the participant's key and coupling.scheme.
+void check_checkpoints(const nlohmann::json& scene, const std::vector<ParticipantSpec>& specs);
 
 /// The command line of a participant: its arguments, then the protocol's three options.
 std::vector<std::string> command_line(const ParticipantSpec& p, const std::string& segment,

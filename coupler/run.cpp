@@ -6,6 +6,7 @@
 #include "common/version.hpp"
 #include "coupler/child_process.hpp"
 #include "coupler/histories.hpp"
+#include "coupler/implicit.hpp"
 #include "coupler/participants.hpp"
 #include "coupler/results_lock.hpp"
 #include "coupler/schedule.hpp"
@@ -116,9 +117,11 @@ std::uint32_t declared_scalars(const coupling::Segment& seg, std::uint32_t i) {
   return cb.n_scalars;
 }
 
-/// Columns of histories.csv: time, window, then each participant's scalars and step counts.
-std::vector<Column> history_columns(const coupling::Segment& seg) {
+/// Columns of histories.csv: time, window, (implicit: the window's iterations), then each
+/// participant's scalars and step counts.
+std::vector<Column> history_columns(const coupling::Segment& seg, bool implicit) {
   std::vector<Column> cols{{"time"}, {"window"}};
+  if (implicit) cols.push_back({"coupling.iterations"});
   for (std::uint32_t i = 0; i < seg.header().n_participants; ++i) {
     const auto& cb = seg.control(i);
     const std::string name = coupling::text_of(cb.name);
@@ -137,9 +140,12 @@ std::vector<std::string> names_of(const std::vector<Column>& cols) {
   return names;
 }
 
-/// The row for the window just completed; throws RunFailed on a non-finite scalar.
-std::vector<double> history_row(const coupling::Segment& seg, double t, std::uint64_t window) {
+/// The row for the window just completed (iterations < 0: not implicit); throws RunFailed on
+/// a non-finite scalar.
+std::vector<double> history_row(const coupling::Segment& seg, double t, std::uint64_t window,
+                                double iterations) {
   std::vector<double> row{t, static_cast<double>(window)};
+  if (iterations >= 0) row.push_back(iterations);
   for (std::uint32_t i = 0; i < seg.header().n_participants; ++i) {
     const auto& cb = seg.control(i);
     for (std::uint32_t s = 0; s < declared_scalars(seg, i); ++s) {
@@ -287,6 +293,7 @@ struct Outcome {
   std::optional<std::uint64_t> window;  ///< the last window started
   Clock::time_point window_started;
   std::optional<RunSummary> summary;
+  std::optional<IterationTotals> iterations;  ///< implicit coupling only
 };
 
 /// The window loop's settings, read once from the resolved scene.
@@ -294,6 +301,8 @@ struct WindowPlan {
   coupling::TimeWindows windows;
   std::string scheme;
   double start, output_every, history_every, progress_interval;
+  coupling::acceleration::Settings implicit;
+  bool is_implicit() const { return scheme == "implicit"; }
 
   static WindowPlan of(const json& scene) {
     const json& sc = scene.at("scene");
@@ -302,16 +311,30 @@ struct WindowPlan {
     return {coupling::TimeWindows(t0, sc.at("end_time").get<double>(), cp.at("window").get<double>()),
             cp.at("scheme").get<std::string>(), t0, sc.at("output").at("every").get<double>(),
             sc.at("output").at("history_every").get<double>(),
-            sc.at("progress_interval").get<double>()};
+            sc.at("progress_interval").get<double>(), implicit_settings(cp)};
   }
 };
 
-/// Phase 6: every window, stage by stage; a history row at the history times.
+/// One window of an explicit scheme, stage by stage.
+void run_explicit_window(const std::vector<std::vector<std::size_t>>& stages, Supervisor& sup,
+                         std::uint64_t k, double t0, double t1, bool output) {
+  for (std::size_t st = 0; st < stages.size(); ++st) {
+    const std::uint32_t f = (output ? coupling::kWriteOutput : 0u) |
+                            (st > 0 ? coupling::kEndDataReady : 0u);
+    for (std::size_t i : stages[st]) sup.command(i, Command::Advance, k, t0, t1, f);
+    sup.wait_for(stages[st], ParticipantState::WindowDone, k);
+  }
+}
+
+/// Phase 6: every window (explicit: stage by stage; implicit: iterated until it converges,
+/// coupler/implicit.hpp); a history row at the history times.
 void run_windows(const WindowPlan& plan, Supervisor& sup, const coupling::Segment& seg,
                  std::size_t n, HistoryWriter& histories, Outcome& outcome, bool quiet) {
   const auto& w = plan.windows;
   Progress progress(plan.progress_interval, quiet, w.begin(0), w.end(w.count() - 1), w.count());
   const auto stages = window_stages(plan.scheme, n);
+  std::optional<ImplicitWindows> implicit;
+  if (plan.is_implicit()) implicit.emplace(plan.implicit, seg);
   // A window longer than progress_interval: where each participant is (issue 14: a step
   // that collapsed shows as a tiny last sub-step instead of silence).
   auto last_line = Clock::now();
@@ -332,15 +355,16 @@ void run_windows(const WindowPlan& plan, Supervisor& sup, const coupling::Segmen
     const bool output = (plan.output_every > 0 && passes_event(t0, t1, plan.start, plan.output_every)) || last;
     outcome.window = k;
     outcome.window_started = Clock::now();
-    for (std::size_t st = 0; st < stages.size(); ++st) {
-      const std::uint32_t f = (output ? coupling::kWriteOutput : 0u) |
-                              (st > 0 ? coupling::kEndDataReady : 0u);
-      for (std::size_t i : stages[st]) sup.command(i, Command::Advance, k, t0, t1, f);
-      sup.wait_for(stages[st], ParticipantState::WindowDone, k);
+    double iterations = -1.0;
+    if (implicit) {
+      iterations = implicit->run(sup, k, t0, t1, output);
+      outcome.iterations = implicit->totals();
+    } else {
+      run_explicit_window(stages, sup, k, t0, t1, output);
     }
     outcome.windows_done = k + 1;
     if (last || passes_event(t0, t1, plan.start, plan.history_every)) {
-      const std::vector<double> row = history_row(seg, t1, k);
+      const std::vector<double> row = history_row(seg, t1, k, iterations);
       histories.row(row);
       outcome.summary->observe(row);
     }
@@ -359,7 +383,7 @@ Outcome supervise(const json& scene, const RunOptions& options, const coupling::
     outcome.windows_planned = plan.windows.count();
     // 5. Handshake: every participant declares its fields, scalars and field files.
     sup.wait_for(everyone, ParticipantState::Initialized);
-    const std::vector<Column> columns = history_columns(seg);
+    const std::vector<Column> columns = history_columns(seg, plan.is_implicit());
     HistoryWriter histories(results / "histories.csv", names_of(columns));
     outcome.summary.emplace(columns);
     // 6. The windows.
@@ -413,6 +437,12 @@ int report(const json& scene, const std::string& started, double wall, const Out
               {"scene", scene}};
   if (outcome.summary) run["summary"] = outcome.summary->to_json(wall, participants);
   if (outcome.signal) run["interrupted"] = interruption(outcome, participants);
+  if (outcome.iterations) {
+    const json totals = outcome.iterations->to_json(
+        scene.at("coupling").at("implicit").at("accelerator").get<std::string>());
+    run["implicit"] = totals;
+    if (run.contains("summary")) run["summary"]["implicit"] = totals;
+  }
   write_json(results / "run.json", run);
   write_scene_xdmf(results, field_files);
   // Interrupted: 128 + the signal, as a shell reports a process the signal ended.
@@ -423,6 +453,15 @@ int report(const json& scene, const std::string& started, double wall, const Out
   if (outcome.summary)
     for (const std::string& line : outcome.summary->lines(wall, participants))
       spdlog::info("{}", line);
+  if (outcome.iterations)
+    spdlog::info("implicit coupling: {} iterations in {} windows (mean {:.2f}, at most {}); {} "
+                 "windows not converged",
+                 outcome.iterations->iterations, outcome.iterations->windows,
+                 outcome.iterations->windows
+                     ? static_cast<double>(outcome.iterations->iterations) /
+                           static_cast<double>(outcome.iterations->windows)
+                     : 0.0,
+                 outcome.iterations->max_in_window, outcome.iterations->not_converged);
   return 0;
 }
 
@@ -439,6 +478,7 @@ int run_scene(const json& scene, const RunOptions& options) {
   const std::string started = now_iso8601();
   // 1. The participants the scene names (checks executables before anything starts).
   const std::vector<ParticipantSpec> specs = participants_of(scene, options.coupler_dir);
+  check_checkpoints(scene, specs);
   // 2.-4. Results folder, segment, processes.
   ResultsLock lock;
   std::uint64_t scene_hash = 0;

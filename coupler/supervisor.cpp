@@ -147,14 +147,15 @@ void Supervisor::wait_for(const std::vector<std::size_t>& who, ParticipantState 
 }
 
 void Supervisor::command(std::size_t i, coupling::Command cmd, std::uint64_t window,
-                         double begin, double end, std::uint32_t flags) {
+                         double begin, double end, std::uint32_t flags,
+                         std::uint32_t iteration) {
   auto& cb = seg_.control(i);
   cb.command = static_cast<std::uint32_t>(cmd);
   cb.window_index = window;
   cb.window_start = begin;
   cb.window_end = end;
   cb.flags = flags;
-  cb.iteration = 0;
+  cb.iteration = iteration;
   if (cmd == coupling::Command::Advance)
     cb.state = static_cast<std::uint32_t>(ParticipantState::Running);
   cb.go.post();

@@ -44,9 +44,10 @@ class Supervisor {
   void wait_for(const std::vector<std::size_t>& who, coupling::ParticipantState target,
                 std::uint64_t window = 0);
 
-  /// Posts a command to participant i.
+  /// Posts a command to participant i (`iteration`: of an implicit window, from 0).
   void command(std::size_t i, coupling::Command cmd, std::uint64_t window = 0,
-               double begin = 0.0, double end = 0.0, std::uint32_t flags = 0);
+               double begin = 0.0, double end = 0.0, std::uint32_t flags = 0,
+               std::uint32_t iteration = 0);
 
   /// Raises the abort flag with `message`, wakes everyone and stops the processes within
   /// `grace`. Returns one line per participant on how it ended.

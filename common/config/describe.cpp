@@ -69,7 +69,7 @@ std::vector<std::string> field_names(const json& writes, const std::string& orig
 ModelDescription model_from_json(const json& m, const std::string& origin,
                                  const std::string& path) {
   expect(m.is_object(), origin, path, "an object {doc, writes, order, keys}", m);
-  only(m, origin, path, {"doc", "writes", "order", "keys"});
+  only(m, origin, path, {"doc", "writes", "order", "checkpoint", "keys"});
   ModelDescription out;
   const json& doc = required(m, origin, path, "doc");
   expect(doc.is_string(), origin, detail::child_path(path, "doc"), "a string", doc);
@@ -81,6 +81,12 @@ ModelDescription model_from_json(const json& m, const std::string& origin,
              order.get<std::int64_t>() <= 1000000,
          origin, detail::child_path(path, "order"), "an integer in [-1e6, 1e6]", order);
   out.order = order.get<std::int64_t>();
+  if (m.contains("checkpoint")) {
+    const json& checkpoint = m.at("checkpoint");
+    expect(checkpoint.is_boolean(), origin, detail::child_path(path, "checkpoint"),
+           "true or false", checkpoint);
+    out.checkpoint = checkpoint.get<bool>();
+  }
   // from_json names the path inside the keys document; say where that document is.
   out.keys = ObjectSchema::from_json(required(m, origin, path, "keys"),
                                      fmt::format("{}, {}", origin, detail::child_path(path, "keys")));
@@ -93,7 +99,7 @@ json description_to_json(const Description& description) {
   json models = json::object();
   for (const auto& [name, m] : description)
     models[name] = {{"doc", m.doc}, {"writes", m.writes}, {"order", m.order},
-                    {"keys", m.keys.to_json()}};
+                    {"checkpoint", m.checkpoint}, {"keys", m.keys.to_json()}};
   return {{"blastsim_describe", kDescribeFormat}, {"models", std::move(models)}};
 }
 

@@ -3,7 +3,7 @@
 // `EXE [arguments...] --describe` prints one JSON document on stdout and exits 0:
 //   {"blastsim_describe": 1,
 //    "models": {"<model>": {"doc": "...", "writes": ["pressure"], "order": 0,
-//                           "keys": DOCUMENT}, ...}}
+//                           "checkpoint": false, "keys": DOCUMENT}, ...}}
 // DOCUMENT is ObjectSchema::to_json (schema.hpp). `writes` are the interface fields the model
 // writes; `order` its place in a serial-explicit window (lower first). The coupler asks a
 // `Describer` for this when it resolves a participant section of a scene (scene.hpp); the
@@ -33,6 +33,9 @@ struct ModelDescription {
   std::vector<std::string> writes;  ///< interface fields it writes
   std::int64_t order = 0;           ///< place in a serial-explicit window, lower first
   ObjectSchema keys;                ///< its keys in the scene section
+  /// Saves and restores its state when a window is repeated (implicit coupling,
+  /// docs/COUPLING.md §13); the document's optional member "checkpoint", false when absent.
+  bool checkpoint = false;
 };
 
 /// Every model of one executable, by model name (the section's `model` key).

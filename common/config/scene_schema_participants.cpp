@@ -16,18 +16,21 @@ namespace {
 using nlohmann::json;
 
 /// The keys the coupler reserves in every participant section.
-const std::vector<std::string> kReserved{"model",  "executable", "arguments",
-                                         "describe", "writes",   "order"};
+const std::vector<std::string> kReserved{"model",  "executable", "arguments", "describe",
+                                         "writes", "order",      "checkpoint"};
 
-/// `writes` and `order`, with the description's values as defaults (or required).
-ObjectSchema protocol_keys(Default writes, Default order) {
+/// `writes`, `order` and `checkpoint`, with the description's values as defaults (or required).
+ObjectSchema protocol_keys(Default writes, Default order, bool checkpoint) {
   ObjectSchema keys;
   keys.strings("writes", std::move(writes),
                "interface fields this participant writes (describe true: by default what its "
                "program describes)")
       .integer("order", std::move(order), Range::closed(-1e6, 1e6),
                "its place in a serial-explicit window, lower first (describe true: by default what "
-               "its program describes)");
+               "its program describes)")
+      .boolean("checkpoint", checkpoint,
+               "the program saves and restores its state when a window is repeated (implicit "
+               "coupling); by default what it describes, false when it says nothing");
   return keys;
 }
 
@@ -83,7 +86,7 @@ ObjectSchema launch_keys() {
 ObjectSchema undescribed_participant_schema() {
   ObjectSchema schema("a participant whose program is not asked for its keys (describe false)");
   schema.extend(launch_keys())
-      .extend(protocol_keys(Required{}, Required{}))
+      .extend(protocol_keys(Required{}, Required{}, false))
       .free_object("options", "passed to the program as given, not checked here");
   return schema;
 }
@@ -96,7 +99,7 @@ ObjectSchema described_participant_schema(const std::string& section,
     check_not_reserved(section, executable, name, model.keys);
     ObjectSchema alternative(model.doc);
     alternative.extend(launch_keys())
-        .extend(protocol_keys(json(model.writes), json(model.order)))
+        .extend(protocol_keys(json(model.writes), json(model.order), model.checkpoint))
         .extend(model.keys);
     alternatives.emplace(name, std::move(alternative));
   }

@@ -1,4 +1,7 @@
-target_sources(blast_common PRIVATE segment.cpp time_windows.cpp participant.cpp)
+target_sources(blast_common PRIVATE segment.cpp time_windows.cpp participant.cpp
+                                    acceleration/accelerator.cpp acceleration/constant.cpp
+                                    acceleration/aitken.cpp acceleration/iqn_ils.cpp
+                                    acceleration/convergence.cpp)
 
 # The participant library for third-party solvers: the C++ Participant and its C interface
 # (blast_participant.h), shared so that Python can load it with ctypes.

@@ -383,6 +383,12 @@ uint64_t blast_participant_window_index(const blast_participant* p) {
 int blast_participant_requires_output(const blast_participant* p) {
   return p->impl->requiresOutput() ? 1 : 0;
 }
+int blast_participant_requires_writing_checkpoint(const blast_participant* p) {
+  return p->impl->requiresWritingCheckpoint() ? 1 : 0;
+}
+int blast_participant_requires_reading_checkpoint(const blast_participant* p) {
+  return p->impl->requiresReadingCheckpoint() ? 1 : 0;
+}
 int blast_participant_set_max_next_window(blast_participant* p, double seconds) {
   return guarded(p, [&](auto& q) { q.setMaxNextWindow(seconds); });
 }

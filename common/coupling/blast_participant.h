@@ -186,6 +186,12 @@ double blast_participant_window_end(const blast_participant* p);
 uint64_t blast_participant_window_index(const blast_participant* p);
 /* 1 right after an advance that completed a window ending at an output time. */
 int blast_participant_requires_output(const blast_participant* p);
+/* Implicit coupling (Participant::requiresWritingCheckpoint / requiresReadingCheckpoint in
+ * participant.hpp, docs/COUPLING.md §13): 1 when the state must be saved now (top of the
+ * loop, first iteration of a window) / restored now (right after the advance that ended an
+ * iteration to be repeated). In an implicit window asking is required before advancing. */
+int blast_participant_requires_writing_checkpoint(const blast_participant* p);
+int blast_participant_requires_reading_checkpoint(const blast_participant* p);
 int blast_participant_set_max_next_window(blast_participant* p, double seconds);
 
 /* Partner's values at the window start (NULL on error). */

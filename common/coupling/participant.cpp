@@ -46,8 +46,13 @@ struct Participant::Impl {
   bool ongoing = false;
   WindowClock clock;
   std::uint64_t window = 0;
+  std::uint32_t iteration = 0;  ///< implicit coupling: the iteration of `window`, from 0
   std::uint32_t flags = 0;
   bool output_due = false;  ///< the window advance() just completed is an output time
+  /// Implicit coupling: whether the participant asked requiresWritingCheckpoint() /
+  /// requiresReadingCheckpoint() since the command that set the flag (checked at the first
+  /// advance() of the window: a participant that never asks cannot have saved or restored).
+  mutable bool asked_write = false, asked_read = false;
   std::vector<std::string> scalar_names;
   /// The fields this participant declared it writes, and whether writeData() handed out
   /// each one's slot in the current window (a field left alone keeps its values).
@@ -167,7 +172,9 @@ struct Participant::Impl {
     switch (static_cast<Command>(c.command)) {
       case Command::Advance:
         window = c.window_index;
+        iteration = c.iteration;
         flags = c.flags;
+        asked_write = asked_read = false;
         clock.begin(c.window_start, c.window_end);
         c.sim_time = c.window_start;
         c.substeps_so_far = 0;
@@ -196,6 +203,24 @@ struct Participant::Impl {
       }
       touched[k] = false;
     }
+  }
+
+  /// The checkpoint call order (participant.hpp): before the first sub-step of a window
+  /// whose command asks to save or restore, the participant must have asked.
+  void check_checkpoint_calls() const {
+    if (clock.steps() != 0) return;
+    if ((flags & kWriteCheckpoint) && !asked_write)
+      fail(fmt::format(
+          "window {} is coupled implicitly and needs a checkpoint, but advance() came without "
+          "requiresWritingCheckpoint(): ask it before the first advance() of every window and "
+          "save the state when it is true (common/coupling/participant.hpp)",
+          window));
+    if ((flags & kReadCheckpoint) && !asked_read)
+      fail(fmt::format(
+          "window {} is repeated (implicit coupling, iteration {}), but advance() came without "
+          "requiresReadingCheckpoint(): ask it after every advance() and restore the state "
+          "saved at the window start when it is true (common/coupling/participant.hpp)",
+          window, iteration));
   }
 
   void publish_window() {
@@ -332,6 +357,7 @@ void Participant::advance(double dt) {
   const SegmentHeader& h = impl_->header();
   if (h.abort_flag.load() != 0) throw Aborted(fmt::format("run aborted: {}", text_of(h.abort_message)));
   impl_->output_due = false;
+  impl_->check_checkpoint_calls();
   const double before = impl_->clock.time();
   bool window_done = false;
   try {
@@ -341,9 +367,12 @@ void Participant::advance(double dt) {
   }
   impl_->record_position(before, dt);
   if (!window_done) return;
-  impl_->output_due = (impl_->flags & kWriteOutput) != 0;
+  const bool output = (impl_->flags & kWriteOutput) != 0;
   impl_->publish_window();
   impl_->wait_command();
+  // A repeated window (implicit coupling) has not completed: its output waits for the
+  // iteration that converges.
+  impl_->output_due = output && !(impl_->ongoing && (impl_->flags & kReadCheckpoint));
 }
 
 void Participant::startupProgress(std::string_view what) {
@@ -374,8 +403,15 @@ double Participant::time() const {
 double Participant::windowStart() const { return impl_->clock.window_start(); }
 double Participant::windowEnd() const { return impl_->clock.window_end(); }
 std::uint64_t Participant::windowIndex() const { return impl_->window; }
-bool Participant::requiresWritingCheckpoint() const { return impl_->flags & kWriteCheckpoint; }
-bool Participant::requiresReadingCheckpoint() const { return impl_->flags & kReadCheckpoint; }
+bool Participant::requiresWritingCheckpoint() const {
+  impl_->asked_write = true;
+  return impl_->ongoing && (impl_->flags & kWriteCheckpoint) && impl_->clock.steps() == 0;
+}
+bool Participant::requiresReadingCheckpoint() const {
+  impl_->asked_read = true;
+  return impl_->ongoing && (impl_->flags & kReadCheckpoint) && impl_->clock.steps() == 0;
+}
+std::uint32_t Participant::iteration() const { return impl_->iteration; }
 bool Participant::requiresOutput() const { return impl_->output_due; }
 void Participant::setMaxNextWindow(double seconds) { impl_->cb().max_next_window = seconds; }
 

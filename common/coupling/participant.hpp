@@ -11,7 +11,7 @@
 //   4. p.initialize({writes, reads, scalars});   declare fields and scalars; blocks until the
 //                                                 coupler sends the first window
 //   5. while (p.isCouplingOngoing()) {
-//        if (p.requiresWritingCheckpoint()) save();           (implicit coupling only)
+//        if (p.requiresWritingCheckpoint()) save();           (implicit coupling: see below)
 //        double dt = std::min(own_stable_dt, p.maxTimeStepSize());
 //        read:   p.readData(name)        partner's values at the window start
 //                p.readDataAt(name, tau, out)   ... at window start + tau (linear in time
@@ -23,10 +23,25 @@
 //                                        fill it at least on the last sub-step of the window
 //        p.writeScalar(name, value)      diagnostics for histories.csv (once per window)
 //        p.advance(dt);                  blocks at the window end until the next command
-//        if (p.requiresReadingCheckpoint()) restore();        (implicit coupling only)
+//        if (p.requiresReadingCheckpoint()) restore();        (implicit coupling: see below)
 //        if (p.requiresOutput()) write fields at p.time();
 //      }
 //   6. p.finalize();
+//
+// Checkpoints (coupling.scheme "implicit", docs/COUPLING.md §13). A window is repeated until
+// the exchanged fields converge. The coupler asks for a checkpoint in the first iteration of
+// every window: requiresWritingCheckpoint() is true at the top of the loop, before the first
+// sub-step; save everything the window changes (state, own time-step controller, output
+// counters, the scalars). After the advance() that ends an iteration which did not converge,
+// requiresReadingCheckpoint() is true: restore exactly that state (time() is back at
+// windowStart() already; the window is run again from the same bits, so a repeated window
+// with the same input gives the same output). Both are false in the explicit schemes and
+// from the first sub-step on. The library checks the call order: in an implicit window, an
+// advance() whose window needs a checkpoint saved (or restored) without the participant
+// having asked requiresWritingCheckpoint() (requiresReadingCheckpoint()) since the command
+// is a ProtocolError naming the window. A program that cannot checkpoint says so in its
+// --describe (no "checkpoint": true), and the coupler refuses implicit coupling with it.
+// requiresOutput() is true only after the iteration that completed the window.
 //
 // Errors: a failure of the run (the coupler or a peer died, hung or aborted) throws
 // `Aborted`; misuse or an incompatible segment throws `ProtocolError`. Catch both in main,
@@ -133,8 +148,14 @@ class Participant {
   double windowStart() const;
   double windowEnd() const;
   std::uint64_t windowIndex() const;
+  /// Implicit coupling: save the state now (the first iteration of a window, before its first
+  /// sub-step). Asking is required in an implicit window (see the top of this file).
   bool requiresWritingCheckpoint() const;
+  /// Implicit coupling: the window is repeated; restore the state saved at its start (right
+  /// after the advance() that ended the previous iteration, before the next sub-step).
   bool requiresReadingCheckpoint() const;
+  /// The iteration of the current window (implicit coupling), from 0; always 0 otherwise.
+  std::uint32_t iteration() const;
   /// True right after an advance() that completed a window whose end is an output time
   /// (time() is then that window end); false after any other advance().
   bool requiresOutput() const;

@@ -49,3 +49,15 @@ target_compile_definitions(test_c_interface PRIVATE BLAST_SOURCE_DIR="${PROJECT_
 add_dependencies(test_c_interface coupler blast_test_linear_solid blast_test_linear_gas
                                   blast_test_linear_gas_c)
 gtest_discover_tests(test_c_interface PROPERTIES TIMEOUT 600)
+
+# Implicit coupling (docs/COUPLING.md §13): the linear-ode participants only, so that these
+# tests build without the solvers.
+add_executable(test_implicit_coupling coupled_run.cpp ImplicitOrder.cpp ImplicitFailures.cpp
+                                      ImplicitRestart.cpp)
+target_link_libraries(test_implicit_coupling PRIVATE blast_coupler blast_common blast_test_support
+                                                     blast_linear_ode_schema GTest::gtest_main
+                                                     blast_warnings)
+target_compile_definitions(test_implicit_coupling PRIVATE BLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_implicit_coupling coupler blast_test_linear_solid blast_test_linear_gas
+                                        blast_test_linear_gas_c)
+gtest_discover_tests(test_implicit_coupling PROPERTIES TIMEOUT 600)

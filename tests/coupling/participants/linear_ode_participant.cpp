@@ -6,7 +6,12 @@
 // Published scalars per window: the state at the first and last node and its mean.
 // Fault injection (scene key <role>.fault): hang at a time, exit at a time, pretend to
 // speak another protocol version, only call getters from a time on, advance past the window
-// end, read a field of its choice, and exit on an error without abort().
+// end, read a field of its choice, exit on an error without abort(), and ignore the
+// checkpoints of implicit coupling (never ask for them).
+//
+// Implicit coupling: the state (the values and the output counter) is saved when
+// requiresWritingCheckpoint() and restored when requiresReadingCheckpoint(); a window run
+// again from its checkpoint with the same input gives the same bits (tests/coupling/ImplicitRestart.cpp).
 #include "common/coupling/participant.hpp"
 #include "tests/coupling/participants/linear_ode.hpp"
 #include "tests/coupling/participants/linear_ode_schema.hpp"
@@ -123,7 +128,14 @@ int main(int argc, char** argv) {
     const double hang_at = fault.at("hang_at").get<double>();
     const double exit_at = fault.at("exit_at").get<double>();
     int outputs = 0;  // output requests so far, each logged with its time
+    const bool checkpoints = !fault.at("ignore_checkpoints").get<bool>();
+    std::vector<double> saved_u;  // the checkpoint: the state at the window start
+    int saved_outputs = 0;
     while (p->isCouplingOngoing()) {
+      if (checkpoints && p->requiresWritingCheckpoint()) {
+        saved_u = u;
+        saved_outputs = outputs;
+      }
       const double dt = std::min(own_dt, p->maxTimeStepSize());
       const double tau0 = p->time() - p->windowStart();
       if (coupled) {
@@ -143,6 +155,10 @@ int main(int argc, char** argv) {
       if (exit_at >= 0 && p->time() >= exit_at) std::_Exit(3);
       inject_protocol_faults(*p, fault, theirs, f0);
       p->advance(dt);
+      if (checkpoints && p->requiresReadingCheckpoint()) {
+        u = saved_u;
+        outputs = saved_outputs;
+      }
       if (p->requiresOutput()) fmt::print("{}: output {} at t = {:.9e} s\n", role, ++outputs, p->time());
     }
     // 5. Done.

@@ -45,6 +45,9 @@ ObjectSchema fault_section() {
       .string("read_field", "", {},
               "a field it reads at the first sub-step (one the run does not exchange is a "
               "protocol error); empty: none")
+      .boolean("ignore_checkpoints", false,
+               "never ask requiresWritingCheckpoint()/requiresReadingCheckpoint() (implicit "
+               "coupling), as a solver that forgot them does")
       .boolean("report_errors", true,
                "call abort(message) on an error; false: exit 1 without it, as a careless "
                "solver does");
@@ -72,8 +75,9 @@ config::Description linear_ode_description(const std::string& side) {
   assert((side == "solid" || side == "gas") && "a linear-ode executable plays solid or gas");
   const Side& d = side == "solid" ? kSolid : kGas;
   config::Description out;
-  out.emplace("linear-ode",
-              config::ModelDescription{d.doc, {d.writes}, d.order, linear_ode_keys(d)});
+  // It saves and restores its state for implicit coupling (linear_ode_participant.cpp).
+  out.emplace("linear-ode", config::ModelDescription{d.doc, {d.writes}, d.order,
+                                                     linear_ode_keys(d), true});
   return out;
 }
 
