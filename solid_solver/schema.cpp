@@ -20,14 +20,26 @@ ObjectSchema rectangle() {
   return g;
 }
 
-ObjectSchema block_with_hole() {
+ObjectSchema hole() {
   ObjectSchema hole("the hole (borehole) through the block");
   hole.string("shape", "square", {"square", "circle"}, "square hole or circular borehole")
       .number("size", 0.33, "m", Range::positive(), "side of the square or diameter of the circle")
       .vector("offset", json::array({0.0, 0.0}), 2, "m", Range::any(),
               "position of the hole's centre relative to the block's centre");
+  return hole;
+}
+
+ObjectSchema block_with_hole() {
   ObjectSchema g = rectangle();
-  g.object("hole", hole, Presence::Defaulted);
+  g.object("hole", hole(), Presence::Defaulted);
+  return g;
+}
+
+ObjectSchema block_with_holes() {
+  ObjectSchema g = rectangle();
+  g.array("holes", hole(), 1,
+          "the holes (a bench of boreholes, docs/CHARGES.md), each inside the block and apart "
+          "from the others; every hole's wall is a hole wall (solid.wetted.hole)");
   return g;
 }
 
@@ -163,6 +175,7 @@ ObjectSchema fdem_schema() {
   std::map<std::string, ObjectSchema> geometries;
   geometries.emplace("rectangle", rectangle());
   geometries.emplace("block_with_hole", block_with_hole());
+  geometries.emplace("block_with_holes", block_with_holes());
   geometries.emplace("walled_chamber", walled_chamber());
   geometries.emplace("quarter_ring", quarter_ring());
   geometries.emplace("msh", msh_file());

@@ -52,12 +52,15 @@ void check_lame(const material::Lame& l, const json& mat) {
 
 double geometry_area(const json& geometry) {
   const std::string type = geometry.at("type").get<std::string>();
-  if (type == "rectangle" || type == "block_with_hole") {
+  if (type == "rectangle" || type == "block_with_hole" || type == "block_with_holes") {
     const auto size = vec2(geometry.at("size"));
     double area = size[0] * size[1];
-    if (type == "block_with_hole") {
-      const double h = geometry.at("hole").at("size").get<double>();
-      area -= geometry.at("hole").at("shape") == "circle" ? std::numbers::pi * h * h / 4 : h * h;
+    const json holes = type == "block_with_hole"    ? json::array({geometry.at("hole")})
+                       : type == "block_with_holes" ? geometry.at("holes")
+                                                    : json::array();
+    for (const json& hole : holes) {
+      const double h = hole.at("size").get<double>();
+      area -= hole.at("shape") == "circle" ? std::numbers::pi * h * h / 4 : h * h;
     }
     return area;
   }

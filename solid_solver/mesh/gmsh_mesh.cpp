@@ -7,6 +7,7 @@
 #include <fstream>
 #include <mutex>
 #include <unordered_map>
+#include <vector>
 
 namespace blast::solid::mesh {
 
@@ -95,33 +96,85 @@ void set_size(double h) {
 namespace occ = gmsh::model::occ;
 using HoleTest = std::function<bool(double, double)>;
 
-/// A rectangle, or a block minus a square or circular hole (type block_with_hole), in the
-/// current model; the hole-wall test (none for a rectangle).
+/// One hole of the block: centre, size (side or diameter), shape.
+struct Hole {
+  double x, y, size;
+  bool circle;
+};
+
+/// The hole object at `path` of a block of size lx x ly centred at (cx, cy); throws
+/// MeshError if it does not fit inside the block.
+Hole read_hole(const json& hole, const std::string& path, double cx, double cy, double lx, double ly) {
+  const Hole out{cx + hole.at("offset")[0].get<double>(), cy + hole.at("offset")[1].get<double>(),
+                 number(hole, "size"), hole.at("shape").get<std::string>() == "circle"};
+  if (std::abs(out.x - cx) + out.size / 2 >= lx / 2 || std::abs(out.y - cy) + out.size / 2 >= ly / 2)
+    throw MeshError(fmt::format(
+        "{}: a hole of size {} m at offset ({}, {}) m does not fit inside the {} x {} m block; "
+        "move it (offset) or shrink it (size)",
+        path, out.size, out.x - cx, out.y - cy, lx, ly));
+  return out;
+}
+
+/// Two holes that touch or overlap would make one cavity (or a sliver Gmsh cannot mesh):
+/// refused, naming both. Circles by their distance, squares by their sides, a circle and a
+/// square by the square around the circle (conservative).
+void check_holes_apart(const std::vector<Hole>& holes) {
+  for (std::size_t k = 0; k < holes.size(); ++k)
+    for (std::size_t l = 0; l < k; ++l) {
+      const Hole &a = holes[l], &b = holes[k];
+      const double reach = 0.5 * (a.size + b.size);
+      const bool apart = a.circle && b.circle
+                             ? std::hypot(a.x - b.x, a.y - b.y) > reach
+                             : std::abs(a.x - b.x) > reach || std::abs(a.y - b.y) > reach;
+      if (!apart)
+        throw MeshError(fmt::format(
+            "solid.geometry.holes[{}] at ({}, {}) m and solid.geometry.holes[{}] at ({}, {}) m "
+            "(sizes {} and {} m) touch or overlap; move them apart (offset)",
+            l, a.x, a.y, k, b.x, b.y, a.size, b.size));
+    }
+}
+
+/// Cuts the holes out of the block surface `block`; the hole-wall test: a boundary point
+/// within h of a circular hole's wall (chords of the polygonal circle lie inside it), or on
+/// a square hole's sides.
+HoleTest cut_holes(int block, const std::vector<Hole>& holes, double h) {
+  gmsh::vectorpair tools;
+  for (const Hole& o : holes)
+    tools.emplace_back(2, o.circle ? occ::addDisk(o.x, o.y, 0, o.size / 2, o.size / 2)
+                                   : occ::addRectangle(o.x - o.size / 2, o.y - o.size / 2, 0,
+                                                       o.size, o.size));
+  gmsh::vectorpair res;
+  std::vector<gmsh::vectorpair> map;
+  occ::cut({{2, block}}, tools, res, map);
+  return [holes, h](double px, double py) {
+    for (const Hole& o : holes) {
+      const double tol = 1e-6 * o.size;
+      const bool on = o.circle ? std::hypot(px - o.x, py - o.y) <= o.size / 2 + tol + h
+                               : std::abs(px - o.x) <= o.size / 2 + tol &&
+                                     std::abs(py - o.y) <= o.size / 2 + tol;
+      if (on) return true;
+    }
+    return false;
+  };
+}
+
+/// A rectangle, or a block minus a square or circular hole (type block_with_hole) or minus
+/// several (type block_with_holes), in the current model; the hole-wall test (none for a
+/// rectangle).
 HoleTest add_block(const json& geometry, const std::string& type, double h) {
   const double lx = geometry.at("size")[0].get<double>(), ly = geometry.at("size")[1].get<double>();
   const double cx = geometry.at("centre")[0].get<double>(), cy = geometry.at("centre")[1].get<double>();
   const int block = occ::addRectangle(cx - lx / 2, cy - ly / 2, 0, lx, ly);
-  if (type != "block_with_hole") return {};
-  const json& hole = geometry.at("hole");
-  const double s = number(hole, "size");
-  const double hx = cx + hole.at("offset")[0].get<double>();
-  const double hy = cy + hole.at("offset")[1].get<double>();
-  const bool circle = hole.at("shape").get<std::string>() == "circle";
-  if (std::abs(hx - cx) + s / 2 >= lx / 2 || std::abs(hy - cy) + s / 2 >= ly / 2)
-    throw MeshError(fmt::format(
-        "solid.geometry.hole: a hole of size {} m at offset ({}, {}) m does not fit "
-        "inside the {} x {} m block", s, hx - cx, hy - cy, lx, ly));
-  const int tool = circle ? occ::addDisk(hx, hy, 0, s / 2, s / 2)
-                          : occ::addRectangle(hx - s / 2, hy - s / 2, 0, s, s);
-  gmsh::vectorpair res;
-  std::vector<gmsh::vectorpair> map;
-  occ::cut({{2, block}}, {{2, tool}}, res, map);
-  const double tol = 1e-6 * s;
-  if (circle)
-    return [=](double px, double py) { return std::hypot(px - hx, py - hy) <= s / 2 + tol + h; };
-  return [=](double px, double py) {
-    return std::abs(px - hx) <= s / 2 + tol && std::abs(py - hy) <= s / 2 + tol;
-  };
+  if (type == "rectangle") return {};
+  std::vector<Hole> holes;
+  if (type == "block_with_hole")
+    holes.push_back(read_hole(geometry.at("hole"), "solid.geometry.hole", cx, cy, lx, ly));
+  else
+    for (std::size_t k = 0; k < geometry.at("holes").size(); ++k)
+      holes.push_back(read_hole(geometry.at("holes")[k], fmt::format("solid.geometry.holes[{}]", k),
+                                cx, cy, lx, ly));
+  check_holes_apart(holes);
+  return cut_holes(block, holes, h);
 }
 
 /// Walls of thickness `wall` around a rectangular cavity, open through the right wall when
@@ -180,7 +233,7 @@ GeneratedMesh generate(const json& geometry, const std::string& type, double h) 
   GeneratedMesh out;
   GmshSession session;
   try {
-    if (type == "rectangle" || type == "block_with_hole")
+    if (type == "rectangle" || type == "block_with_hole" || type == "block_with_holes")
       out.is_hole = add_block(geometry, type, h);
     else if (type == "walled_chamber")
       out.is_hole = add_walled_chamber(geometry);

@@ -2,6 +2,7 @@
 // Gmsh C++ API, or read from a user's .msh file (docs/DESIGN.md §6).
 //
 // Geometries (solid.geometry.type): rectangle, block_with_hole (square or circular hole),
+// block_with_holes (a block minus several such holes: a bench of boreholes, docs/CHARGES.md),
 // walled_chamber (a rectangular cavity inside walls, one end optionally open), quarter_ring
 // (the Lamé quarter model), msh (a user's file: 3-node triangles in the plane z = 0).
 #pragma once
