@@ -266,7 +266,7 @@ SolidVolumeMap::SolidVolumeMap(const Grid& g, Lanes lanes)
   // Cells i, j in [-1, n] (a ring outside the grid), and one spare column so that cells in
   // the same row and no others differ by 1 (no wrap from the end of a row to the next).
   cells_.resize(static_cast<std::size_t>(stride_ * (g.ny + 2)));
-  cut_.resize(kBatch);  // the lanes write up to 3 slots past the count: kBatch >= 4
+  cut_.resize(kChunks * kBatch);  // the lanes write up to 3 slots past the count: kBatch >= 4
 }
 
 void SolidVolumeMap::compute(std::span<const double> x, std::span<const double> y,
@@ -290,29 +290,69 @@ void SolidVolumeMap::locate_nodes(std::span<const double> x, std::span<const dou
   const auto nx = static_cast<double>(grid_.nx), ny = static_cast<double>(grid_.ny);
   const auto stride = static_cast<double>(stride_);
   NodeInCell* const r = nodes_.data();
-  double box[4] = {nx, -1.0, ny, -1.0};  // i_min, i_max, j_min, j_max
   const auto run = avx2_ ? avx2::locate_here : sse2::locate_here;
-  std::size_t k = run(x.data(), y.data(), n, x0, y0, inv_a, nx, ny, stride, r, box);
-  for (; k < n; ++k) {  // the last n % 4, as the lanes do them
-    const double s = (x[k] - x0) * inv_a, t = (y[k] - y0) * inv_a;
-    const double i = std::floor(std::min(s > -1.0 ? s : -1.0, nx));
-    const double j = std::floor(std::min(t > -1.0 ? t : -1.0, ny));
-    r[k] = {s - i, t - j, (i + 1.0) + stride * (j + 1.0)};
-    box[0] = std::min(box[0], i);
-    box[1] = std::max(box[1], i);
-    box[2] = std::min(box[2], j);
-    box[3] = std::max(box[3], j);
+  // Ranges of whole fours but the last (a node's record does not depend on its range).
+  const std::size_t chunks = n >= kThreadTriangles / 2 ? kChunks : 1;
+  double boxes[kChunks][4];
+#pragma omp parallel for schedule(static) if (chunks > 1)
+  for (std::size_t c = 0; c < chunks; ++c) {
+    const std::size_t k0 = n / 4 * c / chunks * 4;
+    const std::size_t k1 = c + 1 == chunks ? n : n / 4 * (c + 1) / chunks * 4;
+    double* const box = boxes[c];  // i_min, i_max, j_min, j_max
+    box[0] = nx, box[1] = -1.0, box[2] = ny, box[3] = -1.0;
+    std::size_t k = k0 + run(x.data() + k0, y.data() + k0, k1 - k0, x0, y0, inv_a, nx, ny,
+                             stride, r + k0, box);
+    for (; k < k1; ++k) {  // the last n % 4, as the lanes do them
+      const double s = (x[k] - x0) * inv_a, t = (y[k] - y0) * inv_a;
+      const double i = std::floor(std::min(s > -1.0 ? s : -1.0, nx));
+      const double j = std::floor(std::min(t > -1.0 ? t : -1.0, ny));
+      r[k] = {s - i, t - j, (i + 1.0) + stride * (j + 1.0)};
+      box[0] = std::min(box[0], i);
+      box[1] = std::max(box[1], i);
+      box[2] = std::min(box[2], j);
+      box[3] = std::max(box[3], j);
+    }
   }
-  for (int c = 0; c < 4; ++c) box_[c] = static_cast<std::int64_t>(box[c]);
+  for (std::size_t c = 1; c < chunks; ++c) {
+    boxes[0][0] = std::min(boxes[0][0], boxes[c][0]);
+    boxes[0][1] = std::max(boxes[0][1], boxes[c][1]);
+    boxes[0][2] = std::min(boxes[0][2], boxes[c][2]);
+    boxes[0][3] = std::max(boxes[0][3], boxes[c][3]);
+  }
+  for (int c = 0; c < 4; ++c) box_[c] = static_cast<std::int64_t>(boxes[0][c]);
 }
 
 void SolidVolumeMap::add_triangles(std::span<const std::int32_t> tri) {
-  InCellPass pass{nodes_.data(), tri.data(), tri.size() / 3, cells_.data(), cut_.data()};
+  const std::size_t nt = tri.size() / 3;
+  const std::size_t chunks = nt >= kThreadTriangles ? kChunks : 1;
+  const auto first = static_cast<std::size_t>(box_[0] + 1 + stride_ * (box_[2] + 1));
+  const auto last = static_cast<std::size_t>(box_[1] + 1 + stride_ * (box_[3] + 1));
+  for (std::size_t c = 1; c < chunks; ++c) chunk_cells_[c - 1].resize(cells_.size());
+#pragma omp parallel for schedule(static) if (chunks > 1)
+  for (std::size_t c = 0; c < chunks; ++c) {
+    Sums* const cells = c == 0 ? cells_.data() : chunk_cells_[c - 1].data();
+    if (c > 0) std::fill(cells + first, cells + last + 1, Sums{});
+    const std::size_t e0 = nt * c / chunks, e1 = nt * (c + 1) / chunks;
+    add_range(tri.data() + 3 * e0, e1 - e0, cells, cut_.data() + c * kBatch);
+  }
+  merge_chunks(chunks, first, last);
+}
+
+void SolidVolumeMap::merge_chunks(std::size_t chunks, std::size_t first, std::size_t last) {
+  if (chunks < 2) return;
+#pragma omp parallel for schedule(static) if (last - first > 4096)
+  for (std::size_t k = first; k <= last; ++k)
+    for (std::size_t c = 1; c < chunks; ++c) add(cells_[k], chunk_cells_[c - 1][k]);
+}
+
+void SolidVolumeMap::add_range(const std::int32_t* tri, std::size_t nt, Sums* cells,
+                               std::int32_t* cut) const {
+  InCellPass pass{nodes_.data(), tri, nt, cells, cut};
   const auto run = avx2_ ? avx2::add_in_cell_here : sse2::add_in_cell_here;
   std::size_t e = 0;
   while (e + 4 <= pass.nt) {
     e = run(pass, e, kBatch);
-    add_cut(pass.tri, pass.cut, pass.n_cut);  // while their nodes are in cache
+    add_cut(pass.tri, pass.cut, pass.n_cut, cells);  // while their nodes are in cache
   }
   flush(pass);
   for (; e < pass.nt; ++e) {  // the last nt % 4
@@ -320,19 +360,19 @@ void SolidVolumeMap::add_triangles(std::span<const std::int32_t> tri) {
     const NodeInCell& p1 = nodes_[tri[3 * e + 1]];
     const NodeInCell& p2 = nodes_[tri[3 * e + 2]];
     if (p0.cell == p1.cell && p0.cell == p2.cell)
-      add(cells_[static_cast<std::size_t>(p0.cell)],
+      add(cells[static_cast<std::size_t>(p0.cell)],
           triangle_sums(p0.u, p0.v, p1.u, p1.v, p2.u, p2.v));
     else {
-      cut_[0] = static_cast<std::int32_t>(e);
-      add_cut(tri.data(), cut_.data(), 1);
+      cut[0] = static_cast<std::int32_t>(e);
+      add_cut(tri, cut, 1, cells);
     }
   }
 }
 
-void SolidVolumeMap::add_cut(const std::int32_t* tri, std::int32_t* list, std::size_t n) {
+void SolidVolumeMap::add_cut(const std::int32_t* tri, std::int32_t* list, std::size_t n,
+                             Sums* cells) const {
   const Grid& g = grid_;
   const NodeInCell* const r = nodes_.data();
-  Sums* const cells = cells_.data();
   const auto run = avx2_ ? avx2::add_one_cut_here : sse2::add_one_cut_here;
   const std::size_t n_other = run(r, tri, list, n, static_cast<double>(stride_), cells);
   for (std::size_t c = 0; c < n_other; ++c) {  // several lines: strips, then cells

@@ -55,6 +55,12 @@ class SolidVolumeMap {
   /// The SIMD code of the passes that run in lanes: the best this CPU has (AVX2), or the
   /// SSE2 of every x86-64. Both give the same result bit for bit (a test holds this).
   enum class Lanes { best, sse2 };
+  /// Threads (docs/SOLID.md, "Threads"): from this many triangles the triangle pass runs in
+  /// kChunks ranges fixed by the count alone, on as many threads as there are (up to
+  /// kChunks), and the nodes in as many: the result is the same at every thread count.
+  /// Below it one range on one thread (waking a second costs more; bench_threads).
+  static constexpr std::size_t kThreadTriangles = 8192;
+  static constexpr std::size_t kChunks = 4;
   explicit SolidVolumeMap(const Grid& g, Lanes lanes = Lanes::best);
   /// As solid_volume(grid, x, y, tri, out).
   void compute(std::span<const double> x, std::span<const double> y,
@@ -63,11 +69,18 @@ class SolidVolumeMap {
  private:
   /// Fills nodes_ for the current positions and box_ with the range of their cells.
   void locate_nodes(std::span<const double> x, std::span<const double> y);
-  /// Adds every triangle to the sums of its cells: inside one cell in closed form, the
-  /// others by add_cut in small batches (while their nodes are still in cache).
+  /// Adds every triangle to the sums of its cells, in kChunks consecutive ranges (one from
+  /// kThreadTriangles on), each into its own sums, added in order (merge_chunks).
   void add_triangles(std::span<const std::int32_t> tri);
+  /// Adds the `nt` triangles `tri` to `cells`: inside one cell in closed form, the others by
+  /// add_cut in small batches (while their nodes are still in cache), listed in `cut`.
+  void add_range(const std::int32_t* tri, std::size_t nt, detail::Sums* cells,
+                 std::int32_t* cut) const;
   /// Adds the triangles `list[0..n)` that are not inside one cell (`list` is reused).
-  void add_cut(const std::int32_t* tri, std::int32_t* list, std::size_t n);
+  void add_cut(const std::int32_t* tri, std::int32_t* list, std::size_t n,
+               detail::Sums* cells) const;
+  /// cells_ += the other chunks' sums, chunk by chunk, over the cells [first, last].
+  void merge_chunks(std::size_t chunks, std::size_t first, std::size_t last);
   /// Hands the sums of the cells inside the grid to their four nodes (eq. 28).
   void cells_to_nodes(double* out) const;
 
@@ -79,8 +92,10 @@ class SolidVolumeMap {
   std::int64_t stride_;          ///< cells per row of the numbering: nx + 2, and one spare
   std::vector<detail::NodeInCell> nodes_;
   std::vector<detail::Sums> cells_;  ///< per cell of the numbering; zeroed in box_ only
+  /// The sums of chunks 1..kChunks-1 (chunk 0 adds to cells_), sized at their first use.
+  std::vector<detail::Sums> chunk_cells_[kChunks - 1];
   std::int64_t box_[4] = {};     ///< i_min, i_max, j_min, j_max of the nodes' cells
-  std::vector<std::int32_t> cut_;  ///< the current batch of triangles across lines
+  std::vector<std::int32_t> cut_;  ///< each chunk's current batch of triangles across lines
 };
 
 /// The reference: every triangle cut into strips along x, then cells along y, Green's

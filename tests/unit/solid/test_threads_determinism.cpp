@@ -3,7 +3,10 @@
 // the same bits run twice at one thread and twice at two, and the same bits at one thread as
 // at two (the design's promise: corner forces gathered in element order, sums in fixed node
 // blocks, the crack path on one thread in element order). The nodal forces gathered through
-// the node -> corner lists equal a plain scatter of the element forces after nodes split.
+// the node -> corner lists equal a plain scatter of the element forces after nodes split. The
+// solid-volume mapping (eq. 28) in its threaded chunks: the same bits at one and two threads,
+// and the clipping reference to round-off.
+#include "common/grid/solid_volume.hpp"
 #include "solid_solver/contact/contact.hpp"
 #include "solid_solver/fracture/fracture.hpp"
 #include "solid_solver/loads/pressure.hpp"
@@ -141,6 +144,35 @@ TEST(Threads, GatheredForcesEqualAScatterAfterSplits) {
   }
   EXPECT_EQ(nodes_before, s.nodes());
   EXPECT_LT(err, 1e-12 * scale) << "largest difference " << err << " N of " << scale << " N";
+}
+
+TEST(Threads, MappingIsBitwiseTheSameAtOneAndTwoThreads) {
+  const nlohmann::json geo = {{"type", "rectangle"}, {"size", {1.0, 1.0}}, {"centre", {0.0, 0.0}}};
+  mesh::Mesh m = mesh::make_mesh(geo, 0.012, true).mesh;
+  ASSERT_GE(m.triangles(), blast::grid::SolidVolumeMap::kThreadTriangles);
+  // Moved off the mesh's lines by a smooth field, so that triangles cross the grid lines.
+  for (std::size_t n = 0; n < m.nodes(); ++n) {
+    m.x[n] += 1e-3 * std::sin(7 * m.y[n]);
+    m.y[n] += 1e-3 * std::cos(5 * m.x[n]);
+  }
+  const blast::grid::Grid grids[2] = {{24, 24, -1.0, -1.0, 1.0 / 12.0, 1.0},
+                                      {48, 48, -0.51, -0.51, 1.02 / 48, 1.0}};
+  for (const blast::grid::Grid& g : grids) {
+    std::vector<double> one(g.node_count()), two(g.node_count()), ref(g.node_count());
+    blast::grid::SolidVolumeMap map(g);
+    omp_set_num_threads(1);
+    map.compute(m.x, m.y, m.tri, one);
+    omp_set_num_threads(2);
+    map.compute(m.x, m.y, m.tri, two);
+    omp_set_num_threads(1);
+    EXPECT_EQ(std::memcmp(one.data(), two.data(), one.size() * sizeof(double)), 0)
+        << g.nx << " x " << g.ny << " cells";
+    blast::grid::solid_volume_clipped(g, m.x, m.y, m.tri, ref);
+    double err = 0, sum = 0;
+    for (std::size_t n = 0; n < ref.size(); ++n) err = std::max(err, std::abs(two[n] - ref[n]));
+    for (const double v : ref) sum += v;
+    EXPECT_LT(err, 1e-13 * sum) << "largest difference " << err << " m3 of " << sum << " m3";
+  }
 }
 
 }  // namespace
