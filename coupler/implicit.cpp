@@ -14,7 +14,8 @@ nlohmann::json IterationTotals::to_json(const std::string& accelerator) const {
   return {{"accelerator", accelerator},
           {"windows", windows},
           {"iterations", iterations},
-          {"mean_per_window", windows ? static_cast<double>(iterations) / static_cast<double>(windows) : 0.0},
+          {"mean_per_window",
+           windows ? static_cast<double>(iterations) / static_cast<double>(windows) : 0.0},
           {"max_in_window", max_in_window},
           {"windows_not_converged", not_converged}};
 }
@@ -35,7 +36,9 @@ coupling::acceleration::Settings implicit_settings(const nlohmann::json& couplin
 
 ImplicitWindows::ImplicitWindows(const coupling::acceleration::Settings& settings,
                                  const coupling::Segment& seg)
-    : settings_(settings), seg_(seg), accelerator_(coupling::acceleration::make_accelerator(settings)) {
+    : settings_(settings),
+      seg_(seg),
+      accelerator_(coupling::acceleration::make_accelerator(settings)) {
   for (std::uint32_t f = 0; f < seg.header().n_fields; ++f) {
     const coupling::FieldDescriptor& d = seg.field(f);
     const std::string writer = coupling::text_of(seg.control(d.writer).name);
@@ -81,7 +84,8 @@ bool ImplicitWindows::measure(std::uint64_t k,
     residuals.push_back(coupling::acceleration::measure(previous_[i], end, settings_));
     all = all && residuals.back().converged;
     if (!fields_[i].backward) continue;
-    std::copy(previous_[i].begin(), previous_[i].end(), in_.begin() + static_cast<std::ptrdiff_t>(at));
+    std::copy(previous_[i].begin(), previous_[i].end(),
+              in_.begin() + static_cast<std::ptrdiff_t>(at));
     std::copy(end.begin(), end.end(), out_.begin() + static_cast<std::ptrdiff_t>(at));
     at += end.size();
   }
@@ -106,8 +110,8 @@ std::string ImplicitWindows::not_converged(
   std::string fields;
   for (std::size_t i = 0; i < fields_.size(); ++i)
     fields += fmt::format("{}{}: |change| {:.3e}, |values| {:.3e}, relative {:.3e}{}",
-                          i ? "; " : "", fields_[i].label, r[i].change, r[i].norm,
-                          r[i].relative(), r[i].converged ? " (converged)" : "");
+                          i ? "; " : "", fields_[i].label, r[i].change, r[i].norm, r[i].relative(),
+                          r[i].converged ? " (converged)" : "");
   return fmt::format(
       "implicit coupling: window {} ({:.6e} .. {:.6e} s) has not converged in {} iterations "
       "(coupling.implicit.max_iterations; relative_tolerance {:.1e}, absolute_tolerance "

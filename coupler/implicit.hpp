@@ -70,7 +70,7 @@ class ImplicitWindows {
   std::unique_ptr<coupling::acceleration::Accelerator> accelerator_;
   std::vector<Field> fields_;
   std::size_t backward_values_ = 0;
-  std::vector<double> in_, out_, next_;  ///< x~_i, H(x~_i), x~_{i+1} of the backward fields
+  std::vector<double> in_, out_, next_;        ///< x~_i, H(x~_i), x~_{i+1} of the backward fields
   std::vector<std::vector<double>> previous_;  ///< each field's values of the last iteration
   IterationTotals totals_;
 };

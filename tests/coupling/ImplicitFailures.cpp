@@ -2,12 +2,14 @@
 // (docs/COUPLING.md §13): a participant that cannot checkpoint is refused before anything
 // starts, naming its key; one that never asks for its checkpoints fails at the first advance
 // naming the window; a window not converged in max_iterations stops the run naming the
-// window and each field's residual, or, with on_no_convergence "continue", is counted.
+// window and each field's residual, or, with on_no_convergence "continue", is counted; and
+// output is asked once per output time, after the iteration that converged, not per iteration.
 #include "tests/coupling/coupled_run.hpp"
 
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <sstream>
 
 namespace blast::testing {
 namespace {
@@ -61,6 +63,26 @@ TEST(ImplicitFailures, OnNoConvergenceContinueGoesOnAndCountsTheWindows) {
   EXPECT_EQ(report.at("implicit").at("iterations"), 30);
   EXPECT_EQ(report.at("implicit").at("max_in_window"), 3);
   EXPECT_EQ(report.at("summary").at("implicit").at("windows"), 10);
+}
+
+TEST(ImplicitFailures, OutputIsAskedOnlyAfterTheIterationThatConverged) {
+  nlohmann::json scene = load_test_scene("ImplicitFailures");
+  scene["scene"]["output"]["every"] = 2e-5;  // 5 output times in 10 windows of 2+ iterations
+  const auto dir = scratch_dir("implicit-failures-outputs");
+  const ProcessResult r = run_coupler(write_scene(scene, dir), std::chrono::seconds(120));
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const std::string role : {"gas", "solid"}) {
+    std::ifstream in(dir / "results" / "logs" / (role + ".log"));
+    std::stringstream log;
+    log << in.rdbuf();
+    const std::string text = log.str();
+    std::size_t count = 0;
+    for (auto at = text.find(": output "); at != std::string::npos;
+         at = text.find(": output ", at + 1))
+      ++count;
+    EXPECT_EQ(count, 5u) << role << ":\n" << text;
+    EXPECT_NE(text.find(role + ": output 5 at t = 1.000000000e-04 s"), std::string::npos) << text;
+  }
 }
 
 }  // namespace

@@ -29,8 +29,8 @@ std::array<double, 2> exact(double a, double b, double c, double d, double x0, d
 }
 
 struct Result {
-  double error = 0.0;         ///< largest end-time error over the first and last node
-  double iterations = 0.0;    ///< run.json's implicit.iterations (0: explicit)
+  double error = 0.0;       ///< largest end-time error over the first and last node
+  double iterations = 0.0;  ///< run.json's implicit.iterations (0: explicit)
 };
 
 Result run(const nlohmann::json& base, const std::string& scheme, const std::string& accel,
@@ -52,8 +52,8 @@ Result run(const nlohmann::json& base, const std::string& scheme, const std::str
     const double ks = std::string(node) == "first" ? 1.0 : 1.0 + s["node_spread"].get<double>();
     const double kg = std::string(node) == "first" ? 1.0 : 1.0 + g["node_spread"].get<double>();
     const auto z = exact(s["rate"].get<double>() * ks, s["gain"].get<double>() * ks,
-                         g["gain"].get<double>() * kg, g["rate"].get<double>() * kg,
-                         s["initial"], g["initial"], T);
+                         g["gain"].get<double>() * kg, g["rate"].get<double>() * kg, s["initial"],
+                         g["initial"], T);
     out.error = std::max(out.error, std::abs(h.last(std::string("solid.") + node) - z[0]));
     out.error = std::max(out.error, std::abs(h.last(std::string("gas.") + node) - z[1]));
   }
@@ -90,8 +90,12 @@ std::vector<Result> expect_order(const std::string& scheme, const std::string& a
 TEST(ImplicitOrder, ConstantRelaxationIsSecondOrderInTheWindow) {
   expect_order("implicit", "constant", 2.0);
 }
-TEST(ImplicitOrder, AitkenIsSecondOrderInTheWindow) { expect_order("implicit", "aitken", 2.0); }
-TEST(ImplicitOrder, IqnIlsIsSecondOrderInTheWindow) { expect_order("implicit", "iqn-ils", 2.0); }
+TEST(ImplicitOrder, AitkenIsSecondOrderInTheWindow) {
+  expect_order("implicit", "aitken", 2.0);
+}
+TEST(ImplicitOrder, IqnIlsIsSecondOrderInTheWindow) {
+  expect_order("implicit", "iqn-ils", 2.0);
+}
 TEST(ImplicitOrder, SerialExplicitIsFirstOrderOnTheSameScene) {
   expect_order("serial-explicit", "constant", 1.0);
 }

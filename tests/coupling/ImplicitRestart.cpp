@@ -37,18 +37,20 @@ struct GasAlone {
     return l;
   }
   static fs::path write_scene(const fs::path& dir) {
-    nlohmann::json gas = linear_ode_description("gas").at("linear-ode").keys.resolve(nlohmann::json::object(), "gas");
+    nlohmann::json gas = linear_ode_description("gas")
+                             .at("linear-ode")
+                             .keys.resolve(nlohmann::json::object(), "gas");
     gas["initial"] = 0.25;
     const fs::path file = dir / "scene.resolved.json";
     std::ofstream(file) << nlohmann::json{{"gas", gas}}.dump(2);
     return file;
   }
   GasAlone() : seg(coupling::Segment::create(layout(write_scene(dir)))) {
-    children.push_back(coupler::ChildProcess::spawn(
-        "gas", bin_dir() / "blast_test_linear_gas",
-        {"--blast-segment", seg.name(), "--blast-participant", "gas", "--blast-scene",
-         (dir / "scene.resolved.json").string()},
-        dir / "gas.log"));
+    children.push_back(
+        coupler::ChildProcess::spawn("gas", bin_dir() / "blast_test_linear_gas",
+                                     {"--blast-segment", seg.name(), "--blast-participant", "gas",
+                                      "--blast-scene", (dir / "scene.resolved.json").string()},
+                                     dir / "gas.log"));
     sup.emplace(seg, children, 30.0, 30.0);
     sup->wait_for({0}, ParticipantState::Initialized);
   }
@@ -60,8 +62,9 @@ struct GasAlone {
   }
   /// One iteration of window k; returns the gas's window-end values and its scalars.
   std::vector<double> iterate(std::uint64_t k, std::uint32_t iteration) {
-    const std::uint32_t flags = coupling::kEndDataReady |
-                                (iteration == 0 ? coupling::kWriteCheckpoint : coupling::kReadCheckpoint);
+    const std::uint32_t flags =
+        coupling::kEndDataReady |
+        (iteration == 0 ? coupling::kWriteCheckpoint : coupling::kReadCheckpoint);
     sup->command(0, Command::Advance, k, kWindow * static_cast<double>(k),
                  kWindow * static_cast<double>(k + 1), flags, iteration);
     sup->wait_for({0}, ParticipantState::WindowDone, k);

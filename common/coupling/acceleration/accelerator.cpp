@@ -11,10 +11,11 @@ std::unique_ptr<Accelerator> make_accelerator(const Settings& s) {
   if (s.accelerator == "constant") return std::make_unique<ConstantRelaxation>(s.omega);
   if (s.accelerator == "aitken") return std::make_unique<AitkenRelaxation>(s.omega);
   assert(s.accelerator == "iqn-ils" && "the scene schema admits only accelerator_names()");
-  return std::make_unique<IqnIls>(s.omega, static_cast<std::size_t>(s.reuse_windows),
-                                  s.qr_filter);
+  return std::make_unique<IqnIls>(s.omega, static_cast<std::size_t>(s.reuse_windows), s.qr_filter);
 }
 
-std::vector<std::string> accelerator_names() { return {"constant", "aitken", "iqn-ils"}; }
+std::vector<std::string> accelerator_names() {
+  return {"constant", "aitken", "iqn-ils"};
+}
 
 }  // namespace blast::coupling::acceleration

@@ -7,7 +7,9 @@ namespace blast::coupling::acceleration {
 
 AitkenRelaxation::AitkenRelaxation(double omega) : omega0_(omega), omega_(omega) {}
 
-void AitkenRelaxation::begin_window() { first_ = true; }
+void AitkenRelaxation::begin_window() {
+  first_ = true;
+}
 
 void AitkenRelaxation::next(std::span<const double> in, std::span<const double> out,
                             std::span<double> result) {

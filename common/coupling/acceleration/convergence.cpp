@@ -22,8 +22,8 @@ FieldResidual measure(std::span<const double> previous, std::span<const double> 
     cc += current[i] * current[i];
   }
   FieldResidual r{std::sqrt(dd), std::sqrt(cc), false};
-  r.converged = r.change <= std::max(settings.relative_tolerance * r.norm,
-                                     settings.absolute_tolerance);
+  r.converged =
+      r.change <= std::max(settings.relative_tolerance * r.norm, settings.absolute_tolerance);
   return r;
 }
 

@@ -138,6 +138,8 @@ _SIGNATURES = {
     "blast_participant_window_end": (_D, [_P]),
     "blast_participant_window_index": (ctypes.c_uint64, [_P]),
     "blast_participant_requires_output": (_I, [_P]),
+    "blast_participant_requires_writing_checkpoint": (_I, [_P]),
+    "blast_participant_requires_reading_checkpoint": (_I, [_P]),
     "blast_participant_set_max_next_window": (_I, [_P, _D]),
     "blast_participant_read_data": (_DBL, [_P, _STR]),
     "blast_participant_is_end_data_available": (_I, [_P]),
@@ -365,6 +367,14 @@ class Participant:
 
     def requires_output(self):
         return self._lib.blast_participant_requires_output(self._p) == 1
+
+    def requires_writing_checkpoint(self):
+        """Implicit coupling: save the state now (docs/COUPLING.md section 13)."""
+        return self._lib.blast_participant_requires_writing_checkpoint(self._p) == 1
+
+    def requires_reading_checkpoint(self):
+        """Implicit coupling: restore the state saved at the window start now."""
+        return self._lib.blast_participant_requires_reading_checkpoint(self._p) == 1
 
     def set_max_next_window(self, seconds):
         self._check(self._lib.blast_participant_set_max_next_window(self._p, seconds))

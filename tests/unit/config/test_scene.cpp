@@ -70,27 +70,32 @@ TEST(SceneSchema, FillsTheDefaultsOfSceneGridAndCoupling) {
   EXPECT_EQ(out.at("grid"), json::parse(R"({
     "origin": [0.0, 0.0], "cell_size": 0.1, "cells": [10, 20], "thickness": 1.0 })"));
   EXPECT_EQ(out.at("coupling"), json::parse(R"({
-    "scheme": "serial-explicit", "window": 1e-6, "timeout": 30.0, "startup_timeout": 30.0 })"));
+    "scheme": "serial-explicit", "window": 1e-6, "timeout": 30.0, "startup_timeout": 30.0,
+    "implicit": { "relative_tolerance": 1e-6, "absolute_tolerance": 1e-14, "max_iterations": 50,
+                  "on_no_convergence": "stop", "accelerator": "iqn-ils", "omega": 0.5,
+                  "reuse_windows": 8, "qr_filter": 1e-10 } })"));
   EXPECT_FALSE(out.contains("gas"));
 }
 
 TEST(SceneSchema, FillsTheDefaultsOfTheLinearOdeSolid) {
   EXPECT_EQ(resolve(minimal_scene(), "").at("solid"), json::parse(R"({
     "model": "linear-ode", "executable": "blast_test_linear_solid", "arguments": [],
-    "describe": true, "writes": ["solid_volume"], "order": 1, "rate": 2000.0,
+    "describe": true, "writes": ["solid_volume"], "order": 1, "checkpoint": true, "rate": 2000.0,
     "gain": 1000.0, "initial": 1.0, "node_spread": 0.5, "time_step": 3e-7,
     "fault": { "hang_at": -1.0, "exit_at": -1.0, "getters_at": -1.0, "overrun_at": -1.0,
-               "protocol_version": 0, "read_field": "", "report_errors": true } })"));
+               "protocol_version": 0, "read_field": "", "ignore_checkpoints": false,
+               "report_errors": true } })"));
 }
 
 TEST(SceneSchema, FillsTheDefaultsOfTheLinearOdeGas) {
   const json out = resolve(with("/gas", linear_gas()), "");
   EXPECT_EQ(out.at("gas"), json::parse(R"({
     "model": "linear-ode", "executable": "blast_test_linear_gas", "arguments": [],
-    "describe": true, "writes": ["pressure"], "order": 0, "rate": 1500.0,
+    "describe": true, "writes": ["pressure"], "order": 0, "checkpoint": true, "rate": 1500.0,
     "gain": 800.0, "initial": 0.0, "node_spread": 0.5, "time_step": 7e-6,
     "fault": { "hang_at": -1.0, "exit_at": -1.0, "getters_at": -1.0, "overrun_at": -1.0,
-               "protocol_version": 0, "read_field": "", "report_errors": true } })"));
+               "protocol_version": 0, "read_field": "", "ignore_checkpoints": false,
+               "report_errors": true } })"));
 }
 
 TEST(SceneSchema, PassesTheOptionsOfAnUndescribedProgramUnchecked) {
@@ -99,7 +104,7 @@ TEST(SceneSchema, PassesTheOptionsOfAnUndescribedProgramUnchecked) {
   const json out = resolve(with("/gas", gas), "");
   EXPECT_EQ(out.at("gas"), json::parse(R"({
     "executable": "my_gas", "arguments": [], "describe": false, "writes": ["pressure"],
-    "order": 0, "options": { "cfl": 0.5, "anything": { "goes": true } } })"));
+    "order": 0, "checkpoint": false, "options": { "cfl": 0.5, "anything": { "goes": true } } })"));
   EXPECT_EQ(scene_error(with("/gas", {{"describe", false}})),
             "missing required key 'gas.executable' (a string): program to run: a bare name is "
             "looked up beside the coupler, then on PATH; a name with a '/' is taken from the "
@@ -112,7 +117,7 @@ TEST(SceneSchema, PassesTheOptionsOfAnUndescribedProgramUnchecked) {
   gas["rate"] = 1.0;
   EXPECT_EQ(scene_error(with("/gas", gas)),
             "unknown key 'gas.rate'; allowed keys: executable, arguments, describe, writes, order, "
-            "options");
+            "checkpoint, options");
 }
 
 TEST(SceneSchema, TheModelKeyMayBeLeftOutWhenTheProgramHasOne) {
@@ -174,7 +179,8 @@ TEST(SceneSchema, RefusesAModelThatDeclaresAGenericKey) {
   EXPECT_EQ(e.path(), "gas.executable");
   EXPECT_EQ(std::string(e.what()),
             "gas.executable: model 'greedy' of 'greedy_exe' declares the key 'order', which every "
-            "participant section reserves (model, executable, arguments, describe, writes, order); "
+            "participant section reserves (model, executable, arguments, describe, writes, order, "
+            "checkpoint); "
             "rename it in that program's description");
 }
 
@@ -260,10 +266,11 @@ TEST(SceneSchema, RejectsAMissingRequiredKey) {
 
 TEST(SceneSchema, RejectsAnUnknownScheme) {
   EXPECT_EQ(scene_error(with("/coupling/scheme", "serial")),
-            "coupling.scheme: 'serial' is not one of: serial-explicit, parallel-explicit; did you "
-            "mean 'serial-explicit'?");
-  EXPECT_EQ(scene_error(with("/coupling/scheme", "implicit")),
-            "coupling.scheme: 'implicit' is not one of: serial-explicit, parallel-explicit");
+            "coupling.scheme: 'serial' is not one of: serial-explicit, parallel-explicit, "
+            "implicit; did you mean 'serial-explicit'?");
+  EXPECT_EQ(scene_error(with("/coupling/implicit/accelerator", "aitkin")),
+            "coupling.implicit.accelerator: 'aitkin' is not one of: constant, aitken, iqn-ils; did "
+            "you mean 'aitken'?");
 }
 
 TEST(SceneSchema, RejectsAnUnknownModel) {
