@@ -9,6 +9,7 @@ set(BLAST_SOLID_SOURCES
   mesh/gmsh_mesh.cpp
   material/law.cpp
   fem/solid.cpp
+  fem/erosion.cpp
   loads/pressure.cpp
   loads/grid_traction.cpp
   setup.cpp

@@ -63,6 +63,13 @@ struct Stepping {
   std::uint64_t window = ~std::uint64_t{0};  ///< the window dt_own was cut for
   double dt_own = 0;                         ///< s, the equal sub-step of that window
   bool searching = false;                    ///< contact searched at the last bound check
+  std::int64_t in_window = 0;                ///< sub-steps taken in this window
+  double dt0 = 0;                            ///< s, the first window's step (drop messages)
+  int drop_reported = 0;                     ///< the step fell below dt0 / 10^this (logged)
+  /// The all-faces gas load, which follows the live boundary once triangles erode; nullptr:
+  /// another load, which keeps its edges.
+  solid::loads::EdgeLoad* all_faces = nullptr;
+  std::uint64_t wetted_for = 0;  ///< mesh_version + eroded count the load's edges were made for
 };
 
 /// The field outputs: solid.h5 and the fragment files beside it.
@@ -82,6 +89,7 @@ struct WindowEnd {
   double e0;  ///< J, kinetic + strain + contact energy at the start
   double dt;  ///< s, the window's last sub-step
   std::uint64_t steps;
+  std::size_t eroded;  ///< triangles eroded so far (fem/erosion.hpp)
   solid::FragmentOutput& pieces;
   /// A count of the fracture model; 0 without one.
   template <class Get>
@@ -103,7 +111,11 @@ using Fracture = solid::fracture::Fracture;
 using Window = const WindowEnd&;
 /// The solid's scalars, in the order of the histories.csv columns.
 constexpr PublishedScalar kScalars[] = {
-    {"kinetic_energy", ScalarRole::EnergyOut, [](Window w) { return w.d.kinetic; }},
+    // The whole-step (1/2) v M v leads the works booked so far by the half kick of the last
+    // step's end forces, (1/2) sum m (dt/2)^2 a^2: 10x the external work in the window a
+    // pressure front reaches a soft rock (issue 14). The budget takes the mid-step one, which
+    // those works have paid for (docs/STRESS.md).
+    {"kinetic_energy", ScalarRole::Diagnostic, [](Window w) { return w.d.kinetic; }},
     {"strain_energy", ScalarRole::EnergyOut, [](Window w) { return w.d.strain; }},
     {"external_work", ScalarRole::InterfaceWorkReceived,
      [](Window w) { return w.d.external_work; }},
@@ -139,6 +151,11 @@ constexpr PublishedScalar kScalars[] = {
      [](Window w) { return static_cast<double>(w.d.contact_pairs); }},
     {"fragments", ScalarRole::Diagnostic,
      [](Window w) { return static_cast<double>(w.pieces.count(*w.model.solid)); }},
+    {"eroded_energy", ScalarRole::EnergyOut, [](Window w) { return w.d.eroded; }},
+    {"kinetic_energy_midstep", ScalarRole::EnergyOut,
+     [](Window w) { return w.d.kinetic_midstep; }},
+    {"eroded_elements", ScalarRole::Diagnostic,
+     [](Window w) { return static_cast<double>(w.eroded); }},
 };
 
 // --- 2. the scene and the model ------------------------------------------------------------
@@ -146,7 +163,8 @@ constexpr PublishedScalar kScalars[] = {
 /// The load on the wetted edges, given to the Solid: the gas pressure (gauge: the ambient is
 /// in equilibrium on the boundary), or the prescribed one of a solid-only scene. The gas
 /// load reads through `participant`, which main keeps until after the model is gone.
-void attach_load(solid::Model& model, Participant& participant, bool coupled) {
+/// Returns it (nullptr: none).
+solid::loads::EdgeLoad* attach_load(solid::Model& model, Participant& participant, bool coupled) {
   std::unique_ptr<solid::loads::EdgeLoad> load;
   if (coupled) {
     load = std::make_unique<solid::loads::GridPressureLoad>(
@@ -162,7 +180,9 @@ void attach_load(solid::Model& model, Participant& participant, bool coupled) {
   } else if (model.prescribed.peak > 0) {
     load = std::make_unique<solid::loads::UniformPressureLoad>(model.wetted, model.prescribed);
   }
+  solid::loads::EdgeLoad* kept = load.get();
   solid::attach_load(model, std::move(load));
+  return kept;
 }
 
 /// The model's lines of the log: fracture, contact, then mesh and load.
@@ -210,39 +230,83 @@ double next_step(const Participant& participant, const solid::Model& model, Step
                  bool& last) {
   if (participant.windowIndex() != stepping.window) {
     stepping.window = participant.windowIndex();
+    stepping.in_window = 0;
     stepping.dt_own = sub_step(participant.windowEnd() - participant.windowStart(),
                                model.safety * model.solid->critical_time_step());
+    if (stepping.dt0 == 0) stepping.dt0 = stepping.dt_own;
   }
   const double left = participant.maxTimeStepSize();
   last = left <= stepping.dt_own * (1 + 1e-9);
   return last ? left : stepping.dt_own;
 }
 
+/// Stops the run (solid.max_substeps) when the window has taken its sub-steps, and logs
+/// each tenfold drop of the step below the first window's.
+void check_collapse(const solid::Model& model, Stepping& stepping,
+                    const solid::fem::Erosion& erosion, double t) {
+  if (++stepping.in_window > model.erosion.max_substeps)
+    throw std::runtime_error(fmt::format(
+        "solid.max_substeps = {}: the solid has taken that many sub-steps in the window ending "
+        "at t = {:.6e} s with dt = {:.3e} s (the first window's was {:.3e} s; triangle {} is "
+        "the smallest, at {:.3g} of the initial altitude); raise solid.max_substeps, or let "
+        "collapsing triangles erode (solid.erosion.model = \"time_step\", a larger "
+        "solid.erosion.time_step_ratio)",
+        model.erosion.max_substeps, t, stepping.dt_own, stepping.dt0, erosion.weakest().triangle,
+        erosion.weakest().ratio));
+  if (stepping.dt_own * std::pow(10.0, stepping.drop_reported + 1) > stepping.dt0) return;
+  ++stepping.drop_reported;
+  fmt::print("solid: the step fell to {:.3e} s, below 1/{:g} of the first window's {:.3e} s, "
+             "at t = {:.6e} s (triangle {} at {:.3g} of the initial altitude; "
+             "solid.erosion.time_step_ratio = {})\n",
+             stepping.dt_own, std::pow(10.0, stepping.drop_reported), stepping.dt0, t,
+             erosion.weakest().triangle, erosion.weakest().ratio,
+             model.erosion.time_step_ratio);
+  std::fflush(stdout);
+}
+
+/// With triangles eroded, the all-faces gas load acts on the boundary of those left (the
+/// conjugate of the mapping, which leaves the eroded out), again after each split pass.
+void rewet(solid::fem::Solid& rock, Stepping& stepping, const solid::fem::Erosion& erosion,
+           double t) {
+  const std::uint64_t version = rock.mesh_version() + erosion.count();
+  if (stepping.all_faces == nullptr || erosion.count() == 0 || version == stepping.wetted_for)
+    return;
+  stepping.wetted_for = version;
+  solid::loads::WettedEdges edges;
+  solid::fem::live_boundary(rock, edges.a, edges.b);
+  stepping.all_faces->set_edges(std::move(edges));
+  rock.refresh_boundary_forces(t);
+}
+
 /// One sub-step to t_new (the load reads the pressure at t_new), then the split pass, then
-/// the bound check for the rest of the window (`left` after this sub-step).
-void step(solid::Model& model, Stepping& stepping, double dt, double t_new, bool last,
-          double left) {
+/// the erosion and bound check for the rest of the window (`left` after this sub-step).
+void step(solid::Model& model, Stepping& stepping, solid::fem::Erosion& erosion, double dt,
+          double t_new, bool last, double left) {
   solid::fem::Solid& rock = *model.solid;
   rock.step(dt, t_new, last);
+  ++stepping.steps;
+  const bool check = stepping.steps % kCheckEvery == 0;
+  // Collapsed triangles erode (or stop the run) before they bound the step or split.
+  if (check || last) erosion.apply(rock, t_new, stepping.steps);
   // Crack insertion once per step, after the step whose force loop queued the triangles
   // (forces re-evaluated at t_new when nodes split).
   if (Fracture* fracture = model.fracture()) fracture->split(t_new);
-  ++stepping.steps;
-  if (!last &&
-      (rock.contact_searching() != stepping.searching || stepping.steps % kCheckEvery == 0)) {
+  rewet(rock, stepping, erosion, t_new);
+  if (!last && (rock.contact_searching() != stepping.searching || check)) {
     // Contact switched on, or elements deformed: the rest of the window in steps that
     // honour the bound of the current state (never longer than it).
     stepping.searching = rock.contact_searching();
     const double bound = model.safety * rock.critical_time_step();
     if (stepping.dt_own > bound) stepping.dt_own = sub_step(left, bound);
   }
+  check_collapse(model, stepping, erosion, t_new);
 }
 
 /// At the window end: the solid volume and the scalars. False (after abort) when the state
 /// is not finite.
 bool write_window_end(Participant& participant, const solid::Model& model,
                       blast::grid::SolidVolumeMap& mapping, Outputs& out, double e0, double dt,
-                      std::uint64_t steps) {
+                      std::uint64_t steps, solid::fem::Erosion& erosion) {
   const solid::fem::Solid& rock = *model.solid;
   const solid::fem::Diagnostics d = rock.diagnostics();
   if (!rock.finite() || !std::isfinite(d.kinetic) || !std::isfinite(d.strain)) {
@@ -254,8 +318,9 @@ bool write_window_end(Participant& participant, const solid::Model& model,
     fmt::print(stderr, "{}\n", msg);
     return false;
   }
-  mapping.compute(rock.x, rock.y, rock.mesh().tri, participant.writeData("solid_volume"));
-  const WindowEnd window{model, d, e0, dt, steps, out.pieces};
+  // The eroded triangles hold no rock: the gas sees the space they leave.
+  mapping.compute(rock.x, rock.y, erosion.remaining(rock), participant.writeData("solid_volume"));
+  const WindowEnd window{model, d, e0, dt, steps, erosion.count(), out.pieces};
   for (const PublishedScalar& scalar : kScalars)
     participant.writeScalar(scalar.name, scalar.value(window));
   return true;
@@ -264,11 +329,13 @@ bool write_window_end(Participant& participant, const solid::Model& model,
 /// One pass of the loop: dt; read (through the load) and step; write; advance; output.
 bool couple_one_step(Participant& participant, solid::Model& model,
                      blast::grid::SolidVolumeMap& mapping, Outputs& out, Stepping& stepping,
-                     double e0) {
+                     solid::fem::Erosion& erosion, double e0) {
   bool last = false;
   const double dt = next_step(participant, model, stepping, last);
-  step(model, stepping, dt, participant.time() + dt, last, participant.maxTimeStepSize() - dt);
-  if (last && !write_window_end(participant, model, mapping, out, e0, dt, stepping.steps))
+  step(model, stepping, erosion, dt, participant.time() + dt, last,
+       participant.maxTimeStepSize() - dt);
+  if (last &&
+      !write_window_end(participant, model, mapping, out, e0, dt, stepping.steps, erosion))
     return false;
   participant.advance(dt);
   if (participant.requiresOutput()) out.write(*model.solid, participant.time());
@@ -296,7 +363,7 @@ int main(int argc, char** argv) {
     participant.startupProgress("checking the mesh against the grid");
     if (coupled) solid::check_overlaps_grid(*model.solid, participant.grid());
     participant.startupProgress("load set-up");
-    attach_load(model, participant, coupled);
+    solid::loads::EdgeLoad* load = attach_load(model, participant, coupled);
     report_model(model, cfg, coupled);
     solid::fem::Solid& rock = *model.solid;
     // 3. Initial data: the solid volume per G-node at the start.
@@ -314,13 +381,18 @@ int main(int argc, char** argv) {
     const solid::fem::Diagnostics at_start = rock.diagnostics();
     const double e0 = at_start.kinetic + at_start.strain + at_start.contact;
     out.write(rock, participant.time());
-    Stepping stepping{.searching = rock.contact_searching()};
+    Stepping stepping{.searching = rock.contact_searching(),
+                      .all_faces = coupled && cfg.at("gas_load").get<std::string>() == "all_faces"
+                                       ? load
+                                       : nullptr};
+    solid::fem::Erosion erosion(rock, model.erosion);
     while (participant.isCouplingOngoing())
-      if (!couple_one_step(participant, model, mapping, out, stepping, e0)) return 1;
+      if (!couple_one_step(participant, model, mapping, out, stepping, erosion, e0)) return 1;
     // 6. Done: the fragments at the end (fragments.json) and their summary.
     const std::string summary = out.pieces.finish(rock, participant.time());
     participant.finalize();
-    fmt::print("solid: finished after {} steps, {} outputs\n", stepping.steps, out.fields.cycles());
+    fmt::print("solid: finished after {} steps, {} outputs, {} triangles eroded\n",
+               stepping.steps, out.fields.cycles(), erosion.count());
     fmt::print("solid: fragments: {}\n", summary);
     return 0;
   } catch (const std::exception& e) {

@@ -4,6 +4,7 @@
 #include "solid_solver/schema.hpp"
 
 #include "solid_solver/contact/contact.hpp"
+#include "solid_solver/fem/erosion.hpp"
 #include "solid_solver/fracture/fracture.hpp"
 
 namespace blast::solid {
@@ -168,6 +169,21 @@ ObjectSchema contact_section() {
   return c;
 }
 
+ObjectSchema erosion_section() {
+  const fem::ErosionParams defaults;
+  ObjectSchema e("triangles that collapse under an extreme load (a dense charge, a soft rock): "
+                 "eroded, or the run stops (docs/STRESS.md)");
+  e.string("model", defaults.erode ? "time_step" : "off", {"time_step", "off"},
+           "time_step: a triangle whose altitude (its own stable step) or area falls below "
+           "time_step_ratio times the initial smallest one stops carrying force and bounding "
+           "the step; its strain energy goes to solid.eroded_energy. off: the run stops there "
+           "with a message")
+      .number("time_step_ratio", defaults.time_step_ratio, "1", {0.0, 1.0, true, true},
+              "the limit on the triangle's altitude over the initial smallest altitude (= its "
+              "stable step over the initial one) and on its area ratio J");
+  return e;
+}
+
 }  // namespace
 
 ObjectSchema fdem_schema() {
@@ -202,7 +218,12 @@ ObjectSchema fdem_schema() {
       .number("damping", 0.0, "1/s", Range::non_negative(),
               "mass-proportional damping alpha (force -alpha m v); 0: undamped")
       .number("time_step_safety", 0.9, "1", Range{0.0, 1.0, true, false},
-              "the time step is this times the CFL bound h_min / c_p");
+              "the time step is this times the CFL bound h_min / c_p")
+      .object("erosion", erosion_section(), Presence::Defaulted)
+      .integer("max_substeps", fem::ErosionParams{}.max_substeps,
+               Range::closed(1, 1e12),
+               "sub-steps allowed in one coupling window before the run stops (a collapsing "
+               "step)");
   return model;
 }
 

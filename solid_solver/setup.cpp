@@ -214,6 +214,9 @@ Model build_model(const json& cfg, double thickness, bool gas) {
   fem::Solid& solid = *m.solid;
   solid.damping = cfg.at("damping").get<double>();
   m.safety = cfg.at("time_step_safety").get<double>();
+  m.erosion = {.erode = cfg.at("erosion").at("model").get<std::string>() == "time_step",
+               .time_step_ratio = cfg.at("erosion").at("time_step_ratio").get<double>(),
+               .max_substeps = cfg.at("max_substeps").get<std::int64_t>()};
 
   const json& iv = cfg.at("initial_velocity");
   const double ux = iv.at("uniform")[0].get<double>(), uy = iv.at("uniform")[1].get<double>();

@@ -2,6 +2,7 @@
 
 #include "solid_solver/contact/contact.hpp"
 #include "solid_solver/contact/contact_load.hpp"
+#include "solid_solver/fem/erosion.hpp"
 #include "solid_solver/fracture/fracture.hpp"
 
 #include <algorithm>
@@ -146,6 +147,8 @@ Solid::Solid(mesh::Mesh m, material::Law law, double density, double thickness)
     mass[j] += m3;
     mass[k] += m3;
   }
+  live_vol_ = vol_;
+  eroded_.assign(nt, 0);
   imx.resize(nn);
   imy.resize(nn);
   for (std::size_t n = 0; n < nn; ++n) imx[n] = imy[n] = mass[n] > 0 ? 1.0 / mass[n] : 0.0;
@@ -169,7 +172,7 @@ fracture::Fracture& Solid::adopt_fracture(std::unique_ptr<fracture::Fracture> f)
 
 ElementData Solid::elements() const {
   return {mesh_.tri.data(), b0_.data(), b1_.data(),  b2_.data(),       c0_.data(),
-          c1_.data(),       c2_.data(), vol_.data(), mesh_.triangles()};
+          c1_.data(),       c2_.data(), live_vol_.data(), mesh_.triangles()};
 }
 
 void Solid::set_fracture(fracture::Cracks* c) {
@@ -263,6 +266,38 @@ void Solid::element_forces(std::size_t e, double f[6]) const {
   }
 }
 
+double Solid::erode(std::size_t e) {
+  assert(e < triangles() && !eroded_[e]);
+  const ElementData el = elements();
+  double F[4], S[3], f[6];
+  deformation_gradient(el, e, x.data(), y.data(), F);
+  double u = std::visit([&](const auto& law) { return law.energy(F); }, law_);
+  if (cracks_ != nullptr && cracks_->state[e] != fracture::Cracks::intact) {
+    // Psi = W(E) - e sigma_n / 2 with the trial sigma_n (fracture/cracks.hpp)
+    std::visit([&](const auto& law) { law.pk2(F, S); }, law_);
+    const double nx = cracks_->nx[e], ny = cracks_->ny[e];
+    u -= 0.5 * cracks_->strain[e] * (S[0] * nx * nx + S[1] * ny * ny + 2 * S[2] * nx * ny);
+  }
+  u *= vol_[e];
+  element_forces(e, f);
+  for (std::size_t c = 0; c < 3; ++c) {
+    const auto n = static_cast<std::size_t>(mesh_.tri[3 * e + c]);
+    fx[n] -= f[2 * c], fy[n] -= f[2 * c + 1];
+  }
+  if (cracks_ != nullptr) {
+    // Frozen: fully softened (no dissipation changes with V = 0) and never queued to split.
+    cracks_->strain_max[e] = std::numeric_limits<double>::infinity();
+    cracks_->flagged[e] = 1;
+  }
+  if (!active_.empty()) active_[e] = 0;
+  if (contact_ != nullptr) contact_->invalidate();
+  live_vol_[e] = 0.0;
+  eroded_[e] = 1;
+  eroded_energy_ += u;
+  strain_ -= u;  // the last evaluation's strain energy no longer holds it
+  return u;
+}
+
 void Solid::refresh_boundary_forces(double t) {
   const std::size_t nn = nodes();
   const bool contact = fc_in_f_;  // the contact part in (fx, fy) now (not yet at a switch-on)
@@ -315,13 +350,10 @@ double Solid::critical_time_step() const {
 double Solid::cfl_time_step() const {
   double h2_min = std::numeric_limits<double>::infinity();
   for (std::size_t e = 0; e < mesh_.triangles(); ++e) {
+    if (eroded_[e]) continue;  // fem/erosion.hpp: an eroded triangle bounds nothing
     const auto [i, j, k] = mesh_.triangle(e);
-    const double two_a = (x[j] - x[i]) * (y[k] - y[i]) - (x[k] - x[i]) * (y[j] - y[i]);
-    const double lij = (x[j] - x[i]) * (x[j] - x[i]) + (y[j] - y[i]) * (y[j] - y[i]);
-    const double ljk = (x[k] - x[j]) * (x[k] - x[j]) + (y[k] - y[j]) * (y[k] - y[j]);
-    const double lki = (x[i] - x[k]) * (x[i] - x[k]) + (y[i] - y[k]) * (y[i] - y[k]);
-    const double h2 = two_a * two_a / std::max({lij, ljk, lki});  // altitude² on the longest edge
-    h2_min = std::min(h2_min, h2);
+    double two_a = 0;
+    h2_min = std::min(h2_min, altitude_squared(x.data(), y.data(), i, j, k, two_a));
   }
   return std::sqrt(h2_min) / c_p_;  // docs/PHYSICS.md §3: dt <= h_min / c_p
 }
@@ -443,17 +475,23 @@ Diagnostics Solid::diagnostics() const {
   d.external_work = external_work_;
   d.damping_work = damping_work_;
   d.dissipated = cracks_ != nullptr ? cracks_->dissipated_total : 0.0;
+  d.eroded = eroded_energy_;
+  double volume = 0;
+  for (const double v : vol_) volume += v;
+  d.energy_floor = 0.5 * (lame_.lambda + 2 * lame_.mu) * 1e-12 * volume;  // strain 1e-6
   return d;
 }
 
 double energy_residual(const Diagnostics& d, double initial) {
   return d.kinetic_midstep + d.strain + d.dissipated + d.contact + d.damping_work +
-         d.friction_work - d.external_work - initial;
+         d.friction_work + d.eroded - d.external_work - initial;
 }
 
 double energy_balance_error(const Diagnostics& d, double initial) {
+  // The energy put in so far, not what is stored: a stored energy that runs away would
+  // hide its own error. The floor keeps the first windows' round-off from reading as O(1).
   const double scale =
-      std::max({std::abs(d.external_work), std::abs(initial), d.kinetic + d.strain, 1e-300});
+      std::max({std::abs(d.external_work) + std::abs(initial), d.energy_floor, 1e-300});
   return energy_residual(d, initial) / scale;
 }
 

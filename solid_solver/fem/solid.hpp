@@ -62,6 +62,10 @@ struct Diagnostics {
   double external_work = 0;  ///< J, accumulated since the start
   double damping_work = 0;   ///< J dissipated by the damping, accumulated
   double dissipated = 0;     ///< J dissipated by fracture (crack band), accumulated
+  double eroded = 0;         ///< J, strain energy the eroded triangles held (fem/erosion.hpp)
+  /// J, the floor of energy_balance_error's scale: the rock strained uniformly to 1e-6,
+  /// (1/2) (lambda + 2 mu) 1e-12 V.
+  double energy_floor = 0;
   double momentum_x = 0;     ///< kg m/s
   double momentum_y = 0;
   double mass = 0;            ///< kg, total
@@ -75,10 +79,13 @@ struct Diagnostics {
 };
 
 /// J, the energy budget's residual: kinetic (mid-step) + strain + dissipated + contact +
-/// damping work + friction work - external work - `initial` (the energy at the start).
+/// damping work + friction work + eroded - external work - `initial` (the energy at the
+/// start).
 double energy_residual(const Diagnostics& d, double initial);
-/// The residual relative to the largest of external work, initial energy, kinetic + strain
-/// (and 1e-300 J): what histories.csv publishes as energy_balance_error.
+/// The residual relative to the energy put in so far, |external work| + |initial|, or to
+/// d.energy_floor when that is larger (a microstrain of the whole rock: below it the first
+/// windows' figures are round-off over round-off): what histories.csv publishes as
+/// energy_balance_error.
 double energy_balance_error(const Diagnostics& d, double initial);
 
 class Solid {
@@ -96,6 +103,7 @@ class Solid {
   const material::Lame& lame() const { return lame_; }
   const material::Law& law() const { return law_; }
   double density() const { return density_; }
+  double p_wave_speed() const { return c_p_; }  ///< m/s, sqrt((lambda + 2 mu) / rho)
   double thickness() const { return thickness_; }
   std::size_t nodes() const { return x.size(); }
   std::size_t triangles() const { return mesh_.triangles(); }
@@ -140,6 +148,12 @@ class Solid {
   /// Internal nodal forces of triangle e at the current positions (with the crack strain of
   /// the last force evaluation), {fx_i, fy_i, fx_j, fy_j, fx_k, fy_k}; no state changes.
   void element_forces(std::size_t e, double f[6]) const;
+  /// Erosion (fem/erosion.hpp): triangle e stops carrying force (its part of (fx, fy) is
+  /// taken out), bounding the step and taking part in contact; its nodes keep their mass and
+  /// momentum. The strain energy it held goes to diagnostics().eroded. Returns it (J).
+  double erode(std::size_t e);
+  /// One flag per triangle: 1 once eroded.
+  std::span<const std::uint8_t> eroded() const { return eroded_; }
   double damping = 0.0;  ///< mass-proportional damping alpha (1/s)
 
   // --- contact (docs/FDEM.md) ---------------------------------------------------------------
@@ -165,8 +179,9 @@ class Solid {
   std::uint64_t mesh_version() const { return mesh_version_; }
 
   // --- stepping ----------------------------------------------------------------------------
-  /// Smallest element altitude over the P-wave speed, in the current configuration
-  /// (docs/PHYSICS.md §3: dt <= h_min / c_p); multiply by a safety factor < 1.
+  /// Smallest altitude of the live (not eroded) triangles over the P-wave speed, in the
+  /// current configuration (docs/PHYSICS.md §3: dt <= h_min / c_p); multiply by a safety
+  /// factor < 1.
   double cfl_time_step() const;
   /// The stable step of the current state: cfl_time_step(), reduced by the contact
   /// stiffness (contact::stable_time_step) while contact_searching(). Recompute it when the
@@ -202,6 +217,9 @@ class Solid {
   material::Lame lame_;
   double c_p_;
   std::vector<double> b0_, b1_, b2_, c0_, c1_, c2_, vol_;
+  std::vector<double> live_vol_;      ///< vol_, 0 for an eroded triangle: what kernels see
+  std::vector<std::uint8_t> eroded_;  ///< per triangle: eroded (fem/erosion.hpp)
+  double eroded_energy_ = 0;          ///< J, booked by erode()
   std::unique_ptr<ExternalLoad> load_;
   std::unique_ptr<fracture::Fracture> fracture_;
   fracture::Cracks* cracks_ = nullptr;  ///< the crack band of a fracture model (set_fracture)
