@@ -24,3 +24,6 @@ blast_regression_test(test_example2_venting test_example2_venting.cpp)
 # Scenes the models refuse (issue 12): a stiff gas over max_substeps, duplicate probe names,
 # a charge or a coupled solid off the grid; non-zero exit and the key in the coupler's output.
 blast_regression_test(test_scene_refusals test_scene_refusals.cpp)
+# The bench of three holes fired in sequence to 0.7 ms: the holes fire in order at their
+# delays (per-hole probe rise times), every charge burns, the energy budget closes.
+blast_regression_test(test_bench_three_holes test_bench_three_holes.cpp)

@@ -111,5 +111,46 @@ TEST(GmshMesh, HoleTooLargeIsAUserError) {
   EXPECT_NE(msg.find("solid.geometry.hole"), std::string::npos) << msg;
 }
 
+/// A bench: a 2.4 x 1 m block minus three circular holes of 0.1 m in a row and one square.
+json three_holes() {
+  json holes = json::array();
+  for (const double x : {-0.8, 0.0, 0.8})
+    holes.push_back({{"shape", "circle"}, {"size", 0.1}, {"offset", {x, 0.1}}});
+  return {{"type", "block_with_holes"}, {"size", {2.4, 1.0}}, {"centre", {0.0, 0.0}},
+          {"holes", holes}};
+}
+
+TEST(GmshMesh, ABlockWithThreeHolesHasEachHoleWallWetted) {
+  const GeneratedMesh g = make_mesh(three_holes(), 0.02, true);
+  const double exact = 2.4 - 3 * std::acos(-1.0) * 0.05 * 0.05;
+  EXPECT_NEAR(area(g.mesh), exact, 2e-3 * exact);
+  const BoundaryEdges b = boundary_edges(g.mesh, g.is_hole);
+  // each hole's wall: the hole edges around it add up to its perimeter (polygon: a bit less)
+  for (const double x : {-0.8, 0.0, 0.8}) {
+    double l = 0.0;
+    for (std::size_t k = 0; k < b.size(); ++k) {
+      const double mx = 0.5 * (g.mesh.x[b.a[k]] + g.mesh.x[b.b[k]]);
+      if (b.side[k] == Side::hole && std::abs(mx - x) < 0.1)
+        l += std::hypot(g.mesh.x[b.b[k]] - g.mesh.x[b.a[k]], g.mesh.y[b.b[k]] - g.mesh.y[b.a[k]]);
+    }
+    EXPECT_NEAR(l, std::acos(-1.0) * 0.1, 0.01 * std::acos(-1.0) * 0.1) << "hole at x = " << x;
+  }
+  EXPECT_NEAR(wetted_length(g.mesh, b, Side::hole), 3 * std::acos(-1.0) * 0.1, 0.01);
+  EXPECT_NEAR(wetted_length(g.mesh, b, Side::top), 2.4, 1e-9);
+  EXPECT_EQ(wetted_length(g.mesh, b, Side::other), 0.0);
+}
+
+TEST(GmshMesh, HolesThatOverlapOrLeaveTheBlockAreUserErrors) {
+  json geo = three_holes();
+  geo["holes"][1]["offset"] = {-0.75, 0.1};  // 0.05 m from the first: the circles overlap
+  std::string msg = message_of([&] { make_mesh(geo, 0.05, false); });
+  EXPECT_NE(msg.find("solid.geometry.holes[0]"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("solid.geometry.holes[1]"), std::string::npos) << msg;
+  geo = three_holes();
+  geo["holes"][2]["offset"] = {1.19, 0.0};
+  msg = message_of([&] { make_mesh(geo, 0.05, false); });
+  EXPECT_NE(msg.find("solid.geometry.holes[2]: a hole of size 0.1 m"), std::string::npos) << msg;
+}
+
 }  // namespace
 }  // namespace blast::solid::mesh
