@@ -24,17 +24,27 @@ std::uint32_t bucket(std::int64_t ix, std::int64_t iy, std::uint64_t mask) {
 /// one common node are candidates: the two faces of a crack still meet at its tip node, and
 /// they can close and interpenetrate about it (a fan that folds); excluding them let such an
 /// overlap build up unseen and count all at once when the tip split (Example 2).
-bool share_edge(const std::int32_t* p, const std::int32_t* q) {
+/// With `vertex` non-empty, a pair with one common node is kept only when that node is
+/// flagged (a node on a crack face, where a fan can fold): around any other node the
+/// triangles are conforming neighbours too, whose boxes always touch, so they would reach the
+/// narrow phase every step to find nothing (docs/CONTACT.md §3).
+bool excluded(const std::int32_t* p, const std::int32_t* q, std::span<const std::uint8_t> vertex) {
   int common = 0;
-  for (int i = 0; i < 3; ++i) common += p[i] == q[0] || p[i] == q[1] || p[i] == q[2];
-  return common >= 2;
+  std::int32_t shared = -1;
+  for (int i = 0; i < 3; ++i)
+    if (p[i] == q[0] || p[i] == q[1] || p[i] == q[2]) ++common, shared = p[i];
+  if (common >= 2) return true;
+  if (common == 0 || vertex.empty()) return false;
+  const auto n = static_cast<std::size_t>(shared);
+  return n < vertex.size() && !vertex[n];  // a node beyond the flags: kept
 }
 
 }  // namespace
 
 void BroadPhase::build(std::span<const Box> boxes, std::span<const std::int32_t> nodes,
-                       double bin_factor) {
+                       double bin_factor, std::span<const std::uint8_t> vertex_pair_nodes) {
   assert(nodes.size() == 3 * boxes.size());
+  vertex_ = vertex_pair_nodes;
   assert(bin_factor >= 1.0);
   first_.clear();
   second_.clear();
@@ -108,7 +118,7 @@ void BroadPhase::build(std::span<const Box> boxes, std::span<const std::int32_t>
 void BroadPhase::consider(std::int32_t p, std::int32_t q) {
   const auto up = static_cast<std::size_t>(p), uq = static_cast<std::size_t>(q);
   if (!overlap(sorted_boxes_[up], sorted_boxes_[uq])) return;
-  if (share_edge(&sorted_nodes_[3 * up], &sorted_nodes_[3 * uq])) return;
+  if (excluded(&sorted_nodes_[3 * up], &sorted_nodes_[3 * uq], vertex_)) return;
   first_.push_back(p);
   second_.push_back(q);
 }

@@ -39,7 +39,10 @@ class BroadPhase {
   /// triangles share no edge (at most one node). `boxes` (already grown by the skin) and `nodes` (3 per box)
   /// are indexed by the same slot; `bin_factor` >= 1 scales the bin side. The pairs are
   /// given in the bins' order of the slots: position q stands for slot permutation()[q].
-  void build(std::span<const Box> boxes, std::span<const std::int32_t> nodes, double bin_factor);
+  /// `vertex_pair_nodes` (one flag per node; empty: every node): pairs with one common node
+  /// are kept only when it is flagged.
+  void build(std::span<const Box> boxes, std::span<const std::int32_t> nodes, double bin_factor,
+             std::span<const std::uint8_t> vertex_pair_nodes = {});
 
   std::size_t size() const { return first_.size(); }
   std::span<const std::int32_t> first() const { return first_; }    ///< p of each pair, sorted
@@ -66,6 +69,7 @@ class BroadPhase {
   std::vector<Box> sorted_boxes_;           ///< boxes in bin order
   std::vector<std::int32_t> sorted_nodes_;  ///< 3 nodes per position
   std::vector<std::int64_t> sorted_cell_x_, sorted_cell_y_;
+  std::span<const std::uint8_t> vertex_;  ///< of the build in progress
   double bin_size_ = 0;
   bool dense_ = true;
   std::int64_t nx_ = 1;  ///< bins along x (dense grid)

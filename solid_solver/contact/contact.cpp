@@ -111,7 +111,7 @@ void Contact::rebuild(std::span<const std::int32_t> tri, std::span<const std::ui
   // 3. Candidates: boxes within a skin of each other now. Skin rule: until some node has
   //    moved by more than skin/2, every box stays inside its grown box of this build, so
   //    two triangles whose grown boxes are disjoint cannot overlap: the list is complete.
-  broad_.build(grown_, slot_nodes_, params_.bin_factor);
+  broad_.build(grown_, slot_nodes_, params_.bin_factor, vertex_nodes_);
   // 4. Slots renumbered in the broad phase's bin order (its pairs refer to that order).
   const auto perm = broad_.permutation();
   permuted_.resize(perm.size());

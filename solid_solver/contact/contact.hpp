@@ -100,6 +100,10 @@ class Contact {
   /// Forces a rebuild at the next add_forces: call after changing `active` or re-pointing
   /// triangles without changing the node or triangle count.
   void invalidate() { valid_ = false; }
+  /// Pairs of triangles with one common node are candidates only when that node is flagged
+  /// (one flag per node, e.g. the nodes on crack faces: fracture::Fracture sets them after a
+  /// split pass); empty (the default): at every node. Takes effect at the next rebuild.
+  void set_vertex_pair_nodes(std::vector<std::uint8_t> flags) { vertex_nodes_ = std::move(flags); }
 
   double energy() const { return stats_.energy + stats_.wall_energy; }  ///< J, pairs + walls
   const Statistics& statistics() const { return stats_; }
@@ -143,6 +147,7 @@ class Contact {
   std::vector<std::int32_t> nodes_;
   std::vector<double> x_built_, y_built_;
   std::vector<std::uint8_t> node_mark_;
+  std::vector<std::uint8_t> vertex_nodes_;  ///< set_vertex_pair_nodes (empty: all)
   BroadPhase broad_;
   std::vector<std::int32_t> permuted_;       ///< scratch of the renumbering
   std::vector<std::int32_t> hit_p_, hit_q_;  ///< candidates whose boxes overlap, this step

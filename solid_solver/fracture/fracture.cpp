@@ -1,5 +1,7 @@
 #include "solid_solver/fracture/fracture.hpp"
 
+#include "solid_solver/contact/contact.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -307,6 +309,7 @@ SplitReport Fracture::split_nodes(double t) {
   if (!split.empty()) {
     refresh_boundary(split, r);
     refresh_wetted();
+    if (contact::Contact* c = solid_.contact()) c->set_vertex_pair_nodes(crack_nodes());
     if (load_ != nullptr) load_->set_edges(gas_boundary());
     solid_.mesh_changed();              // contact: the search switches on, candidates rebuilt
     solid_.refresh_boundary_forces(t);  // internal forces moved with the triangles
@@ -380,6 +383,15 @@ void Fracture::refresh_wetted() {
   wetted_ = std::move(w);
   mouths_ = loads::gas_boundary_mouths(boundary_.a, boundary_.b, flag, face, solid_.nodes());
   ++wetted_version_;
+}
+
+std::vector<std::uint8_t> Fracture::crack_nodes() const {
+  std::vector<std::uint8_t> flags(solid_.nodes(), 0);
+  for (std::size_t k = 0; k < boundary_.size(); ++k)
+    if (boundary_.side[k] == mesh::Side::crack)
+      flags[static_cast<std::size_t>(boundary_.a[k])] =
+          flags[static_cast<std::size_t>(boundary_.b[k])] = 1;
+  return flags;
 }
 
 loads::WettedEdges Fracture::gas_boundary() const {

@@ -75,6 +75,9 @@ class Fracture {
   /// What the load carries: wetted() followed by mouths(), a closed polygon, so a uniform
   /// pressure on it has no resultant (the free block's momentum is conserved).
   loads::WettedEdges gas_boundary() const;
+  /// One flag per node: 1 on a crack face (the nodes where contact keeps the pairs of
+  /// triangles with one common node, contact::Contact::set_vertex_pair_nodes).
+  std::vector<std::uint8_t> crack_nodes() const;
   /// Bumped whenever wetted() changes (loads compare it to refresh their edges).
   std::uint64_t wetted_version() const { return wetted_version_; }
   std::size_t split_nodes() const { return split_nodes_; }

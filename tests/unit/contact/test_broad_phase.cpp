@@ -172,6 +172,26 @@ TEST(ContactBroadPhase, PairsSharingAnEdgeAreExcludedPairsSharingOneNodeAreNot) 
   EXPECT_GT(contact.energy(), 0.0);
 }
 
+TEST(ContactBroadPhase, PairsSharingOneNodeAreKeptOnlyAtFlaggedNodes) {
+  // The folded pair of the test above: with vertex-pair flags (the crack nodes) it is a
+  // candidate when its common node 0 is flagged, and not when only others are.
+  Cloud c;
+  c.x = {0, 1, 0, 0.9, 0.2};
+  c.y = {0, 0, 1, 0.8, 0.9};
+  c.tri = {0, 1, 2, 0, 3, 4};
+  c.active = {1, 1};
+  c.vx.assign(5, 0.0);
+  c.vy.assign(5, 0.0);
+  for (const bool flagged : {true, false}) {
+    Contact contact({.penalty = 1e9, .skin = 0.1});
+    contact.set_vertex_pair_nodes({static_cast<std::uint8_t>(flagged), 1, 1, 1, 1});
+    std::vector<double> fx, fy;
+    add(contact, c, fx, fy);
+    EXPECT_EQ(contact.statistics().candidates, flagged ? 1u : 0u);
+    EXPECT_EQ(contact.energy() > 0.0, flagged);
+  }
+}
+
 TEST(ContactBroadPhase, SkinRuleRebuildsWhenANodeMovedMoreThanHalfTheSkin) {
   Cloud c = random_cloud(500, 1.0, 5);
   const double skin = 0.2;
