@@ -1,7 +1,7 @@
 # blast_coupler: the coupler's logic as a library (used by the executable, the tests and the
 # benchmarks); coupler: its command-line front end.
 add_library(blast_coupler STATIC run.cpp supervisor.cpp child_process.cpp participants.cpp results_lock.cpp
-                                 histories.cpp summary.cpp describe.cpp executable.cpp
+                                 histories.cpp summary.cpp describe.cpp executable.cpp reaper.cpp
                                  implicit.cpp)
 target_link_libraries(blast_coupler PUBLIC blast_common PRIVATE blast_warnings)
 

@@ -1,5 +1,7 @@
 #include "coupler/child_process.hpp"
 
+#include "coupler/reaper.hpp"
+
 #include <fmt/format.h>
 
 #include <cerrno>
@@ -90,6 +92,7 @@ ChildProcess ChildProcess::spawn(std::string name, const std::filesystem::path& 
                                          name, executable.string(), std::strerror(exec_errno)));
   }
   ::setpgid(pid, pid);  // also from this side: no race with a kill of the group
+  reaper::watch(pid);   // ended by the reaper if this process dies without ending it
   return ChildProcess(std::move(name), pid, log);
 }
 
@@ -104,6 +107,7 @@ bool ChildProcess::poll() {
   end_group();
   int status = 0;
   if (::waitpid(pid_, &status, 0) == pid_) status_ = status;
+  reaper::released(pid_);
   return exited();
 }
 
@@ -135,6 +139,7 @@ void ChildProcess::stop(std::chrono::milliseconds grace) {
   ::kill(pid_, SIGKILL);
   int status = 0;
   if (::waitpid(pid_, &status, 0) == pid_) status_ = status;
+  reaper::released(pid_);
 }
 
 std::string tail_of_file(const std::filesystem::path& file, std::size_t lines) {
