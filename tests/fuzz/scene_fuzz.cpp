@@ -2,13 +2,14 @@
 // with a fixed seed, must each be accepted or refused with a message naming the file: no
 // crash, no hang (issue 12).
 //
-// Where the scenes go: 200 coupler launches took 34 to 66 s on this machine (the coupler asks
-// solid_solver --describe, 0.2 s, for most scenes), so 1000 would take 170 to 330 s; so 1200 mutants are loaded in-process
-// (config::load_scene with the in-process describer of tests/unit/config/describers.hpp: the
-// same file reading, limits and resolution as the coupler's) and 200 others through the real
-// `coupler --print-config FILE` (10 s limit each), whose exit code and message are checked.
+// Where the scenes go: 1200 mutants are loaded in-process (config::load_scene with the
+// in-process describer of tests/unit/config/describers.hpp: the same file reading, limits and
+// resolution as the coupler's), and 1000 others through the real `coupler --print-config FILE`
+// (10 s limit each, two launches in flight: the coupler asks solid_solver --describe, about
+// 0.15 s of loading Gmsh's libraries, for most scenes), whose exit code and message are checked.
 // A sample of 12 more, numbers only scaled within their ranges and end_time cut to 3 windows,
 // are run (`coupler FILE`, 60 s limit each): exit 0 or 1 with a message, no segment left.
+// Under the asan preset (ctest --preset asan -R SceneFuzz) a sanitizer report counts as a crash.
 // Each test prints its counts: scenes, exit 0, exit 1, crashes, hangs.
 #include "tests/fuzz/mutations.hpp"
 
@@ -20,6 +21,8 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <deque>
+#include <memory>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -33,7 +36,8 @@ using namespace std::chrono_literals;
 
 constexpr std::uint64_t kSeed = 20261217;
 constexpr int kInProcess = 1200;
-constexpr int kThroughCoupler = 200;
+constexpr int kThroughCoupler = 1000;
+constexpr std::size_t kInFlight = 2;  ///< coupler launches at a time
 constexpr int kRuns = 12;
 
 struct Counts {
@@ -116,24 +120,42 @@ void check_outcome(const testing::ProcessResult& r, const fs::path& file, const 
   }
 }
 
+/// One mutant's `coupler --print-config` launch, still running.
+struct Launch {
+  Mutant mutant;
+  fs::path file;
+  std::unique_ptr<testing::BackgroundProcess> process;
+};
+
 TEST(SceneFuzz, MutantsThroughTheCouplerExitZeroOrOneWithTheFile) {
   const fs::path dir = testing::scratch_dir("scene_fuzz_coupler");
   const std::string coupler = (testing::bin_dir() / "coupler").string();
   Mutator mutator(kSeed + 1);
   Counts counts;
   const auto start = std::chrono::steady_clock::now();
+  std::deque<Launch> running;
+  const auto finish_oldest = [&] {
+    Launch& l = running.front();
+    check_outcome(l.process->wait(10s), l.file, l.mutant, counts);
+    fs::remove(l.file);
+    running.pop_front();
+  };
   for (int i = 0; i < kThroughCoupler; ++i) {
-    const Mutant m = mutant(mutator, i);
-    const fs::path file = write(dir, i, m.text);
-    check_outcome(testing::run_process({coupler, "--print-config", file.string()}, 10s), file, m,
-                  counts);
-    fs::remove(file);
+    if (running.size() == kInFlight) finish_oldest();
+    Launch l{mutant(mutator, i), {}, nullptr};
+    l.file = write(dir, i, l.mutant.text);
+    l.process = std::make_unique<testing::BackgroundProcess>(
+        std::vector<std::string>{coupler, "--print-config", l.file.string()},
+        dir / ("log-" + std::to_string(i)));
+    running.push_back(std::move(l));
   }
+  while (!running.empty()) finish_oldest();
   counts.print("coupler --print-config");
   fs::remove_all(dir);
   std::cout << "wall time: "
             << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()
             << " s\n";
+  EXPECT_EQ(counts.scenes, kThroughCoupler);
   EXPECT_EQ(counts.crashes + counts.hangs + counts.bad_messages, 0);
   EXPECT_GT(counts.refused, kThroughCoupler / 4);
 }
