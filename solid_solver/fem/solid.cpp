@@ -90,7 +90,8 @@ void elastic_pass(const Law& law, const ElementData& el, const double* x, const 
 
 /// The same with the Rankine crack band: the triangles off the crack path (intact, below
 /// Rankine: reads only) on every thread, then those on it on one, in element order, since
-/// fracture::crack_path updates the totals and the split queue (fracture/cracks.hpp).
+/// fracture::crack_path updates the totals and the split queue
+/// (solid_solver/fracture/cracks.hpp).
 template <class Law, bool kEnergy>
 void cracking_pass(const Law& law, const ElementData& el, fracture::Cracks& c, const double* x,
                    const double* y, ForceWorkspace& w) {
