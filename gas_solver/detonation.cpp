@@ -18,7 +18,7 @@ void add_burns(const grid::Grid& g, const Charge& c, std::uint32_t k,
       if (share[n] <= 0.0) continue;
       const double m = c.density * share[n];
       const double d = std::hypot(g.x(i) - c.initiation[0], g.y(j) - c.initiation[1]);
-      out.push_back({c.initiation_time + d / c.vod, n, m, c.heat * m, k});  // front at the VOD
+      out.push_back({c.initiation_time + d / c.vod, n, m, c.heat * m, k, share[n]});  // the VOD
     }
 }
 
@@ -47,11 +47,22 @@ Detonation::Released Detonation::release_until(double t, State& s) {
     const Burn& b = burns_[next_++];
     s.M[b.node] += b.mass;    // the explosive becomes gas at the node
     s.U[b.node] += b.energy;  // and releases Q_e m
+    // in the volume the explosive held, pore volume from now on: step 8 starts from the node's
+    // pore volume at p_old without it, so that the freed volume is no work (docs/GAS.md)
+    const std::size_t n = b.node;
+    s.Vx[n] = std::max(0.0, s.Vx[n] - b.volume);
+    s.Vp[n] = std::max(s.V[n] - s.Vx[n] - s.Vs0[n] * s.Es[n], porosity_floor_ * s.V[n]);
     out.mass += b.mass;
     out.energy += b.energy;
     ++out.nodes;
   }
   return out;
+}
+
+void Detonation::place_unburnt(State& s, double porosity_floor) {
+  porosity_floor_ = porosity_floor;
+  std::fill(s.Vx.begin(), s.Vx.end(), 0.0);
+  for (std::size_t k = next_; k < burns_.size(); ++k) s.Vx[burns_[k].node] += burns_[k].volume;
 }
 
 double Detonation::end_time() const {

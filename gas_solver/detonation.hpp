@@ -46,14 +46,20 @@ class Detonation {
     double mass;          ///< kg
     double energy;        ///< J
     std::uint32_t charge; ///< index into the charges given
+    double volume;        ///< m³ of explosive at the node (its share of the region)
   };
   struct Released {
     double mass = 0.0;
     double energy = 0.0;
     std::size_t nodes = 0;
   };
-  /// Releases every burn whose time is <= t (once each).
+  /// Releases every burn whose time is <= t (once each): the node gains the mass and energy,
+  /// and its explosive's volume becomes pore volume (s.Vx, s.Vp; docs/GAS.md, "The peak
+  /// pressure under refinement").
   Released release_until(double t, State& s);
+  /// s.Vx = the explosive volume of every burn not yet released; the gas's porosity floor
+  /// (gas.porosity_floor) for the pore volumes release_until sets.
+  void place_unburnt(State& s, double porosity_floor);
 
   double total_mass() const { return total_mass_; }
   double total_energy() const { return total_energy_; }
@@ -76,6 +82,7 @@ class Detonation {
   std::vector<double> mass_;
   std::vector<double> charge_mass_;
   std::size_t next_ = 0;
+  double porosity_floor_ = 0.0;
   double total_mass_ = 0.0;
   double total_energy_ = 0.0;
 };

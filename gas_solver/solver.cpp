@@ -46,11 +46,12 @@ void GasSolver::set_solid_volume(std::span<const double> Vs0) {
 
 void GasSolver::initialise(std::span<const double> Vs0, double t0) {
   set_solid_volume(Vs0);
+  detonation.place_unburnt(s, prm.porosity_floor);  // the explosive holds its pores (GAS.md)
   t = t0;
   const double Ta = prm.ambient_temperature;
   for (std::size_t n = 0; n < s.M.size(); ++n) {  // step 1: ambient gas in the pores
     const double Vs = s.Vs0[n] * std::exp(-prm.ambient_pressure * prm.inv_lambda);  // step 3
-    const double Vraw = s.V[n] - Vs;                                                // step 4
+    const double Vraw = s.V[n] - Vs - s.Vx[n];  // step 4, the unburnt explosive excluded
     s.Vp[n] = std::max(Vraw, prm.porosity_floor * s.V[n]);
     s.phi[n] = std::max(0.0, Vraw / s.V[n]);
     s.M[n] = rho_a_ * s.Vp[n];

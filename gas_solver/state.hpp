@@ -28,6 +28,7 @@ struct State {
         T(g.node_count()),
         e(g.node_count()),
         c2(g.node_count()),
+        Vx(g.node_count(), 0.0),
         p_pad(padded_nodes(g), 0.0),
         coef(padded_elements(g), 0.0),
         coef_e(padded_elements(g), 0.0),
@@ -42,6 +43,9 @@ struct State {
         row_w(8 * (g.nx + 2), 0.0) {}
 
   std::vector<double> M, U, p, Vs0, V, Vp, phi, rho, T, e, c2;
+  /// the unburnt explosive's volume per node (m³): pore space the products cannot enter until
+  /// the node burns (step 4: Vp = V - Vs - Vx; docs/GAS.md, "The peak pressure under refinement")
+  std::vector<double> Vx;
   std::vector<double> p_pad;   ///< p in the padded node layout (zero ring)
   std::vector<double> coef;    ///< t rho_e K_e per element (padded, zero ring)
   std::vector<double> coef_e;  ///< t rho_e K_e Ubar_e per element (padded, zero ring)

@@ -33,7 +33,7 @@ using Eval = EvalOf<double>;
 /// A node's data (NodeInput) in lanes.
 template <class L>
 struct InputOf {
-  L M, U, V, Vs0, p_old, Vp_old;
+  L M, U, V, Vs0, p_old, Vp_old, Vx;
 };
 
 /// exp(-p/lambda) of eq. 34 (1 for an incompressible solid, also at p = inf).
@@ -48,8 +48,8 @@ template <class Law, class L>
 [[gnu::always_inline]] inline EvalOf<L> evaluate_lanes(const Law& law, const Params& prm,
                                                        const InputOf<L>& in, L p, L E) {
   const L zero = splat<L>(0.0);
-  const L Vs = in.Vs0 * E;   // eq. 34 / step 3
-  const L Vraw = in.V - Vs;  // step 4
+  const L Vs = in.Vs0 * E;            // eq. 34 / step 3
+  const L Vraw = (in.V - in.Vx) - Vs;  // step 4, without the unburnt explosive (state.hpp)
   const L Vmin = prm.porosity_floor * in.V;
   const auto floored = Vraw < Vmin;
   const L Vp = select(floored, Vmin, Vraw);  // porosity floor (docs/PHYSICS.md §3)
@@ -77,8 +77,8 @@ template <class Law, class L>
 /// continuous function of p during the solve.
 inline int isentrope_panels(const Params& prm, const NodeInput& in) {
   const double Vmin = prm.porosity_floor * in.V;
-  const double Vp0 = std::max(in.V - in.Vs0, Vmin);             // p = 0: Vs = Vs0 (eq. 34)
-  const double Vp_inf = prm.inv_lambda > 0.0 ? in.V : Vp0;       // p = inf: Vs = 0
+  const double Vp0 = std::max((in.V - in.Vx) - in.Vs0, Vmin);  // p = 0: Vs = Vs0 (eq. 34)
+  const double Vp_inf = prm.inv_lambda > 0.0 ? std::max(in.V - in.Vx, Vmin) : Vp0;  // Vs = 0
   const double span = std::max(std::abs(std::log(Vp0 / in.Vp_old)),
                                std::abs(std::log(Vp_inf / in.Vp_old)));
   return 1 + static_cast<int>(std::min(span / 0.05, 1e6));
@@ -90,8 +90,8 @@ inline int isentrope_panels(const Params& prm, const NodeInput& in) {
 template <class Law>
 inline Eval evaluate_isentropic(const Law& law, const Params& prm, const NodeInput& in, double p,
                                 double E) {
-  const double Vs = in.Vs0 * E;   // eq. 34 / step 3
-  const double Vraw = in.V - Vs;  // step 4
+  const double Vs = in.Vs0 * E;            // eq. 34 / step 3
+  const double Vraw = (in.V - in.Vx) - Vs;  // step 4, without the unburnt explosive
   const double Vmin = prm.porosity_floor * in.V;
   const bool floored = Vraw < Vmin;
   const double Vp = floored ? Vmin : Vraw;  // porosity floor (docs/PHYSICS.md §3)
@@ -112,8 +112,8 @@ template <class Law>
 inline Eval evaluate_at(const Law& law, const Params& prm, const NodeInput& in, double p,
                         double E) {
   if (prm.work == Work::Isentropic) return evaluate_isentropic(law, prm, in, p, E);
-  return evaluate_lanes(law, prm, InputOf<double>{in.M, in.U, in.V, in.Vs0, in.p_old, in.Vp_old}, p,
-                        E);
+  return evaluate_lanes(
+      law, prm, InputOf<double>{in.M, in.U, in.V, in.Vs0, in.p_old, in.Vp_old, in.Vx}, p, E);
 }
 
 template <class Law>
@@ -255,10 +255,11 @@ NodeResult solve(const Law& law, const Params& prm, const NodeInput& in) {
     return {nan, in.Vp_old, 0.0, nan, nan, in.U, 0.0, 0.0, 0, false};
   }
   if (in.M == 0.0) {  // no gas: no pressure; temperature reported as ambient
-    const double Vp = std::max(in.V - in.Vs0, prm.porosity_floor * in.V);  // p = 0: Vs = Vs0
+    const double Vraw = (in.V - in.Vx) - in.Vs0;  // p = 0: Vs = Vs0
+    const double Vp = std::max(Vraw, prm.porosity_floor * in.V);
     return {0.0,
             Vp,
-            std::max(0.0, (in.V - in.Vs0) / in.V),
+            std::max(0.0, Vraw / in.V),
             0.0,
             prm.ambient_temperature,
             in.U,
@@ -331,7 +332,8 @@ template <class L, class Law, bool Compressible>
   const L zero = splat<L>(0.0), one = splat<L>(1.0), two = splat<L>(2.0);
   const bool mid = prm.work == Work::MidPoint;
   const InputOf<L> in{load<L>(&s.M[n]),   load<L>(&s.U[n]), load<L>(&s.V[n]),
-                      load<L>(&s.Vs0[n]), load<L>(&s.p[n]), load<L>(&s.Vp[n])};
+                      load<L>(&s.Vs0[n]), load<L>(&s.p[n]), load<L>(&s.Vp[n]),
+                      load<L>(&s.Vx[n])};
   const L p0 = in.p_old;
   const auto cached = load<L>(&s.Es_p[n]) == p0;
   const L E0 = Compressible ? load<L>(&s.Es[n]) : one;
@@ -486,7 +488,7 @@ inline std::string failure_message(const Params& prm, const NodeInput& in, const
 template <class Law>
 NodeResult solve_scalar(const Law& law, const Params& prm, const State& s, std::size_t n,
                         std::int64_t i, bool rows) {
-  const NodeInput in{s.M[n], s.U[n], s.V[n], s.Vs0[n], s.p[n], s.Vp[n]};
+  const NodeInput in{s.M[n], s.U[n], s.V[n], s.Vs0[n], s.p[n], s.Vp[n], s.Vx[n]};
   const int k = rows ? -1 - static_cast<int>(s.row_a[i]) : 0;
   if (k < 1) return solve(law, prm, in);
   return with_isentrope(law, prm, in,
@@ -513,7 +515,7 @@ Step8Stats solve_all(const Law& law, const grid::Grid& g, const Params& prm, Sta
     for (std::int64_t i = 0; i <= g.nx; ++i) {
       if (rows && s.row_a[i] >= 0.0) continue;  // settled by newton_row (counted above)
       const std::size_t n = n0 + i;
-      const NodeInput in{s.M[n], s.U[n], s.V[n], s.Vs0[n], s.p[n], s.Vp[n]};
+      const NodeInput in{s.M[n], s.U[n], s.V[n], s.Vs0[n], s.p[n], s.Vp[n], s.Vx[n]};
       const NodeResult r = solve_scalar(law, prm, s, n, i, rows);
       if (r.isentropic) {
         ++st.isentropic_work_nodes;

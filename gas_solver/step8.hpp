@@ -4,7 +4,8 @@
 // solid volume Vs0 (step 12), the pressure p must satisfy
 //     g(p) = p - P(rho(p), T(p)) = 0,
 //     Vs(p) = Vs0 exp(-p/lambda)                  (eq. 34, step 3)
-//     Vp(p) = max(V - Vs(p), floor V)             (step 4, with the porosity floor)
+//     Vp(p) = max(V - Vs(p) - Vx, floor V)        (step 4, with the porosity floor; Vx the
+//                                                  unburnt explosive, state.hpp)
 //     rho(p) = M / Vp(p)                          (step 5)
 //     dW(p) = p_w (Vp(p) - Vp_old)                (step 8, item 2: work done by the gas)
 //     T(p) = (U - dW(p)) / (c_v M)                (step 8, item 2)
@@ -43,9 +44,10 @@
 
 namespace blast::gas {
 
-/// One node's data for step 8.
+/// One node's data for step 8 (Vx: the unburnt explosive's volume, State::Vx).
 struct NodeInput {
   double M, U, V, Vs0, p_old, Vp_old;
+  double Vx = 0.0;
 };
 
 /// One node's result.

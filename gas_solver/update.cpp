@@ -342,10 +342,14 @@ double explicit_bound(const grid::Grid& g, const Params& prm, const State& s) {
         K[k] = prm.permeability_max * s.phi[n[k]];
       }
       const ElementMatrix h = h_gauss(g.thickness, g.a, rho, K);
-      for (int k = 0; k < 4; ++k) diag[n[k]] += h[k][k];
+      // the gas entering a node carries its neighbours' energy, and with it their c_e²: with
+      // nodal K (eq. 16 bilinear) a sealed node's elements still flow (docs/GAS.md)
+      double c2_max = 0.0;
+      for (int k = 0; k < 4; ++k) c2_max = std::max(c2_max, s.c2[n[k]]);
+      for (int k = 0; k < 4; ++k) diag[n[k]] += h[k][k] * c2_max;
     }
   for (std::size_t k = 0; k < diag.size(); ++k) {
-    const double stiff = s.c2[k] * diag[k];
+    const double stiff = diag[k];
     if (stiff > 0.0) best = std::min(best, s.Vp[k] / stiff);
   }
   return best;

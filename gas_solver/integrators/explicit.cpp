@@ -69,6 +69,11 @@ void ExplicitIntegrator::advance(GasSolver& gas, double dt) {
     gas.counters.last_bound = b;
     const double left = t_end - gas.t;
     double h = std::min(left, safety_ * b);
+    // no step over the next burn: before it the unburnt explosive may seal every flow (an
+    // infinite bound), and the front is resolved by sub-steps (docs/GAS.md)
+    const auto& burns = gas.detonation.burns();
+    if (gas.detonation.burnt() < burns.size() && burns[gas.detonation.burnt()].time > gas.t)
+      h = std::min(h, burns[gas.detonation.burnt()].time - gas.t);
     // land on the window end exactly; never leave a sliver (docs/DESIGN.md §3)
     const bool last = left - h <= 1e-9 * dt;
     if (last) h = left;
