@@ -89,7 +89,7 @@ struct WindowEnd {
   double e0;  ///< J, kinetic + strain + contact energy at the start
   double dt;  ///< s, the window's last sub-step
   std::uint64_t steps;
-  std::size_t eroded;  ///< triangles eroded so far (fem/erosion.hpp)
+  std::size_t eroded;  ///< triangles eroded so far (solid_solver/fem/erosion.hpp)
   solid::FragmentOutput& pieces;
   /// A count of the fracture model; 0 without one.
   template <class Get>

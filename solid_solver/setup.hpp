@@ -28,7 +28,7 @@ struct Model {
   std::array<bool, mesh::kSides> wet{};  ///< the wetted sides (solid.wetted)
   double ambient{};  ///< Pa, solid.ambient_pressure (subtracted from the gas's; default in schema.cpp)
   double young = 0;         ///< Pa
-  fem::ErosionParams erosion;  ///< solid.erosion, solid.max_substeps (defaults in erosion.hpp)
+  fem::ErosionParams erosion;  ///< solid.erosion, solid.max_substeps (defaults: fem/erosion.hpp)
 
   /// The fracture model (solid.fracture.model rankine); nullptr: none.
   fracture::Fracture* fracture() const { return solid->fracture(); }

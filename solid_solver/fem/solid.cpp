@@ -274,7 +274,7 @@ double Solid::erode(std::size_t e) {
   deformation_gradient(el, e, x.data(), y.data(), F);
   double u = std::visit([&](const auto& law) { return law.energy(F); }, law_);
   if (cracks_ != nullptr && cracks_->state[e] != fracture::Cracks::intact) {
-    // Psi = W(E) - e sigma_n / 2 with the trial sigma_n (fracture/cracks.hpp)
+    // Psi = W(E) - e sigma_n / 2 with the trial sigma_n (solid_solver/fracture/cracks.hpp)
     std::visit([&](const auto& law) { law.pk2(F, S); }, law_);
     const double nx = cracks_->nx[e], ny = cracks_->ny[e];
     u -= 0.5 * cracks_->strain[e] * (S[0] * nx * nx + S[1] * ny * ny + 2 * S[2] * nx * ny);
@@ -351,7 +351,7 @@ double Solid::critical_time_step() const {
 double Solid::cfl_time_step() const {
   double h2_min = std::numeric_limits<double>::infinity();
   for (std::size_t e = 0; e < mesh_.triangles(); ++e) {
-    if (eroded_[e]) continue;  // fem/erosion.hpp: an eroded triangle bounds nothing
+    if (eroded_[e]) continue;  // an eroded triangle bounds nothing
     const auto [i, j, k] = mesh_.triangle(e);
     double two_a = 0;
     h2_min = std::min(h2_min, altitude_squared(x.data(), y.data(), i, j, k, two_a));

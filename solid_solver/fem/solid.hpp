@@ -62,7 +62,7 @@ struct Diagnostics {
   double external_work = 0;  ///< J, accumulated since the start
   double damping_work = 0;   ///< J dissipated by the damping, accumulated
   double dissipated = 0;     ///< J dissipated by fracture (crack band), accumulated
-  double eroded = 0;         ///< J, strain energy the eroded triangles held (fem/erosion.hpp)
+  double eroded = 0;  ///< J, strain energy of the eroded triangles (solid_solver/fem/erosion.hpp)
   /// J, the floor of energy_balance_error's scale: the rock strained uniformly to 1e-6,
   /// (1/2) (lambda + 2 mu) 1e-12 V.
   double energy_floor = 0;
@@ -148,9 +148,10 @@ class Solid {
   /// Internal nodal forces of triangle e at the current positions (with the crack strain of
   /// the last force evaluation), {fx_i, fy_i, fx_j, fy_j, fx_k, fy_k}; no state changes.
   void element_forces(std::size_t e, double f[6]) const;
-  /// Erosion (fem/erosion.hpp): triangle e stops carrying force (its part of (fx, fy) is
-  /// taken out), bounding the step and taking part in contact; its nodes keep their mass and
-  /// momentum. The strain energy it held goes to diagnostics().eroded. Returns it (J).
+  /// Erosion (solid_solver/fem/erosion.hpp): triangle e stops carrying force (its part of
+  /// (fx, fy) is taken out), bounding the step and taking part in contact; its nodes keep
+  /// their mass and momentum. The strain energy it held goes to diagnostics().eroded.
+  /// Returns it (J).
   double erode(std::size_t e);
   /// One flag per triangle: 1 once eroded.
   std::span<const std::uint8_t> eroded() const { return eroded_; }
@@ -218,7 +219,7 @@ class Solid {
   double c_p_;
   std::vector<double> b0_, b1_, b2_, c0_, c1_, c2_, vol_;
   std::vector<double> live_vol_;      ///< vol_, 0 for an eroded triangle: what kernels see
-  std::vector<std::uint8_t> eroded_;  ///< per triangle: eroded (fem/erosion.hpp)
+  std::vector<std::uint8_t> eroded_;  ///< per triangle: eroded (erosion.hpp)
   double eroded_energy_ = 0;          ///< J, booked by erode()
   std::unique_ptr<ExternalLoad> load_;
   std::unique_ptr<fracture::Fracture> fracture_;
