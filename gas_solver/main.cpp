@@ -21,10 +21,12 @@
 #include "gas_solver/scene.hpp"
 #include "gas_solver/schema.hpp"
 #include "gas_solver/solver.hpp"
+#include "gas_solver/update.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <functional>
@@ -99,13 +101,39 @@ std::vector<PublishedScalar> scalar_table(const gas::GasScene& scene) {
   return table;
 }
 
-/// 4. The interface: the pressure written, the solid volume read (coupled), the scalars.
-blast::coupling::Interface interface(const std::vector<PublishedScalar>& scalars, bool coupled) {
+/// The cracks' permeability per G-cell (m², docs/CRACK-FLOW.md), read when the solid writes it.
+const std::array<std::string, 3> kCrackFields{"crack_permeability_xx", "crack_permeability_yy",
+                                              "crack_permeability_xy"};
+
+/// 4. The interface: the pressure written, the solid volume (coupled) and the cracks'
+/// permeability (crack flow) read, the scalars.
+blast::coupling::Interface interface(const std::vector<PublishedScalar>& scalars, bool coupled,
+                                     bool crack_flow) {
   blast::coupling::Interface iface{{"pressure"}, {}, {}, {"gas.h5"}};
   for (const PublishedScalar& scalar : scalars)
     iface.scalars.emplace_back(scalar.name, scalar.role);
   if (coupled) iface.reads.emplace_back("solid_volume");
+  if (crack_flow)
+    for (const std::string& f : kCrackFields) iface.reads.push_back(f);
   return iface;
+}
+
+/// 2. The crack-flow keys of gas_solver/schema.cpp; crack flow needs the explicit integrator
+/// (the implicit one assembles the isotropic 9-point stencil only).
+void read_crack_flow(const nlohmann::json& gas_section, gas::GasScene& scene, bool crack_flow) {
+  scene.params.viscosity = gas_section.at("viscosity").get<double>();
+  scene.params.crack_acoustic_limit = gas_section.at("crack_acoustic_limit").get<bool>();
+  if (crack_flow && scene.time_integration.at("type") != "explicit")
+    throw std::invalid_argument(
+        "the solid writes the cracks' permeability (solid.crack_flow = true), which only "
+        "gas.time_integration.type = \"explicit\" takes: set it, or solid.crack_flow = false");
+}
+
+/// The cracks' permeability at the sub-step's end (tau into the window) into the gas.
+void read_cracks(const Participant& participant, gas::GasSolver& solver, double tau,
+                 std::array<std::vector<double>, 3>& k) {
+  for (std::size_t c = 0; c < 3; ++c) participant.readDataAt(kCrackFields[c], tau, k[c]);
+  gas::set_crack_permeability(solver.grid, solver.prm, solver.s, k[0], k[1], k[2]);
 }
 
 /// No NaN leaves this process unreported.
@@ -137,6 +165,8 @@ struct GasLoop {
   std::vector<double> solid_volume;          ///< m³ per G-node, read each sub-step (coupled)
   std::optional<gas::GasSolver> checkpoint;  ///< implicit coupling: the window start
   std::uint64_t cycle = 0;                   ///< output cycles written after the first
+  bool crack_flow = false;                   ///< the solid writes the cracks' permeability
+  std::array<std::vector<double>, 3> cracks;  ///< m² per G-cell, read each sub-step
 };
 
 /// 6. One pass of the loop: checkpoint; dt = min(own stable step, what is left of the
@@ -156,6 +186,9 @@ void couple_one_step(Participant& participant, GasLoop& loop) {
                            loop.solid_volume);
     solver.set_solid_volume(loop.solid_volume);
   }
+  if (loop.crack_flow)  // read: the cracks' permeability at the sub-step's end
+    read_cracks(participant, solver, participant.time() - participant.windowStart() + dt,
+                loop.cracks);
   loop.integrator.advance(solver, dt);  // step (paper steps 5-8 and 13-14)
   check_finite(solver);
   if (window_end) {  // write: pressure and scalars on the window's last sub-step
@@ -212,15 +245,17 @@ int main(int argc, char** argv) {
     const blast::grid::Grid grid = participant.grid();
     const std::filesystem::path scene_file = participant.sceneFile();
     participant.startupProgress("reading the gas scene");  // common/coupling/participant.hpp
-    const gas::GasScene scene =
-        gas::read_gas_scene(blast::config::load_json_file(scene_file).at("gas"), grid);
+    const nlohmann::json gas_section = blast::config::load_json_file(scene_file).at("gas");
+    gas::GasScene scene = gas::read_gas_scene(gas_section, grid);
     const bool coupled = participant.hasData("solid_volume");
+    const bool crack_flow = coupled && participant.hasData(kCrackFields[0]);
+    read_crack_flow(gas_section, scene, crack_flow);
     const std::vector<PublishedScalar> scalars = scalar_table(scene);
     // 3. Initial data: the ambient pressure everywhere (no charge has burnt yet).
     participant.startupProgress("initial data");
     std::ranges::fill(participant.writeData("pressure"), scene.params.ambient_pressure);
     // 4. Declare fields, scalars and field files; wait for the first window.
-    participant.initialize(interface(scalars, coupled));
+    participant.initialize(interface(scalars, coupled, crack_flow));
     // 5. The gas at the start (step 1) with the solid volume of the window start (step 2).
     std::vector<double> solid_volume = initial_solid_volume(participant, scene, grid, coupled);
     gas::GasSolver solver(grid, scene.params, scene.eos, scene.charges);
@@ -230,7 +265,12 @@ int main(int argc, char** argv) {
     output.write(solver, 0, participant.time());
     report_start(scene, grid, solver, *integrator, coupled);
     // 6. The coupling loop.
-    GasLoop loop{solver, *integrator, output, scalars, coupled, std::move(solid_volume), {}, 0};
+    GasLoop loop{solver, *integrator, output, scalars, coupled, std::move(solid_volume), {}, 0,
+                 crack_flow, {}};
+    if (crack_flow) {  // the cracks at the start (none before the first window's splits)
+      for (std::vector<double>& k : loop.cracks) k.resize(grid.node_count());
+      read_cracks(participant, solver, 0.0, loop.cracks);
+    }
     while (participant.isCouplingOngoing()) couple_one_step(participant, loop);
     // 7. Finalize and report.
     participant.finalize();

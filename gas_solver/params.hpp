@@ -45,6 +45,17 @@ struct Params {
   Work work = Work::MidPoint;
   EnergyFlux energy_flux = EnergyFlux::Upwind;
   Step8Options step8{};
+  /// mu of the gas, Pa s: divides the cracks' permeability (m²) into a mobility. 3e-5: hot
+  /// CO2/H2O/N2 products near 1500-2000 K (docs/CRACK-FLOW.md §4)
+  double viscosity = 3e-5;
+  /// Caps an element's crack mobility where its diffusion over one element would outrun
+  /// sound: K <= (Vp/V) a / (rho c_e) (docs/CRACK-FLOW.md §3)
+  bool crack_acoustic_limit = true;
+  /// Adds to an element's crack tensor the least conductance across its cracks (along the
+  /// minor eigenvector, never along them) that gives H_e the M-matrix signs, so that the
+  /// explicit update keeps M >= 0 (docs/CRACK-FLOW.md §3). Not a scene key: off in the tests of
+  /// the raw Galerkin matrix.
+  bool crack_m_matrix = true;
 };
 
 }  // namespace blast::gas

@@ -59,6 +59,9 @@ struct State {
   /// the largest nodal pressure step 8 has produced since the caller last set it to 0 (Pa): the
   /// peak over every sub-step, not only at window ends (gas.peak_pressure, docs/GAS.md)
   double peak_pressure = 0.0;
+  /// the open cracks' mobility tensor per element, i + nx j (m²/(Pa s); docs/CRACK-FLOW.md):
+  /// empty when the scene has no crack flow (then the isotropic kernels run unchanged)
+  std::vector<double> kc_xx, kc_yy, kc_xy;
 };
 
 }  // namespace blast::gas

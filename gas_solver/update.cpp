@@ -4,11 +4,14 @@
 #include "gas_solver/lanes.hpp"
 #include "gas_solver/padded.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <cassert>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace blast::gas {
 
@@ -294,6 +297,10 @@ void energy_fluxes_upwind(const grid::Grid& g, const Params& prm, State& s) {
 }
 
 void fluxes(const grid::Grid& g, const Params& prm, State& s) {
+  if (!s.kc_xx.empty()) {  // crack flow: the anisotropic element matrices (docs/CRACK-FLOW.md)
+    fluxes_with_cracks(g, prm, s);
+    return;
+  }
   if (prm.h_form == HForm::ClosedForm)
     fluxes_closed_form(g, s);
   else
@@ -314,6 +321,7 @@ void update_mass_energy(State& s, double dt) {
 }
 
 double explicit_bound(const grid::Grid& g, const Params& prm, const State& s) {
+  if (!s.kc_xx.empty()) return explicit_bound_with_cracks(g, prm, s);
   double best = std::numeric_limits<double>::infinity();
   const std::size_t ew = padded_element_stride(g);
   if (prm.h_form == HForm::ClosedForm) {
@@ -350,6 +358,156 @@ double explicit_bound(const grid::Grid& g, const Params& prm, const State& s) {
     }
   for (std::size_t k = 0; k < diag.size(); ++k) {
     const double stiff = diag[k];
+    if (stiff > 0.0) best = std::min(best, s.Vp[k] / stiff);
+  }
+  return best;
+}
+
+void set_crack_permeability(const grid::Grid& g, const Params& prm, State& s,
+                            std::span<const double> kxx, std::span<const double> kyy,
+                            std::span<const double> kxy) {
+  assert(kxx.size() == g.node_count() && kyy.size() == g.node_count() &&
+         kxy.size() == g.node_count());
+  const std::size_t cells = g.cell_count();
+  s.kc_xx.resize(cells);
+  s.kc_yy.resize(cells);
+  s.kc_xy.resize(cells);
+  for (std::int64_t j = 0; j < g.ny; ++j)
+    for (std::int64_t i = 0; i < g.nx; ++i) {
+      const std::size_t n = g.node(i, j), c = static_cast<std::size_t>(i + g.nx * j);
+      const double xx = kxx[n], yy = kyy[n], xy = kxy[n];
+      const double scale = std::max(xx + yy, 0.0);
+      if (!std::isfinite(xx) || !std::isfinite(yy) || !std::isfinite(xy) || xx < 0.0 ||
+          yy < 0.0 || xy * xy > xx * yy + 1e-12 * scale * scale)
+        throw std::runtime_error(fmt::format(
+            "the fields \"crack_permeability_xx/_yy/_xy\" of G-cell ({}, {}) are ({:.6e}, "
+            "{:.6e}, {:.6e}) m²: not a positive semi-definite tensor; the other participant (the "
+            "solid, solid.crack_flow) wrote them, the gas did not compute them",
+            i, j, xx, yy, xy));
+      s.kc_xx[c] = xx / prm.viscosity;  // mobility: mu_g folded into K, as eq. 16's K
+      s.kc_yy[c] = yy / prm.viscosity;
+      s.kc_xy[c] = xy / prm.viscosity;
+    }
+}
+
+namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+/// The element's crack tensor, scaled down where its largest eigenvalue exceeds the acoustic
+/// cap (Vp/V)_e a / (rho_e c_e) (docs/CRACK-FLOW.md §3).
+Tensor2 capped_crack_tensor(const grid::Grid& g, const Params& prm, const State& s,
+                            std::size_t c, const std::array<std::size_t, 4>& n, double rho_e) {
+  Tensor2 k{s.kc_xx[c], s.kc_yy[c], s.kc_xy[c]};
+  if (!prm.crack_acoustic_limit) return k;
+  const double m = 0.5 * (k.xx + k.yy), d = 0.5 * (k.xx - k.yy);
+  const double lmax = m + std::sqrt(d * d + k.xy * k.xy);
+  double fill = 0.0, c2 = 0.0;
+  for (std::size_t node : n) {
+    fill += 0.25 * s.Vp[node] / s.V[node];
+    c2 += 0.25 * s.c2[node];
+  }
+  const double cap = fill * g.a / (rho_e * std::sqrt(c2));
+  if (!(lmax > cap)) return k;  // also when rho_e c_e = 0 (cap = inf or NaN): nothing flows
+  const double f = cap / lmax;
+  return {k.xx * f, k.yy * f, k.xy * f};
+}
+
+/// The least eps >= 0 such that K + eps n nᵀ gives H_e the M-matrix signs: 2Kxx >= Kyy,
+/// 2Kyy >= Kxx, Kxx + Kyy >= 3|Kxy| (docs/CRACK-FLOW.md §3), each linear in eps; -1 if none.
+double m_matrix_eps(const Tensor2& K, double nx, double ny) {
+  const double f0[4] = {2 * K.xx - K.yy, 2 * K.yy - K.xx, K.xx + K.yy - 3 * K.xy,
+                        K.xx + K.yy + 3 * K.xy};
+  const double f1[4] = {2 * nx * nx - ny * ny, 2 * ny * ny - nx * nx, 1 - 3 * nx * ny,
+                        1 + 3 * nx * ny};
+  double lo = 0.0, hi = kInfinity;
+  for (int c = 0; c < 4; ++c) {
+    if (f1[c] > 0.0)
+      lo = std::max(lo, -f0[c] / f1[c]);
+    else if (f0[c] < 0.0)
+      return -1.0;  // this direction cannot restore the sign
+    else if (f1[c] < 0.0)
+      hi = std::min(hi, f0[c] / -f1[c]);
+  }
+  return lo <= hi ? lo : -1.0;
+}
+
+/// The crack tensor kc with the M-matrix fix for the element's isotropic part k_iso.
+Tensor2 m_matrix_crack_tensor(const Tensor2& kc, double k_iso) {
+  const Tensor2 total{kc.xx + k_iso, kc.yy + k_iso, kc.xy};
+  const double d = 0.5 * (kc.xx - kc.yy), r = std::hypot(d, kc.xy);
+  if (!(r > 0.0)) return kc;  // isotropic: the M-matrix signs already
+  const double phi = 0.5 * std::atan2(kc.xy, d);  // major axis of kc
+  const double nx = -std::sin(phi), ny = std::cos(phi);
+  const double eps = m_matrix_eps(total, nx, ny);
+  if (eps < 0.0) {  // no conductance across restores it: isotropic at kc's largest eigenvalue
+    const double lmax = 0.5 * (kc.xx + kc.yy) + r;
+    return {lmax, lmax, 0.0};
+  }
+  return {kc.xx + eps * nx * nx, kc.yy + eps * ny * ny, kc.xy + eps * nx * ny};
+}
+
+}  // namespace
+
+ElementMatrix element_matrix_with_cracks(const grid::Grid& g, const Params& prm, const State& s,
+                                         std::int64_t i, std::int64_t j, double& ubar) {
+  const std::array<std::size_t, 4> n{g.node(i, j), g.node(i + 1, j), g.node(i, j + 1),
+                                     g.node(i + 1, j + 1)};  // eq. 28 order
+  std::array<double, 4> rho{}, K{};
+  double rho_e = 0.0, phi_min = s.phi[n[0]], phi_mean = 0.0;
+  ubar = 0.0;
+  for (int k = 0; k < 4; ++k) {
+    rho[k] = s.rho[n[k]];
+    K[k] = prm.permeability_max * s.phi[n[k]];  // eq. 16 at the nodes (Gauss)
+    rho_e += 0.25 * rho[k];                      // step 5
+    phi_min = std::min(phi_min, s.phi[n[k]]);
+    phi_mean += 0.25 * s.phi[n[k]];
+    ubar += 0.25 * s.e[n[k]];  // step 7, eq. 32
+  }
+  // eq. 16 with the element's porosity (docs/PHYSICS.md §3), plus the cracks' tensor
+  const double k_iso = prm.permeability_max *
+                       (prm.element_porosity == ElementPorosity::Min ? phi_min : phi_mean);
+  Tensor2 kc = capped_crack_tensor(g, prm, s, static_cast<std::size_t>(i + g.nx * j), n, rho_e);
+  if (prm.crack_m_matrix) kc = m_matrix_crack_tensor(kc, k_iso);
+  if (prm.h_form == HForm::Gauss) return h_gauss_tensor(g.thickness, g.a, rho, K, kc);
+  return h_closed_form_tensor(g.thickness, rho_e, {k_iso + kc.xx, k_iso + kc.yy, kc.xy});
+}
+
+void fluxes_with_cracks(const grid::Grid& g, const Params& prm, State& s) {
+  std::fill(s.q.begin(), s.q.end(), 0.0);
+  std::fill(s.r.begin(), s.r.end(), 0.0);
+  for (std::int64_t j = 0; j < g.ny; ++j)
+    for (std::int64_t i = 0; i < g.nx; ++i) {
+      const std::array<std::size_t, 4> n{g.node(i, j), g.node(i + 1, j), g.node(i, j + 1),
+                                         g.node(i + 1, j + 1)};
+      double ubar = 0.0;
+      const ElementMatrix h = element_matrix_with_cracks(g, prm, s, i, j, ubar);
+      std::array<double, 4> hp{};
+      for (int a = 0; a < 4; ++a) {
+        for (int b = 0; b < 4; ++b) hp[a] += h[a][b] * s.p[n[b]];
+        s.q[n[a]] += hp[a];  // step 6 / eq. 31
+      }
+      if (prm.energy_flux == EnergyFlux::Upwind)
+        upwind_element(n, hp, s.e, s.r);
+      else
+        for (int a = 0; a < 4; ++a) s.r[n[a]] += ubar * hp[a];  // eq. 32
+    }
+}
+
+double explicit_bound_with_cracks(const grid::Grid& g, const Params& prm, const State& s) {
+  std::vector<double> row(g.node_count(), 0.0);  // sum_e sum_m |H^e_nm|
+  for (std::int64_t j = 0; j < g.ny; ++j)
+    for (std::int64_t i = 0; i < g.nx; ++i) {
+      const std::array<std::size_t, 4> n{g.node(i, j), g.node(i + 1, j), g.node(i, j + 1),
+                                         g.node(i + 1, j + 1)};
+      double ubar = 0.0;
+      const ElementMatrix h = element_matrix_with_cracks(g, prm, s, i, j, ubar);
+      for (int a = 0; a < 4; ++a)
+        for (int b = 0; b < 4; ++b) row[n[a]] += std::abs(h[a][b]);
+    }
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k < row.size(); ++k) {
+    const double stiff = 0.5 * s.c2[k] * row[k];  // docs/CRACK-FLOW.md §3
     if (stiff > 0.0) best = std::min(best, s.Vp[k] / stiff);
   }
   return best;

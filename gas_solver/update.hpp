@@ -9,8 +9,11 @@
 #pragma once
 
 #include "common/grid/grid.hpp"
+#include "gas_solver/element/h_matrix.hpp"
 #include "gas_solver/params.hpp"
 #include "gas_solver/state.hpp"
+
+#include <span>
 
 namespace blast::gas {
 
@@ -41,5 +44,25 @@ double explicit_bound(const grid::Grid& g, const Params& prm, const State& s);
 
 /// Copies s.p into the padded layout s.p_pad (the ring stays zero).
 void pad_pressure(const grid::Grid& g, State& s);
+
+// --- crack flow (docs/CRACK-FLOW.md): used instead of the isotropic kernels above when
+// s.kc_xx is not empty; fluxes() and explicit_bound() dispatch on it.
+
+/// The cracks' permeability per G-cell (m², cell (i, j) at node(i, j), the layout of
+/// common/grid/crack_permeability.hpp) into the mobility s.kc_* = k / prm.viscosity per
+/// element. Throws std::runtime_error naming the field and the cell when a value is not
+/// finite or the tensor is not positive semi-definite (the other participant wrote it).
+void set_crack_permeability(const grid::Grid& g, const Params& prm, State& s,
+                            std::span<const double> kxx, std::span<const double> kyy,
+                            std::span<const double> kxy);
+/// H_e of element (i, j) with the isotropic eq. 16 and the crack tensor (closed form or Gauss
+/// by prm.h_form, the crack tensor capped by prm.crack_acoustic_limit); ubar its eq. 32 mean.
+ElementMatrix element_matrix_with_cracks(const grid::Grid& g, const Params& prm, const State& s,
+                                         std::int64_t i, std::int64_t j, double& ubar);
+/// (H p)_n into s.q and the energy flux (prm.energy_flux) into s.r, element by element.
+void fluxes_with_cracks(const grid::Grid& g, const Params& prm, State& s);
+/// Gershgorin on C⁻¹H (C = Vp / c_e²): dt <= min_n 2 Vp_n / (c_n² sum_e sum_m |H^e_nm|),
+/// which is Vp_n / (c_n² H_nn) where every element row has the M-matrix sign pattern (docs/CRACK-FLOW.md §3).
+double explicit_bound_with_cracks(const grid::Grid& g, const Params& prm, const State& s);
 
 }  // namespace blast::gas

@@ -13,6 +13,7 @@ set(BLAST_SOLID_SOURCES
   loads/pressure.cpp
   loads/grid_traction.cpp
   setup.cpp
+  crack_flow.cpp
   output.cpp)
 # The discrete half (paper §4): fracture/ (Rankine crack band, node splitting), contact/
 # (binned search, potential contact, walls), fragments/ (pieces, sizes, fits). Each folder's

@@ -23,6 +23,7 @@
 //   6. finalize and report.
 #include "common/coupling/participant.hpp"
 #include "common/grid/solid_volume.hpp"
+#include "solid_solver/crack_flow.hpp"
 #include "solid_solver/output.hpp"
 #include "solid_solver/schema.hpp"
 #include "solid_solver/setup.hpp"
@@ -320,6 +321,7 @@ bool write_window_end(Participant& participant, const solid::Model& model,
   }
   // The eroded triangles hold no rock: the gas sees the space they leave.
   mapping.compute(rock.x, rock.y, erosion.remaining(rock), participant.writeData("solid_volume"));
+  solid::write_crack_flow(rock, participant);  // solid.crack_flow: docs/CRACK-FLOW.md §1
   const WindowEnd window{model, d, e0, dt, steps, erosion.count(), out.pieces};
   for (const PublishedScalar& scalar : kScalars)
     participant.writeScalar(scalar.name, scalar.value(window));
@@ -372,7 +374,7 @@ int main(int argc, char** argv) {
     mapping.compute(rock.x, rock.y, rock.mesh().tri, participant.writeData("solid_volume"));
     participant.startupProgress("initial data done");
     // 4. Declare fields, scalars and field files; wait for the first window.
-    participant.initialize(interface(coupled));
+    participant.initialize(solid::with_crack_flow(interface(coupled), cfg));
     // 5. Forces and output at the start (cycle 0), then the coupling loop.
     const std::filesystem::path folder =
         std::filesystem::path(participant.sceneFile()).parent_path();

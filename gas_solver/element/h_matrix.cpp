@@ -18,13 +18,28 @@ ElementMatrix h_closed_form(double thickness, double rho_e, double K_e) {
   return h;
 }
 
+ElementMatrix h_closed_form_tensor(double thickness, double rho_e, const Tensor2& K) {
+  const double c = thickness * rho_e;  // docs/CRACK-FLOW.md §2: no a², like eq. 30 corrected
+  ElementMatrix h{};
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      h[i][j] = c * (K.xx * kPatternXX[i][j] + K.yy * kPatternYY[i][j] + K.xy * kPatternXY[i][j]);
+  return h;
+}
+
 ElementMatrix h_gauss(double thickness, double a, const std::array<double, 4>& rho,
                       const std::array<double, 4>& K) {
+  return h_gauss_tensor(thickness, a, rho, K, Tensor2{});
+}
+
+ElementMatrix h_gauss_tensor(double thickness, double a, const std::array<double, 4>& rho,
+                             const std::array<double, 4>& K, const Tensor2& Kc) {
   const double g = std::sqrt(0.6);
   const std::array<double, 3> pt{-g, 0.0, g};
   const std::array<double, 3> wt{5.0 / 9, 8.0 / 9, 5.0 / 9};
   const double jac = 0.25 * a * a;  // eq. 29 with the element mapped to [-1, 1]²: dΩ = (a/2)² dxi deta
   const double inv = 2.0 / a;       // d xi / dx
+  const bool tensor = Kc.xx != 0.0 || Kc.yy != 0.0 || Kc.xy != 0.0;
   ElementMatrix h{};
   for (int qx = 0; qx < 3; ++qx)
     for (int qy = 0; qy < 3; ++qy) {
@@ -40,9 +55,14 @@ ElementMatrix h_gauss(double thickness, double a, const std::array<double, 4>& r
         rq += N[k] * rho[k];
         kq += N[k] * K[k];
       }
-      const double w = wt[qx] * wt[qy] * jac * thickness * rq * kq;  // eq. 27, mu_g = 1
+      const double w = wt[qx] * wt[qy] * jac * thickness * rq;  // eq. 27, mu_g folded into K
       for (int i = 0; i < 4; ++i)
-        for (int j = 0; j < 4; ++j) h[i][j] += w * (dx[i] * dx[j] + dy[i] * dy[j]);
+        for (int j = 0; j < 4; ++j) {
+          h[i][j] += w * kq * (dx[i] * dx[j] + dy[i] * dy[j]);
+          if (tensor)  // the cracks' tensor (docs/CRACK-FLOW.md §2)
+            h[i][j] += w * (Kc.xx * dx[i] * dx[j] + Kc.yy * dy[i] * dy[j] +
+                            Kc.xy * (dx[i] * dy[j] + dy[i] * dx[j]));
+        }
     }
   return h;
 }

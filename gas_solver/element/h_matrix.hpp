@@ -7,6 +7,12 @@
 // Gauss form (the "more accurate solution" after eq. 30): rho and K bilinear inside the
 // element from their nodal values, H_ij = t ∫ rho K grad N_i . grad N_j dΩ by 3x3
 // Gauss-Legendre, exact for that integrand (degree 2 in x times degree 4 in y, or reverse).
+//
+// Anisotropic K (a constant tensor in the element: the cracks' mobility, docs/CRACK-FLOW.md):
+//     H_ij = t rho_e ∫ grad N_i . K grad N_j dΩ = t rho_e (Kxx Axx + Kyy Ayy + Kxy B)_ij
+// with Axx_ij = ∫ dN_i/dx dN_j/dx, Ayy likewise and B_ij = ∫ (dN_i/dx dN_j/dy + dN_i/dy
+// dN_j/dx) = (xi_i eta_j + xi_j eta_i) / 4, all independent of a (docs/CRACK-FLOW.md §2);
+// Axx + Ayy is the isotropic pattern above.
 #pragma once
 
 #include <array>
@@ -21,6 +27,27 @@ inline constexpr ElementMatrix kClosedFormPattern{{{4.0 / 6, -1.0 / 6, -1.0 / 6,
                                                    {-1.0 / 6, -2.0 / 6, 4.0 / 6, -1.0 / 6},
                                                    {-2.0 / 6, -1.0 / 6, -1.0 / 6, 4.0 / 6}}};
 
+/// ∫ dN_i/dx dN_j/dx over the element (eq. 28 order), the Kxx pattern.
+inline constexpr ElementMatrix kPatternXX{{{2.0 / 6, -2.0 / 6, 1.0 / 6, -1.0 / 6},
+                                           {-2.0 / 6, 2.0 / 6, -1.0 / 6, 1.0 / 6},
+                                           {1.0 / 6, -1.0 / 6, 2.0 / 6, -2.0 / 6},
+                                           {-1.0 / 6, 1.0 / 6, -2.0 / 6, 2.0 / 6}}};
+/// ∫ dN_i/dy dN_j/dy, the Kyy pattern.
+inline constexpr ElementMatrix kPatternYY{{{2.0 / 6, 1.0 / 6, -2.0 / 6, -1.0 / 6},
+                                           {1.0 / 6, 2.0 / 6, -1.0 / 6, -2.0 / 6},
+                                           {-2.0 / 6, -1.0 / 6, 2.0 / 6, 1.0 / 6},
+                                           {-1.0 / 6, -2.0 / 6, 1.0 / 6, 2.0 / 6}}};
+/// ∫ (dN_i/dx dN_j/dy + dN_i/dy dN_j/dx), the Kxy pattern: it couples the diagonal corners.
+inline constexpr ElementMatrix kPatternXY{{{0.5, 0.0, 0.0, -0.5},
+                                           {0.0, -0.5, 0.5, 0.0},
+                                           {0.0, 0.5, -0.5, 0.0},
+                                           {-0.5, 0.0, 0.0, 0.5}}};
+
+/// A constant symmetric permeability (mobility) tensor, m²/(Pa s).
+struct Tensor2 {
+  double xx = 0.0, yy = 0.0, xy = 0.0;
+};
+
 /// eq. 30 without a² (docs/PHYSICS.md §1.1): t rho_e K_e times the pattern.
 ElementMatrix h_closed_form(double thickness, double rho_e, double K_e);
 
@@ -28,5 +55,14 @@ ElementMatrix h_closed_form(double thickness, double rho_e, double K_e);
 /// the element size: it cancels (kept to show it, and asserted not to matter in the tests).
 ElementMatrix h_gauss(double thickness, double a, const std::array<double, 4>& rho,
                       const std::array<double, 4>& K);
+
+/// The closed form for a constant tensor K: t rho_e (Kxx kPatternXX + Kyy kPatternYY + Kxy
+/// kPatternXY) (docs/CRACK-FLOW.md §2).
+ElementMatrix h_closed_form_tensor(double thickness, double rho_e, const Tensor2& K);
+
+/// eq. 27 by 3x3 Gauss with rho and the isotropic K bilinear from their nodal values plus the
+/// constant tensor Kc: t ∫ rho grad N_i . (K I + Kc) grad N_j dΩ (exact for this integrand).
+ElementMatrix h_gauss_tensor(double thickness, double a, const std::array<double, 4>& rho,
+                             const std::array<double, 4>& K, const Tensor2& Kc);
 
 }  // namespace blast::gas

@@ -21,6 +21,9 @@ blast_regression_test(test_example2_gas_in_cracks test_example2_gas_in_cracks.cp
 # Example 2 on G-mesh 3 with a permeable rock: the gas vents through the cracks, the hole
 # pressure drops after it.
 blast_regression_test(test_example2_venting test_example2_venting.cpp)
+# Example 2 on G-mesh 3 with crack flow (docs/CRACK-FLOW.md): gas leaves the block through the
+# cracks by 1 ms, the hole pressure falls after it, the energy budget closes.
+blast_regression_test(test_example2_crack_flow test_example2_crack_flow.cpp)
 # Scenes the models refuse (issue 12): a stiff gas over max_substeps, duplicate probe names,
 # a charge or a coupled solid off the grid; non-zero exit and the key in the coupler's output.
 blast_regression_test(test_scene_refusals test_scene_refusals.cpp)

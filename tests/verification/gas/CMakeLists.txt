@@ -1,6 +1,6 @@
 # Verification of the gas solver against exact answers (docs/PHYSICS.md §4, G1-G4) and Example 2;
 # and the gas-only scene run through the real coupler.
-add_executable(test_gas_verification test_g2_g3.cpp test_g4_barenblatt.cpp test_example2.cpp
+add_executable(test_gas_verification test_g2_g3.cpp test_g4_barenblatt.cpp test_example2.cpp crack_flow.cpp
                                      test_peak_convergence.cpp)
 target_link_libraries(test_gas_verification PRIVATE blast_gas blast_common GTest::gtest_main
                                                     blast_warnings)
