@@ -27,12 +27,17 @@ ObjectSchema circle_region() {
   return c;
 }
 
+/// Below this a region holds no explosive worth the name (light ANFO blends are about
+/// 200 kg/m^3): a smaller density (1e-300, say) is a slip, not a charge.
+constexpr double kMinLoadingDensity = 10.0;  // kg/m^3
+
 ObjectSchema explosive_section() {
   ObjectSchema e("a charge: where it is, what it is, where and when it is initiated");
   e.variant("region", "type", {{"rectangle", rectangle_region()}, {"circle", circle_region()}},
             Presence::Required, "", "the region the explosive fills")
-      .number("density", Charge{}.density, "kg/m^3", {0.0, 1e4, true, false},
-              "loading density of the explosive (ANFO: 850, Table 1)")
+      .number("density", Charge{}.density, "kg/m^3", Range::closed(kMinLoadingDensity, 1e4),
+              "loading density of the explosive (ANFO: 850, Table 1; light ANFO blends about "
+              "200)")
       .number("vod", Charge{}.vod, "m/s", Range::positive(),
               "velocity of detonation: speed of the burn front from the initiation point")
       .number("heat", Charge{}.heat, "J/kg", Range::positive(),
@@ -145,12 +150,6 @@ ObjectSchema porous_flow_schema() {
                Presence::Defaulted, "cook", "equation of state of the detonation products")
       .number("permeability_max", defaults.permeability_max, "m^2/(Pa s)", Range::non_negative(),
               "K_max of eq. 16 (mu_g = 1 folded in; Table 1: 3e-8)")
-      .number("viscosity", defaults.viscosity, "Pa s", Range::positive(),
-              "dynamic viscosity mu of the gas: the cracks' permeability (solid.crack_flow, m^2) "
-              "over mu is their mobility (docs/CRACK-FLOW.md §4: hot detonation products)")
-      .boolean("crack_acoustic_limit", defaults.crack_acoustic_limit,
-               "cap an element's crack mobility at (Vp/V) a / (rho c_e), where diffusion over "
-               "one element would outrun sound (docs/CRACK-FLOW.md §3)")
       .string("element_porosity", "min", {"min", "mean"},
               "porosity of an element in eq. 16: smallest nodal (gas cannot leak into sealed "
               "rock, docs/PHYSICS.md §3) or mean nodal")

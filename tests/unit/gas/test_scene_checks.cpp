@@ -102,5 +102,23 @@ TEST(GasSceneChecks, MaxSubstepsIsEnforcedPerWindowNamingTheKey) {
   EXPECT_NO_THROW(ex.advance(gas, ex.max_step(gas)));
 }
 
+TEST(GasSceneChecks, ALoadingDensityThatIsNoChargeIsRefusedByTheSchema) {
+  // 1e-300 kg/m^3 was accepted (issue 12): a slip, not an explosive.
+  for (const double rho : {1e-300, 1.0, 9.99}) {
+    json input = with_charge({0.5, 0.5}, {0.5, 0.5});
+    input["explosive"]["density"] = rho;
+    try {
+      (void)resolved(input);
+      ADD_FAILURE() << "density " << rho << " accepted";
+    } catch (const config::ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("gas.explosive.density"), std::string::npos)
+          << e.what();
+    }
+  }
+  json light = with_charge({0.5, 0.5}, {0.5, 0.5});
+  light["explosive"]["density"] = 240.0;  // Example 1's chamber
+  EXPECT_NO_THROW((void)resolved(light));
+}
+
 }  // namespace
 }  // namespace blast::gas
