@@ -35,8 +35,8 @@ struct ErosionParams {
   /// solid.erosion.model: "time_step" erodes, "off" stops the run at the first collapse.
   bool erode = true;
   /// solid.erosion.time_step_ratio: the limit on h_e / h0_min (= dt_e / dt0) and on J. 0.1:
-  /// no triangle of the shipped examples comes within a factor 2 of it (docs/STRESS.md),
-  /// and it bounds a window's sub-steps by 10x the initial count (before contact).
+  /// it bounds a window's sub-steps by 10x the initial count (before contact), and none of
+  /// the stress scenes at Example 2's load erodes a triangle (docs/STRESS.md).
   double time_step_ratio = 0.1;
   /// solid.max_substeps: sub-steps allowed in one coupling window. 1e5: ten times what a
   /// 1e-4 s window takes at the finest shipped step (solid.mesh.element_size 0.002 m, E x 100:
