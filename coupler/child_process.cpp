@@ -4,8 +4,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <csignal>
+#include <cstdlib>
 #include <cstring>
 #include <deque>
 #include <fstream>
@@ -13,6 +15,7 @@
 #include <thread>
 
 #include <fcntl.h>
+#include <sched.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -31,14 +34,53 @@ ChildProcess::~ChildProcess() {
   if (pid_ > 0 && !exited()) stop(std::chrono::milliseconds(0));
 }
 
+unsigned participant_threads(unsigned threads, std::size_t side_by_side) {
+  if (threads > 0) return threads;
+  if (const char* own = std::getenv("OMP_NUM_THREADS"); own != nullptr && *own != '\0') {
+    const unsigned long n = std::strtoul(own, nullptr, 10);
+    if (n > 0) return static_cast<unsigned>(n);
+  }
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  const int cores = ::sched_getaffinity(0, sizeof set, &set) == 0 ? CPU_COUNT(&set) : 1;
+  const std::size_t share = static_cast<std::size_t>(cores) / std::max<std::size_t>(1, side_by_side);
+  return static_cast<unsigned>(std::max<std::size_t>(1, share));
+}
+
+namespace {
+
+/// The coupler's environment with `overrides` (NAME=VALUE) in place of its entries of the
+/// same names; the strings live in `storage`, the pointers end with nullptr.
+std::vector<char*> child_environment(const std::vector<std::string>& overrides,
+                                     std::vector<std::string>& storage) {
+  storage = overrides;
+  const auto overridden = [&](const char* entry) {
+    return std::ranges::any_of(overrides, [&](const std::string& o) {
+      const std::size_t eq = o.find('=');
+      return std::strncmp(entry, o.c_str(), eq + 1) == 0;
+    });
+  };
+  for (char** e = environ; *e != nullptr; ++e)
+    if (!overridden(*e)) storage.emplace_back(*e);
+  std::vector<char*> out;
+  for (auto& entry : storage) out.push_back(entry.data());
+  out.push_back(nullptr);
+  return out;
+}
+
+}  // namespace
+
 ChildProcess ChildProcess::spawn(std::string name, const std::filesystem::path& executable,
                                  const std::vector<std::string>& args,
-                                 const std::filesystem::path& log) {
+                                 const std::filesystem::path& log,
+                                 const std::vector<std::string>& environment) {
   std::vector<std::string> argv_storage{executable.string()};
   argv_storage.insert(argv_storage.end(), args.begin(), args.end());
   std::vector<char*> argv;
   for (auto& a : argv_storage) argv.push_back(a.data());
   argv.push_back(nullptr);
+  std::vector<std::string> env_storage;
+  std::vector<char*> envp = child_environment(environment, env_storage);
 
   // A fresh log per run (a rerun into the same results folder must not show old lines).
   const int log_fd =
@@ -73,7 +115,7 @@ ChildProcess ChildProcess::spawn(std::string name, const std::filesystem::path& 
     ::setpgid(0, 0);
     ::dup2(log_fd, STDOUT_FILENO);
     ::dup2(log_fd, STDERR_FILENO);
-    ::execv(argv[0], argv.data());
+    ::execve(argv[0], argv.data(), envp.data());
     const int err = errno;
     [[maybe_unused]] auto n = ::write(report[1], &err, sizeof err);
     ::_exit(127);

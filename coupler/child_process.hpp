@@ -11,14 +11,22 @@
 
 namespace blast::coupler {
 
+/// OMP_NUM_THREADS of a participant (its section's `threads`; docs/SOLID.md, "Threads"):
+/// `threads` > 0 as given; 0 (auto): the coupler's own OMP_NUM_THREADS when it has one (an
+/// override for benchmarks), else the cores this process may run on shared among the
+/// `side_by_side` participants that compute at the same time, at least 1.
+unsigned participant_threads(unsigned threads, std::size_t side_by_side);
+
 class ChildProcess {
  public:
   /// Starts `executable args...` in a process group of its own, with stdout and stderr
   /// appended to `log`. The child dies with the coupler (PR_SET_PDEATHSIG). Throws
   /// std::runtime_error if it cannot start, with exec's reason (errno).
+  /// `environment`: NAME=VALUE entries that replace or add to the coupler's own in the child.
   static ChildProcess spawn(std::string name, const std::filesystem::path& executable,
                             const std::vector<std::string>& args,
-                            const std::filesystem::path& log);
+                            const std::filesystem::path& log,
+                            const std::vector<std::string>& environment = {});
 
   /// Takes charge of a child this process forked itself (benchmarks, tests).
   static ChildProcess adopt(std::string name, pid_t pid, std::filesystem::path log) {

@@ -272,12 +272,18 @@ coupling::Segment create_segment(const json& scene, const std::vector<Participan
 /// Phase 4: one process per participant, its output in logs/<name>.log.
 std::vector<ChildProcess> start_participants(const std::vector<ParticipantSpec>& specs,
                                              const coupling::Segment& seg,
-                                             const fs::path& results) {
+                                             const fs::path& results, const json& scene) {
   std::vector<ChildProcess> children;
+  // serial-explicit and implicit: one participant computes at a time, each may use every
+  // core; parallel-explicit: all at once, the cores shared (docs/SOLID.md, "Threads").
+  const bool together = scene.at("coupling").at("scheme").get<std::string>() == "parallel-explicit";
   for (const auto& s : specs) {
+    const unsigned threads = participant_threads(scene.at(s.name).at("threads").get<unsigned>(),
+                                                 together ? specs.size() : 1);
     children.push_back(ChildProcess::spawn(s.name, s.executable,
                                            command_line(s, seg.name(), results / "scene.resolved.json"),
-                                           results / "logs" / (s.name + ".log")));
+                                           results / "logs" / (s.name + ".log"),
+                                           {"OMP_NUM_THREADS=" + std::to_string(threads)}));
     spdlog::info("started participant '{}' (pid {}): {}", s.name, children.back().pid(),
                  s.executable.string());
   }
@@ -485,7 +491,7 @@ int run_scene(const json& scene, const RunOptions& options) {
   const fs::path results = prepare_results(scene, options, lock, started, scene_hash);
   coupling::Segment seg =
       create_segment(scene, specs, results / "scene.resolved.json", scene_hash);
-  std::vector<ChildProcess> children = start_participants(specs, seg, results);
+  std::vector<ChildProcess> children = start_participants(specs, seg, results, scene);
   const json& cp = scene.at("coupling");
   Supervisor sup(seg, children, cp.at("timeout").get<double>(),
                  cp.at("startup_timeout").get<double>());

@@ -17,7 +17,7 @@ using nlohmann::json;
 
 /// The keys the coupler reserves in every participant section.
 const std::vector<std::string> kReserved{"model",  "executable", "arguments", "describe",
-                                         "writes", "order",      "checkpoint"};
+                                         "writes", "order",      "checkpoint", "threads"};
 
 /// `writes`, `order` and `checkpoint`, with the description's values as defaults (or required).
 ObjectSchema protocol_keys(Default writes, Default order, bool checkpoint) {
@@ -76,6 +76,10 @@ ObjectSchema launch_keys() {
               "name with a '/' is taken from the current directory")
       .strings("arguments", json::array(),
                "given to the program before the coupler's own (and before --describe)")
+      .integer("threads", 0, Range::closed(0, 1024),
+               "OpenMP threads of the program (OMP_NUM_THREADS); 0: auto, every core when the "
+               "participants take turns (serial-explicit, implicit), the cores shared among "
+               "them in parallel-explicit, or the coupler's own OMP_NUM_THREADS when set")
       .boolean("describe", true,
                "ask the program what it implements (EXE arguments --describe) and check this "
                "section against its model's keys; false: writes and order are required and "

@@ -79,7 +79,7 @@ TEST(SceneSchema, FillsTheDefaultsOfSceneGridAndCoupling) {
 
 TEST(SceneSchema, FillsTheDefaultsOfTheLinearOdeSolid) {
   EXPECT_EQ(resolve(minimal_scene(), "").at("solid"), json::parse(R"({
-    "model": "linear-ode", "executable": "blast_test_linear_solid", "arguments": [],
+    "model": "linear-ode", "executable": "blast_test_linear_solid", "arguments": [], "threads": 0,
     "describe": true, "writes": ["solid_volume"], "order": 1, "checkpoint": true, "rate": 2000.0,
     "gain": 1000.0, "initial": 1.0, "node_spread": 0.5, "time_step": 3e-7,
     "fault": { "hang_at": -1.0, "exit_at": -1.0, "getters_at": -1.0, "overrun_at": -1.0,
@@ -90,7 +90,7 @@ TEST(SceneSchema, FillsTheDefaultsOfTheLinearOdeSolid) {
 TEST(SceneSchema, FillsTheDefaultsOfTheLinearOdeGas) {
   const json out = resolve(with("/gas", linear_gas()), "");
   EXPECT_EQ(out.at("gas"), json::parse(R"({
-    "model": "linear-ode", "executable": "blast_test_linear_gas", "arguments": [],
+    "model": "linear-ode", "executable": "blast_test_linear_gas", "arguments": [], "threads": 0,
     "describe": true, "writes": ["pressure"], "order": 0, "checkpoint": true, "rate": 1500.0,
     "gain": 800.0, "initial": 0.0, "node_spread": 0.5, "time_step": 7e-6,
     "fault": { "hang_at": -1.0, "exit_at": -1.0, "getters_at": -1.0, "overrun_at": -1.0,
@@ -103,8 +103,8 @@ TEST(SceneSchema, PassesTheOptionsOfAnUndescribedProgramUnchecked) {
   gas["options"] = json::parse(R"({"cfl": 0.5, "anything": {"goes": true}})");
   const json out = resolve(with("/gas", gas), "");
   EXPECT_EQ(out.at("gas"), json::parse(R"({
-    "executable": "my_gas", "arguments": [], "describe": false, "writes": ["pressure"],
-    "order": 0, "checkpoint": false, "options": { "cfl": 0.5, "anything": { "goes": true } } })"));
+    "executable": "my_gas", "arguments": [], "threads": 0, "describe": false,
+    "writes": ["pressure"], "order": 0, "checkpoint": false, "options": { "cfl": 0.5, "anything": { "goes": true } } })"));
   EXPECT_EQ(scene_error(with("/gas", {{"describe", false}})),
             "missing required key 'gas.executable' (a string): program to run: a bare name is "
             "looked up beside the coupler, then on PATH; a name with a '/' is taken from the "
