@@ -10,3 +10,4 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/solid.cmake)
 # contact.cmake (bench_contact), fracture.cmake (bench_fdem: the whole solver with fracture).
 include(${CMAKE_CURRENT_SOURCE_DIR}/contact.cmake)
 include(${CMAKE_CURRENT_SOURCE_DIR}/fracture.cmake)
+include(${CMAKE_CURRENT_SOURCE_DIR}/threads.cmake)  # bench_threads: 1 against 2 threads
