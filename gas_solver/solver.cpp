@@ -46,7 +46,7 @@ void GasSolver::set_solid_volume(std::span<const double> Vs0) {
 
 void GasSolver::initialise(std::span<const double> Vs0, double t0) {
   set_solid_volume(Vs0);
-  detonation.place_unburnt(s, prm.porosity_floor);  // the explosive holds its pores (GAS.md)
+  detonation.place_unburnt(s, prm.porosity_floor);  // docs/GAS.md: the explosive holds its pores
   t = t0;
   const double Ta = prm.ambient_temperature;
   for (std::size_t n = 0; n < s.M.size(); ++n) {  // step 1: ambient gas in the pores

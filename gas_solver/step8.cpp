@@ -318,6 +318,8 @@ template <class M>
 /// is settled when an iterate meets `newton`'s convergence test (the same test and the same
 /// result) and the new state is admissible; the others keep their inputs and are left to the
 /// scalar safeguarded solve in `solve_all`, which continues from the last iterate.
+/// A lane is only settled where the exp of eq. 34 was cached at p_old and g'(p_old) >= 1/2
+/// ("gentle"; else the scalar solve takes the work along the isentrope, as `newton` does).
 /// row_a: Newton iterations of a settled node, as `newton` counts them (0: g(p_old) met the
 /// tolerance, 1 or 2: that iterate did; the rigid shortcut counts 1), or -1 - k for a node not
 /// settled, k the iterate the fallback continues from (0: none, solve from p_old);
@@ -331,15 +333,12 @@ template <class L, class Law, bool Compressible>
   const L inf = splat<L>(std::numeric_limits<double>::infinity());
   const L zero = splat<L>(0.0), one = splat<L>(1.0), two = splat<L>(2.0);
   const bool mid = prm.work == Work::MidPoint;
-  const InputOf<L> in{load<L>(&s.M[n]),   load<L>(&s.U[n]), load<L>(&s.V[n]),
-                      load<L>(&s.Vs0[n]), load<L>(&s.p[n]), load<L>(&s.Vp[n]),
-                      load<L>(&s.Vx[n])};
+  const InputOf<L> in{load<L>(&s.M[n]),  load<L>(&s.U[n]), load<L>(&s.V[n]), load<L>(&s.Vs0[n]),
+                      load<L>(&s.p[n]),  load<L>(&s.Vp[n]), load<L>(&s.Vx[n])};
   const L p0 = in.p_old;
-  const auto cached = load<L>(&s.Es_p[n]) == p0;
   const L E0 = Compressible ? load<L>(&s.Es[n]) : one;
   const EvalOf<L> e0 = evaluate_lanes(law, prm, in, p0, E0);
-  // p dVp with a slope of g below 1/2 at p_old: left to the scalar solve (the isentrope)
-  const auto gentle = cached & (e0.dg >= splat<L>(kMinWorkSlope));
+  const auto gentle = (load<L>(&s.Es_p[n]) == p0) & (e0.dg >= splat<L>(kMinWorkSlope));
   const auto done0 = gentle & (abs_lanes(e0.g) <= tol * abs_lanes(p0));
   // nothing depends on p (as in `newton`): the root is P itself
   const auto rigid = Compressible
