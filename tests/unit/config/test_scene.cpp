@@ -116,8 +116,8 @@ TEST(SceneSchema, PassesTheOptionsOfAnUndescribedProgramUnchecked) {
   gas["writes"] = {"pressure"};
   gas["rate"] = 1.0;
   EXPECT_EQ(scene_error(with("/gas", gas)),
-            "unknown key 'gas.rate'; allowed keys: executable, arguments, describe, writes, order, "
-            "checkpoint, options");
+            "unknown key 'gas.rate'; allowed keys: executable, arguments, threads, describe, "
+            "writes, order, checkpoint, options");
 }
 
 TEST(SceneSchema, TheModelKeyMayBeLeftOutWhenTheProgramHasOne) {
@@ -180,7 +180,7 @@ TEST(SceneSchema, RefusesAModelThatDeclaresAGenericKey) {
   EXPECT_EQ(std::string(e.what()),
             "gas.executable: model 'greedy' of 'greedy_exe' declares the key 'order', which every "
             "participant section reserves (model, executable, arguments, describe, writes, order, "
-            "checkpoint); "
+            "checkpoint, threads); "
             "rename it in that program's description");
 }
 
