@@ -150,6 +150,12 @@ ObjectSchema porous_flow_schema() {
                Presence::Defaulted, "cook", "equation of state of the detonation products")
       .number("permeability_max", defaults.permeability_max, "m^2/(Pa s)", Range::non_negative(),
               "K_max of eq. 16 (mu_g = 1 folded in; Table 1: 3e-8)")
+      .number("viscosity", defaults.viscosity, "Pa s", Range::positive(),
+              "dynamic viscosity mu of the gas: the cracks' permeability (solid.crack_flow, m^2) "
+              "over mu is their mobility (docs/CRACK-FLOW.md §4: hot detonation products)")
+      .boolean("crack_acoustic_limit", defaults.crack_acoustic_limit,
+               "cap an element's crack mobility at (Vp/V) a / (rho c_e), where diffusion over one "
+               "element would outrun sound (docs/CRACK-FLOW.md §3)")
       .string("element_porosity", "min", {"min", "mean"},
               "porosity of an element in eq. 16: smallest nodal (gas cannot leak into sealed "
               "rock, docs/PHYSICS.md §3) or mean nodal")
