@@ -404,12 +404,14 @@ loads::WettedEdges Fracture::gas_boundary() const {
 std::string check_fan(const fem::Solid& s, std::int32_t node,
                       const std::vector<std::int32_t>& tris) {
   if (tris.empty()) return fmt::format("node {} is used by no triangle (dangling)", node);
+  // Topology only: a triangle that the load has turned inside out is a state of the physics,
+  // not a broken fan (an extreme charge does it between two erosion checks); the erosion of
+  // solid_solver/fem/erosion.hpp removes it, or with solid.erosion.model = "off" the run stops
+  // with a message. Asserting on it aborted the dense-charge stress scenes (docs/STRESS.md).
   for (const std::int32_t t : tris) {
     const auto [i, j, k] = s.mesh().triangle(static_cast<std::size_t>(t));
     if (i != node && j != node && k != node)
       return fmt::format("triangle {} is listed around node {} but does not use it", t, node);
-    if (!(twice_area(s, static_cast<std::size_t>(t)) > 0))
-      return fmt::format("triangle {} around node {} is inverted", t, node);
   }
   return "";
 }

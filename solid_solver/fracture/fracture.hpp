@@ -136,8 +136,9 @@ class Fracture {
 /// when all holds, else the first problems found.
 std::string check_mesh(const fem::Solid& s, const mesh::BoundaryEdges& b);
 
-/// The local checks after a split: `tris` (the fan of `node`) is not empty, every one of
-/// them uses `node` and has positive area in the current configuration.
+/// The local checks after a split: `tris` (the fan of `node`) is not empty and every one of
+/// them uses `node`. (Not the sign of their area: an inverted triangle is a state the load can
+/// produce, which erosion handles, not a bug of the split.)
 std::string check_fan(const fem::Solid& s, std::int32_t node,
                       const std::vector<std::int32_t>& tris);
 
