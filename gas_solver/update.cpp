@@ -502,12 +502,17 @@ double explicit_bound_with_cracks(const grid::Grid& g, const Params& prm, const 
                                          g.node(i + 1, j + 1)};
       double ubar = 0.0;
       const ElementMatrix h = element_matrix_with_cracks(g, prm, s, i, j, ubar);
+      // As the Gauss bound: the gas a crack carries into a node brings its neighbours' energy,
+      // and with it their c_e², so each element counts with its largest (a sealed node holding
+      // unburnt explosive went to a negative mass with its own c_e², docs/GAS.md)
+      double c2_max = 0.0;
+      for (int a = 0; a < 4; ++a) c2_max = std::max(c2_max, s.c2[n[a]]);
       for (int a = 0; a < 4; ++a)
-        for (int b = 0; b < 4; ++b) row[n[a]] += std::abs(h[a][b]);
+        for (int b = 0; b < 4; ++b) row[n[a]] += std::abs(h[a][b]) * c2_max;
     }
   double best = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < row.size(); ++k) {
-    const double stiff = 0.5 * s.c2[k] * row[k];  // docs/CRACK-FLOW.md §3
+    const double stiff = 0.5 * row[k];  // docs/CRACK-FLOW.md §3
     if (stiff > 0.0) best = std::min(best, s.Vp[k] / stiff);
   }
   return best;

@@ -210,7 +210,14 @@ TEST(HMatrix, AZeroCrackFieldGivesTheIsotropicFluxesAndBound) {
         EXPECT_NEAR(s.q[k], q[k], 1e-13 * 1e6 * 3e-8 * 90);
         EXPECT_NEAR(s.r[k], r[k], 1e-13 * 3e12 * 3e-8 * 90);
       }
-      EXPECT_TRUE(testing::near_rel(explicit_bound(g, prm, s), bound, 1e-13));
+      // The crack path weighs each element by its largest nodal c_e² (as the Gauss bound
+      // does): the same bound as the Gauss form's, and never above the closed form's, whose
+      // nodal c_e² suffices because its min-porosity K_e seals a sealed node's elements.
+      const double with_cracks = explicit_bound(g, prm, s);
+      if (form == HForm::Gauss)
+        EXPECT_TRUE(testing::near_rel(with_cracks, bound, 1e-13)) << with_cracks << " " << bound;
+      else
+        EXPECT_LE(with_cracks, bound * (1 + 1e-13));
     }
 }
 
