@@ -100,7 +100,9 @@ TEST(Stress, Gmesh192) {
   expect_runs("gmesh192", {.budget = 0.02, .solid_balance = 1e-2, .erodes = false});
 }
 TEST(Stress, Element0002) {
-  expect_stops("element-0.002", "coupling.startup_timeout = 30 s");
+  // How long Gmsh takes depends on the machine (31 s quiet, over 200 s at a load of 15): the
+  // scene's startup_timeout covers it, so the outcome does not depend on the load.
+  expect_runs("element-0.002", {.budget = 0.02, .solid_balance = 1e-2, .erodes = false});
 }
 
 TEST(Stress, Window1e8) {
