@@ -1,7 +1,8 @@
 // A participant behind a wrapper shell script that starts the real one as a child (not
 // exec) and leaves a grandchild of its own in the background: nothing of it survives the
 // run, whether the run completes or the coupler is interrupted (coupler/child_process.cpp ends the
-// participant's whole process group).
+// participant's whole process group), or the coupler is killed with SIGKILL and cannot end it
+// itself (coupler/reaper.hpp; issue 12: the grandchild lived on with ppid 1).
 #include "tests/coupling/coupled_run.hpp"
 
 #include <gtest/gtest.h>
@@ -76,6 +77,33 @@ TEST(Wrappers, GrandchildOfAWrapperDoesNotSurviveAnInterruptedRun) {
   const pid_t g = grandchild(dir / "grandchild.pid");
   ASSERT_GT(g, 0);
   EXPECT_TRUE(ends_within(g, 2s)) << "the wrapper's grandchild " << g << " survived the run";
+}
+
+/// The pid written to `file` once it is there (0 if it never is within `limit`).
+pid_t pid_in(const fs::path& file, std::chrono::milliseconds limit) {
+  const auto deadline = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (const pid_t pid = grandchild(file); pid > 0) return pid;
+    std::this_thread::sleep_for(10ms);
+  }
+  return 0;
+}
+
+TEST(Wrappers, GrandchildOfAWrapperDoesNotSurviveASigkilledCoupler) {
+  const auto dir = scratch_dir("wrapper-sigkill");
+  nlohmann::json scene = load_test_scene("Wrappers");
+  scene["scene"]["end_time"] = 100.0;
+  scene["solid"]["executable"] = write_wrapper(dir, dir / "grandchild.pid").string();
+  BackgroundProcess coupler({(bin_dir() / "coupler").string(), write_scene(scene, dir).string()},
+                            dir / "coupler.log");
+  ASSERT_TRUE(coupler.wait_for_output("window", 20s)) << coupler.output();
+  const pid_t g = pid_in(dir / "grandchild.pid", 5s);
+  ASSERT_GT(g, 0);
+  ASSERT_FALSE(ends_within(g, 100ms)) << "the grandchild should run while the coupler does";
+  ASSERT_EQ(::kill(coupler.pid(), SIGKILL), 0);
+  coupler.wait(10s);
+  EXPECT_TRUE(ends_within(g, 2s)) << "the wrapper's background child " << g
+                                  << " survived the coupler's SIGKILL";
 }
 
 }  // namespace

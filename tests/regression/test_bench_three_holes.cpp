@@ -67,11 +67,7 @@ TEST(BenchThreeHoles, TheHolesFireInOrderAtTheirDelaysAndTheBudgetCloses) {
                  std::pow(c.at("region").at("radius").get<double>(), 2);  // thickness 1 m
   EXPECT_NEAR(released.back(), explosive, 1e-6 * explosive);
 
-  std::ifstream in(run.results / "run.json");
-  const json summary = json::parse(in).at("summary");
-  const double budget = summary.at("energy_budget").at("relative_error").get<double>();
-  std::printf("energy budget %.3e\n", budget);
-  EXPECT_LT(std::abs(budget), 0.02);
+  EXPECT_LT(std::abs(energy_budget_error(run.results)), 0.02);
 }
 
 }  // namespace

@@ -15,7 +15,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 
 namespace blast::testing {
 namespace {
@@ -87,11 +86,7 @@ TEST(Example2CrackFlow, DISABLED_GasLeavesTheBlockThroughTheCracksAndTheHolePres
       if (std::abs(t[k] - at) < 1e-9) std::printf("centre pressure at %.2g s: %.4g Pa\n", at, centre[k]);
 
   // The energy budget of the coupler's summary (run.json) closes within 2 %.
-  std::ifstream in(run.results / "run.json");
-  const json summary = json::parse(in).at("summary");
-  const double budget = summary.at("energy_budget").at("relative_error").get<double>();
-  std::printf("energy budget %.3e\n", budget);
-  EXPECT_LT(std::abs(budget), 0.02);
+  EXPECT_LT(std::abs(energy_budget_error(run.results)), 0.02);
 }
 
 }  // namespace

@@ -12,7 +12,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 
 namespace blast::testing {
 namespace {
@@ -61,11 +60,7 @@ TEST(Example2Venting, DISABLED_GasEscapesThroughTheCracksAndTheHolePressureDrops
   EXPECT_LT(centre.back(), 0.25 * centre[arrival]);
 
   // The energy budget of the coupler's summary (run.json) closes within 2 %.
-  std::ifstream in(run.results / "run.json");
-  const json summary = json::parse(in).at("summary");
-  const double budget = summary.at("energy_budget").at("relative_error").get<double>();
-  std::printf("energy budget %.3e\n", budget);
-  EXPECT_LT(std::abs(budget), 0.02);
+  EXPECT_LT(std::abs(energy_budget_error(run.results)), 0.02);
 }
 
 }  // namespace

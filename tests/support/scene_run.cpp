@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <sstream>
 
@@ -74,6 +75,22 @@ SceneRun run_scene(const std::filesystem::path& file, const std::string& name,
   run.process = run_process({(bin_dir() / "coupler").string(), "--quiet", scene.string()}, limit);
   EXPECT_EQ(run.process.exit_code, 0) << run.process.output;
   return run;
+}
+
+double energy_budget_error(const std::filesystem::path& results) {
+  std::ifstream in(results / "run.json");
+  const nlohmann::json report = nlohmann::json::parse(in, nullptr, false);
+  const nlohmann::json* budget = nullptr;
+  if (!report.is_discarded() && report.contains("summary") &&
+      report["summary"].contains("energy_budget"))
+    budget = &report["summary"]["energy_budget"];
+  if (budget == nullptr || !budget->contains("relative_error")) {
+    ADD_FAILURE() << "no summary.energy_budget.relative_error in " << (results / "run.json");
+    return std::nan("");
+  }
+  const double e = budget->at("relative_error").get<double>();
+  std::printf("energy budget %.3e\n", e);
+  return e;
 }
 
 }  // namespace blast::testing

@@ -41,4 +41,8 @@ SceneRun run_scene(const std::filesystem::path& file, const std::string& name,
                    const std::function<void(nlohmann::json&)>& edit = {},
                    std::chrono::seconds limit = std::chrono::seconds(240));
 
+/// The relative error of the energy budget in the coupler's summary (run.json
+/// summary.energy_budget.relative_error), printed; NaN and a test failure when unreadable.
+double energy_budget_error(const std::filesystem::path& results);
+
 }  // namespace blast::testing
