@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <gmsh.h>
+#include <omp.h>
 
 #include <cmath>
 #include <fstream>
@@ -15,16 +16,22 @@ namespace {
 
 using json = nlohmann::json;
 
-/// Gmsh is a global library: one session at a time, always finalized.
+/// Gmsh is a global library: one session at a time, always finalized. gmsh::initialize()
+/// sets OpenMP's thread count to its General.NumThreads (1): the session puts back the
+/// count the process had (the scene's `solid.threads`, docs/SOLID.md "Threads"), else the
+/// solid's loops would run on one thread after meshing whatever the scene asked.
 class GmshSession {
  public:
-  GmshSession() {
+  GmshSession() : threads_(omp_get_max_threads()) {
     lock_ = std::unique_lock<std::mutex>(mutex());
     gmsh::initialize();
     gmsh::option::setNumber("General.Terminal", 0);
     gmsh::model::add("blastsim");
   }
-  ~GmshSession() { gmsh::finalize(); }
+  ~GmshSession() {
+    gmsh::finalize();
+    omp_set_num_threads(threads_);
+  }
   GmshSession(const GmshSession&) = delete;
   GmshSession& operator=(const GmshSession&) = delete;
 
@@ -33,6 +40,7 @@ class GmshSession {
     static std::mutex m;
     return m;
   }
+  int threads_;  ///< OpenMP's thread count before the session
   std::unique_lock<std::mutex> lock_;
 };
 

@@ -176,3 +176,16 @@ TEST(Threads, MappingIsBitwiseTheSameAtOneAndTwoThreads) {
 }
 
 }  // namespace
+
+// gmsh::initialize() sets OpenMP's thread count to General.NumThreads (1): before the session
+// put it back, every solid built from a generated mesh ran its loops on one thread whatever
+// solid.threads (OMP_NUM_THREADS) said.
+TEST(Threads, MeshingWithGmshKeepsTheProcessThreadCount) {
+  const int before = omp_get_max_threads();
+  omp_set_num_threads(3);
+  const nlohmann::json geo = {{"type", "rectangle"}, {"size", {1.0, 1.0}}, {"centre", {0.0, 0.0}}};
+  const mesh::GeneratedMesh gen = mesh::make_mesh(geo, 0.2, false);
+  ASSERT_GT(gen.mesh.triangles(), 0u);
+  EXPECT_EQ(omp_get_max_threads(), 3);
+  omp_set_num_threads(before);
+}
