@@ -39,11 +39,10 @@ double mass_outside_block(const io::H5File& gas, const std::string& group, const
   return out;
 }
 
-// DISABLED (issue 16 Done-when 2, open): the gas escapes (from 0.53 ms, 6.9 % of the charge
-// by 1 ms) and the centre pressure falls after it, but the energy budget closes to 2.19 %,
-// not 2 % (the interface-work mismatch is 7 %, cause not found; docs/CRACK-FLOW.md §6). Run
-// it with --gtest_also_run_disabled_tests.
-TEST(Example2CrackFlow, DISABLED_GasLeavesTheBlockThroughTheCracksAndTheHolePressureFallsAfterIt) {
+// The scene's window is 2.5 us: at Example 2's 10 us the interface-work mismatch was 7.1 % and
+// the budget 2.19 %, the coupling window's error (issue 13), measured at 2.8 % and 0.83 % at
+// 2.5 us for the same wall time (docs/CRACK-FLOW.md §6).
+TEST(Example2CrackFlow, GasLeavesTheBlockThroughTheCracksAndTheHolePressureFallsAfterIt) {
   const SceneRun run = run_scene(
       fs::path(BLAST_SOURCE_DIR) / "configs/examples/example2-gmesh3-crack-flow.json",
       "example2-crack-flow",
