@@ -18,7 +18,8 @@ add_library(blast_gas STATIC
   integrators/multigrid.cpp
   integrators/factory.cpp
   scene.cpp
-  output.cpp)
+  output.cpp
+  checkpoint.cpp)
 target_link_libraries(blast_gas PUBLIC blast_common blast_gas_schema PRIVATE blast_warnings)
 # the kernels call exp() per node: no errno, so that it can be inlined and vectorised
 target_compile_options(blast_gas PRIVATE -fno-math-errno)

@@ -17,6 +17,7 @@
 #include "gas_solver/state.hpp"
 
 #include <array>
+#include <cassert>
 #include <cstdint>
 #include <span>
 #include <variant>
@@ -76,6 +77,15 @@ class Detonation {
   const std::vector<Burn>& burns() const { return burns_; }
   /// Explosive mass per node, all charges summed (0 outside every charge).
   const std::vector<double>& node_mass() const { return mass_; }
+  /// The porosity floor place_unburnt was given.
+  double porosity_floor() const { return porosity_floor_; }
+  /// The restart state (gas_solver/checkpoint.hpp): `burnt` burns released, in burns() order
+  /// (at most charge_nodes()), and place_unburnt's porosity floor.
+  void restore(std::size_t burnt, double porosity_floor) {
+    assert(burnt <= burns_.size() && "the caller checks the restart file's count");
+    next_ = burnt;
+    porosity_floor_ = porosity_floor;
+  }
 
  private:
   std::vector<Burn> burns_;

@@ -195,7 +195,12 @@ ObjectSchema porous_flow_schema() {
 }
 
 config::Description description() {
-  return config::single_model("porous-flow", {"pressure"}, 0, porous_flow_schema());
+  config::Description d =
+      config::single_model("porous-flow", {"pressure"}, 0, porous_flow_schema());
+  // implicit coupling: main.cpp copies the whole GasSolver at the window start and restores it
+  // (the integrators keep nothing between steps; tests/unit/gas/test_checkpoint.cpp)
+  d.at("porous-flow").checkpoint = true;
+  return d;
 }
 
 }  // namespace blast::gas

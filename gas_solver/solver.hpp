@@ -82,6 +82,13 @@ class GasSolver {
 
   Diagnostics diagnostics() const;
   double ambient_density() const { return rho_a_; }
+  /// The once-per-run warning of step 8's isentropic work was printed (the restart state of
+  /// gas_solver/checkpoint.hpp keeps it, with max_overlap()).
+  bool warned_isentropic_work() const { return warned_isentropic_work_; }
+  void restore_log_state(double max_overlap, bool warned_isentropic_work) {
+    max_overlap_ = max_overlap;
+    warned_isentropic_work_ = warned_isentropic_work;
+  }
 
   grid::Grid grid;
   Params prm;
