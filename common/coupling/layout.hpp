@@ -22,7 +22,7 @@
 namespace blast::coupling {
 
 inline constexpr char kMagic[8] = {'B', 'L', 'A', 'S', 'T', 'S', 'H', 'M'};
-inline constexpr std::uint32_t kProtocolVersion = 2;
+inline constexpr std::uint32_t kProtocolVersion = 3;
 inline constexpr std::size_t kSlotAlignment = 64;
 inline constexpr std::size_t kNameLength = 32;
 inline constexpr std::size_t kMessageLength = 512;
@@ -75,6 +75,7 @@ enum ActionFlag : std::uint32_t {
   kReadCheckpoint = 1u << 1,   ///< restore the saved state after advancing (repeat the window)
   kWriteOutput = 1u << 2,      ///< write fields at the window end (an output time)
   kEndDataReady = 1u << 3,     ///< the partner's window-end slot is already written (serial)
+  kWriteRestart = 1u << 4,     ///< write the on-disk restart state at the window start
 };
 
 /// One participant's mailbox. Written by the coupler before it posts `go`, by the
@@ -118,6 +119,12 @@ struct alignas(64) ControlBlock {
   std::uint32_t reserved2;
   char field_files[kMaxFieldFiles][kFileNameLength];
   char message[kMessageLength];  ///< why the participant failed, if it did
+  // --- on-disk restart (docs/COUPLING.md, "Restart") ---
+  std::uint32_t restart_capable;  ///< 1: declared in initialize() that it writes restart states
+  std::uint32_t reserved3;
+  /// 1 + the window whose start state the participant wrote to its restartPath() (0: none):
+  /// the coupler commits a set only when every participant's value names that set's window.
+  std::uint64_t restart_written;
 
   boost::interprocess::interprocess_semaphore go{0};  ///< coupler -> participant: command ready
 };
@@ -153,6 +160,12 @@ struct alignas(64) SegmentHeader {
   double timeout_seconds;  ///< coupling.timeout: a peer silent for this long is hung
   std::uint64_t scene_hash;  ///< fnv1a64 of the resolved scene file's bytes; 0: not checked
   char scene_file[1024];  ///< the resolved scene (JSON) the participants may read
+  /// On-disk restart (docs/COUPLING.md, "Restart"): the folder of the state set being written
+  /// (a command with kWriteRestart) or, in a resumed run, the set it resumes from.
+  char restart_set[1024];
+  std::uint32_t is_restart;  ///< 1: this run resumes from restart_set (coupler --restart)
+  std::uint32_t reserved4;
+  double restart_time;  ///< the resumed set's time (s); start_time when is_restart is 0
   boost::interprocess::interprocess_semaphore wake{0};  ///< participants -> coupler
 };
 

@@ -53,6 +53,10 @@ struct Participant::Impl {
   /// requiresReadingCheckpoint() since the command that set the flag (checked at the first
   /// advance() of the window: a participant that never asks cannot have saved or restored).
   mutable bool asked_write = false, asked_read = false;
+  /// On-disk restart: restartWritten() came in the current window; isRestart() was asked.
+  bool restart_done = false;
+  mutable bool asked_is_restart = false;
+  bool checked_resume = false;  ///< the resumed run's first advance() was checked
   std::vector<std::string> scalar_names;
   /// The fields this participant declared it writes, and whether writeData() handed out
   /// each one's slot in the current window (a field left alone keeps its values).
@@ -175,6 +179,7 @@ struct Participant::Impl {
         iteration = c.iteration;
         flags = c.flags;
         asked_write = asked_read = false;
+        restart_done = false;
         clock.begin(c.window_start, c.window_end);
         c.sim_time = c.window_start;
         c.substeps_so_far = 0;
@@ -221,6 +226,31 @@ struct Participant::Impl {
           "requiresReadingCheckpoint(): ask it after every advance() and restore the state "
           "saved at the window start when it is true (common/coupling/participant.hpp)",
           window, iteration));
+  }
+
+  bool restart_asked() const {
+    return ongoing && (flags & kWriteRestart) && clock.steps() == 0;
+  }
+  bool resumed() const { return header().is_restart == 1; }
+
+  /// The restart call order (participant.hpp): a window that asks for a restart state must
+  /// have it written before its first sub-step; a resumed run must have asked isRestart().
+  void check_restart_calls() {
+    if (clock.steps() != 0) return;
+    if ((flags & kWriteRestart) && !restart_done)
+      fail(fmt::format(
+          "window {}: the coupler asked for a restart state at t = {} s, but advance() came "
+          "without restartWritten(): ask requiresWritingRestart() at the top of the loop, write "
+          "the state to restartPath() when it is true and call restartWritten() "
+          "(common/coupling/participant.hpp)",
+          window, clock.time()));
+    if (!checked_resume && resumed() && !asked_is_restart)
+      fail(fmt::format(
+          "window {}: this run resumes from the restart set '{}', but advance() came without "
+          "isRestart(): read the state from restartPath() after initialize() "
+          "(common/coupling/participant.hpp)",
+          window, text_of(header().restart_set)));
+    checked_resume = true;
   }
 
   void publish_window() {
@@ -331,6 +361,13 @@ bool Participant::hasData(std::string_view field) const {
 
 void Participant::initialize(const Interface& iface) {
   if (impl_->initialized) impl_->fail("initialize() called twice");
+  if (impl_->resumed() && !iface.restart)
+    impl_->fail(fmt::format(
+        "this run resumes from the restart set '{}', but participant '{}' declares no restart "
+        "support (Interface::restart): it cannot resume; start the run anew",
+        text_of(impl_->header().restart_set), impl_->role));
+  impl_->cb().restart_capable = iface.restart ? 1 : 0;
+  impl_->cb().restart_written = 0;
   impl_->check_declared_fields(iface);
   impl_->declare_scalars(iface.scalars);
   impl_->declare_field_files(iface.field_files);
@@ -358,6 +395,7 @@ void Participant::advance(double dt) {
   if (h.abort_flag.load() != 0) throw Aborted(fmt::format("run aborted: {}", text_of(h.abort_message)));
   impl_->output_due = false;
   impl_->check_checkpoint_calls();
+  impl_->check_restart_calls();
   const double before = impl_->clock.time();
   bool window_done = false;
   try {
@@ -398,7 +436,8 @@ void Participant::abort(std::string_view message) {
 }
 
 double Participant::time() const {
-  return impl_->initialized ? impl_->clock.time() : impl_->header().start_time;
+  if (impl_->initialized) return impl_->clock.time();
+  return impl_->resumed() ? impl_->header().restart_time : impl_->header().start_time;
 }
 double Participant::windowStart() const { return impl_->clock.window_start(); }
 double Participant::windowEnd() const { return impl_->clock.window_end(); }
@@ -414,6 +453,34 @@ bool Participant::requiresReadingCheckpoint() const {
 std::uint32_t Participant::iteration() const { return impl_->iteration; }
 bool Participant::requiresOutput() const { return impl_->output_due; }
 void Participant::setMaxNextWindow(double seconds) { impl_->cb().max_next_window = seconds; }
+
+bool Participant::requiresWritingRestart() const { return impl_->restart_asked() && !impl_->restart_done; }
+
+std::filesystem::path Participant::restartPath() const {
+  const std::string set = text_of(impl_->header().restart_set);
+  if (set.empty() || !(impl_->restart_asked() || impl_->resumed()))
+    impl_->fail(
+        "restartPath(): no restart state is asked for and this run resumes from none (ask "
+        "requiresWritingRestart() or isRestart() first)");
+  return std::filesystem::path(set) / (impl_->role + ".state");
+}
+
+void Participant::restartWritten() {
+  if (!impl_->restart_asked())
+    impl_->fail(fmt::format(
+        "restartWritten() in window {} when no restart state is asked for (only when "
+        "requiresWritingRestart() is true, before the window's first advance())",
+        impl_->window));
+  impl_->restart_done = true;
+  impl_->cb().restart_written = impl_->window + 1;
+}
+
+std::uint64_t Participant::sceneHash() const { return impl_->header().scene_hash; }
+
+bool Participant::isRestart() const {
+  impl_->asked_is_restart = true;
+  return impl_->resumed();
+}
 
 std::span<const double> Participant::readData(std::string_view field) const {
   return impl_->partner_slot(field, 0);

@@ -43,6 +43,19 @@
 // --describe (no "checkpoint": true), and the coupler refuses implicit coupling with it.
 // requiresOutput() is true only after the iteration that completed the window.
 //
+// On-disk restart (docs/COUPLING.md, "Restart"). A participant that can write its whole state
+// to a file and resume from it says so in initialize() (Interface::restart). At field output
+// times the coupler then asks for a restart state: requiresWritingRestart() is true at the
+// top of the loop (where requiresWritingCheckpoint() is asked, before the first sub-step of
+// the window after the output); write the state at time() whole to restartPath() (as
+// <file>.tmp, flushed, renamed) and call restartWritten() before the next advance(). An
+// advance() in such a window without restartWritten() is a ProtocolError naming the window.
+// In a run resumed with `coupler --restart <results folder>`, isRestart() is true: after
+// initialize() (time() is already the state's time) and before the first advance(), read the
+// state from restartPath() and drop the outputs of later times from the participant's own
+// files before it writes again. A participant that never asks isRestart() in a resumed run
+// fails at its first advance() (ProtocolError), so that no run silently restarts from zero.
+//
 // Errors: a failure of the run (the coupler or a peer died, hung or aborted) throws
 // `Aborted`; misuse or an incompatible segment throws `ProtocolError`. Catch both in main,
 // print the message and exit non-zero; if the solver itself fails, call
@@ -67,6 +80,7 @@
 #include "common/coupling/layout.hpp"
 #include "common/coupling/segment.hpp"
 
+#include <filesystem>
 #include <memory>
 #include <utility>
 #include <span>
@@ -101,6 +115,10 @@ struct Interface {
   /// HDF5 files it writes into the results folder (bare names, <= 4, <= 63 characters,
   /// ending in .h5); the coupler lists them in scene.xdmf. Empty: no field output.
   std::vector<std::string> field_files;
+  /// True: this participant writes restart states when asked and resumes from them (see the
+  /// top of this file). False: the coupler writes no restart sets in this run, and refuses to
+  /// resume one with this participant.
+  bool restart = false;
 };
 
 class Participant {
@@ -161,6 +179,26 @@ class Participant {
   bool requiresOutput() const;
   /// Tells the coupler the largest window this participant could take next (s).
   void setMaxNextWindow(double seconds);
+
+  // --- on-disk restart (docs/COUPLING.md, "Restart"; the top of this file) --------------------
+  /// True at the top of the loop (where requiresWritingCheckpoint() is asked) when the coupler
+  /// wants this participant's restart state at time(): write it whole to restartPath() (the
+  /// library gives a fresh path per state set) and call restartWritten() before the next
+  /// advance().
+  bool requiresWritingRestart() const;
+  /// `<set folder>/<role>.state`: where to write the state asked for, or, when isRestart(),
+  /// where to read the state to resume from. ProtocolError when there is neither.
+  std::filesystem::path restartPath() const;
+  /// The state asked for by requiresWritingRestart() is complete on disk (renamed into place).
+  void restartWritten();
+  /// True in a run resumed with `coupler --restart <results folder>`: after initialize() (and
+  /// before the loop) read the state from restartPath(); time() is already that state's time,
+  /// and the outputs of later times must be dropped from the participant's own files
+  /// (solid.h5 / gas.h5 / the fragment CSVs) before it writes again.
+  bool isRestart() const;
+  /// The fnv1a64 hash of the run's resolved scene file (segment.hpp): what a restart state's
+  /// header records, so that a state of another scene is refused when read.
+  std::uint64_t sceneHash() const;
 
   // --- data ---------------------------------------------------------------------------------
   /// Partner's values at the window start; nodeCount() doubles, node index i + (nx+1) j.

@@ -64,6 +64,11 @@ void check_layout_request(const SegmentLayout& layout) {
   if (layout.fields.size() > kMaxFields)
     throw ProtocolError(fmt::format("a segment holds at most {} fields, asked for {}",
                                     kMaxFields, layout.fields.size()));
+  if (layout.restart_set.size() >= sizeof(SegmentHeader::restart_set))
+    throw ProtocolError(fmt::format(
+        "the restart set's path has {} characters, at most {} fit in the segment: choose a "
+        "shorter results folder",
+        layout.restart_set.size(), sizeof(SegmentHeader::restart_set) - 1));
   if (layout.scene_file.size() >= sizeof(SegmentHeader::scene_file))
     throw ProtocolError(fmt::format(
         "the resolved scene's path has {} characters, at most {} fit in the segment: choose a "
@@ -122,8 +127,14 @@ void validate_contents(const Segment& seg, std::size_t mapped) {
   if (!(h.timeout_seconds > 0) || !std::isfinite(h.timeout_seconds))
     refuse(fmt::format("timeout {} s", h.timeout_seconds));
   if (h.creator_pid <= 0) refuse(fmt::format("creator pid {}", h.creator_pid));
-  if (!terminated(h.scene_file) || !terminated(h.abort_message))
+  if (!terminated(h.scene_file) || !terminated(h.abort_message) || !terminated(h.restart_set))
     refuse("a text of the header has no end (no NUL)");
+  if (h.is_restart > 1) refuse(fmt::format("is_restart = {} (0 or 1)", h.is_restart));
+  if (h.is_restart == 1 && h.restart_set[0] == '\0') refuse("a resumed run without a restart set");
+  if (!std::isfinite(h.restart_time) || h.restart_time < h.start_time ||
+      !(h.restart_time < h.end_time))
+    refuse(fmt::format("restart time {} s outside [{}, {}) s", h.restart_time, h.start_time,
+                       h.end_time));
   for (std::uint32_t i = 0; i < h.n_participants; ++i) {
     const ControlBlock& c = seg.control(i);
     if (!terminated(c.name) || c.name[0] == '\0') refuse(fmt::format("participant {} has no name", i));
@@ -269,6 +280,9 @@ Segment Segment::create(const SegmentLayout& layout) {
   h->timeout_seconds = layout.timeout_seconds;
   copy_text(h->scene_file, layout.scene_file);
   h->scene_hash = layout.scene_hash;
+  h->is_restart = layout.restart_set.empty() ? 0 : 1;
+  copy_text(h->restart_set, layout.restart_set);
+  h->restart_time = layout.restart_set.empty() ? layout.start_time : layout.restart_time;
 
   for (std::size_t i = 0; i < layout.participants.size(); ++i) {
     auto* c = new (base + off.control + i * sizeof(ControlBlock)) ControlBlock{};

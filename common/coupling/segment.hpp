@@ -47,6 +47,10 @@ struct SegmentLayout {
   double timeout_seconds = 30.0;
   std::string scene_file;
   std::uint64_t scene_hash = 0;  ///< fnv1a64 of scene_file's bytes (0: participants do not check)
+  /// A resumed run (coupler --restart): the folder of the state set it resumes from and that
+  /// set's time. Empty: a fresh run.
+  std::string restart_set;
+  double restart_time = 0.0;
 };
 
 /// The 64-bit FNV-1a hash of `bytes`: how a participant checks that the scene file it reads
