@@ -10,8 +10,10 @@ set(BLAST_SOLID_SOURCES
   material/law.cpp
   fem/solid.cpp
   fem/erosion.cpp
+  fem/state.cpp
   loads/pressure.cpp
   loads/grid_traction.cpp
+  loads/state.cpp
   setup.cpp
   crack_flow.cpp
   output.cpp)
@@ -19,7 +21,7 @@ set(BLAST_SOLID_SOURCES
 # (binned search, potential contact, walls), fragments/ (pieces, sizes, fits). Each folder's
 # list (fracture/sources.cmake, contact/sources.cmake, fragments/sources.cmake) appends its
 # files to BLAST_SOLID_SOURCES; a lost one fails the configure.
-foreach(part fracture contact fragments)
+foreach(part fracture contact fragments restart)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${part}/sources.cmake)
 endforeach()
 add_library(blast_solid_schema STATIC schema.cpp)

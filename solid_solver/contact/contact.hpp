@@ -24,6 +24,11 @@
 #include <span>
 #include <vector>
 
+namespace blast::solid::restart {
+class Writer;
+class Reader;
+}
+
 namespace blast::solid::contact {
 
 struct Parameters {
@@ -116,6 +121,11 @@ class Contact {
   const BroadPhase& broad_phase() const { return broad_; }  ///< the last build (tests)
   /// Candidate pairs of the current list, as triangle indices (a < b): for tests.
   std::vector<std::array<std::int32_t, 2>> candidate_pairs() const;
+  /// The restart state (contact/state.cpp): the Verlet list and what it was built from, the
+  /// skin, the last forces' friction and walls, the statistics. load() checks the indices
+  /// against a mesh of `triangles` triangles and `nodes` nodes.
+  void save(restart::Writer& w) const;
+  void load(restart::Reader& r, std::size_t triangles, std::size_t nodes);
 
  private:
   void rebuild(std::span<const std::int32_t> tri, std::span<const std::uint8_t> active,

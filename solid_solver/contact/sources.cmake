@@ -3,4 +3,5 @@
 list(APPEND BLAST_SOLID_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/broad_phase.cpp
   ${CMAKE_CURRENT_LIST_DIR}/contact.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/contact_load.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/contact_load.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/state.cpp)

@@ -74,6 +74,10 @@ class Erosion {
   std::size_t count() const { return count_; }
   const ErosionParams& params() const { return p_; }
   double initial_altitude() const { return h0_; }
+  /// The restart state (solid_solver/fem/state.cpp): the reference altitude, the count and
+  /// the weakest triangle; load() checks the count against `s`, already loaded.
+  void save(restart::Writer& w) const;
+  void load(restart::Reader& r, const Solid& s);
 
  private:
   ErosionParams p_;

@@ -38,6 +38,10 @@ class Contact;
 namespace blast::solid::fracture {
 class Fracture;
 }
+namespace blast::solid::restart {
+class Writer;
+class Reader;
+}
 
 namespace blast::solid::fem {
 
@@ -202,6 +206,16 @@ class Solid {
   /// Largest |value| of positions and velocities is finite (no NaN or inf anywhere).
   bool finite() const;
 
+  // --- restart (solid_solver/fem/state.cpp) ------------------------------------------------
+  /// Writes the whole state to `w`: the mesh after the splits, positions, velocities,
+  /// forces, masses, the erosion flags, the accumulated works, the contact's switch and
+  /// history (and the Contact's own, contact::Contact::save). Not the fracture model nor the
+  /// load, which save themselves.
+  void save(restart::Writer& w) const;
+  /// Reads what save() wrote into a Solid built from the same scene; restart::Error names
+  /// the record that does not fit it.
+  void load(restart::Reader& r);
+
   // --- state (structure of arrays) ---------------------------------------------------------
   std::vector<double> x, y;      ///< current positions (m)
   std::vector<double> vx, vy;    ///< velocities (m/s)
@@ -240,6 +254,9 @@ class Solid {
   bool fc_in_f_ = false;           ///< (fcx_, fcy_) are in (fx, fy)
   ForceWorkspace work_;            ///< of compute_forces and step (docs/SOLID.md, "Threads")
 
+  /// The named arrays and scalars of save() and load() (fem/state.cpp); S: [const] Solid.
+  template <class S>
+  static auto restart_arrays(S& s);
   void add_contact_forces();
   void add_boundary_forces(double t);
   /// The internal forces on the threads (compute_forces on a large mesh; docs/SOLID.md,

@@ -19,6 +19,11 @@
 #include <cstdint>
 #include <vector>
 
+namespace blast::solid::restart {
+class Writer;
+class Reader;
+}
+
 namespace blast::solid::fracture {
 
 /// The crack state of the triangles (structure of arrays, element index outermost).
@@ -61,6 +66,10 @@ struct Cracks {
   double damage(std::size_t e) const {
     return std::min(1.0, width[e] * strain_max[e] / critical_opening(e));
   }
+  /// The restart state (fracture/state.cpp): the per-triangle arrays, the totals and the
+  /// queue; the parameters are the scene's. load() needs size() already the mesh's.
+  void save(restart::Writer& w) const;
+  void load(restart::Reader& r);
 };
 
 /// Width of triangle e across the unit direction (nx, ny): the largest projection of an

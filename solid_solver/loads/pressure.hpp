@@ -15,6 +15,7 @@
 #include <cmath>
 #include <functional>
 #include <span>
+#include <string_view>
 #include <vector>
 
 namespace blast::solid::loads {
@@ -24,6 +25,11 @@ struct WettedEdges {
   std::vector<std::int32_t> a, b;
   std::size_t size() const { return a.size(); }
 };
+
+/// The restart state of wetted edges (loads/state.cpp): records `name`.a and `name`.b;
+/// load_edges checks the nodes against [0, `nodes`).
+void save(restart::Writer& w, std::string_view name, const WettedEdges& e);
+WettedEdges load_edges(restart::Reader& r, std::string_view name, std::size_t nodes);
 
 /// The boundary edges on the sides marked in `wet` (indexed by mesh::Side).
 WettedEdges wetted_edges(const mesh::BoundaryEdges& edges,
@@ -73,6 +79,9 @@ class EdgeLoad : public fem::ExternalLoad {
   const WettedEdges& edges() const { return edges_; }
   /// Replaces the wetted edges (after node splitting).
   void set_edges(WettedEdges edges) { edges_ = std::move(edges); }
+  /// The restart state: the edges (which follow the splits and the erosion).
+  void save(restart::Writer& w) const { loads::save(w, "load.edges", edges_); }
+  void load(restart::Reader& r, std::size_t nodes) { edges_ = load_edges(r, "load.edges", nodes); }
 
  protected:
   WettedEdges edges_;

@@ -7,3 +7,8 @@ gtest_discover_tests(test_solid)
 add_executable(test_threads test_threads_determinism.cpp)
 target_link_libraries(test_threads PRIVATE blast_solid blast_common OpenMP::OpenMP_CXX GTest::gtest_main blast_warnings)
 gtest_discover_tests(test_threads)
+# The restart state (solid_solver/restart/): a resumed run is the uninterrupted one, bit for bit.
+add_executable(test_solid_restart test_restart.cpp)
+target_link_libraries(test_solid_restart PRIVATE blast_solid blast_common GTest::gtest_main blast_warnings)
+target_compile_definitions(test_solid_restart PRIVATE BLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(test_solid_restart)

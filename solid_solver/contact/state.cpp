@@ -1,0 +1,94 @@
+// The restart state of contact::Contact and contact::BroadPhase (solid_solver/restart/
+// stream.hpp): the Verlet list and the positions it was built from, the skin, the friction
+// forces of the last evaluation (their power opens the next step's), the walls' forces and the
+// statistics, so that the next evaluations find the same pairs in the same order. The current
+// boxes and the build's scratch are not state: add_forces rebuilds or updates them first.
+#include "solid_solver/contact/contact.hpp"
+#include "solid_solver/restart/stream.hpp"
+
+#include <fmt/format.h>
+
+namespace blast::solid::contact {
+
+void BroadPhase::save(restart::Writer& w) const {
+  w.array("contact.broad.first", first_);
+  w.array("contact.broad.second", second_);
+  w.array("contact.broad.offsets", offsets_);
+  w.array("contact.broad.order", order_);
+  w.scalar("contact.broad.bin_size", bin_size_);
+  w.flag("contact.broad.dense", dense_);
+  w.scalar<std::int64_t>("contact.broad.bins_x", nx_);
+}
+
+void BroadPhase::load(restart::Reader& r, std::size_t slots) {
+  first_ = r.indices("contact.broad.first", slots);
+  second_ = r.indices("contact.broad.second", slots, first_.size());
+  offsets_ = r.array<std::int32_t>("contact.broad.offsets", slots + 1);
+  for (std::size_t p = 0; p < slots; ++p)
+    r.check(offsets_[p] <= offsets_[p + 1], "contact.broad.offsets",
+            fmt::format("decreases at {}", p));
+  r.check(offsets_.front() == 0 && static_cast<std::size_t>(offsets_.back()) == second_.size(),
+          "contact.broad.offsets",
+          fmt::format("runs from {} to {}, not from 0 to the {} pairs", offsets_.front(),
+                      offsets_.back(), second_.size()));
+  order_ = r.indices("contact.broad.order", slots, slots);
+  bin_size_ = r.finite("contact.broad.bin_size");
+  dense_ = r.flag("contact.broad.dense");
+  nx_ = r.scalar<std::int64_t>("contact.broad.bins_x");
+  r.check(nx_ >= 1, "contact.broad.bins_x", fmt::format("is {}, not >= 1", nx_));
+}
+
+void Contact::save(restart::Writer& w) const {
+  w.scalar("contact.skin", skin_);
+  w.flag("contact.valid", valid_);
+  w.size("contact.built_triangles", built_triangles_);
+  w.size("contact.built_nodes", built_nodes_);
+  w.array("contact.slot_triangle", slot_triangle_);
+  w.array("contact.slot_nodes", slot_nodes_);
+  w.array("contact.nodes", nodes_);
+  w.array("contact.x_built", x_built_);
+  w.array("contact.y_built", y_built_);
+  w.array("contact.vertex_pair_nodes", vertex_nodes_);
+  w.array("contact.friction_fx", friction_fx_);
+  w.array("contact.friction_fy", friction_fy_);
+  std::vector<double> walls;
+  for (const auto& f : wall_force_) walls.insert(walls.end(), {f[0], f[1]});
+  w.array("contact.wall_forces", walls);
+  for (const std::size_t v : {stats_.triangles, stats_.candidates, stats_.tested,
+                              stats_.in_contact, stats_.wall_nodes, stats_.rebuilds})
+    w.size("contact.statistics.count", v);
+  for (const double v : {stats_.energy, stats_.wall_energy, stats_.friction_power_now,
+                         stats_.friction_power})
+    w.scalar("contact.statistics.value", v);
+  broad_.save(w);
+}
+
+void Contact::load(restart::Reader& r, std::size_t triangles, std::size_t nodes) {
+  skin_ = r.finite("contact.skin");
+  valid_ = r.flag("contact.valid");
+  built_triangles_ = r.size("contact.built_triangles");
+  built_nodes_ = r.size("contact.built_nodes");
+  slot_triangle_ = r.indices("contact.slot_triangle", triangles);
+  const std::size_t slots = slot_triangle_.size();
+  slot_nodes_ = r.indices("contact.slot_nodes", nodes, 3 * slots);
+  nodes_ = r.indices("contact.nodes", nodes);
+  x_built_ = r.array<double>("contact.x_built", nodes_.size());
+  y_built_ = r.array<double>("contact.y_built", nodes_.size());
+  vertex_nodes_ = r.array_any<std::uint8_t>("contact.vertex_pair_nodes");
+  friction_fx_ = r.array_any<double>("contact.friction_fx");
+  r.check(friction_fx_.size() <= nodes, "contact.friction_fx",
+          fmt::format("holds {} values for {} nodes", friction_fx_.size(), nodes));
+  friction_fy_ = r.array<double>("contact.friction_fy", friction_fx_.size());
+  const std::vector<double> walls = r.array<double>("contact.wall_forces", 2 * walls_.size());
+  for (std::size_t k = 0; k < wall_force_.size(); ++k)
+    wall_force_[k] = {walls[2 * k], walls[2 * k + 1]};
+  for (std::size_t* v : {&stats_.triangles, &stats_.candidates, &stats_.tested,
+                         &stats_.in_contact, &stats_.wall_nodes, &stats_.rebuilds})
+    *v = r.size("contact.statistics.count");
+  for (double* v : {&stats_.energy, &stats_.wall_energy, &stats_.friction_power_now,
+                    &stats_.friction_power})
+    *v = r.finite("contact.statistics.value");
+  broad_.load(r, slots);
+}
+
+}  // namespace blast::solid::contact
