@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cassert>
 #include <cerrno>
 #include <cstring>
@@ -19,6 +20,40 @@ HistoryWriter::HistoryWriter(const std::filesystem::path& file, std::vector<std:
     throw std::runtime_error(
         fmt::format("cannot write '{}': {}", file.string(), std::strerror(errno)));
   write_line(fmt::format("{}\n", fmt::join(columns, ",")));
+}
+
+HistoryWriter::HistoryWriter(const std::filesystem::path& file, std::vector<std::string> columns,
+                             std::size_t rows, std::uint64_t bytes)
+    : path_(file), columns_(columns.size()), rows_(rows) {
+  fd_ = ::open(file.c_str(), O_RDWR | O_CLOEXEC);
+  auto refuse = [&](const std::string& what) {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = -1;
+    throw std::runtime_error(fmt::format("cannot resume '{}': {}", file.string(), what));
+  };
+  if (fd_ < 0) refuse(std::strerror(errno));
+  std::string text(bytes, '\0');
+  std::size_t got = 0;
+  while (got < bytes) {
+    const ssize_t n = ::read(fd_, text.data() + got, bytes - got);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) refuse(fmt::format("it has {} bytes, the restart set counts {}", got, bytes));
+    got += static_cast<std::size_t>(n);
+  }
+  const std::string header = fmt::format("{}\n", fmt::join(columns, ","));
+  if (text.rfind(header, 0) != 0) refuse("its header is not this run's columns");
+  const auto lines = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+  if (lines != rows + 1 || (bytes > 0 && text.back() != '\n'))
+    refuse(fmt::format("its first {} bytes hold {} lines, the restart set counts {} rows", bytes,
+                       lines, rows));
+  if (::ftruncate(fd_, static_cast<off_t>(bytes)) != 0 ||
+      ::lseek(fd_, static_cast<off_t>(bytes), SEEK_SET) < 0)
+    refuse(std::strerror(errno));
+}
+
+std::uint64_t HistoryWriter::bytes() const {
+  const off_t at = ::lseek(fd_, 0, SEEK_CUR);
+  return at < 0 ? 0 : static_cast<std::uint64_t>(at);
 }
 
 HistoryWriter::~HistoryWriter() {

@@ -123,14 +123,15 @@ std::string ImplicitWindows::not_converged(
 }
 
 std::uint32_t ImplicitWindows::run(Supervisor& sup, std::uint64_t k, double t0, double t1,
-                                   bool output) {
+                                   bool output, std::uint32_t first_flags) {
   begin_window(k);
   std::vector<coupling::acceleration::FieldResidual> residuals;
   const auto max = static_cast<std::uint32_t>(settings_.max_iterations);
   std::uint32_t it = 0;
   for (;; ++it) {
     const std::uint32_t flags = (output ? coupling::kWriteOutput : 0u) | coupling::kEndDataReady |
-                                (it == 0 ? coupling::kWriteCheckpoint : coupling::kReadCheckpoint);
+                                (it == 0 ? coupling::kWriteCheckpoint | first_flags
+                                         : coupling::kReadCheckpoint);
     run_iteration(sup, k, t0, t1, flags, it);
     if (measure(k, residuals)) {
       accelerator_->end_window();

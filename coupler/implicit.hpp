@@ -45,9 +45,13 @@ class ImplicitWindows {
   /// Runs window k, [t0, t1], until it converges; returns its iterations. Not converged in
   /// max_iterations: throws RunFailed naming the window and each field's residual
   /// (on_no_convergence "stop"), or warns and returns.
-  std::uint32_t run(Supervisor& sup, std::uint64_t k, double t0, double t1, bool output);
+  /// `first_flags`: more ActionFlag bits for the first iteration (kWriteRestart).
+  std::uint32_t run(Supervisor& sup, std::uint64_t k, double t0, double t1, bool output,
+                    std::uint32_t first_flags = 0);
 
   const IterationTotals& totals() const { return totals_; }
+  /// A resumed run (coupler/restart.hpp) goes on counting from the set's totals.
+  void restore(const IterationTotals& totals) { totals_ = totals; }
 
  private:
   struct Field {

@@ -5,6 +5,7 @@
 // Sample runs:
 //   coupler configs/demo/linear-ode.json
 //   coupler --print-config configs/demo/linear-ode.json
+//   coupler --restart results/linear-ode     (resume a killed run, docs/COUPLING.md "Restart")
 //   coupler --list-keys --describe-executable gas=gas_solver --describe-executable solid=solid_solver
 //   (scripts/update-scene-keys.sh writes that to docs/SCENE-KEYS.md)
 //
@@ -70,6 +71,7 @@ int main(int argc, char** argv) {
   CLI::App app{"blastsim coupler: runs a coupled gas-solid blasting scene"};
   std::string scene_file;
   std::string results;
+  std::string restart_folder;
   std::vector<std::string> described;
   bool print_config = false, keys = false, quiet = false;
   app.add_option("scene", scene_file, "scene file (JSON)");
@@ -78,7 +80,12 @@ int main(int argc, char** argv) {
   app.add_option("--describe-executable", described,
                  "with --list-keys: also the keys of participant SECTION as program EXE describes "
                  "them (SECTION=EXE, repeatable)");
-  app.add_option("--results", results, "results folder (default: scene.output.folder)");
+  auto* results_opt =
+      app.add_option("--results", results, "results folder (default: scene.output.folder)");
+  app.add_option("--restart", restart_folder,
+                 "resume the run of this results folder from its latest restart set (its "
+                 "scene.resolved.json and restart/latest; docs/COUPLING.md, \"Restart\")")
+      ->excludes(results_opt);
   app.add_flag("-q,--quiet", quiet, "no progress lines");
   app.set_version_flag("--version", std::string(blast::kVersion) + " (" + blast::kGitDescribe + ")");
   CLI11_PARSE(app, argc, argv);
@@ -89,6 +96,16 @@ int main(int argc, char** argv) {
     // 1. Documentation of the scene format needs no scene.
     const blast::coupler::ProcessDescriber describer(own_directory());
     if (keys) return list_keys(described, describer);
+    if (!restart_folder.empty()) {
+      if (!scene_file.empty() || print_config) {
+        std::cerr << "coupler: --restart takes the results folder only (no scene file, no "
+                     "--print-config)\n";
+        return 2;
+      }
+      const nlohmann::json scene = blast::coupler::resumed_scene(restart_folder);
+      install_signal_handlers();
+      return blast::coupler::run_scene(scene, {own_directory(), restart_folder, quiet, true});
+    }
     if (scene_file.empty()) {
       std::cerr << "coupler: give a scene file (coupler SCENE.json); see --help\n";
       return 2;

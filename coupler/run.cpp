@@ -8,6 +8,7 @@
 #include "coupler/histories.hpp"
 #include "coupler/implicit.hpp"
 #include "coupler/participants.hpp"
+#include "coupler/restart.hpp"
 #include "coupler/results_lock.hpp"
 #include "coupler/schedule.hpp"
 #include "coupler/summary.hpp"
@@ -258,13 +259,68 @@ fs::path prepare_results(const json& scene, const RunOptions& options, ResultsLo
   return results;
 }
 
+/// On-disk restart in this run (coupler/restart.hpp).
+struct RestartPlan {
+  bool enabled = false;  ///< coupling.restart.enabled
+  fs::path results;
+  std::uint64_t scene_hash = 0;
+  std::optional<restart::Latest> resume;  ///< a resumed run: the set it resumes from
+
+  json restarted_from() const {
+    if (!resume) return nullptr;
+    return {{"window", resume->state.window}, {"time", resume->state.time},
+            {"set", resume->set.string()}};
+  }
+};
+
+/// Phase 2 of a resumed run (coupler --restart): the results folder as the killed run left
+/// it, locked; its scene.resolved.json is kept byte for byte (its hash is the set's) and
+/// run.json says "running" with where it resumes.
+void prepare_resume(const RunOptions& options, ResultsLock& lock, const std::string& started,
+                    const json& scene, RestartPlan& plan) {
+  plan.results = options.results;
+  const fs::path& results = plan.results;
+  fs::create_directories(results / "logs");
+  lock = ResultsLock::acquire(results);
+  // The killed run's logs stay beside the new ones.
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(results / "logs", ec))
+    if (entry.path().extension() == ".log")
+      fs::rename(entry.path(), entry.path().string() + ".before-restart", ec);
+  std::ifstream in(results / "scene.resolved.json", std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  plan.scene_hash = coupling::fnv1a64(bytes);
+  plan.resume = restart::read_latest(results, plan.scene_hash);
+  const json& sc = scene.at("scene");
+  const coupling::TimeWindows w(sc.at("start_time").get<double>(), sc.at("end_time").get<double>(),
+                                scene.at("coupling").at("window").get<double>());
+  const restart::CouplerState& st = plan.resume->state;
+  if (st.window == 0 || st.window >= w.count() || w.begin(st.window) != st.time)
+    throw std::runtime_error(fmt::format(
+        "restart set '{}' resumes at window {} (t = {:.17g} s), which is not a window start of "
+        "this scene's {} windows",
+        plan.resume->set.string(), st.window, st.time, w.count()));
+  write_json(results / "run.json", {{"blastsim", {{"version", kVersion}, {"git", kGitDescribe}}},
+                                    {"started", started},
+                                    {"status", "running"},
+                                    {"coupler_pid", ::getpid()},
+                                    {"restarted_from", plan.restarted_from()},
+                                    {"scene", scene}});
+  spdlog::info("resuming from restart set {} at window {} (t = {:.6e} s)",
+               plan.resume->set.string(), st.window, st.time);
+}
+
 /// Phase 3: a fresh segment; stale ones of dead runs are removed first.
 coupling::Segment create_segment(const json& scene, const std::vector<ParticipantSpec>& specs,
-                                 const fs::path& resolved, std::uint64_t scene_hash) {
+                                 const fs::path& resolved, const RestartPlan& plan) {
   for (const auto& name : coupling::Segment::remove_stale())
     spdlog::warn("removed stale coupling segment /dev/shm/{} of a run that died", name);
-  coupling::Segment seg =
-      coupling::Segment::create(segment_layout(scene, specs, resolved, scene_hash));
+  coupling::SegmentLayout layout = segment_layout(scene, specs, resolved, plan.scene_hash);
+  if (plan.resume) {
+    layout.restart_set = fs::absolute(plan.resume->set).string();
+    layout.restart_time = plan.resume->state.time;
+  }
+  coupling::Segment seg = coupling::Segment::create(layout);
   spdlog::info("coupling segment /dev/shm/{} ({} bytes)", seg.name(), seg.header().total_bytes);
   return seg;
 }
@@ -300,6 +356,7 @@ struct Outcome {
   Clock::time_point window_started;
   std::optional<RunSummary> summary;
   std::optional<IterationTotals> iterations;  ///< implicit coupling only
+  json restarted_from;  ///< a resumed run: the set's window, time and folder; null otherwise
 };
 
 /// The window loop's settings, read once from the resolved scene.
@@ -323,24 +380,90 @@ struct WindowPlan {
 
 /// One window of an explicit scheme, stage by stage.
 void run_explicit_window(const std::vector<std::vector<std::size_t>>& stages, Supervisor& sup,
-                         std::uint64_t k, double t0, double t1, bool output) {
+                         std::uint64_t k, double t0, double t1, bool output,
+                         std::uint32_t restart_flags) {
   for (std::size_t st = 0; st < stages.size(); ++st) {
-    const std::uint32_t f = (output ? coupling::kWriteOutput : 0u) |
+    const std::uint32_t f = restart_flags | (output ? coupling::kWriteOutput : 0u) |
                             (st > 0 ? coupling::kEndDataReady : 0u);
     for (std::size_t i : stages[st]) sup.command(i, Command::Advance, k, t0, t1, f);
     sup.wait_for(stages[st], ParticipantState::WindowDone, k);
   }
 }
 
+/// Restart sets during the windows (coupler/restart.hpp): asked for at the window after
+/// each output time, committed once every participant wrote its state in that window.
+class RestartSets {
+ public:
+  RestartSets(const RestartPlan& plan, const coupling::Segment& seg, const HistoryWriter& histories,
+              const Outcome& outcome)
+      : plan_(plan), seg_(seg), histories_(histories), outcome_(outcome) {
+    on_ = plan.enabled && can_restart();
+  }
+
+  /// Before window k: the ActionFlag bits that ask for a set (0: none this window).
+  std::uint32_t begin(std::uint64_t k, double t0) {
+    set_.reset();
+    const bool due = on_ && after_output_;
+    after_output_ = false;
+    if (!due) return 0;
+    restart::CouplerState st{k, t0, plan_.scene_hash, histories_.rows(), histories_.bytes(),
+                             outcome_.summary->state(), nullptr};
+    if (outcome_.iterations)
+      st.iterations = {{"windows", outcome_.iterations->windows},
+                       {"iterations", outcome_.iterations->iterations},
+                       {"max_in_window", outcome_.iterations->max_in_window},
+                       {"not_converged", outcome_.iterations->not_converged}};
+    set_ = restart::begin_set(plan_.results, seg_, st);
+    coupling::copy_text(seg_.header().restart_set, fs::absolute(*set_).string());
+    return coupling::kWriteRestart;
+  }
+
+  /// After window k (`output`: it ended at an output time).
+  void end(std::uint64_t k, bool output) {
+    after_output_ = output;
+    if (!set_) return;
+    const std::string missing = restart::missing_states(seg_, *set_, k);
+    if (missing.empty()) {
+      restart::commit_set(plan_.results, *set_);
+    } else {
+      spdlog::warn("restart set {} is incomplete and not used: {}", set_->string(), missing);
+    }
+  }
+
+ private:
+  bool can_restart() const {
+    for (std::uint32_t i = 0; i < seg_.header().n_participants; ++i)
+      if (seg_.control(i).restart_capable != 1) {
+        spdlog::warn("participant '{}' cannot write restart states (it declares no restart "
+                     "support): this run writes no restart sets (coupling.restart.enabled)",
+                     coupling::text_of(seg_.control(i).name));
+        return false;
+      }
+    return true;
+  }
+
+  const RestartPlan& plan_;
+  const coupling::Segment& seg_;
+  const HistoryWriter& histories_;
+  const Outcome& outcome_;
+  bool on_ = false;
+  bool after_output_ = false;
+  std::optional<fs::path> set_;
+};
+
 /// Phase 6: every window (explicit: stage by stage; implicit: iterated until it converges,
-/// coupler/implicit.hpp); a history row at the history times.
+/// coupler/implicit.hpp); a history row at the history times; restart sets after the outputs.
 void run_windows(const WindowPlan& plan, Supervisor& sup, const coupling::Segment& seg,
-                 std::size_t n, HistoryWriter& histories, Outcome& outcome, bool quiet) {
+                 std::size_t n, HistoryWriter& histories, Outcome& outcome, bool quiet,
+                 const RestartPlan& restarts) {
   const auto& w = plan.windows;
+  const std::uint64_t first = restarts.resume ? restarts.resume->state.window : 0;
   Progress progress(plan.progress_interval, quiet, w.begin(0), w.end(w.count() - 1), w.count());
   const auto stages = window_stages(plan.scheme, n);
   std::optional<ImplicitWindows> implicit;
   if (plan.is_implicit()) implicit.emplace(plan.implicit, seg);
+  if (implicit && outcome.iterations) implicit->restore(*outcome.iterations);
+  RestartSets sets(restarts, seg, histories, outcome);
   // A window longer than progress_interval: where each participant is (issue 14: a step
   // that collapsed shows as a tiny last sub-step instead of silence).
   auto last_line = Clock::now();
@@ -355,18 +478,19 @@ void run_windows(const WindowPlan& plan, Supervisor& sup, const coupling::Segmen
                    sup.position(i));
   });
   struct Unset { Supervisor& s; ~Unset() { s.on_slice({}); } } unset{sup};  // it captures this frame
-  for (std::uint64_t k = 0; k < w.count(); ++k) {
+  for (std::uint64_t k = first; k < w.count(); ++k) {
     const double t0 = w.begin(k), t1 = w.end(k);
     const bool last = k + 1 == w.count();
     const bool output = (plan.output_every > 0 && passes_event(t0, t1, plan.start, plan.output_every)) || last;
     outcome.window = k;
     outcome.window_started = Clock::now();
+    const std::uint32_t restart_flags = sets.begin(k, t0);
     double iterations = -1.0;
     if (implicit) {
-      iterations = implicit->run(sup, k, t0, t1, output);
+      iterations = implicit->run(sup, k, t0, t1, output, restart_flags);
       outcome.iterations = implicit->totals();
     } else {
-      run_explicit_window(stages, sup, k, t0, t1, output);
+      run_explicit_window(stages, sup, k, t0, t1, output, restart_flags);
     }
     outcome.windows_done = k + 1;
     if (last || passes_event(t0, t1, plan.start, plan.history_every)) {
@@ -374,14 +498,37 @@ void run_windows(const WindowPlan& plan, Supervisor& sup, const coupling::Segmen
       histories.row(row);
       outcome.summary->observe(row);
     }
+    sets.end(k, output && !last);
     progress.update(t1, outcome.windows_done, last);
+  }
+}
+
+/// A resumed run, after the handshake: the segment's fields and scalars and the summary's
+/// and the implicit totals' accumulators as the set holds them.
+void resume_from_set(const RestartPlan& plan, const coupling::Segment& seg, Outcome& outcome) {
+  const restart::Latest& r = *plan.resume;
+  restart::restore_interface(seg, r.set, plan.scene_hash, r.state.window);
+  try {
+    outcome.summary->restore(r.state.summary);
+    if (!r.state.iterations.is_null()) {
+      const json& it = r.state.iterations;
+      outcome.iterations = IterationTotals{it.at("windows").get<std::uint64_t>(),
+                                           it.at("iterations").get<std::uint64_t>(),
+                                           it.at("max_in_window").get<std::uint32_t>(),
+                                           it.at("not_converged").get<std::uint64_t>()};
+    }
+  } catch (const std::exception& e) {
+    throw std::runtime_error(fmt::format("restart set file '{}' is refused: {}",
+                                         (r.set / "coupler.json").string(), e.what()));
   }
 }
 
 /// Phases 5-7: handshake, windows, finish. Failures end up in outcome.failure.
 Outcome supervise(const json& scene, const RunOptions& options, const coupling::Segment& seg,
-                  Supervisor& sup, std::size_t n, const fs::path& results) {
+                  Supervisor& sup, std::size_t n, const fs::path& results,
+                  const RestartPlan& restarts) {
   Outcome outcome;
+  outcome.restarted_from = restarts.restarted_from();
   std::vector<std::size_t> everyone;
   for (std::size_t i = 0; i < n; ++i) everyone.push_back(i);
   try {
@@ -390,10 +537,17 @@ Outcome supervise(const json& scene, const RunOptions& options, const coupling::
     // 5. Handshake: every participant declares its fields, scalars and field files.
     sup.wait_for(everyone, ParticipantState::Initialized);
     const std::vector<Column> columns = history_columns(seg, plan.is_implicit());
-    HistoryWriter histories(results / "histories.csv", names_of(columns));
+    std::optional<HistoryWriter> histories;
     outcome.summary.emplace(columns);
+    if (restarts.resume) {
+      histories.emplace(results / "histories.csv", names_of(columns),
+                        restarts.resume->state.history_rows, restarts.resume->state.history_bytes);
+      resume_from_set(restarts, seg, outcome);
+    } else {
+      histories.emplace(results / "histories.csv", names_of(columns));
+    }
     // 6. The windows.
-    run_windows(plan, sup, seg, n, histories, outcome, options.quiet);
+    run_windows(plan, sup, seg, n, *histories, outcome, options.quiet, restarts);
     // 7. Finish: every participant leaves its loop and exits 0.
     for (std::size_t i : everyone) sup.command(i, Command::Finish);
     sup.wait_for(everyone, ParticipantState::Finalized);
@@ -443,6 +597,7 @@ int report(const json& scene, const std::string& started, double wall, const Out
               {"scene", scene}};
   if (outcome.summary) run["summary"] = outcome.summary->to_json(wall, participants);
   if (outcome.signal) run["interrupted"] = interruption(outcome, participants);
+  if (!outcome.restarted_from.is_null()) run["restarted_from"] = outcome.restarted_from;
   if (outcome.iterations) {
     const json totals = outcome.iterations->to_json(
         scene.at("coupling").at("implicit").at("accelerator").get<std::string>());
@@ -473,6 +628,23 @@ int report(const json& scene, const std::string& started, double wall, const Out
 
 }  // namespace
 
+json resumed_scene(const fs::path& results) {
+  const fs::path file = results / "scene.resolved.json";
+  std::ifstream in(file, std::ios::binary);
+  if (!in)
+    throw std::runtime_error(fmt::format(
+        "cannot read '{}': {} (coupler --restart takes the results folder of a run)", file.string(),
+        std::strerror(errno)));
+  try {
+    json scene = json::parse(in);
+    (void)scene.at("coupling").at("restart").at("enabled").get<bool>();
+    return scene;
+  } catch (const std::exception& e) {
+    throw std::runtime_error(
+        fmt::format("'{}' is not a resolved scene of this coupler: {}", file.string(), e.what()));
+  }
+}
+
 fs::path results_folder(const json& scene) {
   const std::string folder = scene.at("scene").at("output").at("folder").get<std::string>();
   return folder.empty() ? fs::path("results") / scene.at("scene").at("name").get<std::string>()
@@ -487,16 +659,20 @@ int run_scene(const json& scene, const RunOptions& options) {
   check_checkpoints(scene, specs);
   // 2.-4. Results folder, segment, processes.
   ResultsLock lock;
-  std::uint64_t scene_hash = 0;
-  const fs::path results = prepare_results(scene, options, lock, started, scene_hash);
-  coupling::Segment seg =
-      create_segment(scene, specs, results / "scene.resolved.json", scene_hash);
+  RestartPlan restarts;
+  restarts.enabled = scene.at("coupling").at("restart").at("enabled").get<bool>();
+  if (options.restart)
+    prepare_resume(options, lock, started, scene, restarts);
+  else
+    restarts.results = prepare_results(scene, options, lock, started, restarts.scene_hash);
+  const fs::path& results = restarts.results;
+  coupling::Segment seg = create_segment(scene, specs, results / "scene.resolved.json", restarts);
   std::vector<ChildProcess> children = start_participants(specs, seg, results, scene);
   const json& cp = scene.at("coupling");
   Supervisor sup(seg, children, cp.at("timeout").get<double>(),
                  cp.at("startup_timeout").get<double>());
   // 5.-7. Handshake, windows, finish; on failure every process is stopped.
-  const Outcome outcome = supervise(scene, options, seg, sup, children.size(), results);
+  const Outcome outcome = supervise(scene, options, seg, sup, children.size(), results, restarts);
   std::string ending;
   if (outcome.failure) ending = sup.abort(*outcome.failure, std::chrono::milliseconds(1000));
   // 8. Report; the segment goes, whatever happened.

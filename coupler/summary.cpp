@@ -97,6 +97,27 @@ json RunSummary::to_json(double wall_seconds, const json& participants) const {
   return out;
 }
 
+json RunSummary::state() const {
+  return {{"columns", columns_.size()}, {"max_abs", max_abs_}, {"last", last_}, {"last_row", last_row_}};
+}
+
+void RunSummary::restore(const json& state) {
+  auto doubles = [&](const char* key, std::size_t size) {
+    const auto v = state.at(key).get<std::vector<double>>();
+    if (v.size() != size)
+      throw std::runtime_error(fmt::format("summary.{} has {} values, this run has {}", key,
+                                           v.size(), size));
+    return v;
+  };
+  if (state.at("columns").get<std::size_t>() != columns_.size())
+    throw std::runtime_error(fmt::format("summary.columns is {}, this run has {} columns",
+                                         state.at("columns").get<std::size_t>(), columns_.size()));
+  max_abs_ = doubles("max_abs", error_columns_.size());
+  last_ = doubles("last", error_columns_.size());
+  const std::size_t rows = state.at("last_row").size();
+  last_row_ = doubles("last_row", rows == 0 ? 0 : columns_.size());
+}
+
 std::vector<std::string> RunSummary::lines(double wall_seconds, const json& participants) const {
   const json s = to_json(wall_seconds, participants);
   std::vector<std::string> out;

@@ -37,6 +37,11 @@ class RunSummary {
   nlohmann::json to_json(double wall_seconds, const nlohmann::json& participants) const;
   /// The summary as a few log lines.
   std::vector<std::string> lines(double wall_seconds, const nlohmann::json& participants) const;
+  /// What the summary has accumulated (its largest errors, the last row), for a restart set
+  /// (coupler/restart.hpp); restore() takes it back, checked against this run's columns.
+  nlohmann::json state() const;
+  /// Throws std::runtime_error naming what does not fit.
+  void restore(const nlohmann::json& state);
 
  private:
   std::vector<std::size_t> columns_with(coupling::ScalarRole role) const;

@@ -38,6 +38,17 @@ ObjectSchema implicit_section() {
   return implicit;
 }
 
+/// coupling.restart: the on-disk restart states (docs/COUPLING.md, "Restart").
+ObjectSchema restart_section() {
+  ObjectSchema restart("on-disk restart: states written at the field output times, from which "
+                       "`coupler --restart <results folder>` resumes a killed run");
+  restart.boolean("enabled", true,
+                  "at every field output time (scene.output.every) ask every participant for "
+                  "its restart state and keep the last complete set in <results>/restart/ "
+                  "(written only when every participant can restart); false: none");
+  return restart;
+}
+
 }  // namespace
 
 ObjectSchema coupling_section() {
@@ -53,7 +64,8 @@ ObjectSchema coupling_section() {
               "a participant that shows no progress for this long is declared hung")
       .number("startup_timeout", 30.0, "s", Range::positive(),
               "time a participant has to attach and initialize")
-      .object("implicit", implicit_section(), Presence::Defaulted);
+      .object("implicit", implicit_section(), Presence::Defaulted)
+      .object("restart", restart_section(), Presence::Defaulted);
   return coupling;
 }
 

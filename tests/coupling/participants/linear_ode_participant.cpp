@@ -12,8 +12,13 @@
 // Implicit coupling: the state (the values and the output counter) is saved when
 // requiresWritingCheckpoint() and restored when requiresReadingCheckpoint(); a window run
 // again from its checkpoint with the same input gives the same bits (tests/coupling/ImplicitRestart.cpp).
+//
+// On-disk restart (docs/COUPLING.md, "Restart"): it writes its state (the values and the
+// output counter) when requiresWritingRestart() and resumes from it when isRestart()
+// (linear_ode_restart.hpp); fault.ignore_restarts and fault.no_restart misbehave.
 #include "common/coupling/participant.hpp"
 #include "tests/coupling/participants/linear_ode.hpp"
+#include "tests/coupling/participants/linear_ode_restart.hpp"
 #include "tests/coupling/participants/linear_ode_schema.hpp"
 
 #include <fmt/format.h>
@@ -81,6 +86,23 @@ void inject_protocol_faults(Participant& p, const json& fault, const std::string
   if (!field.empty()) (void)p.readData(field);
 }
 
+/// On-disk restart (linear_ode_restart.hpp): in a resumed run, the state and the output
+/// counter of the set it resumes from.
+void resume(const Participant& p, std::vector<double>& u, int& outputs) {
+  if (!p.isRestart()) return;
+  blast::testing::LinearOdeState s =
+      blast::testing::read_state(p.restartPath(), p.sceneHash(), p.time(), p.nodeCount());
+  u = std::move(s.u);
+  outputs = static_cast<int>(s.outputs);
+}
+
+/// The restart state the coupler asks for at the window start (unless fault.ignore_restarts).
+void write_restart(Participant& p, const json& fault, const std::vector<double>& u, int outputs) {
+  if (fault.at("ignore_restarts").get<bool>() || !p.requiresWritingRestart()) return;
+  blast::testing::write_state(p.restartPath(), {p.sceneHash(), p.time(), outputs, u});
+  p.restartWritten();
+}
+
 /// Whether this participant reports its errors with abort() (fault.report_errors).
 bool report_errors(const Participant& p, const std::string& role) {
   try {
@@ -121,13 +143,15 @@ int main(int argc, char** argv) {
 
     // 3. Declare fields and scalars.
     blast::coupling::Interface iface{{mine}, {}, {"first", "last", "mean"}, {}};
+    iface.restart = !fault.at("no_restart").get<bool>();
     if (coupled) iface.reads.push_back(theirs);
     p->initialize(iface);
+    int outputs = 0;  // output requests so far, each logged with its time
+    resume(*p, u, outputs);
 
     // 4. The coupling loop.
     const double hang_at = fault.at("hang_at").get<double>();
     const double exit_at = fault.at("exit_at").get<double>();
-    int outputs = 0;  // output requests so far, each logged with its time
     const bool checkpoints = !fault.at("ignore_checkpoints").get<bool>();
     std::vector<double> saved_u;  // the checkpoint: the state at the window start
     int saved_outputs = 0;
@@ -136,6 +160,7 @@ int main(int argc, char** argv) {
         saved_u = u;
         saved_outputs = outputs;
       }
+      write_restart(*p, fault, u, outputs);
       const double dt = std::min(own_dt, p->maxTimeStepSize());
       const double tau0 = p->time() - p->windowStart();
       if (coupled) {

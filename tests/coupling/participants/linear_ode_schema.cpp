@@ -48,6 +48,12 @@ ObjectSchema fault_section() {
       .boolean("ignore_checkpoints", false,
                "never ask requiresWritingCheckpoint()/requiresReadingCheckpoint() (implicit "
                "coupling), as a solver that forgot them does")
+      .boolean("ignore_restarts", false,
+               "declare restart support but never write the states asked for (never call "
+               "restartWritten()), as a solver that forgot them does")
+      .boolean("no_restart", false,
+               "declare no restart support (Interface::restart false), as a solver that cannot "
+               "write its state does")
       .boolean("report_errors", true,
                "call abort(message) on an error; false: exit 1 without it, as a careless "
                "solver does");

@@ -73,7 +73,8 @@ TEST(SceneSchema, FillsTheDefaultsOfSceneGridAndCoupling) {
     "scheme": "serial-explicit", "window": 1e-6, "timeout": 30.0, "startup_timeout": 30.0,
     "implicit": { "relative_tolerance": 1e-6, "absolute_tolerance": 1e-14, "max_iterations": 50,
                   "on_no_convergence": "stop", "accelerator": "iqn-ils", "omega": 0.5,
-                  "reuse_windows": 8, "qr_filter": 1e-10 } })"));
+                  "reuse_windows": 8, "qr_filter": 1e-10 },
+    "restart": { "enabled": true } })"));
   EXPECT_FALSE(out.contains("gas"));
 }
 
@@ -84,7 +85,7 @@ TEST(SceneSchema, FillsTheDefaultsOfTheLinearOdeSolid) {
     "gain": 1000.0, "initial": 1.0, "node_spread": 0.5, "time_step": 3e-7,
     "fault": { "hang_at": -1.0, "exit_at": -1.0, "getters_at": -1.0, "overrun_at": -1.0,
                "protocol_version": 0, "read_field": "", "ignore_checkpoints": false,
-               "report_errors": true } })"));
+               "ignore_restarts": false, "no_restart": false, "report_errors": true } })"));
 }
 
 TEST(SceneSchema, FillsTheDefaultsOfTheLinearOdeGas) {
@@ -95,7 +96,7 @@ TEST(SceneSchema, FillsTheDefaultsOfTheLinearOdeGas) {
     "gain": 800.0, "initial": 0.0, "node_spread": 0.5, "time_step": 7e-6,
     "fault": { "hang_at": -1.0, "exit_at": -1.0, "getters_at": -1.0, "overrun_at": -1.0,
                "protocol_version": 0, "read_field": "", "ignore_checkpoints": false,
-               "report_errors": true } })"));
+               "ignore_restarts": false, "no_restart": false, "report_errors": true } })"));
 }
 
 TEST(SceneSchema, PassesTheOptionsOfAnUndescribedProgramUnchecked) {
