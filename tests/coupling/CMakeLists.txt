@@ -61,3 +61,11 @@ target_compile_definitions(test_implicit_coupling PRIVATE BLAST_SOURCE_DIR="${PR
 add_dependencies(test_implicit_coupling coupler blast_test_linear_solid blast_test_linear_gas
                                         blast_test_linear_gas_c)
 gtest_discover_tests(test_implicit_coupling PROPERTIES TIMEOUT 600)
+
+# On-disk restart (docs/COUPLING.md, "Restart") with the linear-ode participants.
+add_executable(test_restart coupled_run.cpp restart_run.cpp Restart.cpp)
+target_link_libraries(test_restart PRIVATE blast_common blast_test_support GTest::gtest_main
+                                           blast_warnings)
+target_compile_definitions(test_restart PRIVATE BLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_restart coupler blast_test_linear_solid blast_test_linear_gas)
+gtest_discover_tests(test_restart PROPERTIES TIMEOUT 600)
