@@ -46,6 +46,8 @@ OUTPUT_NAMES = {
     "scene.resolved.json", "fragments.csv", "passing.csv", "fragments.json",
     # the scene a test writes into its scratch folder
     "scene.json",
+    # the coupler's file of a restart set (results/<name>/restart/<set>/, docs/COUPLING.md)
+    "coupler.json",
     # made-up names in examples: a user's scene (README's error messages), a user's solver
     # and its field file (docs/COUPLING.md), a field file a test expects to be refused
     "x.json", "my_gas.py", "my_gas.h5", "x.h5",

@@ -103,6 +103,16 @@ void write_restart(Participant& p, const json& fault, const std::vector<double>&
   p.restartWritten();
 }
 
+/// What it writes, reads (`theirs`, empty when uncoupled) and publishes; restart support
+/// unless fault.no_restart.
+blast::coupling::Interface interface_of(const std::string& mine, const std::string& theirs,
+                                        const json& fault) {
+  blast::coupling::Interface iface{{mine}, {}, {"first", "last", "mean"}, {}};
+  iface.restart = !fault.at("no_restart").get<bool>();
+  if (!theirs.empty()) iface.reads.push_back(theirs);
+  return iface;
+}
+
 /// Whether this participant reports its errors with abort() (fault.report_errors).
 bool report_errors(const Participant& p, const std::string& role) {
   try {
@@ -142,10 +152,7 @@ int main(int argc, char** argv) {
     std::copy(u.begin(), u.end(), p->writeData(mine).begin());
 
     // 3. Declare fields and scalars.
-    blast::coupling::Interface iface{{mine}, {}, {"first", "last", "mean"}, {}};
-    iface.restart = !fault.at("no_restart").get<bool>();
-    if (coupled) iface.reads.push_back(theirs);
-    p->initialize(iface);
+    p->initialize(interface_of(mine, coupled ? theirs : "", fault));
     int outputs = 0;  // output requests so far, each logged with its time
     resume(*p, u, outputs);
 
