@@ -58,7 +58,7 @@ class BroadPhase {
   std::span<const std::int32_t> permutation() const { return order_; }
   double bin_size() const { return bin_size_; }  ///< m, of the last build
   bool dense() const { return dense_; }  ///< the last build used the dense grid (else hashed)
-  /// The restart state (contact/state.cpp): the pairs and the order of the last build;
+  /// The restart state (solid_solver/contact/state.cpp): the pairs and the order of the last build;
   /// load() checks them against `slots` slots.
   void save(restart::Writer& w) const;
   void load(restart::Reader& r, std::size_t slots);

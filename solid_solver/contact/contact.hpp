@@ -121,9 +121,9 @@ class Contact {
   const BroadPhase& broad_phase() const { return broad_; }  ///< the last build (tests)
   /// Candidate pairs of the current list, as triangle indices (a < b): for tests.
   std::vector<std::array<std::int32_t, 2>> candidate_pairs() const;
-  /// The restart state (contact/state.cpp): the Verlet list and what it was built from, the
-  /// skin, the last forces' friction and walls, the statistics. load() checks the indices
-  /// against a mesh of `triangles` triangles and `nodes` nodes.
+  /// The restart state (solid_solver/contact/state.cpp): the Verlet list and what it was
+  /// built from, the skin, the last forces' friction and walls, the statistics. load()
+  /// checks the indices against a mesh of `triangles` triangles and `nodes` nodes.
   void save(restart::Writer& w) const;
   void load(restart::Reader& r, std::size_t triangles, std::size_t nodes);
 

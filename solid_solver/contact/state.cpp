@@ -1,8 +1,9 @@
-// The restart state of contact::Contact and contact::BroadPhase (solid_solver/restart/
-// stream.hpp): the Verlet list and the positions it was built from, the skin, the friction
-// forces of the last evaluation (their power opens the next step's), the walls' forces and the
-// statistics, so that the next evaluations find the same pairs in the same order. The current
-// boxes and the build's scratch are not state: add_forces rebuilds or updates them first.
+// The restart state of contact::Contact and contact::BroadPhase (records of
+// solid_solver/restart/stream.hpp): the Verlet list and the positions it was built from, the
+// skin, the friction forces of the last evaluation (their power opens the next step's), the
+// walls' forces and the statistics, so that the next evaluations find the same pairs in the
+// same order. The current boxes and the build's scratch are not state: add_forces rebuilds
+// or updates them first.
 #include "solid_solver/contact/contact.hpp"
 #include "solid_solver/restart/stream.hpp"
 
@@ -23,14 +24,20 @@ void BroadPhase::save(restart::Writer& w) const {
 void BroadPhase::load(restart::Reader& r, std::size_t slots) {
   first_ = r.indices("contact.broad.first", slots);
   second_ = r.indices("contact.broad.second", slots, first_.size());
-  offsets_ = r.array<std::int32_t>("contact.broad.offsets", slots + 1);
-  for (std::size_t p = 0; p < slots; ++p)
-    r.check(offsets_[p] <= offsets_[p + 1], "contact.broad.offsets",
-            fmt::format("decreases at {}", p));
-  r.check(offsets_.front() == 0 && static_cast<std::size_t>(offsets_.back()) == second_.size(),
+  offsets_ = r.array_any<std::int32_t>("contact.broad.offsets");
+  // Empty before the first build (no pairs); else one row start per slot and the end.
+  r.check(offsets_.size() == slots + 1 || (offsets_.empty() && second_.empty()),
           "contact.broad.offsets",
-          fmt::format("runs from {} to {}, not from 0 to the {} pairs", offsets_.front(),
-                      offsets_.back(), second_.size()));
+          fmt::format("holds {} values for {} slots and {} pairs", offsets_.size(), slots,
+                      second_.size()));
+  for (std::size_t p = 0; p + 1 < offsets_.size(); ++p)
+    if (offsets_[p] > offsets_[p + 1])
+      r.fail("contact.broad.offsets", fmt::format("decreases at {}", p));
+  r.check(offsets_.empty() ||
+              (offsets_.front() == 0 &&
+               static_cast<std::size_t>(offsets_.back()) == second_.size()),
+          "contact.broad.offsets",
+          fmt::format("does not run from 0 to the {} pairs", second_.size()));
   order_ = r.indices("contact.broad.order", slots, slots);
   bin_size_ = r.finite("contact.broad.bin_size");
   dense_ = r.flag("contact.broad.dense");
@@ -54,11 +61,11 @@ void Contact::save(restart::Writer& w) const {
   std::vector<double> walls;
   for (const auto& f : wall_force_) walls.insert(walls.end(), {f[0], f[1]});
   w.array("contact.wall_forces", walls);
-  for (const std::size_t v : {stats_.triangles, stats_.candidates, stats_.tested,
-                              stats_.in_contact, stats_.wall_nodes, stats_.rebuilds})
+  for (const std::size_t v : {stats_.triangles, stats_.candidates, stats_.tested, stats_.in_contact,
+                              stats_.wall_nodes, stats_.rebuilds})
     w.size("contact.statistics.count", v);
-  for (const double v : {stats_.energy, stats_.wall_energy, stats_.friction_power_now,
-                         stats_.friction_power})
+  for (const double v :
+       {stats_.energy, stats_.wall_energy, stats_.friction_power_now, stats_.friction_power})
     w.scalar("contact.statistics.value", v);
   broad_.save(w);
 }
@@ -82,11 +89,11 @@ void Contact::load(restart::Reader& r, std::size_t triangles, std::size_t nodes)
   const std::vector<double> walls = r.array<double>("contact.wall_forces", 2 * walls_.size());
   for (std::size_t k = 0; k < wall_force_.size(); ++k)
     wall_force_[k] = {walls[2 * k], walls[2 * k + 1]};
-  for (std::size_t* v : {&stats_.triangles, &stats_.candidates, &stats_.tested,
-                         &stats_.in_contact, &stats_.wall_nodes, &stats_.rebuilds})
+  for (std::size_t* v : {&stats_.triangles, &stats_.candidates, &stats_.tested, &stats_.in_contact,
+                         &stats_.wall_nodes, &stats_.rebuilds})
     *v = r.size("contact.statistics.count");
-  for (double* v : {&stats_.energy, &stats_.wall_energy, &stats_.friction_power_now,
-                    &stats_.friction_power})
+  for (double* v :
+       {&stats_.energy, &stats_.wall_energy, &stats_.friction_power_now, &stats_.friction_power})
     *v = r.finite("contact.statistics.value");
   broad_.load(r, slots);
 }

@@ -254,7 +254,8 @@ class Solid {
   bool fc_in_f_ = false;           ///< (fcx_, fcy_) are in (fx, fy)
   ForceWorkspace work_;            ///< of compute_forces and step (docs/SOLID.md, "Threads")
 
-  /// The named arrays and scalars of save() and load() (fem/state.cpp); S: [const] Solid.
+  /// The named arrays and scalars of save() and load() (solid_solver/fem/state.cpp);
+  /// S: Solid or const Solid.
   template <class S>
   static auto restart_arrays(S& s);
   void add_contact_forces();

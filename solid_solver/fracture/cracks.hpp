@@ -66,8 +66,9 @@ struct Cracks {
   double damage(std::size_t e) const {
     return std::min(1.0, width[e] * strain_max[e] / critical_opening(e));
   }
-  /// The restart state (fracture/state.cpp): the per-triangle arrays, the totals and the
-  /// queue; the parameters are the scene's. load() needs size() already the mesh's.
+  /// The restart state (solid_solver/fracture/state.cpp): the per-triangle arrays, the
+  /// totals and the queue; the parameters are the scene's. load() needs size() already the
+  /// mesh's.
   void save(restart::Writer& w) const;
   void load(restart::Reader& r);
 };

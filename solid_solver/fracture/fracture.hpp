@@ -96,10 +96,10 @@ class Fracture {
   /// Splits the nodes of the edges marked since the last split (see split()).
   SplitReport split_marked(double t);
 
-  /// The restart state (fracture/state.cpp): the crack band, the boundary and wetted edges
-  /// with the crack faces, the mouths, the fans of the nodes, the cracked edges and the
-  /// counters. load() follows fem::Solid::load (it checks the indices against the loaded
-  /// mesh).
+  /// The restart state (solid_solver/fracture/state.cpp): the crack band, the boundary and
+  /// wetted edges with the crack faces, the mouths, the fans of the nodes, the cracked edges
+  /// and the counters. load() follows fem::Solid::load (it checks the indices against the
+  /// loaded mesh).
   void save(restart::Writer& w) const;
   void load(restart::Reader& r);
 

@@ -1,7 +1,8 @@
-// The restart state of fracture::Cracks and fracture::Fracture (solid_solver/restart/
-// stream.hpp): what the crack band and the split passes read, so that a model built from the
-// same scene and loaded cracks and splits on bit for bit as the saved one. The parameters,
-// the scene's wetted sides and the element-size bound are the scene's (the constructor's).
+// The restart state of fracture::Cracks and fracture::Fracture (records of
+// solid_solver/restart/stream.hpp): what the crack band and the split passes read, so that a
+// model built from the same scene and loaded cracks and splits on bit for bit as the saved
+// one. The parameters, the scene's wetted sides and the element-size bound are the scene's
+// (the constructor's).
 #include "solid_solver/fracture/fracture.hpp"
 #include "solid_solver/restart/stream.hpp"
 
@@ -106,10 +107,10 @@ std::vector<std::vector<std::int32_t>> load_fans(restart::Reader& r, std::size_t
   const std::vector<std::int64_t> start = r.array<std::int64_t>("fracture.fan_start", nn + 1);
   const std::vector<std::int32_t> fans = r.indices("fracture.fans", nt);
   std::vector<std::vector<std::int32_t>> out(nn);
-  r.check(start[0] == 0 && static_cast<std::size_t>(start[nn]) == fans.size(),
-          "fracture.fan_start", "does not run from 0 to the length of fracture.fans");
+  r.check(start[0] == 0 && static_cast<std::size_t>(start[nn]) == fans.size(), "fracture.fan_start",
+          "does not run from 0 to the length of fracture.fans");
   for (std::size_t n = 0; n < nn; ++n) {
-    r.check(start[n] <= start[n + 1], "fracture.fan_start", fmt::format("decreases at {}", n));
+    if (start[n] > start[n + 1]) r.fail("fracture.fan_start", fmt::format("decreases at {}", n));
     out[n].assign(fans.begin() + start[n], fans.begin() + start[n + 1]);
   }
   return out;
@@ -129,8 +130,9 @@ void Fracture::load(restart::Reader& r) {
   face_mask_ = r.codes("fracture.face_mask", nt, 8);
   pending_.clear();
   for (const std::uint64_t k : r.array_any<std::uint64_t>("fracture.pending")) {
-    r.check((k >> 32) < nn && (k & 0xffffffffu) < nn, "fracture.pending",
-            fmt::format("edge {}-{} has a node outside [0, {})", k >> 32, k & 0xffffffffu, nn));
+    if ((k >> 32) >= nn || (k & 0xffffffffu) >= nn)
+      r.fail("fracture.pending",
+             fmt::format("edge {}-{} has a node outside [0, {})", k >> 32, k & 0xffffffffu, nn));
     pending_.insert(k);
   }
   touched_ = r.indices("fracture.touched", nn);

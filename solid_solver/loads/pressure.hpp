@@ -26,7 +26,7 @@ struct WettedEdges {
   std::size_t size() const { return a.size(); }
 };
 
-/// The restart state of wetted edges (loads/state.cpp): records `name`.a and `name`.b;
+/// The restart state of wetted edges (solid_solver/loads/state.cpp): records `name`.a and `name`.b;
 /// load_edges checks the nodes against [0, `nodes`).
 void save(restart::Writer& w, std::string_view name, const WettedEdges& e);
 WettedEdges load_edges(restart::Reader& r, std::string_view name, std::size_t nodes);

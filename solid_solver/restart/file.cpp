@@ -37,7 +37,8 @@ std::string read_all(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw Error(fmt::format("{}: cannot open the solid's restart state", file.string()));
   std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw Error(fmt::format("{}: cannot read the solid's restart state", file.string()));
+  if (in.bad())
+    throw Error(fmt::format("{}: cannot read the solid's restart state", file.string()));
   return bytes;
 }
 
@@ -57,33 +58,40 @@ void check_header(const std::string& name, const Raw& raw, std::size_t size,
     refuse(fmt::format("written for another scene (scene hash {:#018x}, this run's {:#018x})",
                        raw.scene_hash, scene_hash));
   if (raw.bytes != size - sizeof(Raw))
-    refuse(fmt::format("announces {} bytes of records, the file holds {} (truncated or "
-                       "appended to)",
-                       raw.bytes, size - sizeof(Raw)));
+    refuse(
+        fmt::format("announces {} bytes of records, the file holds {} (truncated or "
+                    "appended to)",
+                    raw.bytes, size - sizeof(Raw)));
 }
 
 }  // namespace
 
 void write_file(const std::filesystem::path& file, const Header& h, const Writer& w) {
   const std::string& body = w.bytes();
-  const Raw raw{kMagic,  kVersion, kByteOrder,  h.scene_hash,
-                h.time,  h.nodes,  h.triangles, static_cast<std::uint64_t>(body.size()),
+  const Raw raw{kMagic,
+                kVersion,
+                kByteOrder,
+                h.scene_hash,
+                h.time,
+                h.nodes,
+                h.triangles,
+                static_cast<std::uint64_t>(body.size()),
                 coupling::fnv1a64(body)};
   std::filesystem::path tmp = file;
   tmp += ".tmp";
   std::FILE* out = std::fopen(tmp.c_str(), "wb");
   bool ok = out != nullptr && std::fwrite(&raw, sizeof raw, 1, out) == 1 &&
-            std::fwrite(body.data(), 1, body.size(), out) == body.size() &&
-            std::fflush(out) == 0 && ::fsync(::fileno(out)) == 0;
+            std::fwrite(body.data(), 1, body.size(), out) == body.size() && std::fflush(out) == 0 &&
+            ::fsync(::fileno(out)) == 0;
   if (out != nullptr) ok = std::fclose(out) == 0 && ok;
   if (!ok)
-    throw Error(fmt::format("{}: cannot write the solid's restart state (disk full?)",
-                            tmp.string()));
+    throw Error(
+        fmt::format("{}: cannot write the solid's restart state (disk full?)", tmp.string()));
   std::error_code ec;
   std::filesystem::rename(tmp, file, ec);
   if (ec)
-    throw Error(fmt::format("{}: cannot rename {} onto it: {}", file.string(), tmp.string(),
-                            ec.message()));
+    throw Error(
+        fmt::format("{}: cannot rename {} onto it: {}", file.string(), tmp.string(), ec.message()));
 }
 
 Reader read_file(const std::filesystem::path& file, std::uint64_t scene_hash, Header& h) {
@@ -96,8 +104,8 @@ Reader read_file(const std::filesystem::path& file, std::uint64_t scene_hash, He
   std::memcpy(&raw, bytes.data(), sizeof raw);
   check_header(name, raw, bytes.size(), scene_hash);
   if (coupling::fnv1a64(std::string_view(bytes).substr(sizeof(Raw))) != raw.checksum)
-    throw Error(fmt::format("{}: records: the checksum differs from the header's (corrupt file)",
-                            name));
+    throw Error(
+        fmt::format("{}: records: the checksum differs from the header's (corrupt file)", name));
   h = {raw.scene_hash, raw.time, raw.nodes, raw.triangles};
   const std::size_t size = bytes.size();
   return Reader(name, std::move(bytes), sizeof(Raw), size);

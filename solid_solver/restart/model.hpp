@@ -1,5 +1,5 @@
-// blast::solid::restart — the state of a whole solid::Model (setup.hpp): the Solid with its
-// contact, the fracture model and the edges of the load, in that order (the fracture's
+// blast::solid::restart — the state of a whole solid::Model (solid_solver/setup.hpp): the Solid
+// with its contact, the fracture model and the edges of the load, in that order (the fracture's
 // indices are checked against the loaded mesh). The time-step controller, the erosion and the
 // outputs are main's and save themselves beside these records.
 #pragma once

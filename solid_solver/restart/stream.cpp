@@ -14,21 +14,33 @@ constexpr std::size_t kMaxName = 255;
 
 const char* type_name(std::uint8_t code) {
   switch (code) {
-    case 1: return "f64";
-    case 2: return "i32";
-    case 3: return "i64";
-    case 4: return "u64";
-    case 5: return "u8";
-    default: return "unknown";
+    case 1:
+      return "f64";
+    case 2:
+      return "i32";
+    case 3:
+      return "i64";
+    case 4:
+      return "u64";
+    case 5:
+      return "u8";
+    default:
+      return "unknown";
   }
 }
 
 std::size_t type_size(std::uint8_t code) {
   switch (code) {
-    case 1: case 3: case 4: return 8;
-    case 2: return 4;
-    case 5: return 1;
-    default: return 0;
+    case 1:
+    case 3:
+    case 4:
+      return 8;
+    case 2:
+      return 4;
+    case 5:
+      return 1;
+    default:
+      return 0;
   }
 }
 
@@ -81,8 +93,8 @@ std::size_t Reader::head(std::string_view name, std::uint8_t type, std::size_t s
   take(&count, sizeof count, name);
   assert(type_size(type) == size);
   if (count > (end_ - pos_) / size)
-    fail(name, fmt::format("says {} values of {} bytes, only {} bytes are left (truncated)",
-                           count, size, end_ - pos_));
+    fail(name, fmt::format("says {} values of {} bytes, only {} bytes are left (truncated)", count,
+                           size, end_ - pos_));
   return static_cast<std::size_t>(count);
 }
 
@@ -102,8 +114,7 @@ std::vector<std::int32_t> Reader::indices(std::string_view name, std::size_t bou
   return v;
 }
 
-std::vector<std::uint8_t> Reader::codes(std::string_view name, std::size_t count,
-                                        unsigned bound) {
+std::vector<std::uint8_t> Reader::codes(std::string_view name, std::size_t count, unsigned bound) {
   std::vector<std::uint8_t> v = array<std::uint8_t>(name, count);
   for (std::size_t k = 0; k < v.size(); ++k)
     if (v[k] >= bound) fail(name, fmt::format("value {} at {} is not below {}", v[k], k, bound));
@@ -126,8 +137,8 @@ double Reader::finite(std::string_view name) {
 
 void Reader::finish() const {
   if (pos_ != end_)
-    fail("end", fmt::format("{} bytes follow the last record (a state of another version)",
-                            end_ - pos_));
+    fail("end",
+         fmt::format("{} bytes follow the last record (a state of another version)", end_ - pos_));
 }
 
 }  // namespace blast::solid::restart

@@ -5,7 +5,7 @@
 // scalar or an array becomes bytes.
 //
 // A record is   u16 name length | name | u8 type code | u64 count | count values
-// in the writing machine's byte order (the file header, state_file.hpp, says which). The
+// in the writing machine's byte order (the header of solid_solver/restart/file.hpp says which). The
 // Reader treats its bytes as hostile: it names the record it expects and refuses another
 // name, another type, a count that is not the one expected or that runs past the end, and
 // indices outside their range, with restart::Error naming the file and the record.
@@ -32,12 +32,18 @@ class Error : public std::runtime_error {
 /// The type code of a record's values (one per C++ type that the state holds).
 template <class T>
 constexpr std::uint8_t type_code() {
-  if constexpr (std::is_same_v<T, double>) return 1;
-  else if constexpr (std::is_same_v<T, std::int32_t>) return 2;
-  else if constexpr (std::is_same_v<T, std::int64_t>) return 3;
-  else if constexpr (std::is_same_v<T, std::uint64_t>) return 4;
-  else if constexpr (std::is_same_v<T, std::uint8_t>) return 5;
-  else static_assert(sizeof(T) == 0, "restart: no record type for this C++ type");
+  if constexpr (std::is_same_v<T, double>)
+    return 1;
+  else if constexpr (std::is_same_v<T, std::int32_t>)
+    return 2;
+  else if constexpr (std::is_same_v<T, std::int64_t>)
+    return 3;
+  else if constexpr (std::is_same_v<T, std::uint64_t>)
+    return 4;
+  else if constexpr (std::is_same_v<T, std::uint8_t>)
+    return 5;
+  else
+    static_assert(sizeof(T) == 0, "restart: no record type for this C++ type");
 }
 
 class Writer {

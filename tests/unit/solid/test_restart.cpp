@@ -83,10 +83,10 @@ std::vector<double> outcome(const Block& run) {
   for (const auto* a : {&s.x, &s.y, &s.vx, &s.vy, &s.fx, &s.fy, &s.fex, &s.fey, &s.mass})
     v.insert(v.end(), a->begin(), a->end());
   const fem::Diagnostics d = s.diagnostics();
-  v.insert(v.end(), {d.kinetic, d.kinetic_midstep, d.strain, d.external_work, d.damping_work,
-                     d.dissipated, d.eroded, d.momentum_x, d.momentum_y, d.max_speed, d.contact,
-                     d.friction_work, d.wall_impulse_x, d.wall_impulse_y,
-                     static_cast<double>(d.contact_pairs), run.t});
+  v.insert(v.end(),
+           {d.kinetic, d.kinetic_midstep, d.strain, d.external_work, d.damping_work, d.dissipated,
+            d.eroded, d.momentum_x, d.momentum_y, d.max_speed, d.contact, d.friction_work,
+            d.wall_impulse_x, d.wall_impulse_y, static_cast<double>(d.contact_pairs), run.t});
   const fracture::Fracture& f = *run.m.fracture();
   for (const auto* a : {&f.cracks().strain, &f.cracks().strain_max, &f.cracks().dissipated})
     v.insert(v.end(), a->begin(), a->end());
@@ -123,7 +123,8 @@ void expect_same_after_resume(Block& a, const fs::path& file) {
   Block b(borehole_block(), a.erosion != nullptr);
   b.load(file);
   b.run(kAfter);
-  EXPECT_EQ(first_difference(outcome(a), outcome(b)), -1) << "the resumed run differs (index into outcome())";
+  EXPECT_EQ(first_difference(outcome(a), outcome(b)), -1)
+      << "the resumed run differs (index into outcome())";
   EXPECT_EQ(a.m.solid->nodes(), b.m.solid->nodes());
 }
 
@@ -140,11 +141,21 @@ TEST(SolidRestart, ResumedRunIsBitwiseTheUninterruptedOne) {
   EXPECT_GT(a.m.fracture()->split_nodes(), split) << "no split after the state";
 }
 
+TEST(SolidRestart, StateBeforeContactSwitchesOnResumesBitwise) {
+  // No split yet: the contact is attached but has never searched (no Verlet list built).
+  Block a(borehole_block());
+  a.start();
+  a.run(10);
+  ASSERT_FALSE(a.m.solid->contact_searching());
+  expect_same_after_resume(a, temp_file("early.state"));
+}
+
 TEST(SolidRestart, ResumedRunWithErodedTrianglesIsBitwiseTheSame) {
   Block a(borehole_block(), false);
   a.start();
   a.run(kBeforeErosion);
-  // Three cracked triangles eroded by hand (the erosion's step does the same, fem/erosion.hpp).
+  // Three cracked triangles eroded by hand (the erosion's step does the same,
+  // solid_solver/fem/erosion.hpp).
   fem::Solid& s = *a.m.solid;
   std::size_t eroded = 0;
   for (std::size_t e = 0; e < s.triangles() && eroded < 3; ++e)
@@ -197,7 +208,8 @@ TEST(SolidRestart, ShortFilesAreRefused) {
     write_bytes(cut, bytes.substr(0, n));
     expect_refused(cut, "the header alone");
   }
-  for (const std::size_t n : {std::size_t{64}, std::size_t{100}, bytes.size() / 2, bytes.size() - 1}) {
+  for (const std::size_t n :
+       {std::size_t{64}, std::size_t{100}, bytes.size() / 2, bytes.size() - 1}) {
     write_bytes(cut, bytes.substr(0, n));
     expect_refused(cut, "truncated");
   }
@@ -261,16 +273,20 @@ TEST(SolidRestart, RecordsAreCheckedByNameTypeCountAndRange) {
   refused([&] { reader().indices("other", 10); }, "found record 'idx'");
   refused([&] { reader().array<double>("idx", 3); }, "holds i32 values");
   refused([&] { reader().indices("idx", 10, 4); }, "the model needs 4");
-  refused([&] {
-    Reader r = reader();
-    r.indices("idx", 10);
-    r.finish();
-  }, "follow the last record");
-  refused([&] {
-    Reader r("mem", bytes, 0, bytes.size() - 3);
-    r.indices("idx", 10);
-    r.scalar<double>("value");
-  }, "truncated");
+  refused(
+      [&] {
+        Reader r = reader();
+        r.indices("idx", 10);
+        r.finish();
+      },
+      "follow the last record");
+  refused(
+      [&] {
+        Reader r("mem", bytes, 0, bytes.size() - 3);
+        r.indices("idx", 10);
+        r.scalar<double>("value");
+      },
+      "truncated");
 }
 
 }  // namespace
