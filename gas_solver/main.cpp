@@ -14,8 +14,11 @@
 //   1. attach  2. scene and model  3. initial data  4. interface  5. the gas at the start
 //   6. coupling loop (dt = min(own, maxTimeStepSize); read; step; write; advance; checkpoint
 //   and output)  7. finalize and report.
+// A resumed run (coupler --restart, docs/COUPLING.md "Restart") takes the gas of phase 5 from
+// its restart state (gas_solver/checkpoint.hpp) and gas.h5 up to that state's time.
 #include "common/config/schema.hpp"
 #include "common/coupling/participant.hpp"
+#include "gas_solver/checkpoint.hpp"
 #include "gas_solver/integrators/integrator.hpp"
 #include "gas_solver/output.hpp"
 #include "gas_solver/scene.hpp"
@@ -30,6 +33,7 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -110,6 +114,7 @@ const std::array<std::string, 3> kCrackFields{"crack_permeability_xx", "crack_pe
 blast::coupling::Interface interface(const std::vector<PublishedScalar>& scalars, bool coupled,
                                      bool crack_flow) {
   blast::coupling::Interface iface{{"pressure"}, {}, {}, {"gas.h5"}};
+  iface.restart = true;  // gas_solver/checkpoint.hpp
   for (const PublishedScalar& scalar : scalars)
     iface.scalars.emplace_back(scalar.name, scalar.role);
   if (coupled) iface.reads.emplace_back("solid_volume");
@@ -169,11 +174,20 @@ struct GasLoop {
   std::array<std::vector<double>, 3> cracks;  ///< m² per G-cell, read each sub-step
 };
 
+/// The restart state the coupler asks for at the top of the loop (docs/COUPLING.md, "Restart").
+void write_restart(Participant& participant, const GasLoop& loop) {
+  if (!participant.requiresWritingRestart()) return;
+  gas::save_state(participant.restartPath(), loop.solver, loop.integrator.name(), {loop.cycle},
+                  participant.sceneHash());
+  participant.restartWritten();
+}
+
 /// 6. One pass of the loop: checkpoint; dt = min(own stable step, what is left of the
 /// window); read; step; write; advance; restore; output.
 void couple_one_step(Participant& participant, GasLoop& loop) {
   gas::GasSolver& solver = loop.solver;
   if (participant.requiresWritingCheckpoint()) loop.checkpoint = solver;
+  write_restart(participant, loop);
   if (participant.time() == participant.windowStart()) {
     solver.counters = {};
     solver.s.peak_pressure = 0.0;  // gas.peak_pressure: the maximum over this window's sub-steps
@@ -204,6 +218,33 @@ void couple_one_step(Participant& participant, GasLoop& loop) {
   if (participant.requiresReadingCheckpoint() && loop.checkpoint) solver = *loop.checkpoint;
   // output when the window just completed ends at an output time
   if (participant.requiresOutput()) loop.output.write(solver, ++loop.cycle, participant.time());
+}
+
+/// A resumed run: the gas of the restart state at time(), checked against the coupler's clock.
+gas::LoopCounters resume(const Participant& participant, gas::GasSolver& solver,
+                         const gas::Integrator& integrator) {
+  const std::filesystem::path file = participant.restartPath();
+  const gas::LoopCounters loop =
+      gas::load_state(file, solver, integrator.name(), participant.sceneHash());
+  if (solver.t != participant.time())
+    throw gas::GasError(fmt::format(
+        "the restart state '{}' is the gas at t = {:.17g} s, the coupler resumes at t = {:.17g} "
+        "s: the restart set mixes states of different times; start the run anew",
+        file.string(), solver.t, participant.time()));
+  fmt::print("gas: resumed from '{}' at t = {:.6e} s\n", file.string(), solver.t);
+  return loop;
+}
+
+/// gas.h5: a new file with the step of the start, or, resumed, the old one up to time().
+std::unique_ptr<gas::GasOutput> open_output(const Participant& participant,
+                                            const gas::GasSolver& solver, bool resumed) {
+  const std::filesystem::path file =
+      std::filesystem::path(participant.sceneFile()).parent_path() / "gas.h5";
+  if (resumed)
+    return std::make_unique<gas::GasOutput>(file, solver.grid, participant.time());
+  auto output = std::make_unique<gas::GasOutput>(file, solver.grid);
+  output->write(solver, 0, participant.time());
+  return output;
 }
 
 void report_start(const gas::GasScene& scene, const blast::grid::Grid& grid,
@@ -251,25 +292,29 @@ int main(int argc, char** argv) {
     const bool crack_flow = coupled && participant.hasData(kCrackFields[0]);
     read_crack_flow(gas_section, scene, crack_flow);
     const std::vector<PublishedScalar> scalars = scalar_table(scene);
-    // 3. Initial data: the ambient pressure everywhere (no charge has burnt yet).
+    // 3. Initial data: the ambient pressure everywhere (no charge has burnt yet; a resumed run's
+    // coupler puts the restart set's fields in after the handshake).
     participant.startupProgress("initial data");
     std::ranges::fill(participant.writeData("pressure"), scene.params.ambient_pressure);
     // 4. Declare fields, scalars and field files; wait for the first window.
     participant.initialize(interface(scalars, coupled, crack_flow));
-    // 5. The gas at the start (step 1) with the solid volume of the window start (step 2).
+    // 5. The gas at the start (step 1) with the solid volume of the window start (step 2), or
+    // a resumed run's restart state.
     std::vector<double> solid_volume = initial_solid_volume(participant, scene, grid, coupled);
     gas::GasSolver solver(grid, scene.params, scene.eos, scene.charges);
-    solver.initialise(solid_volume, participant.time());
     const auto integrator = gas::make_integrator(scene.time_integration);
-    gas::GasOutput output(scene_file.parent_path() / "gas.h5", grid);
-    output.write(solver, 0, participant.time());
+    const bool resumed = participant.isRestart();
+    const gas::LoopCounters counters =
+        resumed ? resume(participant, solver, *integrator) : gas::LoopCounters{};
+    if (!resumed) solver.initialise(solid_volume, participant.time());
+    const std::unique_ptr<gas::GasOutput> output = open_output(participant, solver, resumed);
     report_start(scene, grid, solver, *integrator, coupled);
     // 6. The coupling loop.
-    GasLoop loop{solver, *integrator, output, scalars, coupled, std::move(solid_volume), {}, 0,
-                 crack_flow, {}};
+    GasLoop loop{solver, *integrator, *output, scalars, coupled, std::move(solid_volume), {},
+                 counters.output_cycle, crack_flow, {}};
     if (crack_flow) {  // the cracks at the start (none before the first window's splits)
       for (std::vector<double>& k : loop.cracks) k.resize(grid.node_count());
-      read_cracks(participant, solver, 0.0, loop.cracks);
+      if (!resumed) read_cracks(participant, solver, 0.0, loop.cracks);  // resumed: the state's
     }
     while (participant.isCouplingOngoing()) couple_one_step(participant, loop);
     // 7. Finalize and report.

@@ -14,6 +14,10 @@ namespace blast::gas {
 class GasOutput {
  public:
   GasOutput(const std::filesystem::path& file, const grid::Grid& g);
+  /// A resumed run (docs/COUPLING.md, "Restart"): `file` rewritten with the steps of times up
+  /// to `resume_time` only (copied to <file>.resume, which then replaces it, so that a kill on
+  /// the way leaves the old file), and the next steps appended to it.
+  GasOutput(const std::filesystem::path& file, const grid::Grid& g, double resume_time);
   ~GasOutput();
   GasOutput(const GasOutput&) = delete;
   GasOutput& operator=(const GasOutput&) = delete;

@@ -129,6 +129,25 @@ H5File H5File::open_read(const fs::path& file) {
   return H5File(file, id);
 }
 
+H5File H5File::open_append(const fs::path& file) {
+  H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  const hid_t id = H5Fopen(file.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  if (id < 0) throw H5Error(fmt::format("cannot open HDF5 file '{}' for writing", file.string()));
+  return H5File(file, id);
+}
+
+std::size_t H5File::drop_steps_from(std::uint64_t cycle) {
+  std::size_t dropped = 0;
+  if (!exists("/steps")) return dropped;
+  for (const StepInfo& s : steps()) {
+    if (s.cycle < cycle) continue;
+    check(H5Ldelete(id_, s.group.c_str(), H5P_DEFAULT),
+          fmt::format("{}: cannot delete {}", path_.string(), s.group));
+    ++dropped;
+  }
+  return dropped;
+}
+
 std::string H5File::begin_step(std::uint64_t cycle, double time) {
   const std::string group = fmt::format("/steps/{:06d}", cycle);
   create_parents(id_, group + "/x");

@@ -44,6 +44,11 @@ class H5File {
   static H5File create(const std::filesystem::path& file, std::string_view kind);
   /// Opens an existing file read-only.
   static H5File open_read(const std::filesystem::path& file);
+  /// Deletes the output steps of cycle >= `cycle` (the outputs of later times than a restart
+  /// state's); returns how many. Their space stays in the file until it is repacked.
+  std::size_t drop_steps_from(std::uint64_t cycle);
+  /// Opens an existing file to write more steps into (a resumed run, docs/COUPLING.md "Restart").
+  static H5File open_append(const std::filesystem::path& file);
 
   H5File(H5File&&) noexcept;
   H5File& operator=(H5File&&) noexcept;
