@@ -78,7 +78,8 @@ struct Run {
     solver.initialise(prescribed_solid_volume(scene.prescribed_solid, grid), 0.0);
     if (cracks) set_crack_permeability(grid, solver.prm, solver.s, kxx, kyy, kxy);
   }
-  /// `n` windows of kWindow, each in the sub-steps and calls of main.cpp's couple_one_step.
+  /// `n` windows of kWindow, each in the sub-steps and calls of couple_one_step
+  /// (gas_solver/main.cpp).
   void windows(int n) {
     for (int w = 0; w < n; ++w) {
       const double start = solver.t, end = start + kWindow;
@@ -89,7 +90,7 @@ struct Run {
         const double dt = std::min(integrator->max_step(solver), end - t);
         if (cracks) set_crack_permeability(grid, solver.prm, solver.s, kxx, kyy, kxy);
         integrator->advance(solver, dt);
-        (void)integrator->max_step(solver);  // main.cpp: setMaxNextWindow
+        (void)integrator->max_step(solver);  // gas_solver/main.cpp: setMaxNextWindow
         t = end - t - dt <= 1e-9 * kWindow ? end : t + dt;
         solver.t = t;
       }
@@ -175,8 +176,8 @@ TEST(GasCheckpoint, ResumedExplicitRunWithCrackFlowIsBitwiseTheUninterruptedOne)
   check_resume_is_bitwise("explicit", true);
 }
 
-/// Implicit coupling (issue 13): main.cpp copies the GasSolver at the window start and
-/// restores it to repeat the window; the integrator object is the same one throughout.
+/// Implicit coupling (issue 13): gas_solver/main.cpp copies the GasSolver at the window start
+/// and restores it to repeat the window; the integrator object is the same one throughout.
 void check_repeated_window_is_bitwise(const std::string& type, bool cracks) {
   Run run(type, cracks);
   run.start();
