@@ -21,10 +21,16 @@
 //   1. attach  2. scene and model  3. initial data  4. interface  5. coupling loop
 //   (dt = min(own, maxTimeStepSize); read through the load; step; write; advance; output)
 //   6. finalize and report.
+// Restart (docs/COUPLING.md, "Restart"): the whole state (model, erosion, sub-stepping,
+// output counters; solid_solver/restart/) goes to a state file whenever the coupler asks; a
+// resumed run (coupler --restart) loads it in place of the start and drops the later outputs.
+// Implicit coupling keeps the same records in memory as the window's checkpoint.
 #include "common/coupling/participant.hpp"
 #include "common/grid/solid_volume.hpp"
 #include "solid_solver/crack_flow.hpp"
 #include "solid_solver/output.hpp"
+#include "solid_solver/restart/file.hpp"
+#include "solid_solver/restart/model.hpp"
 #include "solid_solver/schema.hpp"
 #include "solid_solver/setup.hpp"
 
@@ -35,6 +41,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <optional>
 
 namespace {
@@ -82,6 +89,52 @@ struct Outputs {
     pieces.write(rock, time);
   }
 };
+
+/// The restart records of the sub-stepping (all_faces is the load's, not state).
+void save(solid::restart::Writer& w, const Stepping& s) {
+  w.scalar<std::uint64_t>("main.steps", s.steps);
+  w.scalar<std::uint64_t>("main.window", s.window);
+  w.scalar("main.dt_own", s.dt_own);
+  w.flag("main.searching", s.searching);
+  w.scalar<std::int64_t>("main.in_window", s.in_window);
+  w.scalar("main.dt0", s.dt0);
+  w.scalar<std::int32_t>("main.drop_reported", s.drop_reported);
+  w.scalar<std::uint64_t>("main.wetted_for", s.wetted_for);
+}
+
+void load(solid::restart::Reader& r, Stepping& s) {
+  s.steps = r.scalar<std::uint64_t>("main.steps");
+  s.window = r.scalar<std::uint64_t>("main.window");
+  s.dt_own = r.finite("main.dt_own");
+  s.searching = r.flag("main.searching");
+  s.in_window = r.scalar<std::int64_t>("main.in_window");
+  s.dt0 = r.finite("main.dt0");
+  s.drop_reported = r.scalar<std::int32_t>("main.drop_reported");
+  s.wetted_for = r.scalar<std::uint64_t>("main.wetted_for");
+}
+
+/// What the loop carries beside the model.
+struct Loop {
+  Outputs out;
+  Stepping stepping;
+  solid::fem::Erosion erosion;
+  double e0;  ///< J, kinetic + strain + contact energy at the start
+};
+
+/// The records of the state that a window changes: the model, the erosion, the sub-stepping
+/// (the in-memory checkpoint of implicit coupling; the restart state adds e0 and the outputs).
+void save_window_state(solid::restart::Writer& w, const solid::Model& model, const Loop& loop) {
+  solid::restart::save(w, model);
+  loop.erosion.save(w);
+  save(w, loop.stepping);
+}
+
+void load_window_state(solid::restart::Reader& r, solid::Model& model, solid::fem::Erosion& erosion,
+                       Stepping& stepping) {
+  solid::restart::load(r, model);
+  erosion.load(r, *model.solid);
+  load(r, stepping);
+}
 
 /// What the published scalars are taken from at a window end.
 struct WindowEnd {
@@ -217,6 +270,7 @@ void report_model(const solid::Model& model, const json& cfg, bool coupled) {
 
 blast::coupling::Interface interface(bool coupled) {
   blast::coupling::Interface iface{{"solid_volume"}, {}, {}, {"solid.h5"}};
+  iface.restart = true;  // writes restart states and resumes from them (solid_solver/restart/)
   for (const PublishedScalar& scalar : kScalars)
     iface.scalars.emplace_back(scalar.name, scalar.role);
   if (coupled) iface.reads.emplace_back("pressure");
@@ -344,6 +398,76 @@ bool couple_one_step(Participant& participant, solid::Model& model,
   return true;
 }
 
+// --- the start: fresh or resumed, and the restart states ---------------------------------
+
+/// A fresh run: forces and output at the start (cycle 0).
+std::unique_ptr<Loop> start_fresh(const Participant& participant, solid::Model& model,
+                                  const std::filesystem::path& folder, Stepping stepping) {
+  solid::fem::Solid& rock = *model.solid;
+  rock.compute_forces(participant.time(), true);
+  const solid::fem::Diagnostics at_start = rock.diagnostics();
+  stepping.searching = rock.contact_searching();
+  auto loop = std::unique_ptr<Loop>(
+      new Loop{Outputs{solid::Output(folder / "solid.h5"), solid::FragmentOutput(folder)},
+               stepping, solid::fem::Erosion(rock, model.erosion),
+               at_start.kinetic + at_start.strain + at_start.contact});
+  loop->out.write(rock, participant.time());
+  return loop;
+}
+
+/// A resumed run (coupler --restart): the whole state from participant.restartPath(); the
+/// outputs of later times dropped from solid.h5 and the fragment files.
+std::unique_ptr<Loop> resume(const Participant& participant, solid::Model& model,
+                             const std::filesystem::path& folder, Stepping stepping) {
+  solid::restart::Header h;
+  const std::filesystem::path file = participant.restartPath();
+  solid::restart::Reader r = solid::restart::read_file(file, participant.sceneHash(), h);
+  if (h.time != participant.time())
+    throw solid::restart::Error(fmt::format(
+        "{}: header: the state is at t = {:.17g} s, the resumed run at t = {:.17g} s: not the "
+        "state of this restart set",
+        file.string(), h.time, participant.time()));
+  solid::fem::Erosion erosion(*model.solid, model.erosion);
+  load_window_state(r, model, erosion, stepping);
+  const double e0 = r.finite("main.e0");
+  auto loop = std::unique_ptr<Loop>(new Loop{
+      Outputs{solid::Output(folder / "solid.h5", r), solid::FragmentOutput(folder, r)},
+      stepping, std::move(erosion), e0});
+  r.finish();
+  fmt::print("solid: resumed from {} at t = {:.6e} s ({} nodes, {} steps taken)\n",
+             file.string(), h.time, model.solid->nodes(), loop->stepping.steps);
+  return loop;
+}
+
+/// The restart state at participant.time(), whole, to participant.restartPath().
+void write_restart(Participant& participant, const solid::Model& model, const Loop& loop) {
+  solid::restart::Writer w;
+  save_window_state(w, model, loop);
+  w.scalar("main.e0", loop.e0);
+  loop.out.fields.save(w);
+  loop.out.pieces.save(w);
+  solid::restart::write_file(
+      participant.restartPath(),
+      {participant.sceneHash(), participant.time(), model.solid->nodes(),
+       model.solid->triangles()},
+      w);
+  participant.restartWritten();
+}
+
+/// Implicit coupling (common/coupling/participant.hpp, "Checkpoints"): the state at the
+/// window start, in memory, in the records of the restart state.
+std::string save_checkpoint(const solid::Model& model, const Loop& loop) {
+  solid::restart::Writer w;
+  save_window_state(w, model, loop);
+  return w.bytes();
+}
+
+void restore_checkpoint(const std::string& bytes, solid::Model& model, Loop& loop) {
+  solid::restart::Reader r("the window's checkpoint", bytes, 0, bytes.size());
+  load_window_state(r, model, loop.erosion, loop.stepping);
+  r.finish();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -375,26 +499,30 @@ int main(int argc, char** argv) {
     participant.startupProgress("initial data done");
     // 4. Declare fields, scalars and field files; wait for the first window.
     participant.initialize(solid::with_crack_flow(interface(coupled), cfg));
-    // 5. Forces and output at the start (cycle 0), then the coupling loop.
+    // 5. Forces and output at the start (cycle 0), or the state of a resumed run; then the
+    //    coupling loop, which writes a restart state whenever the coupler asks.
     const std::filesystem::path folder =
         std::filesystem::path(participant.sceneFile()).parent_path();
-    Outputs out{solid::Output(folder / "solid.h5"), solid::FragmentOutput(folder)};
-    rock.compute_forces(participant.time(), true);
-    const solid::fem::Diagnostics at_start = rock.diagnostics();
-    const double e0 = at_start.kinetic + at_start.strain + at_start.contact;
-    out.write(rock, participant.time());
-    Stepping stepping{.searching = rock.contact_searching(),
-                      .all_faces = coupled && cfg.at("gas_load").get<std::string>() == "all_faces"
-                                       ? load
-                                       : nullptr};
-    solid::fem::Erosion erosion(rock, model.erosion);
-    while (participant.isCouplingOngoing())
-      if (!couple_one_step(participant, model, mapping, out, stepping, erosion, e0)) return 1;
+    const bool all_faces = coupled && cfg.at("gas_load").get<std::string>() == "all_faces";
+    const Stepping stepping{.all_faces = all_faces ? load : nullptr};
+    const std::unique_ptr<Loop> loop =
+        participant.isRestart() ? resume(participant, model, folder, stepping)
+                                : start_fresh(participant, model, folder, stepping);
+    std::string checkpoint;  // implicit coupling: the state at the window start
+    while (participant.isCouplingOngoing()) {
+      if (participant.requiresWritingRestart())
+        write_restart(participant, model, *loop);
+      if (participant.requiresWritingCheckpoint()) checkpoint = save_checkpoint(model, *loop);
+      if (!couple_one_step(participant, model, mapping, loop->out, loop->stepping,
+                           loop->erosion, loop->e0))
+        return 1;
+      if (participant.requiresReadingCheckpoint()) restore_checkpoint(checkpoint, model, *loop);
+    }
     // 6. Done: the fragments at the end (fragments.json) and their summary.
-    const std::string summary = out.pieces.finish(rock, participant.time());
+    const std::string summary = loop->out.pieces.finish(rock, participant.time());
     participant.finalize();
     fmt::print("solid: finished after {} steps, {} outputs, {} triangles eroded\n",
-               stepping.steps, out.fields.cycles(), erosion.count());
+               loop->stepping.steps, loop->out.fields.cycles(), loop->erosion.count());
     fmt::print("solid: fragments: {}\n", summary);
     return 0;
   } catch (const std::exception& e) {

@@ -3,9 +3,14 @@
 #include "common/io/h5_file.hpp"
 #include "solid_solver/fragments/csv.hpp"
 #include "solid_solver/fragments/measure.hpp"
+#include "solid_solver/restart/stream.hpp"
+
+#include <fmt/format.h>
 
 #include <fstream>
+#include <iterator>
 #include <stdexcept>
+#include <system_error>
 
 #include <vector>
 
@@ -19,6 +24,24 @@ struct Output::Impl {
 
 Output::Output(const std::filesystem::path& file)
     : impl_(std::make_unique<Impl>(Impl{io::H5File::create(file, "solid"), {}, {}, {}})) {}
+
+Output::Output(const std::filesystem::path& file, restart::Reader& r)
+    : impl_(std::make_unique<Impl>(Impl{io::H5File::open_append(file), {}, {}, {}})),
+      cycle_(r.size("output.cycle")) {
+  impl_->file.drop_steps_from(cycle_);
+  const std::vector<io::StepInfo> kept = impl_->file.steps();
+  for (std::uint64_t c = 0; c < cycle_; ++c)
+    if (c >= kept.size() || kept[c].cycle != c)
+      throw restart::Error(fmt::format(
+          "{}: holds no output step {} of the {} the restart state {} counts: not the file of "
+          "the run that wrote the state",
+          file.string(), c, cycle_, r.file()));
+  impl_->file.flush();
+}
+
+void Output::save(restart::Writer& w) const {
+  w.size("output.cycle", cycle_);
+}
 
 Output::~Output() = default;
 
@@ -57,6 +80,58 @@ void Output::write(const fem::Solid& s, double time) {
 }
 
 FragmentOutput::FragmentOutput(std::filesystem::path folder) : folder_(std::move(folder)) {}
+
+namespace {
+
+std::uintmax_t size_or_zero(const std::filesystem::path& file) {
+  std::error_code ec;
+  const std::uintmax_t n = std::filesystem::file_size(file, ec);
+  return ec ? 0 : n;
+}
+
+}  // namespace
+
+FragmentOutput::FragmentOutput(std::filesystem::path folder, restart::Reader& r)
+    : folder_(std::move(folder)) {
+  labels_.id = r.array_any<std::int32_t>("fragments.labels");
+  labels_.count = r.scalar<std::int32_t>("fragments.count");
+  version_ = r.scalar<std::uint64_t>("fragments.mesh_version");
+  first_ = r.flag("fragments.first");
+  for (const std::int32_t id : labels_.id)
+    if (id < 0 || id >= labels_.count)
+      r.fail("fragments.labels", fmt::format("holds {}, outside [0, {})", id, labels_.count));
+  const auto bytes = static_cast<std::uintmax_t>(r.size("fragments.csv_bytes"));
+  const std::vector<std::uint8_t> passing = r.array_any<std::uint8_t>("fragments.passing_csv");
+  const std::filesystem::path csv = folder_ / "fragments.csv";
+  if (bytes > 0) {
+    if (size_or_zero(csv) < bytes)
+      throw restart::Error(fmt::format(
+          "{}: holds {} bytes, fewer than the {} the restart state {} counts: not the file of "
+          "the run that wrote the state",
+          csv.string(), size_or_zero(csv), bytes, r.file()));
+    std::filesystem::resize_file(csv, bytes);  // the rows of later times go
+  }
+  if (!passing.empty()) {
+    std::ofstream out(folder_ / "passing.csv", std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(passing.data()),
+              static_cast<std::streamsize>(passing.size()));
+    if (!out) throw std::runtime_error("cannot write " + (folder_ / "passing.csv").string());
+  }
+}
+
+void FragmentOutput::save(restart::Writer& w) const {
+  w.array("fragments.labels", labels_.id);
+  w.scalar<std::int32_t>("fragments.count", labels_.count);
+  w.scalar<std::uint64_t>("fragments.mesh_version", version_);
+  w.flag("fragments.first", first_);
+  w.size("fragments.csv_bytes", first_ ? 0 : size_or_zero(folder_ / "fragments.csv"));
+  std::vector<std::uint8_t> passing;
+  if (!first_) {
+    std::ifstream in(folder_ / "passing.csv", std::ios::binary);
+    passing.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  w.array("fragments.passing_csv", passing);
+}
 
 std::int32_t FragmentOutput::count(const fem::Solid& s) {
   if (version_ != s.mesh_version() || labels_.id.size() != s.triangles()) {

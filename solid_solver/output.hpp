@@ -17,9 +17,20 @@
 
 namespace blast::solid {
 
+namespace restart {
+class Writer;
+class Reader;
+}  // namespace restart
+
 class Output {
  public:
+  /// A fresh run: creates (truncates) `file`.
   explicit Output(const std::filesystem::path& file);
+  /// A resumed run (docs/COUPLING.md, "Restart"): opens `file`, drops its steps from the
+  /// cycle saved in `r` on (the outputs after the state's time) and writes the next there.
+  Output(const std::filesystem::path& file, restart::Reader& r);
+  /// The restart state: the cycle of the next output.
+  void save(restart::Writer& w) const;
   ~Output();
   Output(const Output&) = delete;
   Output& operator=(const Output&) = delete;
@@ -39,6 +50,12 @@ class Output {
 class FragmentOutput {
  public:
   explicit FragmentOutput(std::filesystem::path folder);
+  /// A resumed run: the labels and counters saved in `r`; fragments.csv is cut back to its
+  /// length then and passing.csv restored, so the outputs after the state's time are gone.
+  FragmentOutput(std::filesystem::path folder, restart::Reader& r);
+  /// The restart state: the labels, the counters, the length of fragments.csv and the
+  /// contents of passing.csv (both as they are now).
+  void save(restart::Writer& w) const;
   /// The number of fragments now (labels reused while the mesh has not changed).
   std::int32_t count(const fem::Solid& s);
   /// Appends the fragments at `time` to fragments.csv and rewrites passing.csv.

@@ -232,7 +232,11 @@ ObjectSchema fdem_schema() {
 }
 
 config::Description description() {
-  return config::single_model("fdem", {"solid_volume"}, 1, fdem_schema());
+  config::Description d = config::single_model("fdem", {"solid_volume"}, 1, fdem_schema());
+  // implicit coupling: solid_solver/main.cpp keeps the whole state of the window start in the
+  // records of the restart state (solid_solver/restart/) and loads it back
+  d.at("fdem").checkpoint = true;
+  return d;
 }
 
 }  // namespace blast::solid

@@ -5,7 +5,9 @@
 // (B): A and B agree bit for bit (positions, velocities, forces, diagnostics, crack band,
 // counters). The same from a state with eroded triangles. A short, corrupt, foreign or
 // another scene's file is refused with a restart::Error naming the file and what is wrong.
+#include "common/io/h5_file.hpp"
 #include "solid_solver/fem/erosion.hpp"
+#include "solid_solver/output.hpp"
 #include "solid_solver/restart/file.hpp"
 #include "solid_solver/restart/model.hpp"
 #include "tests/verification/fracture/scene_model.hpp"
@@ -252,6 +254,58 @@ TEST(SolidRestart, AnotherModelsStateIsRefusedByRecord) {
   const fs::path file = temp_file("other.state");
   a.save(file);
   expect_refused(file, "solid.mesh.x: holds");
+}
+
+TEST(SolidRestart, ResumedOutputsDropTheLaterOnes) {
+  // Two outputs, the state, one more output (after the state's time, as a killed run leaves
+  // it): the resumed outputs hold the first two and write the next as cycle 2.
+  Block a(borehole_block());
+  a.start();
+  const fs::path dir = temp_file("outputs");
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  Writer w;
+  std::string csv, passing;
+  {
+    Output fields(dir / "solid.h5");
+    FragmentOutput pieces(dir);
+    for (int k = 0; k < 3; ++k) {
+      if (k == 2) {
+        fields.save(w);
+        pieces.save(w);
+        csv = read_bytes(dir / "fragments.csv");
+        passing = read_bytes(dir / "passing.csv");
+      }
+      a.run(5);
+      fields.write(*a.m.solid, a.t);
+      pieces.write(*a.m.solid, a.t);
+    }
+  }
+  ASSERT_NE(read_bytes(dir / "fragments.csv"), csv) << "the third output wrote no rows";
+  {
+    Reader r("mem", w.bytes(), 0, w.bytes().size());
+    Output fields(dir / "solid.h5", r);
+    FragmentOutput pieces(dir, r);
+    r.finish();
+    EXPECT_EQ(fields.cycles(), 2u);
+    EXPECT_EQ(read_bytes(dir / "fragments.csv"), csv);
+    EXPECT_EQ(read_bytes(dir / "passing.csv"), passing);
+    fields.write(*a.m.solid, a.t);
+  }
+  const std::vector<io::StepInfo> steps = io::H5File::open_read(dir / "solid.h5").steps();
+  ASSERT_EQ(steps.size(), 3u);
+  EXPECT_EQ(steps[2].cycle, 2u);
+  // A state that counts more outputs than the file holds: the file is not the run's.
+  Writer more;
+  more.size("output.cycle", 7);
+  Reader r("mem", more.bytes(), 0, more.bytes().size());
+  try {
+    Output fields(dir / "solid.h5", r);
+    ADD_FAILURE() << "a solid.h5 with 3 steps was taken for a state of 7";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("solid.h5: holds no output step 3"), std::string::npos)
+        << e.what();
+  }
 }
 
 TEST(SolidRestart, RecordsAreCheckedByNameTypeCountAndRange) {
