@@ -14,7 +14,7 @@ namespace {
 
 // A member added to State, Balance or Counters must be added to the lists below: these sizes
 // say so at compile time (docs/CONTRIBUTING.md rule 9: a bug of ours).
-static_assert(sizeof(State) == 27 * sizeof(std::vector<double>) + sizeof(double),
+static_assert(sizeof(State) == 31 * sizeof(std::vector<double>) + sizeof(double),
               "State changed: save and load the new member in gas_solver/checkpoint.cpp");
 static_assert(sizeof(Balance) == 8 * sizeof(double),
               "Balance changed: save and load the new member in gas_solver/checkpoint.cpp");
@@ -36,6 +36,7 @@ void for_each_array(S& s, F&& f) {
 template <class S, class F>
 void for_each_crack_array(S& s, F&& f) {
   f("kc_xx", s.kc_xx), f("kc_yy", s.kc_yy), f("kc_xy", s.kc_xy);
+  f("kc_px", s.kc_px), f("kc_py", s.kc_py), f("kc_ss", s.kc_ss);
 }
 
 std::array<double, 8> balance_values(const Balance& b) {
@@ -108,6 +109,7 @@ void save_state(const std::filesystem::path& file, const GasSolver& solver,
   for_each_crack_array(solver.s, [&](std::string_view name, const std::vector<double>& v) {
     out.put(name, v);
   });
+  out.put("kc_limit", solver.s.kc_limit);
   out.put("peak_pressure", solver.s.peak_pressure);
   out.put("balance", balance_values(solver.balance));
   out.put("counters", counter_counts(solver.counters));
@@ -153,6 +155,10 @@ LoopCounters load_state(const std::filesystem::path& file, GasSolver& solver,
       in.fail(field, fmt::format("{} values, neither none nor one per element ({})", a.size(),
                                  elements));
   });
+  solver.s.kc_limit = in.get_any("kc_limit");
+  if (!solver.s.kc_limit.empty() && solver.s.kc_limit.size() != solver.grid.node_count())
+    in.fail("kc_limit", fmt::format("{} values, neither none nor one per G-node ({})",
+                                    solver.s.kc_limit.size(), solver.grid.node_count()));
   solver.s.peak_pressure = in.get_double("peak_pressure");
   read_solver_scalars(in, solver);
   const std::int64_t cycle = in.get_int("output_cycle");

@@ -105,9 +105,10 @@ std::vector<PublishedScalar> scalar_table(const gas::GasScene& scene) {
   return table;
 }
 
-/// The cracks' permeability per G-cell (m², docs/CRACK-FLOW.md), read when the solid writes it.
-const std::array<std::string, 3> kCrackFields{"crack_permeability_xx", "crack_permeability_yy",
-                                              "crack_permeability_xy"};
+/// The cracks' line moments per G-cell (m², docs/CRACK-FLOW.md §2), read when written.
+const std::array<std::string, 6> kCrackFields{
+    "crack_permeability_xx", "crack_permeability_yy", "crack_permeability_xy",
+    "crack_permeability_px", "crack_permeability_py", "crack_permeability_ss"};
 
 /// 4. The interface: the pressure written, the solid volume (coupled) and the cracks'
 /// permeability (crack flow) read, the scalars.
@@ -136,9 +137,9 @@ void read_crack_flow(const nlohmann::json& gas_section, gas::GasScene& scene, bo
 
 /// The cracks' permeability at the sub-step's end (tau into the window) into the gas.
 void read_cracks(const Participant& participant, gas::GasSolver& solver, double tau,
-                 std::array<std::vector<double>, 3>& k) {
-  for (std::size_t c = 0; c < 3; ++c) participant.readDataAt(kCrackFields[c], tau, k[c]);
-  gas::set_crack_permeability(solver.grid, solver.prm, solver.s, k[0], k[1], k[2]);
+                 std::array<std::vector<double>, 6>& k) {
+  for (std::size_t c = 0; c < k.size(); ++c) participant.readDataAt(kCrackFields[c], tau, k[c]);
+  gas::set_crack_moments(solver.grid, solver.prm, solver.s, {k[0], k[1], k[2], k[3], k[4], k[5]});
 }
 
 /// No NaN leaves this process unreported.
@@ -171,7 +172,7 @@ struct GasLoop {
   std::optional<gas::GasSolver> checkpoint;  ///< implicit coupling: the window start
   std::uint64_t cycle = 0;                   ///< output cycles written after the first
   bool crack_flow = false;                   ///< the solid writes the cracks' permeability
-  std::array<std::vector<double>, 3> cracks;  ///< m² per G-cell, read each sub-step
+  std::array<std::vector<double>, 6> cracks;  ///< m² per G-cell, read each sub-step
 };
 
 /// The restart state the coupler asks for at the top of the loop (docs/COUPLING.md, "Restart").

@@ -51,10 +51,9 @@ struct Params {
   /// Caps an element's crack mobility where its diffusion over one element would outrun
   /// sound: K <= (Vp/V) a / (rho c_e) (docs/CRACK-FLOW.md §3)
   bool crack_acoustic_limit = true;
-  /// Adds to an element's crack tensor the least conductance across its cracks (along the
-  /// minor eigenvector, never along them) that gives H_e the M-matrix signs, so that the
-  /// explicit update keeps M >= 0 (docs/CRACK-FLOW.md §3). Not a scene key: off in the tests of
-  /// the raw Galerkin matrix.
+  /// Limits the crack line element's positive off-diagonals (its links of negative
+  /// conductance) so that the explicit update keeps M >= 0 (docs/CRACK-FLOW.md §3). Not a
+  /// scene key: off in the tests of the raw Galerkin matrix.
   bool crack_m_matrix = true;
 };
 

@@ -62,6 +62,10 @@ struct State {
   /// the open cracks' mobility tensor per element, i + nx j (m²/(Pa s); docs/CRACK-FLOW.md):
   /// empty when the scene has no crack flow (then the isotropic kernels run unchanged)
   std::vector<double> kc_xx, kc_yy, kc_xy;
+  /// the rest of its line moments px, py, ss (common/grid/crack_permeability.hpp), as kc_*
+  std::vector<double> kc_px, kc_py, kc_ss;
+  /// work array of fluxes_with_cracks: the limiter's R_n per G-node (docs/CRACK-FLOW.md §3)
+  std::vector<double> kc_limit;
 };
 
 }  // namespace blast::gas

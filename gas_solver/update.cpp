@@ -368,25 +368,46 @@ void set_crack_permeability(const grid::Grid& g, const Params& prm, State& s,
                             std::span<const double> kxy) {
   assert(kxx.size() == g.node_count() && kyy.size() == g.node_count() &&
          kxy.size() == g.node_count());
-  const std::size_t cells = g.cell_count();
-  s.kc_xx.resize(cells);
-  s.kc_yy.resize(cells);
-  s.kc_xy.resize(cells);
+  std::vector<double> zero(g.node_count(), 0.0), ss(g.node_count());
+  for (std::size_t n = 0; n < ss.size(); ++n) ss[n] = (kxx[n] + kyy[n]) / 3;  // spread evenly
+  set_crack_moments(g, prm, s, {kxx, kyy, kxy, zero, zero, ss});
+}
+
+namespace {
+
+/// True when the six moments of one cell are those of a line density (Cauchy-Schwarz on
+/// ∫ k t_i t_j ds, ∫ k t_i v ds, ∫ k v² ds), to round-off.
+bool line_density(const LineMoments& m) {
+  for (const double v : {m.xx, m.yy, m.xy, m.px, m.py, m.ss})
+    if (!std::isfinite(v)) return false;
+  const double scale = std::max(m.xx + m.yy + m.ss, 0.0), tol = 1e-12 * scale * scale;
+  return m.xx >= 0.0 && m.yy >= 0.0 && m.ss >= 0.0 && m.xy * m.xy <= m.xx * m.yy + tol &&
+         m.px * m.px <= m.xx * m.ss + tol && m.py * m.py <= m.yy * m.ss + tol;
+}
+
+}  // namespace
+
+void set_crack_moments(const grid::Grid& g, const Params& prm, State& s,
+                       const std::array<std::span<const double>, 6>& k) {
+  const std::array<std::vector<double>*, 6> to{&s.kc_xx, &s.kc_yy, &s.kc_xy,
+                                               &s.kc_px, &s.kc_py, &s.kc_ss};
+  for (std::size_t f = 0; f < 6; ++f) {
+    assert(k[f].size() == g.node_count());
+    to[f]->resize(g.cell_count());
+  }
   for (std::int64_t j = 0; j < g.ny; ++j)
     for (std::int64_t i = 0; i < g.nx; ++i) {
       const std::size_t n = g.node(i, j), c = static_cast<std::size_t>(i + g.nx * j);
-      const double xx = kxx[n], yy = kyy[n], xy = kxy[n];
-      const double scale = std::max(xx + yy, 0.0);
-      if (!std::isfinite(xx) || !std::isfinite(yy) || !std::isfinite(xy) || xx < 0.0 ||
-          yy < 0.0 || xy * xy > xx * yy + 1e-12 * scale * scale)
+      const LineMoments m{k[0][n], k[1][n], k[2][n], k[3][n], k[4][n], k[5][n]};
+      if (!line_density(m))
         throw std::runtime_error(fmt::format(
-            "the fields \"crack_permeability_xx/_yy/_xy\" of G-cell ({}, {}) are ({:.6e}, "
-            "{:.6e}, {:.6e}) m²: not a positive semi-definite tensor; the other participant (the "
+            "the fields \"crack_permeability_xx/_yy/_xy/_px/_py/_ss\" of G-cell ({}, {}) are "
+            "({:.6e}, {:.6e}, {:.6e}, {:.6e}, {:.6e}, {:.6e}) m²: not the moments of a crack's "
+            "line density (not a positive semi-definite tensor); the other participant (the "
             "solid, solid.crack_flow) wrote them, the gas did not compute them",
-            i, j, xx, yy, xy));
-      s.kc_xx[c] = xx / prm.viscosity;  // mobility: mu_g folded into K, as eq. 16's K
-      s.kc_yy[c] = yy / prm.viscosity;
-      s.kc_xy[c] = xy / prm.viscosity;
+            i, j, m.xx, m.yy, m.xy, m.px, m.py, m.ss));
+      for (std::size_t f = 0; f < 6; ++f)  // mobility: mu_g folded into K, as eq. 16's K
+        (*to[f])[c] = k[f][n] / prm.viscosity;
     }
 }
 
@@ -394,11 +415,16 @@ namespace {
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
-/// The element's crack tensor, scaled down where its largest eigenvalue exceeds the acoustic
-/// cap (Vp/V)_e a / (rho_e c_e) (docs/CRACK-FLOW.md §3).
-Tensor2 capped_crack_tensor(const grid::Grid& g, const Params& prm, const State& s,
-                            std::size_t c, const std::array<std::size_t, 4>& n, double rho_e) {
-  Tensor2 k{s.kc_xx[c], s.kc_yy[c], s.kc_xy[c]};
+LineMoments scaled(const LineMoments& m, double f) {
+  return {m.xx * f, m.yy * f, m.xy * f, m.px * f, m.py * f, m.ss * f};
+}
+
+/// The element's crack moments, scaled down where the largest eigenvalue of their tensor
+/// exceeds the acoustic cap (Vp/V)_e a / (rho_e c_e) (docs/CRACK-FLOW.md §3).
+LineMoments capped_crack_moments(const grid::Grid& g, const Params& prm, const State& s,
+                                 std::size_t c, const std::array<std::size_t, 4>& n,
+                                 double rho_e) {
+  const LineMoments k{s.kc_xx[c], s.kc_yy[c], s.kc_xy[c], s.kc_px[c], s.kc_py[c], s.kc_ss[c]};
   if (!prm.crack_acoustic_limit) return k;
   const double m = 0.5 * (k.xx + k.yy), d = 0.5 * (k.xx - k.yy);
   const double lmax = m + std::sqrt(d * d + k.xy * k.xy);
@@ -409,42 +435,7 @@ Tensor2 capped_crack_tensor(const grid::Grid& g, const Params& prm, const State&
   }
   const double cap = fill * g.a / (rho_e * std::sqrt(c2));
   if (!(lmax > cap)) return k;  // also when rho_e c_e = 0 (cap = inf or NaN): nothing flows
-  const double f = cap / lmax;
-  return {k.xx * f, k.yy * f, k.xy * f};
-}
-
-/// The least eps >= 0 such that K + eps n nᵀ gives H_e the M-matrix signs: 2Kxx >= Kyy,
-/// 2Kyy >= Kxx, Kxx + Kyy >= 3|Kxy| (docs/CRACK-FLOW.md §3), each linear in eps; -1 if none.
-double m_matrix_eps(const Tensor2& K, double nx, double ny) {
-  const double f0[4] = {2 * K.xx - K.yy, 2 * K.yy - K.xx, K.xx + K.yy - 3 * K.xy,
-                        K.xx + K.yy + 3 * K.xy};
-  const double f1[4] = {2 * nx * nx - ny * ny, 2 * ny * ny - nx * nx, 1 - 3 * nx * ny,
-                        1 + 3 * nx * ny};
-  double lo = 0.0, hi = kInfinity;
-  for (int c = 0; c < 4; ++c) {
-    if (f1[c] > 0.0)
-      lo = std::max(lo, -f0[c] / f1[c]);
-    else if (f0[c] < 0.0)
-      return -1.0;  // this direction cannot restore the sign
-    else if (f1[c] < 0.0)
-      hi = std::min(hi, f0[c] / -f1[c]);
-  }
-  return lo <= hi ? lo : -1.0;
-}
-
-/// The crack tensor kc with the M-matrix fix for the element's isotropic part k_iso.
-Tensor2 m_matrix_crack_tensor(const Tensor2& kc, double k_iso) {
-  const Tensor2 total{kc.xx + k_iso, kc.yy + k_iso, kc.xy};
-  const double d = 0.5 * (kc.xx - kc.yy), r = std::hypot(d, kc.xy);
-  if (!(r > 0.0)) return kc;  // isotropic: the M-matrix signs already
-  const double phi = 0.5 * std::atan2(kc.xy, d);  // major axis of kc
-  const double nx = -std::sin(phi), ny = std::cos(phi);
-  const double eps = m_matrix_eps(total, nx, ny);
-  if (eps < 0.0) {  // no conductance across restores it: isotropic at kc's largest eigenvalue
-    const double lmax = 0.5 * (kc.xx + kc.yy) + r;
-    return {lmax, lmax, 0.0};
-  }
-  return {kc.xx + eps * nx * nx, kc.yy + eps * ny * ny, kc.xy + eps * nx * ny};
+  return scaled(k, cap / lmax);
 }
 
 }  // namespace
@@ -464,27 +455,90 @@ ElementMatrix element_matrix_with_cracks(const grid::Grid& g, const Params& prm,
     phi_mean += 0.25 * s.phi[n[k]];
     ubar += 0.25 * s.e[n[k]];  // step 7, eq. 32
   }
-  // eq. 16 with the element's porosity (docs/PHYSICS.md §3), plus the cracks' tensor
+  // eq. 16 with the element's porosity (docs/PHYSICS.md §3), plus the cracks' line element
   const double k_iso = prm.permeability_max *
                        (prm.element_porosity == ElementPorosity::Min ? phi_min : phi_mean);
-  Tensor2 kc = capped_crack_tensor(g, prm, s, static_cast<std::size_t>(i + g.nx * j), n, rho_e);
-  if (prm.crack_m_matrix) kc = m_matrix_crack_tensor(kc, k_iso);
-  if (prm.h_form == HForm::Gauss) return h_gauss_tensor(g.thickness, g.a, rho, K, kc);
-  return h_closed_form_tensor(g.thickness, rho_e, {k_iso + kc.xx, k_iso + kc.yy, kc.xy});
+  assert(s.kc_px.size() == s.kc_xx.size());  // set_crack_moments sets all six
+  const LineMoments kc =
+      capped_crack_moments(g, prm, s, static_cast<std::size_t>(i + g.nx * j), n, rho_e);
+  ElementMatrix h = prm.h_form == HForm::Gauss ? h_gauss(g.thickness, g.a, rho, K)
+                                               : h_closed_form(g.thickness, rho_e, k_iso);
+  const ElementMatrix hc = h_line(g.thickness, rho_e, kc);  // rho_e on the crack, as step 5
+  for (int a = 0; a < 4; ++a)
+    for (int b = 0; b < 4; ++b) h[a][b] += hc[a][b];
+  return h;
 }
 
+SplitMatrix split_positive_links(const ElementMatrix& h) {
+  SplitMatrix out{h, {}, false};
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j)
+      if (i != j && h[i][j] > 0.0) {  // a link of negative conductance: into the low order
+        out.d[i][j] = h[i][j];
+        out.low[i][j] = 0.0;
+        out.low[i][i] += h[i][j];
+        out.anti = true;
+      }
+  return out;
+}
+
+namespace {
+
+constexpr std::array<std::array<int, 2>, 4> kCorner{{{0, 0}, {1, 0}, {0, 1}, {1, 1}}};
+
+/// The element's nodes in eq. 28 order.
+std::array<std::size_t, 4> element_nodes(const grid::Grid& g, std::int64_t i, std::int64_t j) {
+  std::array<std::size_t, 4> n{};
+  for (int k = 0; k < 4; ++k) n[k] = g.node(i + kCorner[k][0], j + kCorner[k][1]);
+  return n;
+}
+
+/// Pass 1 of the limiter (docs/CRACK-FLOW.md §3): per node, the low-order outflow capacity
+/// L_nn p_n into cap and the antidiffusive outflow sum_m d_nm max(0, p_m - p_n) into out.
+void limiter_sums(const grid::Grid& g, const Params& prm, const State& s, std::vector<double>& cap,
+                  std::vector<double>& out) {
+  std::fill(cap.begin(), cap.end(), 0.0);
+  std::fill(out.begin(), out.end(), 0.0);
+  for (std::int64_t j = 0; j < g.ny; ++j)
+    for (std::int64_t i = 0; i < g.nx; ++i) {
+      const std::array<std::size_t, 4> n = element_nodes(g, i, j);
+      double ubar = 0.0;
+      const SplitMatrix h = split_positive_links(element_matrix_with_cracks(g, prm, s, i, j, ubar));
+      if (!h.anti) continue;
+      for (int a = 0; a < 4; ++a) {
+        cap[n[a]] += h.low[a][a] * s.p[n[a]];
+        for (int b = 0; b < 4; ++b) out[n[a]] += h.d[a][b] * std::max(0.0, s.p[n[b]] - s.p[n[a]]);
+      }
+    }
+}
+
+}  // namespace
+
 void fluxes_with_cracks(const grid::Grid& g, const Params& prm, State& s) {
+  // the limiter's R_n = min(1, cap_n / out_n): pass 1 in s.q and s.r, then into s.kc_limit
+  if (s.kc_limit.size() != g.node_count()) s.kc_limit.assign(g.node_count(), 1.0);  // once
+  if (prm.crack_m_matrix) {
+    limiter_sums(g, prm, s, s.q, s.r);
+    for (std::size_t k = 0; k < s.q.size(); ++k)
+      s.kc_limit[k] = s.r[k] > s.q[k] ? s.q[k] / s.r[k] : 1.0;
+  }
   std::fill(s.q.begin(), s.q.end(), 0.0);
   std::fill(s.r.begin(), s.r.end(), 0.0);
   for (std::int64_t j = 0; j < g.ny; ++j)
     for (std::int64_t i = 0; i < g.nx; ++i) {
-      const std::array<std::size_t, 4> n{g.node(i, j), g.node(i + 1, j), g.node(i, j + 1),
-                                         g.node(i + 1, j + 1)};
+      const std::array<std::size_t, 4> n = element_nodes(g, i, j);
       double ubar = 0.0;
-      const ElementMatrix h = element_matrix_with_cracks(g, prm, s, i, j, ubar);
+      const ElementMatrix raw = element_matrix_with_cracks(g, prm, s, i, j, ubar);
+      const SplitMatrix h =
+          prm.crack_m_matrix ? split_positive_links(raw) : SplitMatrix{raw, {}, false};
       std::array<double, 4> hp{};
       for (int a = 0; a < 4; ++a) {
-        for (int b = 0; b < 4; ++b) hp[a] += h[a][b] * s.p[n[b]];
+        for (int b = 0; b < 4; ++b) {
+          hp[a] += h.low[a][b] * s.p[n[b]];
+          if (h.anti)  // the limited antidiffusive link, conservative: alpha_ab = alpha_ba
+            hp[a] += std::min(s.kc_limit[n[a]], s.kc_limit[n[b]]) * h.d[a][b] *
+                     (s.p[n[b]] - s.p[n[a]]);
+        }
         s.q[n[a]] += hp[a];  // step 6 / eq. 31
       }
       if (prm.energy_flux == EnergyFlux::Upwind)
@@ -495,11 +549,10 @@ void fluxes_with_cracks(const grid::Grid& g, const Params& prm, State& s) {
 }
 
 double explicit_bound_with_cracks(const grid::Grid& g, const Params& prm, const State& s) {
-  std::vector<double> row(g.node_count(), 0.0);  // sum_e sum_m |H^e_nm|
+  std::vector<double> row(g.node_count(), 0.0);  // the stiffness of each node
   for (std::int64_t j = 0; j < g.ny; ++j)
     for (std::int64_t i = 0; i < g.nx; ++i) {
-      const std::array<std::size_t, 4> n{g.node(i, j), g.node(i + 1, j), g.node(i, j + 1),
-                                         g.node(i + 1, j + 1)};
+      const std::array<std::size_t, 4> n = element_nodes(g, i, j);
       double ubar = 0.0;
       const ElementMatrix h = element_matrix_with_cracks(g, prm, s, i, j, ubar);
       // As the Gauss bound: the gas a crack carries into a node brings its neighbours' energy,
@@ -507,14 +560,19 @@ double explicit_bound_with_cracks(const grid::Grid& g, const Params& prm, const 
       // unburnt explosive went to a negative mass with its own c_e², docs/GAS.md)
       double c2_max = 0.0;
       for (int a = 0; a < 4; ++a) c2_max = std::max(c2_max, s.c2[n[a]]);
-      for (int a = 0; a < 4; ++a)
-        for (int b = 0; b < 4; ++b) row[n[a]] += std::abs(h[a][b]) * c2_max;
+      if (prm.crack_m_matrix) {
+        // positivity with the limiter: L_nn p_n for the low order, as much again for the
+        // limited antidiffusion where the element has some (docs/CRACK-FLOW.md §3)
+        const SplitMatrix sp = split_positive_links(h);
+        for (int a = 0; a < 4; ++a) row[n[a]] += (sp.anti ? 2.0 : 1.0) * sp.low[a][a] * c2_max;
+      } else {  // Gershgorin on the raw matrix: half of sum_m |H_nm|
+        for (int a = 0; a < 4; ++a)
+          for (int b = 0; b < 4; ++b) row[n[a]] += 0.5 * std::abs(h[a][b]) * c2_max;
+      }
     }
   double best = std::numeric_limits<double>::infinity();
-  for (std::size_t k = 0; k < row.size(); ++k) {
-    const double stiff = 0.5 * row[k];  // docs/CRACK-FLOW.md §3
-    if (stiff > 0.0) best = std::min(best, s.Vp[k] / stiff);
-  }
+  for (std::size_t k = 0; k < row.size(); ++k)
+    if (row[k] > 0.0) best = std::min(best, s.Vp[k] / row[k]);  // docs/CRACK-FLOW.md §3
   return best;
 }
 

@@ -13,6 +13,7 @@
 #include "gas_solver/params.hpp"
 #include "gas_solver/state.hpp"
 
+#include <array>
 #include <span>
 
 namespace blast::gas {
@@ -55,14 +56,38 @@ void pad_pressure(const grid::Grid& g, State& s);
 void set_crack_permeability(const grid::Grid& g, const Params& prm, State& s,
                             std::span<const double> kxx, std::span<const double> kyy,
                             std::span<const double> kxy);
-/// H_e of element (i, j) with the isotropic eq. 16 and the crack tensor (closed form or Gauss
-/// by prm.h_form, the crack tensor capped by prm.crack_acoustic_limit); ubar its eq. 32 mean.
+/// The six line moments of the cracks per G-cell (m², the fields xx, yy, xy, px, py, ss of
+/// common/grid/crack_permeability.hpp) into s.kc_* / prm.viscosity: the crack line element of
+/// docs/CRACK-FLOW.md §2. set_crack_permeability above is a tensor spread evenly over each cell
+/// (px = py = 0, ss = (xx + yy) / 3). Throws as above when a cell's moments are not finite or
+/// not those of a line density (xx, yy, ss >= 0, xy² <= xx yy, px² <= xx ss, py² <= yy ss).
+void set_crack_moments(const grid::Grid& g, const Params& prm, State& s,
+                       const std::array<std::span<const double>, 6>& k);
+/// H_e of element (i, j): the isotropic eq. 16 (closed form or Gauss by prm.h_form) plus the
+/// crack line element (h_line at rho_e, capped by prm.crack_acoustic_limit); ubar its eq. 32
+/// mean. The Galerkin matrix as such: fluxes_with_cracks limits its positive links.
 ElementMatrix element_matrix_with_cracks(const grid::Grid& g, const Params& prm, const State& s,
                                          std::int64_t i, std::int64_t j, double& ubar);
-/// (H p)_n into s.q and the energy flux (prm.energy_flux) into s.r, element by element.
+
+/// H_e = low - D (docs/CRACK-FLOW.md §3): low has the M-matrix signs (each positive off-diagonal
+/// H_ij moved onto the diagonal, row sums kept), d_ij = max(H_ij, 0) the links of negative
+/// conductance that D = sum d_ij (e_i - e_j)(e_i - e_j)ᵀ takes out; anti: some d_ij > 0.
+struct SplitMatrix {
+  ElementMatrix low, d;
+  bool anti = false;
+};
+SplitMatrix split_positive_links(const ElementMatrix& h);
+
+/// (H p)_n into s.q and the energy flux (prm.energy_flux) into s.r, element by element. With
+/// prm.crack_m_matrix: the low-order part plus the antidiffusive links d_nm (p_m - p_n) scaled
+/// by alpha_nm = min(R_n, R_m), R_n = min(1, L_nn p_n / sum_m d_nm max(0, p_m - p_n)), so that a
+/// node's antidiffusive outflow never exceeds its low-order capacity L_nn p_n (docs/CRACK-FLOW.md
+/// §3); exact H p wherever |p_m - p_n| <= p_n.
 void fluxes_with_cracks(const grid::Grid& g, const Params& prm, State& s);
-/// Gershgorin on C⁻¹H (C = Vp / c_e²): dt <= min_n 2 Vp_n / (c_n² sum_e sum_m |H^e_nm|),
-/// which is Vp_n / (c_n² H_nn) where every element row has the M-matrix sign pattern (docs/CRACK-FLOW.md §3).
+/// The explicit bound dt <= min_n Vp_n / stiff_n. With prm.crack_m_matrix, stiff_n = sum_e
+/// c_e,max² L^e_nn (twice that in an element with positive links): the positivity bound of the
+/// limited update (docs/CRACK-FLOW.md §3). Without, Gershgorin on the raw C⁻¹H: stiff_n = sum_e
+/// c_e,max² sum_m |H^e_nm| / 2. Both are Vp_n / (c² H_nn) where H_e has the M-matrix signs.
 double explicit_bound_with_cracks(const grid::Grid& g, const Params& prm, const State& s);
 
 }  // namespace blast::gas

@@ -73,8 +73,8 @@ coupling::Interface with_crack_flow(coupling::Interface iface, const nlohmann::j
     if (std::find(writes.begin(), writes.end(), f) == writes.end())
       throw std::invalid_argument(fmt::format(
           "solid.crack_flow = true but solid.writes = [{}] does not list \"{}\": give solid.writes "
-          "= [\"solid_volume\", \"{}\", \"{}\", \"{}\"] (docs/CRACK-FLOW.md §1)",
-          fmt::join(writes, ", "), f, kCrackFields[0], kCrackFields[1], kCrackFields[2]));
+          "= [\"solid_volume\", \"{}\"] (docs/CRACK-FLOW.md §1)",
+          fmt::join(writes, ", "), f, fmt::join(kCrackFields, "\", \"")));
     iface.writes.push_back(f);
   }
   return iface;
@@ -82,12 +82,11 @@ coupling::Interface with_crack_flow(coupling::Interface iface, const nlohmann::j
 
 void write_crack_flow(const fem::Solid& rock, coupling::Participant& participant) {
   if (!participant.hasData(kCrackFields[0])) return;
-  const std::span<double> xx = participant.writeData(kCrackFields[0]);
-  const std::span<double> yy = participant.writeData(kCrackFields[1]);
-  const std::span<double> xy = participant.writeData(kCrackFields[2]);
+  const auto field = [&](std::size_t k) { return participant.writeData(kCrackFields[k]); };
   std::vector<grid::CrackSegment> segments;
   if (const fracture::Fracture* f = rock.fracture()) crack_segments(rock, f->boundary(), segments);
-  grid::crack_permeability(participant.grid(), segments, xx, yy, xy);
+  grid::crack_moments(participant.grid(), segments,
+                      {field(0), field(1), field(2), field(3), field(4), field(5)});
 }
 
 }  // namespace blast::solid

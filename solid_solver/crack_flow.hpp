@@ -4,8 +4,8 @@
 // first ends to the mid-point of its two second ends, with the hydraulic aperture of a gap
 // that varies linearly between the end gaps g_A and g_B (normal to the face, positive open):
 //     w³ = 2 g_A² g_B² / (g_A + g_B)   (the plates' resistances in series; 0 if an end is shut)
-// The gas receives the cubic-law permeability of these segments per G-cell as three fields
-// (common/grid/crack_permeability.hpp), written at every window end.
+// The gas receives the cubic-law moments of these segments' line density per G-cell as six
+// fields (common/grid/crack_permeability.hpp), written at every window end.
 #pragma once
 
 #include "common/coupling/participant.hpp"
@@ -21,9 +21,11 @@
 
 namespace blast::solid {
 
-/// The fields of the cracks' permeability (m², per G-cell at its lower-left node).
-inline const std::array<std::string, 3> kCrackFields{
-    "crack_permeability_xx", "crack_permeability_yy", "crack_permeability_xy"};
+/// The fields of the cracks' line moments (m², per G-cell at its lower-left node, in the order
+/// of grid::CrackMoments): the tensor xx, yy, xy and px, py, ss (docs/CRACK-FLOW.md §2).
+inline const std::array<std::string, 6> kCrackFields{
+    "crack_permeability_xx", "crack_permeability_yy", "crack_permeability_xy",
+    "crack_permeability_px", "crack_permeability_py", "crack_permeability_ss"};
 
 /// The open crack segments of `rock` from its crack faces in `boundary` (Side::crack),
 /// paired by their reference positions (a split node keeps its original's), into `out`.

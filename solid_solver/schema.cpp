@@ -209,9 +209,9 @@ ObjectSchema fdem_schema() {
               "only the solid.wetted sides and, with fracture.wet_cracks, the crack faces "
               "joined to them. A solid-only scene's prescribed pressure acts on solid.wetted")
       .boolean("crack_flow", false,
-               "write the open cracks' cubic-law permeability per G-cell for the gas (needs "
-               "fracture; solid.writes must then list crack_permeability_xx, _yy, _xy: "
-               "docs/CRACK-FLOW.md §1)")
+               "write the open cracks' cubic-law line moments per G-cell for the gas (needs "
+               "fracture; solid.writes must then list crack_permeability_xx, _yy, _xy, _px, "
+               "_py, _ss: docs/CRACK-FLOW.md §1)")
       .object("initial_velocity", initial_velocity(), Presence::Defaulted)
       .object("prescribed_pressure", prescribed_pressure(), Presence::Defaulted)
       .number("ambient_pressure", 101325.0, "Pa", Range::non_negative(),

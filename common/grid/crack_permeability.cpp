@@ -50,13 +50,13 @@ struct LineWalk {
   }
 };
 
-/// Calls visit(i, j, length) for every piece of the segment inside a cell of the grid.
+/// Calls visit(i, j, s0, s1) for every piece [s0, s1] of the segment (parameters in [0, 1])
+/// inside a cell of the grid.
 template <class Visit>
 void walk_cells(const Grid& g, const CrackSegment& c, Visit&& visit) {
   double lo = 0.0, hi = 0.0;
   if (!clip_to_grid(g, c, lo, hi)) return;
   const double dx = c.x1 - c.x0, dy = c.y1 - c.y0;
-  const double length = std::hypot(dx, dy);
   LineWalk wx{c.x0, dx, g.x0, g.a}, wy{c.y0, dy, g.y0, g.a};
   wx.start(lo);
   wy.start(lo);
@@ -72,7 +72,7 @@ void walk_cells(const Grid& g, const CrackSegment& c, Visit&& visit) {
       const auto j = std::clamp(
           static_cast<std::int64_t>(std::floor((c.y0 + sm * dy - g.y0) / g.a)), std::int64_t{0},
           g.ny - 1);
-      visit(i, j, (s_next - s) * length);
+      visit(i, j, s, s_next);
     }
     if (sx <= s_next) wx.k += wx.step;
     if (sy <= s_next) wy.k += wy.step;
@@ -91,9 +91,9 @@ void add_crack_segment(const Grid& g, const CrackSegment& c, std::span<double> k
   if (!(c.aperture_cubed > 0.0) || !(length > 0.0)) return;  // closed or empty: nothing flows
   const double tx = dx / length, ty = dy / length;
   const double per_length = c.aperture_cubed / (12.0 * g.a * g.a);  // cubic law over the cell
-  walk_cells(g, c, [&](std::int64_t i, std::int64_t j, double l) {
+  walk_cells(g, c, [&](std::int64_t i, std::int64_t j, double s0, double s1) {
     const std::size_t n = g.node(i, j);
-    const double f = per_length * l;
+    const double f = per_length * (s1 - s0) * length;
     kxx[n] += f * tx * tx;
     kyy[n] += f * ty * ty;
     kxy[n] += f * tx * ty;
@@ -108,10 +108,48 @@ void crack_permeability(const Grid& g, std::span<const CrackSegment> segments,
   for (const CrackSegment& c : segments) add_crack_segment(g, c, kxx, kyy, kxy);
 }
 
+namespace {
+
+/// One segment's six moments (docs/CRACK-FLOW.md §2), added into m.
+void add_crack_moments(const Grid& g, const CrackSegment& c, const CrackMoments& m) {
+  const double dx = c.x1 - c.x0, dy = c.y1 - c.y0;
+  const double length = std::hypot(dx, dy);
+  if (!(c.aperture_cubed > 0.0) || !(length > 0.0)) return;  // closed or empty: nothing flows
+  const double tx = dx / length, ty = dy / length;
+  const double per_length = c.aperture_cubed / (12.0 * g.a * g.a);  // cubic law over the cell
+  walk_cells(g, c, [&](std::int64_t i, std::int64_t j, double s0, double s1) {
+    const std::size_t n = g.node(i, j);
+    const double xc = g.x(i) + 0.5 * g.a, yc = g.y(j) + 0.5 * g.a;  // the cell's centre
+    // the piece's ends in the cell's local coordinates, and v = tx eta + ty xi there
+    const double xi0 = 2 * (c.x0 + s0 * dx - xc) / g.a, eta0 = 2 * (c.y0 + s0 * dy - yc) / g.a;
+    const double xi1 = 2 * (c.x0 + s1 * dx - xc) / g.a, eta1 = 2 * (c.y0 + s1 * dy - yc) / g.a;
+    const double v0 = tx * eta0 + ty * xi0, v1 = tx * eta1 + ty * xi1;
+    const double f = per_length * (s1 - s0) * length;
+    const double vm = 0.5 * (v0 + v1);  // ∫ v ds / l: v is linear along the piece
+    m.xx[n] += f * tx * tx;
+    m.yy[n] += f * ty * ty;
+    m.xy[n] += f * tx * ty;
+    m.px[n] += f * tx * vm;
+    m.py[n] += f * ty * vm;
+    m.ss[n] += f * (v0 * v0 + v0 * v1 + v1 * v1) / 3;  // ∫ v² ds / l, exact for linear v
+  });
+}
+
+}  // namespace
+
+void crack_moments(const Grid& g, std::span<const CrackSegment> segments, const CrackMoments& m) {
+  for (const std::span<double> f : {m.xx, m.yy, m.xy, m.px, m.py, m.ss}) {
+    assert(f.size() == g.node_count());
+    std::fill(f.begin(), f.end(), 0.0);
+  }
+  for (const CrackSegment& c : segments) add_crack_moments(g, c, m);
+}
+
 double length_in_cell(const Grid& g, const CrackSegment& c, std::int64_t i, std::int64_t j) {
   double sum = 0.0;
-  walk_cells(g, c, [&](std::int64_t ci, std::int64_t cj, double l) {
-    if (ci == i && cj == j) sum += l;
+  const double length = std::hypot(c.x1 - c.x0, c.y1 - c.y0);
+  walk_cells(g, c, [&](std::int64_t ci, std::int64_t cj, double s0, double s1) {
+    if (ci == i && cj == j) sum += (s1 - s0) * length;
   });
   return sum;
 }

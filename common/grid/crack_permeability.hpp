@@ -13,6 +13,14 @@
 // (nx+1) j, so that the tensor travels as three ordinary per-G-node fields; the entries of the
 // last node row and column (no cell) are 0. A segment lying on a grid line counts in the cell
 // above it (or to its right): the sum over the cells it touches is the same.
+//
+// The gas carries each crack on its own line (docs/CRACK-FLOW.md §2): its element matrix is
+// the line integral ∫ (w³/12 mu) rho (B t)(B t)ᵀ ds with B the Q1 gradients on the segment.
+// B t is affine in the cell's local coordinates (xi, eta) in [-1, 1]², so that integral needs
+// six moments of the crack's line density per cell (m², all divided by a²):
+//     xx, yy, xy = ∫ w³/12 t tᵀ ds           (the tensor above)
+//     px = ∫ w³/12 tx v ds,  py = ∫ w³/12 ty v ds,  ss = ∫ w³/12 v² ds,   v = tx eta + ty xi
+// A tensor spread evenly over the cell has px = py = 0 and ss = (xx + yy) / 3.
 #pragma once
 
 #include "common/grid/grid.hpp"
@@ -27,6 +35,16 @@ struct CrackSegment {
   double x0, y0, x1, y1;
   double aperture_cubed;
 };
+
+/// The six per-cell moments of the cracks' line density (m², layout as above), in the order
+/// of the fields xx, yy, xy, px, py, ss.
+struct CrackMoments {
+  std::span<double> xx, yy, xy, px, py, ss;
+};
+
+/// The six moments of the segments (each field node_count() values, overwritten). Parts of
+/// segments outside the grid are dropped.
+void crack_moments(const Grid& g, std::span<const CrackSegment> segments, const CrackMoments& m);
 
 /// The three components of k_cell (m²) into kxx, kyy, kxy (node_count() values each,
 /// overwritten). Parts of segments outside the grid are dropped.

@@ -27,6 +27,20 @@ ElementMatrix h_closed_form_tensor(double thickness, double rho_e, const Tensor2
   return h;
 }
 
+ElementMatrix h_line(double thickness, double rho_e, const LineMoments& m) {
+  const double c = 0.25 * thickness * rho_e;  // docs/CRACK-FLOW.md §2
+  ElementMatrix h{};
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) {
+      const double si = kXi[i] * kEta[i], sj = kXi[j] * kEta[j];
+      h[i][j] = c * (m.xx * kXi[i] * kXi[j] + m.yy * kEta[i] * kEta[j] +
+                     m.xy * (kXi[i] * kEta[j] + kEta[i] * kXi[j]) +
+                     sj * (kXi[i] * m.px + kEta[i] * m.py) + si * (kXi[j] * m.px + kEta[j] * m.py) +
+                     si * sj * m.ss);
+    }
+  return h;
+}
+
 ElementMatrix h_gauss(double thickness, double a, const std::array<double, 4>& rho,
                       const std::array<double, 4>& K) {
   return h_gauss_tensor(thickness, a, rho, K, Tensor2{});

@@ -13,6 +13,13 @@
 // with Axx_ij = ∫ dN_i/dx dN_j/dx, Ayy likewise and B_ij = ∫ (dN_i/dx dN_j/dy + dN_i/dy
 // dN_j/dx) = (xi_i eta_j + xi_j eta_i) / 4, all independent of a (docs/CRACK-FLOW.md §2);
 // Axx + Ayy is the isotropic pattern above.
+//
+// A crack on its own line (docs/CRACK-FLOW.md §2): H_ij = t rho_e ∫ k (t . grad N_i)(t . grad N_j)
+// ds along the crack's segments in the element, from six moments of its line density:
+//     H_ij = t rho_e / 4 [xx xi_i xi_j + yy eta_i eta_j + xy (xi_i eta_j + eta_i xi_j)
+//            + s_j (xi_i px + eta_i py) + s_i (xi_j px + eta_j py) + s_i s_j ss],  s_i = xi_i eta_i
+// A tensor K spread evenly over the element (px = py = 0, ss = (Kxx + Kyy) / 3) gives the
+// closed form of K above.
 #pragma once
 
 #include <array>
@@ -47,6 +54,20 @@ inline constexpr ElementMatrix kPatternXY{{{0.5, 0.0, 0.0, -0.5},
 struct Tensor2 {
   double xx = 0.0, yy = 0.0, xy = 0.0;
 };
+
+/// The six moments of an element's crack line density (common/grid/crack_permeability.hpp)
+/// divided by mu: mobilities, m²/(Pa s).
+struct LineMoments {
+  double xx = 0.0, yy = 0.0, xy = 0.0, px = 0.0, py = 0.0, ss = 0.0;
+};
+
+/// The moments of a tensor K spread evenly over the element.
+inline LineMoments spread(const Tensor2& K) {
+  return {K.xx, K.yy, K.xy, 0.0, 0.0, (K.xx + K.yy) / 3};
+}
+
+/// The crack line element t rho_e ∫ k (B t)(B t)ᵀ ds from its moments (docs/CRACK-FLOW.md §2).
+ElementMatrix h_line(double thickness, double rho_e, const LineMoments& m);
 
 /// eq. 30 without a² (docs/PHYSICS.md §1.1): t rho_e K_e times the pattern.
 ElementMatrix h_closed_form(double thickness, double rho_e, double K_e);

@@ -294,9 +294,9 @@ TEST(HMatrix, ACrackFieldThatIsNotATensorIsRefusedNamingTheCell) {
   }
 }
 
-TEST(HMatrix, TheMMatrixFixAddsTheLeastConductanceAcrossTheCrack) {
-  // a lone crack at 0, 30, 45, 71 deg: with the fix every off-diagonal of H_e is <= 0, the
-  // conductance along the crack (t . K t) is unchanged, and one bound is active (the least eps)
+TEST(HMatrix, TheLimiterSplitsOffThePositiveLinksAndKeepsTheRowSums) {
+  // a lone crack at 0, 30, 45, 71 deg (docs/CRACK-FLOW.md §3): the low order has the M-matrix
+  // signs and the same zero row sums, and low - H is the Laplacian of the links d_ij >= 0
   grid::Grid g = testing::square_grid(1, 0.1);
   Params prm;
   prm.permeability_max = 0.0;
@@ -314,21 +314,21 @@ TEST(HMatrix, TheMMatrixFixAddsTheLeastConductanceAcrossTheCrack) {
     set_crack_permeability(g, prm, s, xx, yy, xy);
     double ubar = 0.0;
     const ElementMatrix h = element_matrix_with_cracks(g, prm, s, 0, 0, ubar);
-    double most = -1.0;
-    for (int i = 0; i < 4; ++i)
-      for (int j = 0; j < 4; ++j)
-        if (i != j) {
-          EXPECT_LE(h[i][j], 1e-15) << deg << " (" << i << "," << j << ")";
-          most = std::max(most, h[i][j]);
-        }
-    EXPECT_GT(most, -1e-15) << deg << ": some entry is at the M-matrix limit (least eps)";
-    // t . K t from H: the flux of p = t . x, (H p) . (t . x) = t K t times the area
-    const std::array<double, 4> x{0, g.a, 0, g.a}, y{0, 0, g.a, g.a};
-    double energy = 0.0;
-    for (int i = 0; i < 4; ++i)
-      for (int j = 0; j < 4; ++j)
-        energy += (c * x[i] + sn * y[i]) * h[i][j] * (c * x[j] + sn * y[j]);
-    EXPECT_NEAR(energy, g.a * g.a, 1e-15) << deg;
+    const SplitMatrix sp = split_positive_links(h);
+    EXPECT_TRUE(sp.anti) << deg << ": a lone crack breaks the M-matrix signs at any angle";
+    for (int i = 0; i < 4; ++i) {
+      double low_sum = 0.0, h_sum = 0.0;
+      for (int j = 0; j < 4; ++j) {
+        low_sum += sp.low[i][j];
+        h_sum += h[i][j];
+        if (i == j) continue;
+        EXPECT_LE(sp.low[i][j], 0.0) << deg << " (" << i << "," << j << ")";
+        EXPECT_GE(sp.d[i][j], 0.0);
+        EXPECT_EQ(h[i][j], sp.low[i][j] + sp.d[i][j]);  // off the diagonal: H = low + d
+      }
+      EXPECT_NEAR(low_sum, h_sum, 1e-15) << deg;
+      EXPECT_NEAR(h_sum, 0.0, 1e-15) << deg;
+    }
   }
 }
 
