@@ -36,8 +36,8 @@ blast_stress_test(Porosity1e3 240)
 blast_stress_test(Porosity1e3FixedPoint 240)
 # Open (issue 14 Done-when 2): with erosion these run to their end instead of aborting, but the
 # budget misses its 2 %. Measured (docs/STRESS.md, "Where the energy of the dense and soft cases
-# comes from"): charge-1800 budget -207, solid balance 501, the solid's own residual 1.5e11 J
-# from contact pairs that enter already overlapping (external work only 1.26 x the gas's);
+# comes from"): charge-1800 budget -207, solid balance 501, the solid's own residual 1.5e11 J,
+# driven by contact energy that appears without work (external work only 1.26 x the gas's);
 # E/100 budget -3.3 %, solid balance 0.13 (a whole-window step moves the wall 1.6 cm).
 # Disabled so the suite states them without failing: ctest lists them as
 # "Not Run (Disabled)"; run one with `build/dev/bin/test_stress --gtest_filter=Stress.Charge1800`.
