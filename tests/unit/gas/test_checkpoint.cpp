@@ -17,6 +17,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -60,7 +61,7 @@ struct Run {
   std::unique_ptr<Integrator> integrator;
   GasSolver solver;
   bool cracks = false;
-  std::vector<double> kxx, kyy, kxy;  ///< m² per G-cell (crack flow)
+  std::array<std::vector<double>, 6> k;  ///< the cracks' line moments per G-cell (m²)
 
   Run(const std::string& type, bool crack_flow)
       : scene(read_gas_scene(porous_flow_schema().resolve(scene_json(type), "gas"), grid)),
@@ -68,15 +69,22 @@ struct Run {
         solver(grid, scene.params, scene.eos, scene.charges),
         cracks(crack_flow) {
     if (!cracks) return;
-    // a crack along y through the hole's right edge, 1 mm open: k = w²/12
-    kxx.assign(grid.node_count(), 0.0);
-    kyy.assign(grid.node_count(), 0.0);
-    kxy.assign(grid.node_count(), 0.0);
-    for (std::int64_t j = 10; j < 22; ++j) kyy[grid.node(22, j)] = 1e-6 / 12.0;
+    // cracks of 1 mm (w²/12) in a column of cells by the hole's right edge, with moments xx,
+    // yy, xy, px, py, ss of a line density (update.hpp, set_crack_moments)
+    for (std::vector<double>& m : k) m.assign(grid.node_count(), 0.0);
+    const double w = 1e-6 / 12.0;
+    for (std::int64_t j = 10; j < 22; ++j) {
+      const std::size_t n = grid.node(22, j);
+      k[0][n] = 0.2 * w, k[1][n] = w, k[2][n] = 0.3 * w, k[3][n] = 0.05 * w, k[4][n] = -0.1 * w;
+      k[5][n] = 0.4 * w;
+    }
+  }
+  void set_cracks() {
+    set_crack_moments(grid, solver.prm, solver.s, {k[0], k[1], k[2], k[3], k[4], k[5]});
   }
   void start() {
     solver.initialise(prescribed_solid_volume(scene.prescribed_solid, grid), 0.0);
-    if (cracks) set_crack_permeability(grid, solver.prm, solver.s, kxx, kyy, kxy);
+    if (cracks) set_cracks();
   }
   /// `n` windows of kWindow, each in the sub-steps and calls of couple_one_step
   /// (gas_solver/main.cpp).
@@ -88,7 +96,7 @@ struct Run {
       double t = start;
       while (end - t > 1e-9 * kWindow) {
         const double dt = std::min(integrator->max_step(solver), end - t);
-        if (cracks) set_crack_permeability(grid, solver.prm, solver.s, kxx, kyy, kxy);
+        if (cracks) set_cracks();
         integrator->advance(solver, dt);
         (void)integrator->max_step(solver);  // gas_solver/main.cpp: setMaxNextWindow
         t = end - t - dt <= 1e-9 * kWindow ? end : t + dt;
@@ -117,7 +125,8 @@ void expect_same_state(const GasSolver& a, const GasSolver& b) {
   const auto arrays = [](const GasSolver& g) {
     const State& s = g.s;
     return std::vector<const std::vector<double>*>{&s.M, &s.U, &s.p, &s.Vp, &s.phi, &s.rho,
-                                                   &s.T, &s.e, &s.c2, &s.Vx, &s.kc_yy};
+                                                   &s.T, &s.e, &s.c2, &s.Vx, &s.kc_yy,
+                                                   &s.kc_px};
   };
   const auto fa = arrays(a), fb = arrays(b);
   for (std::size_t k = 0; k < fa.size(); ++k) EXPECT_TRUE(same_bits(*fa[k], *fb[k])) << "array " << k;
