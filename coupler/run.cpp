@@ -308,6 +308,12 @@ void prepare_resume(const RunOptions& options, ResultsLock& lock, const std::str
                                     {"scene", scene}});
   spdlog::info("resuming from restart set {} at window {} (t = {:.6e} s)",
                plan.resume->set.string(), st.window, st.time);
+  const json& cp = scene.at("coupling");
+  if (cp.at("scheme") == "implicit" && cp.at("implicit").at("accelerator") == "iqn-ils" &&
+      cp.at("implicit").at("reuse_windows").get<int>() > 0)
+    spdlog::warn("coupling.implicit.accelerator iqn-ils reuses the columns of earlier windows, "
+                 "which a restart set does not hold: the resumed run converges to the same "
+                 "tolerance, not to the same bits (docs/COUPLING.md, \"Restart\")");
 }
 
 /// Phase 3: a fresh segment; stale ones of dead runs are removed first.

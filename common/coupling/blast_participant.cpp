@@ -36,6 +36,8 @@ struct blast_participant {
   std::string scene;
   std::vector<blast::coupling::Scalar> declared_scalars;  ///< by declare_scalar, in order
   std::vector<std::string> field_files;
+  bool restart = false;      ///< declare_restart: Interface::restart
+  std::string restart_path;  ///< the last restart_path() answer, kept for the caller
   bool initialized = false;
   std::optional<nlohmann::json> section;  ///< this participant's scene section, once read
 };
@@ -269,7 +271,7 @@ int blast_participant_initialize(blast_participant* p, const char* const* writes
                                  const char* const* scalars, size_t n_scalars) {
   return guarded(p, [&](auto& q) {
     q.initialize({strings(writes, n_writes), strings(reads, n_reads),
-                  scalars_of(*p, strings(scalars, n_scalars)), p->field_files});
+                  scalars_of(*p, strings(scalars, n_scalars)), p->field_files, p->restart});
     p->initialized = true;
   });
 }
@@ -297,6 +299,28 @@ int blast_participant_declare_field_file(blast_participant* p, const char* file_
     check_before_initialize(*p, "declare_field_file");
     p->field_files.emplace_back(file_name ? file_name : "");
   });
+}
+
+int blast_participant_declare_restart(blast_participant* p) {
+  return guarded(p, [&](auto&) {
+    check_before_initialize(*p, "declare_restart");
+    p->restart = true;
+  });
+}
+
+int blast_participant_requires_writing_restart(const blast_participant* p) {
+  return p->impl->requiresWritingRestart() ? 1 : 0;
+}
+int blast_participant_is_restart(const blast_participant* p) { return p->impl->isRestart() ? 1 : 0; }
+uint64_t blast_participant_scene_hash(const blast_participant* p) { return p->impl->sceneHash(); }
+
+const char* blast_participant_restart_path(blast_participant* p) {
+  const int status = guarded(p, [&](auto& q) { p->restart_path = q.restartPath().string(); });
+  return status == BLAST_OK ? p->restart_path.c_str() : nullptr;
+}
+
+int blast_participant_restart_written(blast_participant* p) {
+  return guarded(p, [&](auto& q) { q.restartWritten(); });
 }
 
 int blast_participant_option_double(blast_participant* p, const char* path, double* out) {

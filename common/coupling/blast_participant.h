@@ -194,6 +194,22 @@ int blast_participant_requires_writing_checkpoint(const blast_participant* p);
 int blast_participant_requires_reading_checkpoint(const blast_participant* p);
 int blast_participant_set_max_next_window(blast_participant* p, double seconds);
 
+/* On-disk restart (docs/COUPLING.md, "Restart"; Participant in participant.hpp).
+ * declare_restart, before initialize: this participant writes restart states and resumes from
+ * them (else the coupler writes no restart sets in the run). requires_writing_restart: 1 at the
+ * top of the loop when the state at the current time must be written whole to restart_path()
+ * (as <file>.tmp, flushed, renamed), then restart_written() called before the next advance (an
+ * advance without it is BLAST_PROTOCOL_ERROR). is_restart: 1 in a run resumed with
+ * `coupler --restart`: after initialize, read the state from restart_path() and drop the
+ * outputs of later times from the own files. restart_path: NULL on error; valid until the
+ * next call of it. scene_hash: the resolved scene's hash, for the state file's header. */
+int blast_participant_declare_restart(blast_participant* p);
+int blast_participant_requires_writing_restart(const blast_participant* p);
+const char* blast_participant_restart_path(blast_participant* p);
+int blast_participant_restart_written(blast_participant* p);
+int blast_participant_is_restart(const blast_participant* p);
+uint64_t blast_participant_scene_hash(const blast_participant* p);
+
 /* Partner's values at the window start (NULL on error). */
 const double* blast_participant_read_data(blast_participant* p, const char* field);
 /* 1 when the partner's window-end values are there already (a later participant of the

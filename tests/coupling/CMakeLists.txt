@@ -67,5 +67,14 @@ add_executable(test_restart coupled_run.cpp restart_run.cpp Restart.cpp)
 target_link_libraries(test_restart PRIVATE blast_common blast_test_support GTest::gtest_main
                                            blast_warnings)
 target_compile_definitions(test_restart PRIVATE BLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(test_restart coupler blast_test_linear_solid blast_test_linear_gas)
+add_dependencies(test_restart coupler blast_test_linear_solid blast_test_linear_gas
+                                   blast_test_linear_gas_c)
 gtest_discover_tests(test_restart PROPERTIES TIMEOUT 600)
+
+# Issue 12: Example 2 with the real solvers, its coupler killed and resumed (default suite).
+add_executable(test_restart_example2 restart_run.cpp coupled_run.cpp RestartExample2.cpp)
+target_link_libraries(test_restart_example2 PRIVATE blast_common blast_test_support
+                                                    GTest::gtest_main blast_warnings)
+target_compile_definitions(test_restart_example2 PRIVATE BLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_restart_example2 coupler gas_solver solid_solver)
+gtest_discover_tests(test_restart_example2 PROPERTIES TIMEOUT 300 LABELS restart)

@@ -55,6 +55,12 @@ TEST(Restart, KilledImplicitRunResumesBitForBitWithAitken) {
   expect_resumed_equals_whole(scene, "restart-implicit");
 }
 
+TEST(Restart, KilledRunWithTheCGasResumesBitForBit) {
+  json scene = load_test_scene("Restart");
+  scene["gas"]["executable"] = "blast_test_linear_gas_c";  // common/coupling/blast_participant.h
+  expect_resumed_equals_whole(scene, "restart-c-gas");
+}
+
 /// A completed run of the Restart scene in its own folder, with its last restart set.
 fs::path completed_run(const std::string& name, const json& scene = load_test_scene("Restart")) {
   const fs::path dir = scratch_dir(name);

@@ -8,12 +8,18 @@
  * u' = -r u + g f, summed over the nodes: what came in (the initial values and the integral
  * of g f, exact for f linear in a sub-step), what is held (u) and what decayed (the integral
  * of r u by the trapezoidal rule), and the relative balance error, which the coupler's
- * end-of-run summary adds up as an energy budget. */
+ * end-of-run summary adds up as an energy budget.
+ *
+ * On-disk restart (docs/COUPLING.md, "Restart"): its state is y, source and decayed, in a file
+ * with a header (magic, scene hash, time, node count) and a checksum; a state that does not
+ * fit this run is refused naming the file. */
 #include "common/coupling/blast_participant.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 /* The --describe document: one model, the keys of its scene section with their defaults. */
 static const char* const kDescription =
@@ -75,6 +81,70 @@ static int declare_scalars(blast_participant* p) {
          blast_participant_declare_scalar(p, "balance_error", BLAST_SCALAR_BALANCE_ERROR);
 }
 
+/* The gas state: the values, the budget's running sums. */
+typedef struct state {
+  double* y;
+  double source, decayed;
+} state;
+
+static const char kStateMagic[8] = {'B', 'L', 'G', 'A', 'S', 'C', '0', '1'};
+
+static uint64_t fnv1a64(const unsigned char* bytes, size_t n, uint64_t h) {
+  for (size_t i = 0; i < n; ++i) h = (h ^ bytes[i]) * 0x100000001b3ull;
+  return h;
+}
+
+/* Writes the state whole: <file>.tmp, flushed, renamed. 0 on success. */
+static int write_state(blast_participant* p, const state* st, size_t n) {
+  const char* file = blast_participant_restart_path(p);
+  if (!file) return 1;
+  char tmp[4096];
+  snprintf(tmp, sizeof tmp, "%s.tmp", file);
+  FILE* f = fopen(tmp, "wb");
+  if (!f) return 1;
+  uint64_t head[3] = {blast_participant_scene_hash(p), 0, (uint64_t)n};
+  const double t = blast_participant_time(p), sums[2] = {st->source, st->decayed};
+  memcpy(&head[1], &t, sizeof t);
+  uint64_t sum = fnv1a64((const unsigned char*)head, sizeof head, 0xcbf29ce484222325ull);
+  sum = fnv1a64((const unsigned char*)st->y, n * sizeof(double), sum);
+  sum = fnv1a64((const unsigned char*)sums, sizeof sums, sum);
+  int ok = fwrite(kStateMagic, 1, 8, f) == 8 && fwrite(head, sizeof head, 1, f) == 1 &&
+           fwrite(st->y, sizeof(double), n, f) == n && fwrite(sums, sizeof sums, 1, f) == 1 &&
+           fwrite(&sum, sizeof sum, 1, f) == 1;
+  ok = fflush(f) == 0 && ok;
+  ok = fclose(f) == 0 && ok;
+  return !(ok && rename(tmp, file) == 0);
+}
+
+/* Reads the state of a resumed run; 0 on success, else a message on stderr naming the file. */
+static int read_state(blast_participant* p, state* st, size_t n) {
+  const char* file = blast_participant_restart_path(p);
+  if (!file) return 1;
+  FILE* f = fopen(file, "rb");
+  char magic[8];
+  uint64_t head[3], sum = 0;
+  double sums[2];
+  const int read = f && fread(magic, 1, 8, f) == 8 && fread(head, sizeof head, 1, f) == 1 &&
+                   head[2] == n && fread(st->y, sizeof(double), n, f) == n &&
+                   fread(sums, sizeof sums, 1, f) == 1 && fread(&sum, sizeof sum, 1, f) == 1 &&
+                   fgetc(f) == EOF;
+  if (f) fclose(f);
+  uint64_t want = fnv1a64((const unsigned char*)head, sizeof head, 0xcbf29ce484222325ull);
+  want = fnv1a64((const unsigned char*)st->y, n * sizeof(double), want);
+  want = fnv1a64((const unsigned char*)sums, sizeof sums, want);
+  double t;
+  memcpy(&t, &head[1], sizeof t);
+  if (!read || memcmp(magic, kStateMagic, 8) != 0 || sum != want ||
+      head[0] != blast_participant_scene_hash(p) || t != blast_participant_time(p)) {
+    fprintf(stderr, "gas (C): restart state '%s' is refused: missing, short, corrupt, or of "
+            "another scene, time or grid\n", file);
+    return 1;
+  }
+  st->source = sums[0];
+  st->decayed = sums[1];
+  return 0;
+}
+
 int main(int argc, char** argv) {
   const char* const* args = (const char* const*)argv;
   const int described = blast_describe_if_asked(argc, args, kDescription);
@@ -90,6 +160,7 @@ int main(int argc, char** argv) {
   double* f0 = calloc(n, sizeof(double));
   double* f1 = calloc(n, sizeof(double));
   double source = 0.0, decayed = 0.0;
+  state st;
 
   /* 2. Initial data, then declare fields and scalars. */
   double* w = blast_participant_write_data(p, "pressure");
@@ -100,11 +171,22 @@ int main(int argc, char** argv) {
   const char* writes[] = {"pressure"};
   const char* reads[] = {"solid_volume"};
   const char* scalars[] = {"first", "last", "mean"};
-  if (declare_scalars(p)) return fail(p, "declare_scalar");
+  if (declare_scalars(p) || blast_participant_declare_restart(p)) return fail(p, "declare");
   if (blast_participant_initialize(p, writes, 1, reads, 1, scalars, 3)) return fail(p, "initialize");
+  st.y = y;
+  if (blast_participant_is_restart(p)) {
+    if (read_state(p, &st, n)) return fail(p, "reading the restart state");
+    source = st.source;
+    decayed = st.decayed;
+  }
 
   /* 3. The coupling loop. */
   while (blast_participant_is_coupling_ongoing(p)) {
+    st.source = source;
+    st.decayed = decayed;
+    if (blast_participant_requires_writing_restart(p) &&
+        (write_state(p, &st, n) || blast_participant_restart_written(p)))
+      return fail(p, "writing the restart state");
     const double left = blast_participant_max_time_step_size(p);
     const double dt = m.step < left ? m.step : left;
     const double tau0 = blast_participant_time(p) - blast_participant_window_start(p);
