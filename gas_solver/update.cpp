@@ -17,6 +17,23 @@ namespace blast::gas {
 
 namespace {
 
+/// The nodes of element (i, j) in eq. 28's order.
+std::array<std::size_t, 4> element_nodes(const grid::Grid& g, std::int64_t i, std::int64_t j) {
+  return {g.node(i, j), g.node(i + 1, j), g.node(i, j + 1), g.node(i + 1, j + 1)};
+}
+
+/// H_e by 3x3 Gauss (eq. 27) with the nodal densities and eq. 16 at the nodes, K = K_max phi,
+/// both bilinear inside the element.
+ElementMatrix gauss_matrix(const grid::Grid& g, const Params& prm, const State& s,
+                           const std::array<std::size_t, 4>& n) {
+  std::array<double, 4> rho{}, K{};
+  for (int k = 0; k < 4; ++k) {
+    rho[k] = s.rho[n[k]];
+    K[k] = prm.permeability_max * s.phi[n[k]];
+  }
+  return h_gauss(g.thickness, g.a, rho, K);
+}
+
 /// Steps 5-7 for elements i .. i + width(L) - 1 of one row (the scalar loop's operations).
 template <class L>
 [[gnu::always_inline]] inline void coefficients_at(const double* const* rows, double tk,
@@ -143,16 +160,10 @@ void fluxes_gauss(const grid::Grid& g, const Params& prm, State& s) {
   std::fill(s.r.begin(), s.r.end(), 0.0);
   for (std::int64_t j = 0; j < g.ny; ++j)
     for (std::int64_t i = 0; i < g.nx; ++i) {
-      const std::array<std::size_t, 4> n{g.node(i, j), g.node(i + 1, j), g.node(i, j + 1),
-                                         g.node(i + 1, j + 1)};  // eq. 28 order
-      std::array<double, 4> rho{}, K{};
+      const std::array<std::size_t, 4> n = element_nodes(g, i, j);
       double ubar = 0.0;
-      for (int k = 0; k < 4; ++k) {
-        rho[k] = s.rho[n[k]];
-        K[k] = prm.permeability_max * s.phi[n[k]];  // eq. 16 at the nodes, bilinear inside
-        ubar += 0.25 * s.e[n[k]];                   // eq. 32
-      }
-      const ElementMatrix h = h_gauss(g.thickness, g.a, rho, K);
+      for (int k = 0; k < 4; ++k) ubar += 0.25 * s.e[n[k]];  // eq. 32
+      const ElementMatrix h = gauss_matrix(g, prm, s, n);
       for (int a = 0; a < 4; ++a) {
         double hp = 0.0;
         for (int b = 0; b < 4; ++b) hp += h[a][b] * s.p[n[b]];
@@ -281,15 +292,9 @@ void energy_fluxes_upwind(const grid::Grid& g, const Params& prm, State& s) {
   std::fill(s.r.begin(), s.r.end(), 0.0);
   for (std::int64_t j = 0; j < g.ny; ++j)
     for (std::int64_t i = 0; i < g.nx; ++i) {
-      const std::array<std::size_t, 4> n{g.node(i, j), g.node(i + 1, j), g.node(i, j + 1),
-                                         g.node(i + 1, j + 1)};  // eq. 28 order
+      const std::array<std::size_t, 4> n = element_nodes(g, i, j);
       std::array<double, 4> hp{};
-      std::array<double, 4> rho{}, K{};
-      for (int k = 0; k < 4; ++k) {
-        rho[k] = s.rho[n[k]];
-        K[k] = prm.permeability_max * s.phi[n[k]];
-      }
-      const ElementMatrix h = h_gauss(g.thickness, g.a, rho, K);
+      const ElementMatrix h = gauss_matrix(g, prm, s, n);
       for (int a = 0; a < 4; ++a)
         for (int b = 0; b < 4; ++b) hp[a] += h[a][b] * s.p[n[b]];
       upwind_element(n, hp, s.e, s.r);
@@ -342,14 +347,8 @@ double explicit_bound(const grid::Grid& g, const Params& prm, const State& s) {
   std::vector<double> diag(g.node_count(), 0.0);
   for (std::int64_t j = 0; j < g.ny; ++j)
     for (std::int64_t i = 0; i < g.nx; ++i) {
-      const std::array<std::size_t, 4> n{g.node(i, j), g.node(i + 1, j), g.node(i, j + 1),
-                                         g.node(i + 1, j + 1)};
-      std::array<double, 4> rho{}, K{};
-      for (int k = 0; k < 4; ++k) {
-        rho[k] = s.rho[n[k]];
-        K[k] = prm.permeability_max * s.phi[n[k]];
-      }
-      const ElementMatrix h = h_gauss(g.thickness, g.a, rho, K);
+      const std::array<std::size_t, 4> n = element_nodes(g, i, j);
+      const ElementMatrix h = gauss_matrix(g, prm, s, n);
       // the gas entering a node carries its neighbours' energy, and with it their c_e²: with
       // nodal K (eq. 16 bilinear) a sealed node's elements still flow (docs/GAS.md)
       double c2_max = 0.0;
@@ -442,15 +441,11 @@ LineMoments capped_crack_moments(const grid::Grid& g, const Params& prm, const S
 
 ElementMatrix element_matrix_with_cracks(const grid::Grid& g, const Params& prm, const State& s,
                                          std::int64_t i, std::int64_t j, double& ubar) {
-  const std::array<std::size_t, 4> n{g.node(i, j), g.node(i + 1, j), g.node(i, j + 1),
-                                     g.node(i + 1, j + 1)};  // eq. 28 order
-  std::array<double, 4> rho{}, K{};
+  const std::array<std::size_t, 4> n = element_nodes(g, i, j);
   double rho_e = 0.0, phi_min = s.phi[n[0]], phi_mean = 0.0;
   ubar = 0.0;
   for (int k = 0; k < 4; ++k) {
-    rho[k] = s.rho[n[k]];
-    K[k] = prm.permeability_max * s.phi[n[k]];  // eq. 16 at the nodes (Gauss)
-    rho_e += 0.25 * rho[k];                      // step 5
+    rho_e += 0.25 * s.rho[n[k]];  // step 5
     phi_min = std::min(phi_min, s.phi[n[k]]);
     phi_mean += 0.25 * s.phi[n[k]];
     ubar += 0.25 * s.e[n[k]];  // step 7, eq. 32
@@ -461,7 +456,7 @@ ElementMatrix element_matrix_with_cracks(const grid::Grid& g, const Params& prm,
   assert(s.kc_px.size() == s.kc_xx.size());  // set_crack_moments sets all six
   const LineMoments kc =
       capped_crack_moments(g, prm, s, static_cast<std::size_t>(i + g.nx * j), n, rho_e);
-  ElementMatrix h = prm.h_form == HForm::Gauss ? h_gauss(g.thickness, g.a, rho, K)
+  ElementMatrix h = prm.h_form == HForm::Gauss ? gauss_matrix(g, prm, s, n)
                                                : h_closed_form(g.thickness, rho_e, k_iso);
   const ElementMatrix hc = h_line(g.thickness, rho_e, kc);  // rho_e on the crack, as step 5
   for (int a = 0; a < 4; ++a)
@@ -483,15 +478,6 @@ SplitMatrix split_positive_links(const ElementMatrix& h) {
 }
 
 namespace {
-
-constexpr std::array<std::array<int, 2>, 4> kCorner{{{0, 0}, {1, 0}, {0, 1}, {1, 1}}};
-
-/// The element's nodes in eq. 28 order.
-std::array<std::size_t, 4> element_nodes(const grid::Grid& g, std::int64_t i, std::int64_t j) {
-  std::array<std::size_t, 4> n{};
-  for (int k = 0; k < 4; ++k) n[k] = g.node(i + kCorner[k][0], j + kCorner[k][1]);
-  return n;
-}
 
 /// Pass 1 of the limiter (docs/CRACK-FLOW.md §3): per node, the low-order outflow capacity
 /// L_nn p_n into cap and the antidiffusive outflow sum_m d_nm max(0, p_m - p_n) into out.
