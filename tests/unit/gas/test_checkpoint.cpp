@@ -70,7 +70,7 @@ struct Run {
         cracks(crack_flow) {
     if (!cracks) return;
     // cracks of 1 mm (w²/12) in a column of cells by the hole's right edge, with moments xx,
-    // yy, xy, px, py, ss of a line density (update.hpp, set_crack_moments)
+    // yy, xy, px, py, ss of a line density (gas_solver/update.hpp)
     for (std::vector<double>& m : k) m.assign(grid.node_count(), 0.0);
     const double w = 1e-6 / 12.0;
     for (std::int64_t j = 10; j < 22; ++j) {
