@@ -40,8 +40,9 @@ double mass_outside_block(const io::H5File& gas, const std::string& group, const
 }
 
 // The scene's window is 2.5 us: at Example 2's 10 us the interface-work mismatch was 7.1 % and
-// the budget 2.19 %, the coupling window's error (issue 13), measured at 2.8 % and 0.83 % at
-// 2.5 us for the same wall time (docs/CRACK-FLOW.md §6).
+// the budget 2.19 %, the coupling window's error (issue 13); at 2.5 us 2.8 % and 0.83 % for the
+// same wall time. With the crack line element: 6.3 % of the gas leaves the block, the first
+// escape at 0.58 ms, the budget 0.82 % (docs/CRACK-FLOW.md §6).
 TEST(Example2CrackFlow, GasLeavesTheBlockThroughTheCracksAndTheHolePressureFallsAfterIt) {
   const SceneRun run = run_scene(
       fs::path(BLAST_SOURCE_DIR) / "configs/examples/example2-gmesh3-crack-flow.json",
