@@ -126,6 +126,7 @@ void cracking_pass(const Law& law, const ElementData& el, fracture::Cracks& c, c
 Solid::Solid(mesh::Mesh m, material::Law law, double density, double thickness)
     : mesh_(std::move(m)), law_(law), density_(density), thickness_(thickness) {
   const std::size_t nn = mesh_.nodes(), nt = mesh_.triangles();
+  scene_nodes_ = nn;
   x = mesh_.x;
   y = mesh_.y;
   for (auto* v : {&vx, &vy, &fx, &fy, &fex, &fey, &mass}) v->assign(nn, 0.0);

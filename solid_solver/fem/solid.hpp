@@ -246,6 +246,7 @@ class Solid {
   double young_ = 0;
   std::vector<std::uint8_t> active_;  ///< per triangle: has a free edge
   std::uint64_t mesh_version_ = 0;
+  std::size_t scene_nodes_ = 0;  ///< nodes of the mesh as built, before any split (load() checks)
   double contact_energy_ = 0, friction_power_ = 0, friction_work_ = 0;
   double wall_fx_ = 0, wall_fy_ = 0;  ///< N, total wall force at the last evaluation
   double wall_ix_ = 0, wall_iy_ = 0;  ///< N s, accumulated

@@ -77,7 +77,9 @@ void Solid::save(restart::Writer& w) const {
 }
 
 void Solid::load(restart::Reader& r) {
-  const std::size_t nt = triangles(), scene_nodes = nodes();
+  // Splits only add nodes: a state holds at least the mesh's nodes as built. Not the current
+  // count: an implicit window's checkpoint is restored into a solid that split since.
+  const std::size_t nt = triangles(), scene_nodes = scene_nodes_;
   mesh_.x = r.array_any<double>("solid.mesh.x");
   const std::size_t nn = mesh_.x.size();
   r.check(nn >= scene_nodes, "solid.mesh.x",

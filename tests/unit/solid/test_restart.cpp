@@ -152,6 +152,25 @@ TEST(SolidRestart, StateBeforeContactSwitchesOnResumesBitwise) {
   expect_same_after_resume(a, temp_file("early.state"));
 }
 
+// Implicit coupling restores the window's checkpoint into the live solid, which may have split
+// nodes since: the state then holds fewer nodes than the solid (it was refused as "the state
+// of another mesh" when the first implicit run of Example 2 split inside a window).
+TEST(SolidRestart, ACheckpointRestoresIntoTheSolidThatSplitSince) {
+  Block a(borehole_block());
+  a.start();
+  a.run(kBefore);
+  const fs::path file = temp_file("checkpoint.state");
+  const std::size_t nodes = a.m.solid->nodes();
+  a.save(file);
+  a.run(kAfter);
+  const std::vector<double> first = outcome(a);
+  ASSERT_GT(a.m.solid->nodes(), nodes) << "no split after the checkpoint";
+  a.load(file);
+  EXPECT_EQ(a.m.solid->nodes(), nodes);
+  a.run(kAfter);
+  EXPECT_EQ(first_difference(first, outcome(a)), -1) << "the repeated steps differ";
+}
+
 TEST(SolidRestart, ResumedRunWithErodedTrianglesIsBitwiseTheSame) {
   Block a(borehole_block(), false);
   a.start();
