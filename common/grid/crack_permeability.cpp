@@ -4,6 +4,7 @@
 #include <cassert>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 namespace blast::grid {
 
@@ -80,17 +81,28 @@ void walk_cells(const Grid& g, const CrackSegment& c, Visit&& visit) {
   }
 }
 
+/// A segment's direction, length and cubic-law conductance per unit length over a cell;
+/// none for a closed (w <= 0) or empty segment.
+struct SegmentFrame {
+  double dx, dy, length, tx, ty, per_length;
+};
+std::optional<SegmentFrame> frame(const Grid& g, const CrackSegment& c) {
+  const double dx = c.x1 - c.x0, dy = c.y1 - c.y0;
+  const double length = std::hypot(dx, dy);
+  if (!(c.aperture_cubed > 0.0) || !(length > 0.0)) return std::nullopt;
+  return SegmentFrame{dx, dy, length, dx / length, dy / length,
+                      c.aperture_cubed / (12.0 * g.a * g.a)};  // cubic law over the cell
+}
+
 }  // namespace
 
 void add_crack_segment(const Grid& g, const CrackSegment& c, std::span<double> kxx,
                        std::span<double> kyy, std::span<double> kxy) {
   assert(kxx.size() == g.node_count() && kyy.size() == g.node_count() &&
          kxy.size() == g.node_count());
-  const double dx = c.x1 - c.x0, dy = c.y1 - c.y0;
-  const double length = std::hypot(dx, dy);
-  if (!(c.aperture_cubed > 0.0) || !(length > 0.0)) return;  // closed or empty: nothing flows
-  const double tx = dx / length, ty = dy / length;
-  const double per_length = c.aperture_cubed / (12.0 * g.a * g.a);  // cubic law over the cell
+  const std::optional<SegmentFrame> fr = frame(g, c);
+  if (!fr) return;  // closed or empty: nothing flows
+  const auto [dx, dy, length, tx, ty, per_length] = *fr;
   walk_cells(g, c, [&](std::int64_t i, std::int64_t j, double s0, double s1) {
     const std::size_t n = g.node(i, j);
     const double f = per_length * (s1 - s0) * length;
@@ -112,11 +124,9 @@ namespace {
 
 /// One segment's six moments (docs/CRACK-FLOW.md §2), added into m.
 void add_crack_moments(const Grid& g, const CrackSegment& c, const CrackMoments& m) {
-  const double dx = c.x1 - c.x0, dy = c.y1 - c.y0;
-  const double length = std::hypot(dx, dy);
-  if (!(c.aperture_cubed > 0.0) || !(length > 0.0)) return;  // closed or empty: nothing flows
-  const double tx = dx / length, ty = dy / length;
-  const double per_length = c.aperture_cubed / (12.0 * g.a * g.a);  // cubic law over the cell
+  const std::optional<SegmentFrame> fr = frame(g, c);
+  if (!fr) return;  // closed or empty: nothing flows
+  const auto [dx, dy, length, tx, ty, per_length] = *fr;
   walk_cells(g, c, [&](std::int64_t i, std::int64_t j, double s0, double s1) {
     const std::size_t n = g.node(i, j);
     const double xc = g.x(i) + 0.5 * g.a, yc = g.y(j) + 0.5 * g.a;  // the cell's centre
