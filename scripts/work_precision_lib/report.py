@@ -28,8 +28,11 @@ def rel(v, ref):
 
 def reference_value(scene, point, records, q):
     if q == "peak":  # no closed form: the finest explicit run
-        finest = min((p for p in scene.points if p.line == "explicit"), key=lambda p: p.value)
-        return records[finest.id]["q"].get(q)
+        explicit = [p for p in scene.points if p.line == "explicit"]
+        if not explicit:
+            return None
+        ref = records[min(explicit, key=lambda p: p.value).id]
+        return ref["q"].get(q) if ref["status"] == "completed" else None
     if point.reference == "exact":
         return scene.exact.get(q, 0.0)
     ref = records.get(point.reference if point.reference != "self" else point.id)

@@ -7,3 +7,6 @@ add_test(NAME FunctionLength COMMAND python3 ${PROJECT_SOURCE_DIR}/scripts/check
 add_test(NAME FunctionLengthChecker COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/lint/test_check_function_length.py)
 # The reference checker's own tests on made-up repositories.
 add_test(NAME DocReferencesChecker COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/lint/test_check_doc_refs.py)
+# The work-precision report's analysis (exact references, orders, headline, failed runs kept)
+# and its quick gas and solid sweeps run end to end on the built coupler (scripts/work_precision.py).
+add_test(NAME WorkPrecisionReport COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/lint/test_work_precision.py $<TARGET_FILE:coupler>)
