@@ -13,8 +13,12 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(BLAST_WERROR "Treat compiler warnings as errors" OFF)
 option(BLAST_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+# What a build makes (docs/CONTRIBUTING.md, "Build and test"): the release preset builds what a
+# run needs (coupler, gas_solver, solid_solver, the participant library), the dev and asan
+# presets the test suite too. The benchmarks are always defined; BLAST_BUILD_BENCH OFF only
+# leaves them out of the default target (`cmake --build --preset bench` builds them all).
 option(BLAST_BUILD_TESTS "Build the test suite" ON)
-option(BLAST_BUILD_BENCH "Build the benchmarks in tests/bench" ON)
+option(BLAST_BUILD_BENCH "Build the benchmarks (tests/bench) with the default target" ON)
 
 # --- dependencies: Debian packages only (scripts/install-deps.sh) -------------------------
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -68,4 +72,10 @@ if(BLAST_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
   add_subdirectory(tests)
+endif()
+# The benchmarks link no GoogleTest: a build without the tests still has them on request.
+if(BLAST_BUILD_BENCH)
+  add_subdirectory(tests/bench)
+else()
+  add_subdirectory(tests/bench EXCLUDE_FROM_ALL)
 endif()

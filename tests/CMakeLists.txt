@@ -10,6 +10,4 @@ add_subdirectory(regression)
 add_subdirectory(fuzz)
 add_subdirectory(faults)
 add_subdirectory(stress)
-if(BLAST_BUILD_BENCH)
-  add_subdirectory(bench)
-endif()
+# bench/ is added by the top-level CMakeLists.txt, with or without the tests.
