@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
-# Installs the dependencies, builds blastsim (release preset) and runs the default scene: the
-# paper's Example 2 on G-mesh 3 (configs/examples/example2-gmesh3.json: 1 x 1 m rock block,
-# 0.33 m hole of ANFO, Rankine fracture and contact, 1 ms, rock elements of 0.01 m), then
-# draws its plots into results/<scene name>/plots/.
+# Installs the dependencies, builds blastsim (release preset: the coupler, both solvers and the
+# participant library, not the tests; docs/CONTRIBUTING.md, "Build and test") and runs the
+# default scene: the paper's Example 2 on G-mesh 3 (configs/examples/example2-gmesh3.json:
+# 1 x 1 m rock block, 0.33 m hole of ANFO, Rankine fracture and contact, 1 ms, rock elements
+# of 0.01 m), then draws its plots into results/<scene name>/plots/.
 # Extra arguments: another scene file, then options for the coupler.
 set -euo pipefail
 cd "$(dirname "$0")/.."
