@@ -43,6 +43,7 @@ void ImplicitIntegrator::prepare(const grid::Grid& g) {
   Cinv_.resize(N);
   Pn_.resize(N);
   dirichlet_.assign(nodes_, 0);
+  dirichlet_pad_.assign(A_.size(), 0);
 }
 
 void ImplicitIntegrator::assemble(const grid::Grid& g, const State& s, double h) {
@@ -50,7 +51,7 @@ void ImplicitIntegrator::assemble(const grid::Grid& g, const State& s, double h)
   // gathered per node from its four elements (the padded ring of coefficients is zero, so
   // entries to nodes outside vanish); Dirichlet nodes eliminated symmetrically
   const std::size_t ew = padded_element_stride(g);
-  const std::size_t w = g.nx + 1;
+  const std::size_t pw = A_.stride();
   constexpr double k6 = 1.0 / 6.0;
   for (std::int64_t j = 0; j <= g.ny; ++j)
     for (std::int64_t i = 0; i <= g.nx; ++i) {
@@ -69,19 +70,12 @@ void ImplicitIntegrator::assemble(const grid::Grid& g, const State& s, double h)
                                     -k6 * (cNE + cNW),
                                     -2 * k6 * cNE};
       for (std::size_t k = 0; k < 9; ++k) {
-        const long di = static_cast<long>(k % 3) - 1, dj = static_cast<long>(k / 3) - 1;
-        const long ii = static_cast<long>(i) + di, jj = static_cast<long>(j) + dj;
-        const bool inside =
-            ii >= 0 && jj >= 0 && ii <= static_cast<long>(g.nx) && jj <= static_cast<long>(g.ny);
-        const bool dm =
-            inside && dirichlet_[static_cast<std::size_t>(ii + static_cast<long>(w) * jj)];
-        double v = h * H[k];
-        if (k == 4)
-          v = dirichlet_[n] ? 1.0 : Cinv_[static_cast<Eigen::Index>(n)] + v;
-        else if (!inside || dirichlet_[n] || dm)
-          v = 0.0;
-        A_.a[k][pn] = v;
+        // a Dirichlet node's row is the identity, its column zero elsewhere
+        const std::size_t m = pn + k % 3 + pw * (k / 3) - 1 - pw;  // the neighbour, padded
+        const bool zero = k != 4 && (dirichlet_pad_[pn] != 0 || dirichlet_pad_[m] != 0);
+        A_.a[k][pn] = zero ? 0.0 : h * H[k];
       }
+      A_.a[4][pn] = dirichlet_pad_[pn] != 0 ? 1.0 : Cinv_[static_cast<Eigen::Index>(n)] + h * H[4];
     }
 }
 
@@ -126,9 +120,12 @@ double ImplicitIntegrator::start_step(GasSolver& gas) {
     Pn_[k] = s.p[static_cast<std::size_t>(k)];
   }
   Mk_ = Mn_;
+  mg_current_ = false;
   if (gas.prm.open_boundary)  // held at the ambient state during the solve
     for (const std::size_t n : gas.open.nodes()) {
       dirichlet_[n] = 1;
+      const std::size_t w = gas.grid.nx + 1;
+      dirichlet_pad_[A_.at(n % w, n / w)] = 1;
       Mk_[static_cast<Eigen::Index>(n)] = gas.open.ambient_mass(gas.prm, s, n);
     }
   return std::max(Mn_.cwiseAbs().maxCoeff(), 1e-300);
@@ -158,12 +155,15 @@ void ImplicitIntegrator::newton_update(GasSolver& gas, double h) {
     Cinv_[k] = s.Vp[n] / s.c2[n];
   }
   assemble(g, s, h);
-  mg_.setup(A_);
+  // the V-cycle of the step's first Newton matrix preconditions the later ones too (an SPD
+  // preconditioner of the same grid: CG stays exact); its set-up costs a dozen CG iterations
+  if (!mg_current_) mg_.setup(A_);
+  mg_current_ = true;
   b_pad_.assign(A_.size(), 0.0);
   for (std::int64_t j = 0; j <= g.ny; ++j)
     for (std::int64_t i = 0; i <= g.nx; ++i)
       b_pad_[A_.at(i, j)] = -F_[static_cast<Eigen::Index>(g.node(i, j))];
-  const PcgResult lin = pcg(A_, mg_, b_pad_, z_pad_, opt_.linear_tolerance, 1000);
+  const PcgResult lin = pcg(A_, mg_, b_pad_, z_pad_, opt_.linear_tolerance, 1000, pcg_work_);
   for (std::int64_t j = 0; j <= g.ny; ++j)
     for (std::int64_t i = 0; i <= g.nx; ++i)
       z_[static_cast<Eigen::Index>(g.node(i, j))] = z_pad_[A_.at(i, j)];

@@ -58,9 +58,12 @@ class ImplicitIntegrator final : public Integrator {
   ImplicitOptions opt_;
   std::size_t nodes_ = 0;
   Stencil9 A_;    ///< C^-1 + h H, padded 9-point stencil
-  Multigrid mg_;  ///< its preconditioner
+  Multigrid mg_;  ///< its preconditioner, set up at the first Newton iteration of a step
+  bool mg_current_ = false;  ///< mg_ was set up in this step
+  PcgWork pcg_work_;
   std::vector<double> b_pad_, z_pad_;
   std::vector<unsigned char> dirichlet_;  ///< open-boundary nodes (held at ambient)
+  std::vector<unsigned char> dirichlet_pad_;  ///< the same in A_'s padded layout (ring 0)
   Eigen::VectorXd F_, z_, Mn_, Un_, Mk_, Cinv_, Pn_;
 };
 

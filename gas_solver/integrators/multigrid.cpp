@@ -14,23 +14,25 @@ inline std::ptrdiff_t offset(int k, std::size_t w) {
   return di + static_cast<std::ptrdiff_t>(w) * dj;
 }
 
+/// One Gauss-Seidel relaxation of node n (padded index, stride w).
+inline void relax(const Stencil9& A, const double* b, double* x, std::size_t n, std::size_t w) {
+  const double* xs = x + n - w;
+  const double* xn = x + n + w;
+  const double s = b[n] - (A.a[0][n] * xs[-1] + A.a[1][n] * xs[0] + A.a[2][n] * xs[1] +
+                           A.a[3][n] * x[n - 1] + A.a[5][n] * x[n + 1] + A.a[6][n] * xn[-1] +
+                           A.a[7][n] * xn[0] + A.a[8][n] * xn[1]);
+  x[n] = s / A.a[4][n];
+}
+
 /// One Gauss-Seidel sweep on A x = b, forward (rows ascending) or backward.
 void gauss_seidel(const Stencil9& A, const double* b, double* x, bool forward) {
   const std::size_t w = A.stride();
-  std::array<std::ptrdiff_t, 9> off{};
-  for (int k = 0; k < 9; ++k) off[static_cast<std::size_t>(k)] = offset(k, w);
-  auto relax = [&](std::size_t n) {
-    double s = b[n];
-    for (std::size_t k = 0; k < 9; ++k)
-      if (k != 4) s -= A.a[k][n] * x[static_cast<std::ptrdiff_t>(n) + off[k]];
-    x[n] = s / A.a[4][n];
-  };
   if (forward) {
     for (std::size_t j = 0; j <= A.ny; ++j)
-      for (std::size_t i = 0; i <= A.nx; ++i) relax(A.at(i, j));
+      for (std::size_t n = A.at(0, j), e = n + A.nx; n <= e; ++n) relax(A, b, x, n, w);
   } else {
     for (std::size_t j = A.ny + 1; j-- > 0;)
-      for (std::size_t i = A.nx + 1; i-- > 0;) relax(A.at(i, j));
+      for (std::size_t n = A.at(A.nx, j) + 1, e = A.at(0, j); n-- > e;) relax(A, b, x, n, w);
   }
 }
 
@@ -43,87 +45,87 @@ void residual(const Stencil9& A, const double* b, const double* x, double* r) {
   }
 }
 
-/// The bilinear prolongation weights of fine index f onto coarse indices: f even -> f/2
-/// (weight 1); f odd -> (f-1)/2 and (f+1)/2 (1/2 each). Returns the count (1 or 2).
-inline int parents(std::size_t f, std::array<std::size_t, 2>& c, std::array<double, 2>& w) {
-  if (f % 2 == 0) {
-    c[0] = f / 2;
-    w[0] = 1.0;
-    return 1;
-  }
-  c = {(f - 1) / 2, (f + 1) / 2};
-  w = {0.5, 0.5};
-  return 2;
+/// The hat weight of the bilinear prolongation at fine offset d from a coarse node's fine
+/// position: 1 at 0, 1/2 at +-1, 0 beyond.
+constexpr double hat(int d) { return d == 0 ? 1.0 : (d == 1 || d == -1) ? 0.5 : 0.0; }
+
+/// One product of P^T A P: coarse entry kc of coarse node c gains weight * A[f][k], f the fine
+/// node at offset (dx, dy) from c's fine position.
+struct GalerkinTerm {
+  int dx, dy, k, kc;
+  double weight;
+};
+
+/// The 169 nonzero terms, ordered by kc: f = 2c + d (|d| <= 1, weight hat(d)), its neighbour
+/// g = f + off(k), coarse neighbour c' = c + off(kc) with weight hat(g - 2c') (13 of 27
+/// combinations per axis; 49 terms for the centre entry, 21 per edge, 9 per corner).
+std::vector<GalerkinTerm> galerkin_terms() {
+  std::vector<GalerkinTerm> t;
+  for (int kc = 0; kc < 9; ++kc)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx)
+        for (int k = 0; k < 9; ++k) {
+          const int gx = dx + k % 3 - 1, gy = dy + k / 3 - 1;
+          const double w = hat(dx) * hat(dy) * hat(gx - 2 * (kc % 3 - 1)) *
+                           hat(gy - 2 * (kc / 3 - 1));
+          if (w != 0.0) t.push_back({dx, dy, k, kc, w});
+        }
+  assert(t.size() == 169);
+  return t;
 }
 
-/// Galerkin coarse operator P^T A P (bilinear P), exact for any 9-point A.
+/// Galerkin coarse operator P^T A P (bilinear P), exact for any 9-point A: per coarse node the
+/// 169 products of the table (fine nodes outside the grid are the padded ring, where A is 0).
 void galerkin(const Stencil9& A, Stencil9& C) {
-  C.resize(A.nx / 2, A.ny / 2);
-  for (std::size_t j = 0; j <= A.ny; ++j)
-    for (std::size_t i = 0; i <= A.nx; ++i) {
-      const std::size_t n = A.at(i, j);
-      std::array<std::size_t, 2> ci{}, cj{};
-      std::array<double, 2> wi{}, wj{};
-      const int ni = parents(i, ci, wi), nj = parents(j, cj, wj);
-      for (int k = 0; k < 9; ++k) {
-        const double v = A.a[static_cast<std::size_t>(k)][n];
-        if (v == 0.0) continue;
-        const std::size_t mi = i + static_cast<std::size_t>(k % 3) - 1;  // the neighbour
-        const std::size_t mj = j + static_cast<std::size_t>(k / 3) - 1;
-        std::array<std::size_t, 2> di{}, dj{};
-        std::array<double, 2> vi{}, vj{};
-        const int mi_n = parents(mi, di, vi), mj_n = parents(mj, dj, vj);
-        // row parents (I, J) of (i, j), column parents (I', J') of (mi, mj)
-        for (int a = 0; a < nj; ++a)
-          for (int b = 0; b < ni; ++b) {
-            const double wr = wj[static_cast<std::size_t>(a)] * wi[static_cast<std::size_t>(b)] * v;
-            const std::size_t I = ci[static_cast<std::size_t>(b)],
-                              J = cj[static_cast<std::size_t>(a)];
-            const std::size_t cn = C.at(I, J);
-            for (int c = 0; c < mj_n; ++c)
-              for (int d = 0; d < mi_n; ++d) {
-                const std::size_t I2 = di[static_cast<std::size_t>(d)],
-                                  J2 = dj[static_cast<std::size_t>(c)];
-                const int kk = static_cast<int>((J2 + 1 - J) * 3 + (I2 + 1 - I));
-                assert(I2 + 1 >= I && I2 <= I + 1 && J2 + 1 >= J && J2 <= J + 1);
-                C.a[static_cast<std::size_t>(kk)][cn] +=
-                    wr * vj[static_cast<std::size_t>(c)] * vi[static_cast<std::size_t>(d)];
-              }
-          }
+  static const std::vector<GalerkinTerm> terms = galerkin_terms();
+  if (C.nx != A.nx / 2 || C.ny != A.ny / 2) C.resize(A.nx / 2, A.ny / 2);  // ring: 0
+  const auto w = static_cast<std::ptrdiff_t>(A.stride());
+  std::array<const double*, 169> src{};  // A's entry k at the term's fine offset
+  std::array<double, 169> weight{};
+  std::array<std::size_t, 10> first{};   // terms of entry kc: first[kc] .. first[kc + 1]
+  for (std::size_t t = 0; t < terms.size(); ++t) {
+    const GalerkinTerm& g = terms[t];
+    src[t] = A.a[static_cast<std::size_t>(g.k)].data() + g.dx + w * g.dy;
+    weight[t] = g.weight;
+    first[static_cast<std::size_t>(g.kc) + 1] = t + 1;
+  }
+  for (std::size_t J = 0; J <= C.ny; ++J)
+    for (std::size_t I = 0; I <= C.nx; ++I) {
+      const std::size_t f0 = A.at(2 * I, 2 * J), cn = C.at(I, J);
+      for (std::size_t kc = 0; kc < 9; ++kc) {
+        double c = 0.0;
+        for (std::size_t t = first[kc]; t < first[kc + 1]; ++t) c += weight[t] * src[t][f0];
+        C.a[kc][cn] = c;
       }
     }
 }
 
-/// r_c = P^T r_f (full weighting of the bilinear prolongation).
+/// r_c = P^T r_f (full weighting of the bilinear prolongation): the hat-weighted sum of the
+/// 3 x 3 fine nodes around each coarse node's fine position (the fine ring holds 0).
 void restrict_to(const Stencil9& F, const double* rf, const Stencil9& C, double* bc) {
-  std::fill(bc, bc + C.size(), 0.0);
-  for (std::size_t j = 0; j <= F.ny; ++j)
-    for (std::size_t i = 0; i <= F.nx; ++i) {
-      std::array<std::size_t, 2> ci{}, cj{};
-      std::array<double, 2> wi{}, wj{};
-      const int ni = parents(i, ci, wi), nj = parents(j, cj, wj);
-      const double v = rf[F.at(i, j)];
-      for (int a = 0; a < nj; ++a)
-        for (int b = 0; b < ni; ++b)
-          bc[C.at(ci[static_cast<std::size_t>(b)], cj[static_cast<std::size_t>(a)])] +=
-              wi[static_cast<std::size_t>(b)] * wj[static_cast<std::size_t>(a)] * v;
+  const std::size_t w = F.stride();
+  for (std::size_t J = 0; J <= C.ny; ++J)
+    for (std::size_t I = 0; I <= C.nx; ++I) {
+      const double* s = rf + F.at(2 * I, 2 * J) - w;
+      const double* m = s + w;
+      const double* n = m + w;
+      bc[C.at(I, J)] = 0.25 * (s[-1] + s[1] + n[-1] + n[1]) +
+                       0.5 * (s[0] + n[0] + m[-1] + m[1]) + m[0];
     }
 }
 
-/// x_f += P x_c (bilinear).
+/// x_f += P x_c (bilinear): even fine indices take their coarse node, odd ones the mean of
+/// the two around them.
 void prolong_add(const Stencil9& C, const double* xc, const Stencil9& F, double* xf) {
-  for (std::size_t j = 0; j <= F.ny; ++j)
+  for (std::size_t j = 0; j <= F.ny; ++j) {
+    const double* c0 = xc + C.at(0, j / 2);
+    const double* c1 = xc + C.at(0, (j + 1) / 2);
+    double* f = xf + F.at(0, j);
     for (std::size_t i = 0; i <= F.nx; ++i) {
-      std::array<std::size_t, 2> ci{}, cj{};
-      std::array<double, 2> wi{}, wj{};
-      const int ni = parents(i, ci, wi), nj = parents(j, cj, wj);
-      double s = 0.0;
-      for (int a = 0; a < nj; ++a)
-        for (int b = 0; b < ni; ++b)
-          s += wi[static_cast<std::size_t>(b)] * wj[static_cast<std::size_t>(a)] *
-               xc[C.at(ci[static_cast<std::size_t>(b)], cj[static_cast<std::size_t>(a)])];
-      xf[F.at(i, j)] += s;
+      const std::size_t i0 = i / 2, i1 = (i + 1) / 2;
+      f[i] += 0.25 * (c0[i0] + c0[i1] + c1[i0] + c1[i1]);
     }
+  }
 }
 
 double dot(const std::vector<double>& a, const std::vector<double>& b) {
@@ -172,12 +174,16 @@ void Multigrid::setup(const Stencil9& fine) {
   x_.resize(count);
   b_.resize(count);
   r_.resize(count);
+  // the vectors keep their zero ring from one set-up to the next of the same grid
+  const auto fit = [](std::vector<double>& v, std::size_t n) {
+    if (v.size() != n) v.assign(n, 0.0);
+  };
   for (std::size_t l = 1; l < count; ++l) {
     galerkin(op(l - 1), ops_[l]);
-    x_[l].assign(ops_[l].size(), 0.0);
-    b_[l].assign(ops_[l].size(), 0.0);
+    fit(x_[l], ops_[l].size());
+    fit(b_[l], ops_[l].size());
   }
-  for (std::size_t l = 0; l < count; ++l) r_[l].assign(op(l).size(), 0.0);
+  for (std::size_t l = 0; l < count; ++l) fit(r_[l], op(l).size());
   // the coarsest level, assembled (node order i + (nx+1) j) and factorised
   const Stencil9& Z = op(count - 1);
   const auto N = static_cast<Eigen::Index>((Z.nx + 1) * (Z.ny + 1));
@@ -207,10 +213,8 @@ std::size_t Multigrid::coarsest_nodes() const {
   return (Z.nx + 1) * (Z.ny + 1);
 }
 
-void Multigrid::cycle(std::size_t l) {
+void Multigrid::cycle(std::size_t l, const double* b, double* x) {
   const Stencil9& A = op(l);
-  double* x = x_[l].data();
-  const double* b = b_[l].data();
   if (l + 1 == ops_.size()) {  // coarsest: direct
     for (std::size_t j = 0; j <= A.ny; ++j)
       for (std::size_t i = 0; i <= A.nx; ++i)
@@ -225,26 +229,33 @@ void Multigrid::cycle(std::size_t l) {
   residual(A, b, x, r_[l].data());
   std::fill(x_[l + 1].begin(), x_[l + 1].end(), 0.0);
   restrict_to(A, r_[l].data(), ops_[l + 1], b_[l + 1].data());
-  cycle(l + 1);
+  cycle(l + 1, b_[l + 1].data(), x_[l + 1].data());
   prolong_add(ops_[l + 1], x_[l + 1].data(), A, x);
   gauss_seidel(A, b, x, false);  // post-smoothing (the adjoint: a symmetric V-cycle)
 }
 
 void Multigrid::vcycle(const double* b, double* x) {
   assert(fine_ != nullptr);
-  // level 0 works in the caller's vectors
-  const std::size_t n = fine_->size();
-  x_[0].assign(n, 0.0);
-  b_[0].assign(b, b + n);
-  cycle(0);
-  std::copy_n(x_[0].data(), n, x);
+  // level 0 works in the caller's vectors (x from 0; the padded ring stays 0)
+  std::fill(x, x + fine_->size(), 0.0);
+  cycle(0, b, x);
 }
 
 PcgResult pcg(const Stencil9& A, Multigrid& mg, const std::vector<double>& b,
               std::vector<double>& x, double tol, int max_iterations) {
+  PcgWork work;
+  return pcg(A, mg, b, x, tol, max_iterations, work);
+}
+
+PcgResult pcg(const Stencil9& A, Multigrid& mg, const std::vector<double>& b,
+              std::vector<double>& x, double tol, int max_iterations, PcgWork& work) {
   const std::size_t n = A.size();
   x.assign(n, 0.0);
-  std::vector<double> r = b, z(n, 0.0), p(n, 0.0), q(n, 0.0);
+  std::vector<double>&r = work.r, &z = work.z, &p = work.p, &q = work.q;
+  r = b;
+  z.resize(n);
+  p.resize(n);
+  q.assign(n, 0.0);  // A.apply leaves its padded ring untouched
   const double bnorm = std::sqrt(dot(b, b));
   PcgResult res;
   if (bnorm == 0.0) return res;

@@ -39,7 +39,7 @@ struct Stencil9 {
 
 class Multigrid {
  public:
-  static constexpr std::size_t kCoarsestNodes = 2500;
+  static constexpr std::size_t kCoarsestNodes = 100;
 
   /// Builds the levels below `fine` (Galerkin) and factorises the coarsest one. `fine` must
   /// stay alive and unchanged until the next setup.
@@ -51,7 +51,8 @@ class Multigrid {
   std::size_t coarsest_nodes() const;
 
  private:
-  void cycle(std::size_t l);
+  /// x = V-cycle of level l applied to b (x from 0 on entry).
+  void cycle(std::size_t l, const double* b, double* x);
   const Stencil9& op(std::size_t l) const { return l == 0 ? *fine_ : ops_[l]; }
 
   const Stencil9* fine_ = nullptr;
@@ -67,8 +68,17 @@ struct PcgResult {
   double relative_residual = 0.0;
 };
 
-/// Conjugate gradient on A x = b preconditioned by one V-cycle of `mg` (set up for A),
-/// from x = 0, until |r| <= tol |b| or max_iterations; padded vectors of A's layout.
+/// The work vectors of pcg, kept by a caller that solves many systems of one size.
+struct PcgWork {
+  std::vector<double> r, z, p, q;
+};
+
+/// Conjugate gradient on A x = b preconditioned by one V-cycle of `mg` (set up for A, or for
+/// an earlier A of the same grid: any SPD preconditioner keeps CG exact, only its count
+/// changes), from x = 0, until |r| <= tol |b| or max_iterations; padded vectors of A's layout.
+PcgResult pcg(const Stencil9& A, Multigrid& mg, const std::vector<double>& b,
+              std::vector<double>& x, double tol, int max_iterations, PcgWork& work);
+/// The same with its own work vectors.
 PcgResult pcg(const Stencil9& A, Multigrid& mg, const std::vector<double>& b,
               std::vector<double>& x, double tol, int max_iterations);
 

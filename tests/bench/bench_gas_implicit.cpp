@@ -4,7 +4,8 @@
 // "Implicit against explicit"). Run from a release build:
 //   cmake --preset release -B build/release && cmake --build build/release --target bench_gas_implicit
 //   build/release/bin/bench_gas_implicit [cells = 192] [end time = 2e-4 s] [scene file]
-//   build/release/bin/bench_gas_implicit 192 2e-4 implicit|explicit    # one run, for perf
+//   build/release/bin/bench_gas_implicit 192 2e-4 implicit|explicit ['{"key": value}']
+//     one run without the reference (for perf), its gas.time_integration keys overridden
 // Each integrator advances the gas as gas_solver/main.cpp does in a gas-only run: windows of the
 // scene's coupling.window, in each window steps of min(max_step, what is left of the window).
 // Printed per integrator: wall and CPU time, steps, Newton and CG iterations, the centre probe's
@@ -129,7 +130,9 @@ int main(int argc, char** argv) {
         .at("time_integration");
   };
   if (one) {  // one run without the reference, for a profiler
-    const Run r = run(sc, ti(only.c_str()), only, end);
+    nlohmann::json keys = ti(only.c_str());
+    if (argc > 4) keys.update(nlohmann::json::parse(argv[4]));
+    const Run r = run(sc, keys, keys.dump(), end);
     print(r, r.centre, r);
     return 0;
   }

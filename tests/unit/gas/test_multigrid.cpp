@@ -86,9 +86,9 @@ TEST(Multigrid, LevelsHalveEvenGridsDownToTheDirectSolve) {
     mg.setup(model(n, 0.5));
     return std::pair{mg.levels(), mg.coarsest_nodes()};
   };
-  EXPECT_EQ(levels(8), std::pair(std::size_t{1}, std::size_t{81}));     // small: direct
-  EXPECT_EQ(levels(64), std::pair(std::size_t{2}, std::size_t{1089}));  // 65² -> 33²
-  EXPECT_EQ(levels(256), std::pair(std::size_t{4}, std::size_t{1089}));
+  EXPECT_EQ(levels(8), std::pair(std::size_t{1}, std::size_t{81}));   // small: direct
+  EXPECT_EQ(levels(64), std::pair(std::size_t{4}, std::size_t{81}));  // 65² -> 33² -> 17² -> 9²
+  EXPECT_EQ(levels(256), std::pair(std::size_t{6}, std::size_t{81}));
   EXPECT_EQ(levels(100), std::pair(std::size_t{3}, std::size_t{26 * 26}));  // 25: odd
   EXPECT_EQ(levels(65), std::pair(std::size_t{1}, std::size_t{66 * 66}));   // odd: direct
 }
