@@ -88,8 +88,12 @@ ObjectSchema explicit_integration() {
 
 ObjectSchema implicit_integration() {
   ObjectSchema i("backward Euler on the mass, Newton with a CG solve of the 9-point system");
-  i.number("max_step_factor", 100.0, "1", Range::non_negative(),
-              "step at most this times the explicit bound; 0: one step per window")
+  i.number("max_step_factor", 0.0, "1", Range::non_negative(),
+              "step at most this times the explicit bound; 0: no such bound (the step is set "
+              "by step_tolerance)")
+      .number("step_tolerance", 1e-4, "1", Range::positive(),
+              "largest local error estimate of a step, (h/2) max |H p(new) - H p(old)| / max "
+              "nodal mass (docs/GAS.md); larger steps are taken again shorter")
       .number("newton_tolerance", 1e-10, "1", Range::positive(),
               "Newton stops when max |residual| / max nodal mass is below this")
       .integer("max_newton_iterations", 50, Range::closed(1, 10000),

@@ -21,6 +21,7 @@ const std::map<std::string, Factory>& registry() {
        [](const nlohmann::json& c) -> std::unique_ptr<Integrator> {
          ImplicitOptions o;
          o.max_step_factor = c.at("max_step_factor").get<double>();
+         o.step_tolerance = c.at("step_tolerance").get<double>();
          o.newton_tolerance = c.at("newton_tolerance").get<double>();
          o.max_newton_iterations = c.at("max_newton_iterations").get<int>();
          o.linear_tolerance = c.at("linear_tolerance").get<double>();

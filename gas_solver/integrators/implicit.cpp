@@ -80,35 +80,53 @@ void ImplicitIntegrator::assemble(const grid::Grid& g, const State& s, double h)
 }
 
 void ImplicitIntegrator::step(GasSolver& gas, double h) {
-  step_to(gas, h, gas.t + h);
+  double est = 0.0, res = 0.0;
+  try_step(gas, h, gas.t + h, true, est, res);
 }
 
-void ImplicitIntegrator::step_to(GasSolver& gas, double h, double t_new) {
+bool ImplicitIntegrator::try_step(GasSolver& gas, double h, double t_new, bool force,
+                                  double& est, double& res) {
   if (gas.prm.h_form != HForm::ClosedForm)
     throw GasError("gas.time_integration.type = \"implicit\" needs gas.h_matrix = \"closed-form\"");
   prepare(gas.grid);
   const double m_scale = start_step(gas);
-  bool converged = false;
-  double res = 0.0;
-  for (int it = 0; it <= opt_.max_newton_iterations; ++it) {
-    res = residual(gas, h) / m_scale;
-    if (res <= opt_.newton_tolerance) {
-      converged = true;
-      break;
-    }
-    if (it == opt_.max_newton_iterations) break;
-    newton_update(gas, h);
-  }
-  if (!converged)
+  first_iterate(gas);
+  const bool converged = newton(gas, h, m_scale, res);
+  est = converged ? error_estimate(h, gas.s, m_scale) : std::numeric_limits<double>::infinity();
+  if (!converged && force)
     throw GasError(fmt::format(
         "implicit gas step {:.6e} s at t = {:.6e} s: Newton did not converge in {} iterations "
         "(residual {:.3e} > gas.time_integration.newton_tolerance = {:.3e}); reduce "
-        "gas.time_integration.max_step_factor",
+        "gas.time_integration.step_tolerance",
         h, gas.t, opt_.max_newton_iterations, res, opt_.newton_tolerance));
+  if (!force && !(est <= opt_.step_tolerance)) {  // the step-start state is untouched but p
+    for (std::size_t n = 0; n < gas.s.p.size(); ++n) gas.s.p[n] = Pn_[static_cast<Eigen::Index>(n)];
+    ++rejected_;
+    return false;
+  }
   conservative_update(gas, h, m_scale);
   gas.finish_step(t_new);
   ++gas.counters.substeps;
   gas.counters.min_step = gas.counters.min_step > 0.0 ? std::min(gas.counters.min_step, h) : h;
+  return true;
+}
+
+bool ImplicitIntegrator::newton(GasSolver& gas, double h, double m_scale, double& res) {
+  for (int it = 0; it <= opt_.max_newton_iterations; ++it) {
+    res = residual(gas, h) / m_scale;
+    if (it == 0) q0_ = gas.s.q;  // the flux of the step start, for the estimate
+    if (res <= opt_.newton_tolerance) return true;
+    if (it == opt_.max_newton_iterations) break;
+    newton_update(gas, h);
+  }
+  return false;
+}
+
+double ImplicitIntegrator::error_estimate(double h, const State& s, double m_scale) const {
+  double worst = 0.0;
+  for (std::size_t n = 0; n < q0_.size(); ++n)
+    if (!dirichlet_[n]) worst = std::max(worst, std::abs(s.q[n] - q0_[n]));
+  return 0.5 * h * worst / m_scale;
 }
 
 double ImplicitIntegrator::start_step(GasSolver& gas) {
@@ -119,6 +137,10 @@ double ImplicitIntegrator::start_step(GasSolver& gas) {
     Un_[k] = s.U[static_cast<std::size_t>(k)];
     Pn_[k] = s.p[static_cast<std::size_t>(k)];
   }
+  return std::max(Mn_.cwiseAbs().maxCoeff(), 1e-300);
+}
+
+void ImplicitIntegrator::first_iterate(GasSolver& gas) {
   Mk_ = Mn_;
   mg_current_ = false;
   if (gas.prm.open_boundary)  // held at the ambient state during the solve
@@ -126,9 +148,8 @@ double ImplicitIntegrator::start_step(GasSolver& gas) {
       dirichlet_[n] = 1;
       const std::size_t w = gas.grid.nx + 1;
       dirichlet_pad_[A_.at(n % w, n / w)] = 1;
-      Mk_[static_cast<Eigen::Index>(n)] = gas.open.ambient_mass(gas.prm, s, n);
+      Mk_[static_cast<Eigen::Index>(n)] = gas.open.ambient_mass(gas.prm, gas.s, n);
     }
-  return std::max(Mn_.cwiseAbs().maxCoeff(), 1e-300);
 }
 
 double ImplicitIntegrator::residual(GasSolver& gas, double h) {
@@ -198,13 +219,25 @@ void ImplicitIntegrator::conservative_update(GasSolver& gas, double h, double m_
 
 void ImplicitIntegrator::advance(GasSolver& gas, double dt) {
   const double t_end = gas.t + dt;
+  double h = dt;  // each call starts from its whole interval (header: checkpoints)
+  int rejected = 0;
   while (gas.t < t_end) {
     const double left = t_end - gas.t;
-    double h = left;
-    if (opt_.max_step_factor > 0.0) h = std::min(left, max_step(gas));
+    h = std::min({h, left, max_step(gas)});
     const bool last = left - h <= 1e-9 * dt;
     if (last) h = left;
-    step_to(gas, h, last ? t_end : gas.t + h);
+    double est = 0.0, res = 0.0;
+    // at 30 rejections in a row the step is ~1e-21 of the last accepted one: give up
+    const bool give_up = rejected == 30;
+    const bool accepted = try_step(gas, h, last ? t_end : gas.t + h, give_up, est, res);
+    const double f = est > 0.0 ? 0.9 * std::sqrt(opt_.step_tolerance / est) : 5.0;
+    if (accepted) {
+      rejected = 0;
+      h *= std::min(5.0, f);
+    } else {
+      ++rejected;
+      h *= std::clamp(f, 0.2, 0.9);  // also for a Newton that did not converge (est = inf)
+    }
   }
 }
 

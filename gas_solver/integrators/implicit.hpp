@@ -12,6 +12,15 @@
 // conservatively with the converged p, M = M^n - h H p, U = U^n - h Ubar H p (Ubar of the step
 // start), so mass and energy are conserved to round-off whatever the tolerance. Then the
 // charge, the boundary and step 8 as in every step.
+//
+// Step size (advance): set by accuracy, not by the explicit bound. The local error of backward
+// Euler is (h²/2) M'' ~ (h/2) |H p(new) - H p(old)|, so each step's estimate is
+//     est = (h/2) max_n |q_n(M^{n+1}) - q_n(M^n)| / max M      (q = H p, the mass flux)
+// from the flux of the first and of the converged Newton iterate (no extra evaluation). A step
+// with est > step_tolerance (or whose Newton does not converge) is taken again from the same
+// state with h * max(0.2, 0.9 sqrt(tol/est)); an accepted one sets the next h to
+// h * min(5, 0.9 sqrt(tol/est)). Each advance() call starts from its whole interval (a
+// checkpoint restores the solver, not the integrator: the steps depend on the solver alone).
 #pragma once
 
 #include "gas_solver/integrators/integrator.hpp"
@@ -26,7 +35,8 @@
 namespace blast::gas {
 
 struct ImplicitOptions {
-  double max_step_factor = 100.0;   ///< step <= factor * explicit bound; 0: the whole window
+  double max_step_factor = 0.0;     ///< step <= factor * explicit bound; 0: no such bound
+  double step_tolerance = 1e-4;     ///< the local error estimate est of a step (above)
   double newton_tolerance = 1e-10;  ///< max |F_n| / max M
   int max_newton_iterations = 50;
   double linear_tolerance = 1e-8;  ///< CG relative residual
@@ -38,14 +48,25 @@ class ImplicitIntegrator final : public Integrator {
   std::string_view name() const override { return "implicit"; }
   void advance(GasSolver& gas, double dt) override;
   double max_step(GasSolver& gas) const override;
-  /// One backward-Euler step of exactly h.
+  /// One backward-Euler step of exactly h (no error control).
   void step(GasSolver& gas, double h);
+  /// Steps taken again with a smaller h since construction (a diagnostic, not saved).
+  long rejected_steps() const { return rejected_; }
 
  private:
-  void step_to(GasSolver& gas, double h, double t_new);
-  // the phases of step_to
-  /// Keeps the step-start state (M, U, p) and starts Newton from M; the mass scale.
+  /// One step of h from the current state to t_new if its estimate passes (or `force`): true;
+  /// false: rejected, the solver unchanged. `est` is the step's estimate (+inf: no Newton
+  /// convergence, `res` its last residual).
+  bool try_step(GasSolver& gas, double h, double t_new, bool force, double& est, double& res);
+  // the phases of try_step
+  /// Keeps the step-start state (M, U, p); the mass scale.
   double start_step(GasSolver& gas);
+  /// Newton's first iterate, M of the step start (open-boundary nodes at ambient).
+  void first_iterate(GasSolver& gas);
+  /// Newton on the backward-Euler residual: true if converged; `res` the last max |F| / m_scale.
+  bool newton(GasSolver& gas, double h, double m_scale, double& res);
+  /// est of the converged step (header).
+  double error_estimate(double h, const State& s, double m_scale) const;
   /// F(M_k) of backward Euler at the iterate M_k (pressures, coefficients, fluxes); max |F|.
   double residual(GasSolver& gas, double h);
   /// One Newton correction of M_k: (C^-1 + h H) z = -F by multigrid-preconditioned CG, damped.
@@ -65,6 +86,8 @@ class ImplicitIntegrator final : public Integrator {
   std::vector<unsigned char> dirichlet_;  ///< open-boundary nodes (held at ambient)
   std::vector<unsigned char> dirichlet_pad_;  ///< the same in A_'s padded layout (ring 0)
   Eigen::VectorXd F_, z_, Mn_, Un_, Mk_, Cinv_, Pn_;
+  std::vector<double> q0_;  ///< the mass flux of the first iterate (for est)
+  long rejected_ = 0;
 };
 
 }  // namespace blast::gas
