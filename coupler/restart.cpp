@@ -166,7 +166,8 @@ json CouplerState::to_json() const {
           {"scene_hash", fmt::format("{:016x}", scene_hash)},
           {"histories", {{"rows", history_rows}, {"bytes", history_bytes}}},
           {"summary", summary},
-          {"iterations", iterations}};
+          {"iterations", iterations},
+          {"windows", windows}};
 }
 
 CouplerState CouplerState::of(const json& j) {
@@ -183,6 +184,7 @@ CouplerState CouplerState::of(const json& j) {
   s.history_bytes = j.at("histories").at("bytes").get<std::uint64_t>();
   s.summary = j.at("summary");
   s.iterations = j.at("iterations");
+  s.windows = j.value("windows", nlohmann::json(nullptr));  // absent in a set of an older coupler: fixed windows
   return s;
 }
 

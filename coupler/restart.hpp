@@ -6,7 +6,8 @@
 // resumed run runs):
 //   <participant>.state   each participant's whole state (its own format, written by it)
 //   coupler.json          the coupler's: window, time, scene hash, the histories.csv rows and
-//                         bytes so far, the summary's and the implicit totals' accumulators
+//                         bytes so far, the summary's and the implicit totals' accumulators,
+//                         the adaptive windows' controller (coupler/window_control.hpp)
 //   interface.bin         the segment's exchanged fields (both slots) and published scalars
 // <results>/restart/latest names the last COMPLETE set: the coupler writes it (tmp, flushed,
 // renamed) only after every participant reported restartWritten() for that set, then deletes
@@ -33,6 +34,7 @@ struct CouplerState {
   std::uint64_t history_bytes = 0;
   nlohmann::json summary;          ///< RunSummary::state()
   nlohmann::json iterations;       ///< implicit coupling's totals; null otherwise
+  nlohmann::json windows;          ///< adaptive windows' controller (WindowSequence); null: fixed
 
   nlohmann::json to_json() const;
   /// Throws std::runtime_error naming the key that is missing or of the wrong type.

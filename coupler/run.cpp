@@ -13,6 +13,7 @@
 #include "coupler/schedule.hpp"
 #include "coupler/summary.hpp"
 #include "coupler/supervisor.hpp"
+#include "coupler/window_control.hpp"
 
 #include <fmt/chrono.h>
 #include <fmt/format.h>
@@ -118,11 +119,15 @@ std::uint32_t declared_scalars(const coupling::Segment& seg, std::uint32_t i) {
   return cb.n_scalars;
 }
 
-/// Columns of histories.csv: time, window, (implicit: the window's iterations), then each
-/// participant's scalars and step counts.
-std::vector<Column> history_columns(const coupling::Segment& seg, bool implicit) {
+/// Columns of histories.csv: time, window, (implicit: the window's iterations; adaptive
+/// windows: the window's length and estimate), then each participant's scalars and step counts.
+std::vector<Column> history_columns(const coupling::Segment& seg, bool implicit, bool adaptive) {
   std::vector<Column> cols{{"time"}, {"window"}};
   if (implicit) cols.push_back({"coupling.iterations"});
+  if (adaptive) {
+    cols.push_back({"coupling.window"});
+    cols.push_back({"coupling.estimate"});
+  }
   for (std::uint32_t i = 0; i < seg.header().n_participants; ++i) {
     const auto& cb = seg.control(i);
     const std::string name = coupling::text_of(cb.name);
@@ -141,12 +146,13 @@ std::vector<std::string> names_of(const std::vector<Column>& cols) {
   return names;
 }
 
-/// The row for the window just completed (iterations < 0: not implicit); throws RunFailed on
-/// a non-finite scalar.
+/// The row for the window just completed (iterations < 0: not implicit; `coupling`: the
+/// adaptive windows' columns, empty otherwise); throws RunFailed on a non-finite scalar.
 std::vector<double> history_row(const coupling::Segment& seg, double t, std::uint64_t window,
-                                double iterations) {
+                                double iterations, const std::vector<double>& coupling) {
   std::vector<double> row{t, static_cast<double>(window)};
   if (iterations >= 0) row.push_back(iterations);
+  row.insert(row.end(), coupling.begin(), coupling.end());
   for (std::uint32_t i = 0; i < seg.header().n_participants; ++i) {
     const auto& cb = seg.control(i);
     for (std::uint32_t s = 0; s < declared_scalars(seg, i); ++s) {
@@ -175,8 +181,9 @@ class Progress {
     const double wall = seconds_since(start_);
     const double fraction = (t - t0_) / (t1_ - t0_);
     const double eta = fraction > 0 ? wall * (1.0 - fraction) / fraction : 0.0;
-    spdlog::info("t = {:.4e} s of {:.4e} s | window {}/{} ({:.1f} %) | wall {:.1f} s | ETA {:.1f} s",
-                 t, t1_, done, windows_, 100.0 * fraction, wall, eta);
+    spdlog::info("t = {:.4e} s of {:.4e} s | window {}{} ({:.1f} %) | wall {:.1f} s | ETA {:.1f} s",
+                 t, t1_, done, windows_ ? fmt::format("/{}", windows_) : std::string(),
+                 100.0 * fraction, wall, eta);
   }
 
  private:
@@ -295,7 +302,10 @@ void prepare_resume(const RunOptions& options, ResultsLock& lock, const std::str
   const coupling::TimeWindows w(sc.at("start_time").get<double>(), sc.at("end_time").get<double>(),
                                 scene.at("coupling").at("window").get<double>());
   const restart::CouplerState& st = plan.resume->state;
-  if (st.window == 0 || st.window >= w.count() || w.begin(st.window) != st.time)
+  const bool adaptive = scene.at("coupling").at("window_control") == "adaptive";
+  if (adaptive ? !(st.window > 0 && st.time > sc.at("start_time").get<double>() &&
+                   st.time < sc.at("end_time").get<double>())
+               : (st.window == 0 || st.window >= w.count() || w.begin(st.window) != st.time))
     throw std::runtime_error(fmt::format(
         "restart set '{}' resumes at window {} (t = {:.17g} s), which is not a window start of "
         "this scene's {} windows",
@@ -362,14 +372,14 @@ struct Outcome {
   Clock::time_point window_started;
   std::optional<RunSummary> summary;
   std::optional<IterationTotals> iterations;  ///< implicit coupling only
+  std::optional<WindowSequence> windows;      ///< the run's windows, once planned
   json restarted_from;  ///< a resumed run: the set's window, time and folder; null otherwise
 };
 
 /// The window loop's settings, read once from the resolved scene.
 struct WindowPlan {
-  coupling::TimeWindows windows;
   std::string scheme;
-  double start, output_every, history_every, progress_interval;
+  double start, end, output_every, history_every, progress_interval;
   coupling::acceleration::Settings implicit;
   bool is_implicit() const { return scheme == "implicit"; }
 
@@ -377,8 +387,8 @@ struct WindowPlan {
     const json& sc = scene.at("scene");
     const json& cp = scene.at("coupling");
     const double t0 = sc.at("start_time").get<double>();
-    return {coupling::TimeWindows(t0, sc.at("end_time").get<double>(), cp.at("window").get<double>()),
-            cp.at("scheme").get<std::string>(), t0, sc.at("output").at("every").get<double>(),
+    return {cp.at("scheme").get<std::string>(), t0, sc.at("end_time").get<double>(),
+            sc.at("output").at("every").get<double>(),
             sc.at("output").at("history_every").get<double>(),
             sc.at("progress_interval").get<double>(), implicit_settings(cp)};
   }
@@ -401,8 +411,8 @@ void run_explicit_window(const std::vector<std::vector<std::size_t>>& stages, Su
 class RestartSets {
  public:
   RestartSets(const RestartPlan& plan, const coupling::Segment& seg, const HistoryWriter& histories,
-              const Outcome& outcome)
-      : plan_(plan), seg_(seg), histories_(histories), outcome_(outcome) {
+              const Outcome& outcome, const WindowSequence& windows)
+      : plan_(plan), seg_(seg), histories_(histories), outcome_(outcome), windows_(windows) {
     on_ = plan.enabled && can_restart();
   }
 
@@ -413,7 +423,7 @@ class RestartSets {
     after_output_ = false;
     if (!due) return 0;
     restart::CouplerState st{k, t0, plan_.scene_hash, histories_.rows(), histories_.bytes(),
-                             outcome_.summary->state(), nullptr};
+                             outcome_.summary->state(), nullptr, windows_.state()};
     if (outcome_.iterations)
       st.iterations = {{"windows", outcome_.iterations->windows},
                        {"iterations", outcome_.iterations->iterations},
@@ -452,6 +462,7 @@ class RestartSets {
   const coupling::Segment& seg_;
   const HistoryWriter& histories_;
   const Outcome& outcome_;
+  const WindowSequence& windows_;
   bool on_ = false;
   bool after_output_ = false;
   std::optional<fs::path> set_;
@@ -459,17 +470,15 @@ class RestartSets {
 
 /// Phase 6: every window (explicit: stage by stage; implicit: iterated until it converges,
 /// coupler/implicit.hpp); a history row at the history times; restart sets after the outputs.
-void run_windows(const WindowPlan& plan, Supervisor& sup, const coupling::Segment& seg,
-                 std::size_t n, HistoryWriter& histories, Outcome& outcome, bool quiet,
-                 const RestartPlan& restarts) {
-  const auto& w = plan.windows;
-  const std::uint64_t first = restarts.resume ? restarts.resume->state.window : 0;
-  Progress progress(plan.progress_interval, quiet, w.begin(0), w.end(w.count() - 1), w.count());
+void run_windows(const WindowPlan& plan, WindowSequence& w, Supervisor& sup,
+                 const coupling::Segment& seg, std::size_t n, HistoryWriter& histories,
+                 Outcome& outcome, bool quiet, const RestartPlan& restarts) {
+  Progress progress(plan.progress_interval, quiet, plan.start, plan.end, w.planned());
   const auto stages = window_stages(plan.scheme, n);
   std::optional<ImplicitWindows> implicit;
   if (plan.is_implicit()) implicit.emplace(plan.implicit, seg);
   if (implicit && outcome.iterations) implicit->restore(*outcome.iterations);
-  RestartSets sets(restarts, seg, histories, outcome);
+  RestartSets sets(restarts, seg, histories, outcome, w);
   // A window longer than progress_interval: where each participant is (issue 14: a step
   // that collapsed shows as a tiny last sub-step instead of silence).
   auto last_line = Clock::now();
@@ -484,9 +493,10 @@ void run_windows(const WindowPlan& plan, Supervisor& sup, const coupling::Segmen
                    sup.position(i));
   });
   struct Unset { Supervisor& s; ~Unset() { s.on_slice({}); } } unset{sup};  // it captures this frame
-  for (std::uint64_t k = first; k < w.count(); ++k) {
-    const double t0 = w.begin(k), t1 = w.end(k);
-    const bool last = k + 1 == w.count();
+  while (w.more()) {
+    const std::uint64_t k = w.index();
+    const double t0 = w.begin(), t1 = w.end();
+    const bool last = w.last();
     const bool output = (plan.output_every > 0 && passes_event(t0, t1, plan.start, plan.output_every)) || last;
     outcome.window = k;
     outcome.window_started = Clock::now();
@@ -499,8 +509,11 @@ void run_windows(const WindowPlan& plan, Supervisor& sup, const coupling::Segmen
       run_explicit_window(stages, sup, k, t0, t1, output, restart_flags);
     }
     outcome.windows_done = k + 1;
+    w.completed(seg);  // the estimate it measured is in this window's row; w is the next
     if (last || passes_event(t0, t1, plan.start, plan.history_every)) {
-      const std::vector<double> row = history_row(seg, t1, k, iterations);
+      const std::vector<double> coupling_columns =
+          w.adaptive() ? std::vector<double>{t1 - t0, w.last_estimate()} : std::vector<double>{};
+      const std::vector<double> row = history_row(seg, t1, k, iterations, coupling_columns);
       histories.row(row);
       outcome.summary->observe(row);
     }
@@ -539,21 +552,31 @@ Outcome supervise(const json& scene, const RunOptions& options, const coupling::
   for (std::size_t i = 0; i < n; ++i) everyone.push_back(i);
   try {
     const WindowPlan plan = WindowPlan::of(scene);
-    outcome.windows_planned = plan.windows.count();
+    WindowSequence& windows = outcome.windows.emplace(scene);
+    outcome.windows_planned = windows.planned();
     // 5. Handshake: every participant declares its fields, scalars and field files.
     sup.wait_for(everyone, ParticipantState::Initialized);
-    const std::vector<Column> columns = history_columns(seg, plan.is_implicit());
+    windows.attach(seg);
+    const std::vector<Column> columns = history_columns(seg, plan.is_implicit(), windows.adaptive());
     std::optional<HistoryWriter> histories;
     outcome.summary.emplace(columns);
     if (restarts.resume) {
       histories.emplace(results / "histories.csv", names_of(columns),
                         restarts.resume->state.history_rows, restarts.resume->state.history_bytes);
       resume_from_set(restarts, seg, outcome);
+      try {
+        windows.resume(restarts.resume->state.window, restarts.resume->state.time,
+                       restarts.resume->state.windows);
+      } catch (const std::exception& e) {
+        throw std::runtime_error(fmt::format("restart set file '{}' is refused: {}",
+                                             (restarts.resume->set / "coupler.json").string(),
+                                             e.what()));
+      }
     } else {
       histories.emplace(results / "histories.csv", names_of(columns));
     }
     // 6. The windows.
-    run_windows(plan, sup, seg, n, *histories, outcome, options.quiet, restarts);
+    run_windows(plan, windows, sup, seg, n, *histories, outcome, options.quiet, restarts);
     // 7. Finish: every participant leaves its loop and exits 0.
     for (std::size_t i : everyone) sup.command(i, Command::Finish);
     sup.wait_for(everyone, ParticipantState::Finalized);
@@ -602,6 +625,12 @@ int report(const json& scene, const std::string& started, double wall, const Out
               {"participants", participants},
               {"scene", scene}};
   if (outcome.summary) run["summary"] = outcome.summary->to_json(wall, participants);
+  if (outcome.windows && outcome.windows->adaptive()) {
+    const json windows = outcome.windows->summary();
+    run["windows"]["adaptive"] = windows;
+    run["windows"]["planned"] = nullptr;  // not known before the run
+    if (run.contains("summary")) run["summary"]["windows"] = windows;
+  }
   if (outcome.signal) run["interrupted"] = interruption(outcome, participants);
   if (!outcome.restarted_from.is_null()) run["restarted_from"] = outcome.restarted_from;
   if (outcome.iterations) {
@@ -620,6 +649,14 @@ int report(const json& scene, const std::string& started, double wall, const Out
   if (outcome.summary)
     for (const std::string& line : outcome.summary->lines(wall, participants))
       spdlog::info("{}", line);
+  if (outcome.windows) {
+    for (const std::string& line : outcome.windows->lines()) {
+      if (line.starts_with("warning: "))
+        spdlog::warn("{}", line.substr(9));
+      else
+        spdlog::info("{}", line);
+    }
+  }
   if (outcome.iterations)
     spdlog::info("implicit coupling: {} iterations in {} windows (mean {:.2f}, at most {}); {} "
                  "windows not converged",

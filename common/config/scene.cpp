@@ -133,6 +133,7 @@ json resolve_checked(const json& scene, const Describer& describer) {
   check_time_span(resolved);
   check_window(resolved);
   check_window_count(resolved);
+  check_adaptive_windows(resolved);
   check_run_name(resolved);
   check_grid_size(resolved);
   check_grid_limits(resolved);

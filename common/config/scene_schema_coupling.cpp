@@ -1,6 +1,12 @@
 // blast::config — the `coupling` section: how the coupler drives the participants.
 #include "common/config/scene_schema_sections.hpp"
+#include "common/config/messages.hpp"
 #include "common/coupling/acceleration/accelerator.hpp"
+#include "common/coupling/time_windows.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
 
 namespace blast::config {
 
@@ -49,7 +55,74 @@ ObjectSchema restart_section() {
   return restart;
 }
 
+/// coupling.adaptive: windows chosen by the interface-work estimate (docs/COUPLING.md §15);
+/// the defaults are coupling::AdaptiveSettings{}'s.
+ObjectSchema adaptive_section() {
+  const coupling::AdaptiveSettings d{};
+  ObjectSchema adaptive("adaptive windows (window_control \"adaptive\"): the interface-work "
+                        "mismatch aimed at and the bounds of the window length");
+  adaptive
+      .number("tolerance", d.tolerance, "1", Range{0.0, 1.0, true, false},
+              "the relative interface-work mismatch of one window that the controller keeps "
+              "the windows below (about the run's relative mismatch, "
+              "summary.interface_work.relative_mismatch)")
+      .number("min_window", d.min_window, "s", Range::positive(),
+              "the shortest window the controller takes (a window may be shorter only to land "
+              "on an output time or the end time)")
+      .number("max_window", d.max_window, "s", Range::positive(),
+              "the longest window the controller takes")
+      .number("growth", d.growth, "1", Range{1.0, 100.0, false, false},
+              "a window is at most this times the one before")
+      .number("shrink", d.shrink, "1", Range{0.0, 1.0, true, false},
+              "a window is at least this times the one before (unless min_window binds)")
+      .number("safety", d.safety, "1", Range{0.0, 1.0, true, false},
+              "the controller aims at safety^p * tolerance (p: the estimate's order)")
+      .boolean("participant_limits", false,
+               "also keep every window within the max_next_window each participant publishes "
+               "(setMaxNextWindow); the shipped gas publishes its own stable step there, which "
+               "would keep the windows from sub-cycling it");
+  return adaptive;
+}
+
 }  // namespace
+
+void check_adaptive_windows(const nlohmann::json& scene) {
+  const nlohmann::json& cp = scene.at("coupling");
+  if (cp.at("window_control").get<std::string>() != "adaptive") return;
+  const nlohmann::json& a = cp.at("adaptive");
+  const double lo = a.at("min_window").get<double>(), hi = a.at("max_window").get<double>();
+  const double w = cp.at("window").get<double>();
+  for (const char* key : {"min_window", "max_window"})
+    if (!std::isfinite(a.at(key).get<double>()))
+      throw ConfigError(std::string("coupling.adaptive.") + key,
+                        fmt::format("coupling.adaptive.{} = {} is not a finite length: give a "
+                                    "number of seconds, e.g. 1e-6",
+                                    key, detail::format_value(a.at(key))));
+  if (lo > hi)
+    throw ConfigError("coupling.adaptive.min_window",
+                      fmt::format("coupling.adaptive.min_window ({} s) exceeds "
+                                  "coupling.adaptive.max_window ({} s): make min_window at most "
+                                  "max_window",
+                                  detail::format_number(lo), detail::format_number(hi)));
+  if (w < lo || w > hi)
+    throw ConfigError("coupling.window",
+                      fmt::format("coupling.window ({} s) is the first window of "
+                                  "window_control \"adaptive\" and must lie within "
+                                  "[coupling.adaptive.min_window, coupling.adaptive.max_window] "
+                                  "= [{} s, {} s]: choose a first window within, or widen the "
+                                  "bounds",
+                                  detail::format_number(w), detail::format_number(lo),
+                                  detail::format_number(hi)));
+  const double span =
+      scene.at("scene").at("end_time").get<double>() - scene.at("scene").at("start_time").get<double>();
+  if (span / lo > 1e8)
+    throw ConfigError("coupling.adaptive.min_window",
+                      fmt::format("coupling.adaptive.min_window ({} s) would allow {:.3g} windows "
+                                  "in the {} s of the scene; at most 1e8 are allowed: use a "
+                                  "longer min_window",
+                                  detail::format_number(lo), span / lo,
+                                  detail::format_number(span)));
+}
 
 ObjectSchema coupling_section() {
   ObjectSchema coupling("how the coupler advances the participants, window by window");
@@ -59,7 +132,12 @@ ObjectSchema coupling_section() {
               "earlier ones' new values (serial-explicit), all at once from the last exchange "
               "(parallel-explicit), or serially and repeated from checkpoints until the fields "
               "converge (implicit, see coupling.implicit)")
-      .number("window", Required{}, "s", Range::positive(), "length of a coupling time window")
+      .number("window", Required{}, "s", Range::positive(),
+              "length of a coupling time window (window_control \"adaptive\": the first one)")
+      .string("window_control", "fixed", {"fixed", "adaptive"},
+              "windows of one length (coupling.window), or lengths chosen window by window to "
+              "keep the interface-work mismatch below coupling.adaptive.tolerance")
+      .object("adaptive", adaptive_section(), Presence::Defaulted)
       .number("timeout", 30.0, "s", Range::positive(),
               "a participant that shows no progress for this long is declared hung")
       .number("startup_timeout", 30.0, "s", Range::positive(),

@@ -27,6 +27,9 @@ ObjectSchema undescribed_participant_schema();
 void check_grid_limits(const nlohmann::json& scene);
 /// (end_time - start_time) / window at most 1e8 windows: ConfigError naming the keys.
 void check_window_count(const nlohmann::json& scene);
+/// coupling.window_control "adaptive": min_window <= max_window, finite, the first window
+/// within them, at most 1e8 windows of min_window (scene_schema_coupling.cpp).
+void check_adaptive_windows(const nlohmann::json& scene);
 /// scene.name names one folder under results/; scene.output.folder is a path.
 void check_run_name(const nlohmann::json& scene);
 /// Bytes of MemAvailable in /proc/meminfo; 0 if it cannot be read (then not checked).

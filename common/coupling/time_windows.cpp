@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cassert>
 #include <cmath>
 
@@ -29,6 +30,38 @@ double TimeWindows::begin(std::uint64_t k) const {
 double TimeWindows::end(std::uint64_t k) const {
   assert(k < count_);
   return k + 1 == count_ ? end_ : start_ + static_cast<double>(k + 1) * window_;
+}
+
+WindowController::WindowController(const AdaptiveSettings& settings, int order)
+    : s_(settings), order_(order) {
+  assert(order >= 1 && s_.tolerance > 0 && s_.min_window > 0 && s_.min_window <= s_.max_window);
+  assert(s_.shrink > 0 && s_.shrink <= 1 && s_.growth >= 1 && s_.safety > 0 && s_.safety <= 1);
+}
+
+WindowController::Proposal WindowController::next(double window, double estimate,
+                                                  double desired) const {
+  assert(window > 0 && estimate >= 0);
+  const double raw = estimate > 0
+                         ? s_.safety * std::pow(s_.tolerance / estimate, 1.0 / order_)
+                         : std::numeric_limits<double>::infinity();
+  double wanted = window * std::clamp(raw, s_.shrink, s_.growth);
+  if (desired > window) wanted = std::max(wanted, std::min(desired, window * raw));
+  return {std::clamp(wanted, s_.min_window, s_.max_window), wanted < s_.min_window};
+}
+
+double next_event(double t, double start, double every, double end) {
+  if (every <= 0.0) return end;
+  const double j = std::floor((t - start) / every + 1e-9) + 1.0;
+  const double event = start + j * every;
+  return event >= end - 1e-9 * every ? end : event;  // an event on the end time is the end
+}
+
+double land_window(double t, double desired, double target) {
+  assert(target > t && desired > 0);
+  const double left = target - t;
+  if (left <= desired * (1.0 + 1e-9)) return target;
+  if (left < 2.0 * desired) return t + 0.5 * left;
+  return t + desired;
 }
 
 void WindowClock::begin(double window_start, double window_end) {

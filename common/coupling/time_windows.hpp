@@ -28,6 +28,53 @@ class TimeWindows {
   std::uint64_t count_;
 };
 
+/// coupling.adaptive (docs/COUPLING.md §15): the bounds and limits of the window controller.
+/// The defaults are the scene keys' (common/config/scene_schema_coupling.cpp).
+struct AdaptiveSettings {
+  double tolerance = 5e-3;    ///< the per-window interface-work mismatch aimed at (1)
+  double min_window = 1e-8;   ///< s
+  double max_window = 1e-4;   ///< s
+  double growth = 2.0;        ///< largest factor from one window to the next
+  double shrink = 0.2;        ///< smallest factor from one window to the next
+  double safety = 0.8;        ///< the controller aims at safety * tolerance
+};
+
+/// The window-length controller of adaptive windows (docs/COUPLING.md §15): after a window
+/// of length W whose error estimate is r, with r ~ C W^order,
+///   W_next = W * clamp(safety * (tolerance / r)^(1/order), shrink, growth),
+/// then bounded by [min_window, max_window]. r = 0 (nothing measurable): the growth limit.
+class WindowController {
+ public:
+  /// Preconditions: the settings are valid (the scene schema checked them), order >= 1.
+  WindowController(const AdaptiveSettings& settings, int order);
+
+  struct Proposal {
+    double window;  ///< the next window's length (s), within [min_window, max_window]
+    bool pinned;    ///< the controller wanted less than min_window
+  };
+  /// The next window after one of length `window` (s) with estimate `estimate` (>= 0).
+  /// `desired`: the length the controller had asked for that window (>= window; more when
+  /// the window was cut short to land on an event): a cut window does not hold the next one
+  /// back below min(desired, what the estimate allows).
+  Proposal next(double window, double estimate, double desired) const;
+  const AdaptiveSettings& settings() const { return s_; }
+  int order() const { return order_; }
+
+ private:
+  AdaptiveSettings s_;
+  int order_;
+};
+
+/// The first of the times start + j * every (j >= 1) after t (within 1e-9 of an interval
+/// counts as on it: the same rule as the coupler's events), or `end` if that is earlier;
+/// `every` 0: `end`. Computed from the index j, never accumulated.
+double next_event(double t, double start, double every, double end);
+
+/// The end of a window from t of about `desired` s that lands on `target` (the next event)
+/// exactly: `target` when it is within desired (1 + 1e-9); half the way when it is less than
+/// two windows away (no sliver window); t + desired otherwise. Precondition: target > t.
+double land_window(double t, double desired, double target);
+
 /// A participant's clock inside one window.
 class WindowClock {
  public:

@@ -78,3 +78,11 @@ target_link_libraries(test_restart_example2 PRIVATE blast_common blast_test_supp
 target_compile_definitions(test_restart_example2 PRIVATE BLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_restart_example2 coupler gas_solver solid_solver)
 gtest_discover_tests(test_restart_example2 PROPERTIES TIMEOUT 300 LABELS restart)
+
+# Adaptive windows (docs/COUPLING.md §15) with the linear-ode participants.
+add_executable(test_adaptive_windows coupled_run.cpp restart_run.cpp AdaptiveWindows.cpp)
+target_link_libraries(test_adaptive_windows PRIVATE blast_common blast_test_support GTest::gtest_main
+                                                    blast_warnings)
+target_compile_definitions(test_adaptive_windows PRIVATE BLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_adaptive_windows coupler blast_test_linear_solid blast_test_linear_gas)
+gtest_discover_tests(test_adaptive_windows PROPERTIES TIMEOUT 600)

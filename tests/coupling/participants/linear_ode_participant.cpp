@@ -3,7 +3,12 @@
 // "solid" or "gas". Its main follows the participant loop of
 // common/coupling/participant.hpp step by step, like every blastsim solver.
 //
-// Published scalars per window: the state at the first and last node and its mean.
+// Published scalars per window: the state at the first and last node and its mean; with
+// interface_work also 'work', sum_n of the integral of y_n dx_n (x: solid, y: gas), by the
+// trapezoidal rule over each sub-step: the gas integrates its own y against the x it reads
+// (whose change since its last read it sees at once), the solid the y it reads against its own
+// x; the two differ by the coupling error (docs/COUPLING.md §15). The work and the last x read
+// are part of the checkpoint and of the restart state (appended to the values).
 // Fault injection (scene key <role>.fault): hang at a time, exit at a time, pretend to
 // speak another protocol version, only call getters from a time on, advance past the window
 // end, read a field of its choice, exit on an error without abort(), and ignore the
@@ -26,8 +31,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <numeric>
 #include <string>
 #include <thread>
@@ -91,7 +98,7 @@ void inject_protocol_faults(Participant& p, const json& fault, const std::string
 void resume(const Participant& p, std::vector<double>& u, int& outputs) {
   if (!p.isRestart()) return;
   blast::testing::LinearOdeState s =
-      blast::testing::read_state(p.restartPath(), p.sceneHash(), p.time(), p.nodeCount());
+      blast::testing::read_state(p.restartPath(), p.sceneHash(), p.time(), u.size());
   u = std::move(s.u);
   outputs = static_cast<int>(s.outputs);
 }
@@ -106,8 +113,12 @@ void write_restart(Participant& p, const json& fault, const std::vector<double>&
 /// What it writes, reads (`theirs`, empty when uncoupled) and publishes; restart support
 /// unless fault.no_restart.
 blast::coupling::Interface interface_of(const std::string& mine, const std::string& theirs,
-                                        const json& fault) {
+                                        const json& fault, bool work, bool solid) {
   blast::coupling::Interface iface{{mine}, {}, {"first", "last", "mean"}, {}};
+  using blast::coupling::ScalarRole;
+  if (work)
+    iface.scalars.emplace_back("work", solid ? ScalarRole::InterfaceWorkReceived
+                                             : ScalarRole::InterfaceWorkDone);
   iface.restart = !fault.at("no_restart").get<bool>();
   if (!theirs.empty()) iface.reads.push_back(theirs);
   return iface;
@@ -150,10 +161,16 @@ int main(int argc, char** argv) {
     std::vector<double> u(n, cfg.at("initial").get<double>());
     std::vector<double> f0(n, 0.0), f1(n, 0.0);
     std::copy(u.begin(), u.end(), p->writeData(mine).begin());
+    // interface_work: u is followed by the last x read (n values, the gas) and the work.
+    const bool work = cfg.at("interface_work").get<bool>() && coupled;
 
     // 3. Declare fields and scalars.
-    p->initialize(interface_of(mine, coupled ? theirs : "", fault));
+    p->initialize(interface_of(mine, coupled ? theirs : "", fault, work, solid));
     int outputs = 0;  // output requests so far, each logged with its time
+    if (work) {  // the last x read is NaN until the first sub-step reads it
+      u.insert(u.end(), n, std::numeric_limits<double>::quiet_NaN());
+      u.push_back(0.0);
+    }
     resume(*p, u, outputs);
 
     // 4. The coupling loop.
@@ -174,14 +191,25 @@ int main(int argc, char** argv) {
         p->readDataAt(theirs, tau0, f0);
         p->readDataAt(theirs, tau0 + dt, f1);
       }
+      double dw = 0.0;
       for (std::size_t i = 0; i < n; ++i) {
         const double s = ode.scale(i, n);
+        const double old = u[i];
         u[i] = blast::testing::LinearOde::step(u[i], ode.rate * s, ode.gain * s, f0[i], f1[i], dt);
+        if (work && solid) dw += 0.5 * (f0[i] + f1[i]) * (u[i] - old);
+        if (work && !solid && std::isnan(u[n + i])) u[n + i] = f0[i];
+        if (work && !solid) dw += 0.5 * (old + u[i]) * (f1[i] - u[n + i]);
+        if (work && !solid) u[n + i] = f1[i];
       }
-      std::copy(u.begin(), u.end(), p->writeData(mine).begin());
+      if (work) {
+        u[2 * n] += dw;
+        p->writeScalar("work", u[2 * n]);
+      }
+      std::copy_n(u.begin(), n, p->writeData(mine).begin());
       p->writeScalar("first", u.front());
-      p->writeScalar("last", u.back());
-      p->writeScalar("mean", std::accumulate(u.begin(), u.end(), 0.0) / static_cast<double>(n));
+      p->writeScalar("last", u[n - 1]);
+      p->writeScalar("mean", std::accumulate(u.begin(), u.begin() + static_cast<std::ptrdiff_t>(n), 0.0) /
+                                 static_cast<double>(n));
       if (hang_at >= 0 && p->time() >= hang_at)
         for (;;) ::pause();  // stops responding: the coupler must detect it
       if (exit_at >= 0 && p->time() >= exit_at) std::_Exit(3);

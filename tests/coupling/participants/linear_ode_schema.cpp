@@ -71,6 +71,10 @@ ObjectSchema linear_ode_keys(const Side& d) {
       .number("node_spread", 0.5, "1", Range::closed(0, 10),
               "relative growth of rate_n from the first to the last node")
       .number("time_step", d.time_step, "s", Range::positive(), "own sub-step inside each window")
+      .boolean("interface_work", false,
+               "publish the scalar 'work', the sum over the nodes of the integral of y dx (the "
+               "gas: InterfaceWorkDone, its own y against the x it reads; the solid: "
+               "InterfaceWorkReceived, the y it reads against its own x), for adaptive windows")
       .object("fault", fault_section(), Presence::Defaulted);
   return model;
 }
