@@ -9,7 +9,9 @@
 // Each integrator advances the gas as gas_solver/main.cpp does in a gas-only run: windows of the
 // scene's coupling.window, in each window steps of min(max_step, what is left of the window).
 // Printed per integrator: wall and CPU time, steps, Newton and CG iterations, the centre probe's
-// pressure at the end time and its error against the reference, and the ratio of the times.
+// pressure at the end time and its error against the reference, and the ratio of the times
+// (explicit / this); a last implicit row takes one window to the end time (its steps are then
+// its step control's alone).
 // The reference: the explicit integrator at safety factors 0.45 and 0.225, extrapolated
 // (Richardson, first order in the step); the difference between the extrapolation and the
 // 0.225 run is printed as the reference's own error. Both sides are measured in one run, one
@@ -25,6 +27,7 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -37,6 +40,14 @@ double cpu_seconds() {
   timespec t{};
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+/// /proc/loadavg's first three figures (the machine is shared).
+std::string load_average() {
+  std::ifstream in("/proc/loadavg");
+  std::string a, b, c;
+  in >> a >> b >> c;
+  return a + " " + b + " " + c;
 }
 
 /// The scene's gas section resolved (every default filled in), its grid with `cells` cells
@@ -70,7 +81,8 @@ struct Run {
 };
 
 /// The gas-only run of gas_solver/main.cpp to `end`, with gas.time_integration = `ti`.
-Run run(const Scene& sc, const nlohmann::json& ti, const std::string& label, double end) {
+Run run(const Scene& sc, const nlohmann::json& ti, const std::string& label, double end,
+        double window) {
   nlohmann::json gas_cfg = sc.gas;
   gas_cfg["time_integration"] = ti;
   const gas::GasScene scene = gas::read_gas_scene(gas_cfg, sc.grid);
@@ -80,14 +92,14 @@ Run run(const Scene& sc, const nlohmann::json& ti, const std::string& label, dou
   Run r{label};
   const auto t0 = Clock::now();
   const double c0 = cpu_seconds();
-  const auto windows = static_cast<long>(std::llround(end / sc.window));
+  const auto windows = static_cast<long>(std::llround(end / window));
   for (long w = 0; w < windows; ++w) {
-    const double w_end = static_cast<double>(w + 1) * sc.window;
+    const double w_end = static_cast<double>(w + 1) * window;
     solver.counters = {};
-    while (w_end - solver.t > 1e-9 * sc.window) {
+    while (w_end - solver.t > 1e-9 * window) {
       const double left = w_end - solver.t;
       const double dt = std::min(integrator->max_step(solver), left);
-      integrator->advance(solver, left - dt <= 1e-9 * sc.window ? left : dt);
+      integrator->advance(solver, left - dt <= 1e-9 * window ? left : dt);
     }
     solver.t = w_end;  // the coupler's clock
     r.steps += solver.counters.substeps;
@@ -122,8 +134,9 @@ int main(int argc, char** argv) {
                                             : std::string(BLAST_SOURCE_DIR) +
                                                   "/configs/examples/gas-only-example2.json";
   const Scene sc = load(file, cells);
-  fmt::print("gas-only scene {} on {} x {} cells (a = {:.6g} m), windows of {:.3g} s, to {:.3g} s\n",
-             file, cells, cells, sc.grid.a, sc.window, end);
+  fmt::print("gas-only scene {} on {} x {} cells (a = {:.6g} m), windows of {:.3g} s, to {:.3g} s; "
+             "load average {}\n",
+             file, cells, cells, sc.grid.a, sc.window, end, load_average());
   const auto ti = [](const char* type) {
     return gas::porous_flow_schema()
         .resolve({{"time_integration", {{"type", type}}}}, "gas")
@@ -132,25 +145,27 @@ int main(int argc, char** argv) {
   if (one) {  // one run without the reference, for a profiler
     nlohmann::json keys = ti(only.c_str());
     if (argc > 4) keys.update(nlohmann::json::parse(argv[4]));
-    const Run r = run(sc, keys, keys.dump(), end);
+    const Run r = run(sc, keys, keys.dump(), end, sc.window);
     print(r, r.centre, r);
     return 0;
   }
   nlohmann::json half = ti("explicit"), quarter = ti("explicit");
   half["safety_factor"] = 0.45;
   quarter["safety_factor"] = 0.225;
-  const Run r_half = run(sc, half, "reference: explicit, safety 0.45", end);
-  const Run r_quarter = run(sc, quarter, "reference: explicit, safety 0.225", end);
+  const Run r_half = run(sc, half, "reference: explicit, safety 0.45", end, sc.window);
+  const Run r_quarter = run(sc, quarter, "reference: explicit, safety 0.225", end, sc.window);
   const double ref = 2.0 * r_quarter.centre - r_half.centre;  // Richardson, first order
   fmt::print("reference centre pressure {:.9e} Pa (Richardson from 0.45 / 0.225; 0.225 differs "
              "by {:+.2e})\n",
              ref, r_quarter.centre / ref - 1.0);
-  const Run ex = run(sc, ti("explicit"), "explicit (scene defaults)", end);
-  const Run im = run(sc, ti("implicit"), "implicit (scene defaults)", end);
+  const Run ex = run(sc, ti("explicit"), "explicit (scene defaults)", end, sc.window);
+  const Run im = run(sc, ti("implicit"), "implicit (scene defaults)", end, sc.window);
+  // the same with one window to the end: the steps are the step control's alone
+  const Run im1 = run(sc, ti("implicit"), "implicit, one window (see docs)", end, end);
   fmt::print("{:<34} {:>8} {:>8} {:>7} {:>7} {:>8} {:>15} {:>10} {:>7} {:>7} {:>8} {:>8}\n",
              "integrator", "wall s", "CPU s", "steps", "Newton", "CG", "centre p (Pa)",
              "error", "wall x", "CPU x", "mass", "energy");
-  for (const Run* r : {&r_half, &r_quarter, &ex, &im}) print(*r, ref, ex);
+  for (const Run* r : {&r_half, &r_quarter, &ex, &im, &im1}) print(*r, ref, ex);
   fmt::print("implicit / explicit: {:.2f}x faster in wall time, {:.2f}x in CPU time; centre "
              "errors {:+.2e} (explicit) and {:+.2e} (implicit)\n",
              ex.wall / im.wall, ex.cpu / im.cpu, ex.centre / ref - 1.0, im.centre / ref - 1.0);
