@@ -85,6 +85,9 @@ TEST(ImplicitOrder, StepsSetByTheToleranceGiveAnErrorOfOrderOneHalfInIt) {
     err.push_back(std::abs(c.amplitude() - kAmp * std::exp(-1.0)));
     steps.push_back(c.gas.counters.substeps);
     EXPECT_NEAR(c.gas.t, T, 1e-15 * T);
+    EXPECT_GT(im.rejected_steps(), 0) << "the first try, the whole interval, passes tol " << tol;
+    // rejected tries leave no trace: the mass of the start, 4 rho0 V_n (the mode sums to 0)
+    EXPECT_TRUE(testing::near_rel(testing::sum(c.gas.s.M), 4.0 * kRho0 * c.gas.s.V[0], 1e-14));
   }
   for (std::size_t r = 0; r + 1 < err.size(); ++r) {
     const double order = std::log(err[r] / err[r + 1]) / std::log(4.0);  // tol / 4 each
