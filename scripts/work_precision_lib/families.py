@@ -101,10 +101,12 @@ def coupled_lines(env, quick, base, prefix, end, ref_window):
     }
     if quick:
         lines = {k: (v[0], v[1][:2]) for k, v in lines.items()}
+    fixed = {"coupling.window_control": "fixed"} if env.has_adaptive else {}  # shipped may be adaptive
     ref_id = f"{prefix}-ref"
     pts = [Point(ref_id, "reference", "window", ref_window,
-                 derive(base, ref_id, {"coupling.window": ref_window}, end), "self")]
+                 derive(base, ref_id, dict(fixed, **{"coupling.window": ref_window}), end), "self")]
     for line, (settings, ws) in lines.items():
+        settings = dict(settings, **fixed)
         for w in ws:
             pid = f"{prefix}-{line.replace(' ', '-')}-w{tag(w)}"
             pts.append(Point(pid, line, "window", w,
@@ -119,10 +121,12 @@ def coupled_lines(env, quick, base, prefix, end, ref_window):
     return pts
 
 
-def resolution_lines(quick, base, prefix, end, window):
+def resolution_lines(env, quick, base, prefix, end, window):
     """The G-mesh spacing, the element size and the safety factors at one small window."""
     pts = []
     common = {"coupling.window": window}
+    if env.has_adaptive:
+        common["coupling.window_control"] = "fixed"
     cells = [24, 48, 96] if not quick else [24, 48]
     for n in cells:
         pid = f"{prefix}-gmesh{n}"
@@ -152,7 +156,7 @@ def coupled(env, quick):
     end = COUPLED_END if not quick else 1e-4
     ref_window = 4e-5 / 4 ** 5 if not quick else 1.25e-6  # 3.9e-8 s: below 1e-7 (issue 13)
     pts = coupled_lines(env, quick, base, "ex2", end, ref_window)
-    pts += resolution_lines(quick, base, "ex2", end, 2.5e-6)
+    pts += resolution_lines(env, quick, base, "ex2", end, 2.5e-6)
     return Scene("coupled", "Coupled Example 2 (G-mesh 3, to 0.25 ms)", "coupled", pts,
                  "centre_p", 5e-3,
                  notes=["Example 2 of configs/examples/example2-gmesh3.json shortened to 0.25 ms, "
@@ -222,12 +226,12 @@ def gas(env, quick):
         s = derive(base, pid, {"grid.cells": [n, n], "grid.cell_size": 2.0 / n,
                                "gas.time_integration": {"type": "explicit", "safety_factor": f}}, end)
         pts.append(Point(pid, f"explicit {n}² safety", "safety_factor", f, s, "exact"))
-    for factor in ([10.0, 1000.0, 0.0] if not quick else [10.0]):
-        pid = f"gas-implicit-{n}-factor{tag(factor)}"
+    for tol in ([1e-2, 1e-3, 1e-5, 1e-6] if not quick else [1e-3]):
+        pid = f"gas-implicit-{n}-tol{tag(tol)}"
         s = derive(base, pid, {"grid.cells": [n, n], "grid.cell_size": 2.0 / n,
-                               "gas.time_integration": {"type": "implicit",
-                                                        "max_step_factor": factor}}, end)
-        pts.append(Point(pid, f"implicit {n}² step factor", "max_step_factor", factor, s, "exact"))
+                               "gas.time_integration": {"type": "implicit", "step_tolerance": tol}},
+                   end)
+        pts.append(Point(pid, f"implicit {n}² step tolerance", "step_tolerance", tol, s, "exact"))
     p_cv = constant_volume_pressure(resolved(env, GAS_ONLY))
     return Scene("gas", "Gas only: Example 2's charge in rigid rock (to 0.2 ms)", "gas", pts,
                  "centre_p", 1e-2, exact={"centre_p": p_cv, "hole_p": p_cv},
