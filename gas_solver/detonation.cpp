@@ -26,8 +26,10 @@ void add_burns(const grid::Grid& g, const Charge& c, std::uint32_t k,
 
 Detonation::Detonation(const grid::Grid& g, std::span<const Charge> charges)
     : mass_(g.node_count(), 0.0), charge_mass_(charges.size(), 0.0) {
-  for (std::size_t k = 0; k < charges.size(); ++k)
+  for (std::size_t k = 0; k < charges.size(); ++k) {
     add_burns(g, charges[k], static_cast<std::uint32_t>(k), burns_);
+    vod_.push_back(charges[k].vod);
+  }
   // by time; ties by charge and node, so that the order is the same on every machine
   std::sort(burns_.begin(), burns_.end(), [](const Burn& a, const Burn& b) {
     if (a.time != b.time) return a.time < b.time;

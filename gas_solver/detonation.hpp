@@ -71,6 +71,8 @@ class Detonation {
   std::size_t charges() const { return charge_mass_.size(); }
   /// The explosive mass of charge k (kg).
   double charge_mass(std::size_t k) const { return charge_mass_[k]; }
+  /// The velocity of detonation of charge k (m/s).
+  double vod(std::size_t k) const { return vod_[k]; }
   /// Burn time of the last node of all charges (inf without a charge).
   double end_time() const;
   /// The burns in the order they happen (time ascending).
@@ -91,6 +93,7 @@ class Detonation {
   std::vector<Burn> burns_;
   std::vector<double> mass_;
   std::vector<double> charge_mass_;
+  std::vector<double> vod_;  ///< per charge, m/s
   std::size_t next_ = 0;
   double porosity_floor_ = 0.0;
   double total_mass_ = 0.0;

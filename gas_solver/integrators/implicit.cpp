@@ -242,10 +242,18 @@ void ImplicitIntegrator::advance(GasSolver& gas, double dt) {
 }
 
 double ImplicitIntegrator::max_step(GasSolver& gas) const {
-  if (opt_.max_step_factor <= 0.0) return std::numeric_limits<double>::infinity();
+  // the burn is a source between steps, which the estimate does not see: a step ends at most one
+  // cell's front transit after the next burn, so the front is resolved to a cell
+  double h = std::numeric_limits<double>::infinity();
+  const Detonation& d = gas.detonation;
+  if (d.burnt() < d.burns().size()) {
+    const Detonation::Burn& next = d.burns()[d.burnt()];
+    h = std::max(next.time - gas.t, 0.0) + gas.grid.a / d.vod(next.charge);
+  }
+  if (opt_.max_step_factor <= 0.0) return h;
   const double b = ExplicitIntegrator::bound(gas);
   gas.counters.last_bound = b;
-  return opt_.max_step_factor * b;
+  return std::min(h, opt_.max_step_factor * b);
 }
 
 }  // namespace blast::gas
