@@ -133,6 +133,41 @@ bool report_errors(const Participant& p, const std::string& role) {
   }
 }
 
+/// interface_work: the state u of n values grows by the last x read (NaN until the first
+/// sub-step reads it) and the work.
+void with_work_state(std::vector<double>& u, std::size_t n) {
+  u.insert(u.end(), n, std::numeric_limits<double>::quiet_NaN());
+  u.push_back(0.0);
+}
+
+/// The mean of the first n values (the nodes' state).
+double mean_of(const std::vector<double>& u, std::size_t n) {
+  return std::accumulate(u.begin(), u.begin() + static_cast<std::ptrdiff_t>(n), 0.0) /
+         static_cast<double>(n);
+}
+
+/// One sub-step of every node. With interface work, u holds the n values, then the last x
+/// read (the gas) and the work, whose increment over the sub-step is added.
+void step_nodes(const blast::testing::LinearOde& ode, bool work, bool solid, std::size_t n,
+                double dt, const std::vector<double>& f0, const std::vector<double>& f1,
+                std::vector<double>& u) {
+  double dw = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double s = ode.scale(i, n);
+    const double old = u[i];
+    u[i] = blast::testing::LinearOde::step(u[i], ode.rate * s, ode.gain * s, f0[i], f1[i], dt);
+    if (!work) continue;
+    if (solid) {
+      dw += 0.5 * (f0[i] + f1[i]) * (u[i] - old);  // the y read against its own x
+    } else {
+      if (std::isnan(u[n + i])) u[n + i] = f0[i];  // the first read of the run
+      dw += 0.5 * (old + u[i]) * (f1[i] - u[n + i]);  // its own y against the x read
+      u[n + i] = f1[i];
+    }
+  }
+  if (work) u[2 * n] += dw;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -167,10 +202,7 @@ int main(int argc, char** argv) {
     // 3. Declare fields and scalars.
     p->initialize(interface_of(mine, coupled ? theirs : "", fault, work, solid));
     int outputs = 0;  // output requests so far, each logged with its time
-    if (work) {  // the last x read is NaN until the first sub-step reads it
-      u.insert(u.end(), n, std::numeric_limits<double>::quiet_NaN());
-      u.push_back(0.0);
-    }
+    if (work) with_work_state(u, n);
     resume(*p, u, outputs);
 
     // 4. The coupling loop.
@@ -191,25 +223,12 @@ int main(int argc, char** argv) {
         p->readDataAt(theirs, tau0, f0);
         p->readDataAt(theirs, tau0 + dt, f1);
       }
-      double dw = 0.0;
-      for (std::size_t i = 0; i < n; ++i) {
-        const double s = ode.scale(i, n);
-        const double old = u[i];
-        u[i] = blast::testing::LinearOde::step(u[i], ode.rate * s, ode.gain * s, f0[i], f1[i], dt);
-        if (work && solid) dw += 0.5 * (f0[i] + f1[i]) * (u[i] - old);
-        if (work && !solid && std::isnan(u[n + i])) u[n + i] = f0[i];
-        if (work && !solid) dw += 0.5 * (old + u[i]) * (f1[i] - u[n + i]);
-        if (work && !solid) u[n + i] = f1[i];
-      }
-      if (work) {
-        u[2 * n] += dw;
-        p->writeScalar("work", u[2 * n]);
-      }
+      step_nodes(ode, work, solid, n, dt, f0, f1, u);
+      if (work) p->writeScalar("work", u[2 * n]);
       std::copy_n(u.begin(), n, p->writeData(mine).begin());
       p->writeScalar("first", u.front());
       p->writeScalar("last", u[n - 1]);
-      p->writeScalar("mean", std::accumulate(u.begin(), u.begin() + static_cast<std::ptrdiff_t>(n), 0.0) /
-                                 static_cast<double>(n));
+      p->writeScalar("mean", mean_of(u, n));
       if (hang_at >= 0 && p->time() >= hang_at)
         for (;;) ::pause();  // stops responding: the coupler must detect it
       if (exit_at >= 0 && p->time() >= exit_at) std::_Exit(3);
