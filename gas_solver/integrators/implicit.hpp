@@ -21,6 +21,8 @@
 // state with h * max(0.2, 0.9 sqrt(tol/est)); an accepted one sets the next h to
 // h * min(5, 0.9 sqrt(tol/est)). Each advance() call starts from its whole interval (a
 // checkpoint restores the solver, not the integrator: the steps depend on the solver alone).
+// The burn is a source between steps that est cannot see: max_step ends a step at most one
+// cell's front transit (a / VOD) after the next burn, so the front is resolved to a cell.
 #pragma once
 
 #include "gas_solver/integrators/integrator.hpp"
