@@ -70,8 +70,35 @@ void Contact::update_boxes(std::span<const double> x, std::span<const double> y)
   }
 }
 
+std::uint64_t Contact::pair_key(std::size_t k) const {
+  const std::int32_t a = slot_triangle_[static_cast<std::size_t>(broad_.first()[k])];
+  const std::int32_t b = slot_triangle_[static_cast<std::size_t>(broad_.second()[k])];
+  return static_cast<std::uint64_t>(static_cast<std::uint32_t>(std::min(a, b))) << 32 |
+         static_cast<std::uint32_t>(std::max(a, b));
+}
+
+void Contact::carry_first_seen(const std::vector<std::uint64_t>& old_keys,
+                               const std::vector<double>& old_e0) {
+  assert(old_keys.size() == old_e0.size());
+  std::vector<std::size_t> order(old_keys.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t a, std::size_t b) { return old_keys[a] < old_keys[b]; });
+  pair_e0_.assign(broad_.size(), -1.0);
+  for (std::size_t k = 0; k < broad_.size(); ++k) {
+    const std::uint64_t key = pair_key(k);
+    const auto it = std::lower_bound(order.begin(), order.end(), key,
+                                     [&](std::size_t a, std::uint64_t v) { return old_keys[a] < v; });
+    if (it != order.end() && old_keys[*it] == key) pair_e0_[k] = old_e0[*it];
+  }
+}
+
 void Contact::rebuild(std::span<const std::int32_t> tri, std::span<const std::uint8_t> active,
                       std::span<const double> x, std::span<const double> y) {
+  // 0. The pairs of the last list, by their triangles, with their first-seen energies.
+  std::vector<std::uint64_t> old_keys(pair_e0_.size() == broad_.size() ? broad_.size() : 0);
+  for (std::size_t k = 0; k < old_keys.size(); ++k) old_keys[k] = pair_key(k);
+  std::vector<double> old_e0 = old_keys.empty() ? std::vector<double>{} : std::move(pair_e0_);
   // 1. Slots: the active triangles, their nodes; the nodes of active triangles, once each.
   slot_triangle_.clear();
   slot_nodes_.clear();
@@ -124,6 +151,7 @@ void Contact::rebuild(std::span<const std::int32_t> tri, std::span<const std::ui
       permuted_[3 * q + k] = slot_nodes_[3 * static_cast<std::size_t>(perm[q]) + k];
   slot_nodes_.swap(permuted_);
   update_boxes(x, y);
+  carry_first_seen(old_keys, old_e0);
   built_triangles_ = tri.size() / 3;
   built_nodes_ = x.size();
   valid_ = true;
@@ -141,17 +169,16 @@ bool Contact::moved_beyond_skin(std::span<const double> x, std::span<const doubl
   return worst > limit;
 }
 
-void Contact::pair_forces(std::span<const double> x, std::span<const double> y,
-                          std::span<const double> vx, std::span<const double> vy, double thickness,
-                          std::span<double> fx, std::span<double> fy) {
-  const double pt = params_.penalty * thickness;
-  const bool friction = params_.friction > 0;
+std::size_t Contact::overlapping_boxes() {
   const auto offsets = broad_.offsets();
   const auto second = broad_.second();
   // 1. The candidates whose current boxes overlap, compacted without branches (the test is
   //    unpredictable: most candidates are within the skin but not touching).
   hit_p_.resize(second.size());
   hit_q_.resize(second.size());
+  hit_k_.resize(second.size());
+  pair_energy_.assign(second.size(), 0.0);
+  assert(pair_e0_.size() == second.size());
   std::size_t nh = 0;
   for (std::size_t p = 0; p + 1 < offsets.size(); ++p) {
     const Box b = boxes_[p];
@@ -161,10 +188,22 @@ void Contact::pair_forces(std::span<const double> x, std::span<const double> y,
       const Box& c = boxes_[static_cast<std::size_t>(q)];
       hit_p_[nh] = static_cast<std::int32_t>(p);
       hit_q_[nh] = q;
-      nh += static_cast<std::size_t>((b.xmin <= c.xmax) & (c.xmin <= b.xmax) & (b.ymin <= c.ymax) &
-                                     (c.ymin <= b.ymax));
+      hit_k_[nh] = static_cast<std::int32_t>(k);
+      const bool hit = (b.xmin <= c.xmax) & (c.xmin <= b.xmax) & (b.ymin <= c.ymax) &
+                       (c.ymin <= b.ymax);
+      pair_e0_[k] = hit ? pair_e0_[k] : 0.0;  // apart: a later overlap is a new contact
+      nh += static_cast<std::size_t>(hit);
     }
   }
+  return nh;
+}
+
+void Contact::pair_forces(std::span<const double> x, std::span<const double> y,
+                          std::span<const double> vx, std::span<const double> vy, double thickness,
+                          std::span<double> fx, std::span<double> fy) {
+  const double pt = params_.penalty * thickness;
+  const bool friction = params_.friction > 0;
+  const std::size_t nh = overlapping_boxes();
   stats_.tested = nh;
   // 2. The narrow phase on those.
   for (std::size_t h = 0; h < nh; ++h) {
@@ -183,9 +222,15 @@ void Contact::pair_forces(std::span<const double> x, std::span<const double> y,
     const TriangleGeometry gc = triangle_geometry(px, py);
     const TriangleGeometry gt = triangle_geometry(px + 3, py + 3);
     PairForces p;
-    if (!contact::pair_forces(gc, gt, pt, p)) continue;
+    const auto k = static_cast<std::size_t>(hit_k_[h]);
+    if (!contact::pair_forces(gc, gt, pt, p)) {
+      pair_e0_[k] = 0.0;  // apart: a later overlap is a new contact
+      continue;
+    }
+    if (!params_.count_first_overlap && !beyond_first_overlap(k, p)) continue;
     ++stats_.in_contact;
     stats_.energy += p.energy;
+    pair_energy_[k] = p.energy;
     if (friction) {
       // Normal force on the contactor, friction at the overlap's centroid X on both
       // triangles (same point: momentum and angular momentum conserved).
@@ -221,6 +266,39 @@ void Contact::pair_forces(std::span<const double> x, std::span<const double> y,
       fy[node[i]] += p.fy[i];
     }
   }
+}
+
+bool Contact::beyond_first_overlap(std::size_t k, PairForces& p) {
+  // E_eff = (sqrt(E) - sqrt(E0))² for E > E0, else 0 (docs/CONTACT.md §11): the energy of the
+  // penetration beyond the first-seen one (E grows as the square of a penetration depth), whose
+  // gradient is (1 - sqrt(E0 / E)) grad E, continuous at E = E0. E0 follows E down (the least
+  // overlap since the pair was first seen), which changes nothing where E_eff is 0.
+  double& e0 = pair_e0_[k];
+  if (e0 < 0) e0 = p.energy;  // first seen: its overlap is not energy
+  if (p.energy <= e0) {
+    e0 = p.energy;
+    return false;
+  }
+  if (e0 == 0) return true;
+  const double s = 1.0 - std::sqrt(e0 / p.energy);
+  for (int i = 0; i < 6; ++i) p.fx[i] *= s, p.fy[i] *= s;
+  p.energy *= s * s;
+  return true;
+}
+
+double Contact::take_pair_energy(std::int32_t e) {
+  double taken = 0;
+  if (pair_energy_.size() != broad_.size()) return taken;
+  for (std::size_t k = 0; k < pair_energy_.size(); ++k) {
+    if (pair_energy_[k] == 0) continue;
+    const std::int32_t a = slot_triangle_[static_cast<std::size_t>(broad_.first()[k])];
+    const std::int32_t b = slot_triangle_[static_cast<std::size_t>(broad_.second()[k])];
+    if (a != e && b != e) continue;
+    taken += pair_energy_[k];
+    pair_energy_[k] = 0;
+  }
+  stats_.energy -= taken;
+  return taken;
 }
 
 double Contact::previous_friction_power(std::span<const double> vx,

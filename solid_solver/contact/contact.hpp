@@ -31,6 +31,8 @@ class Reader;
 
 namespace blast::solid::contact {
 
+struct PairForces;
+
 struct Parameters {
   double penalty = 0;           ///< p (Pa), > 0; the scene gives solid.contact.penalty_factor × E
   double friction = 0;          ///< Coulomb coefficient mu >= 0 (0: frictionless)
@@ -39,6 +41,12 @@ struct Parameters {
   /// last build. <= 0: 0.2 × the largest triangle side (box) at the first build.
   double skin = 0;
   double bin_factor = 1.0;  ///< >= 1: bin side = bin_factor × (largest triangle box + skin)
+  /// false (the solver's): the overlap a pair already has when it is first seen (it enters
+  /// the candidate list overlapping: a crushed or inverted triangle that erosion or a split
+  /// exposes) is not turned into energy; the penalty acts on the penetration beyond it
+  /// (docs/CONTACT.md §11). true: every overlap is penalised from the first evaluation (the
+  /// kernel's tests, which set pairs up overlapping).
+  bool count_first_overlap = false;
 };
 
 /// A rigid wall: the half-plane behind the line through (px, py) with normal (nx, ny); the
@@ -121,6 +129,13 @@ class Contact {
   const BroadPhase& broad_phase() const { return broad_; }  ///< the last build (tests)
   /// Candidate pairs of the current list, as triangle indices (a < b): for tests.
   std::vector<std::array<std::int32_t, 2>> candidate_pairs() const;
+  /// J, the contact energy of the last evaluation's pairs that involve triangle `e`, taken out
+  /// of energy() (and out of those pairs, so a pair of two eroded triangles is taken once):
+  /// what leaves with an eroded triangle (fem::Solid::erode books it as eroded energy).
+  double take_pair_energy(std::int32_t e);
+  /// J, the first-seen energy of each candidate pair (the list's order; -1: not evaluated
+  /// since it entered the list): for tests.
+  std::span<const double> first_seen_energy() const { return pair_e0_; }
   /// The restart state (solid_solver/contact/state.cpp): the Verlet list and what it was
   /// built from, the skin, the last forces' friction and walls, the statistics. load()
   /// checks the indices against a mesh of `triangles` triangles and `nodes` nodes.
@@ -131,7 +146,18 @@ class Contact {
   void rebuild(std::span<const std::int32_t> tri, std::span<const std::uint8_t> active,
                std::span<const double> x, std::span<const double> y);
   bool moved_beyond_skin(std::span<const double> x, std::span<const double> y) const;
+  /// The first-seen energies of the pairs of the last list that are in the new one (by
+  /// their triangles), -1 for the pairs new to the list; called around broad_.build.
+  void carry_first_seen(const std::vector<std::uint64_t>& old_keys,
+                        const std::vector<double>& old_e0);
+  std::uint64_t pair_key(std::size_t k) const;
+  /// Scales the pair's forces and energy to the penetration beyond its first-seen overlap;
+  /// false when nothing is left of it.
+  bool beyond_first_overlap(std::size_t k, PairForces& p);
   void update_boxes(std::span<const double> x, std::span<const double> y);
+  /// The candidates whose current boxes overlap into hit_p_, hit_q_, hit_k_ (returns their
+  /// number); the first-seen energy of the others is 0 (apart).
+  std::size_t overlapping_boxes();
   void pair_forces(std::span<const double> x, std::span<const double> y, std::span<const double> vx,
                    std::span<const double> vy, double thickness, std::span<double> fx,
                    std::span<double> fy);
@@ -162,6 +188,11 @@ class Contact {
   std::vector<std::int32_t> permuted_;       ///< scratch of the renumbering
   std::vector<std::int32_t> hit_p_, hit_q_;  ///< candidates whose boxes overlap, this step
   std::vector<double> friction_fx_, friction_fy_;  ///< N, friction part of the last forces
+  // Per candidate pair (the list's order): the energy (C1) it had when first seen, ratcheted
+  // down to the least since (-1: not evaluated since it entered the list), and the energy it
+  // was given at the last evaluation (J).
+  std::vector<double> pair_e0_, pair_energy_;
+  std::vector<std::int32_t> hit_k_;  ///< candidate index of each hit, this step
 };
 
 }  // namespace blast::solid::contact

@@ -1,8 +1,8 @@
 // The restart state of contact::Contact and contact::BroadPhase (records of
 // solid_solver/restart/stream.hpp): the Verlet list and the positions it was built from, the
 // skin, the friction forces of the last evaluation (their power opens the next step's), the
-// walls' forces and the statistics, so that the next evaluations find the same pairs in the
-// same order. The current boxes and the build's scratch are not state: add_forces rebuilds
+// walls' forces, the statistics and each pair's first-seen and last energy, so that the next
+// evaluations find the same pairs in the same order and penalise the same penetrations. The current boxes and the build's scratch are not state: add_forces rebuilds
 // or updates them first.
 #include "solid_solver/contact/contact.hpp"
 #include "solid_solver/restart/stream.hpp"
@@ -68,6 +68,8 @@ void Contact::save(restart::Writer& w) const {
        {stats_.energy, stats_.wall_energy, stats_.friction_power_now, stats_.friction_power})
     w.scalar("contact.statistics.value", v);
   broad_.save(w);
+  w.array("contact.pair_first_seen_energy", pair_e0_);
+  w.array("contact.pair_energy", pair_energy_);
 }
 
 void Contact::load(restart::Reader& r, std::size_t triangles, std::size_t nodes) {
@@ -96,6 +98,11 @@ void Contact::load(restart::Reader& r, std::size_t triangles, std::size_t nodes)
        {&stats_.energy, &stats_.wall_energy, &stats_.friction_power_now, &stats_.friction_power})
     *v = r.finite("contact.statistics.value");
   broad_.load(r, slots);
+  // One per candidate pair (none before the first build).
+  pair_e0_ = r.array<double>("contact.pair_first_seen_energy", broad_.size());
+  pair_energy_ = r.array_any<double>("contact.pair_energy");
+  r.check(pair_energy_.empty() || pair_energy_.size() == broad_.size(), "contact.pair_energy",
+          fmt::format("holds {} values for {} pairs", pair_energy_.size(), broad_.size()));
 }
 
 }  // namespace blast::solid::contact

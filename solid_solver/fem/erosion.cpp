@@ -88,6 +88,9 @@ std::size_t Erosion::apply(Solid& s, double t, std::uint64_t step) {
     ++eroded;
   }
   count_ += eroded;
+  // The contact forces of the eroded triangles' pairs go with their energy (Solid::erode), and
+  // the neighbours they expose are seen now, at their current overlap (docs/CONTACT.md §11).
+  if (eroded > 0 && s.contact_searching()) s.refresh_boundary_forces(t);
   if (count_ == s.triangles())
     throw std::runtime_error(fmt::format(
         "every triangle of the rock is eroded at t = {:.6e} s (solid.erosion.time_step_ratio "

@@ -292,12 +292,17 @@ double Solid::erode(std::size_t e) {
     cracks_->flagged[e] = 1;
   }
   if (!active_.empty()) active_[e] = 0;
-  if (contact_ != nullptr) contact_->invalidate();
+  double c = 0;  // the contact energy of its pairs leaves with it (docs/CONTACT.md §11)
+  if (contact_ != nullptr) {
+    c = contact_->take_pair_energy(static_cast<std::int32_t>(e));
+    contact_->invalidate();
+  }
   live_vol_[e] = 0.0;
   eroded_[e] = 1;
-  eroded_energy_ += u;
+  eroded_energy_ += u + c;
   strain_ -= u;  // the last evaluation's strain energy no longer holds it
-  return u;
+  contact_energy_ -= c;
+  return u + c;
 }
 
 void Solid::refresh_boundary_forces(double t) {
@@ -345,8 +350,31 @@ void Solid::constrain(std::size_t node, bool cx, bool cy) {
 
 double Solid::critical_time_step() const {
   const double cfl = cfl_time_step();
-  if (!contact_searching()) return cfl;
-  return contact::stable_time_step(cfl, young_, contact_->parameters().penalty);
+  const double motion = motion_time_step();
+  if (!contact_searching()) return std::min(cfl, motion);
+  return std::min(contact::stable_time_step(cfl, young_, contact_->parameters().penalty), motion);
+}
+
+double Solid::motion_time_step() const {
+  double dt = std::numeric_limits<double>::infinity();
+  for (std::size_t e = 0; e < mesh_.triangles(); ++e) {
+    if (eroded_[e]) continue;
+    const auto [i, j, k] = mesh_.triangle(e);
+    double v2 = 0, a2 = 0;
+    for (const std::int32_t node : {i, j, k}) {
+      const auto n = static_cast<std::size_t>(node);
+      const double ax = fx[n] * imx[n], ay = fy[n] * imy[n];
+      v2 = std::max(v2, vx[n] * vx[n] + vy[n] * vy[n]);
+      a2 = std::max(a2, ax * ax + ay * ay);
+    }
+    if (v2 == 0 && a2 == 0) continue;
+    double two_a = 0;
+    const double bh = kMotionFraction * std::sqrt(altitude_squared(x.data(), y.data(), i, j, k, two_a));
+    // The root of |v| dt + |a| dt² / 2 = b h, in the form without cancellation.
+    const double v = std::sqrt(v2);
+    dt = std::min(dt, 2 * bh / (v + std::sqrt(v2 + 2 * std::sqrt(a2) * bh)));
+  }
+  return dt;
 }
 
 double Solid::cfl_time_step() const {

@@ -47,6 +47,12 @@ namespace blast::solid::fem {
 
 class Solid;
 
+/// The fraction of its triangles' altitude a node may move in one step (Solid::motion_time_step):
+/// 0.1, so that a step deforms a triangle by at most a tenth of its size, as the CFL bound
+/// does for a wave; it binds only where nodes move faster than a tenth of the P-wave speed
+/// times the safety (the soft rock's hole wall, the crushed zone of a dense charge).
+inline constexpr double kMotionFraction = 0.1;
+
 /// Forces applied from outside (pressure on wetted edges, ...), evaluated at time t on the
 /// current configuration and added to (fx, fy).
 class ExternalLoad {
@@ -66,7 +72,9 @@ struct Diagnostics {
   double external_work = 0;  ///< J, accumulated since the start
   double damping_work = 0;   ///< J dissipated by the damping, accumulated
   double dissipated = 0;     ///< J dissipated by fracture (crack band), accumulated
-  double eroded = 0;  ///< J, strain energy of the eroded triangles (solid_solver/fem/erosion.hpp)
+  /// J, strain energy of the eroded triangles and the contact energy of their pairs
+  /// (solid_solver/fem/erosion.hpp)
+  double eroded = 0;
   /// J, the floor of energy_balance_error's scale: the rock strained uniformly to 1e-6,
   /// (1/2) (lambda + 2 mu) 1e-12 V.
   double energy_floor = 0;
@@ -154,8 +162,9 @@ class Solid {
   void element_forces(std::size_t e, double f[6]) const;
   /// Erosion (solid_solver/fem/erosion.hpp): triangle e stops carrying force (its part of
   /// (fx, fy) is taken out), bounding the step and taking part in contact; its nodes keep
-  /// their mass and momentum. The strain energy it held goes to diagnostics().eroded.
-  /// Returns it (J).
+  /// their mass and momentum. The strain energy it held and the contact energy of its pairs
+  /// at the last evaluation (contact::Contact::take_pair_energy) go to diagnostics().eroded.
+  /// Returns them (J).
   double erode(std::size_t e);
   /// One flag per triangle: 1 once eroded.
   std::span<const std::uint8_t> eroded() const { return eroded_; }
@@ -188,9 +197,17 @@ class Solid {
   /// current configuration (docs/PHYSICS.md §3: dt <= h_min / c_p); multiply by a safety
   /// factor < 1.
   double cfl_time_step() const;
+  /// The step in which no node of a live triangle moves more than kMotionFraction of that
+  /// triangle's altitude, from the current velocities and accelerations (M⁻¹ f):
+  /// |v| dt + |a| dt² / 2 <= kMotionFraction h, i.e. dt = 2 b h / (|v| + sqrt(v² + 2 |a| b h))
+  /// with b = kMotionFraction; infinite when nothing moves. A wave-speed bound alone lets a
+  /// soft rock take a whole window in one step while its hole wall moves 1.6 times its
+  /// triangles (docs/STRESS.md, "The motion bound").
+  double motion_time_step() const;
   /// The stable step of the current state: cfl_time_step(), reduced by the contact
-  /// stiffness (contact::stable_time_step) while contact_searching(). Recompute it when the
-  /// search switches on (a split pass): it drops by sqrt(E / (E + 6 p)) then.
+  /// stiffness (contact::stable_time_step) while contact_searching(), and no longer than
+  /// motion_time_step(). Recompute it when the search switches on (a split pass): it drops by
+  /// sqrt(E / (E + 6 p)) then.
   double critical_time_step() const;
   /// Evaluates internal and external forces at the current positions and time t (call once
   /// before the first step). With `energy` it also updates diagnostics().strain.

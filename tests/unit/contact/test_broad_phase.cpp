@@ -137,7 +137,7 @@ TEST(ContactBroadPhase, PairsSharingAnEdgeAreExcludedPairsSharingOneNodeAreNot) 
     c.active = {1, 1};
     c.vx.assign(5, 0.0);
     c.vy.assign(5, 0.0);
-    Contact contact({.penalty = 1e9, .skin = 0.1});
+    Contact contact({.penalty = 1e9, .skin = 0.1, .count_first_overlap = true});
     std::vector<double> fx, fy;
     add(contact, c, fx, fy);
     EXPECT_EQ(contact.statistics().candidates, 1u);
@@ -152,7 +152,7 @@ TEST(ContactBroadPhase, PairsSharingAnEdgeAreExcludedPairsSharingOneNodeAreNot) 
   c.active = {1, 1};
   c.vx.assign(4, 0.0);
   c.vy.assign(4, 0.0);
-  Contact contact({.penalty = 1e9, .skin = 0.1});
+  Contact contact({.penalty = 1e9, .skin = 0.1, .count_first_overlap = true});
   std::vector<double> fx, fy;
   add(contact, c, fx, fy);
   EXPECT_EQ(contact.statistics().candidates, 0u);
@@ -183,7 +183,7 @@ TEST(ContactBroadPhase, PairsSharingOneNodeAreKeptOnlyAtFlaggedNodes) {
   c.vx.assign(5, 0.0);
   c.vy.assign(5, 0.0);
   for (const bool flagged : {true, false}) {
-    Contact contact({.penalty = 1e9, .skin = 0.1});
+    Contact contact({.penalty = 1e9, .skin = 0.1, .count_first_overlap = true});
     contact.set_vertex_pair_nodes({static_cast<std::uint8_t>(flagged), 1, 1, 1, 1});
     std::vector<double> fx, fy;
     add(contact, c, fx, fy);
@@ -232,7 +232,7 @@ TEST(ContactBroadPhase, StaleListGivesTheForcesOfAFreshOne) {
   std::mt19937_64 rng(4);
   std::uniform_real_distribution<double> u(-1, 1);
   const double skin = 0.1;
-  Contact kept({.penalty = 1e9, .skin = skin});
+  Contact kept({.penalty = 1e9, .skin = skin, .count_first_overlap = true});
   std::vector<double> fx, fy, gx, gy;
   std::size_t contacts = 0;
   for (int step = 0; step < 60; ++step) {
@@ -241,7 +241,7 @@ TEST(ContactBroadPhase, StaleListGivesTheForcesOfAFreshOne) {
       c.y[n] += 0.005 * u(rng);
     }
     add(kept, c, fx, fy);
-    Contact fresh({.penalty = 1e9, .skin = skin});
+    Contact fresh({.penalty = 1e9, .skin = skin, .count_first_overlap = true});
     add(fresh, c, gx, gy);
     ASSERT_EQ(kept.statistics().in_contact, fresh.statistics().in_contact) << step;
     contacts += kept.statistics().in_contact;

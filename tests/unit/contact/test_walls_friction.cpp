@@ -72,10 +72,10 @@ TEST(ContactPairFriction, BoundedByMuNOpposingTheSlipMomentumKept) {
           {},
           {0, 1, 2, 3, 4, 5},
           {1, 1}};
-    Contact frictionless({.penalty = 1e9});
+    Contact frictionless({.penalty = 1e9, .count_first_overlap = true});
     s.run(frictionless);
     std::vector<double> nx = s.fx, ny = s.fy;
-    Contact c({.penalty = 1e9, .friction = mu, .slip_velocity = vs});
+    Contact c({.penalty = 1e9, .friction = mu, .slip_velocity = vs, .count_first_overlap = true});
     s.run(c);
     double tx = 0, ty = 0, n_x = 0, n_y = 0, sx = 0, sy = 0, m = 0;
     for (std::size_t i = 0; i < 6; ++i) {

@@ -1,5 +1,5 @@
 add_executable(test_solid test_material.cpp test_loads.cpp test_grid_traction.cpp test_energy.cpp test_mesh.cpp
-                          test_setup_checks.cpp)
+                          test_setup_checks.cpp test_eroding_contact.cpp)
 target_link_libraries(test_solid PRIVATE blast_solid blast_common GTest::gtest_main blast_warnings)
 target_compile_definitions(test_solid PRIVATE BLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_solid)
