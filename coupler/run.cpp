@@ -302,7 +302,7 @@ void prepare_resume(const RunOptions& options, ResultsLock& lock, const std::str
   const coupling::TimeWindows w(sc.at("start_time").get<double>(), sc.at("end_time").get<double>(),
                                 scene.at("coupling").at("window").get<double>());
   const restart::CouplerState& st = plan.resume->state;
-  const bool adaptive = scene.at("coupling").at("window_control") == "adaptive";
+  const bool adaptive = scene.at("coupling").value("window_control", std::string()) == "adaptive";
   if (adaptive ? !(st.window > 0 && st.time > sc.at("start_time").get<double>() &&
                    st.time < sc.at("end_time").get<double>())
                : (st.window == 0 || st.window >= w.count() || w.begin(st.window) != st.time))

@@ -97,7 +97,8 @@ WindowSequence::WindowSequence(const json& scene)
   const json& cp = scene.at("coupling");
   t0_ = fixed_.begin(0);
   t1_ = fixed_.end(0);
-  if (cp.at("window_control").get<std::string>() != "adaptive") return;
+  // A scene resolved by an older coupler (coupler --restart of its folder) has fixed windows.
+  if (cp.value("window_control", std::string("fixed")) != "adaptive") return;
   controller_.emplace(adaptive_settings(cp), estimate_order(scheme_));
   participant_limits_ = cp.at("adaptive").at("participant_limits").get<bool>();
   desired_ = cp.at("window").get<double>();

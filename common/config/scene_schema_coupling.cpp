@@ -132,11 +132,11 @@ ObjectSchema coupling_section() {
               "earlier ones' new values (serial-explicit), all at once from the last exchange "
               "(parallel-explicit), or serially and repeated from checkpoints until the fields "
               "converge (implicit, see coupling.implicit)")
-      .number("window", Required{}, "s", Range::positive(),
-              "length of a coupling time window (window_control \"adaptive\": the first one)")
+      .number("window", Required{}, "s", Range::positive(), "length of a coupling time window")
       .string("window_control", "fixed", {"fixed", "adaptive"},
               "windows of one length (coupling.window), or lengths chosen window by window to "
-              "keep the interface-work mismatch below coupling.adaptive.tolerance")
+              "keep the interface-work mismatch below coupling.adaptive.tolerance, the first "
+              "one coupling.window")
       .object("adaptive", adaptive_section(), Presence::Defaulted)
       .number("timeout", 30.0, "s", Range::positive(),
               "a participant that shows no progress for this long is declared hung")

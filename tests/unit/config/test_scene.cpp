@@ -74,7 +74,9 @@ TEST(SceneSchema, FillsTheDefaultsOfSceneGridAndCoupling) {
     "implicit": { "relative_tolerance": 1e-6, "absolute_tolerance": 1e-14, "max_iterations": 50,
                   "on_no_convergence": "stop", "accelerator": "iqn-ils", "omega": 0.5,
                   "reuse_windows": 8, "qr_filter": 1e-10 },
-    "restart": { "enabled": true } })"));
+    "restart": { "enabled": true }, "window_control": "fixed",
+    "adaptive": { "tolerance": 0.005, "min_window": 1e-8, "max_window": 1e-4, "growth": 2.0,
+                  "shrink": 0.2, "safety": 0.8, "participant_limits": false } })"));
   EXPECT_FALSE(out.contains("gas"));
 }
 
@@ -82,7 +84,7 @@ TEST(SceneSchema, FillsTheDefaultsOfTheLinearOdeSolid) {
   EXPECT_EQ(resolve(minimal_scene(), "").at("solid"), json::parse(R"({
     "model": "linear-ode", "executable": "blast_test_linear_solid", "arguments": [], "threads": 0,
     "describe": true, "writes": ["solid_volume"], "order": 1, "checkpoint": true, "rate": 2000.0,
-    "gain": 1000.0, "initial": 1.0, "node_spread": 0.5, "time_step": 3e-7,
+    "gain": 1000.0, "initial": 1.0, "node_spread": 0.5, "time_step": 3e-7, "interface_work": false,
     "fault": { "hang_at": -1.0, "exit_at": -1.0, "getters_at": -1.0, "overrun_at": -1.0,
                "protocol_version": 0, "read_field": "", "ignore_checkpoints": false,
                "ignore_restarts": false, "no_restart": false, "report_errors": true } })"));
@@ -93,7 +95,7 @@ TEST(SceneSchema, FillsTheDefaultsOfTheLinearOdeGas) {
   EXPECT_EQ(out.at("gas"), json::parse(R"({
     "model": "linear-ode", "executable": "blast_test_linear_gas", "arguments": [], "threads": 0,
     "describe": true, "writes": ["pressure"], "order": 0, "checkpoint": true, "rate": 1500.0,
-    "gain": 800.0, "initial": 0.0, "node_spread": 0.5, "time_step": 7e-6,
+    "gain": 800.0, "initial": 0.0, "node_spread": 0.5, "time_step": 7e-6, "interface_work": false,
     "fault": { "hang_at": -1.0, "exit_at": -1.0, "getters_at": -1.0, "overrun_at": -1.0,
                "protocol_version": 0, "read_field": "", "ignore_checkpoints": false,
                "ignore_restarts": false, "no_restart": false, "report_errors": true } })"));
