@@ -60,8 +60,18 @@ std::vector<char*> child_environment(const std::vector<std::string>& overrides,
       return std::strncmp(entry, o.c_str(), eq + 1) == 0;
     });
   };
-  for (char** e = environ; *e != nullptr; ++e)
-    if (!overridden(*e)) storage.emplace_back(*e);
+  bool wait_policy = std::ranges::any_of(
+      overrides, [](const std::string& o) { return o.starts_with("OMP_WAIT_POLICY="); });
+  for (char** e = environ; *e != nullptr; ++e) {
+    if (overridden(*e)) continue;
+    storage.emplace_back(*e);
+    wait_policy = wait_policy || std::strncmp(*e, "OMP_WAIT_POLICY=", 16) == 0;
+  }
+  // OpenMP threads that wait at a barrier sleep instead of spinning, unless the user's
+  // environment says otherwise: on a shared or loaded machine libgomp's spinning made a
+  // 2-thread solid 5x slower than one thread, and passive waiting 2x faster (docs/SOLID.md,
+  // "Threads").
+  if (!wait_policy) storage.emplace_back("OMP_WAIT_POLICY=PASSIVE");
   std::vector<char*> out;
   for (auto& entry : storage) out.push_back(entry.data());
   out.push_back(nullptr);

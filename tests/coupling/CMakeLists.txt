@@ -29,7 +29,7 @@ target_link_libraries(blast_test_linear_gas_c PRIVATE blast_participant m blast_
 add_executable(test_coupled_runs coupled_run.cpp SchemeOrder.cpp Subcycling.cpp Faults.cpp
                                  BadScenes.cpp CommandLine.cpp Outputs.cpp
                                  Summary.cpp ThreeParticipants.cpp ForgedSegments.cpp
-                                 FullDisk.cpp Wrappers.cpp)
+                                 FullDisk.cpp Wrappers.cpp ChildEnvironment.cpp)
 target_link_libraries(test_coupled_runs PRIVATE blast_coupler blast_common blast_test_support GTest::gtest_main
                                                 blast_warnings)
 target_compile_definitions(test_coupled_runs PRIVATE BLAST_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

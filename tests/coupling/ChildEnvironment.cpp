@@ -1,0 +1,58 @@
+// The environment the coupler gives its participants (coupler/child_process.cpp): OpenMP
+// threads wait passively unless the user's environment or the coupler's overrides say
+// otherwise (docs/SOLID.md, "Threads": spinning threads made a 2-thread solid 5x slower than
+// one thread on a loaded machine).
+#include "coupler/child_process.hpp"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <thread>
+
+namespace blast::coupler {
+namespace {
+
+/// The lines `env` prints when started as a participant would be.
+std::string environment_of_child(const std::vector<std::string>& overrides) {
+  const std::filesystem::path log =
+      std::filesystem::temp_directory_path() /
+      ("blast-child-env-" + std::to_string(::getpid()) + ".log");
+  ChildProcess child = ChildProcess::spawn("env", "/usr/bin/env", {}, log, overrides);
+  for (int k = 0; k < 1000 && !child.poll(); ++k)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  EXPECT_TRUE(child.succeeded()) << child.describe_exit();
+  std::ifstream in(log);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::filesystem::remove(log);
+  return "\n" + text;
+}
+
+TEST(ChildEnvironment, OpenMpThreadsWaitPassivelyByDefault) {
+  ::unsetenv("OMP_WAIT_POLICY");
+  const std::string env = environment_of_child({"OMP_NUM_THREADS=2"});
+  EXPECT_NE(env.find("\nOMP_WAIT_POLICY=PASSIVE\n"), std::string::npos) << env;
+  EXPECT_NE(env.find("\nOMP_NUM_THREADS=2\n"), std::string::npos) << env;
+}
+
+TEST(ChildEnvironment, TheUsersWaitPolicyIsKept) {
+  ::setenv("OMP_WAIT_POLICY", "ACTIVE", 1);
+  const std::string env = environment_of_child({});
+  ::unsetenv("OMP_WAIT_POLICY");
+  EXPECT_NE(env.find("\nOMP_WAIT_POLICY=ACTIVE\n"), std::string::npos) << env;
+  EXPECT_EQ(env.find("PASSIVE"), std::string::npos) << env;
+}
+
+TEST(ChildEnvironment, AnOverrideOfTheWaitPolicyIsKept) {
+  ::unsetenv("OMP_WAIT_POLICY");
+  const std::string env = environment_of_child({"OMP_WAIT_POLICY=ACTIVE"});
+  EXPECT_NE(env.find("\nOMP_WAIT_POLICY=ACTIVE\n"), std::string::npos) << env;
+  EXPECT_EQ(env.find("PASSIVE"), std::string::npos) << env;
+}
+
+}  // namespace
+}  // namespace blast::coupler
