@@ -63,8 +63,10 @@ def main():
             sys.exit(f"work_precision: --only {name}: no such scene family; "
                      f"choose from {', '.join(families.SCENES)}")
         scenes.append(families.SCENES[name](env, args.quick))
-    records = runner.run_all(scenes, env, args.out, args.resume, args.timeout)
-    report.write(scenes, records, env, args.doc, args.quick)
+    records = {}
+    for k, scene in enumerate(scenes, 1):  # the page after each scene: a partial sweep is read
+        records.update(runner.run_all([scene], env, args.out, args.resume, args.timeout))
+        report.write(scenes[:k], records, env, args.doc, args.quick)
     failed = sum(1 for r in records.values() if r["status"] != "completed")
     print(f"work_precision: {len(records)} runs, {failed} did not complete (marked in the report); "
           f"wrote {args.doc}")

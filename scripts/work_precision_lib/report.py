@@ -167,12 +167,18 @@ def order_table(scene, records, errs):
     return rows
 
 
+def omp_environment():
+    omp = [f"{k}={v}" for k, v in sorted(os.environ.items()) if k.startswith(("OMP_", "GOMP_"))]
+    return ", ".join(omp) if omp else "none set (the coupler's defaults)"
+
+
 def machine(env, records):
     loads = [r["load_before"] for r in records.values()] + [r["load_after"] for r in records.values()]
     wall = sum(r["wall"] for r in records.values())
     return [f"* Programs: `{env.coupler}`, {env.version}; build {env.flags}.",
             f"* Machine: {env.cpu}, {env.cores} cores; load average (1 min) during the runs "
-            f"{min(loads):.1f}-{max(loads):.1f} (`os.getloadavg` before and after each run).",
+            f"{min(loads):.1f}-{max(loads):.1f} (`os.getloadavg` before and after each run); "
+            f"OpenMP environment: {omp_environment()}.",
             f"* {len(records)} runs, {wall / 60:.1f} min of wall time, made "
             f"{datetime.datetime.now(datetime.timezone.utc):%Y-%m-%d %H:%M} UTC, one run at a time."]
 
