@@ -5,6 +5,7 @@
 // time; a killed adaptive run resumes bit for bit; hostile keys are refused naming the path,
 // the value and the fix.
 #include "tests/coupling/coupled_run.hpp"
+#include "tests/coupling/participants/linear_ode.hpp"
 #include "tests/coupling/restart_run.hpp"
 
 #include <fmt/format.h>
@@ -12,7 +13,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <complex>
 #include <cstdio>
 #include <fstream>
 #include <numeric>
@@ -22,19 +22,6 @@ namespace {
 namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using json = nlohmann::json;
-
-json run_json(const fs::path& results) { return json::parse(bytes_of(results / "run.json")); }
-
-/// Exact solution of z' = A z, A = [[-a, b], [c, -d]], at t from z0 = (x0, y0).
-std::array<double, 2> exact(double a, double b, double c, double d, double x0, double y0,
-                            double t) {
-  const double m = -(a + d) / 2.0;
-  const std::complex<double> s = std::sqrt(std::complex<double>((a - d) * (a - d) / 4.0 + b * c));
-  const double ch = std::cosh(s * t).real(), sh_s = (std::sinh(s * t) / s).real();
-  const double e = std::exp(m * t);
-  return {e * (ch * x0 + sh_s * ((-a - m) * x0 + b * y0)),
-          e * (ch * y0 + sh_s * (c * x0 + (-d - m) * y0))};
-}
 
 struct Outcome {
   double error = 0.0;     ///< largest end-time error over the first and last node
@@ -55,7 +42,7 @@ Outcome run(json scene, const std::string& name) {
   for (const bool last : {false, true}) {
     const double ks = last ? 1.0 + s["node_spread"].get<double>() : 1.0;
     const double kg = last ? 1.0 + g["node_spread"].get<double>() : 1.0;
-    const auto z = exact(s["rate"].get<double>() * ks, s["gain"].get<double>() * ks,
+    const auto z = coupled_exact(s["rate"].get<double>() * ks, s["gain"].get<double>() * ks,
                          g["gain"].get<double>() * kg, g["rate"].get<double>() * kg, s["initial"],
                          g["initial"], T);
     const std::string node = last ? "last" : "first";

@@ -5,28 +5,16 @@
 // time inside the window), where serial-explicit is first order; and Aitken and IQN-ILS
 // need fewer iterations than constant under-relaxation (the counts are printed).
 #include "tests/coupling/coupled_run.hpp"
+#include "tests/coupling/participants/linear_ode.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <complex>
 #include <cstdio>
 #include <fstream>
 
 namespace blast::testing {
 namespace {
-
-/// Exact solution of z' = A z, A = [[-a, b], [c, -d]], at time t from z0 = (x0, y0):
-/// exp(A t) = e^{m t} [cosh(s t) I + sinh(s t)/s (A - m I)], s complex when b c is negative.
-std::array<double, 2> exact(double a, double b, double c, double d, double x0, double y0,
-                            double t) {
-  const double m = -(a + d) / 2.0;
-  const std::complex<double> s = std::sqrt(std::complex<double>((a - d) * (a - d) / 4.0 + b * c));
-  const double ch = std::cosh(s * t).real(), sh_s = (std::sinh(s * t) / s).real();
-  const double e = std::exp(m * t);
-  return {e * (ch * x0 + sh_s * ((-a - m) * x0 + b * y0)),
-          e * (ch * y0 + sh_s * (c * x0 + (-d - m) * y0))};
-}
 
 struct Result {
   double error = 0.0;       ///< largest end-time error over the first and last node
@@ -51,7 +39,7 @@ Result run(const nlohmann::json& base, const std::string& scheme, const std::str
   for (const char* node : {"first", "last"}) {
     const double ks = std::string(node) == "first" ? 1.0 : 1.0 + s["node_spread"].get<double>();
     const double kg = std::string(node) == "first" ? 1.0 : 1.0 + g["node_spread"].get<double>();
-    const auto z = exact(s["rate"].get<double>() * ks, s["gain"].get<double>() * ks,
+    const auto z = coupled_exact(s["rate"].get<double>() * ks, s["gain"].get<double>() * ks,
                          g["gain"].get<double>() * kg, g["rate"].get<double>() * kg, s["initial"],
                          g["initial"], T);
     out.error = std::max(out.error, std::abs(h.last(std::string("solid.") + node) - z[0]));

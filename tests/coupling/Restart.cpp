@@ -17,8 +17,6 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using json = nlohmann::json;
 
-json run_json(const fs::path& results) { return json::parse(bytes_of(results / "run.json")); }
-
 void expect_resumed_equals_whole(const json& scene, const std::string& name) {
   const KilledAndResumed r = kill_and_resume(scene, scratch_dir(name), 120s, 300);
   std::printf("%s: killed after the set of window %llu\n", name.c_str(),

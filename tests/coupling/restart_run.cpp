@@ -19,6 +19,10 @@ std::string bytes_of(const fs::path& file) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
+nlohmann::json run_json(const fs::path& results) {
+  return nlohmann::json::parse(bytes_of(results / "run.json"));
+}
+
 std::uint64_t latest_window(const fs::path& results) {
   std::ifstream in(results / "restart" / "latest");
   std::string name;

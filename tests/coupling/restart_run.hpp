@@ -33,6 +33,9 @@ KilledAndResumed kill_and_resume(const nlohmann::json& scene, const std::filesys
 /// A file's bytes ("" and a test failure when it cannot be read).
 std::string bytes_of(const std::filesystem::path& file);
 
+/// The run.json of a results folder, parsed.
+nlohmann::json run_json(const std::filesystem::path& results);
+
 /// The window of the set restart/latest names in `results` (0 when there is none).
 std::uint64_t latest_window(const std::filesystem::path& results);
 

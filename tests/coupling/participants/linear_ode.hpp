@@ -7,7 +7,9 @@
 // first order in the window for the explicit schemes.
 #pragma once
 
+#include <array>
 #include <cmath>
+#include <complex>
 #include <cstddef>
 
 namespace blast::testing {
@@ -36,5 +38,18 @@ struct LinearOde {
     return u0 * std::exp(-rh) + g * (f0 * phi1 + (f1 - f0) * phi2);
   }
 };
+
+/// Exact solution of the coupled pair z' = A z, A = [[-a, b], [c, -d]], at time t from
+/// z0 = (x0, y0): exp(A t) = e^{m t} [cosh(s t) I + sinh(s t)/s (A - m I)], s complex when
+/// b c is negative.
+inline std::array<double, 2> coupled_exact(double a, double b, double c, double d, double x0,
+                                           double y0, double t) {
+  const double m = -(a + d) / 2.0;
+  const std::complex<double> s = std::sqrt(std::complex<double>((a - d) * (a - d) / 4.0 + b * c));
+  const double ch = std::cosh(s * t).real(), sh_s = (std::sinh(s * t) / s).real();
+  const double e = std::exp(m * t);
+  return {e * (ch * x0 + sh_s * ((-a - m) * x0 + b * y0)),
+          e * (ch * y0 + sh_s * (c * x0 + (-d - m) * y0))};
+}
 
 }  // namespace blast::testing
