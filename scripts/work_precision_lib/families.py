@@ -237,7 +237,11 @@ def gas(env, quick):
                  "centre_p", 1e-2, exact={"centre_p": p_cv, "hole_p": p_cv},
                  notes=[f"Exact: the constant-volume explosion pressure with the ambient gas that "
                         f"filled the hole, {p_cv:.6e} Pa (scripts/work_precision_lib/families.py, "
-                        f"constant_volume_pressure)."])
+                        f"constant_volume_pressure). In a sealed hole a node's pressure is the "
+                        f"EOS at the charge's density from the moment it burns, so this measures "
+                        f"the burn and step 8 more than the flow: every integrator is within "
+                        f"about 1e-6 of it. The wall and CPU times include the coupler's start-up "
+                        f"and the output, which dominate below 96² cells."])
 
 
 # -------------------------------------------------------------------------------- solid only
