@@ -2,6 +2,7 @@
 import datetime
 import math
 import os
+import re
 
 import matplotlib
 
@@ -102,6 +103,12 @@ def plot(scene, records, errs, q, folder, name, ylabel):
     return path
 
 
+def local(message):
+    """A run's message without the machine's paths (the page must not point outside the tree)
+    and on one table row."""
+    return re.sub(r"(/[^\s/]+)+/", "", message).replace("|", "/").replace("\n", " ")
+
+
 def fmt(x, spec=".3g"):
     if x is None or (isinstance(x, float) and not math.isfinite(x)):
         return "—"
@@ -144,7 +151,7 @@ def table(scene, records, errs):
     for p in sorted(scene.points, key=lambda p: (p.line, -p.value)):
         r = records[p.id]
         cells = [p.line, p.param, f"{p.value:.4g}", r["status"] if r["status"] == "completed"
-                 else f"**{r['status']}**: {r.get('message', '')[:120]}", fmt(r["wall"], ".1f"),
+                 else f"**{r['status']}**: {local(r.get('message', ''))[:160]}", fmt(r["wall"], ".1f"),
                  fmt(r["cpu"], ".1f")] + [fmt(errs[p.id][q], ".2e") for q in qs]
         q = r.get("q", {})
         if scene.kind == "coupled":
@@ -175,7 +182,8 @@ def omp_environment():
 def machine(env, records):
     loads = [r["load_before"] for r in records.values()] + [r["load_after"] for r in records.values()]
     wall = sum(r["wall"] for r in records.values())
-    return [f"* Programs: `{env.coupler}`, {env.version}; build {env.flags}.",
+    return [f"* Programs: the release build's `coupler` and participants, {env.version}; build "
+            f"{env.flags}.",
             f"* Machine: {env.cpu}, {env.cores} cores; load average (1 min) during the runs "
             f"{min(loads):.1f}-{max(loads):.1f} (`os.getloadavg` before and after each run); "
             f"OpenMP environment: {omp_environment()}.",
