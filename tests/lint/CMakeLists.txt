@@ -9,4 +9,6 @@ add_test(NAME FunctionLengthChecker COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/
 add_test(NAME DocReferencesChecker COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/lint/test_check_doc_refs.py)
 # The work-precision report's analysis (exact references, orders, headline, failed runs kept)
 # and its quick gas and solid sweeps run end to end on the built coupler (scripts/work_precision.py).
-add_test(NAME WorkPrecisionReport COMMAND python3 ${PROJECT_SOURCE_DIR}/tests/lint/test_work_precision.py $<TARGET_FILE:coupler>)
+# Debian's interpreter, which has python3-matplotlib and python3-h5py (scripts/install-deps.sh);
+# a python3 earlier on PATH may not.
+add_test(NAME WorkPrecisionReport COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/tests/lint/test_work_precision.py $<TARGET_FILE:coupler>)
