@@ -20,15 +20,10 @@ import subprocess
 import sys
 import time
 
+from work_precision_lib.runner import read_histories  # one reader of histories.csv
+
 DENSITIES = [700.0, 850.0, 1000.0]  # kg/m^3: ANFO's loading densities span about 0.7-1.1 g/cm^3
 SIZES = [0.75, 1.0, 1.5]  # m, the side of the square block
-
-
-def read_histories(path):
-    with open(path, newline="") as f:
-        rows = list(csv.reader(f))
-    cols = rows[0]
-    return {c: [float(r[k]) for r in rows[1:]] for k, c in enumerate(cols)}
 
 
 def first(h, names, reduce):

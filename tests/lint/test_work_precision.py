@@ -93,7 +93,7 @@ class EndToEnd(unittest.TestCase):
         if COUPLER is None:
             self.skipTest("no coupler given")
         with tempfile.TemporaryDirectory() as tmp:
-            doc = os.path.join(tmp, "WP.md")
+            doc = os.path.join(tmp, "page.md")  # a scratch page, not docs/
             subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "work_precision.py"),
                             "--bin", os.path.dirname(COUPLER), "--quick", "--only", "gas,solid",
                             "--out", os.path.join(tmp, "runs"), "--doc", doc], check=True)
