@@ -325,6 +325,11 @@ void update_mass_energy(State& s, double dt) {
   }
 }
 
+double bound_speed2(const State& s, std::size_t n) {
+  const double positivity = s.rho[n] > 0.0 ? s.p[n] / s.rho[n] : 0.0;
+  return std::max(s.c2[n], positivity);
+}
+
 double explicit_bound(const grid::Grid& g, const Params& prm, const State& s) {
   if (!s.kc_xx.empty()) return explicit_bound_with_cracks(g, prm, s);
   double best = std::numeric_limits<double>::infinity();
@@ -337,7 +342,7 @@ double explicit_bound(const grid::Grid& g, const Params& prm, const State& s) {
       const double *cBw = cB - 1, *cAw = cA - 1;
       for (std::int64_t i = 0; i <= g.nx; ++i) {
         const double hnn = (4.0 / 6.0) * (cA[i] + cAw[i] + cB[i] + cBw[i]);
-        const double stiff = s.c2[n0 + i] * hnn;  // docs/PHYSICS.md §3
+        const double stiff = bound_speed2(s, n0 + i) * hnn;  // docs/PHYSICS.md §3
         best = std::min(best, stiff > 0.0 ? s.Vp[n0 + i] / stiff : best);
       }
     }
@@ -353,7 +358,8 @@ double explicit_bound(const grid::Grid& g, const Params& prm, const State& s) {
       // nodal K (eq. 16 bilinear) a sealed node's elements still flow (docs/GAS.md)
       double c2_max = 0.0;
       for (int k = 0; k < 4; ++k) c2_max = std::max(c2_max, s.c2[n[k]]);
-      for (int k = 0; k < 4; ++k) diag[n[k]] += h[k][k] * c2_max;
+      for (int k = 0; k < 4; ++k)
+        diag[n[k]] += h[k][k] * std::max(c2_max, bound_speed2(s, n[k]));  // and the own p/rho
     }
   for (std::size_t k = 0; k < diag.size(); ++k) {
     const double stiff = diag[k];
@@ -546,14 +552,16 @@ double explicit_bound_with_cracks(const grid::Grid& g, const Params& prm, const 
       // unburnt explosive went to a negative mass with its own c_e², docs/GAS.md)
       double c2_max = 0.0;
       for (int a = 0; a < 4; ++a) c2_max = std::max(c2_max, s.c2[n[a]]);
+      std::array<double, 4> w{};  // and no less than the node's own p/rho (bound_speed2)
+      for (int a = 0; a < 4; ++a) w[a] = std::max(c2_max, bound_speed2(s, n[a]));
       if (prm.crack_m_matrix) {
         // positivity with the limiter: L_nn p_n for the low order, as much again for the
         // limited antidiffusion where the element has some (docs/CRACK-FLOW.md §3)
         const SplitMatrix sp = split_positive_links(h);
-        for (int a = 0; a < 4; ++a) row[n[a]] += (sp.anti ? 2.0 : 1.0) * sp.low[a][a] * c2_max;
+        for (int a = 0; a < 4; ++a) row[n[a]] += (sp.anti ? 2.0 : 1.0) * sp.low[a][a] * w[a];
       } else {  // Gershgorin on the raw matrix: half of sum_m |H_nm|
         for (int a = 0; a < 4; ++a)
-          for (int b = 0; b < 4; ++b) row[n[a]] += 0.5 * std::abs(h[a][b]) * c2_max;
+          for (int b = 0; b < 4; ++b) row[n[a]] += 0.5 * std::abs(h[a][b]) * w[a];
       }
     }
   double best = std::numeric_limits<double>::infinity();

@@ -37,9 +37,18 @@ void fluxes(const grid::Grid& g, const Params& prm, State& s);
 /// Steps 13-14 / eqs. 31-32: M -= dt (H p), U -= dt (Ubar H p), from s.q and s.r.
 void update_mass_energy(State& s, double dt);
 
-/// The explicit bound of docs/PHYSICS.md §3, per node: dt <= Vp_n / (c_e,n² H_nn) with H_nn the
-/// assembled diagonal of H. On a uniform grid this is 3 phi a²/(8 rho K c_e²) (positivity:
-/// the update is an M-matrix) and it is a Gershgorin bound on the stability limit anywhere.
+/// The speed² the explicit bound uses at node n: max(c_e², p/rho). c_e² is the stability limit
+/// (docs/PHYSICS.md §3); p/rho makes dt <= Vp_n / (w H_nn) also the positivity limit, since the
+/// outflow (H p)_n <= H_nn p_n when H has the M-matrix signs, so dt (H p)_n <= rho Vp = M_n: no
+/// step takes more mass out of a node than it holds. The Cook law's c_e² falls below p/rho
+/// above 2.5 g/cm³ and is negative between 2.73 and 8.28 g/cm³ (derived and measured in
+/// docs/STRESS.md, "The explicit bound and a node's mass"). Where rho = 0: c_e² alone.
+double bound_speed2(const State& s, std::size_t n);
+
+/// The explicit bound of docs/PHYSICS.md §3, per node: dt <= Vp_n / (w_n H_nn) with H_nn the
+/// assembled diagonal of H and w_n = bound_speed2. On a uniform grid this is
+/// 3 phi a²/(8 rho K w) (positivity: the update is an M-matrix) and it is a Gershgorin bound on
+/// the stability limit anywhere.
 /// Needs s.coef (closed form) or the nodal fields (Gauss). +inf when nothing flows.
 double explicit_bound(const grid::Grid& g, const Params& prm, const State& s);
 
