@@ -3,12 +3,13 @@
 
 Usage:  /usr/bin/python3 scripts/work_precision.py [--build] [--bin build/release/bin]
             [--out results/work-precision] [--doc docs/WORK-PRECISION.md]
-            [--only gas,solid,coupled,permeable] [--quick] [--resume] [--timeout 1800]
+            [--only coupled,permeable,gas,flow,g3,g4,solid,s1] [--quick] [--resume] [--timeout 1800]
 
 Runs the coupler on families of scenes derived from the shipped examples (the window, the
 G-mesh spacing, the solid element size, the time-step safety factors; serial-explicit,
 parallel-explicit, implicit with each accelerator, the adaptive window where the build has it;
-the explicit and the implicit gas integrators), measures each run's wall time and CPU time
+the explicit and the implicit gas integrators on a sealed and on a flooded rock; the
+verification cases G3, G4, S1 and S3 of docs/PHYSICS.md §4 as scenes), measures each run's wall time and CPU time
 (user + system of the coupler and its participants, from getrusage of the reaped children),
 takes the quantities of interest from its histories.csv, run.json and field files, and
 writes a Markdown page with its plots (docs/WORK-PRECISION.md and docs/work-precision/*.png):
@@ -42,7 +43,7 @@ def main():
     ap.add_argument("--bin", default="build/release/bin")
     ap.add_argument("--out", default="results/work-precision")
     ap.add_argument("--doc", default="docs/WORK-PRECISION.md")
-    ap.add_argument("--only", default="gas,solid,coupled,permeable")
+    ap.add_argument("--only", default=",".join(families.SCENES))
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--resume", action="store_true")
     ap.add_argument("--build", action="store_true")

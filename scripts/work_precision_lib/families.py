@@ -11,9 +11,15 @@ import math
 import subprocess
 from dataclasses import dataclass, field
 
+from . import verification
+
 EXAMPLE2 = "configs/examples/example2-gmesh3.json"
 GAS_ONLY = "configs/examples/gas-only-example2.json"
 LAME = "configs/verification/solid-lame-dynamic.json"
+POROUS = "configs/verification/gas-only-porous-rock.json"
+G3 = "configs/verification/gas-g3-eigenmode.json"
+G4 = "configs/verification/gas-g4-barenblatt.json"
+S1 = "configs/verification/solid-s1-bar-wave.json"
 
 COUPLED_END = 2.5e-4  # s: issue 13 measures Example 2 to 0.25 ms
 PROBE_TIME = 2.0e-4   # s: the centre pressure is compared at 0.2 ms
@@ -26,7 +32,9 @@ class Point:
     param: str         # the setting the line varies
     value: float
     scene: dict
-    reference: str     # "exact" or the id of the reference run
+    reference: str     # "exact", the id of the reference run, or "richardson:coarse,fine"
+    timeout_factor: float = 0.0  # > 0: the run is stopped after this times timeout_ref's wall
+    timeout_ref: str = ""
 
 
 @dataclass
@@ -39,6 +47,7 @@ class Scene:
     target: float       # the relative error the headline asks for
     notes: list = field(default_factory=list)
     exact: dict = field(default_factory=dict)
+    compare: tuple = ()  # (slow, fast): the lines' first words whose cost to the target is compared
 
 
 def load(path):
@@ -270,4 +279,126 @@ def solid(env, quick):
                         "error: RMS over the nodes of |u - u_Lamé| / u_Lamé(a)."])
 
 
-SCENES = {"gas": gas, "solid": solid, "coupled": coupled, "permeable": permeable}
+# ------------------------------------------------- gas only, the flow matters (issue 13 item 4)
+def flow(env, quick):
+    """Explicit at two safety factors (the reference: their Richardson extrapolation, first
+    order in the step) and implicit at two step tolerances, each implicit run stopped at the
+    explicit default's wall time: past it, it cannot be the faster one."""
+    base = load(POROUS)
+    n, end = (192, PROBE_TIME) if not quick else (24, 1.2e-4)
+    grid = {"grid.cells": [n, n], "grid.cell_size": 2.0 / n}
+    pts = []
+    ids = [f"flow-explicit-{n}-s{tag(f)}" for f in (0.9, 0.45)]
+    ref = "richardson:" + ",".join(ids)
+    for pid, f in zip(ids, (0.9, 0.45)):
+        s = derive(base, pid, dict(grid, **{"gas.time_integration": {"type": "explicit",
+                                                                     "safety_factor": f}}), end)
+        pts.append(Point(pid, f"explicit {n}²", "safety_factor", f, s, ref))
+    for tol in ([1e-2, 1e-4] if not quick else [1e-2]):
+        pid = f"flow-implicit-{n}-tol{tag(tol)}"
+        s = derive(base, pid, dict(grid, **{"gas.time_integration": {"type": "implicit",
+                                                                     "step_tolerance": tol}}), end)
+        pts.append(Point(pid, f"implicit {n}²", "step_tolerance", tol, s, ref, 1.0, ids[0]))
+    return Scene("flow", f"Gas only, the flow matters: Example 2's charge in a porous rock, "
+                 f"{n}² G-cells (to {end * 1e3:.2g} ms)", "flow", pts, "centre_p", 1e-2,
+                 compare=("explicit", "implicit"),
+                 notes=[f"{POROUS}: Example 2's charge (its 850 kg/m³ of products per pore volume) "
+                        f"in a rigid rock of porosity 0.1 and K_max = 3e-6 (the permeable example's), "
+                        f"open boundary: the products flood the rock once the front reaches the "
+                        f"charge's edge (0.1 ms), and the centre pressure at 0.2 ms is the flow's. "
+                        f"Reference: the explicit runs "
+                        f"at safety 0.9 and 0.45 extrapolated (Richardson, first order in the step); "
+                        f"an implicit run is stopped at the wall time of the explicit one at 0.9."])
+
+
+# ---------------------------------------------------------------------- G3, G4, S1 as scenes
+def laid(base, pid, settings, end, density):
+    """derive, with the per-node charges that lay density(x, y) on the run's own grid."""
+    s = derive(base, pid, settings, end)
+    s["gas"]["charges"] = verification.charges_for(s["grid"], density)
+    return s
+
+
+def g3(env, quick):
+    base = load(G3)
+    end = base["scene"]["end_time"]
+    cells = [8, 16, 32, 64] if not quick else [8, 16]
+    pts = []
+    lines = {"explicit": {"type": "explicit", "safety_factor": 0.9},
+             "implicit, step_tolerance 1e-8": {"type": "implicit", "step_tolerance": 1e-8}}
+    for k, (line, ti) in enumerate(lines.items()):
+        for n in cells:
+            pid = f"g3-{'ei'[k]}-{n}"
+            s = laid(base, pid, {"grid.cells": [n, n], "grid.cell_size": 1.0 / n,
+                                 "gas.time_integration": ti,
+                                 "scene.output": {"every": 0.5 * end}}, end, verification.g3_density)
+            pts.append(Point(pid, line, "G-cell (m)", 1.0 / n, s, "exact"))
+    n = cells[-1]
+    for tol in ([1e-6, 1e-7, 1e-8, 1e-9] if not quick else [1e-6]):
+        pid = f"g3-i-{n}-tol{tag(tol)}"
+        s = laid(base, pid, {"grid.cells": [n, n], "grid.cell_size": 1.0 / n,
+                             "gas.time_integration": {"type": "implicit", "step_tolerance": tol},
+                             "scene.output": {"every": 0.5 * end}}, end, verification.g3_density)
+        pts.append(Point(pid, f"implicit {n}²", "step_tolerance", tol, s, "exact"))
+    exact = verification.g3_exact_ratio(base, 0.5 * end, end)
+    return Scene("g3", "Gas only: G3, the decay of a discrete eigenmode", "g3", pts, "decay", 1e-3,
+                 exact={"decay": exact},
+                 notes=[f"{G3} (docs/PHYSICS.md §4, G3): the mode cos(πx) cos(πy) of amplitude 1e-3 "
+                        f"on 100 kg/m³, laid by one charge per G-node "
+                        f"(scripts/work_precision_lib/verification.py); the error is that of the "
+                        f"mode's decay from T/2 to T = {end:.3g} s, a(T)/a(T/2), against the "
+                        f"continuous exp(-D 2π² T/2) = {exact:.6f} of the linearised equation "
+                        f"(space O(a²), time O(dt); the nonlinearity enters at O(1e-6)). The "
+                        f"implicit step_tolerance is relative to the largest nodal mass, 1e3 times "
+                        f"the mode's: the default 1e-4 gives a 10 % error."])
+
+
+def g4(env, quick):
+    base = load(G4)
+    end = verification.g4_end_time(base)
+    lines = {"explicit": ({"type": "explicit", "safety_factor": 0.9}, [16, 32, 64, 128]),
+             "implicit": ({"type": "implicit"}, [16, 32])}
+    pts = []
+    for line, (ti, cells) in lines.items():
+        for n in (cells if not quick else cells[:1]):
+            pid = f"g4-{line}-{n}"
+            s = laid(base, pid, {"grid.cells": [n, n], "grid.cell_size": 2.0 / n,
+                                 "gas.time_integration": ti, "coupling.window": end / 10,
+                                 "coupling.timeout": 10.0}, end,
+                     lambda x, y: verification.barenblatt(math.hypot(x, y), verification.G4_TAU0))
+            pts.append(Point(pid, line, "G-cell (m)", 2.0 / n, s, "exact"))
+    return Scene("g4", "Gas only: G4, the Barenblatt solution", "g4", pts, "l1", 1e-2,
+                 exact={"l1": 0.0},
+                 notes=[f"{G4} (docs/PHYSICS.md §4, G4): an isothermal gas spreading into vacuum "
+                        f"from the Barenblatt profile of M = {verification.G4_MASS:.0f} kg/m at "
+                        f"τ0 = {verification.G4_TAU0:g}, laid by one charge per G-node (nodes "
+                        f"below {verification.MIN_DENSITY:g} kg/m³, the least a charge may have, "
+                        f"left empty), to τ1 = {verification.G4_TAU1:g} ({end:.4g} s); error: "
+                        f"Σ V |ρ - ρ_B| / M. coupling.timeout is 10 s here, so that a run whose "
+                        f"gas stops progressing fails in 10 s."])
+
+
+def s1(env, quick):
+    base = load(S1)
+    end = base["scene"]["end_time"]
+    pts = []
+    for f, sizes in ((0.9, [0.02, 0.01, 0.005, 0.0025]), (0.45, [0.02, 0.01, 0.005])):
+        for h in (sizes if not quick else sizes[:2]):
+            pid = f"s1-{tag(f)}-h{tag(h)}"
+            s = derive(base, pid, {"solid.mesh.element_size": h, "solid.time_step_safety": f}, end)
+            pts.append(Point(pid, f"central differences, safety {f}", "element size (m)", h, s,
+                             "exact"))
+        if quick:
+            break
+    return Scene("s1", "Solid only: S1, a wave along a bar", "s1", pts, "u_rms", 1e-3,
+                 exact={"u_rms": 0.0},
+                 notes=[f"{S1} (docs/PHYSICS.md §4, S1): ν = 0, rollers top and bottom; a scene "
+                        f"cannot start from a displaced pulse, so the left end is loaded by a "
+                        f"pressure rising linearly to 1 kPa over 0.2 ms and then held, whose wave "
+                        f"u(X, t) = (1/(ρc)) ∫ p ds over [0, t - X/c] has kinks at its front and at "
+                        f"the end of the rise (orders below 2 are the kinks'). Error at 0.6 ms: "
+                        f"RMS over the nodes of |u - u_exact| / u_exact(0)."])
+
+
+SCENES = {"coupled": coupled, "permeable": permeable, "gas": gas, "flow": flow, "g3": g3, "g4": g4,
+          "solid": solid, "s1": s1}

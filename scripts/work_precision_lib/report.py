@@ -16,7 +16,12 @@ ERRORS = {  # quantity: what it is (the page's words)
                 "kinetic": "solid kinetic energy at 0.25 ms"},
     "gas": {"centre_p": "centre pressure at 0.2 ms", "hole_p": "hole-average pressure at 0.2 ms",
             "peak": "largest G-node pressure up to 0.2 ms (against the finest explicit run)"},
+    "flow": {"centre_p": "centre pressure at 0.2 ms",
+             "hole_p": "charge-region average pressure at 0.2 ms"},
+    "g3": {"decay": "mode's decay a(T)/a(T/2)"},
+    "g4": {"l1": "density's L1 error over the mass (the error itself)"},
     "solid": {"u_l2": "RMS of |u - u_Lamé| / u_Lamé(a) (the error itself)"},
+    "s1": {"u_rms": "RMS of |u - u_exact| / u_exact(0) (the error itself)"},
 }
 MISMATCH_TARGET = 1e-2  # issue 13: the interface-work mismatch aimed at
 
@@ -36,6 +41,11 @@ def reference_value(scene, point, records, q):
         return ref["q"].get(q) if ref["status"] == "completed" else None
     if point.reference == "exact":
         return scene.exact.get(q, 0.0)
+    if point.reference.startswith("richardson:"):  # first order, the step halved: 2 v_fine - v_coarse
+        coarse, fine = (records.get(i) for i in point.reference.split(":", 1)[1].split(","))
+        if not (coarse and fine and coarse["status"] == fine["status"] == "completed"):
+            return None
+        return 2.0 * fine["q"].get(q, float("nan")) - coarse["q"].get(q, float("nan"))
     ref = records.get(point.reference if point.reference != "self" else point.id)
     return ref["q"].get(q) if ref and ref["status"] == "completed" else None
 
@@ -140,6 +150,37 @@ def headline(scene, records, errs):
             f"{errs[best.id][scene.headline]:.2e}{extra}).")
 
 
+def fastest_within(scene, records, errs, first_word):
+    ok = [p for p in scene.points if p.line.split()[0] == first_word and
+          records[p.id]["status"] == "completed" and errs[p.id][scene.headline] < scene.target]
+    return min(ok, key=lambda p: records[p.id]["wall"]) if ok else None
+
+
+def comparison(scene, records, errs):
+    """The cost of each of scene.compare's integrators to the target, and their ratio, all
+    measured in this run of the report (issue 13, item 4)."""
+    if not scene.compare:
+        return []
+    slow, fast = (fastest_within(scene, records, errs, w) for w in scene.compare)
+    cond = f"the {ERRORS[scene.kind][scene.headline]} within {scene.target:.2g}"
+
+    def cost(p):
+        r = records[p.id]
+        return (f"{p.line} at {p.param} = {p.value:.4g}, {r['wall']:.2f} s wall and {r['cpu']:.2f} s "
+                f"CPU (error {errs[p.id][scene.headline]:.2e})")
+    if slow is None or fast is None:
+        missing = [w for w, p in zip(scene.compare, (slow, fast)) if p is None]
+        stopped = [p for p in scene.points if p.line.split()[0] in missing and
+                   records[p.id]["status"] != "completed"]
+        return [f"**{' and '.join(missing).capitalize()}: no run reached {cond}** in this run of "
+                f"the report ({len(stopped)} did not complete: see the table)" +
+                (f"; {cost(slow if fast is None else fast)}." if (slow or fast) else "."), ""]
+    rs, rf = records[slow.id], records[fast.id]
+    return [f"**To {cond}: {scene.compare[1]} {rs['wall'] / rf['wall']:.2f}x faster than "
+            f"{scene.compare[0]} in wall time, {rs['cpu'] / rf['cpu']:.2f}x in CPU time** (the whole "
+            f"process, in this run of the report): {cost(slow)}; {cost(fast)}.", ""]
+
+
 def table(scene, records, errs):
     qs = list(ERRORS[scene.kind])
     head = ["line", "setting", "value", "status", "wall (s)", "CPU (s)"] + [f"err {q}" for q in qs]
@@ -206,6 +247,7 @@ def write(scenes, records, env, doc, quick):
     for s in scenes:
         errs = all_errs[s.key]
         out += [f"## {s.title}", ""] + [f"{n}" for n in s.notes] + [""]
+        out += comparison(s, records, errs)
         png = plot(s, records, errs, s.headline, folder, f"{s.key}-{s.headline}.png",
                    f"relative error of the {ERRORS[s.kind][s.headline]}")
         out += [f"![{s.title}](work-precision/{os.path.basename(png)})", ""]
@@ -242,8 +284,10 @@ def how_made():
             "(scripts/work_precision_lib/families.py): one setting varied per line, the rest as "
             "shipped. Wall time is the coupler's process from start to exit; CPU time is user + "
             "system of the coupler and its participants (getrusage of the reaped children).",
-            "* References: the gas-only scene against the exact constant-volume pressure; the solid-only "
-            "scene against the Lamé solution (S3, docs/PHYSICS.md §4); the coupled scenes against "
+            "* References: the sealed gas-only scene against the exact constant-volume pressure; the "
+            "flooded one against the Richardson extrapolation of its two explicit runs; G3, G4, S1 "
+            "and S3 (docs/PHYSICS.md §4) against their exact solutions, computed in "
+            "scripts/work_precision_lib/verification.py and families.py; the coupled scenes against "
             "their serial-explicit run at the finest window of the sweep (`reference` in the tables), "
             "the G-mesh, element-size and safety-factor lines against their own finest point. An "
             "error below the reference's own (the difference of its two finest points) is not "

@@ -13,7 +13,7 @@ import tempfile
 import time
 from dataclasses import dataclass
 
-from . import families
+from . import families, verification
 
 try:
     import h5py
@@ -88,7 +88,7 @@ def scene_hash(scene):
     return hashlib.sha256(json.dumps(s, sort_keys=True).encode()).hexdigest()[:16]
 
 
-def run_one(point, env, out, timeout):
+def run_one(point, env, out, timeout, why_stopped=None):
     folder = os.path.abspath(os.path.join(out, "runs", point.id))
     scene = json.loads(json.dumps(point.scene))
     scene["scene"]["output"]["folder"] = folder
@@ -110,7 +110,7 @@ def run_one(point, env, out, timeout):
             except subprocess.TimeoutExpired:
                 proc.kill()
                 rc = proc.wait()
-            why = f"stopped by the report after {timeout:.0f} s"
+            why = why_stopped or f"stopped by the report after {timeout:.0f} s"
     wall, cpu = time.monotonic() - t0, children_cpu() - cpu0
     rec = {"id": point.id, "hash": scene_hash(point.scene), "version": env.version, "exit": rc,
            "wall": wall, "cpu": cpu, "load_before": load0, "load_after": os.getloadavg()[0]}
@@ -142,11 +142,14 @@ def read_results(folder, point):
     return {"status": status, "message": msg, "q": q}
 
 
+KINDS = {"gas-": "gas", "flow-": "gas", "lame-": "solid", "g3-": "g3", "g4-": "g4", "s1-": "s1"}
+
+
 def point_kind(point):
-    if point.id.startswith("gas-"):
-        return "gas"
-    if point.id.startswith("lame-"):
-        return "solid"
+    """Which quantities a run is read for, from its id's prefix (families.py names them)."""
+    for prefix, kind in KINDS.items():
+        if point.id.startswith(prefix):
+            return kind
     return "coupled"
 
 
@@ -247,7 +250,49 @@ def solid_quantities(folder, h, run):
     return q
 
 
-QUANTITIES = {"coupled": coupled_quantities, "gas": gas_quantities, "solid": solid_quantities}
+def gas_densities(folder):
+    """(time, nodal density [j][i]) at each output time of gas.h5."""
+    if h5py is None:
+        raise ValueError("h5py is missing: install python3-h5py")
+    with h5py.File(os.path.join(folder, "gas.h5"), "r") as f:
+        return [(float(f["steps"][k].attrs["time"]), f["steps"][k]["density"][()])
+                for k in sorted(f["steps"].keys())]
+
+
+def g3_quantities(folder, h, run):
+    (t0, rho0), (t1, rho1) = gas_densities(folder)[-2:]
+    grid = run["scene"]["grid"]
+    a0, a1 = verification.g3_amplitude(rho0, grid), verification.g3_amplitude(rho1, grid)
+    q = {"decay": a1 / a0, "t0": t0, "t1": t1, "substeps": sum(h["gas.substeps"])}
+    q.update(balances(run))
+    return q
+
+
+def g4_quantities(folder, h, run):
+    t, rho = gas_densities(folder)[-1]
+    q = {"l1": verification.g4_l1(rho, run["scene"]["grid"]), "t": t,
+         "substeps": sum(h["gas.substeps"])}
+    q.update(balances(run))
+    return q
+
+
+def s1_quantities(folder, h, run):
+    if h5py is None:
+        raise ValueError("h5py is missing: install python3-h5py")
+    with h5py.File(os.path.join(folder, "solid.h5"), "r") as f:
+        g = f["steps"][sorted(f["steps"].keys())[-1]]
+        x, u, t = g["coordinates"][()], g["displacement"][()], float(g.attrs["time"])
+    err2 = 0.0
+    for (cx, cy), (ux, uy) in zip(x, u):
+        err2 += (ux - verification.bar_u(cx - ux, t)) ** 2 + uy ** 2  # coordinates are deformed
+    q = {"u_rms": math.sqrt(err2 / len(x)) / verification.bar_u(0.0, t), "nodes": len(x),
+         "steps": h["solid.total_steps"][-1]}
+    q.update(balances(run))
+    return q
+
+
+QUANTITIES = {"coupled": coupled_quantities, "gas": gas_quantities, "solid": solid_quantities,
+              "g3": g3_quantities, "g4": g4_quantities, "s1": s1_quantities}
 
 
 def reusable(path, point, env):
@@ -259,6 +304,16 @@ def reusable(path, point, env):
     return rec if rec.get("hash") == scene_hash(point.scene) and rec.get("version") == env.version else None
 
 
+def point_timeout(point, records, timeout):
+    """The run's time limit and the message of a run stopped at it."""
+    ref = records.get(point.timeout_ref)
+    if point.timeout_factor <= 0.0 or ref is None or ref["status"] != "completed":
+        return timeout, None
+    limit = min(timeout, point.timeout_factor * ref["wall"])
+    return limit, (f"stopped by the report after {limit:.1f} s, {point.timeout_factor:g} x the "
+                   f"wall time of {point.timeout_ref}")
+
+
 def run_all(scenes, env, out, resume, timeout):
     records, made = {}, {}
     todo = [p for s in scenes for p in s.points]
@@ -268,7 +323,7 @@ def run_all(scenes, env, out, resume, timeout):
         rec = rec or made.get(scene_hash(point.scene))  # the same scene in another line
         if rec is None:
             print(f"[{k}/{len(todo)}] {point.id} ...", flush=True)
-            rec = run_one(point, env, out, timeout)
+            rec = run_one(point, env, out, *point_timeout(point, records, timeout))
             print(f"    {rec['status']}: {rec['wall']:.1f} s wall, {rec['cpu']:.1f} s CPU, "
                   f"load {rec['load_before']:.1f}", flush=True)
         records[point.id] = made[scene_hash(point.scene)] = rec
