@@ -183,6 +183,19 @@ void write_restart(Participant& participant, const GasLoop& loop) {
   participant.restartWritten();
 }
 
+/// The pressure field the solid is loaded with. A node whose pore volume is at the floor (the
+/// rock fills it, step 4) takes no work from the rock's motion (step 8: dVp = 0 there), so it
+/// loads the rock with the ambient pressure (none): the load stays the work-conjugate of the
+/// pore volume and the gas's work is the work the rock receives (docs/COUPLING.md §15,
+/// "K_max = 1e-4": the floored nodes' pressure was 1 % of the work at porosity_floor 1e-3).
+void write_pressure(const gas::GasSolver& solver, std::span<double> out) {
+  const gas::State& s = solver.s;
+  for (std::size_t n = 0; n < out.size(); ++n) {
+    const double pores = s.V[n] - s.Vx[n] - s.Vs0[n] * s.Es[n];
+    out[n] = pores < solver.prm.porosity_floor * s.V[n] ? solver.prm.ambient_pressure : s.p[n];
+  }
+}
+
 /// 6. One pass of the loop: checkpoint; dt = min(own stable step, what is left of the
 /// window); read; step; write; advance; restore; output.
 void couple_one_step(Participant& participant, GasLoop& loop) {
@@ -207,7 +220,7 @@ void couple_one_step(Participant& participant, GasLoop& loop) {
   loop.integrator.advance(solver, dt);  // step (paper steps 5-8 and 13-14)
   check_finite(solver);
   if (window_end) {  // write: pressure and scalars on the window's last sub-step
-    std::ranges::copy(solver.s.p, participant.writeData("pressure").begin());
+    write_pressure(solver, participant.writeData("pressure"));
     const gas::Diagnostics d = solver.diagnostics();
     for (const PublishedScalar& scalar : loop.scalars)
       participant.writeScalar(scalar.name, scalar.value({solver, d}));
