@@ -19,6 +19,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -394,14 +395,15 @@ struct WindowPlan {
   }
 };
 
-/// One window of an explicit scheme, stage by stage.
+/// One window of an explicit scheme, stage by stage (`flags`: the restart and checkpoint
+/// bits of this attempt; `attempt`: the repeats of the window so far, docs/COUPLING.md §15).
 void run_explicit_window(const std::vector<std::vector<std::size_t>>& stages, Supervisor& sup,
-                         std::uint64_t k, double t0, double t1, bool output,
-                         std::uint32_t restart_flags) {
+                         std::uint64_t k, double t0, double t1, bool output, std::uint32_t flags,
+                         std::uint32_t attempt) {
   for (std::size_t st = 0; st < stages.size(); ++st) {
-    const std::uint32_t f = restart_flags | (output ? coupling::kWriteOutput : 0u) |
+    const std::uint32_t f = flags | (output ? coupling::kWriteOutput : 0u) |
                             (st > 0 ? coupling::kEndDataReady : 0u);
-    for (std::size_t i : stages[st]) sup.command(i, Command::Advance, k, t0, t1, f);
+    for (std::size_t i : stages[st]) sup.command(i, Command::Advance, k, t0, t1, f, attempt);
     sup.wait_for(stages[st], ParticipantState::WindowDone, k);
   }
 }
@@ -495,21 +497,30 @@ void run_windows(const WindowPlan& plan, WindowSequence& w, Supervisor& sup,
   struct Unset { Supervisor& s; ~Unset() { s.on_slice({}); } } unset{sup};  // it captures this frame
   while (w.more()) {
     const std::uint64_t k = w.index();
-    const double t0 = w.begin(), t1 = w.end();
-    const bool last = w.last();
-    const bool output = (plan.output_every > 0 && passes_event(t0, t1, plan.start, plan.output_every)) || last;
+    const double t0 = w.begin();
     outcome.window = k;
     outcome.window_started = Clock::now();
     const std::uint32_t restart_flags = sets.begin(k, t0);
     double iterations = -1.0;
-    if (implicit) {
-      iterations = implicit->run(sup, k, t0, t1, output, restart_flags);
-      outcome.iterations = implicit->totals();
-    } else {
-      run_explicit_window(stages, sup, k, t0, t1, output, restart_flags);
+    double t1 = w.end();
+    bool last = w.last(), output = false;
+    // An attempt refused by the adaptive windows is run again, shorter, from the
+    // participants' checkpoints of the window start (docs/COUPLING.md §15).
+    for (bool accepted = false; !accepted;) {
+      t1 = w.end();
+      last = w.last();
+      output = (plan.output_every > 0 && passes_event(t0, t1, plan.start, plan.output_every)) || last;
+      if (implicit) {
+        iterations = implicit->run(sup, k, t0, t1, output, restart_flags);
+        outcome.iterations = implicit->totals();
+      } else {
+        const std::uint32_t flags = w.attempt() > 0 ? coupling::kReadCheckpoint
+                                    : restart_flags | (w.checkpoint() ? coupling::kWriteCheckpoint : 0u);
+        run_explicit_window(stages, sup, k, t0, t1, output, flags, w.attempt());
+      }
+      accepted = w.completed(seg);  // the estimate it measured is in this window's row
     }
-    outcome.windows_done = k + 1;
-    w.completed(seg);  // the estimate it measured is in this window's row; w is the next
+    outcome.windows_done = k + 1;  // w is the next window
     if (last || passes_event(t0, t1, plan.start, plan.history_every)) {
       const std::vector<double> coupling_columns =
           w.adaptive() ? std::vector<double>{t1 - t0, w.last_estimate()} : std::vector<double>{};
@@ -545,7 +556,7 @@ void resume_from_set(const RestartPlan& plan, const coupling::Segment& seg, Outc
 /// Phases 5-7: handshake, windows, finish. Failures end up in outcome.failure.
 Outcome supervise(const json& scene, const RunOptions& options, const coupling::Segment& seg,
                   Supervisor& sup, std::size_t n, const fs::path& results,
-                  const RestartPlan& restarts) {
+                  const RestartPlan& restarts, bool checkpoints) {
   Outcome outcome;
   outcome.restarted_from = restarts.restarted_from();
   std::vector<std::size_t> everyone;
@@ -556,7 +567,7 @@ Outcome supervise(const json& scene, const RunOptions& options, const coupling::
     outcome.windows_planned = windows.planned();
     // 5. Handshake: every participant declares its fields, scalars and field files.
     sup.wait_for(everyone, ParticipantState::Initialized);
-    windows.attach(seg);
+    windows.attach(seg, checkpoints);
     const std::vector<Column> columns = history_columns(seg, plan.is_implicit(), windows.adaptive());
     std::optional<HistoryWriter> histories;
     outcome.summary.emplace(columns);
@@ -715,7 +726,10 @@ int run_scene(const json& scene, const RunOptions& options) {
   Supervisor sup(seg, children, cp.at("timeout").get<double>(),
                  cp.at("startup_timeout").get<double>());
   // 5.-7. Handshake, windows, finish; on failure every process is stopped.
-  const Outcome outcome = supervise(scene, options, seg, sup, children.size(), results, restarts);
+  const bool checkpoints =
+      std::ranges::all_of(specs, [](const ParticipantSpec& p) { return p.checkpoint; });
+  const Outcome outcome =
+      supervise(scene, options, seg, sup, children.size(), results, restarts, checkpoints);
   std::string ending;
   if (outcome.failure) ending = sup.abort(*outcome.failure, std::chrono::milliseconds(1000));
   // 8. Report; the segment goes, whatever happened.

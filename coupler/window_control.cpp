@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
+#include <cassert>
 #include <cmath>
 #include <limits>
 
@@ -27,6 +28,8 @@ coupling::AdaptiveSettings adaptive_settings(const json& coupling) {
   s.growth = a.at("growth").get<double>();
   s.shrink = a.at("shrink").get<double>();
   s.safety = a.at("safety").get<double>();
+  // A scene resolved before the key existed (coupler --restart of its folder) repeats as today.
+  s.repeat_above = a.value("repeat_above", s.repeat_above);
   return s;
 }
 
@@ -42,6 +45,7 @@ std::optional<InterfaceWorkEstimate::Measured> InterfaceWorkEstimate::observe(
   const double roundoff = kRoundOffUlps * std::numeric_limits<double>::epsilon() *
                           (std::abs(done) + std::abs(received));
   absolute_ += std::max(std::abs(d), std::abs(q));
+  quiet_ = std::max(std::abs(d), std::abs(q)) <= std::max(roundoff, kEnergyFloor * std::abs(energy_in));
   elapsed_ += length;
   // r = |dW_done - dW_received| / max(|dW_done|, |dW_received|, the run's mean work over a
   // window of this length, kEnergyFloor * the energy in): the floors keep a window whose work
@@ -70,7 +74,7 @@ std::optional<InterfaceWorkEstimate::Measured> InterfaceWorkEstimate::observe(
 json InterfaceWorkEstimate::state() const {
   return {{"lag", lag_},           {"done", done_},         {"received", received_},
           {"received_inc", received_inc_}, {"length", length_}, {"absolute", absolute_},
-          {"elapsed", elapsed_}};
+          {"elapsed", elapsed_}, {"quiet", quiet_}};
 }
 
 void InterfaceWorkEstimate::restore(const json& j) {
@@ -83,6 +87,7 @@ void InterfaceWorkEstimate::restore(const json& j) {
   length_ = j.at("length").get<double>();
   absolute_ = j.at("absolute").get<double>();
   elapsed_ = j.at("elapsed").get<double>();
+  quiet_ = j.value("quiet", true);  // a set written before repeats existed
 }
 
 WindowSequence::WindowSequence(const json& scene)
@@ -115,7 +120,7 @@ double WindowSequence::sum_of(const coupling::Segment& seg, coupling::ScalarRole
   return sum;
 }
 
-void WindowSequence::attach(const coupling::Segment& seg) {
+void WindowSequence::attach(const coupling::Segment& seg, bool checkpoints) {
   if (!adaptive()) return;
   // The first participant (in the serial order) that declares each kind of work.
   std::optional<std::uint32_t> done, received;
@@ -137,6 +142,15 @@ void WindowSequence::attach(const coupling::Segment& seg) {
   // window's change only in the next window when it runs first; in parallel-explicit always.
   const int lag = scheme_ == "implicit" ? 0 : scheme_ == "parallel-explicit" ? 1 : *done < *received;
   estimate_.emplace(lag);
+  // A window is repeated from the checkpoints of its start: its estimate must be known at its
+  // end (lag 0), and the implicit scheme's iterations use the checkpoints already.
+  repeats_ = checkpoints && lag == 0 && scheme_ != "implicit";
+  if (!repeats_)
+    spdlog::info("adaptive windows: a window above the tolerance is accepted, not repeated ({})",
+                 lag > 0 ? "its estimate is known only after the next window: run the participant "
+                           "that declares InterfaceWorkReceived first to repeat windows"
+                 : scheme_ == "implicit" ? "implicit coupling"
+                                         : "a participant does not checkpoint");
   if (k_ == 0 && t0_ == start_) t1_ = next_end(&seg);
 }
 
@@ -163,31 +177,49 @@ bool WindowSequence::more() const {
   return adaptive() ? t0_ < end_time_ : k_ < fixed_.count();
 }
 
-void WindowSequence::completed(const coupling::Segment& seg) {
-  ++k_;
+bool WindowSequence::refuse(double r, double length, double proposal,
+                            const InterfaceWorkEstimate& before, const coupling::Segment& seg) {
+  const coupling::AdaptiveSettings& s = controller_->settings();
+  if (!repeats_ || !checkpoint_ || r <= s.repeat_above * s.tolerance ||
+      length <= s.min_window * (1.0 + 1e-9))
+    return false;
+  // A repeat that did not at least halve the estimate (the window shrank by 0.4 or more, the
+  // estimate is first order in it) shows a mismatch that is not the window's: keep it.
+  if (attempt_ > 0 && r > 0.5 * attempt_estimate_) return false;
+  *estimate_ = before;
+  ++attempt_;
+  ++repeated_;
+  attempt_estimate_ = r;
+  desired_ = proposal;
+  t1_ = next_end(&seg);
+  assert(t1_ - t0_ < length);
+  return true;
+}
+
+bool WindowSequence::completed(const coupling::Segment& seg) {
   if (!adaptive()) {
+    ++k_;
     if (k_ < fixed_.count()) {
       t0_ = fixed_.begin(k_);
       t1_ = fixed_.end(k_);
     }
-    return;
+    return true;
   }
   const double length = t1_ - t0_;
-  smallest_ = windows_ ? std::min(smallest_, length) : length;
-  largest_ = std::max(largest_, length);
-  ++windows_;
-  const auto m = estimate_->observe(k_ - 1, length, sum_of(seg, coupling::ScalarRole::InterfaceWorkDone),
+  const InterfaceWorkEstimate before = *estimate_;
+  const auto m = estimate_->observe(k_, length, sum_of(seg, coupling::ScalarRole::InterfaceWorkDone),
                                     sum_of(seg, coupling::ScalarRole::InterfaceWorkReceived),
                                     sum_of(seg, coupling::ScalarRole::EnergyIn));
   double next = desired_;
   if (m) {
-    last_estimate_ = m->estimate;
-    largest_estimate_ = std::max(largest_estimate_, m->estimate);
     const bool lagged = estimate_->lag() > 0;  // m is of the window before this one
     const double measured = lagged ? previous_length_ : length;
     const double asked = lagged ? previous_desired_ : desired_;
     const auto p = controller_->next(measured, m->estimate, asked);
+    if (refuse(m->estimate, length, p.window, before, seg)) return false;
     next = p.window;
+    last_estimate_ = m->estimate;
+    largest_estimate_ = std::max(largest_estimate_, m->estimate);
     if (p.pinned && pinned_++ == 0)
       spdlog::warn("adaptive windows: window {} (t = {:.6e} s) had an interface-work estimate of "
                    "{:.3e} (coupling.adaptive.tolerance {:.3e}), for which the controller asks for "
@@ -196,11 +228,21 @@ void WindowSequence::completed(const coupling::Segment& seg) {
                    m->window, t0_, m->estimate, controller_->settings().tolerance,
                    controller_->settings().min_window);
   }
+  smallest_ = windows_ ? std::min(smallest_, length) : length;
+  largest_ = std::max(largest_, length);
+  ++windows_;
+  ++k_;
+  attempt_ = 0;
+  // A checkpoint costs the participants a copy of their state (the shipped solid: about 0.1 s
+  // on Example 2): only a window that may be repeated asks for one, the first after a quiet
+  // window (an onset may come) or after a window above the tolerance.
+  checkpoint_ = estimate_->quiet() || last_estimate_ > controller_->settings().tolerance;
   previous_length_ = length;
   previous_desired_ = desired_;
   desired_ = next;
   t0_ = t1_;
   if (more()) t1_ = next_end(&seg);
+  return true;
 }
 
 json WindowSequence::state() const {
@@ -215,6 +257,8 @@ json WindowSequence::state() const {
           {"estimate", estimate_ ? estimate_->state() : json(nullptr)},
           {"windows", windows_},
           {"pinned", pinned_},
+          {"repeated", repeated_},
+          {"checkpoint", checkpoint_},
           {"smallest", smallest_},
           {"largest", largest_},
           {"largest_estimate", largest_estimate_}};
@@ -242,6 +286,8 @@ void WindowSequence::resume(std::uint64_t k, double t0, const json& state) {
   estimate_->restore(state.at("estimate"));
   windows_ = state.at("windows").get<std::uint64_t>();
   pinned_ = state.at("pinned").get<std::uint64_t>();
+  repeated_ = state.value("repeated", std::uint64_t{0});  // a set written before repeats existed
+  checkpoint_ = state.value("checkpoint", true);
   smallest_ = state.at("smallest").get<double>();
   largest_ = state.at("largest").get<double>();
   largest_estimate_ = state.at("largest_estimate").get<double>();
@@ -259,15 +305,18 @@ json WindowSequence::summary() const {
           {"smallest", smallest_},
           {"largest", largest_},
           {"largest_estimate", largest_estimate_},
-          {"pinned", pinned_}};
+          {"pinned", pinned_},
+          {"repeated", repeated_}};
 }
 
 std::vector<std::string> WindowSequence::lines() const {
   if (!adaptive()) return {};
   std::vector<std::string> out{fmt::format(
       "adaptive windows: {} windows of {:.3e} to {:.3e} s; largest interface-work estimate "
-      "{:.3e} (coupling.adaptive.tolerance {:.3e})",
-      windows_, smallest_, largest_, largest_estimate_, controller_->settings().tolerance)};
+      "{:.3e} (coupling.adaptive.tolerance {:.3e}); {} attempts above {} x the tolerance "
+      "repeated shorter{}",
+      windows_, smallest_, largest_, largest_estimate_, controller_->settings().tolerance,
+      repeated_, controller_->settings().repeat_above, repeats_ ? "" : " (repeats off)")};
   if (pinned_)
     out.push_back(fmt::format(
         "warning: the window controller was pinned at coupling.adaptive.min_window ({:.3e} s) "

@@ -46,6 +46,8 @@ class InterfaceWorkEstimate {
   /// The larger |cumulative| of the two sums at the last window's end (J).
   double total() const { return std::max(std::abs(done_), std::abs(received_)); }
   int lag() const { return lag_; }
+  /// Whether the last window's work was below the energy floor (none yet: a quiet phase).
+  bool quiet() const { return quiet_; }
 
   nlohmann::json state() const;
   void restore(const nlohmann::json& j);
@@ -57,6 +59,7 @@ class InterfaceWorkEstimate {
   double length_ = 0.0;                 ///< the last window's length (s)
   double absolute_ = 0.0;               ///< sum over the windows of max(|dW_done|, |dW_received|)
   double elapsed_ = 0.0;                ///< the windows' lengths so far (s)
+  bool quiet_ = true;                   ///< the last window's work was below the floor
 };
 
 /// The windows of a run, one after the other.
@@ -70,9 +73,10 @@ class WindowSequence {
   std::uint64_t planned() const { return adaptive() ? 0 : fixed_.count(); }
 
   /// After the handshake (adaptive): which scalars are interface work, and the lag of the
-  /// estimate. Throws RunFailed when no participant declares InterfaceWorkDone or none
-  /// InterfaceWorkReceived.
-  void attach(const coupling::Segment& seg);
+  /// estimate; `checkpoints`: every participant saves and restores its state, so that a
+  /// window far over the tolerance can be repeated (lag 0 only). Throws RunFailed when no
+  /// participant declares InterfaceWorkDone or none InterfaceWorkReceived.
+  void attach(const coupling::Segment& seg, bool checkpoints = false);
   /// A resumed run: the sequence as the restart set holds it (state(): window k from t0).
   void resume(std::uint64_t k, double t0, const nlohmann::json& state);
 
@@ -82,8 +86,19 @@ class WindowSequence {
   double end() const { return t1_; }
   bool last() const { return t1_ == end_time_; }
 
-  /// After the current window ran: its estimate, the next window's length, and the next window.
-  void completed(const coupling::Segment& seg);
+  /// Whether windows may be repeated in this run (docs/COUPLING.md §15, "Repeated windows"):
+  /// the first attempt of every window then asks the participants for a checkpoint.
+  bool repeats() const { return repeats_; }
+  /// The attempts of the current window so far that were refused (0: its first run).
+  std::uint32_t attempt() const { return attempt_; }
+  /// Whether the current window's first attempt asks the participants for a checkpoint: a
+  /// window after a quiet one (an onset may come) or after one above the tolerance.
+  bool checkpoint() const { return repeats_ && checkpoint_; }
+
+  /// After the current window ran: its estimate; then either the next window (true) or, the
+  /// estimate being above repeat_above * tolerance, the same window again from the same
+  /// start, shorter (false: run it again from the participants' checkpoints).
+  bool completed(const coupling::Segment& seg);
   /// The estimate that completed() measured (0: none yet, or fixed windows).
   double last_estimate() const { return last_estimate_; }
 
@@ -95,6 +110,10 @@ class WindowSequence {
 
  private:
   double next_end(const coupling::Segment* seg) const;
+  /// Whether the window just measured (estimate r, length `length`) is run again; if so its
+  /// new end is set and the estimate's state put back.
+  bool refuse(double r, double length, double proposal, const InterfaceWorkEstimate& before,
+              const coupling::Segment& seg);
   double sum_of(const coupling::Segment& seg, coupling::ScalarRole role) const;
 
   coupling::TimeWindows fixed_;
@@ -102,6 +121,10 @@ class WindowSequence {
   std::optional<InterfaceWorkEstimate> estimate_;
   std::string scheme_;
   bool participant_limits_ = false;  ///< coupling.adaptive.participant_limits
+  bool repeats_ = false;             ///< windows far over the tolerance are repeated
+  std::uint32_t attempt_ = 0;        ///< refused attempts of the current window
+  double attempt_estimate_ = 0.0;    ///< the estimate of the last refused attempt
+  bool checkpoint_ = true;           ///< the current window is checkpointed (can be repeated)
   double start_, end_time_, output_every_, history_every_;
   std::uint64_t k_ = 0;
   double t0_ = 0.0, t1_ = 0.0;
@@ -110,7 +133,7 @@ class WindowSequence {
   double previous_desired_ = 0.0;
   double last_estimate_ = 0.0;
   // Over the run (summary, warnings).
-  std::uint64_t windows_ = 0, pinned_ = 0;
+  std::uint64_t windows_ = 0, pinned_ = 0, repeated_ = 0;
   double smallest_ = 0.0, largest_ = 0.0, largest_estimate_ = 0.0;
 };
 

@@ -77,6 +77,10 @@ ObjectSchema adaptive_section() {
               "a window is at least this times the one before (unless min_window binds)")
       .number("safety", d.safety, "1", Range{0.0, 1.0, true, false},
               "the controller aims at safety^p * tolerance (p: the estimate's order)")
+      .number("repeat_above", d.repeat_above, "1", Range{1.0, 1e6, false, false},
+              "a window whose estimate exceeds repeat_above * tolerance is run again, shorter, "
+              "from the participants' checkpoints (when the estimate is known at the window's "
+              "end and every participant checkpoints; docs/COUPLING.md §15)")
       .boolean("participant_limits", false,
                "also keep every window within the max_next_window each participant publishes "
                "(setMaxNextWindow); the shipped gas publishes its own stable step there, which "

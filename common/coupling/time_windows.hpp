@@ -37,6 +37,10 @@ struct AdaptiveSettings {
   double growth = 2.0;        ///< largest factor from one window to the next
   double shrink = 0.2;        ///< smallest factor from one window to the next
   double safety = 0.8;        ///< the controller aims at safety * tolerance
+  /// A window whose estimate is above repeat_above * tolerance is run again, shorter, from
+  /// the participants' checkpoints, when the estimate is known at the window's end (lag 0)
+  /// and every participant checkpoints (docs/COUPLING.md §15, "Repeated windows").
+  double repeat_above = 2.0;
 };
 
 /// The window-length controller of adaptive windows (docs/COUPLING.md §15): after a window

@@ -2,7 +2,8 @@
 // (tests/coupling/participants/linear_ode.hpp, both sides publishing their interface work): the
 // error follows the tolerance at the estimate's order (serial-explicit: first order, so
 // halving the tolerance halves the error); the windows land on the output times and the end
-// time; a killed adaptive run resumes bit for bit; hostile keys are refused naming the path,
+// time; a sudden onset after a quiet phase is repeated in shorter windows instead of accepted
+// in a long one; a killed adaptive run resumes bit for bit, with repeats too; hostile keys are refused naming the path,
 // the value and the fix.
 #include "tests/coupling/coupled_run.hpp"
 #include "tests/coupling/participants/linear_ode.hpp"
@@ -42,9 +43,11 @@ Outcome run(json scene, const std::string& name) {
   for (const bool last : {false, true}) {
     const double ks = last ? 1.0 + s["node_spread"].get<double>() : 1.0;
     const double kg = last ? 1.0 + g["node_spread"].get<double>() : 1.0;
-    const auto z = coupled_exact(s["rate"].get<double>() * ks, s["gain"].get<double>() * ks,
-                         g["gain"].get<double>() * kg, g["rate"].get<double>() * kg, s["initial"],
-                         g["initial"], T);
+    // The gas's source (docs/COUPLING.md §15, the onset case; 0 elsewhere) from its start.
+    const auto z = coupled_exact_with_source(
+        s["rate"].get<double>() * ks, s["gain"].get<double>() * ks, g["gain"].get<double>() * kg,
+        g["rate"].get<double>() * kg, s["initial"], g["initial"], 0.0, g.value("source", 0.0),
+        g.value("source_start", 0.0), T);
     const std::string node = last ? "last" : "first";
     out.error = std::max(out.error, std::abs(h.last("solid." + node) - z[0]));
     out.error = std::max(out.error, std::abs(h.last("gas." + node) - z[1]));
@@ -77,6 +80,61 @@ TEST(AdaptiveWindows, TheErrorFollowsTheToleranceAtTheEstimatesOrder) {
     EXPECT_NEAR(order, 1.0, 0.2);  // serial-explicit: first order in the window, W ~ tolerance
     EXPECT_LT(runs[k].mismatch, 2.0 * tol0 / std::pow(2.0, k));
   }
+}
+
+/// A sudden onset after a quiet phase (docs/COUPLING.md §15, "Repeated windows"): both sides
+/// at rest until the gas's source switches on at 0.4 ms, the solid first (lag 0), fields only
+/// at the end (no landing points), so the windows have grown to max_window by the onset.
+json onset_scene() {
+  json scene = load_test_scene("AdaptiveWindows");
+  scene["scene"]["output"]["every"] = scene["scene"]["end_time"];
+  scene["solid"]["initial"] = 0.0;
+  scene["solid"]["order"] = -1;  // the received side first: the estimate is of the window just run
+  scene["gas"]["initial"] = 0.0;
+  scene["gas"]["source"] = 1.0e3;
+  scene["gas"]["source_start"] = 4.0e-4;
+  scene["coupling"]["adaptive"]["tolerance"] = 2.0e-3;
+  return scene;
+}
+
+TEST(AdaptiveWindows, ASuddenOnsetIsRepeatedInShorterWindows) {
+  json scene = onset_scene();
+  const double tol = scene["coupling"]["adaptive"]["tolerance"];
+  scene["coupling"]["adaptive"]["repeat_above"] = 1e6;  // never: the onset is accepted
+  const Outcome accepted = run(scene, "adaptive-onset-accepted");
+  scene["coupling"]["adaptive"]["repeat_above"] = 2.0;  // the default
+  const Outcome repeated = run(scene, "adaptive-onset-repeated");
+  for (const auto* o : {&accepted, &repeated})
+    std::printf("repeat_above %s: error %.3e, mismatch %.3e, %s windows of %.3e to %.3e s, %s "
+                "repeated, largest estimate %.3e\n",
+                o == &accepted ? "1e6" : "2", o->error, o->mismatch,
+                o->windows.at("count").dump().c_str(), o->windows.at("smallest").get<double>(),
+                o->windows.at("largest").get<double>(), o->windows.at("repeated").dump().c_str(),
+                o->windows.at("largest_estimate").get<double>());
+  EXPECT_EQ(accepted.windows.at("repeated"), 0);
+  EXPECT_GT(accepted.mismatch, 2.0 * tol) << "the onset accepted in a long window is not seen";
+  EXPECT_GT(repeated.windows.at("repeated").get<int>(), 0);
+  EXPECT_LT(repeated.mismatch, 2.0 * tol);
+  // The onset window accepted at max_window (estimate 0.61 when measured); repeated, the
+  // largest accepted estimate is that of a window without a checkpoint (docs/COUPLING.md §15).
+  EXPECT_GT(accepted.windows.at("largest_estimate").get<double>(), 50.0 * tol);
+  EXPECT_LT(repeated.windows.at("largest_estimate").get<double>(),
+            0.1 * accepted.windows.at("largest_estimate").get<double>());
+  EXPECT_LT(repeated.error, 0.5 * accepted.error);
+}
+
+TEST(AdaptiveWindows, AKilledRunWithRepeatedWindowsResumesBitForBit) {
+  json scene = onset_scene();
+  scene["scene"]["output"]["every"] = 1e-4;  // restart sets at the output times
+  const KilledAndResumed r = kill_and_resume(scene, scratch_dir("adaptive-onset-restart"), 120s, 1);
+  EXPECT_EQ(r.killed.signal, 9);
+  EXPECT_EQ(r.resume.exit_code, 0) << r.resume.output;
+  EXPECT_EQ(bytes_of(r.resumed / "histories.csv"), bytes_of(r.whole / "histories.csv"));
+  const json whole = run_json(r.whole), resumed = run_json(r.resumed);
+  EXPECT_GT(whole.at("summary").at("windows").at("repeated").get<int>(), 0);
+  for (const char* part : {"windows", "interface_work", "balance_errors"})
+    EXPECT_EQ(resumed.at("summary").value(part, json()), whole.at("summary").value(part, json()))
+        << part;
 }
 
 TEST(AdaptiveWindows, WindowsLandOnTheOutputTimesAndTheEndTime) {
@@ -150,6 +208,7 @@ TEST(AdaptiveWindows, HostileKeysAreRefusedWithThePathTheValueAndTheFix) {
                   "coupling.adaptive.max_window]", "choose a first window within"});
   expect_refused("/coupling/adaptive/min_window", 1e-20,
                  {"coupling.adaptive.min_window", "1e-20", "at most 1e8"});
+  expect_refused("/coupling/adaptive/repeat_above", 0.5, {"coupling.adaptive.repeat_above", "0.5"});
   expect_refused("/coupling/window_control", "auto", {"coupling.window_control", "'auto'", "adaptive"});
 }
 

@@ -7,6 +7,7 @@
 // first order in the window for the explicit schemes.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <complex>
@@ -37,6 +38,14 @@ struct LinearOde {
     }
     return u0 * std::exp(-rh) + g * (f0 * phi1 + (f1 - f0) * phi2);
   }
+
+  /// What a constant source S switched on at t_s adds to u over [t0, t0 + h] (exact):
+  /// S ∫ e^{-r(t0 + h - s)} ds over the part of the sub-step after t_s.
+  static double source_step(double r, double S, double t_s, double t0, double h) {
+    const double on = std::min(h, t0 + h - t_s);  // the sub-step's time after t_s
+    if (S == 0.0 || on <= 0.0) return 0.0;
+    return S * (r * on < 1e-8 ? on : -std::expm1(-r * on) / r);
+  }
 };
 
 /// Exact solution of the coupled pair z' = A z, A = [[-a, b], [c, -d]], at time t from
@@ -50,6 +59,19 @@ inline std::array<double, 2> coupled_exact(double a, double b, double c, double 
   const double e = std::exp(m * t);
   return {e * (ch * x0 + sh_s * ((-a - m) * x0 + b * y0)),
           e * (ch * y0 + sh_s * (c * x0 + (-d - m) * y0))};
+}
+
+/// The same pair with the sources (sx, sy) switched on at t_s <= t (exact): z(t) = e^{At} z0 +
+/// A^{-1} (e^{A (t - t_s)} - I) s.
+inline std::array<double, 2> coupled_exact_with_source(double a, double b, double c, double d,
+                                                       double x0, double y0, double sx,
+                                                       double sy, double t_s, double t) {
+  const auto z = coupled_exact(a, b, c, d, x0, y0, t);
+  const auto e = coupled_exact(a, b, c, d, sx, sy, t - t_s);
+  const double det = a * d - b * c;  // det A
+  const double ux = e[0] - sx, uy = e[1] - sy;  // (e^{A(t - t_s)} - I) s
+  // A^{-1} = [[-d, -b], [-c, -a]] / det A
+  return {z[0] + (-d * ux - b * uy) / det, z[1] + (-c * ux - a * uy) / det};
 }
 
 }  // namespace blast::testing

@@ -148,14 +148,26 @@ double mean_of(const std::vector<double>& u, std::size_t n) {
 
 /// One sub-step of every node. With interface work, u holds the n values, then the last x
 /// read (the gas) and the work, whose increment over the sub-step is added.
+/// The source (its value, its start) and the sub-step's start time `t0`: what it adds exactly.
+struct Source {
+  double value = 0.0, start = 0.0, t0 = 0.0;
+};
+
+/// The scene's source (keys source, source_start) for a sub-step from t0.
+Source source_at(const json& cfg, double t0) {
+  return {cfg.at("source").get<double>(), cfg.at("source_start").get<double>(), t0};
+}
+
 void step_nodes(const blast::testing::LinearOde& ode, bool work, bool solid, std::size_t n,
                 double dt, const std::vector<double>& f0, const std::vector<double>& f1,
-                std::vector<double>& u) {
+                const Source& source, std::vector<double>& u) {
   double dw = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     const double s = ode.scale(i, n);
     const double old = u[i];
-    u[i] = blast::testing::LinearOde::step(u[i], ode.rate * s, ode.gain * s, f0[i], f1[i], dt);
+    u[i] = blast::testing::LinearOde::step(u[i], ode.rate * s, ode.gain * s, f0[i], f1[i], dt) +
+           blast::testing::LinearOde::source_step(ode.rate * s, source.value, source.start,
+                                                  source.t0, dt);
     if (!work) continue;
     if (solid) {
       dw += 0.5 * (f0[i] + f1[i]) * (u[i] - old);  // the y read against its own x
@@ -223,7 +235,7 @@ int main(int argc, char** argv) {
         p->readDataAt(theirs, tau0, f0);
         p->readDataAt(theirs, tau0 + dt, f1);
       }
-      step_nodes(ode, work, solid, n, dt, f0, f1, u);
+      step_nodes(ode, work, solid, n, dt, f0, f1, source_at(cfg, p->time()), u);
       if (work) p->writeScalar("work", u[2 * n]);
       std::copy_n(u.begin(), n, p->writeData(mine).begin());
       p->writeScalar("first", u.front());

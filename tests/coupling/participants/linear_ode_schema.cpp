@@ -71,6 +71,10 @@ ObjectSchema linear_ode_keys(const Side& d) {
       .number("node_spread", 0.5, "1", Range::closed(0, 10),
               "relative growth of rate_n from the first to the last node")
       .number("time_step", d.time_step, "s", Range::positive(), "own sub-step inside each window")
+      .number("source", 0.0, "1/s", Range::any(),
+              "a constant added to the right-hand side above from source_start on (a sudden "
+              "onset after a quiet phase, for adaptive windows)")
+      .number("source_start", 0.0, "s", Range::non_negative(), "when the source switches on")
       .boolean("interface_work", false,
                "publish the scalar 'work', the sum over the nodes of the integral of y dx (the "
                "gas: InterfaceWorkDone, its own y against the x it reads; the solid: "
