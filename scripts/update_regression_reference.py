@@ -83,7 +83,7 @@ def main():
         scene = json.load(f)
     with tempfile.TemporaryDirectory(prefix="example2-reference-") as tmp:
         scene["scene"]["end_time"] = END_TIME
-        scene["scene"]["output"] = {"every": END_TIME, "folder": os.path.join(tmp, "results")}
+        scene["scene"]["output"].update({"every": END_TIME, "folder": os.path.join(tmp, "results")})
         path = os.path.join(tmp, "scene.json")
         with open(path, "w") as f:
             json.dump(scene, f, indent=2)
