@@ -78,6 +78,8 @@ struct Stepping {
   /// another load, which keeps its edges.
   solid::loads::EdgeLoad* all_faces = nullptr;
   std::uint64_t wetted_for = 0;  ///< mesh_version + eroded count the load's edges were made for
+  /// The load on the rock (nullptr: none), read at the window end by the step bound.
+  solid::loads::EdgeLoad* load = nullptr;
 };
 
 /// The field outputs: solid.h5 and the fragment files beside it.
@@ -90,7 +92,7 @@ struct Outputs {
   }
 };
 
-/// The restart records of the sub-stepping (all_faces is the load's, not state).
+/// The restart records of the sub-stepping (all_faces and load are the load's, not state).
 void save(solid::restart::Writer& w, const Stepping& s) {
   w.scalar<std::uint64_t>("main.steps", s.steps);
   w.scalar<std::uint64_t>("main.window", s.window);
@@ -279,6 +281,26 @@ blast::coupling::Interface interface(bool coupled) {
 
 // --- 5. the coupling loop ------------------------------------------------------------------
 
+/// The bound of the rest of the window: the solid's critical step, and the motion bound under
+/// the load of the window end `t_end` as well as the current one. The gas load ramps linearly
+/// to the window end's, so a window that starts at rest with a pressure front arriving in it
+/// was one long step (the current accelerations are zero) that ended with the wall's
+/// acceleration at the end pressure, and the next window's short steps broke the
+/// central-difference kinetic energy of the balance (E / 100: docs/STRESS.md, "The motion
+/// bound").
+double window_bound(const solid::Model& model, const Stepping& stepping, double t_end) {
+  const solid::fem::Solid& rock = *model.solid;
+  const double now = rock.critical_time_step();
+  if (stepping.load == nullptr) return model.safety * now;
+  std::vector<double> dfx(rock.nodes(), 0.0), dfy(rock.nodes(), 0.0);
+  stepping.load->add(rock, t_end, dfx, dfy);
+  for (std::size_t n = 0; n < dfx.size(); ++n) {
+    dfx[n] -= rock.fex[n];  // the end load in place of the current one
+    dfy[n] -= rock.fey[n];
+  }
+  return model.safety * std::min(now, rock.motion_time_step(dfx, dfy));
+}
+
 /// dt = min(own, what is left of the window): equal sub-steps that land on the window end.
 /// `last`: this sub-step ends the window.
 double next_step(const Participant& participant, const solid::Model& model, Stepping& stepping,
@@ -287,7 +309,7 @@ double next_step(const Participant& participant, const solid::Model& model, Step
     stepping.window = participant.windowIndex();
     stepping.in_window = 0;
     stepping.dt_own = sub_step(participant.windowEnd() - participant.windowStart(),
-                               model.safety * model.solid->critical_time_step());
+                               window_bound(model, stepping, participant.windowEnd()));
     if (stepping.dt0 == 0) stepping.dt0 = stepping.dt_own;
   }
   const double left = participant.maxTimeStepSize();
@@ -336,7 +358,7 @@ void rewet(solid::fem::Solid& rock, Stepping& stepping, const solid::fem::Erosio
 /// One sub-step to t_new (the load reads the pressure at t_new), then the split pass, then
 /// the erosion and bound check for the rest of the window (`left` after this sub-step).
 void step(solid::Model& model, Stepping& stepping, solid::fem::Erosion& erosion, double dt,
-          double t_new, bool last, double left) {
+          double t_new, bool last, double left, double t_end) {
   solid::fem::Solid& rock = *model.solid;
   rock.step(dt, t_new, last);
   ++stepping.steps;
@@ -351,7 +373,7 @@ void step(solid::Model& model, Stepping& stepping, solid::fem::Erosion& erosion,
     // Contact switched on, or elements deformed: the rest of the window in steps that
     // honour the bound of the current state (never longer than it).
     stepping.searching = rock.contact_searching();
-    const double bound = model.safety * rock.critical_time_step();
+    const double bound = window_bound(model, stepping, t_end);
     if (stepping.dt_own > bound) stepping.dt_own = sub_step(left, bound);
   }
   check_collapse(model, stepping, erosion, t_new);
@@ -389,7 +411,7 @@ bool couple_one_step(Participant& participant, solid::Model& model,
   bool last = false;
   const double dt = next_step(participant, model, stepping, last);
   step(model, stepping, erosion, dt, participant.time() + dt, last,
-       participant.maxTimeStepSize() - dt);
+       participant.maxTimeStepSize() - dt, participant.windowEnd());
   if (last &&
       !write_window_end(participant, model, mapping, out, e0, dt, stepping.steps, erosion))
     return false;
@@ -504,7 +526,7 @@ int main(int argc, char** argv) {
     const std::filesystem::path folder =
         std::filesystem::path(participant.sceneFile()).parent_path();
     const bool all_faces = coupled && cfg.at("gas_load").get<std::string>() == "all_faces";
-    const Stepping stepping{.all_faces = all_faces ? load : nullptr};
+    const Stepping stepping{.all_faces = all_faces ? load : nullptr, .load = load};
     const std::unique_ptr<Loop> loop =
         participant.isRestart() ? resume(participant, model, folder, stepping)
                                 : start_fresh(participant, model, folder, stepping);

@@ -355,7 +355,9 @@ double Solid::critical_time_step() const {
   return std::min(contact::stable_time_step(cfl, young_, contact_->parameters().penalty), motion);
 }
 
-double Solid::motion_time_step() const {
+double Solid::motion_time_step(std::span<const double> dfx, std::span<const double> dfy) const {
+  assert(dfx.size() == dfy.size() && (dfx.empty() || dfx.size() == nodes()));
+  const bool extra = !dfx.empty();
   double dt = std::numeric_limits<double>::infinity();
   for (std::size_t e = 0; e < mesh_.triangles(); ++e) {
     if (eroded_[e]) continue;
@@ -363,7 +365,8 @@ double Solid::motion_time_step() const {
     double v2 = 0, a2 = 0;
     for (const std::int32_t node : {i, j, k}) {
       const auto n = static_cast<std::size_t>(node);
-      const double ax = fx[n] * imx[n], ay = fy[n] * imy[n];
+      const double ax = (fx[n] + (extra ? dfx[n] : 0.0)) * imx[n];
+      const double ay = (fy[n] + (extra ? dfy[n] : 0.0)) * imy[n];
       v2 = std::max(v2, vx[n] * vx[n] + vy[n] * vy[n]);
       a2 = std::max(a2, ax * ax + ay * ay);
     }

@@ -202,8 +202,11 @@ class Solid {
   /// |v| dt + |a| dt² / 2 <= kMotionFraction h, i.e. dt = 2 b h / (|v| + sqrt(v² + 2 |a| b h))
   /// with b = kMotionFraction; infinite when nothing moves. A wave-speed bound alone lets a
   /// soft rock take a whole window in one step while its hole wall moves 1.6 times its
-  /// triangles (docs/STRESS.md, "The motion bound").
-  double motion_time_step() const;
+  /// triangles (docs/STRESS.md, "The motion bound"). With `dfx`, `dfy` (one per node) the
+  /// accelerations are those of (fx + dfx, fy + dfy): the forces under another load, such as
+  /// the window end's, which the load ramps to (empty: the current forces).
+  double motion_time_step(std::span<const double> dfx = {},
+                          std::span<const double> dfy = {}) const;
   /// The stable step of the current state: cfl_time_step(), reduced by the contact
   /// stiffness (contact::stable_time_step) while contact_searching(), and no longer than
   /// motion_time_step(). Recompute it when the search switches on (a split pass): it drops by

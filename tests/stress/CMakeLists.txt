@@ -38,7 +38,9 @@ blast_stress_test(Porosity1e3FixedPoint 240)
 # budget misses its 2 %. Measured (docs/STRESS.md, "Where the energy of the dense and soft cases
 # comes from"): charge-1800 budget -207, solid balance 501, the solid's own residual 1.5e11 J,
 # driven by contact energy that appears without work (external work only 1.26 x the gas's);
-# E/100 budget -3.3 %, solid balance 0.13 (a whole-window step moves the wall 1.6 cm).
+# E/100, with the motion bound at the window end's load: budget -1.4 %, solid balance 0.094,
+# the residual made by contact from 0.17 ms (measured in docs/STRESS.md,
+# "The motion bound at the window end's load").
 # Disabled so the suite states them without failing: ctest lists them as
 # "Not Run (Disabled)"; run one with `build/dev/bin/test_stress --gtest_filter=Stress.Charge1800`.
 set_tests_properties(Stress.Charge1500 Stress.Charge1800 Stress.YoungDiv100 PROPERTIES DISABLED TRUE)
