@@ -72,6 +72,8 @@ def orders(scene, records, errs, q):
     """Observed order between consecutive points of each line, in the line's own setting."""
     out = {}
     for line, pts in lines_of(scene).items():
+        if all(p.id in p.reference.split(":", 1)[-1].split(",") for p in pts):
+            continue  # the runs of a Richardson reference: their order is 1 by construction
         pts = sorted((p for p in pts if records[p.id]["status"] == "completed"),
                      key=lambda p: -p.value)
         vals = []

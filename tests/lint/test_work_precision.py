@@ -139,6 +139,7 @@ class Analysis(unittest.TestCase):
         recs = {"a": record(1.0, centre_p=1.2, hole_p=1.0), "b": record(2.0, centre_p=1.1, hole_p=1.0)}
         self.assertAlmostEqual(report.reference_value(s, pts[0], recs, "centre_p"), 1.0, places=12)
         self.assertAlmostEqual(report.errors(s, recs)["b"]["centre_p"], 0.1, places=12)
+        self.assertEqual(report.orders(s, recs, report.errors(s, recs), "centre_p"), {})  # 1 by construction
 
     def test_the_comparison_gives_both_costs_and_their_ratio_or_says_none_reached(self):
         pts = [families.Point("e", "explicit 8²", "safety_factor", 0.9, {}, "exact"),
