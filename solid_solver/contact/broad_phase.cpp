@@ -52,6 +52,9 @@ void BroadPhase::build(std::span<const Box> boxes, std::span<const std::int32_t>
   if (n < 2) {
     order_.assign(n, 0);
     offsets_.assign(n + 1, 0);
+    boxes_.assign(boxes.begin(), boxes.end());
+    sorted_nodes_.assign(nodes.begin(), nodes.end());
+    buckets_ = binned_ = 0;  // nothing to update: the next change rebuilds
     return;
   }
   // 1. Bin side from the largest box, origin at the lower-left of all boxes.
@@ -63,8 +66,13 @@ void BroadPhase::build(std::span<const Box> boxes, std::span<const std::int32_t>
     x1 = std::max(x1, b.xmax);
     y1 = std::max(y1, b.ymax);
   }
-  bin_size_ = bin_factor * side;
+  // 10 % of room beyond the largest box: the boxes that update() appends (triangles a split
+  // pass makes active, grown about nodes that have moved since) fit the bins too.
+  constexpr double kBinRoom = 1.1;
+  bin_size_ = kBinRoom * bin_factor * side;
   assert(bin_size_ > 0);
+  x0_ = x0;
+  y0_ = y0;
   const double inv = 1.0 / bin_size_;
   // 2. A dense row-major grid when it has at most 4 N bins (fragments in a region), else
   //    hashed bins (fragments flung far apart): O(N) memory either way.
@@ -73,6 +81,8 @@ void BroadPhase::build(std::span<const Box> boxes, std::span<const std::int32_t>
   nx_ = static_cast<std::int64_t>(nx);
   const std::size_t buckets = dense_ ? static_cast<std::size_t>(nx * ny) : std::bit_ceil(2 * n);
   const std::uint64_t mask = buckets - 1;
+  buckets_ = buckets;
+  binned_ = n;
   cell_x_.resize(n);
   cell_y_.resize(n);
   scratch_.resize(n);
@@ -91,13 +101,13 @@ void BroadPhase::build(std::span<const Box> boxes, std::span<const std::int32_t>
     order_[static_cast<std::size_t>(fill_[scratch_[a]]++)] = static_cast<std::int32_t>(a);
   // 3. Slots renumbered in bin order (row-major for the dense grid): the pairs are found
   //    and later tested on arrays in that order, neighbours a row or two apart.
-  sorted_boxes_.resize(n);
+  boxes_.resize(n);
   sorted_nodes_.resize(3 * n);
   sorted_cell_x_.resize(n);
   sorted_cell_y_.resize(n);
   for (std::size_t q = 0; q < n; ++q) {
     const auto a = static_cast<std::size_t>(order_[q]);
-    sorted_boxes_[q] = boxes[a];
+    boxes_[q] = boxes[a];
     for (std::size_t k = 0; k < 3; ++k) sorted_nodes_[3 * q + k] = nodes[3 * a + k];
     sorted_cell_x_[q] = cell_x_[a];
     sorted_cell_y_[q] = cell_y_[a];
@@ -115,9 +125,140 @@ void BroadPhase::build(std::span<const Box> boxes, std::span<const std::int32_t>
   for (std::size_t p = 0; p < n; ++p) offsets_[p + 1] += offsets_[p];
 }
 
+bool BroadPhase::bucket_of(const Box& b, std::int64_t& cx, std::int64_t& cy,
+                           std::uint32_t& h) const {
+  const double inv = 1.0 / bin_size_;
+  const double fx = std::floor((b.xmin - x0_) * inv), fy = std::floor((b.ymin - y0_) * inv);
+  if (!(std::abs(fx) < 1e15 && std::abs(fy) < 1e15)) return false;
+  cx = static_cast<std::int64_t>(fx);
+  cy = static_cast<std::int64_t>(fy);
+  if (dense_) {
+    const auto ny = static_cast<std::int64_t>(buckets_) / nx_;
+    if (cx < 0 || cx >= nx_ || cy < 0 || cy >= ny) return false;
+    h = static_cast<std::uint32_t>(cx + nx_ * cy);
+  } else {
+    h = bucket(cx, cy, buckets_ - 1);
+  }
+  return true;
+}
+
+void BroadPhase::rebin() {
+  // The binned positions are in bucket order (build's counting sort): one pass gives the
+  // starts, with the cells exactly as build computed them (same arithmetic on the same boxes).
+  start_.assign(buckets_ + 1, 0);
+  sorted_cell_x_.resize(binned_);
+  sorted_cell_y_.resize(binned_);
+  for (std::size_t q = 0; q < binned_; ++q) {
+    std::uint32_t h = 0;
+    const bool in = bucket_of(boxes_[q], sorted_cell_x_[q], sorted_cell_y_[q], h);
+    assert(in);
+    (void)in;
+    ++start_[h + 1];
+  }
+  for (std::size_t h = 0; h < buckets_; ++h) start_[h + 1] += start_[h];
+}
+
+void BroadPhase::neighbours(std::int32_t a) {
+  const auto ua = static_cast<std::size_t>(a);
+  auto look = [&](std::int32_t b) {
+    if (b == a) return;
+    const auto ub = static_cast<std::size_t>(b);
+    if (!overlap(boxes_[ua], boxes_[ub])) return;
+    if (excluded(&sorted_nodes_[3 * ua], &sorted_nodes_[3 * ub], vertex_)) return;
+    const auto p = static_cast<std::uint64_t>(std::min(a, b)), q = static_cast<std::uint64_t>(std::max(a, b));
+    found_.push_back(p << 32 | q);
+  };
+  std::int64_t cx = 0, cy = 0;
+  std::uint32_t own = 0;
+  const bool in = bucket_of(boxes_[ua], cx, cy, own);
+  assert(in);
+  (void)in;
+  const auto ny = dense_ ? static_cast<std::int64_t>(buckets_) / nx_ : 0;
+  std::uint32_t seen[9];
+  int ns = 0;
+  for (std::int64_t dy = -1; dy <= 1; ++dy)
+    for (std::int64_t dx = -1; dx <= 1; ++dx) {
+      const std::int64_t bx = cx + dx, by = cy + dy;
+      std::uint32_t h;
+      if (dense_) {
+        if (bx < 0 || bx >= nx_ || by < 0 || by >= ny) continue;
+        h = static_cast<std::uint32_t>(bx + nx_ * by);
+      } else {
+        h = bucket(bx, by, buckets_ - 1);
+        if (std::find(seen, seen + ns, h) != seen + ns) continue;
+        seen[ns++] = h;
+      }
+      for (std::int32_t b = start_[h]; b < start_[h + 1]; ++b) look(b);
+    }
+  for (auto b = static_cast<std::int32_t>(binned_); b < static_cast<std::int32_t>(boxes_.size()); ++b)
+    look(b);
+}
+
+bool BroadPhase::update(std::span<const Box> boxes, std::span<const std::int32_t> nodes,
+                        std::span<const std::int32_t> touched,
+                        std::span<const std::uint8_t> vertex_pair_nodes,
+                        std::vector<std::int32_t>& carried) {
+  const std::size_t n_old = boxes_.size(), n = boxes.size();
+  assert(n >= n_old && nodes.size() == 3 * n);
+  if (buckets_ == 0 || binned_ == 0) return false;
+  // Appended positions are scanned by every touched one: at most an eighth of the binned.
+  if (n - binned_ > std::max<std::size_t>(256, binned_ / 8)) return false;
+  for (std::size_t a = n_old; a < n; ++a) {
+    const Box& b = boxes[a];
+    std::int64_t cx = 0, cy = 0;
+    std::uint32_t h = 0;
+    if (b.xmax - b.xmin > bin_size_ || b.ymax - b.ymin > bin_size_ || !bucket_of(b, cx, cy, h))
+      return false;
+  }
+  boxes_.assign(boxes.begin(), boxes.end());
+  sorted_nodes_.assign(nodes.begin(), nodes.end());
+  vertex_ = vertex_pair_nodes;
+  rebin();
+  // 1. The pairs of the touched positions, once each, without those already listed.
+  found_.clear();
+  for (const std::int32_t a : touched) neighbours(a);
+  std::sort(found_.begin(), found_.end());
+  found_.erase(std::unique(found_.begin(), found_.end()), found_.end());
+  std::size_t kept = 0;
+  for (const std::uint64_t key : found_) {
+    const auto p = static_cast<std::size_t>(key >> 32);
+    const auto q = static_cast<std::int32_t>(key & 0xffffffffu);
+    bool listed = false;
+    if (p < n_old)
+      for (auto k = static_cast<std::size_t>(offsets_[p]); k < static_cast<std::size_t>(offsets_[p + 1]); ++k)
+        listed = listed || second_[k] == q;
+    if (!listed) found_[kept++] = key;
+  }
+  found_.resize(kept);
+  // 2. Merged rows: each row's old pairs, then its new ones (found_ is sorted by p).
+  std::vector<std::int32_t> first, second, offsets(n + 1, 0);
+  first.reserve(first_.size() + kept);
+  second.reserve(first_.size() + kept);
+  carried.assign(first_.size(), -1);
+  std::size_t f = 0;
+  for (std::size_t p = 0; p < n; ++p) {
+    if (p < n_old)
+      for (auto k = static_cast<std::size_t>(offsets_[p]); k < static_cast<std::size_t>(offsets_[p + 1]); ++k) {
+        carried[k] = static_cast<std::int32_t>(first.size());
+        first.push_back(static_cast<std::int32_t>(p));
+        second.push_back(second_[k]);
+      }
+    for (; f < kept && (found_[f] >> 32) == p; ++f) {
+      first.push_back(static_cast<std::int32_t>(p));
+      second.push_back(static_cast<std::int32_t>(found_[f] & 0xffffffffu));
+    }
+    offsets[p + 1] = static_cast<std::int32_t>(first.size());
+  }
+  first_.swap(first);
+  second_.swap(second);
+  offsets_.swap(offsets);
+  for (std::size_t a = order_.size(); a < n; ++a) order_.push_back(static_cast<std::int32_t>(a));
+  return true;
+}
+
 void BroadPhase::consider(std::int32_t p, std::int32_t q) {
   const auto up = static_cast<std::size_t>(p), uq = static_cast<std::size_t>(q);
-  if (!overlap(sorted_boxes_[up], sorted_boxes_[uq])) return;
+  if (!overlap(boxes_[up], boxes_[uq])) return;
   if (excluded(&sorted_nodes_[3 * up], &sorted_nodes_[3 * uq], vertex_)) return;
   first_.push_back(p);
   second_.push_back(q);

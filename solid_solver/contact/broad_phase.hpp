@@ -3,7 +3,7 @@
 //
 // Every triangle's box (its axis-aligned bounding box grown by half the skin on every side)
 // goes to the bin of its lower-left corner; bins are squares of side
-//   s = bin_factor × (largest box side),  bin_factor >= 1,
+//   s = 1.1 × bin_factor × (largest box side),  bin_factor >= 1,
 // so a box that overlaps box A has its lower-left corner in A's bin or one of its eight
 // neighbours. The bins are filled by a counting sort (flat arrays: bin starts and one
 // permutation, no per-bin containers). When the grid over all boxes has at most 4 N bins it
@@ -49,6 +49,23 @@ class BroadPhase {
   void build(std::span<const Box> boxes, std::span<const std::int32_t> nodes, double bin_factor,
              std::span<const std::uint8_t> vertex_pair_nodes = {});
 
+  /// Adds the pairs that a split pass made possible, without rebuilding (docs/CONTACT.md
+  /// §3): `boxes` and `nodes` hold every position's box and nodes, the first
+  /// positions() as before (their boxes unchanged; their nodes re-pointed to new nodes where a
+  /// split moved them), then new positions; `touched` lists the positions whose pairs may
+  /// have changed (re-pointed, new, or at a node newly in `vertex_pair_nodes`), increasing.
+  /// Pairs only appear: a split takes common nodes away and flags nodes, never the reverse.
+  /// The new pairs of a row follow its old ones. `carried[k]` gets the new index of old pair
+  /// k. Returns false, changing nothing, when a new box is wider than the bins or lies
+  /// outside the dense grid, or too many positions would be unbinned: then build().
+  bool update(std::span<const Box> boxes, std::span<const std::int32_t> nodes,
+              std::span<const std::int32_t> touched,
+              std::span<const std::uint8_t> vertex_pair_nodes, std::vector<std::int32_t>& carried);
+  /// Positions in the list (binned by the last build, or appended by update()).
+  std::size_t positions() const { return boxes_.size(); }
+  /// The boxes of the positions (grown by the skin, as given to build() and update()).
+  std::span<const Box> boxes() const { return boxes_; }
+
   std::size_t size() const { return first_.size(); }
   std::span<const std::int32_t> first() const { return first_; }    ///< p of each pair, sorted
   std::span<const std::int32_t> second() const { return second_; }  ///< q > p
@@ -67,6 +84,12 @@ class BroadPhase {
   void consider(std::int32_t p, std::int32_t q);
   void pairs_dense();
   void pairs_hashed(std::uint64_t mask);
+  /// The bucket of a box's lower-left corner; false when outside the dense grid.
+  bool bucket_of(const Box& b, std::int64_t& cx, std::int64_t& cy, std::uint32_t& h) const;
+  /// start_ of the binned positions, from their boxes (they are in bucket order).
+  void rebin();
+  /// The positions b != a whose boxes overlap a's and that are not excluded, into found_.
+  void neighbours(std::int32_t a);
 
   std::vector<std::int64_t> cell_x_, cell_y_;  ///< bin of each slot's lower-left corner
   std::vector<std::int32_t> start_;            ///< bucket starts into order_ (buckets + 1)
@@ -75,11 +98,15 @@ class BroadPhase {
   std::vector<std::int32_t> fill_;             ///< counting-sort cursors
   std::vector<std::int32_t> first_, second_;
   std::vector<std::int32_t> offsets_;
-  std::vector<Box> sorted_boxes_;           ///< boxes in bin order
+  std::vector<Box> boxes_;                  ///< boxes by position (bin order, then appended)
   std::vector<std::int32_t> sorted_nodes_;  ///< 3 nodes per position
   std::vector<std::int64_t> sorted_cell_x_, sorted_cell_y_;
   std::span<const std::uint8_t> vertex_;  ///< of the build in progress
+  std::vector<std::uint64_t> found_;     ///< scratch of update(): pairs as p << 32 | q
   double bin_size_ = 0;
+  double x0_ = 0, y0_ = 0;     ///< m, the grid's lower-left corner
+  std::size_t buckets_ = 0;    ///< bins (dense) or hash buckets of the last build
+  std::size_t binned_ = 0;     ///< positions binned by the last build (the rest appended)
   bool dense_ = true;
   std::int64_t nx_ = 1;  ///< bins along x (dense grid)
 };

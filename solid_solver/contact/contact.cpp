@@ -4,6 +4,7 @@
 #include "solid_solver/contact/pair_kernel.hpp"
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include <algorithm>
 #include <cassert>
@@ -11,6 +12,19 @@
 #include <stdexcept>
 
 namespace blast::solid::contact {
+
+namespace {
+
+/// Candidates below this take the serial loops: waking the team costs more than they do.
+/// Either way the results are the same bits (docs/CONTACT.md §12).
+constexpr std::size_t kThreadPairs = 2048;
+/// Hits evaluated per parallel block before the serial gather: bounds the per-hit slots'
+/// memory (kHitBlock x sizeof(HitResult), about 1.6 MB) at any mesh size.
+constexpr std::size_t kHitBlock = 8192;
+
+bool threaded(std::size_t work) { return work >= kThreadPairs && omp_get_max_threads() > 1; }
+
+}  // namespace
 
 double stable_time_step(double cfl_step, double young, double penalty, double kappa) {
   assert(young > 0 && penalty >= 0 && kappa >= 0);
@@ -61,12 +75,16 @@ std::vector<std::array<std::int32_t, 2>> Contact::candidate_pairs() const {
 void Contact::update_boxes(std::span<const double> x, std::span<const double> y) {
   const std::size_t n = slot_triangle_.size();
   boxes_.resize(n);
+  slot_xy_.resize(6 * n);
+#pragma omp parallel for schedule(static) if (threaded(n))
   for (std::size_t s = 0; s < n; ++s) {
     const auto i = static_cast<std::size_t>(slot_nodes_[3 * s]);
     const auto j = static_cast<std::size_t>(slot_nodes_[3 * s + 1]);
     const auto k = static_cast<std::size_t>(slot_nodes_[3 * s + 2]);
     boxes_[s] = {std::min({x[i], x[j], x[k]}), std::min({y[i], y[j], y[k]}),
                  std::max({x[i], x[j], x[k]}), std::max({y[i], y[j], y[k]})};
+    double* c = &slot_xy_[6 * s];
+    c[0] = x[i], c[1] = x[j], c[2] = x[k], c[3] = y[i], c[4] = y[j], c[5] = y[k];
   }
 }
 
@@ -116,12 +134,8 @@ void Contact::rebuild(std::span<const std::int32_t> tri, std::span<const std::ui
   }
   for (std::size_t n = 0; n < x.size(); ++n)  // in memory order for the per-step passes
     if (node_mark_[n]) nodes_.push_back(static_cast<std::int32_t>(n));
-  x_built_.resize(nodes_.size());
-  y_built_.resize(nodes_.size());
-  for (std::size_t q = 0; q < nodes_.size(); ++q) {
-    x_built_[q] = x[static_cast<std::size_t>(nodes_[q])];
-    y_built_[q] = y[static_cast<std::size_t>(nodes_[q])];
-  }
+  x_ref_.assign(x.begin(), x.end());
+  y_ref_.assign(y.begin(), y.end());
   // 2. Current boxes; the skin (resolved once), boxes grown by skin/2 on every side.
   update_boxes(x, y);
   if (skin_ <= 0) {
@@ -154,16 +168,145 @@ void Contact::rebuild(std::span<const std::int32_t> tri, std::span<const std::ui
   carry_first_seen(old_keys, old_e0);
   built_triangles_ = tri.size() / 3;
   built_nodes_ = x.size();
+  vertex_built_ = vertex_nodes_;
   valid_ = true;
   ++stats_.rebuilds;
 }
 
+namespace {
+
+/// A pair with one common node n is a candidate when n is flagged (BroadPhase::build).
+bool flagged(const std::vector<std::uint8_t>& flags, std::size_t n) {
+  return flags.empty() || n >= flags.size() || flags[n] != 0;
+}
+
+}  // namespace
+
+bool Contact::split_changes(std::span<const std::int32_t> tri, std::size_t nodes,
+                            std::vector<std::int32_t>& slot_nodes,
+                            std::vector<std::int32_t>& origin, std::vector<std::uint8_t>& touched) {
+  // Old slots: still active, their nodes the same or re-pointed to a new node (one origin
+  // each: a split copies one node).
+  const std::size_t n_old = slot_triangle_.size();
+  slot_nodes = slot_nodes_;
+  origin.assign(nodes - built_nodes_, -1);
+  touched.assign(n_old, 0);
+  for (std::size_t s = 0; s < n_old; ++s) {
+    const auto e = static_cast<std::size_t>(slot_triangle_[s]);
+    for (std::size_t k = 0; k < 3; ++k) {
+      const std::int32_t n = tri[3 * e + k], o = slot_nodes_[3 * s + k];
+      if (n == o) continue;
+      if (static_cast<std::size_t>(n) < built_nodes_) return false;
+      std::int32_t& og = origin[static_cast<std::size_t>(n) - built_nodes_];
+      if (og >= 0 && og != o) return false;
+      og = o;
+      slot_nodes[3 * s + k] = n;
+      touched[s] = 1;
+    }
+  }
+  // Vertex-pair flags only turn on; the old slots at a node newly flagged are touched.
+  std::vector<std::uint8_t> newly(built_nodes_, 0);
+  bool any = false;
+  for (std::size_t n = 0; n < built_nodes_; ++n) {
+    const bool now = flagged(vertex_nodes_, n), before = flagged(vertex_built_, n);
+    if (before && !now) return false;
+    newly[n] = static_cast<std::uint8_t>(now && !before);
+    any = any || newly[n];
+  }
+  if (any)
+    for (std::size_t s = 0; s < n_old; ++s)
+      for (std::size_t k = 0; k < 3; ++k) {
+        const auto o = static_cast<std::size_t>(slot_nodes_[3 * s + k]);
+        if (o < built_nodes_ && newly[o]) touched[s] = 1;
+      }
+  return true;
+}
+
+bool Contact::update_list(std::span<const std::int32_t> tri, std::span<const std::uint8_t> active,
+                          std::span<const double> x, std::span<const double> y) {
+  // A split pass (docs/CONTACT.md §3): the same triangles, nodes appended and
+  // triangles re-pointed to them at their origin's position, more triangles active, more
+  // nodes flagged. Anything else (a triangle no longer active, a list never built) rebuilds.
+  if (!(skin_ > 0) || built_triangles_ != active.size() || x.size() < built_nodes_ ||
+      broad_.positions() != slot_triangle_.size() || x_ref_.size() != built_nodes_ ||
+      slot_triangle_.empty())
+    return false;
+  const std::size_t n_old = slot_triangle_.size();
+  std::vector<std::int32_t> slot_of(active.size(), -1);
+  for (std::size_t s = 0; s < n_old; ++s) {
+    const auto e = static_cast<std::size_t>(slot_triangle_[s]);
+    if (!active[e]) return false;
+    slot_of[e] = static_cast<std::int32_t>(s);
+  }
+  std::vector<std::int32_t> slot_nodes, origin;
+  std::vector<std::uint8_t> touched;
+  if (!split_changes(tri, x.size(), slot_nodes, origin, touched)) return false;
+  // References: a node of an old slot keeps its own (the boxes in the list were grown about
+  // it); a new node re-pointed from one takes its origin's; every other node is in no box of
+  // the list, and takes its current position.
+  std::vector<double> rx(x.begin(), x.end()), ry(y.begin(), y.end());
+  for (const std::int32_t o : slot_nodes_) {
+    const auto n = static_cast<std::size_t>(o);
+    rx[n] = x_ref_[n], ry[n] = y_ref_[n];
+  }
+  for (std::size_t n = built_nodes_; n < x.size(); ++n)
+    if (const std::int32_t o = origin[n - built_nodes_]; o >= 0)
+      rx[n] = x_ref_[static_cast<std::size_t>(o)], ry[n] = y_ref_[static_cast<std::size_t>(o)];
+  // New slots: the triangles active now, boxes about their nodes' references grown by skin/2.
+  std::vector<Box> boxes(broad_.boxes().begin(), broad_.boxes().end());
+  std::vector<std::int32_t> slots = slot_triangle_;
+  const double h = 0.5 * skin_;
+  for (std::size_t e = 0; e < active.size(); ++e) {
+    if (!active[e] || slot_of[e] >= 0) continue;
+    slots.push_back(static_cast<std::int32_t>(e));
+    Box b{1e300, 1e300, -1e300, -1e300};
+    for (std::size_t k = 0; k < 3; ++k) {
+      const std::int32_t n = tri[3 * e + k];
+      slot_nodes.push_back(n);
+      const auto un = static_cast<std::size_t>(n);
+      b = {std::min(b.xmin, rx[un]), std::min(b.ymin, ry[un]), std::max(b.xmax, rx[un]),
+           std::max(b.ymax, ry[un])};
+    }
+    boxes.push_back({b.xmin - h, b.ymin - h, b.xmax + h, b.ymax + h});
+    touched.push_back(1);
+  }
+  std::vector<std::int32_t> list;
+  for (std::size_t s = 0; s < touched.size(); ++s)
+    if (touched[s]) list.push_back(static_cast<std::int32_t>(s));
+  std::vector<std::int32_t> carried;
+  if (!broad_.update(boxes, slot_nodes, list, vertex_nodes_, carried)) return false;
+  // Commit: the pairs' first-seen and last energies follow them; the new ones are unseen.
+  std::vector<double> e0(broad_.size(), -1.0), last(broad_.size(), 0.0);
+  for (std::size_t k = 0; k < carried.size(); ++k) {
+    const auto to = static_cast<std::size_t>(carried[k]);
+    if (k < pair_e0_.size()) e0[to] = pair_e0_[k];
+    if (k < pair_energy_.size()) last[to] = pair_energy_[k];
+  }
+  pair_e0_.swap(e0);
+  if (!pair_energy_.empty()) pair_energy_.swap(last);
+  slot_triangle_.swap(slots);
+  slot_nodes_.swap(slot_nodes);
+  x_ref_.swap(rx);
+  y_ref_.swap(ry);
+  node_mark_.assign(x.size(), 0);
+  for (const std::int32_t n : slot_nodes_) node_mark_[static_cast<std::size_t>(n)] = 1;
+  nodes_.clear();
+  for (std::size_t n = 0; n < x.size(); ++n)
+    if (node_mark_[n]) nodes_.push_back(static_cast<std::int32_t>(n));
+  built_nodes_ = x.size();
+  vertex_built_ = vertex_nodes_;
+  valid_ = true;
+  ++stats_.updates;
+  return true;
+}
+
 bool Contact::moved_beyond_skin(std::span<const double> x, std::span<const double> y) const {
   const double limit = 0.25 * skin_ * skin_;  // (skin/2)²
-  double worst = 0;
+  double worst = 0;  // a maximum: the same at every thread count
+#pragma omp parallel for schedule(static) reduction(max : worst) if (threaded(nodes_.size()))
   for (std::size_t q = 0; q < nodes_.size(); ++q) {
     const auto n = static_cast<std::size_t>(nodes_[q]);
-    const double dx = x[n] - x_built_[q], dy = y[n] - y_built_[q];
+    const double dx = x[n] - x_ref_[n], dy = y[n] - y_ref_[n];
     worst = std::max(worst, dx * dx + dy * dy);
   }
   return worst > limit;
@@ -173,98 +316,157 @@ std::size_t Contact::overlapping_boxes() {
   const auto offsets = broad_.offsets();
   const auto second = broad_.second();
   // 1. The candidates whose current boxes overlap, compacted without branches (the test is
-  //    unpredictable: most candidates are within the skin but not touching).
+  //    unpredictable: most candidates are within the skin but not touching). On threads: the
+  //    rows in fixed ranges, each range compacted in place from its first candidate's index,
+  //    then the ranges moved together in order: the same list as the serial loop.
   hit_p_.resize(second.size());
   hit_q_.resize(second.size());
   hit_k_.resize(second.size());
   pair_energy_.assign(second.size(), 0.0);
   assert(pair_e0_.size() == second.size());
-  std::size_t nh = 0;
-  for (std::size_t p = 0; p + 1 < offsets.size(); ++p) {
-    const Box b = boxes_[p];
-    for (auto k = static_cast<std::size_t>(offsets[p]);
-         k < static_cast<std::size_t>(offsets[p + 1]); ++k) {
-      const std::int32_t q = second[k];
-      const Box& c = boxes_[static_cast<std::size_t>(q)];
-      hit_p_[nh] = static_cast<std::int32_t>(p);
-      hit_q_[nh] = q;
-      hit_k_[nh] = static_cast<std::int32_t>(k);
-      const bool hit = (b.xmin <= c.xmax) & (c.xmin <= b.xmax) & (b.ymin <= c.ymax) &
-                       (c.ymin <= b.ymax);
-      pair_e0_[k] = hit ? pair_e0_[k] : 0.0;  // apart: a later overlap is a new contact
-      nh += static_cast<std::size_t>(hit);
+  const std::size_t rows = offsets.empty() ? 0 : offsets.size() - 1;
+  const bool par = threaded(second.size());
+  const std::size_t ranges = par ? static_cast<std::size_t>(omp_get_max_threads()) : 1;
+  range_hits_.assign(ranges, 0);
+#pragma omp parallel for schedule(static, 1) if (par)
+  for (std::size_t r = 0; r < ranges; ++r) {
+    const std::size_t p0 = rows * r / ranges, p1 = rows * (r + 1) / ranges;
+    std::size_t nh = p0 < p1 ? static_cast<std::size_t>(offsets[p0]) : 0;
+    const std::size_t begin = nh;
+    for (std::size_t p = p0; p < p1; ++p) {
+      const Box b = boxes_[p];
+      for (auto k = static_cast<std::size_t>(offsets[p]);
+           k < static_cast<std::size_t>(offsets[p + 1]); ++k) {
+        const std::int32_t q = second[k];
+        const Box& c = boxes_[static_cast<std::size_t>(q)];
+        hit_p_[nh] = static_cast<std::int32_t>(p);
+        hit_q_[nh] = q;
+        hit_k_[nh] = static_cast<std::int32_t>(k);
+        const bool hit = (b.xmin <= c.xmax) & (c.xmin <= b.xmax) & (b.ymin <= c.ymax) &
+                         (c.ymin <= b.ymax);
+        pair_e0_[k] = hit ? pair_e0_[k] : 0.0;  // apart: a later overlap is a new contact
+        nh += static_cast<std::size_t>(hit);
+      }
     }
+    range_hits_[r] = nh - begin;
+  }
+  std::size_t nh = range_hits_[0];
+  for (std::size_t r = 1; r < ranges; ++r) {
+    const std::size_t p0 = rows * r / ranges;
+    if (range_hits_[r] == 0 || p0 >= rows) continue;
+    const auto from = static_cast<std::ptrdiff_t>(offsets[p0]);
+    const auto n = static_cast<std::ptrdiff_t>(range_hits_[r]);
+    const auto to = static_cast<std::ptrdiff_t>(nh);
+    std::copy(hit_p_.begin() + from, hit_p_.begin() + from + n, hit_p_.begin() + to);
+    std::copy(hit_q_.begin() + from, hit_q_.begin() + from + n, hit_q_.begin() + to);
+    std::copy(hit_k_.begin() + from, hit_k_.begin() + from + n, hit_k_.begin() + to);
+    nh += range_hits_[r];
   }
   return nh;
 }
 
-void Contact::pair_forces(std::span<const double> x, std::span<const double> y,
-                          std::span<const double> vx, std::span<const double> vy, double thickness,
-                          std::span<double> fx, std::span<double> fy) {
+bool Contact::evaluate_hit(std::size_t h, std::span<const double> vx, std::span<const double> vy, double pt,
+                           HitResult& out) {
+  const auto sa = static_cast<std::size_t>(hit_p_[h]);
+  const auto sb = static_cast<std::size_t>(hit_q_[h]);
+  // Coordinates relative to the target's first node: the round-off of the barycentrics
+  // then scales with the triangles' size, not with their distance from the origin. Read
+  // from the slots' copies (update_boxes): two short records, not six nodes of x and y.
+  const double* ca = &slot_xy_[6 * sa];
+  const double* cb = &slot_xy_[6 * sb];
+  const double ox = cb[0], oy = cb[3];
+  double px[6], py[6];
+  for (int i = 0; i < 3; ++i) {
+    px[i] = ca[i] - ox, py[i] = ca[3 + i] - oy;
+    px[3 + i] = cb[i] - ox, py[3 + i] = cb[3 + i] - oy;
+  }
+  const TriangleGeometry gc = triangle_geometry(px, py);
+  const TriangleGeometry gt = triangle_geometry(px + 3, py + 3);
+  PairForces& p = out.p;
+  const auto k = static_cast<std::size_t>(hit_k_[h]);
+  if (!contact::pair_forces(gc, gt, pt, p)) {
+    pair_e0_[k] = 0.0;  // apart: a later overlap is a new contact
+    return false;
+  }
+  if (!params_.count_first_overlap && !beyond_first_overlap(k, p)) return false;
+  pair_energy_[k] = p.energy;
+  out.friction = false;
+  if (!(params_.friction > 0)) return true;
+  // Normal force on the contactor, friction at the overlap's centroid X on both triangles
+  // (same point: momentum and angular momentum conserved).
+  const double nx = p.fx[0] + p.fx[1] + p.fx[2], ny = p.fy[0] + p.fy[1] + p.fy[2];
+  const double normal = std::sqrt(nx * nx + ny * ny);
+  if (!(normal > 0)) return true;
+  std::size_t node[6];
+  for (int i = 0; i < 3; ++i) {
+    node[i] = static_cast<std::size_t>(slot_nodes_[3 * sa + static_cast<std::size_t>(i)]);
+    node[3 + i] = static_cast<std::size_t>(slot_nodes_[3 * sb + static_cast<std::size_t>(i)]);
+  }
+  const double cx = gt.gx + p.mx / p.area, cy = gt.gy + p.my / p.area;
+  double vrx = 0, vry = 0;
+  for (int i = 0; i < 3; ++i) {
+    out.lc[i] = gc.lambda(i, cx, cy);
+    out.lt[i] = gt.lambda(i, cx, cy);
+    vrx += out.lc[i] * vx[node[i]] - out.lt[i] * vx[node[3 + i]];
+    vry += out.lc[i] * vy[node[i]] - out.lt[i] * vy[node[3 + i]];
+  }
+  friction_force(params_.friction, normal, nx / normal, ny / normal, vrx, vry,
+                 params_.slip_velocity, out.ffx, out.ffy);
+  out.power = out.ffx * vrx + out.ffy * vry;
+  out.friction = true;
+  for (int i = 0; i < 3; ++i) {
+    p.fx[i] += out.lc[i] * out.ffx;
+    p.fy[i] += out.lc[i] * out.ffy;
+    p.fx[3 + i] -= out.lt[i] * out.ffx;
+    p.fy[3 + i] -= out.lt[i] * out.ffy;
+  }
+  return true;
+}
+
+void Contact::gather_hit(std::size_t h, const HitResult& r, std::span<double> fx,
+                         std::span<double> fy) {
+  const auto sa = static_cast<std::size_t>(hit_p_[h]);
+  const auto sb = static_cast<std::size_t>(hit_q_[h]);
+  std::size_t node[6];
+  for (int i = 0; i < 3; ++i) {
+    node[i] = static_cast<std::size_t>(slot_nodes_[3 * sa + static_cast<std::size_t>(i)]);
+    node[3 + i] = static_cast<std::size_t>(slot_nodes_[3 * sb + static_cast<std::size_t>(i)]);
+  }
+  ++stats_.in_contact;
+  stats_.energy += r.p.energy;
+  if (r.friction) {
+    stats_.friction_power_now += r.power;
+    for (int i = 0; i < 3; ++i) {
+      friction_fx_[node[i]] += r.lc[i] * r.ffx;
+      friction_fy_[node[i]] += r.lc[i] * r.ffy;
+      friction_fx_[node[3 + i]] -= r.lt[i] * r.ffx;
+      friction_fy_[node[3 + i]] -= r.lt[i] * r.ffy;
+    }
+  }
+  for (int i = 0; i < 6; ++i) {
+    fx[node[i]] += r.p.fx[i];
+    fy[node[i]] += r.p.fy[i];
+  }
+}
+
+void Contact::pair_forces(std::span<const double> vx, std::span<const double> vy,
+                          double thickness, std::span<double> fx, std::span<double> fy) {
   const double pt = params_.penalty * thickness;
-  const bool friction = params_.friction > 0;
   const std::size_t nh = overlapping_boxes();
   stats_.tested = nh;
-  // 2. The narrow phase on those.
-  for (std::size_t h = 0; h < nh; ++h) {
-    const auto sa = static_cast<std::size_t>(hit_p_[h]);
-    const auto sb = static_cast<std::size_t>(hit_q_[h]);
-    std::size_t node[6];
-    double px[6], py[6];
-    for (int i = 0; i < 3; ++i) {
-      node[i] = static_cast<std::size_t>(slot_nodes_[3 * sa + static_cast<std::size_t>(i)]);
-      node[3 + i] = static_cast<std::size_t>(slot_nodes_[3 * sb + static_cast<std::size_t>(i)]);
-    }
-    // Coordinates relative to the target's first node: the round-off of the barycentrics
-    // then scales with the triangles' size, not with their distance from the origin.
-    const double ox = x[node[3]], oy = y[node[3]];
-    for (int i = 0; i < 6; ++i) px[i] = x[node[i]] - ox, py[i] = y[node[i]] - oy;
-    const TriangleGeometry gc = triangle_geometry(px, py);
-    const TriangleGeometry gt = triangle_geometry(px + 3, py + 3);
-    PairForces p;
-    const auto k = static_cast<std::size_t>(hit_k_[h]);
-    if (!contact::pair_forces(gc, gt, pt, p)) {
-      pair_e0_[k] = 0.0;  // apart: a later overlap is a new contact
-      continue;
-    }
-    if (!params_.count_first_overlap && !beyond_first_overlap(k, p)) continue;
-    ++stats_.in_contact;
-    stats_.energy += p.energy;
-    pair_energy_[k] = p.energy;
-    if (friction) {
-      // Normal force on the contactor, friction at the overlap's centroid X on both
-      // triangles (same point: momentum and angular momentum conserved).
-      const double nx = p.fx[0] + p.fx[1] + p.fx[2], ny = p.fy[0] + p.fy[1] + p.fy[2];
-      const double normal = std::sqrt(nx * nx + ny * ny);
-      if (normal > 0) {
-        const double cx = gt.gx + p.mx / p.area, cy = gt.gy + p.my / p.area;
-        double lc[3], lt[3], vrx = 0, vry = 0;
-        for (int i = 0; i < 3; ++i) {
-          lc[i] = gc.lambda(i, cx, cy);
-          lt[i] = gt.lambda(i, cx, cy);
-          vrx += lc[i] * vx[node[i]] - lt[i] * vx[node[3 + i]];
-          vry += lc[i] * vy[node[i]] - lt[i] * vy[node[3 + i]];
-        }
-        double ffx, ffy;
-        friction_force(params_.friction, normal, nx / normal, ny / normal, vrx, vry,
-                       params_.slip_velocity, ffx, ffy);
-        stats_.friction_power_now += ffx * vrx + ffy * vry;
-        for (int i = 0; i < 3; ++i) {
-          p.fx[i] += lc[i] * ffx;
-          p.fy[i] += lc[i] * ffy;
-          p.fx[3 + i] -= lt[i] * ffx;
-          p.fy[3 + i] -= lt[i] * ffy;
-          friction_fx_[node[i]] += lc[i] * ffx;
-          friction_fy_[node[i]] += lc[i] * ffy;
-          friction_fx_[node[3 + i]] -= lt[i] * ffx;
-          friction_fy_[node[3 + i]] -= lt[i] * ffy;
-        }
-      }
-    }
-    for (int i = 0; i < 6; ++i) {
-      fx[node[i]] += p.fx[i];
-      fy[node[i]] += p.fy[i];
-    }
+  // 2. The narrow phase on those, in blocks: each hit's forces into its own slot (threads
+  //    write no common place: a pair's first-seen and last energy are its own), then the
+  //    slots gathered to the nodes in hit order, the sums in that order too: the same bits at
+  //    every thread count as the serial loop (docs/CONTACT.md §12).
+  for (std::size_t h0 = 0; h0 < nh; h0 += kHitBlock) {
+    const std::size_t n = std::min(kHitBlock, nh - h0);
+    results_.resize(n);
+    touching_.resize(n);
+#pragma omp parallel for schedule(static) if (threaded(n))
+    for (std::size_t i = 0; i < n; ++i)
+      touching_[i] = evaluate_hit(h0 + i, vx, vy, pt, results_[i]) ? 1 : 0;
+    for (std::size_t i = 0; i < n; ++i)
+      if (touching_[i]) gather_hit(h0 + i, results_[i], fx, fy);
   }
 }
 
@@ -352,12 +554,16 @@ void Contact::add_forces(std::span<const std::int32_t> tri, std::span<const std:
   assert(y.size() == x.size() && vx.size() == x.size() && vy.size() == x.size());
   assert(fx.size() == x.size() && fy.size() == x.size());
   assert(thickness > 0);
-  const std::size_t rebuilds = stats_.rebuilds;
+  const std::size_t rebuilds = stats_.rebuilds, updates = stats_.updates;
   stats_ = Statistics{};
   stats_.rebuilds = rebuilds;
-  // Rebuild rule: first call, invalidate(), a changed mesh, or a node moved > skin/2.
-  if (!valid_ || built_triangles_ != active.size() || built_nodes_ != x.size() ||
-      moved_beyond_skin(x, y))
+  stats_.updates = updates;
+  // Rebuild rule: first call, invalidate(), a changed mesh, or a node moved > skin/2; after
+  // a split pass (nodes appended) the list is updated in place instead when it can be
+  // (update_list), then the skin rule applies to it as to a build.
+  const bool changed = !valid_ || built_triangles_ != active.size() || built_nodes_ != x.size();
+  const bool updated = changed && x.size() > built_nodes_ && update_list(tri, active, x, y);
+  if ((changed && !updated) || moved_beyond_skin(x, y))
     rebuild(tri, active, x, y);
   else
     update_boxes(x, y);
@@ -369,7 +575,7 @@ void Contact::add_forces(std::span<const std::int32_t> tri, std::span<const std:
     friction_fx_.assign(x.size(), 0.0);
     friction_fy_.assign(x.size(), 0.0);
   }
-  pair_forces(x, y, vx, vy, thickness, fx, fy);
+  pair_forces(vx, vy, thickness, fx, fy);
   wall_forces(x, y, vx, vy, thickness, fx, fy);
   stats_.friction_power = 0.5 * (power_before + stats_.friction_power_now);
 }

@@ -17,6 +17,7 @@
 #pragma once
 
 #include "solid_solver/contact/broad_phase.hpp"
+#include "solid_solver/contact/pair_kernel.hpp"
 
 #include <array>
 #include <cstddef>
@@ -30,8 +31,6 @@ class Reader;
 }
 
 namespace blast::solid::contact {
-
-struct PairForces;
 
 struct Parameters {
   double penalty = 0;           ///< p (Pa), > 0; the scene gives solid.contact.penalty_factor × E
@@ -63,6 +62,7 @@ struct Statistics {
   std::size_t in_contact = 0;  ///< pairs with a positive overlap area
   std::size_t wall_nodes = 0;  ///< nodes behind a wall
   std::size_t rebuilds = 0;    ///< candidate-list builds since construction
+  std::size_t updates = 0;     ///< in-place updates after split passes since construction
   double energy = 0;           ///< J, contact energy of the pairs (C1)
   double wall_energy = 0;      ///< J, ½ p th d² summed over the nodes behind walls
   /// W, power of the friction forces of this call at the given velocities (<= 0).
@@ -89,6 +89,15 @@ inline constexpr double kContactStiffness = 6.0;
 double stable_time_step(double cfl_step, double young, double penalty,
                         double kappa = kContactStiffness);
 
+/// A candidate pair's forces, as Contact's narrow phase leaves them for its gather.
+struct HitResult {
+  PairForces p;        ///< with the friction forces added
+  bool friction;       ///< friction acts (lc, lt, ffx, ffy, power are set)
+  double lc[3], lt[3];  ///< barycentrics of the overlap's centroid in contactor and target
+  double ffx, ffy;     ///< N, friction force on the contactor
+  double power;        ///< W, its power at the relative velocity
+};
+
 class Contact {
  public:
   /// Throws std::invalid_argument on a bad parameter or a wall with a zero normal (naming
@@ -103,15 +112,19 @@ class Contact {
   ///  x, y      current node positions (m); vx, vy velocities (m/s, used by friction only)
   ///  thickness the solid's thickness (m);  fx, fy nodal forces (N), added to
   /// The candidate pairs are rebuilt on the first call, after invalidate(), when the number
-  /// of triangles or nodes differs from the last build (fracture appended nodes), or when a
-  /// node of an active triangle has moved more than skin/2 since the last build.
+  /// of triangles or nodes differs from the last build, or when a node of an active triangle
+  /// has moved more than skin/2 since the last build. When nodes were appended (a split
+  /// pass: fracture re-pointed triangles to new nodes, more triangles active, more vertex-pair
+  /// nodes) the list is updated in place instead, if that is all that changed (docs/CONTACT.md
+  /// §3).
   void add_forces(std::span<const std::int32_t> tri, std::span<const std::uint8_t> active,
                   std::span<const double> x, std::span<const double> y, std::span<const double> vx,
                   std::span<const double> vy, double thickness, std::span<double> fx,
                   std::span<double> fy);
 
-  /// Forces a rebuild at the next add_forces: call after changing `active` or re-pointing
-  /// triangles without changing the node or triangle count.
+  /// Forces a rebuild at the next add_forces (an update in place when nodes were appended
+  /// since the last build, see add_forces): call after changing `active` or re-pointing
+  /// triangles.
   void invalidate() { valid_ = false; }
   /// Pairs of triangles with one common node are candidates only when that node is flagged
   /// (one flag per node, e.g. the nodes on crack faces: fracture::Fracture sets them after a
@@ -145,6 +158,16 @@ class Contact {
  private:
   void rebuild(std::span<const std::int32_t> tri, std::span<const std::uint8_t> active,
                std::span<const double> x, std::span<const double> y);
+  /// The list updated in place after a split pass (no rebuild); false, changing nothing,
+  /// when the change is not one (docs/CONTACT.md §3).
+  bool update_list(std::span<const std::int32_t> tri, std::span<const std::uint8_t> active,
+                   std::span<const double> x, std::span<const double> y);
+  /// What a split pass changed in the old slots: their nodes now (`slot_nodes`), the old
+  /// node each new node was copied from (`origin`, -1: none seen), the slots whose pairs may
+  /// have changed (`touched`). False: not a split pass's change.
+  bool split_changes(std::span<const std::int32_t> tri, std::size_t nodes,
+                     std::vector<std::int32_t>& slot_nodes, std::vector<std::int32_t>& origin,
+                     std::vector<std::uint8_t>& touched);
   bool moved_beyond_skin(std::span<const double> x, std::span<const double> y) const;
   /// The first-seen energies of the pairs of the last list that are in the new one (by
   /// their triangles), -1 for the pairs new to the list; called around broad_.build.
@@ -158,9 +181,17 @@ class Contact {
   /// The candidates whose current boxes overlap into hit_p_, hit_q_, hit_k_ (returns their
   /// number); the first-seen energy of the others is 0 (apart).
   std::size_t overlapping_boxes();
-  void pair_forces(std::span<const double> x, std::span<const double> y, std::span<const double> vx,
-                   std::span<const double> vy, double thickness, std::span<double> fx,
-                   std::span<double> fy);
+  /// The pairs' forces at the positions of the last update_boxes.
+  void pair_forces(std::span<const double> vx, std::span<const double> vy, double thickness,
+                   std::span<double> fx, std::span<double> fy);
+  /// One overlapping candidate's forces (with friction) into its slot; writes only the
+  /// pair's own first-seen and last energy (so threads may run it side by side). False: no
+  /// force.
+  bool evaluate_hit(std::size_t h, std::span<const double> vx, std::span<const double> vy,
+                    double pt, HitResult& out);
+  /// Adds a hit's slot to (fx, fy), the friction forces and the statistics (serial, in hit
+  /// order).
+  void gather_hit(std::size_t h, const HitResult& r, std::span<double> fx, std::span<double> fy);
   /// W, the friction forces of the last call at (vx, vy) (0 before any).
   double previous_friction_power(std::span<const double> vx, std::span<const double> vy) const;
   void wall_forces(std::span<const double> x, std::span<const double> y, std::span<const double> vx,
@@ -178,12 +209,15 @@ class Contact {
   std::vector<std::int32_t> slot_triangle_;  ///< triangle index of each slot
   std::vector<std::int32_t> slot_nodes_;     ///< 3 node indices per slot
   std::vector<Box> boxes_;                   ///< current boxes of the slots
+  std::vector<double> slot_xy_;  ///< current x of the 3 nodes, then their y, per slot (m)
   std::vector<Box> grown_;                   ///< boxes grown by skin/2, at the last build
-  // Nodes of the active triangles and their positions at the last build.
+  // Nodes of the active triangles; every node's reference position (m): where it was when
+  // the boxes of the list were grown about it (the skin rule measures from there).
   std::vector<std::int32_t> nodes_;
-  std::vector<double> x_built_, y_built_;
-  std::vector<std::uint8_t> node_mark_;
+  std::vector<double> x_ref_, y_ref_;
+  std::vector<std::uint8_t> node_mark_;     ///< 1: a node of an active triangle (of nodes_)
   std::vector<std::uint8_t> vertex_nodes_;  ///< set_vertex_pair_nodes (empty: all)
+  std::vector<std::uint8_t> vertex_built_;  ///< the flags the list was built or updated with
   BroadPhase broad_;
   std::vector<std::int32_t> permuted_;       ///< scratch of the renumbering
   std::vector<std::int32_t> hit_p_, hit_q_;  ///< candidates whose boxes overlap, this step
@@ -193,6 +227,9 @@ class Contact {
   // was given at the last evaluation (J).
   std::vector<double> pair_e0_, pair_energy_;
   std::vector<std::int32_t> hit_k_;  ///< candidate index of each hit, this step
+  std::vector<std::size_t> range_hits_;  ///< hits of each row range (threaded box filter)
+  std::vector<HitResult> results_;       ///< slots of the hits of one block
+  std::vector<std::uint8_t> touching_;   ///< 1: the block's hit has a force
 };
 
 }  // namespace blast::solid::contact

@@ -19,6 +19,15 @@ void BroadPhase::save(restart::Writer& w) const {
   w.scalar("contact.broad.bin_size", bin_size_);
   w.flag("contact.broad.dense", dense_);
   w.scalar<std::int64_t>("contact.broad.bins_x", nx_);
+  // What update() needs: the boxes by position, the grid, how many positions were binned.
+  std::vector<double> b;
+  b.reserve(4 * boxes_.size());
+  for (const Box& q : boxes_) b.insert(b.end(), {q.xmin, q.ymin, q.xmax, q.ymax});
+  w.array("contact.broad.boxes", b);
+  w.scalar("contact.broad.origin_x", x0_);
+  w.scalar("contact.broad.origin_y", y0_);
+  w.size("contact.broad.buckets", buckets_);
+  w.size("contact.broad.binned", binned_);
 }
 
 void BroadPhase::load(restart::Reader& r, std::size_t slots) {
@@ -43,6 +52,19 @@ void BroadPhase::load(restart::Reader& r, std::size_t slots) {
   dense_ = r.flag("contact.broad.dense");
   nx_ = r.scalar<std::int64_t>("contact.broad.bins_x");
   r.check(nx_ >= 1, "contact.broad.bins_x", fmt::format("is {}, not >= 1", nx_));
+  const std::vector<double> b = r.array<double>("contact.broad.boxes", 4 * slots);
+  boxes_.resize(slots);
+  for (std::size_t q = 0; q < slots; ++q) boxes_[q] = {b[4 * q], b[4 * q + 1], b[4 * q + 2], b[4 * q + 3]};
+  x0_ = r.finite("contact.broad.origin_x");
+  y0_ = r.finite("contact.broad.origin_y");
+  buckets_ = r.size("contact.broad.buckets");
+  binned_ = r.size("contact.broad.binned");
+  r.check(binned_ <= slots, "contact.broad.binned",
+          fmt::format("is {}, more than the {} slots", binned_, slots));
+  r.check(!dense_ || buckets_ == 0 || static_cast<std::int64_t>(buckets_) % nx_ == 0,
+          "contact.broad.buckets", fmt::format("{} is not a multiple of {} bins along x", buckets_, nx_));
+  r.check(dense_ || buckets_ == 0 || (buckets_ & (buckets_ - 1)) == 0, "contact.broad.buckets",
+          fmt::format("{} hash buckets is not a power of two", buckets_));
 }
 
 void Contact::save(restart::Writer& w) const {
@@ -53,16 +75,17 @@ void Contact::save(restart::Writer& w) const {
   w.array("contact.slot_triangle", slot_triangle_);
   w.array("contact.slot_nodes", slot_nodes_);
   w.array("contact.nodes", nodes_);
-  w.array("contact.x_built", x_built_);
-  w.array("contact.y_built", y_built_);
+  w.array("contact.x_ref", x_ref_);
+  w.array("contact.y_ref", y_ref_);
   w.array("contact.vertex_pair_nodes", vertex_nodes_);
+  w.array("contact.vertex_pair_nodes_built", vertex_built_);
   w.array("contact.friction_fx", friction_fx_);
   w.array("contact.friction_fy", friction_fy_);
   std::vector<double> walls;
   for (const auto& f : wall_force_) walls.insert(walls.end(), {f[0], f[1]});
   w.array("contact.wall_forces", walls);
   for (const std::size_t v : {stats_.triangles, stats_.candidates, stats_.tested, stats_.in_contact,
-                              stats_.wall_nodes, stats_.rebuilds})
+                              stats_.wall_nodes, stats_.rebuilds, stats_.updates})
     w.size("contact.statistics.count", v);
   for (const double v :
        {stats_.energy, stats_.wall_energy, stats_.friction_power_now, stats_.friction_power})
@@ -81,9 +104,16 @@ void Contact::load(restart::Reader& r, std::size_t triangles, std::size_t nodes)
   const std::size_t slots = slot_triangle_.size();
   slot_nodes_ = r.indices("contact.slot_nodes", nodes, 3 * slots);
   nodes_ = r.indices("contact.nodes", nodes);
-  x_built_ = r.array<double>("contact.x_built", nodes_.size());
-  y_built_ = r.array<double>("contact.y_built", nodes_.size());
+  // Every node's reference (none before the first build).
+  x_ref_ = r.array_any<double>("contact.x_ref");
+  r.check(x_ref_.empty() || x_ref_.size() == built_nodes_, "contact.x_ref",
+          fmt::format("holds {} values for the {} nodes of the last build", x_ref_.size(),
+                      built_nodes_));
+  y_ref_ = r.array<double>("contact.y_ref", x_ref_.size());
+  r.check(built_nodes_ <= nodes, "contact.built_nodes",
+          fmt::format("is {}, more than the mesh's {} nodes", built_nodes_, nodes));
   vertex_nodes_ = r.array_any<std::uint8_t>("contact.vertex_pair_nodes");
+  vertex_built_ = r.array_any<std::uint8_t>("contact.vertex_pair_nodes_built");
   friction_fx_ = r.array_any<double>("contact.friction_fx");
   r.check(friction_fx_.size() <= nodes, "contact.friction_fx",
           fmt::format("holds {} values for {} nodes", friction_fx_.size(), nodes));
@@ -92,7 +122,7 @@ void Contact::load(restart::Reader& r, std::size_t triangles, std::size_t nodes)
   for (std::size_t k = 0; k < wall_force_.size(); ++k)
     wall_force_[k] = {walls[2 * k], walls[2 * k + 1]};
   for (std::size_t* v : {&stats_.triangles, &stats_.candidates, &stats_.tested, &stats_.in_contact,
-                         &stats_.wall_nodes, &stats_.rebuilds})
+                         &stats_.wall_nodes, &stats_.rebuilds, &stats_.updates})
     *v = r.size("contact.statistics.count");
   for (double* v :
        {&stats_.energy, &stats_.wall_energy, &stats_.friction_power_now, &stats_.friction_power})

@@ -1,5 +1,5 @@
 // bench_fdem — throughput of the whole solid step with fracture and contact (issues 5 and 15).
-// Run from a release build (docs/CONTACT.md, "Benchmarks"):
+// Run from a release build (docs/CONTACT.md §9):
 //   cmake --preset release && cmake --build --preset release --target bench_fdem
 //   build/release/bin/bench_fdem [phases [end_time=5e-4]]   # the borehole block, by phase
 //   build/release/bin/bench_fdem scaling [triangles...]     # fragmented rock, 1e4 1e5 1e6

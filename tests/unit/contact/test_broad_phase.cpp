@@ -219,10 +219,12 @@ TEST(ContactBroadPhase, SkinRuleRebuildsWhenANodeMovedMoreThanHalfTheSkin) {
   c.vx.push_back(0);
   c.vy.push_back(0);
   c.tri[0] = static_cast<std::int32_t>(c.x.size() - 1);
+  add(contact, c, fx, fy);  // a split pass's change: the list is updated, not rebuilt
+  EXPECT_EQ(contact.statistics().rebuilds, 3u);
+  EXPECT_EQ(contact.statistics().updates, 1u);
   add(contact, c, fx, fy);
-  EXPECT_EQ(contact.statistics().rebuilds, 4u);
-  add(contact, c, fx, fy);
-  EXPECT_EQ(contact.statistics().rebuilds, 4u);
+  EXPECT_EQ(contact.statistics().rebuilds, 3u);
+  EXPECT_EQ(contact.statistics().updates, 1u);
 }
 
 TEST(ContactBroadPhase, StaleListGivesTheForcesOfAFreshOne) {
