@@ -15,13 +15,14 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-/// The shipped scene of G-mesh `gmesh`, to 5e-5 s on a coarse rock mesh.
+/// The shipped scene of G-mesh `gmesh`, to 6e-5 s on a coarse rock mesh (the pressure reaches
+/// G-mesh 3's wall nodes at 5e-5 s; its solid, first in the window, feels it in the next one).
 SceneRun run_example(int gmesh) {
   const std::string name = "example2-gmesh" + std::to_string(gmesh);
   return run_scene(fs::path(BLAST_SOURCE_DIR) / "configs/examples" / (name + ".json"), name,
                    [](json& s) {
-                     s["scene"]["end_time"] = 5e-5;
-                     s["scene"]["output"]["every"] = 5e-5;
+                     s["scene"]["end_time"] = 6e-5;
+                     s["scene"]["output"]["every"] = 6e-5;
                      s["solid"]["mesh"]["element_size"] = 0.04;
                    });
 }
