@@ -88,17 +88,19 @@ void elastic_pass(const Law& law, const ElementData& el, const double* x, const 
   }
 }
 
-/// The same with the Rankine crack band: the triangles off the crack path (intact, below
-/// Rankine: reads only) on every thread, then those on it on one, in element order, since
-/// fracture::crack_path updates the totals and the split queue
+/// The same with the Rankine crack band, every triangle on the threads, those on the crack
+/// path too (fracture::crack_path_local: each writes its own entries and its effect on the
+/// totals into `effects`); the effects are then booked on one thread in element order, as
+/// fracture::crack_path books them in serial_pass: the same bits at every thread count
 /// (solid_solver/fracture/cracks.hpp).
 template <class Law, bool kEnergy>
 void cracking_pass(const Law& law, const ElementData& el, fracture::Cracks& c, const double* x,
-                   const double* y, ForceWorkspace& w) {
+                   const double* y, ForceWorkspace& w, std::vector<fracture::PathEffect>& effects) {
   const auto nt = static_cast<std::int64_t>(el.count);
   double* const g = w.g.data();
   double* const u = w.u.data();
   std::uint8_t* const crack = w.crack.data();
+  fracture::PathEffect* const effect = effects.data();
 #pragma omp parallel for schedule(static)
   for (std::int64_t e = 0; e < nt; ++e) {
     const auto k = static_cast<std::size_t>(e);
@@ -106,19 +108,16 @@ void cracking_pass(const Law& law, const ElementData& el, fracture::Cracks& c, c
     deformation_gradient(el, k, x, y, F);
     law.pk2(F, S);
     crack[k] = fracture::takes_crack_path(c, k, S) ? 1 : 0;
-    if (crack[k] != 0) continue;
-    pk2_corner_forces(el, k, F, S, g + 6 * k);
-    if constexpr (kEnergy) u[k] = el.vol[k] * law.energy(F);
-  }
-  for (std::size_t k = 0; k < el.count; ++k) {
-    if (crack[k] == 0) continue;
-    double F[4], S[3];
-    deformation_gradient(el, k, x, y, F);
-    law.pk2(F, S);
-    const double q = fracture::crack_path(c, el, k, S);
+    double q = 0.0;
+    if (crack[k] != 0) {
+      effect[k] = {};
+      q = fracture::crack_path_local(c, el, k, S, effect[k]);
+    }
     pk2_corner_forces(el, k, F, S, g + 6 * k);
     if constexpr (kEnergy) u[k] = el.vol[k] * (law.energy(F) - q);
   }
+  for (std::size_t k = 0; k < el.count; ++k)
+    if (crack[k] != 0) fracture::book(c, k, effect[k]);
 }
 
 }  // namespace
@@ -382,7 +381,11 @@ double Solid::motion_time_step(std::span<const double> dfx, std::span<const doub
 
 double Solid::cfl_time_step() const {
   double h2_min = std::numeric_limits<double>::infinity();
-  for (std::size_t e = 0; e < mesh_.triangles(); ++e) {
+  const auto nt = static_cast<std::int64_t>(mesh_.triangles());
+  // A minimum is exact in any order: the same bits at every thread count.
+#pragma omp parallel for schedule(static) reduction(min : h2_min) if (threaded(mesh_.triangles()))
+  for (std::int64_t t = 0; t < nt; ++t) {
+    const auto e = static_cast<std::size_t>(t);
     if (eroded_[e]) continue;  // an eroded triangle bounds nothing
     const auto [i, j, k] = mesh_.triangle(e);
     double two_a = 0;
@@ -420,13 +423,14 @@ void Solid::threaded_forces(const ElementData& el, bool energy) {
   }
   work_.g.resize(6 * el.count);
   work_.u.resize(el.count);
-  if (cracks_ != nullptr) work_.crack.resize(el.count);
+  if (cracks_ != nullptr) work_.crack.resize(el.count), path_.resize(el.count);
   std::visit(
       [&](const auto& law) {
         using L = std::decay_t<decltype(law)>;
         if (cracks_ != nullptr)
-          return energy ? cracking_pass<L, true>(law, el, *cracks_, x.data(), y.data(), work_)
-                        : cracking_pass<L, false>(law, el, *cracks_, x.data(), y.data(), work_);
+          return energy
+                     ? cracking_pass<L, true>(law, el, *cracks_, x.data(), y.data(), work_, path_)
+                     : cracking_pass<L, false>(law, el, *cracks_, x.data(), y.data(), work_, path_);
         return energy ? elastic_pass<L, true>(law, el, x.data(), y.data(), work_)
                       : elastic_pass<L, false>(law, el, x.data(), y.data(), work_);
       },

@@ -274,6 +274,7 @@ class Solid {
   std::vector<double> fcx_, fcy_;  ///< contact part of (fx, fy) while searching
   bool fc_in_f_ = false;           ///< (fcx_, fcy_) are in (fx, fy)
   ForceWorkspace work_;            ///< of compute_forces and step (docs/SOLID.md, "Threads")
+  std::vector<fracture::PathEffect> path_;  ///< per triangle: its crack path's effect (threads)
 
   /// The named arrays and scalars of save() and load() (solid_solver/fem/state.cpp);
   /// S: Solid or const Solid.

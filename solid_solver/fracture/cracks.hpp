@@ -91,20 +91,40 @@ inline bool rankine_reached(const double S[3], double ft) {
   return d <= 0 || h * h + S[2] * S[2] >= d * d;
 }
 
+/// What the crack path of one triangle does to the band's totals (the cracked count, the
+/// dissipated total, the split queue), kept apart from them: the triangles may then be done
+/// on several threads (crack_path_local) and their effects booked after, in element order
+/// (book), which makes the same additions in the same order as crack_path on one thread.
+struct PathEffect {
+  enum Flag : std::uint8_t { initiated = 1, loaded = 2, queued = 4 };
+  double dissipated = 0;  ///< J to add to dissipated_total (with `loaded`)
+  std::uint8_t flags = 0;
+  void mark(Flag x) { flags = static_cast<std::uint8_t>(flags | x); }
+};
+
+/// Adds the effect `f` of triangle e's crack path to the totals of `c`.
+inline void book(Cracks& c, std::size_t e, const PathEffect& f) {
+  if (f.flags & PathEffect::initiated) ++c.cracked_count;
+  if (f.flags & PathEffect::loaded) c.dissipated_total += f.dissipated;
+  if (f.flags & PathEffect::queued) c.ready.push_back(static_cast<std::int32_t>(e));
+}
+
 /// Starts a crack in triangle e: N the major principal direction of S (material frame).
-inline void initiate(Cracks& c, const fem::ElementData& el, std::size_t e, const double S[3]) {
+inline void initiate(Cracks& c, const fem::ElementData& el, std::size_t e, const double S[3],
+                     PathEffect& f) {
   const double theta = 0.5 * std::atan2(2 * S[2], S[0] - S[1]);  // major principal axis
   c.nx[e] = std::cos(theta);
   c.ny[e] = std::sin(theta);
   c.width[e] = band_width(el, e, c.nx[e], c.ny[e]);
   c.state[e] = Cracks::cracked;
-  ++c.cracked_count;
+  f.mark(PathEffect::initiated);
 }
 
 /// The crack strain of triangle e for the trial (elastic) stress S, from the softening law;
-/// updates the history, the dissipated energy and the split queue, and corrects S to
-/// C : (E - e N⊗N). Returns e.
-inline double soften(Cracks& c, const fem::ElementData& el, std::size_t e, double S[3]) {
+/// updates the history and the triangle's dissipated energy, puts its change and the split
+/// queue's into `f`, and corrects S to C : (E - e N⊗N). Returns e.
+inline double soften(Cracks& c, const fem::ElementData& el, std::size_t e, double S[3],
+                     PathEffect& f) {
   const double nx = c.nx[e], ny = c.ny[e], ft = c.strength[e], h = c.width[e];
   const double D = c.lambda + 2 * c.mu;  // N·C:(N⊗N)·N, the normal stiffness across the crack
   const double st = S[0] * nx * nx + S[1] * ny * ny + 2 * S[2] * nx * ny;  // trial sigma_n
@@ -131,11 +151,12 @@ inline double soften(Cracks& c, const fem::ElementData& el, std::size_t e, doubl
       // recoverable secant triangle, = ft w_max / 2 (G_f at w_max = w_c); area = V0 / h.
       const double wmax = std::min(ecr * h, c.critical_opening(e));
       const double d = 0.5 * ft * wmax * el.vol[e] / h;
-      c.dissipated_total += d - c.dissipated[e];
+      f.dissipated = d - c.dissipated[e];
+      f.mark(PathEffect::loaded);
       c.dissipated[e] = d;
       if (!c.flagged[e] && ecr * h >= c.split_at * c.critical_opening(e)) {
         c.flagged[e] = 1;
-        c.ready.push_back(static_cast<std::int32_t>(e));
+        f.mark(PathEffect::queued);
       }
     }
   }
@@ -156,17 +177,27 @@ inline bool takes_crack_path(const Cracks& c, std::size_t e, const double S[3]) 
 /// Triangle e on the crack path, trial stress S = pk2(F): starts its crack where S reaches
 /// Rankine, softens it and corrects S to C : (E - e N⊗N); returns e sigma_n / 2 (J/m³), the
 /// recoverable crack energy to take from W(F): Psi = W(E - e N⊗N) + sigma_n e / 2 =
-/// W(E) - e st / 2 (exact for St. Venant–Kirchhoff). Updates the totals and the split queue:
-/// one thread, triangles in increasing order (fem::Solid's force loop).
-inline double crack_path(Cracks& c, const fem::ElementData& el, std::size_t e, double S[3]) {
+/// W(E) - e st / 2 (exact for St. Venant–Kirchhoff). Writes only triangle e's entries and
+/// `f` (what to book into the totals): safe from several threads, one triangle each.
+inline double crack_path_local(Cracks& c, const fem::ElementData& el, std::size_t e, double S[3],
+                               PathEffect& f) {
   double ecr = 0.0, st = 0.0;
-  if (c.state[e] == Cracks::intact && rankine_reached(S, c.strength[e])) initiate(c, el, e, S);
+  if (c.state[e] == Cracks::intact && rankine_reached(S, c.strength[e])) initiate(c, el, e, S, f);
   if (c.state[e] != Cracks::intact) {
     const double nx = c.nx[e], ny = c.ny[e];
     st = S[0] * nx * nx + S[1] * ny * ny + 2 * S[2] * nx * ny;
-    ecr = soften(c, el, e, S);
+    ecr = soften(c, el, e, S, f);
   }
   return 0.5 * ecr * st;
+}
+
+/// crack_path_local with its effect booked at once: one thread, triangles in increasing
+/// order (fem::Solid's force loop on one thread).
+inline double crack_path(Cracks& c, const fem::ElementData& el, std::size_t e, double S[3]) {
+  PathEffect f;
+  const double q = crack_path_local(c, el, e, S, f);
+  book(c, e, f);
+  return q;
 }
 
 }  // namespace blast::solid::fracture

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 namespace blast::solid::loads {
@@ -75,28 +76,81 @@ void integrate_edge(const grid::Grid& g, std::span<const double> p, const GridSe
   }
 }
 
+/// Flags the cells with a node of p != 0 (the only ones an edge can take a load from).
+void flag_loaded_cells(const grid::Grid& g, std::span<const double> p,
+                       std::vector<std::uint8_t>& loaded) {
+  loaded.assign(g.cell_count(), 0);
+  for (std::int64_t j = 0; j < g.ny; ++j)
+    for (std::int64_t i = 0; i < g.nx; ++i)
+      loaded[static_cast<std::size_t>(i + g.nx * j)] =
+          p[g.node(i, j)] != 0 || p[g.node(i + 1, j)] != 0 || p[g.node(i, j + 1)] != 0 ||
+          p[g.node(i + 1, j + 1)] != 0;
+}
+
+/// The edge provably takes nothing: every cell of its bounding box (clipped to the grid) has
+/// p = 0 at its nodes, or the box lies outside the grid. False for a non-finite edge (it
+/// takes the full path and gives what that gives).
+bool unloaded(const grid::Grid& g, const std::vector<std::uint8_t>& loaded, const GridSegment& e) {
+  const double s_lo = std::min(e.s0, e.s0 + e.ds), s_hi = std::max(e.s0, e.s0 + e.ds);
+  const double t_lo = std::min(e.t0, e.t0 + e.dt), t_hi = std::max(e.t0, e.t0 + e.dt);
+  if (!(std::isfinite(s_lo) && std::isfinite(s_hi) && std::isfinite(t_lo) && std::isfinite(t_hi)))
+    return false;
+  const auto nx = static_cast<double>(g.nx), ny = static_cast<double>(g.ny);
+  if (s_hi < 0 || t_hi < 0 || s_lo > nx || t_lo > ny) return true;  // outside: ambient
+  // A piece on the grid's last line takes the last cell (integrate_edge): clamp to it.
+  const auto i0 = std::min(g.nx - 1, static_cast<std::int64_t>(std::max(0.0, std::floor(s_lo))));
+  const auto j0 = std::min(g.ny - 1, static_cast<std::int64_t>(std::max(0.0, std::floor(t_lo))));
+  const auto i1 = std::min(g.nx - 1, static_cast<std::int64_t>(std::floor(s_hi)));
+  const auto j1 = std::min(g.ny - 1, static_cast<std::int64_t>(std::floor(t_hi)));
+  for (std::int64_t j = j0; j <= j1; ++j)
+    for (std::int64_t i = i0; i <= i1; ++i)
+      if (loaded[static_cast<std::size_t>(i + g.nx * j)]) return false;
+  return true;
+}
+
 }  // namespace
 
 void add_grid_pressure_forces(const WettedEdges& w, const double* x, const double* y,
                               const grid::Grid& g, std::span<const double> p, double thickness,
-                              double* fx, double* fy) {
+                              double* fx, double* fy, TractionWork& work) {
   assert(p.size() == g.node_count());
+  flag_loaded_cells(g, p, work.loaded);
+  work.s.resize(2 * w.size());
   const double inv_a = 1.0 / g.a;
-  std::vector<double> cuts;
-  cuts.reserve(16);
-  for (std::size_t k = 0; k < w.size(); ++k) {
+  const auto ne = static_cast<std::int64_t>(w.size());
+  double* const s = work.s.data();
+#pragma omp parallel if (w.size() >= kThreadEdges)
+  {
+    std::vector<double> cuts;
+    cuts.reserve(16);
+#pragma omp for schedule(static)
+    for (std::int64_t k = 0; k < ne; ++k) {
+      const auto q = static_cast<std::size_t>(k);
+      const auto a = static_cast<std::size_t>(w.a[q]), b = static_cast<std::size_t>(w.b[q]);
+      const GridSegment e{(x[a] - g.x0) * inv_a, (y[a] - g.y0) * inv_a, (x[b] - x[a]) * inv_a,
+                          (y[b] - y[a]) * inv_a};
+      double ia = 0, ib = 0;
+      if (!unloaded(g, work.loaded, e)) integrate_edge(g, p, e, cuts, ia, ib);
+      s[2 * q] = -thickness * ia;
+      s[2 * q + 1] = -thickness * ib;
+    }
+  }
+  for (std::size_t k = 0; k < w.size(); ++k) {  // in edge order, as the serial loop adds them
     const auto a = static_cast<std::size_t>(w.a[k]), b = static_cast<std::size_t>(w.b[k]);
     const double dx = x[b] - x[a], dy = y[b] - y[a];
-    const GridSegment e{(x[a] - g.x0) * inv_a, (y[a] - g.y0) * inv_a, dx * inv_a, dy * inv_a};
-    double ia = 0, ib = 0;
-    integrate_edge(g, p, e, cuts, ia, ib);
     // f = -t ∫ φ p_h n ds with n ds = (dy, -dx) dλ (solid on the left of a -> b).
-    const double sa = -thickness * ia, sb = -thickness * ib;
-    fx[a] += sa * dy;
-    fy[a] -= sa * dx;
-    fx[b] += sb * dy;
-    fy[b] -= sb * dx;
+    fx[a] += s[2 * k] * dy;
+    fy[a] -= s[2 * k] * dx;
+    fx[b] += s[2 * k + 1] * dy;
+    fy[b] -= s[2 * k + 1] * dx;
   }
+}
+
+void add_grid_pressure_forces(const WettedEdges& w, const double* x, const double* y,
+                              const grid::Grid& g, std::span<const double> p, double thickness,
+                              double* fx, double* fy) {
+  TractionWork work;
+  add_grid_pressure_forces(w, x, y, g, p, thickness, fx, fy, work);
 }
 
 }  // namespace blast::solid::loads

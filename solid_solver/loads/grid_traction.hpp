@@ -16,12 +16,24 @@
 #include "common/grid/grid.hpp"
 #include "solid_solver/loads/pressure.hpp"
 
+#include <cstddef>
 #include <span>
 
 namespace blast::solid::loads {
 
+/// From this many edges the integrals run on the threads (docs/SOLID.md, "Threads"): each
+/// edge into its own slots, then added to the nodes in edge order on one thread, so the
+/// forces are the serial loop's bit for bit at every thread count.
+inline constexpr std::size_t kThreadEdges = 2048;
+
 /// Adds f_a = -t ∫_e φ_a p_h n ds for every edge e = (a, b) of `w` (solid on the left of
 /// a -> b), p_h the bilinear interpolant of the nodal field `p` of `g` (eq. 28), exactly.
+/// An edge whose cells all have p = 0 at their four nodes (a gas at ambient) adds nothing
+/// and is skipped (the same bits: its terms are zeros).
+void add_grid_pressure_forces(const WettedEdges& w, const double* x, const double* y,
+                              const grid::Grid& g, std::span<const double> p, double thickness,
+                              double* fx, double* fy, TractionWork& work);
+/// The same with a workspace of its own (tests). TractionWork: pressure.hpp.
 void add_grid_pressure_forces(const WettedEdges& w, const double* x, const double* y,
                               const grid::Grid& g, std::span<const double> p, double thickness,
                               double* fx, double* fy);

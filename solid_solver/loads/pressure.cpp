@@ -81,7 +81,7 @@ void GridPressureLoad::add(const fem::Solid& s, double t, std::span<double> fx,
   for (double& v : p_) v -= ambient_;  // gauge: the ambient is in equilibrium on the boundary
   // Exactly integrated along each edge: the work-conjugate of the mapping (grid_traction.hpp).
   add_grid_pressure_forces(edges_, s.x.data(), s.y.data(), grid_, p_, s.thickness(), fx.data(),
-                           fy.data());
+                           fy.data(), work_);
 }
 
 void UniformPressureLoad::add(const fem::Solid& s, double t, std::span<double> fx,

@@ -98,6 +98,12 @@ class EdgeLoad : public fem::ExternalLoad {
 /// absolute pressure below -1e-9 max(`ambient`, 1 Pa) (round-off of a vacuum).
 void check_gas_pressure(const grid::Grid& g, std::span<const double> p, double ambient, double t);
 
+/// The workspace of add_grid_pressure_forces (grid_traction.hpp), kept between calls (no allocation per step).
+struct TractionWork {
+  std::vector<std::uint8_t> loaded;  ///< per G-cell: one of its four nodes carries p != 0
+  std::vector<double> s;             ///< per edge: -t ∫ φ_a p_h, -t ∫ φ_b p_h
+};
+
 class GridPressureLoad : public EdgeLoad {
  public:
   using Nodal = std::function<void(double t, std::span<double> p)>;
@@ -117,6 +123,7 @@ class GridPressureLoad : public EdgeLoad {
   Nodal nodal_;
   double ambient_;
   std::vector<double> p_;
+  TractionWork work_;
 };
 
 /// A prescribed uniform pressure p(t) on the wetted edges (solid-only scenes). It is an

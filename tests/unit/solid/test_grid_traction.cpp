@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -159,6 +160,53 @@ TEST(GridTraction, IsTheWorkConjugateOfTheMappingOnAHolePlateStickingOutOfTheGri
                 seed, c.exact, c.plain);
     EXPECT_LT(c.exact, 1e-8);
     EXPECT_GT(c.plain, 100 * c.exact) << "the plain rule should not be conjugate";
+  }
+}
+
+TEST(GridTraction, SkippingTheCellsAtAmbientChangesNothing) {
+  // The left columns of G-nodes at p = 0 exactly: the edges whose cells have only such nodes
+  // are not integrated (grid_traction.hpp). The forces must be those of the same field with
+  // 1e-300 Pa there (every edge integrated), to the 1e-300 relative that this changes.
+  nlohmann::json geo = {{"type", "block_with_hole"},
+                        {"size", {1.0, 1.0}},
+                        {"centre", {0.0, 0.0}},
+                        {"hole", {{"shape", "circle"}, {"size", 0.3}, {"offset", {0.07, -0.05}}}}};
+  const mesh::Mesh m = mesh::make_mesh(geo, 0.06, true).mesh;
+  const grid::Grid g{9, 10, -0.43, -0.57, 0.11, 0.3};
+  const mesh::BoundaryEdges b = mesh::boundary_edges(m, nullptr);
+  WettedEdges w;
+  w.a = b.a;
+  w.b = b.b;
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<double> p(g.node_count());
+  for (double& v : p) v = 1e9 * (1.2 + u(rng));
+  const std::size_t nn = m.nodes();
+  for (std::int64_t columns : {3, 5}) {
+    std::vector<double> zero = p, tiny = p;
+    for (std::int64_t j = 0; j <= g.ny; ++j)
+      for (std::int64_t i = 0; i < columns; ++i) {
+        zero[g.node(i, j)] = 0;
+        tiny[g.node(i, j)] = 1e-300;
+      }
+    std::vector<double> f0(2 * nn, 0.0), f1(2 * nn, 0.0);
+    add_grid_pressure_forces(w, m.x.data(), m.y.data(), g, zero, g.thickness, f0.data(),
+                             f0.data() + nn);
+    add_grid_pressure_forces(w, m.x.data(), m.y.data(), g, tiny, g.thickness, f1.data(),
+                             f1.data() + nn);
+    double err = 0, scale = 0;
+    std::size_t unloaded = 0;
+    for (std::size_t k = 0; k < f0.size(); ++k) {
+      err = std::max(err, std::abs(f0[k] - f1[k]));
+      scale = std::max(scale, std::abs(f1[k]));
+    }
+    for (const std::int32_t a : w.a) {  // boundary nodes that carry nothing
+      const auto n = static_cast<std::size_t>(a);
+      unloaded += f0[n] == 0 && f0[n + nn] == 0;
+    }
+    EXPECT_GT(unloaded, 4u) << columns << " columns: no boundary node in the cells at ambient";
+    EXPECT_LT(unloaded, w.size() / 2) << columns << " columns";
+    EXPECT_LE(err, 1e-290 * scale) << columns << " columns: " << err << " N of " << scale << " N";
   }
 }
 

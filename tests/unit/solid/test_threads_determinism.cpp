@@ -5,10 +5,13 @@
 // blocks, the crack path on one thread in element order). The nodal forces gathered through
 // the node -> corner lists equal a plain scatter of the element forces after nodes split. The
 // solid-volume mapping (eq. 28) in its threaded chunks: the same bits at one and two threads,
-// and the clipping reference to round-off.
+// and the clipping reference to round-off. The G-grid gas load on many edges: the same bits
+// at one and two threads as edge by edge (the serial loop's additions in its order); the
+// CFL bound's minimum the same at both.
 #include "common/grid/solid_volume.hpp"
 #include "solid_solver/contact/contact.hpp"
 #include "solid_solver/fracture/fracture.hpp"
+#include "solid_solver/loads/grid_traction.hpp"
 #include "solid_solver/loads/pressure.hpp"
 #include "solid_solver/mesh/gmsh_mesh.hpp"
 
@@ -173,6 +176,85 @@ TEST(Threads, MappingIsBitwiseTheSameAtOneAndTwoThreads) {
     for (const double v : ref) sum += v;
     EXPECT_LT(err, 1e-13 * sum) << "largest difference " << err << " m3 of " << sum << " m3";
   }
+}
+
+/// Every edge of every triangle of a perturbed 1 x 1 m mesh (far more than kThreadEdges),
+/// as wetted edges: the load's arithmetic does not care that they are interior.
+struct ManyEdges {
+  mesh::Mesh m;
+  loads::WettedEdges w;
+  ManyEdges() {
+    const nlohmann::json geo = {
+        {"type", "rectangle"}, {"size", {1.0, 1.0}}, {"centre", {0.02, -0.01}}};
+    m = mesh::make_mesh(geo, 0.02, true).mesh;
+    for (std::size_t n = 0; n < m.nodes(); ++n) {
+      m.x[n] += 1e-3 * std::sin(7 * m.y[n]);
+      m.y[n] += 1e-3 * std::cos(5 * m.x[n]);
+    }
+    for (std::size_t e = 0; e < m.triangles(); ++e)
+      for (std::size_t c = 0; c < 3; ++c) {
+        w.a.push_back(m.tri[3 * e + c]);
+        w.b.push_back(m.tri[3 * e + (c + 1) % 3]);
+      }
+  }
+};
+
+TEST(Threads, GridPressureLoadIsBitwiseTheSameAtOneAndTwoThreadsAsEdgeByEdge) {
+  const ManyEdges me;
+  ASSERT_GE(me.w.size(), 2 * loads::kThreadEdges);
+  // Example 2's G-grid; a gauge pressure in a disc (exactly 0 outside: the skipped cells).
+  const blast::grid::Grid g{24, 24, -1.0, -1.0, 1.0 / 12.0, 1.0};
+  std::vector<double> p(g.node_count(), 0.0);
+  for (std::int64_t j = 0; j <= g.ny; ++j)
+    for (std::int64_t i = 0; i <= g.nx; ++i) {
+      const double x = g.x(i), y = g.y(j), r = std::hypot(x - 0.1, y + 0.05);
+      if (r < 0.35) p[g.node(i, j)] = 1e8 * (1 + x - 2 * y * y);
+    }
+  const std::size_t nn = me.m.nodes();
+  const auto forces = [&](int threads) {
+    omp_set_num_threads(threads);
+    std::vector<double> f(2 * nn, 0.0);
+    loads::TractionWork work;
+    for (int k = 0; k < 2; ++k)  // twice: the workspace reused
+      loads::add_grid_pressure_forces(me.w, me.m.x.data(), me.m.y.data(), g, p, 1.0, f.data(),
+                                      f.data() + nn, work);
+    omp_set_num_threads(1);
+    return f;
+  };
+  const std::vector<double> one = forces(1), two = forces(2);
+  std::vector<double> serial(2 * nn, 0.0);
+  for (int k = 0; k < 2; ++k)
+    for (std::size_t e = 0; e < me.w.size(); ++e) {
+      loads::WettedEdges single;
+      single.a = {me.w.a[e]};
+      single.b = {me.w.b[e]};
+      loads::add_grid_pressure_forces(single, me.m.x.data(), me.m.y.data(), g, p, 1.0,
+                                      serial.data(), serial.data() + nn);
+    }
+  std::size_t loaded = 0;
+  for (const double v : serial) loaded += v != 0;
+  ASSERT_GT(loaded, nn / 4) << "the disc should load a good part of the nodes";
+  ASSERT_LT(loaded, 2 * nn - nn / 4) << "and leave a good part unloaded";
+  EXPECT_EQ(std::memcmp(one.data(), two.data(), one.size() * sizeof(double)), 0) << "1 against 2";
+  EXPECT_EQ(std::memcmp(one.data(), serial.data(), one.size() * sizeof(double)), 0)
+      << "1 thread against edge by edge";
+}
+
+TEST(Threads, CflStepIsTheSameAtOneAndTwoThreads) {
+  ManyEdges me;
+  ASSERT_GE(me.m.triangles(), static_cast<std::size_t>(fem::kThreadTriangles));
+  const mesh::Mesh ref = me.m;
+  fem::Solid s(std::move(me.m),
+               material::StVenantKirchhoff{material::lame(kYoung, 0.25, material::Plane::strain)},
+               4200, 1.0);
+  for (std::size_t n = 0; n < s.nodes(); ++n) s.x[n] += 2e-3 * std::sin(11 * ref.x[n] * ref.y[n]);
+  omp_set_num_threads(1);
+  const double one = s.cfl_time_step();
+  omp_set_num_threads(2);
+  const double two = s.cfl_time_step();
+  omp_set_num_threads(1);
+  EXPECT_EQ(std::memcmp(&one, &two, sizeof one), 0) << one << " s against " << two << " s";
+  EXPECT_GT(one, 0);
 }
 
 }  // namespace
