@@ -14,10 +14,14 @@
 //     20 us, decay 100 us), E 50 GPa, nu 0.25, f_t 10 MPa, G_f 50 N/m, mesh 0.0155 m, to
 //     0.5 ms (--quick: 0.1 ms), with contact (penalty 10 E) and without, the split passes
 //     included; the whole run once per side;
-//   * the solid-volume mapping (SolidVolumeMap::compute) on the Example 2 G-grid.
+//   * the solid-volume mapping (SolidVolumeMap::compute) on the Example 2 G-grid;
+//   * the G-grid gas load (loads::add_grid_pressure_forces) on every edge of a mesh, the gas
+//     in a disc and exactly at ambient outside it: every edge integrated (1e-300 Pa in place
+//     of the zeros, the cost before the skip) against the skip, and the skip at 1 and 2.
 #include "common/grid/solid_volume.hpp"
 #include "solid_solver/contact/contact.hpp"
 #include "solid_solver/fracture/fracture.hpp"
+#include "solid_solver/loads/grid_traction.hpp"
 #include "solid_solver/loads/pressure.hpp"
 #include "solid_solver/mesh/gmsh_mesh.hpp"
 
@@ -185,6 +189,47 @@ void mapping(bool quick) {
   }
 }
 
+/// The gas load on every edge of every triangle of a block (3 per triangle): as the crack
+/// faces of a rock in pieces, and as many as kThreadEdges and more.
+void gas_load(bool quick) {
+  const blast::grid::Grid ex2{24, 24, -1.0, -1.0, 1.0 / 12.0, 1.0};
+  for (double n : {1e4, 1e5}) {
+    if (quick && n > 1e4) continue;
+    fem::Solid s = elastic_block(n);
+    loads::WettedEdges w;
+    for (std::size_t e = 0; e < s.triangles(); ++e)
+      for (std::size_t c = 0; c < 3; ++c) {
+        w.a.push_back(s.mesh().tri[3 * e + c]);
+        w.b.push_back(s.mesh().tri[3 * e + (c + 1) % 3]);
+      }
+    std::vector<double> zero(ex2.node_count(), 0.0), tiny(ex2.node_count(), 1e-300);
+    for (std::int64_t j = 0; j <= ex2.ny; ++j)
+      for (std::int64_t i = 0; i <= ex2.nx; ++i)
+        if (std::hypot(ex2.x(i), ex2.y(j)) < 0.3) zero[ex2.node(i, j)] = tiny[ex2.node(i, j)] = 1e8;
+    std::vector<double> f(2 * s.nodes());
+    loads::TractionWork work;
+    const int calls = std::max(3, static_cast<int>(3e6 / static_cast<double>(w.size())));
+    const auto time = [&](const std::vector<double>& p) {
+      return [&] {
+        for (int k = 0; k < calls; ++k)
+          loads::add_grid_pressure_forces(w, s.x.data(), s.y.data(), ex2, p, 1.0, f.data(),
+                                          f.data() + s.nodes(), work);
+      };
+    };
+    omp_set_num_threads(1);
+    std::vector<double> all, skip;
+    for (int r = 0; r < 5; ++r) {
+      all.push_back(seconds_of(time(tiny)));
+      skip.push_back(seconds_of(time(zero)));
+    }
+    print_pair(fmt::format("gas load, {} edges, all / skip, 1 thread", w.size()),
+               {median(all) / calls, median(skip) / calls}, "ms a call", 1e3);
+    const auto t = one_and_two(5, time(zero));
+    print_pair(fmt::format("gas load, {} edges, skip", w.size()),
+               {t.first / calls, t.second / calls}, "ms a call", 1e3);
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -197,6 +242,7 @@ int main(int argc, char** argv) {
   thresholds();
   elastic(quick);
   mapping(quick);
+  gas_load(quick);
   const double end = quick ? 1e-4 : 5e-4;
   for (bool contact_on : {false, true}) {
     std::pair<double, double> t;
