@@ -165,8 +165,9 @@ TEST(GridTraction, IsTheWorkConjugateOfTheMappingOnAHolePlateStickingOutOfTheGri
 
 TEST(GridTraction, SkippingTheCellsAtAmbientChangesNothing) {
   // The left columns of G-nodes at p = 0 exactly: the edges whose cells have only such nodes
-  // are not integrated (grid_traction.hpp). The forces must be those of the same field with
-  // 1e-300 Pa there (every edge integrated), to the 1e-300 relative that this changes.
+  // are not integrated (solid_solver/loads/grid_traction.hpp). The forces must be those of
+  // the same field with 1e-300 Pa there (every edge integrated), to the 1e-300 relative that
+  // this changes.
   nlohmann::json geo = {{"type", "block_with_hole"},
                         {"size", {1.0, 1.0}},
                         {"centre", {0.0, 0.0}},
