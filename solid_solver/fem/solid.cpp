@@ -358,7 +358,10 @@ double Solid::motion_time_step(std::span<const double> dfx, std::span<const doub
   assert(dfx.size() == dfy.size() && (dfx.empty() || dfx.size() == nodes()));
   const bool extra = !dfx.empty();
   double dt = std::numeric_limits<double>::infinity();
-  for (std::size_t e = 0; e < mesh_.triangles(); ++e) {
+  const auto nt = static_cast<std::int64_t>(mesh_.triangles());
+#pragma omp parallel for schedule(static) reduction(min : dt) if (threaded(mesh_.triangles()))
+  for (std::int64_t t = 0; t < nt; ++t) {  // a minimum: the same bits at every thread count
+    const auto e = static_cast<std::size_t>(t);
     if (eroded_[e]) continue;
     const auto [i, j, k] = mesh_.triangle(e);
     double v2 = 0, a2 = 0;

@@ -7,7 +7,7 @@
 // solid-volume mapping (eq. 28) in its threaded chunks: the same bits at one and two threads,
 // and the clipping reference to round-off. The G-grid gas load on many edges: the same bits
 // at one and two threads as edge by edge (the serial loop's additions in its order); the
-// CFL bound's minimum the same at both.
+// CFL and motion bounds' minima the same at both.
 #include "common/grid/solid_volume.hpp"
 #include "solid_solver/contact/contact.hpp"
 #include "solid_solver/fracture/fracture.hpp"
@@ -19,6 +19,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <memory>
@@ -240,21 +241,32 @@ TEST(Threads, GridPressureLoadIsBitwiseTheSameAtOneAndTwoThreadsAsEdgeByEdge) {
       << "1 thread against edge by edge";
 }
 
-TEST(Threads, CflStepIsTheSameAtOneAndTwoThreads) {
+TEST(Threads, StepBoundsAreTheSameAtOneAndTwoThreads) {
   ManyEdges me;
   ASSERT_GE(me.m.triangles(), static_cast<std::size_t>(fem::kThreadTriangles));
   const mesh::Mesh ref = me.m;
   fem::Solid s(std::move(me.m),
                material::StVenantKirchhoff{material::lame(kYoung, 0.25, material::Plane::strain)},
                4200, 1.0);
-  for (std::size_t n = 0; n < s.nodes(); ++n) s.x[n] += 2e-3 * std::sin(11 * ref.x[n] * ref.y[n]);
-  omp_set_num_threads(1);
-  const double one = s.cfl_time_step();
-  omp_set_num_threads(2);
-  const double two = s.cfl_time_step();
-  omp_set_num_threads(1);
-  EXPECT_EQ(std::memcmp(&one, &two, sizeof one), 0) << one << " s against " << two << " s";
-  EXPECT_GT(one, 0);
+  const auto bounds = [&](int threads) {
+    omp_set_num_threads(threads);
+    const std::array<double, 2> b{s.cfl_time_step(), s.motion_time_step()};
+    omp_set_num_threads(1);
+    return b;
+  };
+  const std::array<double, 2> rest = bounds(2);
+  EXPECT_TRUE(std::isinf(rest[1])) << "nothing moves: no motion bound at 2 threads";
+  for (std::size_t n = 0; n < s.nodes(); ++n) {
+    s.x[n] += 2e-3 * std::sin(11 * ref.x[n] * ref.y[n]);
+    s.vx[n] = 30 * std::cos(9 * ref.y[n]);
+    s.vy[n] = 20 * std::sin(13 * ref.x[n]);
+  }
+  s.compute_forces(0, false);
+  const std::array<double, 2> one = bounds(1), two = bounds(2);
+  EXPECT_EQ(std::memcmp(one.data(), two.data(), sizeof one), 0)
+      << "cfl " << one[0] << " / " << two[0] << " s, motion " << one[1] << " / " << two[1] << " s";
+  EXPECT_GT(one[0], 0);
+  EXPECT_TRUE(std::isfinite(one[1]));
 }
 
 }  // namespace
