@@ -289,7 +289,7 @@ def how_made():
             "* References: the sealed gas-only scene against the exact constant-volume pressure; the "
             "flooded one against the Richardson extrapolation of its two explicit runs; G3, G4, S1 "
             "and S3 (docs/PHYSICS.md §4) against their exact solutions, computed in "
-            "scripts/work_precision_lib/verification.py and families.py; the coupled scenes against "
+            "scripts/work_precision_lib/verification.py and scripts/work_precision_lib/families.py; the coupled scenes against "
             "their serial-explicit run at the finest window of the sweep (`reference` in the tables), "
             "the G-mesh, element-size and safety-factor lines against their own finest point. An "
             "error below the reference's own (the difference of its two finest points) is not "
