@@ -19,12 +19,13 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// DISABLED (open, found at the end of the session that changed the gas's unburnt explosive,
-// the crack wetting and the crack-mouth closure of the load): the outside probe now reads
-// 1.0105 x ambient before 0.3 ms, over the 1 % this test allows for "no gas outside until the
-// cracks open"; whether the gas now reaches it through the 100x permeable matrix or through an
-// earlier crack is not yet known. Run it with --gtest_also_run_disabled_tests.
-TEST(Example2Venting, DISABLED_GasEscapesThroughTheCracksAndTheHolePressureDropsAfterIt) {
+// Disabled from the session that changed the gas's unburnt explosive, the crack wetting and the
+// crack-mouth closure of the load (the outside probe read 1.0105 x ambient before 0.3 ms) until
+// the scene's windows became adaptive with the solid first and a node at the porosity floor
+// stopped loading the rock (docs/COUPLING.md section 15): then the gas reached the outside probe
+// at 0.36 ms, 3.8e7 Pa there at most, 0.72 kg escaped, the centre pressure fell from 5.8e8 to
+// 7.9e7 Pa, budget -1.3e-3 (release build).
+TEST(Example2Venting, GasEscapesThroughTheCracksAndTheHolePressureDropsAfterIt) {
   const SceneRun run = run_scene(
       fs::path(BLAST_SOURCE_DIR) / "configs/examples/example2-gmesh3-permeable.json",
       "example2-venting", [](json& s) { s["scene"]["output"]["every"] = s["scene"]["end_time"]; });
