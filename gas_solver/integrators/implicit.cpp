@@ -112,11 +112,20 @@ bool ImplicitIntegrator::try_step(GasSolver& gas, double h, double t_new, bool f
 }
 
 bool ImplicitIntegrator::newton(GasSolver& gas, double h, double m_scale, double& res) {
+  double last = std::numeric_limits<double>::infinity();
+  Eigen::VectorXd before;
   for (int it = 0; it <= opt_.max_newton_iterations; ++it) {
     res = residual(gas, h) / m_scale;
+    // backtracking: a correction that raised max |F| is halved (up to 4 times; docs/GAS.md)
+    for (int b = 0; b < 4 && it > 0 && res > last; ++b) {
+      Mk_ = 0.5 * (Mk_ + before);
+      res = residual(gas, h) / m_scale;
+    }
     if (it == 0) q0_ = gas.s.q;  // the flux of the step start, for the estimate
     if (res <= opt_.newton_tolerance) return true;
     if (it == opt_.max_newton_iterations) break;
+    last = res;
+    before = Mk_;
     newton_update(gas, h);
   }
   return false;
@@ -173,7 +182,7 @@ void ImplicitIntegrator::newton_update(GasSolver& gas, double h) {
   const auto N = static_cast<Eigen::Index>(nodes_);
   for (Eigen::Index k = 0; k < N; ++k) {
     const auto n = static_cast<std::size_t>(k);
-    Cinv_[k] = s.Vp[n] / s.c2[n];
+    Cinv_[k] = s.Vp[n] / bound_speed2(s, n);  // header: the storage coefficient
   }
   assemble(g, s, h);
   // the V-cycle of the step's first Newton matrix preconditions the later ones too (an SPD

@@ -5,10 +5,15 @@
 // rho = M/Vp and p = P(rho, T) at the pore volume and temperature of the step start
 // (linearly implicit in T and Vp: the full step 8 follows the solve). Newton with the
 // Jacobian's EOS part and a Picard (frozen) H:
-//     (C^-1 + h H) z = -F,   dM = C^-1 z,   C = diag(c_e² / Vp)
-// — a symmetric positive-definite 9-point system, solved by Eigen's conjugate gradient with
-// a diagonal preconditioner (its iteration count depends on h / explicit bound, not on the
-// grid size at a fixed ratio). Once converged, the masses and energies are updated
+//     (C^-1 + h H) z = -F,   dM = C^-1 z,   C = diag(w / Vp),   w = max(c_e², p/rho)
+// — a symmetric positive-definite 9-point system, solved by conjugate gradient preconditioned
+// by a multigrid V-cycle (its iteration count depends on h / explicit bound, not on the
+// grid size at a fixed ratio). The storage coefficient w is bound_speed2 (gas_solver/update.hpp),
+// the explicit bound's speed²: c_e² itself (exact Newton) where c_e² >= p/rho, p/rho where the
+// Cook law's c_e² falls below it (above 2.5 g/cm³; negative at 2.73-8.28 g/cm³, where c_e²
+// made C^-1 + h H indefinite and Newton diverge). The residual F is unchanged, so a converged
+// step is the same backward-Euler solution (docs/GAS.md, "The implicit storage coefficient of
+// dense gas"). Once converged, the masses and energies are updated
 // conservatively with the converged p, M = M^n - h H p, U = U^n - h Ubar H p (Ubar of the step
 // start), so mass and energy are conserved to round-off whatever the tolerance. Then the
 // charge, the boundary and step 8 as in every step.
