@@ -99,19 +99,7 @@ void BroadPhase::build(std::span<const Box> boxes, std::span<const std::int32_t>
   fill_.assign(start_.begin(), start_.end() - 1);
   for (std::size_t a = 0; a < n; ++a)
     order_[static_cast<std::size_t>(fill_[scratch_[a]]++)] = static_cast<std::int32_t>(a);
-  // 3. Slots renumbered in bin order (row-major for the dense grid): the pairs are found
-  //    and later tested on arrays in that order, neighbours a row or two apart.
-  boxes_.resize(n);
-  sorted_nodes_.resize(3 * n);
-  sorted_cell_x_.resize(n);
-  sorted_cell_y_.resize(n);
-  for (std::size_t q = 0; q < n; ++q) {
-    const auto a = static_cast<std::size_t>(order_[q]);
-    boxes_[q] = boxes[a];
-    for (std::size_t k = 0; k < 3; ++k) sorted_nodes_[3 * q + k] = nodes[3 * a + k];
-    sorted_cell_x_[q] = cell_x_[a];
-    sorted_cell_y_[q] = cell_y_[a];
-  }
+  renumber_slots(boxes, nodes);  // 3.
   if (dense_)
     pairs_dense();
   else
@@ -123,6 +111,24 @@ void BroadPhase::build(std::span<const Box> boxes, std::span<const std::int32_t>
     ++offsets_[static_cast<std::size_t>(first_[k]) + 1];
   }
   for (std::size_t p = 0; p < n; ++p) offsets_[p + 1] += offsets_[p];
+}
+
+// 3. Slots renumbered in bin order (row-major for the dense grid): the pairs are found and
+//    later tested on arrays in that order, neighbours a row or two apart.
+void BroadPhase::renumber_slots(std::span<const Box> boxes,
+                                std::span<const std::int32_t> nodes) {
+  const std::size_t n = boxes.size();
+  boxes_.resize(n);
+  sorted_nodes_.resize(3 * n);
+  sorted_cell_x_.resize(n);
+  sorted_cell_y_.resize(n);
+  for (std::size_t q = 0; q < n; ++q) {
+    const auto a = static_cast<std::size_t>(order_[q]);
+    boxes_[q] = boxes[a];
+    for (std::size_t k = 0; k < 3; ++k) sorted_nodes_[3 * q + k] = nodes[3 * a + k];
+    sorted_cell_x_[q] = cell_x_[a];
+    sorted_cell_y_[q] = cell_y_[a];
+  }
 }
 
 bool BroadPhase::bucket_of(const Box& b, std::int64_t& cx, std::int64_t& cy,

@@ -82,6 +82,7 @@ class BroadPhase {
 
  private:
   void consider(std::int32_t p, std::int32_t q);
+  void renumber_slots(std::span<const Box> boxes, std::span<const std::int32_t> nodes);
   void pairs_dense();
   void pairs_hashed(std::uint64_t mask);
   /// The bucket of a box's lower-left corner; false when outside the dense grid.
