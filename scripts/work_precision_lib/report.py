@@ -127,11 +127,19 @@ def fmt(x, spec=".3g"):
     return format(x, spec)
 
 
+def measured_against_own_line(scene, p):
+    """True for a point whose reference is the finest point of its own line (a resolution
+    sweep): its error says how far the line has converged, not how far it is from the answer,
+    so it cannot win the headline."""
+    ref = next((q for q in scene.points if q.id == p.reference), None)
+    return ref is not None and ref.line == p.line
+
+
 def headline(scene, records, errs):
     ok = []
     for p in scene.points:
         rec = records[p.id]
-        if p.reference == "self" or rec["status"] != "completed":
+        if p.reference == "self" or rec["status"] != "completed" or measured_against_own_line(scene, p):
             continue
         e = errs[p.id][scene.headline]
         if not (math.isfinite(e) and e < scene.target):

@@ -117,6 +117,17 @@ class Analysis(unittest.TestCase):
         text = report.headline(s, recs, report.errors(s, recs))
         self.assertIn("window = 2e-05", text)
 
+    def test_headline_never_takes_a_run_measured_against_its_own_lines_finest_point(self):
+        ref = families.Point("r", "reference", "window", 1e-8, {}, "self")
+        fast = families.Point("c", "element size", "element size (m)", 0.02, {}, "f")
+        finest = families.Point("f", "element size", "element size (m)", 0.005, {}, "f")
+        slow = families.Point("w", "serial-explicit", "window", 1e-6, {}, "r")
+        s = families.Scene("s", "S", "gas", [ref, fast, finest, slow], "centre_p", 1e-2)
+        recs = {"r": record(9.0, centre_p=1.0), "c": record(0.1, centre_p=1.3),
+                "f": record(5.0, centre_p=1.3), "w": record(2.0, centre_p=1.001)}
+        text = report.headline(s, recs, report.errors(s, recs))
+        self.assertIn("**serial-explicit**", text)  # "c" is 30 % off the answer, 0 off "f"
+
     def test_a_failed_run_stays_in_the_table_with_its_message(self):
         s = self.scene()
         recs = {p.id: record(1.0, centre_p=1.0) for p in s.points}
