@@ -76,7 +76,8 @@ TEST(SceneSchema, FillsTheDefaultsOfSceneGridAndCoupling) {
                   "reuse_windows": 8, "qr_filter": 1e-10 },
     "restart": { "enabled": true }, "window_control": "fixed",
     "adaptive": { "tolerance": 0.005, "min_window": 1e-8, "max_window": 1e-4, "growth": 2.0,
-                  "shrink": 0.2, "safety": 0.8, "participant_limits": false } })"));
+                  "shrink": 0.2, "safety": 0.8, "participant_limits": false,
+                  "repeat_above": 2.0 } })"));
   EXPECT_FALSE(out.contains("gas"));
 }
 
@@ -85,6 +86,7 @@ TEST(SceneSchema, FillsTheDefaultsOfTheLinearOdeSolid) {
     "model": "linear-ode", "executable": "blast_test_linear_solid", "arguments": [], "threads": 0,
     "describe": true, "writes": ["solid_volume"], "order": 1, "checkpoint": true, "rate": 2000.0,
     "gain": 1000.0, "initial": 1.0, "node_spread": 0.5, "time_step": 3e-7, "interface_work": false,
+    "source": 0.0, "source_start": 0.0,
     "fault": { "hang_at": -1.0, "exit_at": -1.0, "getters_at": -1.0, "overrun_at": -1.0,
                "protocol_version": 0, "read_field": "", "ignore_checkpoints": false,
                "ignore_restarts": false, "no_restart": false, "report_errors": true } })"));
@@ -96,6 +98,7 @@ TEST(SceneSchema, FillsTheDefaultsOfTheLinearOdeGas) {
     "model": "linear-ode", "executable": "blast_test_linear_gas", "arguments": [], "threads": 0,
     "describe": true, "writes": ["pressure"], "order": 0, "checkpoint": true, "rate": 1500.0,
     "gain": 800.0, "initial": 0.0, "node_spread": 0.5, "time_step": 7e-6, "interface_work": false,
+    "source": 0.0, "source_start": 0.0,
     "fault": { "hang_at": -1.0, "exit_at": -1.0, "getters_at": -1.0, "overrun_at": -1.0,
                "protocol_version": 0, "read_field": "", "ignore_checkpoints": false,
                "ignore_restarts": false, "no_restart": false, "report_errors": true } })"));
