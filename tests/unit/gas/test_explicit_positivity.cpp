@@ -17,32 +17,10 @@
 namespace blast::gas {
 namespace {
 
-/// A 6x6 closed box at porosity 0.5, Cook gas at 50 kg/m³ and 2000 K, with one node (3, 3)
-/// squeezed to porosity `squeezed` at the same gas mass per volume `rho_dense` (kg/m³).
-GasSolver box_with_dense_node(double rho_dense, double squeezed) {
-  const grid::Grid g = testing::square_grid(6, 0.6);
-  Params prm;
-  prm.ambient_pressure = 1e5;
-  prm.permeability_max = 3e-8;
-  prm.inv_lambda = 0.0;  // a rigid solid: the pore volumes stay as set (Example 2's scenes)
-  GasSolver gas(g, prm, Eos{CookEos(360.0, 1440.0)}, std::nullopt);
-  const std::vector<double> V = grid::node_volumes(g);
-  const std::size_t c = g.node(3, 3);
-  std::vector<double> vs(g.node_count());
-  for (std::size_t k = 0; k < vs.size(); ++k) vs[k] = (k == c ? 1.0 - squeezed : 0.5) * V[k];
-  gas.initialise(vs, 0.0);
-  for (std::size_t k = 0; k < vs.size(); ++k) {
-    gas.s.M[k] = (k == c ? rho_dense : 50.0) * gas.s.Vp[k];
-    gas.s.U[k] = 1440.0 * 2000.0 * gas.s.M[k];  // c_v T
-  }
-  gas.finish_step(0.0);  // step 8: p, rho, c_e² at every node
-  return gas;
-}
-
 TEST(ExplicitPositivity, TheCookLawsSoundSpeedFallsBelowPOverRhoAboveTwoAndAHalfGramsPerCc) {
   // the premise of the tests below, at the dense node itself
   for (const double r : {2.0, 3.0, 5.0, 8.0, 12.0}) {
-    const GasSolver gas = box_with_dense_node(1000.0 * r, 0.05);
+    const GasSolver gas = testing::box_with_dense_node(1000.0 * r, 0.05);
     const std::size_t c = gas.grid.node(3, 3);
     ASSERT_TRUE(testing::near_rel(gas.s.rho[c], 1000.0 * r, 1e-12));
     const double p_over_rho = gas.s.p[c] / gas.s.rho[c];
@@ -58,7 +36,7 @@ TEST(ExplicitPositivity, TheCookLawsSoundSpeedFallsBelowPOverRhoAboveTwoAndAHalf
 TEST(ExplicitPositivity, AStepAtTheBoundLeavesEveryNodeANonNegativeMassAtAnyDensity) {
   // from a gas as dilute as its neighbours to one past the Cook law's band of negative c_e²
   for (const double r : {0.1, 1.0, 2.5, 3.0, 4.0, 6.0, 8.0, 10.0, 20.0}) {
-    GasSolver gas = box_with_dense_node(1000.0 * r, 0.05);
+    GasSolver gas = testing::box_with_dense_node(1000.0 * r, 0.05);
     const std::size_t c = gas.grid.node(3, 3);
     const double m0 = gas.s.M[c];
     const double b = ExplicitIntegrator::bound(gas);
@@ -78,7 +56,7 @@ TEST(ExplicitPositivity, AStepAtTheBoundLeavesEveryNodeANonNegativeMassAtAnyDens
 TEST(ExplicitPositivity, TheBoundIsTheMassLimitWherePOverRhoExceedsTheSoundSpeed) {
   // at 4 g/cm³ (c_e² < 0) the dense node sets the bound, and the bound is exactly
   // Vp rho / (H_nn p) = M / (H_nn p) there: the largest step that keeps its mass
-  GasSolver gas = box_with_dense_node(4000.0, 0.05);
+  GasSolver gas = testing::box_with_dense_node(4000.0, 0.05);
   const grid::Grid& g = gas.grid;
   const std::size_t c = g.node(3, 3);
   ASSERT_LT(gas.s.c2[c], 0.0);

@@ -20,29 +20,6 @@
 namespace blast::gas {
 namespace {
 
-/// A 6x6 closed box at porosity 0.5, Cook gas at 50 kg/m³ and 2000 K, with node (3, 3)
-/// squeezed to porosity 0.05 holding gas at `rho_dense` (kg/m³).
-GasSolver box_with_dense_node(double rho_dense) {
-  const grid::Grid g = testing::square_grid(6, 0.6);
-  Params prm;
-  prm.ambient_pressure = 1e5;
-  prm.permeability_max = 3e-8;
-  prm.inv_lambda = 0.0;  // a rigid solid: the pore volumes stay as set
-  prm.open_boundary = false;
-  GasSolver gas(g, prm, Eos{CookEos(360.0, 1440.0)}, std::nullopt);
-  const std::vector<double> V = grid::node_volumes(g);
-  const std::size_t c = g.node(3, 3);
-  std::vector<double> vs(g.node_count());
-  for (std::size_t k = 0; k < vs.size(); ++k) vs[k] = (k == c ? 0.95 : 0.5) * V[k];
-  gas.initialise(vs, 0.0);
-  for (std::size_t k = 0; k < vs.size(); ++k) {
-    gas.s.M[k] = (k == c ? rho_dense : 50.0) * gas.s.Vp[k];
-    gas.s.U[k] = 1440.0 * 2000.0 * gas.s.M[k];  // c_v T
-  }
-  gas.finish_step(0.0);  // step 8: p, rho, c_e² at every node
-  return gas;
-}
-
 ImplicitOptions options() {
   ImplicitOptions o;
   o.newton_tolerance = 1e-10;
@@ -52,7 +29,7 @@ ImplicitOptions options() {
 
 /// One forced implicit step of `bounds` explicit bounds; a failure message or "" if it is sound.
 std::string one_step(double r, double bounds) {
-  GasSolver gas = box_with_dense_node(1000.0 * r);
+  GasSolver gas = testing::box_with_dense_node(1000.0 * r, 0.05);
   const std::size_t c = gas.grid.node(3, 3);
   const double m_total = testing::sum(gas.s.M), m_dense = gas.s.M[c];
   const double h = bounds * ExplicitIntegrator::bound(gas);
@@ -74,7 +51,7 @@ std::string one_step(double r, double bounds) {
 
 TEST(ImplicitDenseGas, TheDenseNodeIsWhereTheCookLawsSoundSpeedIsBelowPOverRhoOrNegative) {
   for (const double r : {2.6, 3.0, 4.0, 9.0}) {
-    const GasSolver gas = box_with_dense_node(1000.0 * r);
+    const GasSolver gas = testing::box_with_dense_node(1000.0 * r, 0.05);
     const std::size_t c = gas.grid.node(3, 3);
     ASSERT_TRUE(testing::near_rel(gas.s.rho[c], 1000.0 * r, 1e-12));
     EXPECT_LT(gas.s.c2[c], gas.s.p[c] / gas.s.rho[c]) << r;
