@@ -118,7 +118,7 @@ def main():
         "# at every coupling window. Tolerances: in the test.",
         f"# commit: {git('rev-parse', 'HEAD')}"
         + (f" with uncommitted changes to {', '.join(dirty)}" if dirty else ""),
-        f"# build: {build} (CMAKE_BUILD_TYPE={build_type}, CXX flags '{flags}', "
+        f"# build: {os.path.relpath(build, ROOT)} (CMAKE_BUILD_TYPE={build_type}, CXX flags '{flags}', "
         f"{compiler_version(c.get('CMAKE_CXX_COMPILER', 'c++'))})",
         f"# run: {seconds:.1f} s wall on {os.uname().nodename}, {time.strftime('%Y-%m-%d')}",
         "# regenerate (when a physics change is intended):",
