@@ -2,7 +2,7 @@
 // seen overlapped (a crushed or inverted triangle exposed by erosion or a split) gets no energy
 // from that overlap, only from the penetration beyond it, and the energy is the exact potential
 // of its forces; the contact energy of an eroded triangle's pairs leaves with it into the
-// eroded energy; and the step bound on motion (fem::Solid::motion_time_step) has its exact value.
+// eroded energy. (The step bound on motion: tests/unit/solid/test_motion_bound_load.cpp.)
 #include "solid_solver/contact/contact.hpp"
 #include "solid_solver/fem/solid.hpp"
 
@@ -179,31 +179,6 @@ TEST(ErodingContact, AnErodedTrianglesPairEnergyLeavesWithIt) {
   EXPECT_NEAR(after.eroded, before.contact + before.strain, 1e-12 * before.contact);
   EXPECT_NEAR(fem::energy_residual(after, 0), fem::energy_residual(before, 0),
               1e-12 * before.contact);
-}
-
-TEST(MotionBound, TheStepMovesNoNodeMoreThanItsFractionOfTheAltitude) {
-  // One right triangle with legs 0.01 m: altitude on the hypotenuse h = 0.01 / sqrt(2).
-  mesh::Mesh m;
-  m.x = {0.0, 0.01, 0.0};
-  m.y = {0.0, 0.0, 0.01};
-  m.tri = {0, 1, 2};
-  fem::Solid s(std::move(m),
-               material::StVenantKirchhoff{material::lame(28e9, 0.1, material::Plane::strain)},
-               4200, 1.0);
-  s.compute_forces(0.0, false);
-  EXPECT_TRUE(std::isinf(s.motion_time_step())) << "at rest nothing bounds it";
-  const double h = 0.01 / std::sqrt(2.0), b = fem::kMotionFraction;
-  s.vx[1] = 3e3, s.vy[1] = 4e3;  // 5 km/s, no force
-  EXPECT_DOUBLE_EQ(s.motion_time_step(), b * h / 5e3);
-  s.vx[1] = s.vy[1] = 0;
-  s.fy[2] = 6e8 / s.imy[2];  // a = 6e8 m/s² at node 2 (a force, no velocity)
-  EXPECT_DOUBLE_EQ(s.motion_time_step(), std::sqrt(2 * b * h / 6e8));
-  s.vx[0] = -5e3;  // both: |v| dt + |a| dt² / 2 = b h (the largest of each over the nodes)
-  const double dt = s.motion_time_step();
-  EXPECT_NEAR(5e3 * dt + 0.5 * 6e8 * dt * dt, b * h, 1e-15 * h);
-  std::printf("motion bound %.6e s, CFL %.6e s\n", dt, s.cfl_time_step());
-  EXPECT_LT(dt, s.cfl_time_step());
-  EXPECT_EQ(s.critical_time_step(), dt) << "the solver's step honours it";
 }
 
 }  // namespace
