@@ -1,8 +1,9 @@
 // The motion bound (fem::Solid::motion_time_step) at its exact values, and under another load
-// (motion_time_step with extra forces): the step bound of solid_solver/main.cpp takes it with the window end's load in place of the
-// current one, so that a window which starts at rest while the gas front arrives in it is not
-// taken in one long step (the soft rock, docs/STRESS.md, "The motion bound"). Exact values:
-// the bound is the root of |v| dt + |a| dt² / 2 = b h with a = (f + df) / m.
+// (motion_time_step with extra forces): the step bound of solid_solver/main.cpp takes it with
+// the window end's load in place of the current one, so that a window which starts at rest
+// while the gas front arrives in it is not taken in one long step (the soft rock,
+// docs/STRESS.md, "The motion bound"). Exact values: the bound is the root of
+// |v| dt + |a| dt² / 2 = b h with a = (f + df) / m.
 #include "solid_solver/fem/solid.hpp"
 
 #include <gtest/gtest.h>
