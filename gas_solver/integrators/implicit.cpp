@@ -28,6 +28,59 @@ void pressures_at_frozen_T(const Eos& eos, State& s, const Eigen::VectorXd& M) {
       eos);
 }
 
+double dot(const std::vector<double>& a, const std::vector<double>& b) {
+  double sum = 0.0;
+  for (std::size_t k = 0; k < a.size(); ++k) sum += a[k] * b[k];
+  return sum;
+}
+
+/// BiCGSTAB on J x = b (J not symmetric), right-preconditioned by one V-cycle of `mg` (set up
+/// for the symmetric part C^-1 + h H), from x = 0, until |r| <= tol |b| or max_iterations; padded
+/// vectors whose zero ring J.apply and the V-cycle keep. `w` holds the six work vectors.
+PcgResult bicgstab(const Stencil9& J, Multigrid& mg, const std::vector<double>& b,
+                   std::vector<double>& x, double tol, int max_iterations,
+                   std::array<std::vector<double>, 6>& w) {
+  const std::size_t n = J.size();
+  x.assign(n, 0.0);
+  auto &r = w[0], &r0 = w[1], &p = w[2], &v = w[3], &y = w[4], &t = w[5];
+  r = b;
+  r0 = b;
+  p.assign(n, 0.0);
+  v.assign(n, 0.0);
+  y.assign(n, 0.0);
+  t.assign(n, 0.0);
+  const double bnorm = std::sqrt(dot(b, b));
+  PcgResult res;
+  if (bnorm == 0.0) return res;
+  double rho = 1.0, alpha = 1.0, omega = 1.0, rnorm = bnorm;
+  while (res.iterations < max_iterations && rnorm > tol * bnorm) {
+    const double rho_new = dot(r0, r);
+    const double beta = (rho_new / rho) * (alpha / omega);
+    rho = rho_new;
+    for (std::size_t k = 0; k < n; ++k) p[k] = r[k] + beta * (p[k] - omega * v[k]);
+    mg.vcycle(p.data(), y.data());  // y = B p
+    J.apply(y.data(), v.data());
+    alpha = rho / dot(r0, v);
+    for (std::size_t k = 0; k < n; ++k) {
+      x[k] += alpha * y[k];
+      r[k] -= alpha * v[k];  // s = r - alpha v
+    }
+    ++res.iterations;
+    rnorm = std::sqrt(dot(r, r));
+    if (rnorm <= tol * bnorm) break;
+    mg.vcycle(r.data(), y.data());  // y = B s
+    J.apply(y.data(), t.data());
+    omega = dot(t, r) / dot(t, t);
+    for (std::size_t k = 0; k < n; ++k) {
+      x[k] += omega * y[k];
+      r[k] -= omega * t[k];
+    }
+    rnorm = std::sqrt(dot(r, r));
+  }
+  res.relative_residual = rnorm / bnorm;
+  return res;
+}
+
 }  // namespace
 
 void ImplicitIntegrator::prepare(const grid::Grid& g) {
@@ -35,14 +88,17 @@ void ImplicitIntegrator::prepare(const grid::Grid& g) {
   nodes_ = g.node_count();
   const auto N = static_cast<Eigen::Index>(nodes_);
   A_.resize(g.nx, g.ny);
+  J_.resize(g.nx, g.ny);
   F_.resize(N);
   z_.resize(N);
   Mn_.resize(N);
   Un_.resize(N);
   Mk_.resize(N);
+  dM_.resize(N);
   Cinv_.resize(N);
   Pn_.resize(N);
   dirichlet_.assign(nodes_, 0);
+  inv_w_.assign(nodes_, 0.0);
   dirichlet_pad_.assign(A_.size(), 0);
 }
 
@@ -79,6 +135,40 @@ void ImplicitIntegrator::assemble(const grid::Grid& g, const State& s, double h)
     }
 }
 
+void ImplicitIntegrator::assemble_density_derivative(const grid::Grid& g, const Params& prm,
+                                                     const State& s, double h) {
+  // J = A + h (dH/dM) p C^-1 in the variables z = C dM: the element coefficient
+  // c_e = t K_max phi_e rho_e with rho_e the mean of its nodes' M/Vp, so
+  // dq_n/dM_m = sum over the elements e of n and m of t_{e,n} t K_max phi_e / (4 Vp_m), with
+  // t_{e,n} = (H_e p)_n / c_e; times C^-1_m = Vp_m / w_m (header)
+  for (std::size_t k = 0; k < 9; ++k) J_.a[k] = A_.a[k];
+  for (std::size_t n = 0; n < nodes_; ++n)
+    inv_w_[n] = Cinv_[static_cast<Eigen::Index>(n)] / s.Vp[n];  // 1 / w = C^-1 / Vp
+  const double tk = g.thickness * prm.permeability_max;
+  const bool use_min = prm.element_porosity == ElementPorosity::Min;
+  constexpr double k6 = 1.0 / 6.0;
+  for (std::int64_t ej = 0; ej < g.ny; ++ej)
+    for (std::int64_t ei = 0; ei < g.nx; ++ei) {
+      const std::array<std::size_t, 4> c{g.node(ei, ej), g.node(ei + 1, ej), g.node(ei, ej + 1),
+                                         g.node(ei + 1, ej + 1)};
+      const double phi_e = use_min ? std::min({s.phi[c[0]], s.phi[c[1]], s.phi[c[2]], s.phi[c[3]]})
+                                   : 0.25 * (s.phi[c[0]] + s.phi[c[1]] + s.phi[c[2]] + s.phi[c[3]]);
+      const double dc = 0.25 * h * tk * phi_e;  // d c_e / d rho_m, times h
+      for (std::size_t a = 0; a < 4; ++a) {  // the row: corner a; its horizontal, vertical and
+        // diagonal partners in the element are a ^ 1, a ^ 2, a ^ 3
+        if (dirichlet_[c[a]]) continue;
+        const double t = k6 * (4.0 * s.p[c[a]] - s.p[c[a ^ 1]] - s.p[c[a ^ 2]] - 2.0 * s.p[c[a ^ 3]]);
+        const std::size_t pa = J_.at(static_cast<std::size_t>(ei) + (a & 1),
+                                     static_cast<std::size_t>(ej) + (a >> 1));
+        for (std::size_t b = 0; b < 4; ++b) {
+          if (dirichlet_[c[b]]) continue;
+          const std::size_t k = 3 * (1 + (b >> 1) - (a >> 1)) + 1 + (b & 1) - (a & 1);
+          J_.a[k][pa] += dc * t * inv_w_[c[b]];
+        }
+      }
+    }
+}
+
 void ImplicitIntegrator::step(GasSolver& gas, double h) {
   double est = 0.0, res = 0.0;
   try_step(gas, h, gas.t + h, true, est, res);
@@ -91,7 +181,7 @@ bool ImplicitIntegrator::try_step(GasSolver& gas, double h, double t_new, bool f
   prepare(gas.grid);
   const double m_scale = start_step(gas);
   first_iterate(gas);
-  const bool converged = newton(gas, h, m_scale, res);
+  const bool converged = newton(gas, h, m_scale, force, res);
   est = converged ? error_estimate(h, gas.s, m_scale) : std::numeric_limits<double>::infinity();
   if (!converged && force)
     throw GasError(fmt::format(
@@ -111,24 +201,74 @@ bool ImplicitIntegrator::try_step(GasSolver& gas, double h, double t_new, bool f
   return true;
 }
 
-bool ImplicitIntegrator::newton(GasSolver& gas, double h, double m_scale, double& res) {
-  double last = std::numeric_limits<double>::infinity();
-  Eigen::VectorXd before;
-  for (int it = 0; it <= opt_.max_newton_iterations; ++it) {
-    res = residual(gas, h) / m_scale;
-    // backtracking: a correction that raised max |F| is halved (up to 4 times; docs/GAS.md)
-    for (int b = 0; b < 4 && it > 0 && res > last; ++b) {
-      Mk_ = 0.5 * (Mk_ + before);
-      res = residual(gas, h) / m_scale;
-    }
-    if (it == 0) q0_ = gas.s.q;  // the flux of the step start, for the estimate
+bool ImplicitIntegrator::newton(GasSolver& gas, double h, double m_scale, bool force,
+                                double& res) {
+  res = residual(gas, h) / m_scale;
+  q0_ = gas.s.q;  // the flux of the step start, for the estimate
+  last_ = NewtonTrace{};
+  report(gas, h, 0, res);
+  int slow = 0;  // iterations in a row that did not halve max |F|
+  for (int it = 1; it <= opt_.max_newton_iterations; ++it) {
     if (res <= opt_.newton_tolerance) return true;
-    if (it == opt_.max_newton_iterations) break;
-    last = res;
-    before = Mk_;
-    newton_update(gas, h);
+    newton_direction(gas, h, res);
+    const double next = line_search(gas, h) / m_scale;
+    // header: a Newton that does not converge quadratically is a step too long for it
+    slow = next > 0.5 * res ? slow + 1 : 0;
+    res = next;
+    report(gas, h, it, res);
+    if (slow == kSlowIterations && !force) return false;
   }
-  return false;
+  return res <= opt_.newton_tolerance;
+}
+
+void ImplicitIntegrator::report(const GasSolver& gas, double h, int it, double res) {
+  if (!trace_) return;
+  last_.t = gas.t;
+  last_.h = h;
+  last_.iteration = it;
+  last_.residual = res;
+  Eigen::Index worst = 0;
+  F_.cwiseAbs().maxCoeff(&worst);
+  last_.worst_node = static_cast<std::size_t>(worst);
+  trace_(last_);
+}
+
+double ImplicitIntegrator::line_search(GasSolver& gas, double h) {
+  // merit phi = |F|_2: along the Newton direction of the full Jacobian its derivative is
+  // -(1 - eta) |F|_2 < 0 (eta the linear solve's relative residual), so halving lambda finds
+  // phi(lambda) <= (1 - 1e-4 lambda) phi(0) (Armijo). Where w = p/rho > c_e² (dense Cook gas)
+  // the matrix is not the Jacobian and phi may have a minimum off the root: when no lambda down
+  // to 2^-kMaxHalvings passes, the full correction is taken (docs/GAS.md, "Implicit against
+  // explicit")
+  const double phi0 = F_.norm();
+  before_ = Mk_;
+  for (int b = 0; b <= kMaxHalvings; ++b) {
+    const double lambda = std::ldexp(1.0, -b);
+    const double worst = try_correction(gas, h, lambda);
+    last_.theta = lambda;
+    last_.backtracks = b;
+    if (F_.norm() <= (1.0 - 1e-4 * lambda) * phi0) return worst;
+  }
+  last_.theta = 1.0;
+  return try_correction(gas, h, 1.0);
+}
+
+double ImplicitIntegrator::try_correction(GasSolver& gas, double h, double lambda) {
+  // per node, a correction that would leave less than kKeep of the node's mass is cut there:
+  // the mass stays positive without one global factor set by the worst node (for lambda small
+  // enough no node is cut)
+  int cut = 0;
+  for (Eigen::Index k = 0; k < Mk_.size(); ++k) {
+    const double floor = kKeep * before_[k];
+    Mk_[k] = before_[k] + lambda * dM_[k];
+    if (Mk_[k] < floor) {
+      Mk_[k] = floor;
+      ++cut;
+      last_.limiting_node = static_cast<std::size_t>(k);
+    }
+  }
+  last_.cut_nodes = cut;
+  return residual(gas, h);
 }
 
 double ImplicitIntegrator::error_estimate(double h, const State& s, double m_scale) const {
@@ -176,7 +316,7 @@ double ImplicitIntegrator::residual(GasSolver& gas, double h) {
   return F_.cwiseAbs().maxCoeff();
 }
 
-void ImplicitIntegrator::newton_update(GasSolver& gas, double h) {
+void ImplicitIntegrator::newton_direction(GasSolver& gas, double h, double res) {
   const grid::Grid& g = gas.grid;
   const State& s = gas.s;
   const auto N = static_cast<Eigen::Index>(nodes_);
@@ -193,19 +333,17 @@ void ImplicitIntegrator::newton_update(GasSolver& gas, double h) {
   for (std::int64_t j = 0; j <= g.ny; ++j)
     for (std::int64_t i = 0; i <= g.nx; ++i)
       b_pad_[A_.at(i, j)] = -F_[static_cast<Eigen::Index>(g.node(i, j))];
-  const PcgResult lin = pcg(A_, mg_, b_pad_, z_pad_, opt_.linear_tolerance, 1000, pcg_work_);
+  assemble_density_derivative(g, gas.prm, s, h);
+  // inexact Newton: a relative linear residual eta = O(|F|) keeps the convergence quadratic
+  const double eta = std::max(opt_.linear_tolerance, std::min(kMaxForcing, res));
+  const PcgResult lin = bicgstab(J_, mg_, b_pad_, z_pad_, eta, 1000, krylov_);
   for (std::int64_t j = 0; j <= g.ny; ++j)
     for (std::int64_t i = 0; i <= g.nx; ++i)
       z_[static_cast<Eigen::Index>(g.node(i, j))] = z_pad_[A_.at(i, j)];
   gas.counters.linear_iterations += lin.iterations;
   ++gas.counters.newton_iterations;
-  // dM = C^-1 z, damped so that no mass turns negative
-  double theta = 1.0;
-  for (Eigen::Index k = 0; k < N; ++k) {
-    const double dM = Cinv_[k] * z_[k];
-    if (Mk_[k] + dM < 0.0) theta = std::min(theta, 0.9 * Mk_[k] / -dM);
-  }
-  for (Eigen::Index k = 0; k < N; ++k) Mk_[k] += theta * Cinv_[k] * z_[k];
+  last_.linear_iterations = lin.iterations;
+  for (Eigen::Index k = 0; k < N; ++k) dM_[k] = Cinv_[k] * z_[k];  // dM = C^-1 z
 }
 
 void ImplicitIntegrator::conservative_update(GasSolver& gas, double h, double m_scale) {
@@ -245,7 +383,8 @@ void ImplicitIntegrator::advance(GasSolver& gas, double dt) {
       h *= std::min(5.0, f);
     } else {
       ++rejected;
-      h *= std::clamp(f, 0.2, 0.9);  // also for a Newton that did not converge (est = inf)
+      // a Newton that did not converge (est = inf): the step halved (header)
+      h *= std::isinf(est) ? 0.5 : std::clamp(f, 0.2, 0.9);
     }
   }
 }

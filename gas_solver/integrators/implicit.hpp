@@ -37,6 +37,9 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <cstddef>
+#include <functional>
+#include <utility>
 #include <vector>
 
 namespace blast::gas {
@@ -49,6 +52,19 @@ struct ImplicitOptions {
   double linear_tolerance = 1e-8;  ///< CG relative residual
 };
 
+/// One Newton iteration of an implicit step, for a caller's trace (set_trace).
+struct NewtonTrace {
+  double t = 0.0, h = 0.0;      ///< the step's start and length (s)
+  int iteration = 0;            ///< 0: the first iterate's residual
+  double residual = 0.0;        ///< max |F| / max M after this iteration's update
+  double theta = 1.0;           ///< the line search's lambda of this iteration's correction
+  int backtracks = 0;           ///< its halvings of lambda
+  int cut_nodes = 0;            ///< nodes whose correction was cut to keep kKeep of their mass
+  int linear_iterations = 0;    ///< of this iteration's solve
+  std::size_t worst_node = 0;   ///< argmax |F| after the update
+  std::size_t limiting_node = 0;  ///< the last node cut (0 if none)
+};
+
 class ImplicitIntegrator final : public Integrator {
  public:
   explicit ImplicitIntegrator(const ImplicitOptions& opt) : opt_(opt) {}
@@ -59,6 +75,8 @@ class ImplicitIntegrator final : public Integrator {
   void step(GasSolver& gas, double h);
   /// Steps taken again with a smaller h since construction (a diagnostic, not saved).
   long rejected_steps() const { return rejected_; }
+  /// Called after every Newton iteration (a diagnostic; empty: none).
+  void set_trace(std::function<void(const NewtonTrace&)> f) { trace_ = std::move(f); }
 
  private:
   /// One step of h from the current state to t_new if its estimate passes (or `force`): true;
@@ -71,30 +89,54 @@ class ImplicitIntegrator final : public Integrator {
   /// Newton's first iterate, M of the step start (open-boundary nodes at ambient).
   void first_iterate(GasSolver& gas);
   /// Newton on the backward-Euler residual: true if converged; `res` the last max |F| / m_scale.
-  bool newton(GasSolver& gas, double h, double m_scale, double& res);
+  /// Unless `force`, false also after kSlowIterations in a row that did not halve max |F| (the
+  /// step is then taken again shorter).
+  bool newton(GasSolver& gas, double h, double m_scale, bool force, double& res);
+  /// The Newton correction dM_ at the iterate Mk_: J z = -F (J = A_ + the density derivative)
+  /// by BiCGSTAB preconditioned by the V-cycle of A_, to a relative residual
+  /// max(linear_tolerance, min(kMaxForcing, res)), res = max |F| / m_scale; dM = C^-1 z.
+  void newton_direction(GasSolver& gas, double h, double res);
+  /// Mk_ = Mk_ + lambda dM_ (cut per node at kKeep of its mass), lambda halved from 1 until
+  /// |F|_2 decreases by the Armijo factor (else, after kMaxHalvings, lambda = 1); returns
+  /// max |F| at the new iterate.
+  double line_search(GasSolver& gas, double h);
+  /// Mk_ = before_ + lambda dM_, cut per node at kKeep of before_; max |F| there.
+  double try_correction(GasSolver& gas, double h, double lambda);
+  /// The trace of iteration `it` (when set_trace gave one).
+  void report(const GasSolver& gas, double h, int it, double res);
   /// est of the converged step (header).
   double error_estimate(double h, const State& s, double m_scale) const;
   /// F(M_k) of backward Euler at the iterate M_k (pressures, coefficients, fluxes); max |F|.
   double residual(GasSolver& gas, double h);
-  /// One Newton correction of M_k: (C^-1 + h H) z = -F by multigrid-preconditioned CG, damped.
-  void newton_update(GasSolver& gas, double h);
   /// M and U of the new time from the converged fluxes; p back to the step start for step 8.
   void conservative_update(GasSolver& gas, double h, double m_scale);
   void prepare(const grid::Grid& g);
   void assemble(const grid::Grid& g, const State& s, double h);
+  /// J_ = A_ plus the derivative of the element densities (the full Newton matrix).
+  void assemble_density_derivative(const grid::Grid& g, const Params& prm, const State& s,
+                                   double h);
+
+  static constexpr int kSlowIterations = 3;  ///< Newton gives up the step after these
+  static constexpr double kKeep = 0.1;       ///< a correction keeps this share of a node's mass
+  static constexpr int kMaxHalvings = 10;    ///< of the line search's lambda
+  static constexpr double kMaxForcing = 0.1;  ///< the loosest linear tolerance of inexact Newton
 
   ImplicitOptions opt_;
   std::size_t nodes_ = 0;
   Stencil9 A_;    ///< C^-1 + h H, padded 9-point stencil
   Multigrid mg_;  ///< its preconditioner, set up at the first Newton iteration of a step
   bool mg_current_ = false;  ///< mg_ was set up in this step
-  PcgWork pcg_work_;
+  Stencil9 J_;    ///< the full Newton matrix (not symmetric)
+  std::vector<double> inv_w_;  ///< 1 / w per node
+  std::array<std::vector<double>, 6> krylov_;  ///< BiCGSTAB's work vectors
   std::vector<double> b_pad_, z_pad_;
   std::vector<unsigned char> dirichlet_;  ///< open-boundary nodes (held at ambient)
   std::vector<unsigned char> dirichlet_pad_;  ///< the same in A_'s padded layout (ring 0)
-  Eigen::VectorXd F_, z_, Mn_, Un_, Mk_, Cinv_, Pn_;
+  Eigen::VectorXd F_, z_, Mn_, Un_, Mk_, Cinv_, Pn_, dM_, before_;
   std::vector<double> q0_;  ///< the mass flux of the first iterate (for est)
   long rejected_ = 0;
+  std::function<void(const NewtonTrace&)> trace_;
+  NewtonTrace last_;  ///< the iteration being traced
 };
 
 }  // namespace blast::gas

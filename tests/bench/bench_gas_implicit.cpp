@@ -4,8 +4,11 @@
 // "Implicit against explicit"). Run from a release build:
 //   cmake --preset release -B build/release && cmake --build build/release --target bench_gas_implicit
 //   build/release/bin/bench_gas_implicit [cells = 192] [end time = 2e-4 s] [scene file]
-//   build/release/bin/bench_gas_implicit 192 2e-4 implicit|explicit ['{"key": value}']
-//     one run without the reference (for perf), its gas.time_integration keys overridden
+//   build/release/bin/bench_gas_implicit 192 2e-4 implicit|explicit ['{"key": value}' [scene
+//     file [trace]]]
+//     one run without the reference (for perf), its gas.time_integration keys overridden;
+//     `trace` prints every Newton iteration of the implicit one (NewtonTrace: residual, damping,
+//     the worst node and the node that set the damping, with their mass and pressure)
 // Each integrator advances the gas as gas_solver/main.cpp does in a gas-only run: windows of the
 // scene's coupling.window, in each window steps of min(max_step, what is left of the window).
 // Printed per integrator: wall and CPU time, steps, Newton and CG iterations, the centre probe's
@@ -17,6 +20,7 @@
 // 0.225 run is printed as the reference's own error. Both sides are measured in one run, one
 // after the other; the load is the caller's to state (`uptime`). No assertion: a benchmark.
 #include "common/config/schema.hpp"
+#include "gas_solver/integrators/implicit.hpp"
 #include "gas_solver/integrators/integrator.hpp"
 #include "gas_solver/scene.hpp"
 #include "gas_solver/schema.hpp"
@@ -80,15 +84,30 @@ struct Run {
   long steps = 0, newton = 0, linear = 0;
 };
 
+/// Prints one Newton iteration (the `trace` mode).
+void print_trace(const gas::GasSolver& gas, const gas::NewtonTrace& t) {
+  const std::size_t w = static_cast<std::size_t>(gas.grid.nx) + 1;
+  const auto node = [&](std::size_t n) {
+    return fmt::format("({},{}) M {:.3e} rho {:.3e} p {:.3e}", n % w, n / w, gas.s.M[n],
+                       gas.s.rho[n], gas.s.p[n]);
+  };
+  fmt::print("newton t {:.6e} h {:.3e} it {:3} res {:.3e} theta {:.3e} bt {} cg {:3} worst {} "
+             "limit {}\n",
+             t.t, t.h, t.iteration, t.residual, t.theta, t.backtracks, t.linear_iterations,
+             node(t.worst_node), node(t.limiting_node));
+}
+
 /// The gas-only run of gas_solver/main.cpp to `end`, with gas.time_integration = `ti`.
 Run run(const Scene& sc, const nlohmann::json& ti, const std::string& label, double end,
-        double window) {
+        double window, bool trace = false) {
   nlohmann::json gas_cfg = sc.gas;
   gas_cfg["time_integration"] = ti;
   const gas::GasScene scene = gas::read_gas_scene(gas_cfg, sc.grid);
   gas::GasSolver solver(sc.grid, scene.params, scene.eos, scene.charges);
   solver.initialise(gas::prescribed_solid_volume(scene.prescribed_solid, sc.grid), 0.0);
   const auto integrator = gas::make_integrator(scene.time_integration);
+  if (auto* im = dynamic_cast<gas::ImplicitIntegrator*>(integrator.get()); im && trace)
+    im->set_trace([&solver](const gas::NewtonTrace& t) { print_trace(solver, t); });
   Run r{label};
   const auto t0 = Clock::now();
   const double c0 = cpu_seconds();
@@ -131,8 +150,9 @@ int main(int argc, char** argv) {
   const std::string only = argc > 3 ? argv[3] : "";
   const bool one = only == "implicit" || only == "explicit";
   const std::string file = argc > 3 && !one ? argv[3]
-                                            : std::string(BLAST_SOURCE_DIR) +
-                                                  "/configs/examples/gas-only-example2.json";
+                           : one && argc > 5 ? argv[5]
+                                             : std::string(BLAST_SOURCE_DIR) +
+                                                   "/configs/examples/gas-only-example2.json";
   const Scene sc = load(file, cells);
   fmt::print("gas-only scene {} on {} x {} cells (a = {:.6g} m), windows of {:.3g} s, to {:.3g} s; "
              "load average {}\n",
@@ -145,7 +165,8 @@ int main(int argc, char** argv) {
   if (one) {  // one run without the reference, for a profiler
     nlohmann::json keys = ti(only.c_str());
     if (argc > 4) keys.update(nlohmann::json::parse(argv[4]));
-    const Run r = run(sc, keys, keys.dump(), end, sc.window);
+    const bool trace = argc > 6 && std::string(argv[6]) == "trace";
+    const Run r = run(sc, keys, keys.dump(), end, sc.window, trace);
     print(r, r.centre, r);
     return 0;
   }
