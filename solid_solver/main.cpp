@@ -290,15 +290,17 @@ blast::coupling::Interface interface(bool coupled) {
 /// bound").
 double window_bound(const solid::Model& model, const Stepping& stepping, double t_end) {
   const solid::fem::Solid& rock = *model.solid;
-  const double now = rock.critical_time_step();
-  if (stepping.load == nullptr) return model.safety * now;
+  const solid::fem::PhaseScope scope(rock.phases(), solid::fem::Phase::bounds);
+  if (stepping.load == nullptr) return model.safety * rock.critical_time_step();
   std::vector<double> dfx(rock.nodes(), 0.0), dfy(rock.nodes(), 0.0);
   stepping.load->add(rock, t_end, dfx, dfy);
   for (std::size_t n = 0; n < dfx.size(); ++n) {
     dfx[n] -= rock.fex[n];  // the end load in place of the current one
     dfy[n] -= rock.fey[n];
   }
-  return model.safety * std::min(now, rock.motion_time_step(dfx, dfy));
+  // critical_time_step() and motion_time_step(dfx, dfy) in one pass
+  const auto [now, end] = rock.step_bounds(dfx, dfy);
+  return model.safety * std::min(now, end);
 }
 
 /// dt = min(own, what is left of the window): equal sub-steps that land on the window end.
@@ -364,10 +366,16 @@ void step(solid::Model& model, Stepping& stepping, solid::fem::Erosion& erosion,
   ++stepping.steps;
   const bool check = stepping.steps % kCheckEvery == 0;
   // Collapsed triangles erode (or stop the run) before they bound the step or split.
-  if (check || last) erosion.apply(rock, t_new, stepping.steps);
+  if (check || last) {
+    const solid::fem::PhaseScope scope(rock.phases(), solid::fem::Phase::erosion);
+    erosion.apply(rock, t_new, stepping.steps);
+  }
   // Crack insertion once per step, after the step whose force loop queued the triangles
   // (forces re-evaluated at t_new when nodes split).
-  if (Fracture* fracture = model.fracture()) fracture->split(t_new);
+  if (Fracture* fracture = model.fracture()) {
+    const solid::fem::PhaseScope scope(rock.phases(), solid::fem::Phase::split);
+    fracture->split(t_new);
+  }
   rewet(rock, stepping, erosion, t_new);
   if (!last && (rock.contact_searching() != stepping.searching || check)) {
     // Contact switched on, or elements deformed: the rest of the window in steps that
@@ -385,6 +393,7 @@ bool write_window_end(Participant& participant, const solid::Model& model,
                       blast::grid::SolidVolumeMap& mapping, Outputs& out, double e0, double dt,
                       std::uint64_t steps, solid::fem::Erosion& erosion) {
   const solid::fem::Solid& rock = *model.solid;
+  const solid::fem::PhaseScope scope(rock.phases(), solid::fem::Phase::window_end);
   const solid::fem::Diagnostics d = rock.diagnostics();
   if (!rock.finite() || !std::isfinite(d.kinetic) || !std::isfinite(d.strain)) {
     const std::string msg = fmt::format(
@@ -416,8 +425,28 @@ bool couple_one_step(Participant& participant, solid::Model& model,
       !write_window_end(participant, model, mapping, out, e0, dt, stepping.steps, erosion))
     return false;
   participant.advance(dt);
-  if (participant.requiresOutput()) out.write(*model.solid, participant.time());
+  if (participant.requiresOutput()) {
+    const solid::fem::PhaseScope scope(model.solid->phases(), solid::fem::Phase::output);
+    out.write(*model.solid, participant.time());
+  }
   return true;
+}
+
+/// With BLAST_SOLID_PHASES set: the run's wall seconds per phase (fem::PhaseTimes) and per
+/// step, at the thread count it ran with (docs/SOLID.md, "Threads"; scripts/bench_default.py
+/// reads these lines).
+void print_phases(const solid::fem::Solid& rock, std::uint64_t steps) {
+  if (std::getenv("BLAST_SOLID_PHASES") == nullptr) return;
+  solid::fem::PhaseTimes& t = rock.phases();
+  t.leave(solid::fem::Phase::other);  // books the time up to now
+  fmt::print("solid: phases at {} threads, {} steps, {} triangles (s, ms per step, entries):\n",
+             solid::fem::PhaseTimes::threads(), steps, rock.triangles());
+  for (std::size_t k = 0; k < solid::fem::PhaseTimes::kCount; ++k) {
+    const auto p = static_cast<solid::fem::Phase>(k);
+    const double per_step = t.seconds(p) / static_cast<double>(std::max<std::uint64_t>(steps, 1));
+    fmt::print("solid: phase {:<10} {:9.3f} s {:8.4f} ms {:9d}\n", solid::fem::PhaseTimes::name(p),
+               t.seconds(p), 1e3 * per_step, t.calls(p));
+  }
 }
 
 // --- the start: fresh or resumed, and the restart states ---------------------------------
@@ -546,6 +575,7 @@ int main(int argc, char** argv) {
     fmt::print("solid: finished after {} steps, {} outputs, {} triangles eroded\n",
                loop->stepping.steps, loop->out.fields.cycles(), loop->erosion.count());
     fmt::print("solid: fragments: {}\n", summary);
+    print_phases(rock, loop->stepping.steps);
     return 0;
   } catch (const std::exception& e) {
     fmt::print(stderr, "solid: {}\n", e.what());

@@ -25,22 +25,46 @@ namespace {
 /// K partial sums s (zeroed), and returns them added block by block in order: the same at
 /// every thread count (one block: the plain serial sum).
 template <std::size_t K, class Body>
-std::array<double, K> node_blocks(std::size_t n, std::vector<double>& partial, Body&& body) {
-  const std::size_t blocks = (n + kNodeBlock - 1) / kNodeBlock;
-  partial.resize(std::max<std::size_t>(1, K * blocks));
-  const auto nb = static_cast<std::int64_t>(blocks);
-#pragma omp parallel for schedule(static) if (nb >= kThreadNodeBlocks)
+std::array<double, K> node_blocks(std::size_t n, std::vector<double>& partial, Body&& body);
+
+/// The node blocks of node_blocks on the team that calls it (every thread of a parallel
+/// region, or one thread outside any): `partial` sized by the caller (node_block_sums).
+template <std::size_t K, class Body>
+void node_blocks_on_team(std::size_t n, std::vector<double>& partial, Body&& body) {
+  const auto nb = static_cast<std::int64_t>((n + kNodeBlock - 1) / kNodeBlock);
+  assert(partial.size() >= K * static_cast<std::size_t>(nb));
+#pragma omp for schedule(static)
   for (std::int64_t b = 0; b < nb; ++b) {
     const auto i = static_cast<std::size_t>(b);
     double* const s = partial.data() + K * i;
     std::fill(s, s + K, 0.0);
     body(i * kNodeBlock, std::min(n, (i + 1) * kNodeBlock), s);
   }
+}
+
+/// `partial` sized for node_blocks_on_team over n nodes.
+template <std::size_t K>
+void size_node_blocks(std::size_t n, std::vector<double>& partial) {
+  partial.resize(std::max<std::size_t>(1, K * ((n + kNodeBlock - 1) / kNodeBlock)));
+}
+
+/// The block sums of node_blocks_on_team added block by block in order.
+template <std::size_t K>
+std::array<double, K> node_block_sums(std::size_t n, const std::vector<double>& partial) {
   std::array<double, K> total{};
   if constexpr (K > 0)
-    for (std::size_t i = 0; i < blocks; ++i)
+    for (std::size_t i = 0; i < (n + kNodeBlock - 1) / kNodeBlock; ++i)
       for (std::size_t k = 0; k < K; ++k) total[k] += partial[K * i + k];
   return total;
+}
+
+template <std::size_t K, class Body>
+std::array<double, K> node_blocks(std::size_t n, std::vector<double>& partial, Body&& body) {
+  size_node_blocks<K>(n, partial);
+  const auto nb = static_cast<std::int64_t>((n + kNodeBlock - 1) / kNodeBlock);
+#pragma omp parallel if (nb >= kThreadNodeBlocks)
+  node_blocks_on_team<K>(n, partial, body);
+  return node_block_sums<K>(n, partial);
 }
 
 /// The force loop runs on the threads: the mesh is large enough and there are several.
@@ -73,14 +97,15 @@ double serial_pass(const Law& law, const ElementData& el, fracture::Cracks* c, c
   return energy;
 }
 
-/// The corner forces (and energies) of every triangle, elastic kernel.
+/// The corner forces (and energies) of every triangle, elastic kernel, on the calling team
+/// (as node_blocks_on_team).
 template <class Law, bool kEnergy>
 void elastic_pass(const Law& law, const ElementData& el, const double* x, const double* y,
                   ForceWorkspace& w) {
   const auto nt = static_cast<std::int64_t>(el.count);
   double* const g = w.g.data();
   double* const u = w.u.data();
-#pragma omp parallel for schedule(static)
+#pragma omp for schedule(static)
   for (std::int64_t e = 0; e < nt; ++e) {
     const auto k = static_cast<std::size_t>(e);
     const double energy = elastic_triangle<Law, kEnergy>(law, el, k, x, y, g + 6 * k);
@@ -92,7 +117,7 @@ void elastic_pass(const Law& law, const ElementData& el, const double* x, const 
 /// path too (fracture::crack_path_local: each writes its own entries and its effect on the
 /// totals into `effects`); the effects are then booked on one thread in element order, as
 /// fracture::crack_path books them in serial_pass: the same bits at every thread count
-/// (solid_solver/fracture/cracks.hpp).
+/// (solid_solver/fracture/cracks.hpp). On the calling team, as node_blocks_on_team.
 template <class Law, bool kEnergy>
 void cracking_pass(const Law& law, const ElementData& el, fracture::Cracks& c, const double* x,
                    const double* y, ForceWorkspace& w, std::vector<fracture::PathEffect>& effects) {
@@ -101,7 +126,7 @@ void cracking_pass(const Law& law, const ElementData& el, fracture::Cracks& c, c
   double* const u = w.u.data();
   std::uint8_t* const crack = w.crack.data();
   fracture::PathEffect* const effect = effects.data();
-#pragma omp parallel for schedule(static)
+#pragma omp for schedule(static)
   for (std::int64_t e = 0; e < nt; ++e) {
     const auto k = static_cast<std::size_t>(e);
     double F[4], S[3];
@@ -116,11 +141,42 @@ void cracking_pass(const Law& law, const ElementData& el, fracture::Cracks& c, c
     pk2_corner_forces(el, k, F, S, g + 6 * k);
     if constexpr (kEnergy) u[k] = el.vol[k] * (law.energy(F) - q);
   }
+#pragma omp single
   for (std::size_t k = 0; k < el.count; ++k)
     if (crack[k] != 0) fracture::book(c, k, effect[k]);
 }
 
 }  // namespace
+
+PhaseTimes::PhaseTimes() : since_(omp_get_wtime()) {}
+
+void PhaseTimes::book() {
+  const double now = omp_get_wtime();
+  seconds_[static_cast<std::size_t>(current_)] += now - since_;
+  since_ = now;
+}
+
+Phase PhaseTimes::enter(Phase p) {
+  book();
+  const Phase left = current_;
+  current_ = p;
+  ++calls_[static_cast<std::size_t>(p)];
+  return left;
+}
+
+void PhaseTimes::leave(Phase p) {
+  book();
+  current_ = p;
+}
+
+int PhaseTimes::threads() { return omp_get_max_threads(); }
+
+const char* PhaseTimes::name(Phase p) {
+  static constexpr const char* kNames[kCount] = {
+      "other", "nodal", "forces", "load", "contact", "split", "bounds", "erosion", "window_end",
+      "output"};
+  return kNames[static_cast<std::size_t>(p)];
+}
 
 Solid::Solid(mesh::Mesh m, material::Law law, double density, double thickness)
     : mesh_(std::move(m)), law_(law), density_(density), thickness_(thickness) {
@@ -319,7 +375,10 @@ void Solid::add_boundary_forces(double t) {
   const std::size_t nn = nodes();
   std::fill(fex.begin(), fex.end(), 0.0);
   std::fill(fey.begin(), fey.end(), 0.0);
-  if (load_ != nullptr) load_->add(*this, t, fex, fey);
+  if (load_ != nullptr) {
+    const PhaseScope scope(phases_, Phase::load);
+    load_->add(*this, t, fex, fey);
+  }
   fc_in_f_ = contact_searching();
   if (fc_in_f_) {  // internal to the rock: not in fex, fey (no external work)
     add_contact_forces();
@@ -330,6 +389,7 @@ void Solid::add_boundary_forces(double t) {
 }
 
 void Solid::add_contact_forces() {
+  const PhaseScope scope(phases_, Phase::contact);
   fcx_.assign(nodes(), 0.0);
   fcy_.assign(nodes(), 0.0);
   contact_->add_forces(mesh_.tri, active_, x, y, vx, vy, thickness_, fcx_, fcy_);
@@ -354,6 +414,57 @@ double Solid::critical_time_step() const {
   return std::min(contact::stable_time_step(cfl, young_, contact_->parameters().penalty), motion);
 }
 
+namespace {
+
+/// The motion bound of one triangle whose nodes reach speed² v2 and acceleration² a2, with
+/// bh = kMotionFraction times its altitude: the root of |v| dt + |a| dt² / 2 = b h, in the
+/// form without cancellation; infinite at rest.
+double motion_step(double v2, double a2, double bh) {
+  if (v2 == 0 && a2 == 0) return std::numeric_limits<double>::infinity();
+  const double v = std::sqrt(v2);
+  return 2 * bh / (v + std::sqrt(v2 + 2 * std::sqrt(a2) * bh));
+}
+
+}  // namespace
+
+std::array<double, 2> Solid::step_bounds(std::span<const double> dfx,
+                                         std::span<const double> dfy) const {
+  assert(dfx.size() == nodes() && dfy.size() == nodes());
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  double h2_min = kInf, now = kInf, end = kInf;
+  const auto nt = static_cast<std::int64_t>(mesh_.triangles());
+  // Minima, exact in any order: the same bits at every thread count, and those of
+  // cfl_time_step and motion_time_step (the same per-triangle arithmetic).
+#pragma omp parallel for schedule(static) reduction(min : h2_min, now, end) \
+    if (threaded(mesh_.triangles()))
+  for (std::int64_t t = 0; t < nt; ++t) {
+    const auto e = static_cast<std::size_t>(t);
+    if (eroded_[e]) continue;
+    const auto [i, j, k] = mesh_.triangle(e);
+    double v2 = 0, a2 = 0, a2_end = 0;
+    for (const std::int32_t node : {i, j, k}) {
+      const auto n = static_cast<std::size_t>(node);
+      const double ax = fx[n] * imx[n], ay = fy[n] * imy[n];
+      const double bx = (fx[n] + dfx[n]) * imx[n], by = (fy[n] + dfy[n]) * imy[n];
+      v2 = std::max(v2, vx[n] * vx[n] + vy[n] * vy[n]);
+      a2 = std::max(a2, ax * ax + ay * ay);
+      a2_end = std::max(a2_end, bx * bx + by * by);
+    }
+    double two_a = 0;
+    const double h2 = altitude_squared(x.data(), y.data(), i, j, k, two_a);
+    h2_min = std::min(h2_min, h2);
+    const double bh = kMotionFraction * std::sqrt(h2);
+    now = std::min(now, motion_step(v2, a2, bh));
+    end = std::min(end, motion_step(v2, a2_end, bh));
+  }
+  const double cfl = std::sqrt(h2_min) / c_p_;
+  const double wave =
+      contact_searching()
+          ? contact::stable_time_step(cfl, young_, contact_->parameters().penalty)
+          : cfl;
+  return {std::min(wave, now), end};
+}
+
 double Solid::motion_time_step(std::span<const double> dfx, std::span<const double> dfy) const {
   assert(dfx.size() == dfy.size() && (dfx.empty() || dfx.size() == nodes()));
   const bool extra = !dfx.empty();
@@ -374,10 +485,8 @@ double Solid::motion_time_step(std::span<const double> dfx, std::span<const doub
     }
     if (v2 == 0 && a2 == 0) continue;
     double two_a = 0;
-    const double bh = kMotionFraction * std::sqrt(altitude_squared(x.data(), y.data(), i, j, k, two_a));
-    // The root of |v| dt + |a| dt² / 2 = b h, in the form without cancellation.
-    const double v = std::sqrt(v2);
-    dt = std::min(dt, 2 * bh / (v + std::sqrt(v2 + 2 * std::sqrt(a2) * bh)));
+    const double h2 = altitude_squared(x.data(), y.data(), i, j, k, two_a);
+    dt = std::min(dt, motion_step(v2, a2, kMotionFraction * std::sqrt(h2)));
   }
   return dt;
 }
@@ -398,6 +507,12 @@ double Solid::cfl_time_step() const {
 }
 
 void Solid::compute_forces(double t, bool energy) {
+  internal_forces(energy);
+  add_boundary_forces(t);
+}
+
+void Solid::internal_forces(bool energy) {
+  const PhaseScope scope(phases_, Phase::forces);
   const ElementData el = elements();
   if (!threaded(el.count)) {
     std::fill(fx.begin(), fx.end(), 0.0);
@@ -413,12 +528,11 @@ void Solid::compute_forces(double t, bool energy) {
         law_);
     if (energy) strain_ = u;
   } else {
-    threaded_forces(el, energy);
+    threaded_forces(el, energy, [] {});
   }
-  add_boundary_forces(t);
 }
 
-void Solid::threaded_forces(const ElementData& el, bool energy) {
+void Solid::prepare_threaded_forces(const ElementData& el) {
   const std::size_t nn = nodes();
   if (work_.corners_stale || work_.corners.nodes() != nn) {
     work_.corners.build(el.conn, el.count, nn);
@@ -427,20 +541,39 @@ void Solid::threaded_forces(const ElementData& el, bool energy) {
   work_.g.resize(6 * el.count);
   work_.u.resize(el.count);
   if (cracks_ != nullptr) work_.crack.resize(el.count), path_.resize(el.count);
-  std::visit(
-      [&](const auto& law) {
-        using L = std::decay_t<decltype(law)>;
-        if (cracks_ != nullptr)
-          return energy
-                     ? cracking_pass<L, true>(law, el, *cracks_, x.data(), y.data(), work_, path_)
-                     : cracking_pass<L, false>(law, el, *cracks_, x.data(), y.data(), work_, path_);
-        return energy ? elastic_pass<L, true>(law, el, x.data(), y.data(), work_)
-                      : elastic_pass<L, false>(law, el, x.data(), y.data(), work_);
-      },
-      law_);
-  node_blocks<0>(nn, work_.partial, [&](std::size_t n0, std::size_t n1, double*) {
+}
+
+template <class Law>
+void Solid::forces_on_team(const Law& law, const ElementData& el, bool energy) {
+  if (cracks_ != nullptr) {
+    if (energy)
+      cracking_pass<Law, true>(law, el, *cracks_, x.data(), y.data(), work_, path_);
+    else
+      cracking_pass<Law, false>(law, el, *cracks_, x.data(), y.data(), work_, path_);
+  } else if (energy) {
+    elastic_pass<Law, true>(law, el, x.data(), y.data(), work_);
+  } else {
+    elastic_pass<Law, false>(law, el, x.data(), y.data(), work_);
+  }
+  node_blocks_on_team<0>(nodes(), work_.partial, [&](std::size_t n0, std::size_t n1, double*) {
     gather_corner_forces(work_.corners, work_.g.data(), n0, n1, fx.data(), fy.data());
   });
+}
+
+template <class Before>
+void Solid::threaded_forces(const ElementData& el, bool energy, Before&& before) {
+  prepare_threaded_forces(el);
+  std::visit(
+      [&](const auto& law) {
+        // One parallel region: `before` (the step's half kick and drift), the triangles, the
+        // crack path's booking (one thread) and the gather, each loop ending at a barrier.
+#pragma omp parallel
+        {
+          before();
+          forces_on_team(law, el, energy);
+        }
+      },
+      law_);
   if (energy) {  // in element order, as serial_pass adds them
     double u = 0.0;
     for (std::size_t e = 0; e < el.count; ++e) u += work_.u[e];
@@ -454,23 +587,38 @@ void Solid::step(double dt, double t_new, bool energy) {
   const double h = 0.5 * dt;
   wall_ix_ += h * wall_fx_;  // the walls' impulse in the first half kick
   wall_iy_ += h * wall_fy_;
+  const Phase caller = phases_.enter(Phase::nodal);
   // Half kick with a^n (damping at v^n), then drift.
-  const auto [work_old, damp] =
-      node_blocks<2>(nn, work_.partial, [&](std::size_t n0, std::size_t n1, double* s) {
-        double work = 0.0, power = 0.0;
-        for (std::size_t n = n0; n < n1; ++n) {
-          vx[n] += h * (fx[n] * imx[n] - (imx[n] > 0 ? damping * vx[n] : 0.0));
-          vy[n] += h * (fy[n] * imy[n] - (imy[n] > 0 ? damping * vy[n] : 0.0));
-          x[n] += dt * vx[n];
-          y[n] += dt * vy[n];
-          work += fex[n] * vx[n] + fey[n] * vy[n];
-          power += mass[n] * (vx[n] * vx[n] + vy[n] * vy[n]);
-        }
-        s[0] = work;
-        s[1] = power;
-      });
+  const auto kick = [&](std::size_t n0, std::size_t n1, double* s) {
+    double work = 0.0, power = 0.0;
+    for (std::size_t n = n0; n < n1; ++n) {
+      vx[n] += h * (fx[n] * imx[n] - (imx[n] > 0 ? damping * vx[n] : 0.0));
+      vy[n] += h * (fy[n] * imy[n] - (imy[n] > 0 ? damping * vy[n] : 0.0));
+      x[n] += dt * vx[n];
+      y[n] += dt * vy[n];
+      work += fex[n] * vx[n] + fey[n] * vy[n];
+      power += mass[n] * (vx[n] * vx[n] + vy[n] * vy[n]);
+    }
+    s[0] = work;
+    s[1] = power;
+  };
   wall_fx_ = wall_fy_ = 0;
-  compute_forces(t_new, energy);
+  std::array<double, 2> sums{};
+  if (threaded(triangles())) {  // the kick and the internal forces in one parallel region
+    size_node_blocks<2>(nn, work_.partial);
+    threaded_forces(elements(), energy, [&] {
+      node_blocks_on_team<2>(nn, work_.partial, kick);
+#pragma omp master
+      phases_.enter(Phase::forces);
+    });
+    sums = node_block_sums<2>(nn, work_.partial);
+    add_boundary_forces(t_new);  // enters its own phases
+    phases_.enter(Phase::nodal);
+  } else {
+    sums = node_blocks<2>(nn, work_.partial, kick);
+    compute_forces(t_new, energy);  // enters its own phases, then back to nodal
+  }
+  const auto [work_old, damp] = sums;
   wall_ix_ += h * wall_fx_;  // and in the second
   wall_iy_ += h * wall_fy_;
   // Friction power at v^{n+1/2} (the velocities of the evaluation) over the step.
@@ -490,6 +638,7 @@ void Solid::step(double dt, double t_new, bool energy) {
   external_work_ += 0.5 * dt * (work_old + work_new);
   last_dt_ = dt;
   damping_work_ += damping * dt * damp;
+  phases_.leave(caller);
 }
 
 Diagnostics Solid::diagnostics() const {

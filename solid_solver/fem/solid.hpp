@@ -26,6 +26,7 @@
 #include "solid_solver/material/law.hpp"
 #include "solid_solver/mesh/mesh.hpp"
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <span>
@@ -59,6 +60,61 @@ class ExternalLoad {
  public:
   virtual ~ExternalLoad() = default;
   virtual void add(const Solid& s, double t, std::span<double> fx, std::span<double> fy) = 0;
+};
+
+/// The phases of the solid's run that PhaseTimes tells apart (docs/SOLID.md, "Threads").
+enum class Phase : std::size_t {
+  other,       ///< none of the below: the coupling (reads, waits, advance), set-up
+  nodal,       ///< the half kicks and the drift (Solid::step)
+  forces,      ///< the internal forces and the crack band (Solid::compute_forces)
+  load,        ///< the external load (ExternalLoad::add)
+  contact,     ///< the contact forces (contact::Contact::add_forces)
+  split,       ///< the split pass (fracture::Fracture::split), less what it re-evaluates
+  bounds,      ///< the step bounds (CFL, motion, the window end's load)
+  erosion,     ///< the erosion check (fem::Erosion::apply)
+  window_end,  ///< diagnostics, the mapping, fragment counts, scalars at a window end
+  output,      ///< solid.h5 and the fragment files
+  count
+};
+
+/// Wall seconds per Phase (omp_get_wtime), each second booked to the one phase that is
+/// entered last (nested phases are not counted twice), and how often each was entered.
+/// Always kept (two clock reads per phase entered); the solid prints the table at the end
+/// of a run when BLAST_SOLID_PHASES is set (docs/SOLID.md, "Threads").
+class PhaseTimes {
+ public:
+  static constexpr std::size_t kCount = static_cast<std::size_t>(Phase::count);
+  PhaseTimes();
+  /// Books the time since the last switch to the current phase and enters p; returns the
+  /// phase left (for leave).
+  Phase enter(Phase p);
+  /// Books the time to the current phase and goes back to `p` (not counted as an entry).
+  void leave(Phase p);
+  double seconds(Phase p) const { return seconds_[static_cast<std::size_t>(p)]; }
+  std::uint64_t calls(Phase p) const { return calls_[static_cast<std::size_t>(p)]; }
+  static const char* name(Phase p);
+  /// The OpenMP threads a parallel region would use now.
+  static int threads();
+
+ private:
+  void book();
+  double seconds_[kCount] = {};
+  std::uint64_t calls_[kCount] = {};
+  Phase current_ = Phase::other;
+  double since_ = 0;
+};
+
+/// Enters a phase for the scope's lifetime.
+class PhaseScope {
+ public:
+  PhaseScope(PhaseTimes& t, Phase p) : t_(t), left_(t.enter(p)) {}
+  ~PhaseScope() { t_.leave(left_); }
+  PhaseScope(const PhaseScope&) = delete;
+  PhaseScope& operator=(const PhaseScope&) = delete;
+
+ private:
+  PhaseTimes& t_;
+  Phase left_;
 };
 
 /// What the solver reports per window (histories.csv).
@@ -212,6 +268,9 @@ class Solid {
   /// motion_time_step(). Recompute it when the search switches on (a split pass): it drops by
   /// sqrt(E / (E + 6 p)) then.
   double critical_time_step() const;
+  /// {critical_time_step(), motion_time_step(dfx, dfy)} from one pass over the triangles
+  /// (one parallel region in place of three; the same bits); dfx, dfy one per node.
+  std::array<double, 2> step_bounds(std::span<const double> dfx, std::span<const double> dfy) const;
   /// Evaluates internal and external forces at the current positions and time t (call once
   /// before the first step). With `energy` it also updates diagnostics().strain.
   void compute_forces(double t, bool energy);
@@ -225,6 +284,8 @@ class Solid {
   void cauchy_stress(std::span<double> out) const;
   /// Largest |value| of positions and velocities is finite (no NaN or inf anywhere).
   bool finite() const;
+  /// The run's time per phase (the solid's own and those its caller enters).
+  PhaseTimes& phases() const { return phases_; }
 
   // --- restart (solid_solver/fem/state.cpp) ------------------------------------------------
   /// Writes the whole state to `w`: the mesh after the splits, positions, velocities,
@@ -274,6 +335,7 @@ class Solid {
   std::vector<double> fcx_, fcy_;  ///< contact part of (fx, fy) while searching
   bool fc_in_f_ = false;           ///< (fcx_, fcy_) are in (fx, fy)
   ForceWorkspace work_;            ///< of compute_forces and step (docs/SOLID.md, "Threads")
+  mutable PhaseTimes phases_;      ///< time per phase (a measurement, not state)
   std::vector<fracture::PathEffect> path_;  ///< per triangle: its crack path's effect (threads)
 
   /// The named arrays and scalars of save() and load() (solid_solver/fem/state.cpp);
@@ -282,9 +344,19 @@ class Solid {
   static auto restart_arrays(S& s);
   void add_contact_forces();
   void add_boundary_forces(double t);
+  /// The internal part of compute_forces (fx, fy overwritten).
+  void internal_forces(bool energy);
   /// The internal forces on the threads (compute_forces on a large mesh; docs/SOLID.md,
-  /// "Threads"); energy: strain_ too.
-  void threaded_forces(const ElementData& el, bool energy);
+  /// "Threads"), in one parallel region whose threads first run before() (a loop over the
+  /// team: Solid::step's half kick); energy: strain_ too.
+  template <class Before>
+  void threaded_forces(const ElementData& el, bool energy, Before&& before);
+  /// The workspace of threaded_forces sized (and the node -> corner lists rebuilt after a
+  /// split), before its parallel region.
+  void prepare_threaded_forces(const ElementData& el);
+  /// The triangles' corner forces and their gather onto (fx, fy), on the calling team.
+  template <class Law>
+  void forces_on_team(const Law& law, const ElementData& el, bool energy);
 };
 
 }  // namespace blast::solid::fem
