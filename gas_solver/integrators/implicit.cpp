@@ -325,8 +325,9 @@ void ImplicitIntegrator::newton_direction(GasSolver& gas, double h, double res) 
     Cinv_[k] = s.Vp[n] / bound_speed2(s, n);  // header: the storage coefficient
   }
   assemble(g, s, h);
-  // the V-cycle of the step's first Newton matrix preconditions the later ones too (an SPD
-  // preconditioner of the same grid: CG stays exact); its set-up costs a dozen CG iterations
+  // the V-cycle of the step's first symmetric part C^-1 + h H preconditions the later Newton
+  // matrices too (any preconditioner of the same grid keeps BiCGSTAB exact, only its count
+  // changes); its set-up costs a dozen V-cycles
   if (!mg_current_) mg_.setup(A_);
   mg_current_ = true;
   b_pad_.assign(A_.size(), 0.0);

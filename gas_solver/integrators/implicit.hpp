@@ -3,12 +3,21 @@
 //
 // Unknowns: the nodal masses M. Residual F(M) = M - M^n + h H(rho(M)) p(M), with
 // rho = M/Vp and p = P(rho, T) at the pore volume and temperature of the step start
-// (linearly implicit in T and Vp: the full step 8 follows the solve). Newton with the
-// Jacobian's EOS part and a Picard (frozen) H:
-//     (C^-1 + h H) z = -F,   dM = C^-1 z,   C = diag(w / Vp),   w = max(c_e², p/rho)
-// — a symmetric positive-definite 9-point system, solved by conjugate gradient preconditioned
-// by a multigrid V-cycle (its iteration count depends on h / explicit bound, not on the
-// grid size at a fixed ratio). The storage coefficient w is bound_speed2 (gas_solver/update.hpp),
+// (linearly implicit in T and Vp: the full step 8 follows the solve). Newton with the full
+// Jacobian, in the variables z = C dM:
+//     J z = -F,   J = C^-1 + h H + h (dH/dM p) C^-1,   dM = C^-1 z,   C = diag(w / Vp),
+//     w = max(c_e², p/rho)
+// where dH/dM p is the derivative of the element coefficients t K phi_e rho_e (rho_e the mean of
+// the element's M/Vp) with respect to the masses: a 9-point stencil, not symmetric. Without it
+// (a Picard H) Newton converged linearly, 0.25-0.3 per iteration where gas floods empty pores
+// (docs/GAS.md, "Implicit against explicit (issue 13, item 4)"). J z = -F is solved by BiCGSTAB
+// preconditioned by a multigrid V-cycle of the symmetric positive-definite part C^-1 + h H,
+// inexactly (relative residual max(linear_tolerance, min(0.1, max |F| / max M)), which keeps
+// the convergence quadratic). The correction is cut per node so that each node keeps a tenth of
+// its mass (positivity without one global damping factor set by the worst node), and halved
+// until |F|_2 decreases by the Armijo factor (a descent direction of |F|_2 wherever w = c_e²).
+// A Newton whose max |F| does not halve in 3 iterations in a row gives the step up: it is taken
+// again with h / 2. The storage coefficient w is bound_speed2 (gas_solver/update.hpp),
 // the explicit bound's speed²: c_e² itself (exact Newton) where c_e² >= p/rho, p/rho where the
 // Cook law's c_e² falls below it (above 2.5 g/cm³; negative at 2.73-8.28 g/cm³, where c_e²
 // made C^-1 + h H indefinite and Newton diverge). The residual F is unchanged, so a converged
@@ -22,8 +31,8 @@
 // Euler is (h²/2) M'' ~ (h/2) |H p(new) - H p(old)|, so each step's estimate is
 //     est = (h/2) max_n |q_n(M^{n+1}) - q_n(M^n)| / max M      (q = H p, the mass flux)
 // from the flux of the first and of the converged Newton iterate (no extra evaluation). A step
-// with est > step_tolerance (or whose Newton does not converge) is taken again from the same
-// state with h * max(0.2, 0.9 sqrt(tol/est)); an accepted one sets the next h to
+// with est > step_tolerance is taken again from the same state with h * max(0.2,
+// 0.9 sqrt(tol/est)) (h / 2 if its Newton gave up); an accepted one sets the next h to
 // h * min(5, 0.9 sqrt(tol/est)). Each advance() call starts from its whole interval (a
 // checkpoint restores the solver, not the integrator: the steps depend on the solver alone).
 // The burn is a source between steps that est cannot see: max_step ends a step at most one

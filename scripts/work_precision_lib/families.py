@@ -294,10 +294,10 @@ def flow(env, quick):
         s = derive(base, pid, dict(grid, **{"gas.time_integration": {"type": "explicit",
                                                                      "safety_factor": f}}), end)
         pts.append(Point(pid, f"explicit {n}²", "safety_factor", f, s, ref))
-    # 1e-2 and 3e-3: the centre error of backward Euler goes as step_tolerance^(1/2) (docs/GAS.md,
-    # "Implicit against explicit"); 1e-2 gives about 1.5 % at 192², so 3e-3 is the pair's side
-    # below 1 %; 1e-4 takes steps of the explicit bound's size there and cannot win
-    for tol in ([1e-2, 3e-3] if not quick else [1e-2]):
+    # 3e-3 and 1e-3: the centre error of backward Euler is first order in step_tolerance here
+    # (at 96², 1.9 / 0.62 / 0.20 % at 1e-2 / 3e-3 / 1e-3: docs/GAS.md, "Implicit against
+    # explicit"), so the pair is the side below 1 %; 1e-4 takes steps of the explicit bound's size
+    for tol in ([3e-3, 1e-3] if not quick else [1e-2]):
         pid = f"flow-implicit-{n}-tol{tag(tol)}"
         s = derive(base, pid, dict(grid, **{"gas.time_integration": {"type": "implicit",
                                                                      "step_tolerance": tol}}), end)
