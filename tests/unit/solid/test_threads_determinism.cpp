@@ -7,7 +7,8 @@
 // solid-volume mapping (eq. 28) in its threaded chunks: the same bits at one and two threads,
 // and the clipping reference to round-off. The G-grid gas load on many edges: the same bits
 // at one and two threads as edge by edge (the serial loop's additions in its order); the
-// CFL and motion bounds' minima the same at both.
+// CFL and motion bounds' minima the same at both, and the one-pass bounds those of the two
+// calls. An elastic rock stepped with the kick in the force loop's region: the same bits.
 #include "common/grid/solid_volume.hpp"
 #include "solid_solver/contact/contact.hpp"
 #include "solid_solver/fracture/fracture.hpp"
@@ -200,6 +201,45 @@ struct ManyEdges {
   }
 };
 
+// Solid::step runs its first half kick and drift in the force loop's parallel region (one
+// region per step): an elastic rock (no crack band: the elastic kernel's pass) stepped with
+// and without the energy gives the same bits twice at each thread count and at 1 as at 2.
+TEST(Threads, ElasticSteppingInOneRegionIsBitwiseTheSameAtOneAndTwoThreads) {
+  const auto run = [](int threads) {
+    ManyEdges me;
+    const mesh::Mesh ref = me.m;
+    omp_set_num_threads(threads);
+    fem::Solid s(std::move(me.m),
+                 material::StVenantKirchhoff{material::lame(kYoung, 0.25, material::Plane::strain)},
+                 4200, 1.0);
+    s.damping = 50;  // the damping power's block sums too
+    for (std::size_t n = 0; n < s.nodes(); ++n) {
+      s.vx[n] = 30 * std::cos(9 * ref.y[n]);
+      s.vy[n] = 20 * std::sin(13 * ref.x[n]);
+    }
+    s.compute_forces(0, true);
+    const double dt = 0.5 * s.cfl_time_step();
+    for (int k = 1; k <= 40; ++k) s.step(dt, k * dt, k % 4 == 0);
+    omp_set_num_threads(1);
+    std::vector<double> v;
+    for (const auto* a : {&s.x, &s.y, &s.vx, &s.vy, &s.fx, &s.fy})
+      v.insert(v.end(), a->begin(), a->end());
+    const fem::Diagnostics d = s.diagnostics();
+    v.insert(v.end(), {d.strain, d.external_work, d.damping_work, d.kinetic});
+    return v;
+  };
+  const std::vector<double> one_a = run(1), one_b = run(1), two_a = run(2), two_b = run(2);
+  ASSERT_EQ(one_a.size(), two_a.size());
+  const auto same = [](const std::vector<double>& a, const std::vector<double>& b) {
+    return std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+  };
+  EXPECT_TRUE(same(one_a, one_b)) << "1 thread, two runs";
+  EXPECT_TRUE(same(two_a, two_b)) << "2 threads, two runs";
+  EXPECT_TRUE(same(one_a, two_a)) << "1 thread against 2";
+  EXPECT_GT(one_a[one_a.size() - 4], 0) << "no strain energy: the rock did not deform";
+  EXPECT_GT(one_a[one_a.size() - 2], 0) << "no damping work";
+}
+
 TEST(Threads, GridPressureLoadIsBitwiseTheSameAtOneAndTwoThreadsAsEdgeByEdge) {
   const ManyEdges me;
   ASSERT_GE(me.w.size(), 2 * loads::kThreadEdges);
@@ -267,6 +307,22 @@ TEST(Threads, StepBoundsAreTheSameAtOneAndTwoThreads) {
       << "cfl " << one[0] << " / " << two[0] << " s, motion " << one[1] << " / " << two[1] << " s";
   EXPECT_GT(one[0], 0);
   EXPECT_TRUE(std::isfinite(one[1]));
+  // The one-pass bounds of the window's step (solid_solver/main.cpp) are the two calls'.
+  std::vector<double> dfx(s.nodes()), dfy(s.nodes());
+  for (std::size_t n = 0; n < s.nodes(); ++n) {
+    dfx[n] = 1e9 * std::cos(7 * ref.x[n]);
+    dfy[n] = -2e9 * std::sin(5 * ref.y[n]);
+  }
+  for (const int threads : {1, 2, 1, 2}) {
+    omp_set_num_threads(threads);
+    const std::array<double, 2> calls{s.critical_time_step(), s.motion_time_step(dfx, dfy)};
+    const std::array<double, 2> pass = s.step_bounds(dfx, dfy);
+    omp_set_num_threads(1);
+    EXPECT_EQ(std::memcmp(calls.data(), pass.data(), sizeof calls), 0)
+        << threads << " threads: critical " << calls[0] << " / " << pass[0] << " s, motion "
+        << calls[1] << " / " << pass[1] << " s";
+    EXPECT_LT(pass[1], one[1]) << "the extra forces must bind the motion bound";
+  }
 }
 
 }  // namespace
