@@ -22,6 +22,10 @@ constexpr std::size_t kThreadPairs = 2048;
 /// memory (kHitBlock x sizeof(HitResult), about 1.6 MB) at any mesh size.
 constexpr std::size_t kHitBlock = 8192;
 
+/// Rejections a pair without a lasting witness waits before looking for one again (any value
+/// gives the same forces: a witness only skips pairs the narrow phase rejects).
+constexpr std::uint8_t kWitnessRetry = 8;
+
 bool threaded(std::size_t work) { return work >= kThreadPairs && omp_get_max_threads() > 1; }
 
 }  // namespace
@@ -72,10 +76,12 @@ std::vector<std::array<std::int32_t, 2>> Contact::candidate_pairs() const {
   return out;
 }
 
-void Contact::update_boxes(std::span<const double> x, std::span<const double> y) {
+void Contact::update_boxes(std::span<const double> x, std::span<const double> y, bool moved) {
   const std::size_t n = slot_triangle_.size();
+  const std::size_t before = moved ? std::min(n, slot_xy_.size() / 6) : 0;
   boxes_.resize(n);
   slot_xy_.resize(6 * n);
+  slot_travel_.resize(n, 0.0);  // appended slots start at 0: their pairs are all new
 #pragma omp parallel for schedule(static) if (threaded(n))
   for (std::size_t s = 0; s < n; ++s) {
     const auto i = static_cast<std::size_t>(slot_nodes_[3 * s]);
@@ -84,7 +90,17 @@ void Contact::update_boxes(std::span<const double> x, std::span<const double> y)
     boxes_[s] = {std::min({x[i], x[j], x[k]}), std::min({y[i], y[j], y[k]}),
                  std::max({x[i], x[j], x[k]}), std::max({y[i], y[j], y[k]})};
     double* c = &slot_xy_[6 * s];
-    c[0] = x[i], c[1] = x[j], c[2] = x[k], c[3] = y[i], c[4] = y[j], c[5] = y[k];
+    const double now[6] = {x[i], x[j], x[k], y[i], y[j], y[k]};
+    if (s < before) {
+      double worst = 0;  // the largest squared displacement of the slot's vertices
+      for (int v = 0; v < 3; ++v) {
+        const double dx = now[v] - c[v], dy = now[3 + v] - c[3 + v];
+        worst = std::max(worst, dx * dx + dy * dy);
+      }
+      // 1 + 1e-12: the round-off of the squares and the root, so the travel is a bound.
+      slot_travel_[s] += std::sqrt(worst) * (1 + 1e-12);
+    }
+    for (int v = 0; v < 6; ++v) c[v] = now[v];
   }
 }
 
@@ -137,7 +153,7 @@ void Contact::rebuild(std::span<const std::int32_t> tri, std::span<const std::ui
   x_ref_.assign(x.begin(), x.end());
   y_ref_.assign(y.begin(), y.end());
   // 2. Current boxes; the skin (resolved once), boxes grown by skin/2 on every side.
-  update_boxes(x, y);
+  update_boxes(x, y, false);
   if (skin_ <= 0) {
     double side = 0;
     for (const Box& b : boxes_) side = std::max({side, b.xmax - b.xmin, b.ymax - b.ymin});
@@ -164,8 +180,11 @@ void Contact::rebuild(std::span<const std::int32_t> tri, std::span<const std::ui
     for (std::size_t k = 0; k < 3; ++k)
       permuted_[3 * q + k] = slot_nodes_[3 * static_cast<std::size_t>(perm[q]) + k];
   slot_nodes_.swap(permuted_);
-  update_boxes(x, y);
+  update_boxes(x, y, false);
   carry_first_seen(old_keys, old_e0);
+  wake_.assign(broad_.size(), 0.0);  // every pair awake: no witness yet
+  retry_.assign(broad_.size(), 0);
+  slot_travel_.assign(slot_triangle_.size(), 0.0);
   built_triangles_ = tri.size() / 3;
   built_nodes_ = x.size();
   vertex_built_ = vertex_nodes_;
@@ -276,14 +295,7 @@ bool Contact::update_list(std::span<const std::int32_t> tri, std::span<const std
   std::vector<std::int32_t> carried;
   if (!broad_.update(boxes, slot_nodes, list, vertex_nodes_, carried)) return false;
   // Commit: the pairs' first-seen and last energies follow them; the new ones are unseen.
-  std::vector<double> e0(broad_.size(), -1.0), last(broad_.size(), 0.0);
-  for (std::size_t k = 0; k < carried.size(); ++k) {
-    const auto to = static_cast<std::size_t>(carried[k]);
-    if (k < pair_e0_.size()) e0[to] = pair_e0_[k];
-    if (k < pair_energy_.size()) last[to] = pair_energy_[k];
-  }
-  pair_e0_.swap(e0);
-  if (!pair_energy_.empty()) pair_energy_.swap(last);
+  carry_pairs(carried, touched);
   slot_triangle_.swap(slots);
   slot_nodes_.swap(slot_nodes);
   x_ref_.swap(rx);
@@ -298,6 +310,30 @@ bool Contact::update_list(std::span<const std::int32_t> tri, std::span<const std
   valid_ = true;
   ++stats_.updates;
   return true;
+}
+
+void Contact::carry_pairs(const std::vector<std::int32_t>& carried,
+                          const std::vector<std::uint8_t>& touched) {
+  // Witnesses too (update_boxes measures the vertices' motion from the last call), except
+  // those of a re-pointed slot: a node the witness saw common to both triangles may now be
+  // two, which move apart.
+  std::vector<double> e0(broad_.size(), -1.0), last(broad_.size(), 0.0), wake(broad_.size(), 0.0);
+  std::vector<std::uint8_t> retry(broad_.size(), 0);
+  for (std::size_t k = 0; k < carried.size(); ++k) {
+    const auto to = static_cast<std::size_t>(carried[k]);
+    if (k < pair_e0_.size()) e0[to] = pair_e0_[k];
+    if (k < pair_energy_.size()) last[to] = pair_energy_[k];
+    const auto p = static_cast<std::size_t>(broad_.first()[to]);
+    const auto q = static_cast<std::size_t>(broad_.second()[to]);
+    if (k < wake_.size() && !touched[p] && !touched[q]) {
+      wake[to] = wake_[k];
+      retry[to] = retry_[k];
+    }
+  }
+  pair_e0_.swap(e0);
+  wake_.swap(wake);
+  retry_.swap(retry);
+  if (!pair_energy_.empty()) pair_energy_.swap(last);
 }
 
 bool Contact::moved_beyond_skin(std::span<const double> x, std::span<const double> y) const {
@@ -323,7 +359,8 @@ std::size_t Contact::overlapping_boxes() {
   hit_q_.resize(second.size());
   hit_k_.resize(second.size());
   pair_energy_.assign(second.size(), 0.0);
-  assert(pair_e0_.size() == second.size());
+  assert(pair_e0_.size() == second.size() && wake_.size() == second.size());
+  const double* travel = slot_travel_.data();
   const std::size_t rows = offsets.empty() ? 0 : offsets.size() - 1;
   const bool par = threaded(second.size());
   const std::size_t ranges = par ? static_cast<std::size_t>(omp_get_max_threads()) : 1;
@@ -331,22 +368,41 @@ std::size_t Contact::overlapping_boxes() {
 #pragma omp parallel for schedule(static, 1) if (par)
   for (std::size_t r = 0; r < ranges; ++r) {
     const std::size_t p0 = rows * r / ranges, p1 = rows * (r + 1) / ranges;
-    std::size_t nh = p0 < p1 ? static_cast<std::size_t>(offsets[p0]) : 0;
-    const std::size_t begin = nh;
-    for (std::size_t p = p0; p < p1; ++p) {
-      const Box b = boxes_[p];
+    const std::size_t begin = p0 < p1 ? static_cast<std::size_t>(offsets[p0]) : 0;
+    // a. The pairs awake (not proven apart by a margin their nodes have not yet travelled:
+    //    docs/CONTACT.md §3), compacted without branches: one read of wake_ per candidate.
+    std::size_t na = begin;
+    for (std::size_t p = p0; p < p1; ++p)
       for (auto k = static_cast<std::size_t>(offsets[p]);
            k < static_cast<std::size_t>(offsets[p + 1]); ++k) {
-        const std::int32_t q = second[k];
-        const Box& c = boxes_[static_cast<std::size_t>(q)];
-        hit_p_[nh] = static_cast<std::int32_t>(p);
-        hit_q_[nh] = q;
-        hit_k_[nh] = static_cast<std::int32_t>(k);
-        const bool hit = (b.xmin <= c.xmax) & (c.xmin <= b.xmax) & (b.ymin <= c.ymax) &
-                         (c.ymin <= b.ymax);
-        pair_e0_[k] = hit ? pair_e0_[k] : 0.0;  // apart: a later overlap is a new contact
-        nh += static_cast<std::size_t>(hit);
+        hit_p_[na] = static_cast<std::int32_t>(p);
+        hit_k_[na] = static_cast<std::int32_t>(k);
+        na += static_cast<std::size_t>(
+            travel[p] + travel[static_cast<std::size_t>(second[k])] >= wake_[k]);
       }
+    // b. Of those, the ones whose current boxes overlap, compacted in place (the write index
+    //    never passes the read index).
+    std::size_t nh = begin;
+    for (std::size_t i = begin; i < na; ++i) {
+      const std::int32_t p = hit_p_[i], kk = hit_k_[i];
+      const auto k = static_cast<std::size_t>(kk);
+      const std::int32_t q = second[k];
+      const Box& b = boxes_[static_cast<std::size_t>(p)];
+      const Box& c = boxes_[static_cast<std::size_t>(q)];
+      hit_p_[nh] = p;
+      hit_q_[nh] = q;
+      hit_k_[nh] = kk;
+      const bool hit =
+          (b.xmin <= c.xmax) & (c.xmin <= b.xmax) & (b.ymin <= c.ymax) & (c.ymin <= b.ymax);
+      pair_e0_[k] = hit ? pair_e0_[k] : 0.0;  // apart: a later overlap is a new contact
+      // Apart by a gap g along an axis: each box moves by at most its slot's travel, so they
+      // stay apart until the two travels have grown by g together (0.9 g: the gap's round-off).
+      const double gap = std::max(std::max(c.xmin - b.xmax, b.xmin - c.xmax),
+                                  std::max(c.ymin - b.ymax, b.ymin - c.ymax));
+      const double both =
+          travel[static_cast<std::size_t>(p)] + travel[static_cast<std::size_t>(q)];
+      wake_[k] = hit ? wake_[k] : both + 0.9 * gap;
+      nh += static_cast<std::size_t>(hit);
     }
     range_hits_[r] = nh - begin;
   }
@@ -386,6 +442,26 @@ bool Contact::evaluate_hit(std::size_t h, std::span<const double> vx, std::span<
   const auto k = static_cast<std::size_t>(hit_k_[h]);
   if (!contact::pair_forces(gc, gt, pt, p)) {
     pair_e0_[k] = 0.0;  // apart: a later overlap is a new contact
+    // Its witness: skipped until its nodes may have moved apart_travel (0.9 of it, and less
+    // an allowance for the coordinates' round-off). A pair without one (touching: the two
+    // sides of a closed crack) tries again only after kWitnessRetry more rejections, as
+    // looking costs about what the rejection does.
+    if (retry_[k] > 0) {
+      --retry_[k];
+      return false;
+    }
+    std::int32_t node[6];
+    for (std::size_t i = 0; i < 3; ++i) {
+      node[i] = slot_nodes_[3 * sa + i];
+      node[3 + i] = slot_nodes_[3 * sb + i];
+    }
+    // Every vertex moves by at most the larger of the two slots' travels, so by at most
+    // their sum.
+    const double d = 0.9 * apart_travel(px, py, node) - 1e-14 * (std::abs(ox) + std::abs(oy));
+    if (d > 0)
+      wake_[k] = slot_travel_[sa] + slot_travel_[sb] + d;
+    else
+      retry_[k] = kWitnessRetry;
     return false;
   }
   if (!params_.count_first_overlap && !beyond_first_overlap(k, p)) return false;
@@ -566,7 +642,7 @@ void Contact::add_forces(std::span<const std::int32_t> tri, std::span<const std:
   if ((changed && !updated) || moved_beyond_skin(x, y))
     rebuild(tri, active, x, y);
   else
-    update_boxes(x, y);
+    update_boxes(x, y, true);
   stats_.triangles = slot_triangle_.size();
   stats_.candidates = broad_.size();
   // The last forces' friction at these velocities: the half kick after their evaluation.

@@ -58,7 +58,9 @@ struct Wall {
 struct Statistics {
   std::size_t triangles = 0;   ///< taking part (active)
   std::size_t candidates = 0;  ///< candidate pairs in the Verlet list
-  std::size_t tested = 0;      ///< pairs whose current boxes overlap (narrow phase run)
+  /// pairs whose current boxes overlap and whose witness does not prove them apart (narrow
+  /// phase run; docs/CONTACT.md §3)
+  std::size_t tested = 0;
   std::size_t in_contact = 0;  ///< pairs with a positive overlap area
   std::size_t wall_nodes = 0;  ///< nodes behind a wall
   std::size_t rebuilds = 0;    ///< candidate-list builds since construction
@@ -168,6 +170,10 @@ class Contact {
   bool split_changes(std::span<const std::int32_t> tri, std::size_t nodes,
                      std::vector<std::int32_t>& slot_nodes, std::vector<std::int32_t>& origin,
                      std::vector<std::uint8_t>& touched);
+  /// After broad_.update: the first-seen and last energies, the witnesses of the old pairs
+  /// moved to their new indices (`carried`), the witnesses of pairs of `touched` slots dropped.
+  void carry_pairs(const std::vector<std::int32_t>& carried,
+                   const std::vector<std::uint8_t>& touched);
   bool moved_beyond_skin(std::span<const double> x, std::span<const double> y) const;
   /// The first-seen energies of the pairs of the last list that are in the new one (by
   /// their triangles), -1 for the pairs new to the list; called around broad_.build.
@@ -177,7 +183,10 @@ class Contact {
   /// Scales the pair's forces and energy to the penetration beyond its first-seen overlap;
   /// false when nothing is left of it.
   bool beyond_first_overlap(std::size_t k, PairForces& p);
-  void update_boxes(std::span<const double> x, std::span<const double> y);
+  /// The slots' current boxes and coordinates; `moved`: the slots are those of the last call
+  /// (the first ones, at least), so each one's largest vertex displacement since it is added
+  /// to its slot_travel_.
+  void update_boxes(std::span<const double> x, std::span<const double> y, bool moved);
   /// The candidates whose current boxes overlap into hit_p_, hit_q_, hit_k_ (returns their
   /// number); the first-seen energy of the others is 0 (apart).
   std::size_t overlapping_boxes();
@@ -227,6 +236,13 @@ class Contact {
   // was given at the last evaluation (J).
   std::vector<double> pair_e0_, pair_energy_;
   std::vector<std::int32_t> hit_k_;  ///< candidate index of each hit, this step
+  // Witnesses (docs/CONTACT.md §3): slot_travel_ (m, per slot) bounds from above the sum over
+  // the calls of the largest displacement of the slot's vertices; a pair proven apart with a
+  // margin d (its boxes, or apart_travel) when its two slots' travels summed to T cannot
+  // touch while they sum to less than T + d, its wake_.
+  std::vector<double> slot_travel_;
+  std::vector<double> wake_;  ///< per candidate pair (the list's order), m of summed travel
+  std::vector<std::uint8_t> retry_;  ///< per pair: rejections to wait before a new witness
   std::vector<std::size_t> range_hits_;  ///< hits of each row range (threaded box filter)
   std::vector<HitResult> results_;       ///< slots of the hits of one block
   std::vector<std::uint8_t> touching_;   ///< 1: the block's hit has a force

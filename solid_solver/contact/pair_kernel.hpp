@@ -34,6 +34,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 
 namespace blast::solid::contact {
 
@@ -207,6 +208,42 @@ inline void clip_edges(const TriangleGeometry& c, const TriangleGeometry& t, con
 }
 
 }  // namespace detail
+
+/// How far (m) every vertex of the pair (vertices 0..2 the contactor's, 3..5 the target's,
+/// counter-clockwise, with their node indices) may move, each in its own way, while the
+/// separation test of pair_forces is sure to reject the pair: a side line x_i -> x_j of one
+/// triangle with every vertex of the other strictly outside it — vertices that are that
+/// side's own nodes (a common node) stay on it — and the triangle's third vertex strictly
+/// inside (so its barycentrics keep their sign). With u = x_j - x_i and w = v - x_i for a
+/// vertex v, the margin m = |cross(u, w)| changes by at most 2 delta (|u| + |w|) + 4 delta²
+/// <= 4 delta D + 4 delta² when every vertex moves by at most delta (D >= any distance
+/// between two vertices: the L1 size of the pair's box), so the pair stays rejected while
+/// delta < m / (2 D + sqrt(4 D² + 4 m)), m the least margin of the best side. 0 when no side
+/// separates with a margin (touching, overlapping, a common node not on the side). The pair's
+/// "witness" (docs/CONTACT.md §3): Contact skips it until its nodes may have moved this far.
+inline double apart_travel(const double px[6], const double py[6], const std::int32_t node[6]) {
+  const double dsize = *std::max_element(px, px + 6) - *std::min_element(px, px + 6) +
+                       *std::max_element(py, py + 6) - *std::min_element(py, py + 6);
+  double best = 1e-12 * dsize * dsize;  // margins below this are the cross products' round-off
+  bool found = false;
+  for (int side = 0; side < 2; ++side) {
+    const int a0 = 3 * side, b0 = 3 - a0;
+    for (int e = 0; e < 3; ++e) {
+      const int i = a0 + e, j = a0 + (e + 1) % 3, k = a0 + (e + 2) % 3;
+      const double ux = px[j] - px[i], uy = py[j] - py[i];
+      double m = ux * (py[k] - py[i]) - uy * (px[k] - px[i]);  // the third vertex: inside
+      for (int v = b0; v < b0 + 3; ++v) {
+        if (node[v] == node[i] || node[v] == node[j]) continue;  // on the line, always
+        const double out = uy * (px[v] - px[i]) - ux * (py[v] - py[i]);  // -cross(u, w)
+        m = node[v] == node[k] ? 0.0 : std::min(m, out);
+      }
+      found = found || m > best;
+      best = std::max(best, m);
+    }
+  }
+  if (!found) return 0.0;
+  return best / (2 * dsize + std::sqrt(4 * dsize * dsize + 4 * best));
+}
 
 /// The penalty forces of the pair (c, t) into `out`; `pt` = penalty (Pa) times thickness (m).
 /// Returns false (and leaves `out` undefined) when the triangles do not overlap: then there

@@ -2,8 +2,9 @@
 // solid_solver/restart/stream.hpp): the Verlet list and the positions it was built from, the
 // skin, the friction forces of the last evaluation (their power opens the next step's), the
 // walls' forces, the statistics and each pair's first-seen and last energy, so that the next
-// evaluations find the same pairs in the same order and penalise the same penetrations. The current boxes and the build's scratch are not state: add_forces rebuilds
-// or updates them first.
+// evaluations find the same pairs in the same order and penalise the same penetrations; the
+// pairs' witnesses and the slots' travels and coordinates they are measured from. The current
+// boxes and the build's scratch are not state: add_forces rebuilds or updates them first.
 #include "solid_solver/contact/contact.hpp"
 #include "solid_solver/restart/stream.hpp"
 
@@ -93,6 +94,13 @@ void Contact::save(restart::Writer& w) const {
   broad_.save(w);
   w.array("contact.pair_first_seen_energy", pair_e0_);
   w.array("contact.pair_energy", pair_energy_);
+  // The witnesses (docs/CONTACT.md §3) and the coordinates the next call measures the travel
+  // from: not needed for the same forces (a pair asleep is one the narrow phase rejects), but
+  // for the same statistics.
+  w.array("contact.slot_travel", slot_travel_);
+  w.array("contact.pair_wake", wake_);
+  w.array("contact.pair_retry", retry_);
+  w.array("contact.slot_xy", slot_xy_);
 }
 
 void Contact::load(restart::Reader& r, std::size_t triangles, std::size_t nodes) {
@@ -133,6 +141,14 @@ void Contact::load(restart::Reader& r, std::size_t triangles, std::size_t nodes)
   pair_energy_ = r.array_any<double>("contact.pair_energy");
   r.check(pair_energy_.empty() || pair_energy_.size() == broad_.size(), "contact.pair_energy",
           fmt::format("holds {} values for {} pairs", pair_energy_.size(), broad_.size()));
+  slot_travel_ = r.array_any<double>("contact.slot_travel");
+  r.check(slot_travel_.size() <= slots, "contact.slot_travel",
+          fmt::format("holds {} values for {} slots", slot_travel_.size(), slots));
+  wake_ = r.array<double>("contact.pair_wake", broad_.size());
+  retry_ = r.array<std::uint8_t>("contact.pair_retry", broad_.size());
+  slot_xy_ = r.array_any<double>("contact.slot_xy");
+  r.check(slot_xy_.empty() || slot_xy_.size() == 6 * slots, "contact.slot_xy",
+          fmt::format("holds {} values for {} slots", slot_xy_.size(), slots));
 }
 
 }  // namespace blast::solid::contact

@@ -114,20 +114,33 @@ struct Phase {
   double t_end = 0;
   int fragments = 1;
   Timer timer;
+  double candidates = 0, tested = 0, in_contact = 0;  ///< contact pairs summed over the steps
 };
 
 void print_phases(const std::vector<Phase>& phases, std::size_t nt, double bare) {
   fmt::print(
       "| phase | steps | to t (s) | fragments at its end | M triangle-steps / CPU s | "
-      "M triangle-steps / wall s | ratio to the bare kernel (CPU) |\n| --- | --- | --- | --- | "
-      "--- | --- | --- |\n");
+      "M triangle-steps / wall s | ratio to the bare kernel (CPU) | contact candidates / step | "
+      "box overlaps / step | in contact / step |\n| --- | --- | --- | --- | --- | --- | --- | --- "
+      "| --- | --- |\n");
   for (const Phase& p : phases) {
     if (p.steps == 0) continue;
     const double work = static_cast<double>(nt) * p.steps;
-    fmt::print("| {} | {} | {:.3e} | {} | {:.2f} | {:.2f} | {:.3f} |\n", p.name, p.steps, p.t_end,
-               p.fragments, work / p.timer.cpu * 1e-6, work / p.timer.wall * 1e-6,
-               work / p.timer.cpu / bare);
+    const double n = p.steps;
+    fmt::print("| {} | {} | {:.3e} | {} | {:.2f} | {:.2f} | {:.3f} | {:.0f} | {:.0f} | {:.0f} |\n",
+               p.name, p.steps, p.t_end, p.fragments, work / p.timer.cpu * 1e-6,
+               work / p.timer.wall * 1e-6, work / p.timer.cpu / bare, p.candidates / n,
+               p.tested / n, p.in_contact / n);
   }
+}
+
+/// With BENCH_FDEM_PERF_FIFO set to the control fifo of `perf record --control=fifo:PATH -D -1`,
+/// writes "enable" to it: the profile then covers the fragmented phase only (docs/CONTACT.md §9).
+void profile_from_here() {
+  const char* fifo = std::getenv("BENCH_FDEM_PERF_FIFO");
+  if (fifo == nullptr) return;
+  std::ofstream ctl(fifo);
+  ctl << "enable" << std::endl;
 }
 
 void run_phases(double end_time) {
@@ -156,11 +169,19 @@ void run_phases(double end_time) {
     total.stop();
     ++phases[phase].steps;
     phases[phase].t_end = t;
+    if (const contact::Contact* c = s.contact(); c != nullptr && s.contact_searching()) {
+      phases[phase].candidates += static_cast<double>(c->statistics().candidates);
+      phases[phase].tested += static_cast<double>(c->statistics().tested);
+      phases[phase].in_contact += static_cast<double>(c->statistics().in_contact);
+    }
     if (s.mesh_version() != version) {
       version = s.mesh_version();
       fragments = fragments::label(s.mesh().tri, s.nodes()).count;
       if (phase == 0) phase = 1;
-      if (phase == 1 && fragments >= kFragmentedPerTriangle * static_cast<double>(nt)) phase = 2;
+      if (phase == 1 && fragments >= kFragmentedPerTriangle * static_cast<double>(nt)) {
+        phase = 2;
+        profile_from_here();
+      }
     }
     phases[phase].fragments = fragments;
   }
