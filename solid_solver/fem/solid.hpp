@@ -238,9 +238,12 @@ class Solid {
   bool contact_searching() const { return contact_ != nullptr && searching_; }
   /// One flag per triangle: 1 when it has a free edge (takes part in contact).
   std::span<const std::uint8_t> contact_mask() const { return active_; }
-  /// Triangle e got a free edge (a crack face): it takes part in contact from now on.
+  /// Triangle e got a free edge (a crack face): it takes part in contact from now on, unless
+  /// it is eroded (a split at a node of an eroded triangle's fan gives it a face too; eroded
+  /// triangles, often inverted, stay out of contact; why:
+  /// docs/STRESS.md, "Eroded triangles back in contact").
   void mark_free_edge(std::size_t e) {
-    if (!active_.empty()) active_[e] = 1;
+    if (!active_.empty() && !eroded_[e]) active_[e] = 1;
   }
   /// After a split pass that changed the mesh (call after mark_free_edge): switches the
   /// contact search on and makes it rebuild its candidates; bumps mesh_version().

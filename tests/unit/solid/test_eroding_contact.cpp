@@ -181,5 +181,50 @@ TEST(ErodingContact, AnErodedTrianglesPairEnergyLeavesWithIt) {
               1e-12 * before.contact);
 }
 
+TEST(ErodingContact, AnErodedTriangleStaysOutOfContactWhenASplitGivesItAFace) {
+  // A split pass marks every triangle of a split node's fan that gets a crack face
+  // (fracture::Fracture::refresh_boundary), eroded ones included. An eroded triangle is a free
+  // particle set, crushed and often inverted: back in contact, its pairs were energy from
+  // nothing (E / 100 to 0.25 ms: 3.8e6 J of residual; measured in
+  // docs/STRESS.md, "Eroded triangles back in contact"). Here t is eroded, marked again as a
+  // split pass does, and its free nodes move on into c: no contact energy, no force, the
+  // residual unchanged.
+  mesh::Mesh m;
+  m.x = {0.0, 1.0, 0.0, 0.6, 1.6, 0.6};
+  m.y = {0.0, 0.0, 1.0, 0.6, 0.6, 1.6};
+  m.tri = {0, 1, 2, 3, 4, 5};
+  fem::Solid s(std::move(m),
+               material::StVenantKirchhoff{material::lame(28e9, 0.1, material::Plane::strain)},
+               4200, 1.0);
+  s.set_contact(std::make_unique<contact::Contact>(contact::Parameters{.penalty = kPenalty, .skin = 1.0}),
+                28e9, true);
+  s.compute_forces(0.0, true);
+  for (std::size_t i = 3; i < 6; ++i) s.x[i] -= 0.25, s.y[i] -= 0.25;  // into c
+  s.compute_forces(0.0, true);
+  ASSERT_GT(s.diagnostics().contact, 0.0);
+  s.erode(1);
+  const double residual = fem::energy_residual(s.diagnostics(), 0);
+  s.mark_free_edge(1);  // what a split pass at one of its nodes does
+  s.mesh_changed();
+  s.compute_forces(0.0, true);
+  double worst = 0;
+  for (int step = 1; step <= 4; ++step) {  // its free nodes move on into c
+    for (std::size_t i = 3; i < 6; ++i) s.x[i] -= 0.05, s.y[i] -= 0.05;
+    s.compute_forces(0.0, true);
+    worst = std::max(worst, std::abs(s.diagnostics().contact));
+  }
+  const double moved = fem::energy_residual(s.diagnostics(), 0);
+  std::printf("eroded and marked again: contact mask %d, largest contact energy %.3e J, residual "
+              "%.6e -> %.6e J\n",
+              static_cast<int>(s.contact_mask()[1]), worst, residual, moved);
+  EXPECT_EQ(s.contact_mask()[1], 0);
+  EXPECT_EQ(worst, 0.0);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(s.fx[i], 0.0);
+    EXPECT_EQ(s.fy[i], 0.0);
+  }
+  EXPECT_EQ(moved, residual);
+}
+
 }  // namespace
 }  // namespace blast::solid
