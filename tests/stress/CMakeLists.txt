@@ -18,6 +18,7 @@ endfunction()
 # machine (docs/STRESS.md); a scene that stops has the coupler's kill limit of the test, 60 s.
 blast_stress_test(Charge1500 240)
 blast_stress_test(Charge1800 240)
+blast_stress_test(Charge1800Adaptive 240)
 blast_stress_test(Charge1800ErosionOff 90)
 blast_stress_test(YoungDiv100 240)
 blast_stress_test(YoungX100 240)
@@ -34,16 +35,15 @@ blast_stress_test(Step8FixedPoint 240)
 blast_stress_test(SolidMaxSubsteps 90)
 blast_stress_test(Porosity1e3 240)
 blast_stress_test(Porosity1e3FixedPoint 240)
-# Open (issue 14 Done-when 2): with erosion these run to their end instead of aborting, but the
-# budget misses its 2 %. Measured (docs/STRESS.md, "Where the energy of the dense and soft cases
-# comes from"): charge-1800 budget -207, solid balance 501, the solid's own residual 1.5e11 J,
-# driven by contact energy that appears without work (external work only 1.26 x the gas's);
-# E/100, with the motion bound at the window end's load: budget -1.4 %, solid balance 0.094,
-# the residual made by contact from 0.17 ms (measured in docs/STRESS.md,
-# "The motion bound at the window end's load").
-# Disabled so the suite states them without failing: ctest lists them as
+# Open (issue 14 Done-when 2): the dense charges at the stress scenes' fixed 10 us windows with
+# the gas first. Since eroded triangles stay out of contact (why:
+# docs/STRESS.md, "Eroded triangles back in contact") the solid's own balance holds
+# (charge-1800: 7.5e-4), but the budget misses
+# its 2 % by the serial-explicit lag at the interface (charge-1800: -5.9 %, the solid's external
+# work 1.19 times the gas's); at the shipped Example 2's adaptive windows it holds
+# (Charge1800Adaptive). Disabled so the suite states them without failing: ctest lists them as
 # "Not Run (Disabled)"; run one with `build/dev/bin/test_stress --gtest_filter=Stress.Charge1800`.
-set_tests_properties(Stress.Charge1500 Stress.Charge1800 Stress.YoungDiv100 PROPERTIES DISABLED TRUE)
+set_tests_properties(Stress.Charge1500 Stress.Charge1800 PROPERTIES DISABLED TRUE)
 
 # The erosion policy on its own (solid_solver/fem/erosion.hpp), without a coupled run.
 add_executable(test_erosion test_erosion.cpp)

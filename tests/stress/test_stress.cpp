@@ -81,6 +81,9 @@ TEST(Stress, Charge1500) {
 TEST(Stress, Charge1800) {
   expect_runs("charge-1800", {.budget = 0.02, .solid_balance = 1e-2, .erodes = true});
 }
+TEST(Stress, Charge1800Adaptive) {
+  expect_runs("charge-1800-adaptive", {.budget = 0.02, .solid_balance = 1e-2, .erodes = true});
+}
 TEST(Stress, Charge1800ErosionOff) {
   expect_stops("charge-1800-erosion-off", "with solid.erosion.model = \"off\" the run stops here");
 }
