@@ -151,22 +151,30 @@ TEST(ErodingContact, TwoTrianglesExposedOverlappedKeepTheirEnergyToRoundOff) {
   }
 }
 
-TEST(ErodingContact, AnErodedTrianglesPairEnergyLeavesWithIt) {
-  // Two loose triangles in contact in a Solid: eroding one moves its pairs' contact energy
-  // into the eroded energy, so the residual does not change.
+// Two loose triangles, c = (0, 1, 2) and t = (3, 4, 5), seen apart once, then t moved 0.25 m
+// into c: a Solid with contact energy, as both tests below start.
+std::unique_ptr<fem::Solid> two_triangles_in_contact() {
   mesh::Mesh m;
   m.x = {0.0, 1.0, 0.0, 0.6, 1.6, 0.6};
   m.y = {0.0, 0.0, 1.0, 0.6, 0.6, 1.6};
   m.tri = {0, 1, 2, 3, 4, 5};
-  fem::Solid s(std::move(m),
-               material::StVenantKirchhoff{material::lame(28e9, 0.1, material::Plane::strain)},
-               4200, 1.0);
-  s.set_contact(std::make_unique<contact::Contact>(contact::Parameters{.penalty = kPenalty, .skin = 1.0}),
-                28e9, true);
-  s.compute_forces(0.0, true);  // seen apart
-  EXPECT_EQ(s.diagnostics().contact, 0.0);
-  for (std::size_t i = 3; i < 6; ++i) s.x[i] -= 0.25, s.y[i] -= 0.25;  // into c
-  s.compute_forces(0.0, true);
+  auto s = std::make_unique<fem::Solid>(
+      std::move(m), material::StVenantKirchhoff{material::lame(28e9, 0.1, material::Plane::strain)},
+      4200, 1.0);
+  s->set_contact(std::make_unique<contact::Contact>(contact::Parameters{.penalty = kPenalty, .skin = 1.0}),
+                 28e9, true);
+  s->compute_forces(0.0, true);  // seen apart
+  EXPECT_EQ(s->diagnostics().contact, 0.0);
+  for (std::size_t i = 3; i < 6; ++i) s->x[i] -= 0.25, s->y[i] -= 0.25;  // into c
+  s->compute_forces(0.0, true);
+  return s;
+}
+
+TEST(ErodingContact, AnErodedTrianglesPairEnergyLeavesWithIt) {
+  // Two loose triangles in contact in a Solid: eroding one moves its pairs' contact energy
+  // into the eroded energy, so the residual does not change.
+  const std::unique_ptr<fem::Solid> solid = two_triangles_in_contact();
+  fem::Solid& s = *solid;
   const fem::Diagnostics before = s.diagnostics();
   ASSERT_GT(before.contact, 0.0);
   const double booked = s.erode(1);
@@ -189,18 +197,8 @@ TEST(ErodingContact, AnErodedTriangleStaysOutOfContactWhenASplitGivesItAFace) {
   // docs/STRESS.md, "Eroded triangles back in contact"). Here t is eroded, marked again as a
   // split pass does, and its free nodes move on into c: no contact energy, no force, the
   // residual unchanged.
-  mesh::Mesh m;
-  m.x = {0.0, 1.0, 0.0, 0.6, 1.6, 0.6};
-  m.y = {0.0, 0.0, 1.0, 0.6, 0.6, 1.6};
-  m.tri = {0, 1, 2, 3, 4, 5};
-  fem::Solid s(std::move(m),
-               material::StVenantKirchhoff{material::lame(28e9, 0.1, material::Plane::strain)},
-               4200, 1.0);
-  s.set_contact(std::make_unique<contact::Contact>(contact::Parameters{.penalty = kPenalty, .skin = 1.0}),
-                28e9, true);
-  s.compute_forces(0.0, true);
-  for (std::size_t i = 3; i < 6; ++i) s.x[i] -= 0.25, s.y[i] -= 0.25;  // into c
-  s.compute_forces(0.0, true);
+  const std::unique_ptr<fem::Solid> solid = two_triangles_in_contact();
+  fem::Solid& s = *solid;
   ASSERT_GT(s.diagnostics().contact, 0.0);
   s.erode(1);
   const double residual = fem::energy_residual(s.diagnostics(), 0);
