@@ -407,13 +407,6 @@ void Solid::constrain(std::size_t node, bool cx, bool cy) {
   if (cy) imy[node] = 0.0, vy[node] = 0.0;
 }
 
-double Solid::critical_time_step() const {
-  const double cfl = cfl_time_step();
-  const double motion = motion_time_step();
-  if (!contact_searching()) return std::min(cfl, motion);
-  return std::min(contact::stable_time_step(cfl, young_, contact_->parameters().penalty), motion);
-}
-
 namespace {
 
 /// The motion bound of one triangle whose nodes reach speed² v2 and acceleration² a2, with
@@ -427,25 +420,26 @@ double motion_step(double v2, double a2, double bh) {
 
 }  // namespace
 
-std::array<double, 2> Solid::step_bounds(std::span<const double> dfx,
-                                         std::span<const double> dfy) const {
-  assert(dfx.size() == nodes() && dfy.size() == nodes());
+Solid::BoundScan Solid::scan_bounds(std::span<const double> dfx,
+                                    std::span<const double> dfy) const {
+  assert(dfx.size() == dfy.size() && (dfx.empty() || dfx.size() == nodes()));
+  const bool extra = !dfx.empty();
   constexpr double kInf = std::numeric_limits<double>::infinity();
   double h2_min = kInf, now = kInf, end = kInf;
   const auto nt = static_cast<std::int64_t>(mesh_.triangles());
-  // Minima, exact in any order: the same bits at every thread count, and those of
-  // cfl_time_step and motion_time_step (the same per-triangle arithmetic).
+  // Minima, exact in any order: the same bits at every thread count.
 #pragma omp parallel for schedule(static) reduction(min : h2_min, now, end) \
     if (threaded(mesh_.triangles()))
   for (std::int64_t t = 0; t < nt; ++t) {
     const auto e = static_cast<std::size_t>(t);
-    if (eroded_[e]) continue;
+    if (eroded_[e]) continue;  // an eroded triangle bounds nothing
     const auto [i, j, k] = mesh_.triangle(e);
     double v2 = 0, a2 = 0, a2_end = 0;
     for (const std::int32_t node : {i, j, k}) {
       const auto n = static_cast<std::size_t>(node);
       const double ax = fx[n] * imx[n], ay = fy[n] * imy[n];
-      const double bx = (fx[n] + dfx[n]) * imx[n], by = (fy[n] + dfy[n]) * imy[n];
+      const double bx = (fx[n] + (extra ? dfx[n] : 0.0)) * imx[n];
+      const double by = (fy[n] + (extra ? dfy[n] : 0.0)) * imy[n];
       v2 = std::max(v2, vx[n] * vx[n] + vy[n] * vy[n]);
       a2 = std::max(a2, ax * ax + ay * ay);
       a2_end = std::max(a2_end, bx * bx + by * by);
@@ -457,54 +451,31 @@ std::array<double, 2> Solid::step_bounds(std::span<const double> dfx,
     now = std::min(now, motion_step(v2, a2, bh));
     end = std::min(end, motion_step(v2, a2_end, bh));
   }
-  const double cfl = std::sqrt(h2_min) / c_p_;
-  const double wave =
-      contact_searching()
-          ? contact::stable_time_step(cfl, young_, contact_->parameters().penalty)
-          : cfl;
-  return {std::min(wave, now), end};
+  return {std::sqrt(h2_min) / c_p_, now, end};  // docs/PHYSICS.md §3: dt <= h_min / c_p
+}
+
+double Solid::wave_time_step(double cfl) const {
+  return contact_searching() ? contact::stable_time_step(cfl, young_, contact_->parameters().penalty)
+                             : cfl;
+}
+
+double Solid::critical_time_step() const {
+  const BoundScan b = scan_bounds({}, {});
+  return std::min(wave_time_step(b.cfl), b.motion_now);
+}
+
+std::array<double, 2> Solid::step_bounds(std::span<const double> dfx,
+                                         std::span<const double> dfy) const {
+  assert(dfx.size() == nodes() && dfy.size() == nodes());
+  const BoundScan b = scan_bounds(dfx, dfy);
+  return {std::min(wave_time_step(b.cfl), b.motion_now), b.motion_end};
 }
 
 double Solid::motion_time_step(std::span<const double> dfx, std::span<const double> dfy) const {
-  assert(dfx.size() == dfy.size() && (dfx.empty() || dfx.size() == nodes()));
-  const bool extra = !dfx.empty();
-  double dt = std::numeric_limits<double>::infinity();
-  const auto nt = static_cast<std::int64_t>(mesh_.triangles());
-#pragma omp parallel for schedule(static) reduction(min : dt) if (threaded(mesh_.triangles()))
-  for (std::int64_t t = 0; t < nt; ++t) {  // a minimum: the same bits at every thread count
-    const auto e = static_cast<std::size_t>(t);
-    if (eroded_[e]) continue;
-    const auto [i, j, k] = mesh_.triangle(e);
-    double v2 = 0, a2 = 0;
-    for (const std::int32_t node : {i, j, k}) {
-      const auto n = static_cast<std::size_t>(node);
-      const double ax = (fx[n] + (extra ? dfx[n] : 0.0)) * imx[n];
-      const double ay = (fy[n] + (extra ? dfy[n] : 0.0)) * imy[n];
-      v2 = std::max(v2, vx[n] * vx[n] + vy[n] * vy[n]);
-      a2 = std::max(a2, ax * ax + ay * ay);
-    }
-    if (v2 == 0 && a2 == 0) continue;
-    double two_a = 0;
-    const double h2 = altitude_squared(x.data(), y.data(), i, j, k, two_a);
-    dt = std::min(dt, motion_step(v2, a2, kMotionFraction * std::sqrt(h2)));
-  }
-  return dt;
+  return scan_bounds(dfx, dfy).motion_end;
 }
 
-double Solid::cfl_time_step() const {
-  double h2_min = std::numeric_limits<double>::infinity();
-  const auto nt = static_cast<std::int64_t>(mesh_.triangles());
-  // A minimum is exact in any order: the same bits at every thread count.
-#pragma omp parallel for schedule(static) reduction(min : h2_min) if (threaded(mesh_.triangles()))
-  for (std::int64_t t = 0; t < nt; ++t) {
-    const auto e = static_cast<std::size_t>(t);
-    if (eroded_[e]) continue;  // an eroded triangle bounds nothing
-    const auto [i, j, k] = mesh_.triangle(e);
-    double two_a = 0;
-    h2_min = std::min(h2_min, altitude_squared(x.data(), y.data(), i, j, k, two_a));
-  }
-  return std::sqrt(h2_min) / c_p_;  // docs/PHYSICS.md §3: dt <= h_min / c_p
-}
+double Solid::cfl_time_step() const { return scan_bounds({}, {}).cfl; }
 
 void Solid::compute_forces(double t, bool energy) {
   internal_forces(energy);

@@ -274,6 +274,18 @@ class Solid {
   /// {critical_time_step(), motion_time_step(dfx, dfy)} from one pass over the triangles
   /// (one parallel region in place of three; the same bits); dfx, dfy one per node.
   std::array<double, 2> step_bounds(std::span<const double> dfx, std::span<const double> dfy) const;
+
+ private:
+  /// One pass over the live triangles, shared by the bounds above: the CFL step, the motion
+  /// bound under the current forces and under f + df (df empty: zero).
+  struct BoundScan {
+    double cfl, motion_now, motion_end;
+  };
+  BoundScan scan_bounds(std::span<const double> dfx, std::span<const double> dfy) const;
+  /// The CFL step reduced by the contact penalty while the search is on.
+  double wave_time_step(double cfl) const;
+
+ public:
   /// Evaluates internal and external forces at the current positions and time t (call once
   /// before the first step). With `energy` it also updates diagnostics().strain.
   void compute_forces(double t, bool energy);
