@@ -87,13 +87,17 @@ ObjectSchema explicit_integration() {
 }
 
 ObjectSchema implicit_integration() {
-  ObjectSchema i("backward Euler on the mass, Newton with a CG solve of the 9-point system");
-  i.number("max_step_factor", 0.0, "1", Range::non_negative(),
+  ObjectSchema i("implicit on the mass, Newton with a Krylov solve of the 9-point system");
+  i.string("scheme", "backward-euler", {"backward-euler", "tr-bdf2"},
+           "backward Euler (first order), or TR-BDF2 (second order, L-stable, two implicit "
+           "stages and an embedded error estimate; docs/GAS.md)")
+      .number("max_step_factor", 0.0, "1", Range::non_negative(),
               "step at most this times the explicit bound; 0: no such bound (the step is set "
               "by step_tolerance)")
       .number("step_tolerance", 1e-4, "1", Range::positive(),
-              "largest local error estimate of a step, (h/2) max |H p(new) - H p(old)| / max "
-              "nodal mass (docs/GAS.md); larger steps are taken again shorter")
+              "largest local error estimate of a step / max nodal mass: backward Euler's "
+              "(h/2) max |H p(new) - H p(old)|, TR-BDF2's embedded one (docs/GAS.md); larger "
+              "steps are taken again shorter")
       .number("newton_tolerance", 1e-10, "1", Range::positive(),
               "Newton stops when max |residual| / max nodal mass is below this")
       .integer("max_newton_iterations", 50, Range::closed(1, 10000),

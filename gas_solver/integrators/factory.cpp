@@ -20,6 +20,8 @@ const std::map<std::string, Factory>& registry() {
       {"implicit",
        [](const nlohmann::json& c) -> std::unique_ptr<Integrator> {
          ImplicitOptions o;
+         o.scheme = c.at("scheme").get<std::string>() == "tr-bdf2" ? ImplicitScheme::TrBdf2
+                                                                   : ImplicitScheme::BackwardEuler;
          o.max_step_factor = c.at("max_step_factor").get<double>();
          o.step_tolerance = c.at("step_tolerance").get<double>();
          o.newton_tolerance = c.at("newton_tolerance").get<double>();

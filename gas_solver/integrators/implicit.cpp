@@ -9,9 +9,18 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 namespace blast::gas {
 namespace {
+
+// TR-BDF2 as an ESDIRK (header): gamma, the diagonal d = gamma / 2, the weight w of q_0 and q_g
+constexpr double kGamma = 2.0 - std::numbers::sqrt2;
+constexpr double kD = 0.5 * kGamma;
+constexpr double kW = 0.25 * std::numbers::sqrt2;
+// b - b^ of the embedded third-order solution (Hosea and Shampine), for q_0, q_g, q_1
+constexpr double kE0 = (4.0 * kW - 1.0) / 3.0, kEg = -1.0 / 3.0, kE1 = 2.0 * kD / 3.0;
+static_assert(2.0 * kW + kD > 1.0 - 1e-15 && 2.0 * kW + kD < 1.0 + 1e-15);
 
 /// p and c_e² = dP/drho at every node for rho = M/Vp at the frozen temperature.
 void pressures_at_frozen_T(const Eos& eos, State& s, const Eigen::VectorXd& M) {
@@ -94,6 +103,7 @@ void ImplicitIntegrator::prepare(const grid::Grid& g) {
   Mn_.resize(N);
   Un_.resize(N);
   Mk_.resize(N);
+  R_.resize(N);
   dM_.resize(N);
   Cinv_.resize(N);
   Pn_.resize(N);
@@ -180,31 +190,148 @@ bool ImplicitIntegrator::try_step(GasSolver& gas, double h, double t_new, bool f
     throw GasError("gas.time_integration.type = \"implicit\" needs gas.h_matrix = \"closed-form\"");
   prepare(gas.grid);
   const double m_scale = start_step(gas);
-  first_iterate(gas);
-  const bool converged = newton(gas, h, m_scale, force, res);
-  est = converged ? error_estimate(h, gas.s, m_scale) : std::numeric_limits<double>::infinity();
+  const bool trb = opt_.scheme == ImplicitScheme::TrBdf2;
+  const bool converged =
+      trb ? tr_bdf2(gas, h, m_scale, force, res) : backward_euler(gas, h, m_scale, force, res);
+  est = !converged ? std::numeric_limits<double>::infinity()
+        : trb      ? tr_bdf2_estimate(gas, h, m_scale)
+                   : error_estimate(h, gas.s, m_scale);
   if (!converged && force)
     throw GasError(fmt::format(
         "implicit gas step {:.6e} s at t = {:.6e} s: Newton did not converge in {} iterations "
         "(residual {:.3e} > gas.time_integration.newton_tolerance = {:.3e}); reduce "
         "gas.time_integration.step_tolerance",
         h, gas.t, opt_.max_newton_iterations, res, opt_.newton_tolerance));
-  if (!force && !(est <= opt_.step_tolerance)) {  // the step-start state is untouched but p
-    for (std::size_t n = 0; n < gas.s.p.size(); ++n) gas.s.p[n] = Pn_[static_cast<Eigen::Index>(n)];
+  if (!force && !(est <= opt_.step_tolerance)) {  // the step-start state is untouched but p, T, e
+    restore_start(gas);
     ++rejected_;
     return false;
   }
   conservative_update(gas, h, m_scale);
+  if (trb) release_to_nearest_step_end(gas, t_new + 0.5 * h);
   gas.finish_step(t_new);
   ++gas.counters.substeps;
   gas.counters.min_step = gas.counters.min_step > 0.0 ? std::min(gas.counters.min_step, h) : h;
   return true;
 }
 
+bool ImplicitIntegrator::backward_euler(GasSolver& gas, double h, double m_scale, bool force,
+                                        double& res) {
+  R_ = Mn_;
+  first_iterate(gas);
+  return newton(gas, h, m_scale, force, res);
+}
+
+bool ImplicitIntegrator::tr_bdf2(GasSolver& gas, double h, double m_scale, bool force,
+                                 double& res) {
+  // header: the two stages, each F = M - R + h d q(M), at the stage's predicted T and e
+  State& s = gas.s;
+  first_iterate(gas);
+  residual(gas, 0.0);  // q_0 at M^n, T^n, e^n
+  q0_ = s.q;
+  energy_flux(gas);
+  r0_ = s.r;
+  energy_rates();
+  stage_state(gas, kGamma * h);  // stage 1: the trapezoid to t + gamma h
+  for (Eigen::Index k = 0; k < R_.size(); ++k)
+    R_[k] = Mn_[k] - kD * h * q0_[static_cast<std::size_t>(k)];
+  if (!newton(gas, kD * h, m_scale, force, res)) return false;
+  qg_ = s.q;
+  energy_flux(gas);
+  rg_ = s.r;
+  stage_state(gas, h);  // stage 2: BDF2 to t + h, from stage 1 extrapolated to t + h
+  for (Eigen::Index k = 0; k < R_.size(); ++k) {
+    const auto n = static_cast<std::size_t>(k);
+    R_[k] = Mn_[k] - kW * h * (q0_[n] + qg_[n]);
+    if (!dirichlet_[n])
+      Mk_[k] = std::max(Mk_[k] + (1.0 / kGamma - 1.0) * (Mk_[k] - Mn_[k]), kKeep * Mk_[k]);
+  }
+  mg_current_ = false;
+  return newton(gas, kD * h, m_scale, force, res);
+}
+
+void ImplicitIntegrator::release_to_nearest_step_end(GasSolver& gas, double t) {
+  // header: a burn up to half the step after the step's end is released at that end (the rest
+  // by finish_step, which releases to the step's end)
+  const Detonation::Released r = gas.detonation.release_until(t, gas.s);
+  gas.balance.released_mass += r.mass;
+  gas.balance.released_energy += r.energy;
+}
+
+void ImplicitIntegrator::energy_flux(GasSolver& gas) {
+  // the element-mean flux (eq. 32) came with the mass flux; the upwind one is its own pass
+  if (gas.prm.energy_flux == EnergyFlux::Upwind) energy_fluxes_upwind(gas.grid, gas.prm, gas.s);
+}
+
+void ImplicitIntegrator::energy_rates() {
+  // e' = (U' M - U M') / M² = (e q - r) / M at the step start (U' = -r, M' = -q); none where the
+  // node is empty or held at ambient
+  de_.assign(nodes_, 0.0);
+  e_lo_ = *std::min_element(en_.begin(), en_.end());
+  e_hi_ = *std::max_element(en_.begin(), en_.end());
+  for (std::size_t n = 0; n < nodes_; ++n) {
+    const double M = Mn_[static_cast<Eigen::Index>(n)];
+    if (!dirichlet_[n] && M > 0.0) de_[n] = (en_[n] * q0_[n] - r0_[n]) / M;
+  }
+}
+
+void ImplicitIntegrator::stage_state(GasSolver& gas, double dt) {
+  // e and T of the stage end t + dt advanced from the step start's at its rate (header), within
+  // the step start's range of e (the flux mixes specific energies: none leaves that range)
+  State& s = gas.s;
+  std::visit(
+      [&](const auto& law) {
+        for (std::size_t n = 0; n < nodes_; ++n) {
+          if (de_[n] == 0.0) continue;
+          s.e[n] = std::clamp(en_[n] + dt * de_[n], e_lo_, e_hi_);
+          s.T[n] = law.temperature(s.e[n], 1.0);  // T(e) of the law (T = e / c_v, or T0)
+        }
+      },
+      gas.eos);
+  mg_current_ = false;
+}
+
+double ImplicitIntegrator::tr_bdf2_estimate(GasSolver& gas, double h, double m_scale) {
+  // err = h (kE0 q_0 + kEg q_g + kE1 q_1), filtered by (I + h d dq/dM)^-1 ~ C^-1 (C^-1 + h d H)^-1
+  // applied as one V-cycle (header)
+  const grid::Grid& g = gas.grid;
+  const State& s = gas.s;
+  if (!mg_current_) {  // stage 2 converged at its first iterate: no V-cycle of its matrix yet
+    storage(s);
+    assemble(g, s, kD * h);
+    mg_.setup(A_);
+    mg_current_ = true;
+  }
+  b_pad_.assign(A_.size(), 0.0);
+  z_pad_.assign(A_.size(), 0.0);
+  for (std::int64_t j = 0; j <= g.ny; ++j)
+    for (std::int64_t i = 0; i <= g.nx; ++i) {
+      const std::size_t n = g.node(i, j);
+      if (!dirichlet_[n])
+        b_pad_[A_.at(i, j)] = h * (kE0 * q0_[n] + kEg * qg_[n] + kE1 * s.q[n]);
+    }
+  mg_.vcycle(b_pad_.data(), z_pad_.data());
+  double worst = 0.0;
+  for (std::int64_t j = 0; j <= g.ny; ++j)
+    for (std::int64_t i = 0; i <= g.nx; ++i) {
+      const auto k = static_cast<Eigen::Index>(g.node(i, j));
+      worst = std::max(worst, std::abs(Cinv_[k] * z_pad_[A_.at(i, j)]));
+    }
+  return worst / m_scale;
+}
+
+void ImplicitIntegrator::restore_start(GasSolver& gas) const {
+  State& s = gas.s;
+  for (std::size_t n = 0; n < s.p.size(); ++n) s.p[n] = Pn_[static_cast<Eigen::Index>(n)];
+  s.T = Tn_;
+  s.e = en_;
+}
+
 bool ImplicitIntegrator::newton(GasSolver& gas, double h, double m_scale, bool force,
                                 double& res) {
   res = residual(gas, h) / m_scale;
-  q0_ = gas.s.q;  // the flux of the step start, for the estimate
+  if (opt_.scheme == ImplicitScheme::BackwardEuler)
+    q0_ = gas.s.q;  // the flux of the step start, for the estimate
   last_ = NewtonTrace{};
   report(gas, h, 0, res);
   int slow = 0;  // iterations in a row that did not halve max |F|
@@ -286,6 +413,8 @@ double ImplicitIntegrator::start_step(GasSolver& gas) {
     Un_[k] = s.U[static_cast<std::size_t>(k)];
     Pn_[k] = s.p[static_cast<std::size_t>(k)];
   }
+  Tn_ = s.T;
+  en_ = s.e;
   return std::max(Mn_.cwiseAbs().maxCoeff(), 1e-300);
 }
 
@@ -311,7 +440,7 @@ double ImplicitIntegrator::residual(GasSolver& gas, double h) {
   const auto N = static_cast<Eigen::Index>(nodes_);
   for (Eigen::Index k = 0; k < N; ++k) {
     const auto n = static_cast<std::size_t>(k);
-    F_[k] = dirichlet_[n] ? 0.0 : Mk_[k] - Mn_[k] + h * s.q[n];  // backward Euler, eq. 26
+    F_[k] = dirichlet_[n] ? 0.0 : Mk_[k] - R_[k] + h * s.q[n];  // the stage's eq. 26
   }
   return F_.cwiseAbs().maxCoeff();
 }
@@ -320,10 +449,7 @@ void ImplicitIntegrator::newton_direction(GasSolver& gas, double h, double res) 
   const grid::Grid& g = gas.grid;
   const State& s = gas.s;
   const auto N = static_cast<Eigen::Index>(nodes_);
-  for (Eigen::Index k = 0; k < N; ++k) {
-    const auto n = static_cast<std::size_t>(k);
-    Cinv_[k] = s.Vp[n] / bound_speed2(s, n);  // header: the storage coefficient
-  }
+  storage(s);
   assemble(g, s, h);
   // the V-cycle of the step's first symmetric part C^-1 + h H preconditions the later Newton
   // matrices too (any preconditioner of the same grid keeps BiCGSTAB exact, only its count
@@ -347,22 +473,29 @@ void ImplicitIntegrator::newton_direction(GasSolver& gas, double h, double res) 
   for (Eigen::Index k = 0; k < N; ++k) dM_[k] = Cinv_[k] * z_[k];  // dM = C^-1 z
 }
 
+void ImplicitIntegrator::storage(const State& s) {
+  for (std::size_t n = 0; n < nodes_; ++n)  // header: the storage coefficient
+    Cinv_[static_cast<Eigen::Index>(n)] = s.Vp[n] / bound_speed2(s, n);
+}
+
 void ImplicitIntegrator::conservative_update(GasSolver& gas, double h, double m_scale) {
-  // conservative update with the converged pressure (mass and energy to round-off); the
-  // energy flux with the step-start specific energies
+  // conservative update with the converged stages' fluxes (mass and energy to round-off); the
+  // energy flux with the stage's specific energies (the step start's for backward Euler)
   State& s = gas.s;
-  if (gas.prm.energy_flux == EnergyFlux::Upwind) energy_fluxes_upwind(gas.grid, gas.prm, s);
+  energy_flux(gas);
+  const bool trb = opt_.scheme == ImplicitScheme::TrBdf2;
   for (std::size_t n = 0; n < s.M.size(); ++n) {
     const auto k = static_cast<Eigen::Index>(n);
-    s.M[n] = Mn_[k] - h * s.q[n];  // eq. 31 at the new time
-    s.U[n] = Un_[k] - h * s.r[n];  // eq. 32 with Ubar of the step start
+    const double q = trb ? kW * (q0_[n] + qg_[n]) + kD * s.q[n] : s.q[n];  // sum_i b_i q_i
+    const double r = trb ? kW * (r0_[n] + rg_[n]) + kD * s.r[n] : s.r[n];
+    s.M[n] = Mn_[k] - h * q;  // eq. 31 at the new time
+    s.U[n] = Un_[k] - h * r;  // eq. 32
     if (s.M[n] < 0.0 && -s.M[n] <= 10.0 * opt_.newton_tolerance * m_scale) {
       gas.balance.clipped_mass += -s.M[n];  // round-off below zero, counted
       s.M[n] = 0.0;
     }
   }
-  // step 8 starts from the step-start pressure and pore volume
-  for (std::size_t n = 0; n < s.p.size(); ++n) s.p[n] = Pn_[static_cast<Eigen::Index>(n)];
+  restore_start(gas);  // step 8 starts from the step-start pressure and pore volume
 }
 
 void ImplicitIntegrator::advance(GasSolver& gas, double dt) {
@@ -378,7 +511,11 @@ void ImplicitIntegrator::advance(GasSolver& gas, double dt) {
     // at 30 rejections in a row the step is ~1e-21 of the last accepted one: give up
     const bool give_up = rejected == 30;
     const bool accepted = try_step(gas, h, last ? t_end : gas.t + h, give_up, est, res);
-    const double f = est > 0.0 ? 0.9 * std::sqrt(opt_.step_tolerance / est) : 5.0;
+    // est = O(h²) (backward Euler) or O(h³) (TR-BDF2): header
+    const double ratio = opt_.step_tolerance / est;
+    const double f = !(est > 0.0)                                  ? 5.0
+                     : opt_.scheme == ImplicitScheme::BackwardEuler ? 0.9 * std::sqrt(ratio)
+                                                                    : 0.9 * std::cbrt(ratio);
     if (accepted) {
       rejected = 0;
       h *= std::min(5.0, f);

@@ -1,6 +1,6 @@
 // blast::gas — time integrators of the gas, chosen by name (gas.time_integration.type;
 // docs/CONTRIBUTING.md rule 10): "explicit" (forward Euler sub-steps under the bound of docs/PHYSICS.md §3)
-// and "implicit" (backward Euler on the mass, Newton with a sparse CG solve).
+// and "implicit" (backward Euler or TR-BDF2 on the mass, Newton with a Krylov solve).
 #pragma once
 
 #include "gas_solver/solver.hpp"

@@ -282,8 +282,9 @@ def solid(env, quick):
 # ------------------------------------------------- gas only, the flow matters (issue 13 item 4)
 def flow(env, quick):
     """Explicit at two safety factors (the reference: their Richardson extrapolation, first
-    order in the step) and implicit at two step tolerances, each implicit run stopped at the
-    explicit default's wall time: past it, it cannot be the faster one."""
+    order in the step), implicit TR-BDF2 at two step tolerances and backward Euler at its best
+    setting of the last report, each implicit run stopped at the explicit default's wall time:
+    past it, it cannot be the faster one."""
     base = load(POROUS)
     n, end = (192, PROBE_TIME) if not quick else (24, 1.2e-4)
     grid = {"grid.cells": [n, n], "grid.cell_size": 2.0 / n}
@@ -294,14 +295,19 @@ def flow(env, quick):
         s = derive(base, pid, dict(grid, **{"gas.time_integration": {"type": "explicit",
                                                                      "safety_factor": f}}), end)
         pts.append(Point(pid, f"explicit {n}²", "safety_factor", f, s, ref))
-    # 3e-3 and 1e-3: the centre error of backward Euler is first order in step_tolerance here
-    # (at 96², 1.9 / 0.62 / 0.20 % at 1e-2 / 3e-3 / 1e-3: docs/GAS.md, "Implicit against
-    # explicit"), so the pair is the side below 1 %; 1e-4 takes steps of the explicit bound's size
-    for tol in ([3e-3, 1e-3] if not quick else [1e-2]):
-        pid = f"flow-implicit-{n}-tol{tag(tol)}"
-        s = derive(base, pid, dict(grid, **{"gas.time_integration": {"type": "implicit",
-                                                                     "step_tolerance": tol}}), end)
-        pts.append(Point(pid, f"implicit {n}²", "step_tolerance", tol, s, ref, 1.0, ids[0]))
+    # TR-BDF2 at 1e-2 and 1e-3: at 96² both are within 0.2 % of the reference, a floor that the
+    # tolerance no longer moves (docs/GAS.md, "Implicit against explicit"), so the pair shows the
+    # cost of a tenth of the tolerance; Newton to 1e-6 of the largest mass, 1e4 below the step's
+    # error (the update is conservative whatever the Newton's residual); backward Euler at 3e-3,
+    # the last report's setting below 1 %, for the ratio of the two schemes in one run
+    lines = [("tr-bdf2", "TR-BDF2", tol, {"newton_tolerance": 1e-6})
+             for tol in ([1e-2, 1e-3] if not quick else [1e-2])]
+    lines += [("backward-euler", "backward Euler", 3e-3, {})] if not quick else []
+    for scheme, name, tol, extra in lines:
+        pid = f"flow-implicit-{scheme}-{n}-tol{tag(tol)}"
+        ti = dict({"type": "implicit", "scheme": scheme, "step_tolerance": tol}, **extra)
+        s = derive(base, pid, dict(grid, **{"gas.time_integration": ti}), end)
+        pts.append(Point(pid, f"implicit {name} {n}²", "step_tolerance", tol, s, ref, 1.0, ids[0]))
     return Scene("flow", f"Gas only, the flow matters: Example 2's charge in a porous rock, "
                  f"{n}² G-cells (to {end * 1e3:.2g} ms)", "flow", pts, "centre_p", 1e-2,
                  compare=("explicit", "implicit"),
@@ -311,7 +317,9 @@ def flow(env, quick):
                         f"charge's edge (0.1 ms), and the centre pressure at 0.2 ms is the flow's. "
                         f"Reference: the explicit runs "
                         f"at safety 0.9 and 0.45 extrapolated (Richardson, first order in the step); "
-                        f"an implicit run is stopped at the wall time of the explicit one at 0.9."])
+                        f"an implicit run is stopped at the wall time of the explicit one at 0.9. "
+                        f"Implicit: TR-BDF2 (gas.time_integration.scheme = \"tr-bdf2\", second "
+                        f"order) and backward Euler (the default scheme)."])
 
 
 # ---------------------------------------------------------------------- G3, G4, S1 as scenes

@@ -8,7 +8,9 @@
 //     file [trace]]]
 //     one run without the reference (for perf), its gas.time_integration keys overridden;
 //     `trace` prints every Newton iteration of the implicit one (NewtonTrace: residual, damping,
-//     the worst node and the node that set the damping, with their mass and pressure)
+//     the worst node and the node that set the damping, with their mass and pressure);
+//     `fixed=H` takes implicit steps of H s (ImplicitIntegrator::step, no error control; the
+//     last of a window shorter), for the observed temporal order of the whole step (docs/GAS.md)
 // Each integrator advances the gas as gas_solver/main.cpp does in a gas-only run: windows of the
 // scene's coupling.window, in each window steps of min(max_step, what is left of the window).
 // Printed per integrator: wall and CPU time, steps, Newton and CG iterations, the centre probe's
@@ -99,15 +101,15 @@ void print_trace(const gas::GasSolver& gas, const gas::NewtonTrace& t) {
 
 /// The gas-only run of gas_solver/main.cpp to `end`, with gas.time_integration = `ti`.
 Run run(const Scene& sc, const nlohmann::json& ti, const std::string& label, double end,
-        double window, bool trace = false) {
+        double window, bool trace = false, double fixed = 0.0) {
   nlohmann::json gas_cfg = sc.gas;
   gas_cfg["time_integration"] = ti;
   const gas::GasScene scene = gas::read_gas_scene(gas_cfg, sc.grid);
   gas::GasSolver solver(sc.grid, scene.params, scene.eos, scene.charges);
   solver.initialise(gas::prescribed_solid_volume(scene.prescribed_solid, sc.grid), 0.0);
   const auto integrator = gas::make_integrator(scene.time_integration);
-  if (auto* im = dynamic_cast<gas::ImplicitIntegrator*>(integrator.get()); im && trace)
-    im->set_trace([&solver](const gas::NewtonTrace& t) { print_trace(solver, t); });
+  auto* im = dynamic_cast<gas::ImplicitIntegrator*>(integrator.get());
+  if (im && trace) im->set_trace([&solver](const gas::NewtonTrace& t) { print_trace(solver, t); });
   Run r{label};
   const auto t0 = Clock::now();
   const double c0 = cpu_seconds();
@@ -117,6 +119,10 @@ Run run(const Scene& sc, const nlohmann::json& ti, const std::string& label, dou
     solver.counters = {};
     while (w_end - solver.t > 1e-9 * window) {
       const double left = w_end - solver.t;
+      if (im && fixed > 0.0) {  // one step of min(fixed, what is left)
+        im->step(solver, left - fixed <= 1e-9 * window ? left : fixed);
+        continue;
+      }
       const double dt = std::min(integrator->max_step(solver), left);
       integrator->advance(solver, left - dt <= 1e-9 * window ? left : dt);
     }
@@ -165,8 +171,11 @@ int main(int argc, char** argv) {
   if (one) {  // one run without the reference, for a profiler
     nlohmann::json keys = ti(only.c_str());
     if (argc > 4) keys.update(nlohmann::json::parse(argv[4]));
-    const bool trace = argc > 6 && std::string(argv[6]) == "trace";
-    const Run r = run(sc, keys, keys.dump(), end, sc.window, trace);
+    const std::string mode = argc > 6 ? argv[6] : "";
+    const bool trace = mode == "trace";
+    const double fixed = mode.rfind("fixed=", 0) == 0 ? std::stod(mode.substr(6)) : 0.0;
+    const Run r = run(sc, keys, keys.dump() + (fixed > 0.0 ? " " + mode : ""), end, sc.window,
+                      trace, fixed);
     print(r, r.centre, r);
     return 0;
   }

@@ -11,7 +11,9 @@
 // Newton solve of the run that converged must keep to it. Before (the Picard matrix, the element
 // densities frozen at the iterate, measured with this scene): 50 of the 62 converged solves
 // exceeded it, up to 13 iterations against 6 (contraction 0.25-0.3 per iteration, linear); at
-// 96 cells up to 26.
+// 96 cells up to 26. The same for TR-BDF2 (each of its two stage solves), which also conserves
+// mass and energy to round-off and, restarted from a copy of the solver mid-run (a checkpoint:
+// the integrator starts afresh), gives the uninterrupted run's bits.
 #include "gas_solver/integrators/implicit.hpp"
 #include "gas_solver/scene.hpp"
 #include "gas_solver/schema.hpp"
@@ -57,25 +59,49 @@ int quadratic_bound(double r0) {
   return static_cast<int>(std::ceil(std::log2(std::log(kTolerance) / std::log(r0)))) + 2;
 }
 
-TEST(ImplicitFlooding, EveryConvergedNewtonSolveKeepsToTheQuadraticBound) {
+struct Flooding {
+  grid::Grid g;
+  GasScene scene;
+  GasSolver gas;
+  explicit Flooding(grid::Grid grid)
+      : g(grid),
+        scene(read_gas_scene(porous_flow_schema().resolve(porous_rock_gas(), "gas"), g)),
+        gas(g, scene.params, scene.eos, scene.charges) {
+    gas.initialise(prescribed_solid_volume(scene.prescribed_solid, g), 0.0);
+  }
+};
+
+grid::Grid grid24() {
   grid::Grid g;
   g.nx = g.ny = 24;
   g.a = 2.0 / 24.0;
   g.x0 = g.y0 = -1.0;
-  const GasScene scene = read_gas_scene(porous_flow_schema().resolve(porous_rock_gas(), "gas"), g);
-  GasSolver gas(g, scene.params, scene.eos, scene.charges);
-  gas.initialise(prescribed_solid_volume(scene.prescribed_solid, g), 0.0);
+  return g;
+}
+
+ImplicitOptions flooding_options(ImplicitScheme scheme) {
   ImplicitOptions o;
+  o.scheme = scheme;
   o.step_tolerance = 1e-2;
   o.newton_tolerance = kTolerance;
-  ImplicitIntegrator im(o);
+  return o;
+}
+
+/// Windows first .. last (of kWindow) with `im`.
+void run_windows(ImplicitIntegrator& im, GasSolver& gas, int first, int last) {
+  for (int w = first; w <= last; ++w) im.advance(gas, static_cast<double>(w) * kWindow - gas.t);
+}
+
+void check_quadratic_bound(ImplicitScheme scheme) {
+  Flooding f(grid24());
+  GasSolver& gas = f.gas;
+  ImplicitIntegrator im(flooding_options(scheme));
   std::vector<Solve> solves;
   im.set_trace([&](const NewtonTrace& t) {
     if (t.iteration == 0) solves.push_back({t.residual, t.residual <= kTolerance ? 0 : -1});
     else if (t.residual <= kTolerance) solves.back().iterations = t.iteration;
   });
-  for (int w = 1; w <= static_cast<int>(std::lround(kEnd / kWindow)); ++w)
-    im.advance(gas, static_cast<double>(w) * kWindow - gas.t);
+  run_windows(im, gas, 1, static_cast<int>(std::lround(kEnd / kWindow)));
   EXPECT_NEAR(gas.t, kEnd, 1e-15);
   int checked = 0, worst = 0;
   for (const Solve& s : solves) {
@@ -90,6 +116,29 @@ TEST(ImplicitFlooding, EveryConvergedNewtonSolveKeepsToTheQuadraticBound) {
   EXPECT_GT(checked, 40);  // the flooding's steps are there
   for (const double m : gas.s.M) EXPECT_GE(m, 0.0);
   EXPECT_LT(std::abs(gas.diagnostics().mass_error), 1e-12);
+  EXPECT_LT(std::abs(gas.diagnostics().energy_error), 1e-12);
+}
+
+TEST(ImplicitFlooding, EveryConvergedNewtonSolveKeepsToTheQuadraticBound) {
+  check_quadratic_bound(ImplicitScheme::BackwardEuler);
+}
+
+TEST(ImplicitFlooding, TrBdf2StageSolvesKeepToTheQuadraticBound) {
+  check_quadratic_bound(ImplicitScheme::TrBdf2);
+}
+
+TEST(ImplicitFlooding, TrBdf2RestartedFromACopyOfTheSolverGivesTheSameBits) {
+  Flooding f(grid24());
+  ImplicitIntegrator im(flooding_options(ImplicitScheme::TrBdf2));
+  run_windows(im, f.gas, 1, 12);  // past 0.1 ms: the products are entering the rock
+  GasSolver copy = f.gas;
+  ImplicitIntegrator fresh(flooding_options(ImplicitScheme::TrBdf2));
+  run_windows(im, f.gas, 13, 16);
+  run_windows(fresh, copy, 13, 16);
+  EXPECT_GT(f.gas.counters.substeps, 0);
+  EXPECT_EQ(f.gas.s.M, copy.s.M);
+  EXPECT_EQ(f.gas.s.U, copy.s.U);
+  EXPECT_EQ(f.gas.s.p, copy.s.p);
 }
 
 }  // namespace
