@@ -11,7 +11,9 @@
 //
 // Description: docs/DESIGN.md §1–3. Exit status 0 when the run completed; 1 when the scene is
 // wrong (the message names the file and JSON path) or the run failed (it names the
-// participant and how it ended); 2 on bad command-line options; 128 + the signal when
+// participant and how it ended); 2 on bad command-line options; 3 with
+// --fail-on-missed-target when the run completed but its summary misses a target (the last
+// line names it, docs/COUPLING.md §6); 128 + the signal when
 // SIGHUP, SIGINT or SIGTERM ended the run (cleanly: participants stopped, segment removed,
 // run.json "interrupted" with the signal, the last window and where each participant was).
 #include "common/config/scene.hpp"
@@ -73,7 +75,7 @@ int main(int argc, char** argv) {
   std::string results;
   std::string restart_folder;
   std::vector<std::string> described;
-  bool print_config = false, keys = false, quiet = false;
+  bool print_config = false, keys = false, quiet = false, fail_on_missed = false;
   app.add_option("scene", scene_file, "scene file (JSON)");
   app.add_flag("--print-config", print_config, "print the resolved scene and exit");
   app.add_flag("--list-keys", keys, "print the scene keys (Markdown table) and exit");
@@ -87,6 +89,9 @@ int main(int argc, char** argv) {
                  "scene.resolved.json and restart/latest; docs/COUPLING.md, \"Restart\")")
       ->excludes(results_opt);
   app.add_flag("-q,--quiet", quiet, "no progress lines");
+  app.add_flag("--fail-on-missed-target", fail_on_missed,
+               "exit with status 3 when the run completes but a figure of its end summary "
+               "misses its target (coupling.targets, the participants' balance targets)");
   app.set_version_flag("--version", std::string(blast::kVersion) + " (" + blast::kGitDescribe + ")");
   CLI11_PARSE(app, argc, argv);
 
@@ -104,7 +109,8 @@ int main(int argc, char** argv) {
       }
       const nlohmann::json scene = blast::coupler::resumed_scene(restart_folder);
       install_signal_handlers();
-      return blast::coupler::run_scene(scene, {own_directory(), restart_folder, quiet, true});
+      return blast::coupler::run_scene(
+          scene, {own_directory(), restart_folder, quiet, true, fail_on_missed});
     }
     if (scene_file.empty()) {
       std::cerr << "coupler: give a scene file (coupler SCENE.json); see --help\n";
@@ -120,7 +126,7 @@ int main(int argc, char** argv) {
                  scene.at("scene").at("name").get<std::string>(), scene_file);
     // 3. Run it.
     install_signal_handlers();
-    return blast::coupler::run_scene(scene, {own_directory(), results, quiet});
+    return blast::coupler::run_scene(scene, {own_directory(), results, quiet, false, fail_on_missed});
   } catch (const blast::config::ConfigError& e) {
     spdlog::error("{}", e.what());
     return 1;

@@ -113,10 +113,15 @@ std::uint32_t declared_scalars(const coupling::Segment& seg, std::uint32_t i) {
     throw RunFailed(fmt::format("participant '{}' declared {} scalars, at most {} fit: the run "
                                 "is stopped",
                                 coupling::text_of(cb.name), cb.n_scalars, coupling::kMaxScalars));
-  for (std::uint32_t s = 0; s < cb.n_scalars; ++s)
+  for (std::uint32_t s = 0; s < cb.n_scalars; ++s) {
     if (cb.scalar_roles[s] >= coupling::kScalarRoleCount)
       throw RunFailed(fmt::format("participant '{}' declared scalar {} with unknown role {}",
                                   coupling::text_of(cb.name), s, cb.scalar_roles[s]));
+    if (!(std::isfinite(cb.scalar_targets[s]) && cb.scalar_targets[s] >= 0.0))
+      throw RunFailed(fmt::format("participant '{}' declared scalar {} with target {}: the run "
+                                  "is stopped",
+                                  coupling::text_of(cb.name), s, cb.scalar_targets[s]));
+  }
   return cb.n_scalars;
 }
 
@@ -134,7 +139,8 @@ std::vector<Column> history_columns(const coupling::Segment& seg, bool implicit,
     const std::string name = coupling::text_of(cb.name);
     for (std::uint32_t s = 0; s < declared_scalars(seg, i); ++s)
       cols.push_back({fmt::format("{}.{}", name, coupling::text_of(cb.scalar_names[s])),
-                      static_cast<coupling::ScalarRole>(cb.scalar_roles[s])});
+                      static_cast<coupling::ScalarRole>(cb.scalar_roles[s]),
+                      cb.scalar_targets[s]});
     cols.push_back({name + ".steps"});
     cols.push_back({name + ".min_step"});
   }
@@ -570,7 +576,7 @@ Outcome supervise(const json& scene, const RunOptions& options, const coupling::
     windows.attach(seg, checkpoints);
     const std::vector<Column> columns = history_columns(seg, plan.is_implicit(), windows.adaptive());
     std::optional<HistoryWriter> histories;
-    outcome.summary.emplace(columns);
+    outcome.summary.emplace(columns, Targets::of(scene));
     if (restarts.resume) {
       histories.emplace(results / "histories.csv", names_of(columns),
                         restarts.resume->state.history_rows, restarts.resume->state.history_bytes);
@@ -620,10 +626,13 @@ json interruption(const Outcome& outcome, const json& participants) {
 }
 
 /// Phase 8: run.json (the resolved scene, versions, wall times, counts), scene.xdmf, and the
-/// last lines of the log. Returns the exit code.
+/// last lines of the log, the verdict on the targets last. Returns the exit code
+/// (`fail_on_missed_target`: kExitMissedTarget for a completed run that misses a target).
+void log_summary(const Outcome& outcome, double wall, const json& participants);
+
 int report(const json& scene, const std::string& started, double wall, const Outcome& outcome,
            const json& participants, const std::string& segment, const fs::path& results,
-           const std::vector<fs::path>& field_files) {
+           const std::vector<fs::path>& field_files, bool fail_on_missed_target) {
   json run = {{"blastsim", {{"version", kVersion}, {"git", kGitDescribe}}},
               {"started", started},
               {"status", outcome.signal ? "interrupted" : outcome.failure ? "failed" : "completed"},
@@ -657,6 +666,19 @@ int report(const json& scene, const std::string& started, double wall, const Out
   if (outcome.failure) return 1;
   spdlog::info("completed {} windows in {:.2f} s wall; results in {}", outcome.windows_done, wall,
                results.string());
+  log_summary(outcome, wall, participants);
+  // The verdict on the targets is the last line (docs/COUPLING.md §6).
+  if (!outcome.summary) return 0;
+  const bool missed = outcome.summary->missed();
+  if (missed)
+    spdlog::warn("{}", outcome.summary->verdict());
+  else
+    spdlog::info("{}", outcome.summary->verdict());
+  return missed && fail_on_missed_target ? kExitMissedTarget : 0;
+}
+
+/// The completed run's summary lines (before the verdict on the targets).
+void log_summary(const Outcome& outcome, double wall, const json& participants) {
   if (outcome.summary)
     for (const std::string& line : outcome.summary->lines(wall, participants))
       spdlog::info("{}", line);
@@ -677,7 +699,6 @@ int report(const json& scene, const std::string& started, double wall, const Out
                            static_cast<double>(outcome.iterations->windows)
                      : 0.0,
                  outcome.iterations->max_in_window, outcome.iterations->not_converged);
-  return 0;
 }
 
 }  // namespace
@@ -737,7 +758,7 @@ int run_scene(const json& scene, const RunOptions& options) {
   const std::vector<fs::path> field_files = declared_field_files(seg, results);
   seg.remove();
   const int code = report(scene, started, seconds_since(wall_start), outcome, participants,
-                          seg.name(), results, field_files);
+                          seg.name(), results, field_files, options.fail_on_missed_target);
   if (outcome.failure) {
     spdlog::error("run failed: {}", *outcome.failure);
     spdlog::error("how the participants ended:\n{}", ending);

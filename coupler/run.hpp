@@ -14,7 +14,14 @@ struct RunOptions {
   /// Resume the run of `results` from its latest restart set (coupler --restart): `scene`
   /// is that folder's scene.resolved.json (docs/COUPLING.md, "Restart").
   bool restart = false;
+  /// A completed run whose summary misses a target exits kExitMissedTarget, not 0
+  /// (coupler --fail-on-missed-target).
+  bool fail_on_missed_target = false;
 };
+
+/// The exit status of a completed run that misses a target of its summary, with
+/// RunOptions::fail_on_missed_target (docs/COUPLING.md §8).
+inline constexpr int kExitMissedTarget = 3;
 
 /// Runs the scene to its end time. Returns the process exit code (0: completed). Scene
 /// mistakes throw config::ConfigError before any process starts; a failed run returns

@@ -1,5 +1,7 @@
 #include "coupler/summary.hpp"
 
+#include "coupler/window_control.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -11,7 +13,49 @@ namespace blast::coupler {
 using coupling::ScalarRole;
 using json = nlohmann::json;
 
-RunSummary::RunSummary(std::vector<Column> columns) : columns_(std::move(columns)) {
+namespace {
+
+/// One figure against its target; `data` false: nothing to judge yet (not a miss).
+json judged(std::string label, double value, double target, bool data) {
+  const bool holds = !data || std::abs(value) <= target;
+  return {{"figure", std::move(label)},
+          {"value", data ? json(value) : json(nullptr)},
+          {"target", target},
+          {"holds", holds},
+          {"status", !data ? "no data" : holds ? "holds" : "missed"}};
+}
+
+/// 2 significant digits, the exponent without leading zeros: -5.9e-2.
+std::string short_number(double v) {
+  std::string s = fmt::format("{:.1e}", v);
+  const std::size_t e = s.find('e');
+  if (e == std::string::npos) return s;
+  std::size_t digits = e + 1;
+  if (s[digits] == '+' || s[digits] == '-') ++digits;
+  const std::size_t first = s.find_first_not_of('0', digits);
+  s.erase(digits, (first == std::string::npos ? s.size() - 1 : first) - digits);
+  if (s[e + 1] == '+') s.erase(e + 1, 1);
+  return s;
+}
+
+}  // namespace
+
+Targets Targets::of(const json& scene) {
+  const json& cp = scene.at("coupling");
+  Targets t;
+  // A results folder of a coupler before coupling.targets existed: no targets.
+  if (cp.contains("targets")) {
+    t.energy_budget = cp.at("targets").at("energy_budget").get<double>();
+    t.interface_mismatch = cp.at("targets").at("interface_mismatch").get<double>();
+  }
+  t.scheme = cp.at("scheme").get<std::string>();
+  t.window_control = cp.value("window_control", std::string("fixed"));
+  t.window = cp.at("window").get<double>();
+  return t;
+}
+
+RunSummary::RunSummary(std::vector<Column> columns, Targets targets)
+    : columns_(std::move(columns)), targets_(std::move(targets)) {
   error_columns_ = columns_with(ScalarRole::BalanceError);
   max_abs_.assign(error_columns_.size(), 0.0);
   last_.assign(error_columns_.size(), 0.0);
@@ -94,6 +138,7 @@ json RunSummary::to_json(double wall_seconds, const json& participants) const {
   out["balance_errors"] = errors;
   if (json w = interface_work(); !w.is_null()) out["interface_work"] = w;
   if (json b = energy_budget(); !b.is_null()) out["energy_budget"] = b;
+  out["targets"] = targets();
   return out;
 }
 
@@ -116,6 +161,96 @@ void RunSummary::restore(const json& state) {
   last_ = doubles("last", error_columns_.size());
   const std::size_t rows = state.at("last_row").size();
   last_row_ = doubles("last_row", rows == 0 ? 0 : columns_.size());
+}
+
+json RunSummary::targets() const {
+  json figures = json::array();
+  if (targets_.energy_budget > 0)
+    if (const json b = energy_budget(); !b.is_null())
+      // No energy in yet: a budget of nothing is not a miss.
+      figures.push_back(judged("energy budget", b["relative_error"].get<double>(),
+                               targets_.energy_budget, b["in_total"].get<double>() > 0));
+  if (targets_.interface_mismatch > 0)
+    if (const json w = interface_work(); !w.is_null()) {
+      // The floor of the adaptive windows' estimate (docs/COUPLING.md §15): work below
+      // kEnergyFloor of the energy in has not begun (nor has any with no energy in yet), and
+      // its mismatch is noise.
+      const double d = w["done"].get<double>(), r = w["received"].get<double>();
+      const auto in_cols = columns_with(ScalarRole::EnergyIn);
+      const double energy_in = std::abs(sum_last(in_cols));
+      const bool begun = std::max(std::abs(d), std::abs(r)) >
+                             InterfaceWorkEstimate::kEnergyFloor * energy_in &&
+                         (in_cols.empty() || energy_in > 0);
+      figures.push_back(judged("interface mismatch", w["relative_mismatch"].get<double>(),
+                               targets_.interface_mismatch, begun));
+    }
+  for (std::size_t k = 0; k < error_columns_.size(); ++k) {
+    const Column& c = columns_[error_columns_[k]];
+    if (c.target > 0)
+      figures.push_back(judged(c.name, max_abs_[k], c.target, !last_row_.empty()));
+  }
+  json missed = json::array();
+  for (const json& f : figures)
+    if (!f["holds"].get<bool>()) missed.push_back(f["figure"]);
+  return {{"figures", figures}, {"missed", missed}, {"all_hold", missed.empty()}};
+}
+
+bool RunSummary::missed() const { return !targets()["all_hold"].get<bool>(); }
+
+std::string RunSummary::advice(const json& verdict) const {
+  std::vector<std::string> out;
+  std::vector<std::string> participants;
+  bool interface = false;
+  for (const json& f : verdict["figures"]) {
+    if (f["holds"].get<bool>()) continue;
+    const std::string name = f["figure"].get<std::string>();
+    if (name == "energy budget" || name == "interface mismatch") {
+      interface = true;
+    } else {
+      const std::string who = name.substr(0, name.find('.'));
+      if (std::ranges::find(participants, who) == participants.end()) participants.push_back(who);
+    }
+  }
+  for (const std::string& who : participants)
+    out.push_back(fmt::format("'{}' does not keep its own balance: its log (logs/{}.log) and its "
+                              "documentation say what to change",
+                              who, who));
+  if (interface) {
+    if (targets_.window_control == "adaptive")
+      out.push_back("the interface work of the two sides disagrees: a smaller "
+                    "coupling.adaptive.tolerance");
+    else if (targets_.scheme == "implicit")
+      out.push_back(fmt::format("the interface work of the two sides disagrees at {} s windows: "
+                                "a smaller coupling.window or coupling.implicit.relative_tolerance",
+                                short_number(targets_.window)));
+    else
+      out.push_back(fmt::format(
+          "the interface lags by a window ({} at fixed {} s windows): coupling.window_control "
+          "\"adaptive\" or a smaller coupling.window",
+          targets_.scheme, short_number(targets_.window)));
+  }
+  std::string text;
+  for (const std::string& s : out) text += (text.empty() ? "" : "; ") + s;
+  return text;
+}
+
+std::string RunSummary::verdict() const {
+  const json t = targets();
+  const json& figures = t["figures"];
+  if (figures.empty()) return "targets: none declared";
+  std::string idle, missed;
+  for (const json& f : figures) {
+    const std::string name = f["figure"].get<std::string>();
+    if (f["status"] == "no data") idle += (idle.empty() ? "" : ", ") + name;
+    if (!f["holds"].get<bool>())
+      missed += fmt::format("{}{} {} (target {})", missed.empty() ? "" : ", ", name,
+                            short_number(f["value"].get<double>()),
+                            short_number(f["target"].get<double>()));
+  }
+  if (missed.empty())
+    return fmt::format("targets: all {} hold{}", figures.size(),
+                       idle.empty() ? "" : fmt::format(" (no data yet: {})", idle));
+  return fmt::format("targets missed: {}: {}", missed, advice(t));
 }
 
 std::vector<std::string> RunSummary::lines(double wall_seconds, const json& participants) const {
@@ -144,6 +279,11 @@ std::vector<std::string> RunSummary::lines(double wall_seconds, const json& part
     for (const auto& [name, v] : b["out"].items())
       out.push_back(fmt::format("    out {:<26} {:.6e} J", name, v.get<double>()));
   }
+  for (const json& f : s["targets"]["figures"])
+    out.push_back(fmt::format("  target {:<28} {:>10} (at most {:.3g} in |.|): {}",
+                              f["figure"].get<std::string>(),
+                              f["value"].is_null() ? "-" : fmt::format("{:.3e}", f["value"].get<double>()),
+                              f["target"].get<double>(), f["status"].get<std::string>()));
   return out;
 }
 

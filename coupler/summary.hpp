@@ -11,6 +11,10 @@
 //     across the interface that no participant declares to receive left the scene (a
 //     prescribed, rigid partner): it counts as out. The budget's relative error includes the
 //     interface mismatch.
+//   * the targets (docs/COUPLING.md §6): each figure that has one (a BalanceError
+//     scalar's as its participant declared it, the energy budget's and the interface
+//     mismatch's from coupling.targets) holds, is missed, or has no data yet (no energy in,
+//     work below the energy floor); the coupler's last log line says which.
 #pragma once
 
 #include "common/coupling/layout.hpp"
@@ -26,17 +30,39 @@ namespace blast::coupler {
 struct Column {
   std::string name;  ///< "time", "window" or "<participant>.<scalar>"
   coupling::ScalarRole role = coupling::ScalarRole::Diagnostic;
+  /// BalanceError: the largest |.| its participant declares the run should keep to (0: none).
+  double target = 0.0;
+};
+
+/// The coupler's own targets (coupling.targets; their defaults are the schema's,
+/// common/config/scene_schema_coupling.cpp) and what the advice on a missed one needs to know
+/// of the coupling.
+struct Targets {
+  double energy_budget = 0.0;       ///< |energy_budget.relative_error| at most this; 0: none
+  double interface_mismatch = 0.0;  ///< interface_work.relative_mismatch at most this; 0: none
+  std::string scheme;               ///< coupling.scheme
+  std::string window_control;       ///< coupling.window_control
+  double window = 0.0;              ///< coupling.window (s)
+  /// From the resolved scene (coupling.targets, scheme, window_control, window).
+  static Targets of(const nlohmann::json& scene);
 };
 
 class RunSummary {
  public:
-  explicit RunSummary(std::vector<Column> columns);
+  explicit RunSummary(std::vector<Column> columns, Targets targets = {});
   /// Every history row, as written to histories.csv (the columns of the constructor).
   void observe(const std::vector<double>& row);
   /// `participants`: name -> {compute_seconds, steps, ...} (run.json's "participants").
   nlohmann::json to_json(double wall_seconds, const nlohmann::json& participants) const;
   /// The summary as a few log lines.
   std::vector<std::string> lines(double wall_seconds, const nlohmann::json& participants) const;
+  /// run.json's summary.targets: per figure with a target its value, target and whether it
+  /// holds ("status": "holds", "missed" or "no data"), and the names of the missed ones.
+  nlohmann::json targets() const;
+  /// Whether some figure misses its target.
+  bool missed() const;
+  /// The coupler's last log line: "targets: all N hold" or "targets missed: ...: <advice>".
+  std::string verdict() const;
   /// What the summary has accumulated (its largest errors, the last row), for a restart set
   /// (coupler/restart.hpp); restore() takes it back, checked against this run's columns.
   nlohmann::json state() const;
@@ -48,8 +74,10 @@ class RunSummary {
   double sum_last(const std::vector<std::size_t>& cols) const;
   nlohmann::json interface_work() const;
   nlohmann::json energy_budget() const;
+  std::string advice(const nlohmann::json& verdict) const;
 
   std::vector<Column> columns_;
+  Targets targets_;
   std::vector<std::size_t> error_columns_;
   std::vector<double> max_abs_, last_;
   std::vector<double> last_row_;

@@ -56,6 +56,7 @@ struct PublishedScalar {
   std::string name;
   ScalarRole role;
   std::function<double(const WindowEnd&)> value;
+  double target = 0.0;  ///< BalanceError: the summary's target of its largest |.| (0: none)
 };
 
 /// The gas's scalars, in the order of the histories.csv columns; one probe_<name> per
@@ -71,8 +72,12 @@ std::vector<PublishedScalar> scalar_table(const gas::GasScene& scene) {
       {"released_mass", ScalarRole::Diagnostic, [](Window w) { return w.d.released_mass; }},
       // the largest nodal pressure over the window's sub-steps (step 8 tracks it, docs/GAS.md)
       {"peak_pressure", ScalarRole::Diagnostic, [](Window w) { return w.solver.s.peak_pressure; }},
-      {"mass_balance_error", ScalarRole::BalanceError, [](Window w) { return w.d.mass_error; }},
-      {"energy_balance_error", ScalarRole::BalanceError, [](Window w) { return w.d.energy_error; }},
+      // Target 1e-10 for both: the gas balance target of docs/EXAMPLES.md (exact sums, at
+      // round-off, 1e-12 at most in the shipped and stress scenes).
+      {"mass_balance_error", ScalarRole::BalanceError, [](Window w) { return w.d.mass_error; },
+       1e-10},
+      {"energy_balance_error", ScalarRole::BalanceError,
+       [](Window w) { return w.d.energy_error; }, 1e-10},
       {"substeps", ScalarRole::Diagnostic,
        [count](Window w) { return count(w.solver.counters.substeps); }},
       {"step8_iterations", ScalarRole::Diagnostic,
@@ -117,7 +122,7 @@ blast::coupling::Interface interface(const std::vector<PublishedScalar>& scalars
   blast::coupling::Interface iface{{"pressure"}, {}, {}, {"gas.h5"}};
   iface.restart = true;  // gas_solver/checkpoint.hpp
   for (const PublishedScalar& scalar : scalars)
-    iface.scalars.emplace_back(scalar.name, scalar.role);
+    iface.scalars.emplace_back(scalar.name, scalar.role, scalar.target);
   if (coupled) iface.reads.emplace_back("solid_volume");
   if (crack_flow)
     for (const std::string& f : kCrackFields) iface.reads.push_back(f);

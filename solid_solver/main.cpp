@@ -161,6 +161,7 @@ struct PublishedScalar {
   const char* name;
   ScalarRole role;
   double (*value)(const WindowEnd&);
+  double target = 0.0;  ///< BalanceError: the summary's target of its largest |.| (0: none)
 };
 
 using Fracture = solid::fracture::Fracture;
@@ -196,8 +197,9 @@ constexpr PublishedScalar kScalars[] = {
        const Fracture* f = w.model.fracture();
        return static_cast<double>(f != nullptr ? f->wetted().size() : w.model.wetted.size());
      }},
+    // Target 1e-2: the solid's own balance bound of docs/STRESS.md.
     {"energy_balance_error", ScalarRole::BalanceError,
-     [](Window w) { return solid::fem::energy_balance_error(w.d, w.e0); }},
+     [](Window w) { return solid::fem::energy_balance_error(w.d, w.e0); }, 1e-2},
     {"mean_velocity_x", ScalarRole::Diagnostic, [](Window w) { return w.d.momentum_x / w.d.mass; }},
     {"mean_velocity_y", ScalarRole::Diagnostic, [](Window w) { return w.d.momentum_y / w.d.mass; }},
     {"max_speed", ScalarRole::Diagnostic, [](Window w) { return w.d.max_speed; }},
@@ -274,7 +276,7 @@ blast::coupling::Interface interface(bool coupled) {
   blast::coupling::Interface iface{{"solid_volume"}, {}, {}, {"solid.h5"}};
   iface.restart = true;  // writes restart states and resumes from them (solid_solver/restart/)
   for (const PublishedScalar& scalar : kScalars)
-    iface.scalars.emplace_back(scalar.name, scalar.role);
+    iface.scalars.emplace_back(scalar.name, scalar.role, scalar.target);
   if (coupled) iface.reads.emplace_back("pressure");
   return iface;
 }

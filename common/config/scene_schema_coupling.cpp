@@ -88,6 +88,24 @@ ObjectSchema adaptive_section() {
   return adaptive;
 }
 
+/// coupling.targets: the bounds of the coupler's own figures that its end summary judges
+/// (docs/COUPLING.md §6); the participants declare their balance errors' targets
+/// themselves.
+ObjectSchema targets_section() {
+  ObjectSchema targets("the bounds the end summary holds the coupler's own figures to; a "
+                       "missed one is named on the coupler's last line (and, with "
+                       "--fail-on-missed-target, gives exit status 3)");
+  targets
+      .number("energy_budget", 0.02, "1", Range::non_negative(),
+              "|summary.energy_budget.relative_error| at most this (docs/EXAMPLES.md, the "
+              "scene's energy budget); 0: no target")
+      .number("interface_mismatch", 0.01, "1", Range::non_negative(),
+              "summary.interface_work.relative_mismatch at most this (what the adaptive "
+              "windows' default tolerance meets on Example 2, docs/COUPLING.md §15); 0: no "
+              "target");
+  return targets;
+}
+
 }  // namespace
 
 void check_adaptive_windows(const nlohmann::json& scene) {
@@ -147,7 +165,8 @@ ObjectSchema coupling_section() {
       .number("startup_timeout", 30.0, "s", Range::positive(),
               "time a participant has to attach and initialize")
       .object("implicit", implicit_section(), Presence::Defaulted)
-      .object("restart", restart_section(), Presence::Defaulted);
+      .object("restart", restart_section(), Presence::Defaulted)
+      .object("targets", targets_section(), Presence::Defaulted);
   return coupling;
 }
 

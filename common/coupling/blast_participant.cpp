@@ -189,7 +189,10 @@ std::vector<blast::coupling::Scalar> scalars_of(const blast_participant& p,
   std::vector<blast::coupling::Scalar> out;
   for (const std::string& n : names) {
     const auto d = std::ranges::find(p.declared_scalars, n, &blast::coupling::Scalar::name);
-    out.emplace_back(n, d == p.declared_scalars.end() ? ScalarRole::Diagnostic : d->role);
+    if (d == p.declared_scalars.end())
+      out.emplace_back(n);
+    else
+      out.push_back(*d);
   }
   for (const auto& d : p.declared_scalars)
     if (std::ranges::find(names, d.name) == names.end()) out.push_back(d);
@@ -291,6 +294,23 @@ int blast_participant_declare_scalar(blast_participant* p, const char* name, int
     return BLAST_ERROR;
   }
   p->declared_scalars.emplace_back(name, static_cast<ScalarRole>(role));
+  return BLAST_OK;
+}
+
+int blast_participant_declare_target(blast_participant* p, const char* name, double target) {
+  const int status = guarded(p, [&](auto&) { check_before_initialize(*p, "declare_target"); });
+  if (status != BLAST_OK) return status;
+  const auto d = name == nullptr ? p->declared_scalars.end()
+                                 : std::ranges::find(p->declared_scalars, name,
+                                                     &blast::coupling::Scalar::name);
+  if (d == p->declared_scalars.end() || d->role != ScalarRole::BalanceError ||
+      !(std::isfinite(target) && target > 0.0)) {
+    p->error = fmt::format("declare_target('{}', {}): the name must be declared before with "
+                           "BLAST_SCALAR_BALANCE_ERROR and the target be finite and > 0",
+                           name ? name : "(null)", target);
+    return BLAST_ERROR;
+  }
+  d->target = target;
   return BLAST_OK;
 }
 

@@ -152,6 +152,10 @@ int blast_participant_option_count(blast_participant* p, const char* path, size_
  * initialize (in the order declared). At most 64, names of 1 to 47 characters: checked by
  * initialize. Each is the histories.csv column "<participant>.<name>". */
 int blast_participant_declare_scalar(blast_participant* p, const char* name, int role);
+/* Gives a scalar declared above with BLAST_SCALAR_BALANCE_ERROR its target: the largest |.|
+ * this model should keep to over the run, which the coupler's end summary judges (finite,
+ * > 0). Before initialize only; another role, an undeclared name or a bad value: BLAST_ERROR. */
+int blast_participant_declare_target(blast_participant* p, const char* name, double target);
 /* Declares an HDF5 field file this participant writes into the results folder (the folder
  * of blast_participant_scene_file), for scene.xdmf: a bare file name ending in .h5, 4 to 63
  * characters, at most 4 files (checked by initialize). Before initialize only. */

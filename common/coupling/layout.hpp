@@ -22,7 +22,7 @@
 namespace blast::coupling {
 
 inline constexpr char kMagic[8] = {'B', 'L', 'A', 'S', 'T', 'S', 'H', 'M'};
-inline constexpr std::uint32_t kProtocolVersion = 3;
+inline constexpr std::uint32_t kProtocolVersion = 4;
 inline constexpr std::size_t kSlotAlignment = 64;
 inline constexpr std::size_t kNameLength = 32;
 inline constexpr std::size_t kMessageLength = 512;
@@ -115,6 +115,9 @@ struct alignas(64) ControlBlock {
   char scalar_names[kMaxScalars][kScalarNameLength];
   std::uint8_t scalar_roles[kMaxScalars];  ///< ScalarRole of each scalar
   double scalar_values[kMaxScalars];
+  /// A BalanceError scalar's target: the largest |.| the participant says the run should keep
+  /// to, judged in the end summary (docs/COUPLING.md §6); 0: none.
+  double scalar_targets[kMaxScalars];
   std::uint32_t n_field_files;  ///< HDF5 files this participant writes (in the results folder)
   std::uint32_t reserved2;
   char field_files[kMaxFieldFiles][kFileNameLength];

@@ -282,9 +282,16 @@ struct Participant::Impl {
       if (static_cast<std::uint8_t>(scalars[i].role) >= kScalarRoleCount)
         fail(fmt::format("scalar '{}' has an unknown role {}", name,
                                         static_cast<int>(scalars[i].role)));
+      const double target = scalars[i].target;
+      if (!(std::isfinite(target) && target >= 0.0) ||
+          (target > 0.0 && scalars[i].role != ScalarRole::BalanceError))
+        fail(fmt::format("scalar '{}' has target {}: a target is a finite, non-negative bound "
+                         "of a BalanceError scalar (0: none)",
+                         name, target));
       copy_text(c.scalar_names[i], name);
       c.scalar_roles[i] = static_cast<std::uint8_t>(scalars[i].role);
       c.scalar_values[i] = 0.0;
+      c.scalar_targets[i] = target;
       scalar_names.push_back(name);
     }
     c.n_scalars = static_cast<std::uint32_t>(scalars.size());

@@ -100,10 +100,15 @@ class Aborted : public std::runtime_error {
 /// One per-window scalar: its name (histories.csv column `<participant>.<name>`) and what it
 /// means to the end-of-run summary.
 struct Scalar {
-  Scalar(std::string n, ScalarRole r = ScalarRole::Diagnostic) : name(std::move(n)), role(r) {}
-  Scalar(const char* n, ScalarRole r = ScalarRole::Diagnostic) : name(n), role(r) {}
+  Scalar(std::string n, ScalarRole r = ScalarRole::Diagnostic, double t = 0.0)
+      : name(std::move(n)), role(r), target(t) {}
+  Scalar(const char* n, ScalarRole r = ScalarRole::Diagnostic, double t = 0.0)
+      : name(n), role(r), target(t) {}
   std::string name;  ///< 1 to 47 characters
   ScalarRole role;
+  /// BalanceError only: the largest |.| this participant's model should keep to, which the
+  /// coupler's end summary judges (docs/COUPLING.md §6); 0: none. Finite and >= 0.
+  double target;
 };
 
 /// What a participant writes and reads, the scalars it publishes each window and the field

@@ -81,6 +81,93 @@ TEST(Summary, WorkDoneOnNoDeclaredReceiverLeavesTheScene) {
   EXPECT_DOUBLE_EQ(j["energy_budget"]["relative_error"].get<double>(), 0.0);
 }
 
+/// The coupler's targets of a fixed-window serial-explicit run at 1e-5 s.
+coupler::Targets fixed_targets(double budget = 0.02, double mismatch = 0.01) {
+  return {budget, mismatch, "serial-explicit", "fixed", 1e-5};
+}
+
+/// A gas and a solid as the shipped ones declare them: energy in and out, the interface work,
+/// and a balance error with a target of 1e-2.
+std::vector<coupler::Column> blast_columns() {
+  return columns({{"gas.energy_in", ScalarRole::EnergyIn},
+                  {"gas.internal_energy", ScalarRole::EnergyOut},
+                  {"gas.work", ScalarRole::InterfaceWorkDone},
+                  {"solid.external_work", ScalarRole::InterfaceWorkReceived},
+                  {"solid.kinetic_energy", ScalarRole::EnergyOut},
+                  {"solid.energy_balance_error", ScalarRole::BalanceError, 1e-2},
+                  {"gas.drift", ScalarRole::BalanceError}});  // no target: not judged
+}
+
+TEST(SummaryTargets, AllHoldWhenEveryFigureIsWithinItsTarget) {
+  coupler::RunSummary s(blast_columns(), fixed_targets());
+  // in 1000 J; out 900 + 99.5 (budget 5e-4); work 100 against 99.5 (mismatch 5e-3).
+  s.observe({1e-4, 1000.0, 900.0, 100.0, 99.5, 99.5, -9e-3, 1.0});
+  const json t = s.to_json(1.0, json::object())["targets"];
+  ASSERT_EQ(t["figures"].size(), 3u) << t.dump(2);
+  EXPECT_EQ(t["missed"], json::array());
+  for (const json& f : t["figures"]) EXPECT_EQ(f["status"], "holds") << f.dump();
+  EXPECT_DOUBLE_EQ(t["figures"][2]["value"].get<double>(), 9e-3);  // the largest |.|
+  EXPECT_FALSE(s.missed());
+  EXPECT_EQ(s.verdict(), "targets: all 3 hold");
+}
+
+TEST(SummaryTargets, AMissNamesTheFigureItsTargetAndTheKeyToChange) {
+  coupler::RunSummary s(blast_columns(), fixed_targets());
+  // in 1000 J, out 900 + 159 (budget -5.9e-2); work 100 against 159 (mismatch 0.37).
+  s.observe({1e-4, 1000.0, 900.0, 100.0, 159.0, 159.0, 7.5e-4, 0.0});
+  EXPECT_TRUE(s.missed());
+  const json t = s.targets();
+  EXPECT_EQ(t["missed"], json({"energy budget", "interface mismatch"}));
+  EXPECT_EQ(s.verdict(),
+            "targets missed: energy budget -5.9e-2 (target 2.0e-2), interface mismatch 3.7e-1 "
+            "(target 1.0e-2): the interface lags by a window (serial-explicit at fixed 1.0e-5 s "
+            "windows): coupling.window_control \"adaptive\" or a smaller coupling.window");
+  // The same figures judged at adaptive windows point at their tolerance instead.
+  coupler::RunSummary adaptive(blast_columns(), {0.02, 0.01, "serial-explicit", "adaptive", 1e-6});
+  adaptive.observe({1e-4, 1000.0, 900.0, 100.0, 159.0, 159.0, 7.5e-4, 0.0});
+  EXPECT_NE(adaptive.verdict().find("coupling.adaptive.tolerance"), std::string::npos)
+      << adaptive.verdict();
+}
+
+TEST(SummaryTargets, AParticipantsBalanceMissNamesItsLog) {
+  coupler::RunSummary s(blast_columns(), fixed_targets());
+  s.observe({1e-4, 1000.0, 900.0, 100.0, 100.0, 100.0, 2e-2, 0.0});
+  s.observe({2e-4, 1000.0, 900.0, 100.0, 100.0, 100.0, 1e-3, 0.0});  // the largest |.| counts
+  EXPECT_EQ(s.targets()["missed"], json({"solid.energy_balance_error"}));
+  EXPECT_EQ(s.verdict(),
+            "targets missed: solid.energy_balance_error 2.0e-2 (target 1.0e-2): 'solid' does not "
+            "keep its own balance: its log (logs/solid.log) and its documentation say what to "
+            "change");
+}
+
+TEST(SummaryTargets, NoEnergyInAndWorkBelowTheFloorAreNoDataNotAMiss) {
+  coupler::RunSummary none(blast_columns(), fixed_targets());
+  EXPECT_FALSE(none.missed());  // no row yet: nothing to judge
+  EXPECT_EQ(none.verdict(), "targets: all 1 hold (no data yet: solid.energy_balance_error)");
+  // No energy in yet, and round-off work on both sides: a budget of nothing, a mismatch of 1.
+  coupler::RunSummary idle(blast_columns(), fixed_targets());
+  idle.observe({1e-8, 0.0, 0.0, 1e-300, 0.0, 0.0, 0.0, 0.0});
+  const json t = idle.targets();
+  EXPECT_EQ(t["missed"], json::array()) << t.dump(2);
+  EXPECT_EQ(t["figures"][0]["status"], "no data");
+  EXPECT_EQ(t["figures"][1]["status"], "no data");
+  EXPECT_EQ(idle.verdict(), "targets: all 3 hold (no data yet: energy budget, interface mismatch)");
+  // Work below 1e-4 of the energy in (the adaptive windows' floor) has not begun.
+  coupler::RunSummary early(blast_columns(), fixed_targets());
+  early.observe({1e-6, 1000.0, 1000.0, 0.05, 0.01, 0.01, 0.0, 0.0});
+  EXPECT_EQ(early.targets()["figures"][1]["status"], "no data") << early.targets().dump(2);
+  early.observe({2e-6, 1000.0, 1000.0, 0.5, 0.01, 0.01, 0.0, 0.0});  // above it: judged
+  EXPECT_EQ(early.targets()["figures"][1]["status"], "missed") << early.targets().dump(2);
+}
+
+TEST(SummaryTargets, ATargetOfZeroIsNone) {
+  coupler::RunSummary s(blast_columns(), fixed_targets(0.0, 0.0));
+  s.observe({1e-4, 1000.0, 500.0, 100.0, 159.0, 159.0, 1e-3, 0.0});
+  const json t = s.targets();
+  ASSERT_EQ(t["figures"].size(), 1u) << t.dump(2);
+  EXPECT_EQ(t["figures"][0]["figure"], "solid.energy_balance_error");
+}
+
 TEST(Summary, RunJsonOfARealRunHasItAndTheLogPrintsIt) {
   const auto dir = scratch_dir("summary");
   const auto r =
@@ -96,6 +183,42 @@ TEST(Summary, RunJsonOfARealRunHasItAndTheLogPrintsIt) {
     EXPECT_LE(c["share_of_wall"].get<double>(), 1.0) << role;
   }
   EXPECT_NE(r.output.find("summary: "), std::string::npos) << r.output;
+}
+
+/// The last line of `output`.
+std::string last_line(std::string output) {
+  while (!output.empty() && output.back() == '\n') output.pop_back();
+  return output.substr(output.rfind('\n') + 1);  // npos + 1: the whole text
+}
+
+TEST(SummaryTargets, ACoupledRunNamesAMissOnItsLastLineAndExitsThreeWithTheOption) {
+  // Two linear ODEs that exchange work, at fixed 1e-5 s windows: a mismatch well above 1e-9.
+  json scene = load_test_scene("AdaptiveWindows");
+  scene["scene"]["end_time"] = 1e-4;
+  scene["scene"]["output"]["every"] = 1e-4;
+  scene["coupling"]["window_control"] = "fixed";
+  scene["coupling"]["window"] = 1e-5;
+  scene["coupling"]["targets"]["interface_mismatch"] = 1e-9;
+  const auto dir = scratch_dir("summary-targets-missed");
+  const std::filesystem::path file = write_scene(scene, dir);
+  const auto missed = run_coupler(file, std::chrono::seconds(60), {"--fail-on-missed-target"});
+  EXPECT_EQ(missed.exit_code, 3) << missed.output;
+  const std::string line = last_line(missed.output);
+  EXPECT_NE(line.find("targets missed: interface mismatch "), std::string::npos) << line;
+  EXPECT_NE(line.find("(target 1.0e-9)"), std::string::npos) << line;
+  EXPECT_NE(line.find("coupling.window_control \"adaptive\""), std::string::npos) << line;
+  std::ifstream in(dir / "results" / "run.json");
+  const json targets = json::parse(in).at("summary").at("targets");
+  EXPECT_EQ(targets.at("missed"), json({"interface mismatch"})) << targets.dump(2);
+  EXPECT_GT(targets.at("figures").at(0).at("value").get<double>(), 1e-9);
+  // Without the option the same run is a completed one.
+  EXPECT_EQ(run_coupler(file, std::chrono::seconds(60)).exit_code, 0);
+  // A target it meets: the last line says so, exit 0 with the option.
+  scene["coupling"]["targets"]["interface_mismatch"] = 1.0;
+  const auto held = run_coupler(write_scene(scene, scratch_dir("summary-targets-held")),
+                                std::chrono::seconds(60), {"--fail-on-missed-target"});
+  EXPECT_EQ(held.exit_code, 0) << held.output;
+  EXPECT_NE(last_line(held.output).find("targets: all 1 hold"), std::string::npos) << held.output;
 }
 
 }  // namespace

@@ -126,6 +126,7 @@ _SIGNATURES = {
     "blast_participant_option_string": (_I, [_P, _STR, ctypes.c_char_p, _S]),
     "blast_participant_option_count": (_I, [_P, _STR, ctypes.POINTER(_S)]),
     "blast_participant_declare_scalar": (_I, [_P, _STR, _I]),
+    "blast_participant_declare_target": (_I, [_P, _STR, _D]),
     "blast_participant_declare_field_file": (_I, [_P, _STR]),
     "blast_participant_initialize": (_I, [_P, _STRS, _S, _STRS, _S, _STRS, _S]),
     "blast_participant_is_coupling_ongoing": (_I, [_P]),
@@ -319,6 +320,12 @@ class Participant:
     def declare_scalar(self, name, role):
         """Before initialize: a scalar with its role (DIAGNOSTIC, ENERGY_IN, ...)."""
         self._check(self._lib.blast_participant_declare_scalar(self._p, name.encode(), int(role)))
+
+    def declare_target(self, name, target):
+        """Before initialize: the target (largest |.|, > 0) of a BALANCE_ERROR scalar declared
+        with declare_scalar, judged by the coupler's end summary."""
+        self._check(self._lib.blast_participant_declare_target(self._p, name.encode(),
+                                                               float(target)))
 
     def declare_field_file(self, file_name):
         """Before initialize: an HDF5 file it writes into the results folder (bare, .h5)."""

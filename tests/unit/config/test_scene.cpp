@@ -77,7 +77,8 @@ TEST(SceneSchema, FillsTheDefaultsOfSceneGridAndCoupling) {
     "restart": { "enabled": true }, "window_control": "fixed",
     "adaptive": { "tolerance": 0.005, "min_window": 1e-8, "max_window": 1e-4, "growth": 2.0,
                   "shrink": 0.2, "safety": 0.8, "participant_limits": false,
-                  "repeat_above": 2.0 } })"));
+                  "repeat_above": 2.0 },
+    "targets": { "energy_budget": 0.02, "interface_mismatch": 0.01 } })"));
   EXPECT_FALSE(out.contains("gas"));
 }
 
