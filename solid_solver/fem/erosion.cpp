@@ -67,22 +67,61 @@ Erosion::Erosion(const Solid& s, ErosionParams p) : p_(p) {
   h0_ = std::sqrt(h2);
 }
 
-std::size_t Erosion::apply(Solid& s, double t, std::uint64_t step) {
+Erosion::Scan Erosion::scan(const Solid& s) {
   const ElementData el = s.elements();
   const double limit = p_.time_step_ratio;
-  std::size_t eroded = 0;
-  Weakest weakest{.ratio = std::numeric_limits<double>::infinity()};
-  for (std::size_t e = 0; e < s.triangles(); ++e) {
-    if (s.eroded()[e]) continue;
-    const auto [i, j, k] = s.mesh().triangle(e);
-    double two_a = 0;
-    const double ratio = std::sqrt(altitude_squared(s.x.data(), s.y.data(), i, j, k, two_a)) / h0_;
-    const double area_ratio = two_a / reference_two_a(el, e);
-    if (ratio >= limit && area_ratio >= limit) {
-      if (ratio < weakest.ratio) weakest = {e, ratio, area_ratio};
-      continue;
+  const auto nt = static_cast<std::int64_t>(s.triangles());
+  failed_.resize(s.triangles());
+  std::uint8_t* const failed = failed_.data();
+  Scan total{.weakest = {.ratio = std::numeric_limits<double>::infinity()}};
+  // Each thread's weakest, then the least (ratio, index) of all: the serial loop's first
+  // smallest ratio at every thread count; the failures flagged per triangle.
+#pragma omp parallel if (nt >= kThreadTriangles)
+  {
+    Scan mine{.weakest = {.ratio = std::numeric_limits<double>::infinity()}};
+#pragma omp for schedule(static) nowait
+    for (std::int64_t t = 0; t < nt; ++t) {
+      const auto e = static_cast<std::size_t>(t);
+      failed[e] = 0;
+      if (s.eroded()[e]) continue;
+      const auto [i, j, k] = s.mesh().triangle(e);
+      double two_a = 0;
+      const double ratio =
+          std::sqrt(altitude_squared(s.x.data(), s.y.data(), i, j, k, two_a)) / h0_;
+      const double area_ratio = two_a / reference_two_a(el, e);
+      if (ratio >= limit && area_ratio >= limit) {
+        if (ratio < mine.weakest.ratio) mine.weakest = {e, ratio, area_ratio};
+      } else {
+        failed[e] = 1;
+        ++mine.failed;
+      }
     }
-    if (!p_.erode) throw std::runtime_error(stop_message(s, {e, ratio, area_ratio}, t, step));
+#pragma omp critical(blast_erosion_scan)
+    {
+      const Weakest& a = total.weakest;
+      const Weakest& b = mine.weakest;
+      if (b.ratio < a.ratio || (b.ratio == a.ratio && b.triangle < a.triangle)) total.weakest = b;
+      total.failed += mine.failed;
+    }
+  }
+  return total;
+}
+
+std::size_t Erosion::apply(Solid& s, double t, std::uint64_t step) {
+  const Scan found = scan(s);
+  std::size_t eroded = 0;
+  // In element order, as one loop over the triangles did: erode() and expose_neighbours()
+  // change no position, so what the scan saw holds.
+  for (std::size_t e = 0; found.failed > 0 && e < s.triangles(); ++e) {
+    if (!failed_[e]) continue;
+    if (!p_.erode) {
+      const auto [i, j, k] = s.mesh().triangle(e);
+      double two_a = 0;
+      const double ratio =
+          std::sqrt(altitude_squared(s.x.data(), s.y.data(), i, j, k, two_a)) / h0_;
+      throw std::runtime_error(
+          stop_message(s, {e, ratio, two_a / reference_two_a(s.elements(), e)}, t, step));
+    }
     s.erode(e);
     expose_neighbours(s, e);
     ++eroded;
@@ -95,8 +134,8 @@ std::size_t Erosion::apply(Solid& s, double t, std::uint64_t step) {
     throw std::runtime_error(fmt::format(
         "every triangle of the rock is eroded at t = {:.6e} s (solid.erosion.time_step_ratio "
         "= {}): the load crushes the whole mesh; lower the load or stiffen the rock",
-        t, limit));
-  weakest_ = weakest;
+        t, p_.time_step_ratio));
+  weakest_ = found.weakest;
   return eroded;
 }
 

@@ -85,6 +85,17 @@ class Erosion {
   std::size_t count_ = 0;  ///< triangles eroded so far
   Weakest weakest_;
   std::vector<std::int32_t> remaining_;
+  std::vector<std::uint8_t> failed_;  ///< per triangle: past the limit at the last scan
+
+  /// What one pass over the live triangles finds: the weakest of those within the limits,
+  /// and how many are past them (flagged in failed_).
+  struct Scan {
+    Weakest weakest;
+    std::size_t failed = 0;
+  };
+  /// The pass of apply(), on the threads from kThreadTriangles (triangle_kernel.hpp): the
+  /// same weakest (the first smallest ratio) and flags at every thread count.
+  Scan scan(const Solid& s);
 
   std::string stop_message(const Solid& s, const Weakest& w, double t, std::uint64_t step) const;
 };

@@ -6,6 +6,8 @@
 #include <cstdint>
 #include <vector>
 
+#include <omp.h>
+
 namespace blast::solid::loads {
 namespace {
 
@@ -49,17 +51,24 @@ void add_crossings(double c0, double dc, std::int64_t n, std::vector<double>& ou
   }
 }
 
-/// ∫ (1 - λ) p_h dλ and ∫ λ p_h dλ over the edge, cut at the grid lines.
-void integrate_edge(const grid::Grid& g, std::span<const double> p, const GridSegment& e,
-                    std::vector<double>& cuts, double& ia, double& ib) {
+/// True when the edge lies inside one cell of the grid, cell (i, j); false for any other
+/// (across lines, outside the grid or not finite).
+bool single_cell(const grid::Grid& g, const GridSegment& e, std::int64_t& i, std::int64_t& j) {
   const auto nx = static_cast<double>(g.nx), ny = static_cast<double>(g.ny);
-  const double s1 = e.s0 + e.ds, t1 = e.t0 + e.dt;
   const double fi = std::floor(e.s0), fj = std::floor(e.t0);
-  if (fi == std::floor(s1) && fj == std::floor(t1) && fi >= 0 && fi < nx && fj >= 0 && fj < ny) {
-    // Most edges: inside one cell.
-    add_piece(g, p, e, static_cast<std::int64_t>(fi), static_cast<std::int64_t>(fj), 0, 1, ia, ib);
-    return;
-  }
+  if (!(fi == std::floor(e.s0 + e.ds) && fj == std::floor(e.t0 + e.dt) && fi >= 0 && fi < nx &&
+        fj >= 0 && fj < ny))
+    return false;
+  i = static_cast<std::int64_t>(fi);
+  j = static_cast<std::int64_t>(fj);
+  return true;
+}
+
+/// ∫ (1 - λ) p_h dλ and ∫ λ p_h dλ over an edge not inside one cell (single_cell false),
+/// cut at the grid lines.
+void integrate_cut_edge(const grid::Grid& g, std::span<const double> p, const GridSegment& e,
+                        std::vector<double>& cuts, double& ia, double& ib) {
+  const auto nx = static_cast<double>(g.nx), ny = static_cast<double>(g.ny);
   cuts.assign({0.0, 1.0});
   add_crossings(e.s0, e.ds, g.nx, cuts);
   add_crossings(e.t0, e.dt, g.ny, cuts);
@@ -97,7 +106,7 @@ bool unloaded(const grid::Grid& g, const std::vector<std::uint8_t>& loaded, cons
     return false;
   const auto nx = static_cast<double>(g.nx), ny = static_cast<double>(g.ny);
   if (s_hi < 0 || t_hi < 0 || s_lo > nx || t_lo > ny) return true;  // outside: ambient
-  // A piece on the grid's last line takes the last cell (integrate_edge): clamp to it.
+  // A piece on the grid's last line takes the last cell (integrate_cut_edge): clamp to it.
   const auto i0 = std::min(g.nx - 1, static_cast<std::int64_t>(std::max(0.0, std::floor(s_lo))));
   const auto j0 = std::min(g.ny - 1, static_cast<std::int64_t>(std::max(0.0, std::floor(t_lo))));
   const auto i1 = std::min(g.nx - 1, static_cast<std::int64_t>(std::floor(s_hi)));
@@ -106,6 +115,28 @@ bool unloaded(const grid::Grid& g, const std::vector<std::uint8_t>& loaded, cons
     for (std::int64_t i = i0; i <= i1; ++i)
       if (loaded[static_cast<std::size_t>(i + g.nx * j)]) return false;
   return true;
+}
+
+/// The edges' integrals `s` onto their nodes, f = -t ∫ φ p_h n ds with n ds = (dy, -dx) dλ
+/// (solid on the left of a -> b), on the calling team: each thread takes the ends whose
+/// node lies in its runs of kOwnedRun nodes (run r on thread r mod team size), every edge in
+/// edge order, so each node gets the serial loop's additions in its order at any thread count.
+void add_to_owned_nodes(const WettedEdges& w, const double* x, const double* y, const double* s,
+                        double* fx, double* fy) {
+  constexpr std::uint32_t kOwnedRun = 256;  // nodes: 2 kB of fx, no two threads in a line
+  const auto team = static_cast<std::uint32_t>(omp_get_num_threads());
+  const auto me = static_cast<std::uint32_t>(omp_get_thread_num());
+  const auto mine = [&](std::int32_t n) {
+    return static_cast<std::uint32_t>(n) / kOwnedRun % team == me;
+  };
+  for (std::size_t k = 0; k < w.size(); ++k) {
+    const bool own_a = mine(w.a[k]), own_b = mine(w.b[k]);
+    if (!own_a && !own_b) continue;
+    const auto a = static_cast<std::size_t>(w.a[k]), b = static_cast<std::size_t>(w.b[k]);
+    const double dx = x[b] - x[a], dy = y[b] - y[a];
+    if (own_a) fx[a] += s[2 * k] * dy, fy[a] -= s[2 * k] * dx;
+    if (own_b) fx[b] += s[2 * k + 1] * dy, fy[b] -= s[2 * k + 1] * dx;
+  }
 }
 
 }  // namespace
@@ -130,19 +161,18 @@ void add_grid_pressure_forces(const WettedEdges& w, const double* x, const doubl
       const GridSegment e{(x[a] - g.x0) * inv_a, (y[a] - g.y0) * inv_a, (x[b] - x[a]) * inv_a,
                           (y[b] - y[a]) * inv_a};
       double ia = 0, ib = 0;
-      if (!unloaded(g, work.loaded, e)) integrate_edge(g, p, e, cuts, ia, ib);
+      // Most edges lie inside one cell: its flag is all that unloaded() would look at.
+      std::int64_t i = 0, j = 0;
+      if (single_cell(g, e, i, j)) {
+        if (work.loaded[static_cast<std::size_t>(i + g.nx * j)])
+          add_piece(g, p, e, i, j, 0, 1, ia, ib);
+      } else if (!unloaded(g, work.loaded, e)) {
+        integrate_cut_edge(g, p, e, cuts, ia, ib);
+      }
       s[2 * q] = -thickness * ia;
       s[2 * q + 1] = -thickness * ib;
     }
-  }
-  for (std::size_t k = 0; k < w.size(); ++k) {  // in edge order, as the serial loop adds them
-    const auto a = static_cast<std::size_t>(w.a[k]), b = static_cast<std::size_t>(w.b[k]);
-    const double dx = x[b] - x[a], dy = y[b] - y[a];
-    // f = -t ∫ φ p_h n ds with n ds = (dy, -dx) dλ (solid on the left of a -> b).
-    fx[a] += s[2 * k] * dy;
-    fy[a] -= s[2 * k] * dx;
-    fx[b] += s[2 * k + 1] * dy;
-    fy[b] -= s[2 * k + 1] * dx;
+    add_to_owned_nodes(w, x, y, s, fx, fy);  // after the loop's barrier
   }
 }
 

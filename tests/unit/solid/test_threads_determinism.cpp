@@ -6,11 +6,13 @@
 // the node -> corner lists equal a plain scatter of the element forces after nodes split. The
 // solid-volume mapping (eq. 28) in its threaded chunks: the same bits at one and two threads,
 // and the clipping reference to round-off. The G-grid gas load on many edges: the same bits
-// at one and two threads as edge by edge (the serial loop's additions in its order); the
+// at one, two and three threads as edge by edge (the serial loop's additions in its order); the
 // CFL and motion bounds' minima the same at both, and the one-pass bounds those of the two
 // calls. An elastic rock stepped with the kick in the force loop's region: the same bits.
+// The erosion check's scan on the threads: the same eroded triangles and weakest one.
 #include "common/grid/solid_volume.hpp"
 #include "solid_solver/contact/contact.hpp"
+#include "solid_solver/fem/erosion.hpp"
 #include "solid_solver/fracture/fracture.hpp"
 #include "solid_solver/loads/grid_traction.hpp"
 #include "solid_solver/loads/pressure.hpp"
@@ -23,6 +25,7 @@
 #include <array>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -262,7 +265,7 @@ TEST(Threads, GridPressureLoadIsBitwiseTheSameAtOneAndTwoThreadsAsEdgeByEdge) {
     omp_set_num_threads(1);
     return f;
   };
-  const std::vector<double> one = forces(1), two = forces(2);
+  const std::vector<double> one = forces(1), two = forces(2), three = forces(3);
   std::vector<double> serial(2 * nn, 0.0);
   for (int k = 0; k < 2; ++k)
     for (std::size_t e = 0; e < me.w.size(); ++e) {
@@ -277,8 +280,71 @@ TEST(Threads, GridPressureLoadIsBitwiseTheSameAtOneAndTwoThreadsAsEdgeByEdge) {
   ASSERT_GT(loaded, nn / 4) << "the disc should load a good part of the nodes";
   ASSERT_LT(loaded, 2 * nn - nn / 4) << "and leave a good part unloaded";
   EXPECT_EQ(std::memcmp(one.data(), two.data(), one.size() * sizeof(double)), 0) << "1 against 2";
+  EXPECT_EQ(std::memcmp(one.data(), three.data(), one.size() * sizeof(double)), 0) << "1 against 3";
   EXPECT_EQ(std::memcmp(one.data(), serial.data(), one.size() * sizeof(double)), 0)
       << "1 thread against edge by edge";
+}
+
+// The erosion check (fem::Erosion::apply) scans the triangles on the threads and erodes
+// those past the limit in element order after: a rock crushed along a band gives the same
+// eroded triangles, forces and weakest triangle at 1, 2 and 3 threads as one plain loop over
+// the triangles finds (the first smallest altitude ratio among those left).
+TEST(Threads, ErosionCheckIsBitwiseTheSameAtOneTwoAndThreeThreads) {
+  struct Result {
+    std::vector<double> forces;
+    std::vector<std::uint8_t> eroded;
+    fem::Weakest weakest;
+    std::size_t count = 0;
+    fem::Weakest plain;  ///< the plain loop's weakest over the same state
+  };
+  const auto run = [](int threads) {
+    ManyEdges me;
+    const mesh::Mesh ref = me.m;
+    fem::Solid s(std::move(me.m),
+                 material::StVenantKirchhoff{material::lame(kYoung, 0.25, material::Plane::strain)},
+                 4200, 1.0);
+    fem::Erosion erosion(s, fem::ErosionParams{});
+    // A band across the block squashed to 5 % of its height, the rest sheared a little.
+    for (std::size_t n = 0; n < s.nodes(); ++n) {
+      const double y = ref.y[n];
+      s.y[n] = std::abs(y - 0.1) < 0.03 ? 0.1 + 0.05 * (y - 0.1) : y;
+      s.x[n] += 1e-3 * std::sin(17 * y);
+    }
+    s.compute_forces(0, true);
+    omp_set_num_threads(threads);
+    Result r;
+    r.count = erosion.apply(s, 1e-5, 1);
+    omp_set_num_threads(1);
+    r.weakest = erosion.weakest();
+    r.eroded.assign(s.eroded().begin(), s.eroded().end());
+    for (const auto* a : {&s.fx, &s.fy}) r.forces.insert(r.forces.end(), a->begin(), a->end());
+    r.plain.ratio = std::numeric_limits<double>::infinity();
+    for (std::size_t e = 0; e < s.triangles(); ++e) {
+      if (s.eroded()[e]) continue;
+      const auto [i, j, k] = s.mesh().triangle(e);
+      double two_a = 0;
+      const double ratio =
+          std::sqrt(fem::altitude_squared(s.x.data(), s.y.data(), i, j, k, two_a)) /
+          erosion.initial_altitude();
+      if (ratio < r.plain.ratio) r.plain = {e, ratio, 0.0};
+    }
+    return r;
+  };
+  const Result one = run(1), two = run(2), three = run(3), again = run(2);
+  ASSERT_GE(one.eroded.size(), static_cast<std::size_t>(fem::kThreadTriangles)) << "one thread";
+  ASSERT_GT(one.count, 20u) << "the band should erode triangles";
+  ASSERT_LT(one.count, one.eroded.size() / 4) << "and leave most of them";
+  for (const Result* r : {&two, &three, &again}) {
+    EXPECT_EQ(r->count, one.count);
+    EXPECT_EQ(r->eroded, one.eroded);
+    EXPECT_EQ(std::memcmp(r->forces.data(), one.forces.data(), one.forces.size() * sizeof(double)),
+              0);
+    EXPECT_EQ(r->weakest.triangle, one.weakest.triangle);
+    EXPECT_EQ(std::memcmp(&r->weakest.ratio, &one.weakest.ratio, sizeof(double)), 0);
+    EXPECT_EQ(std::memcmp(&r->weakest.area_ratio, &one.weakest.area_ratio, sizeof(double)), 0);
+  }
+  EXPECT_EQ(one.weakest.triangle, one.plain.triangle) << "the first smallest ratio";
+  EXPECT_EQ(one.weakest.ratio, one.plain.ratio);
 }
 
 TEST(Threads, StepBoundsAreTheSameAtOneAndTwoThreads) {
