@@ -14,6 +14,8 @@
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace blast::testing {
 namespace {
@@ -26,26 +28,65 @@ struct Runs {
   double budget;         ///< |summary.energy_budget.relative_error| below this
   double solid_balance;  ///< largest |solid.energy_balance_error| below this
   bool erodes;           ///< triangles eroded (solid.eroded_elements > 0 at the end), or none
+  /// The figures whose targets the end summary misses (summary.targets.missed, in its order),
+  /// named on the coupler's last line with the key to change; the run then exits 3
+  /// (--fail-on-missed-target). Empty: every target holds and the run exits 0.
+  std::vector<std::string> missed = {};
 };
+
+/// The last line the coupler printed.
+std::string last_line(std::string output) {
+  while (!output.empty() && output.back() == '\n') output.pop_back();
+  return output.substr(output.rfind('\n') + 1);  // npos + 1: the whole text
+}
+
+/// Runs configs/stress/`name`.json with --fail-on-missed-target: the results folder and the
+/// coupler's run; a failure unless it exits 0 (every target holds) or 3 (`missed`, named on
+/// the last line).
+std::pair<fs::path, ProcessResult> run_judged(const std::string& name,
+                                              const std::vector<std::string>& missed) {
+  std::ifstream in(fs::path(BLAST_SOURCE_DIR) / "configs/stress" / (name + ".json"));
+  json scene = json::parse(in);
+  const fs::path dir = scratch_dir("stress-" + name);
+  scene["scene"]["output"]["folder"] = (dir / "results").string();
+  std::ofstream(dir / "scene.json") << scene.dump(2);
+  const ProcessResult r = run_process({(bin_dir() / "coupler").string(), "--quiet",
+                                       "--fail-on-missed-target", (dir / "scene.json").string()},
+                                      std::chrono::seconds(200));
+  const std::string verdict = last_line(r.output);
+  std::printf("%s: exit %d, %s\n", name.c_str(), r.exit_code, verdict.c_str());
+  EXPECT_EQ(r.exit_code, missed.empty() ? 0 : 3) << r.output;
+  if (missed.empty()) {
+    EXPECT_NE(verdict.find("targets: all "), std::string::npos) << verdict;
+  } else {
+    EXPECT_NE(verdict.find("targets missed: "), std::string::npos) << verdict;
+    for (const std::string& figure : missed)
+      EXPECT_NE(verdict.find(figure + " "), std::string::npos) << figure << " in " << verdict;
+    EXPECT_NE(verdict.find("coupling."), std::string::npos) << "the key to change: " << verdict;
+  }
+  return {dir / "results", r};
+}
 
 /// Runs configs/stress/`name`.json; a failure if it does not run to its end with `expect`.
 void expect_runs(const std::string& name, const Runs& expect) {
-  const SceneRun run = run_scene(fs::path(BLAST_SOURCE_DIR) / "configs/stress" / (name + ".json"),
-                                 "stress-" + name, {}, std::chrono::seconds(200));
-  ASSERT_EQ(run.process.exit_code, 0) << run.process.output;
-  const Histories h = read_histories(run.results / "histories.csv");
-  const double end = run.scene["scene"]["end_time"].get<double>();
+  const auto [results, process] = run_judged(name, expect.missed);
+  ASSERT_TRUE(process.exit_code == 0 || process.exit_code == 3) << process.output;
+  const Histories h = read_histories(results / "histories.csv");
+  std::ifstream scene_in(results / "scene.resolved.json");
+  const json scene = json::parse(scene_in);
+  const double end = scene["scene"]["end_time"].get<double>();
   EXPECT_NEAR(h.last("time"), end, 1e-9 * end) << "did not run to scene.end_time";
-  std::ifstream in(run.results / "run.json");
+  std::ifstream in(results / "run.json");
   const json summary = json::parse(in).at("summary");
+  EXPECT_EQ(summary.at("targets").at("missed"), json(expect.missed)) << summary.at("targets");
   const double budget = summary.at("energy_budget").at("relative_error").get<double>();
-  const bool rock = run.scene.contains("solid");  // else a gas-only scene
+  const bool rock = scene.contains("solid");  // else a gas-only scene
   const double solid = rock ? h.max_abs("solid.energy_balance_error") : 0.0;
   const double eroded = rock ? h.last("solid.eroded_elements") : 0.0;
   std::printf(
       "%s: %.1f s wall, budget %.3e, solid balance %.3e, gas energy balance %.3e, gas "
       "mass balance %.3e, %g triangles eroded (%.4g J)\n",
-      name.c_str(), run.process.seconds, budget, solid, h.max_abs("gas.energy_balance_error"),
+      name.c_str(), process.seconds, budget, solid, h.max_abs("gas.energy_balance_error"),
       h.max_abs("gas.mass_balance_error"), eroded, rock ? h.last("solid.eroded_energy") : 0.0);
   EXPECT_LT(std::abs(budget), expect.budget) << "summary.energy_budget.relative_error";
   EXPECT_LT(solid, expect.solid_balance) << "solid.energy_balance_error";
@@ -76,28 +117,33 @@ void expect_stops(const std::string& name, const std::string& message) {
 
 // One TEST per scene, in the order of the table of docs/STRESS.md; bounds and reasons there.
 TEST(Stress, Charge1500) {
-  expect_runs("charge-1500", {.budget = 0.02, .solid_balance = 1e-2, .erodes = true});
+  expect_runs("charge-1500", {.budget = 0.07, .solid_balance = 1e-2, .erodes = true,
+                              .missed = {"energy budget", "interface mismatch"}});
 }
 TEST(Stress, Charge1800) {
-  expect_runs("charge-1800", {.budget = 0.02, .solid_balance = 1e-2, .erodes = true});
+  expect_runs("charge-1800", {.budget = 0.07, .solid_balance = 1e-2, .erodes = true,
+                              .missed = {"energy budget", "interface mismatch"}});
 }
 TEST(Stress, Charge1800Adaptive) {
-  expect_runs("charge-1800-adaptive", {.budget = 0.02, .solid_balance = 1e-2, .erodes = true});
+  // The budget holds at the shipped coupling, the 1 % interface target does not (1.2e-2).
+  expect_runs("charge-1800-adaptive", {.budget = 0.02, .solid_balance = 1e-2, .erodes = true,
+                                       .missed = {"interface mismatch"}});
 }
 TEST(Stress, Charge1800ErosionOff) {
   expect_stops("charge-1800-erosion-off", "with solid.erosion.model = \"off\" the run stops here");
 }
 TEST(Stress, YoungDiv100) {
-  expect_runs("young-div100", {.budget = 0.02, .solid_balance = 1e-2, .erodes = true});
+  expect_runs("young-div100",
+              {.budget = 0.02, .solid_balance = 1e-2, .erodes = true, .missed = {"interface mismatch"}});
 }
 TEST(Stress, YoungX100) {
   expect_runs("young-x100", {.budget = 0.02, .solid_balance = 1e-2, .erodes = false});
 }
 TEST(Stress, Gmesh48) {
-  expect_runs("gmesh48", {.budget = 0.02, .solid_balance = 1e-2, .erodes = false});
+  expect_runs("gmesh48", {.budget = 0.02, .solid_balance = 1e-2, .erodes = false, .missed = {"interface mismatch"}});
 }
 TEST(Stress, Gmesh96) {
-  expect_runs("gmesh96", {.budget = 0.02, .solid_balance = 1e-2, .erodes = false});
+  expect_runs("gmesh96", {.budget = 0.02, .solid_balance = 1e-2, .erodes = false, .missed = {"interface mismatch"}});
 }
 TEST(Stress, Gmesh192) {
   expect_runs("gmesh192", {.budget = 0.02, .solid_balance = 1e-2, .erodes = false});
@@ -112,10 +158,12 @@ TEST(Stress, Window1e8) {
   expect_runs("window-1e-8", {.budget = 0.02, .solid_balance = 1e-2, .erodes = false});
 }
 TEST(Stress, Window1e4) {
-  expect_runs("window-1e-4", {.budget = 0.07, .solid_balance = 1e-2, .erodes = false});
+  expect_runs("window-1e-4", {.budget = 0.07, .solid_balance = 1e-2, .erodes = false,
+                              .missed = {"energy budget", "interface mismatch"}});
 }
 TEST(Stress, Permeability0) {
-  expect_runs("permeability-0", {.budget = 0.02, .solid_balance = 1e-2, .erodes = false});
+  expect_runs("permeability-0",
+              {.budget = 0.02, .solid_balance = 1e-2, .erodes = false, .missed = {"interface mismatch"}});
 }
 TEST(Stress, Permeability1e3) {
   expect_runs("permeability-1e-3", {.budget = 0.02, .solid_balance = 1e-2, .erodes = false});
@@ -124,7 +172,8 @@ TEST(Stress, Permeability1e2) {
   expect_stops("permeability-1e2", "gas.time_integration.max_substeps = 20000");
 }
 TEST(Stress, Step8FixedPoint) {
-  expect_runs("step8-fixed-point", {.budget = 0.02, .solid_balance = 1e-2, .erodes = false});
+  expect_runs("step8-fixed-point",
+              {.budget = 0.02, .solid_balance = 1e-2, .erodes = false, .missed = {"interface mismatch"}});
 }
 TEST(Stress, SolidMaxSubsteps) {
   expect_stops("solid-max-substeps", "solid.max_substeps = 20");
