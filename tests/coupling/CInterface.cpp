@@ -144,6 +144,11 @@ TEST_F(CApi, DeclaredScalarsAndFieldFilesReachTheControlBlock) {
   ASSERT_EQ(blast_participant_declare_scalar(p_, "first", BLAST_SCALAR_BALANCE_ERROR), BLAST_OK);
   EXPECT_EQ(blast_participant_declare_scalar(p_, "first", BLAST_SCALAR_ENERGY_OUT), BLAST_ERROR);
   EXPECT_EQ(error(), "declare_scalar: scalar 'first' is declared twice");
+  // A target is for a declared BalanceError scalar, finite and > 0.
+  EXPECT_EQ(blast_participant_declare_target(p_, "energy", 1e-3), BLAST_ERROR);
+  EXPECT_EQ(blast_participant_declare_target(p_, "undeclared", 1e-3), BLAST_ERROR);
+  EXPECT_EQ(blast_participant_declare_target(p_, "first", -1.0), BLAST_ERROR);
+  ASSERT_EQ(blast_participant_declare_target(p_, "first", 1e-6), BLAST_OK);
   ASSERT_EQ(blast_participant_declare_field_file(p_, "my_gas.h5"), BLAST_OK);
   const char* writes[] = {"pressure"};
   const char* scalars[] = {"mean", "first"};
@@ -163,6 +168,9 @@ TEST_F(CApi, DeclaredScalarsAndFieldFilesReachTheControlBlock) {
   EXPECT_EQ(c.scalar_roles[0], BLAST_SCALAR_DIAGNOSTIC);
   EXPECT_EQ(c.scalar_roles[1], BLAST_SCALAR_BALANCE_ERROR);
   EXPECT_EQ(c.scalar_roles[2], BLAST_SCALAR_ENERGY_IN);
+  EXPECT_EQ(c.scalar_targets[0], 0.0);  // none
+  EXPECT_EQ(c.scalar_targets[1], 1e-6);
+  EXPECT_EQ(c.scalar_targets[2], 0.0);
   ASSERT_EQ(c.n_field_files, 1u);
   EXPECT_STREQ(c.field_files[0], "my_gas.h5");
   EXPECT_EQ(blast_participant_is_coupling_ongoing(p_), 0);

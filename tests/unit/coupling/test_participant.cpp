@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <future>
 #include <thread>
 
@@ -98,7 +99,11 @@ TEST(Participant, RefusesDuplicateScalarsAndBadFieldFileNames) {
   Segment seg = Segment::create(two_participants());
   for (const Interface& bad :
        {Interface{{"fa"}, {}, {"x", "x"}, {}}, Interface{{"fa"}, {}, {}, {"../x.h5"}},
-        Interface{{"fa"}, {}, {}, {"x.txt"}}, Interface{{"fa"}, {}, {}, {"a", "b", "c", "d", "e"}}}) {
+        Interface{{"fa"}, {}, {}, {"x.txt"}}, Interface{{"fa"}, {}, {}, {"a", "b", "c", "d", "e"}},
+        // a target on a scalar that is no balance error, and targets that bound nothing
+        Interface{{"fa"}, {}, {Scalar{"x", ScalarRole::EnergyIn, 1e-3}}, {}},
+        Interface{{"fa"}, {}, {Scalar{"x", ScalarRole::BalanceError, -1e-3}}, {}},
+        Interface{{"fa"}, {}, {Scalar{"x", ScalarRole::BalanceError, std::nan("")}}, {}}}) {
     auto solver = std::async(std::launch::async, [name = seg.name(), bad] {
       Participant p(name, "a");
       try {
