@@ -56,7 +56,8 @@ ImplicitOptions options(double step_tolerance,
   return o;
 }
 
-/// TR-BDF2's amplification factor for y' = -y at step z (gamma = 2 - sqrt 2, implicit.hpp):
+/// TR-BDF2's amplification factor for y' = -y at step z (gamma = 2 - sqrt 2,
+/// gas_solver/integrators/implicit.hpp):
 /// the trapezoid to gamma z, then BDF2 with d = gamma / 2, w = sqrt 2 / 4.
 double tr_bdf2_factor(double z) {
   const double d = 1.0 - std::sqrt(2.0) / 2.0, w = std::sqrt(2.0) / 4.0;
