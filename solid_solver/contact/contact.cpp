@@ -82,6 +82,7 @@ void Contact::update_boxes(std::span<const double> x, std::span<const double> y,
   boxes_.resize(n);
   slot_xy_.resize(6 * n);
   slot_travel_.resize(n, 0.0);  // appended slots start at 0: their pairs are all new
+  anchor_.resize(n);
 #pragma omp parallel for schedule(static) if (threaded(n))
   for (std::size_t s = 0; s < n; ++s) {
     const auto i = static_cast<std::size_t>(slot_nodes_[3 * s]);
@@ -92,15 +93,20 @@ void Contact::update_boxes(std::span<const double> x, std::span<const double> y,
     double* c = &slot_xy_[6 * s];
     const double now[6] = {x[i], x[j], x[k], y[i], y[j], y[k]};
     if (s < before) {
-      double worst = 0;  // the largest squared displacement of the slot's vertices
-      for (int v = 0; v < 3; ++v) {
-        const double dx = now[v] - c[v], dy = now[3 + v] - c[3 + v];
+      // The largest squared displacement of the slot's vertices relative to its vertex 0's
+      // (a rigid translation travels nothing: docs/CONTACT.md §3).
+      const double d0x = now[0] - c[0], d0y = now[3] - c[3];
+      double worst = 0;
+      for (int v = 1; v < 3; ++v) {
+        const double dx = now[v] - c[v] - d0x, dy = now[3 + v] - c[3 + v] - d0y;
         worst = std::max(worst, dx * dx + dy * dy);
       }
-      // 1 + 1e-12: the round-off of the squares and the root, so the travel is a bound.
-      slot_travel_[s] += std::sqrt(worst) * (1 + 1e-12);
+      // 1 + 1e-12 and 1e-15 |d0|: the round-off of the differences, the squares and the
+      // root, so the travel is a bound.
+      slot_travel_[s] += std::sqrt(worst) * (1 + 1e-12) + 1e-15 * (std::abs(d0x) + std::abs(d0y));
     }
     for (int v = 0; v < 6; ++v) c[v] = now[v];
+    anchor_[s] = {now[0], now[3], slot_travel_[s]};
   }
 }
 
@@ -183,8 +189,11 @@ void Contact::rebuild(std::span<const std::int32_t> tri, std::span<const std::ui
   update_boxes(x, y, false);
   carry_first_seen(old_keys, old_e0);
   wake_.assign(broad_.size(), 0.0);  // every pair awake: no witness yet
+  wake_dx_.assign(broad_.size(), 0.0);
+  wake_dy_.assign(broad_.size(), 0.0);
   retry_.assign(broad_.size(), 0);
   slot_travel_.assign(slot_triangle_.size(), 0.0);
+  for (Anchor& a : anchor_) a.travel = 0.0;
   built_triangles_ = tri.size() / 3;
   built_nodes_ = x.size();
   vertex_built_ = vertex_nodes_;
@@ -318,6 +327,7 @@ void Contact::carry_pairs(const std::vector<std::int32_t>& carried,
   // those of a re-pointed slot: a node the witness saw common to both triangles may now be
   // two, which move apart.
   std::vector<double> e0(broad_.size(), -1.0), last(broad_.size(), 0.0), wake(broad_.size(), 0.0);
+  std::vector<double> wdx(broad_.size(), 0.0), wdy(broad_.size(), 0.0);
   std::vector<std::uint8_t> retry(broad_.size(), 0);
   for (std::size_t k = 0; k < carried.size(); ++k) {
     const auto to = static_cast<std::size_t>(carried[k]);
@@ -327,11 +337,15 @@ void Contact::carry_pairs(const std::vector<std::int32_t>& carried,
     const auto q = static_cast<std::size_t>(broad_.second()[to]);
     if (k < wake_.size() && !touched[p] && !touched[q]) {
       wake[to] = wake_[k];
+      wdx[to] = wake_dx_[k];
+      wdy[to] = wake_dy_[k];
       retry[to] = retry_[k];
     }
   }
   pair_e0_.swap(e0);
   wake_.swap(wake);
+  wake_dx_.swap(wdx);
+  wake_dy_.swap(wdy);
   retry_.swap(retry);
   if (!pair_energy_.empty()) pair_energy_.swap(last);
 }
@@ -360,7 +374,7 @@ std::size_t Contact::overlapping_boxes() {
   hit_k_.resize(second.size());
   pair_energy_.assign(second.size(), 0.0);
   assert(pair_e0_.size() == second.size() && wake_.size() == second.size());
-  const double* travel = slot_travel_.data();
+  const Anchor* anchor = anchor_.data();
   const std::size_t rows = offsets.empty() ? 0 : offsets.size() - 1;
   const bool par = threaded(second.size());
   const std::size_t ranges = par ? static_cast<std::size_t>(omp_get_max_threads()) : 1;
@@ -370,16 +384,21 @@ std::size_t Contact::overlapping_boxes() {
     const std::size_t p0 = rows * r / ranges, p1 = rows * (r + 1) / ranges;
     const std::size_t begin = p0 < p1 ? static_cast<std::size_t>(offsets[p0]) : 0;
     // a. The pairs awake (not proven apart by a margin their nodes have not yet travelled:
-    //    docs/CONTACT.md §3), compacted without branches: one read of wake_ per candidate.
+    //    docs/CONTACT.md §3), compacted without branches: the two slots' anchors and the
+    //    pair's witness per candidate.
     std::size_t na = begin;
-    for (std::size_t p = p0; p < p1; ++p)
+    for (std::size_t p = p0; p < p1; ++p) {
+      const Anchor a = anchor[p];
       for (auto k = static_cast<std::size_t>(offsets[p]);
            k < static_cast<std::size_t>(offsets[p + 1]); ++k) {
+        const Anchor& b = anchor[static_cast<std::size_t>(second[k])];
         hit_p_[na] = static_cast<std::int32_t>(p);
         hit_k_[na] = static_cast<std::int32_t>(k);
-        na += static_cast<std::size_t>(
-            travel[p] + travel[static_cast<std::size_t>(second[k])] >= wake_[k]);
+        const double moved = std::abs(a.x - b.x - wake_dx_[k]) + std::abs(a.y - b.y - wake_dy_[k]) +
+                             a.travel + b.travel;
+        na += static_cast<std::size_t>(moved >= wake_[k]);
       }
+    }
     // b. Of those, the ones whose current boxes overlap, compacted in place (the write index
     //    never passes the read index).
     std::size_t nh = begin;
@@ -395,17 +414,27 @@ std::size_t Contact::overlapping_boxes() {
       const bool hit =
           (b.xmin <= c.xmax) & (c.xmin <= b.xmax) & (b.ymin <= c.ymax) & (c.ymin <= b.ymax);
       pair_e0_[k] = hit ? pair_e0_[k] : 0.0;  // apart: a later overlap is a new contact
-      // Apart by a gap g along an axis: each box moves by at most its slot's travel, so they
-      // stay apart until the two travels have grown by g together (0.9 g: the gap's round-off).
+      // Apart by a gap g along an axis: they stay apart until what the slots moved apart from
+      // a common translation (witness_moved) has grown by g (0.9 g less the anchors'
+      // round-off: the gap's and the offsets').
       const double gap = std::max(std::max(c.xmin - b.xmax, b.xmin - c.xmax),
                                   std::max(c.ymin - b.ymax, b.ymin - c.ymax));
-      const double both =
-          travel[static_cast<std::size_t>(p)] + travel[static_cast<std::size_t>(q)];
-      wake_[k] = hit ? wake_[k] : both + 0.9 * gap;
+      const Anchor& ap = anchor[static_cast<std::size_t>(p)];
+      const Anchor& aq = anchor[static_cast<std::size_t>(q)];
+      const double slack = 1e-14 * (std::abs(ap.x) + std::abs(ap.y) + std::abs(aq.x) + std::abs(aq.y));
+      wake_[k] = hit ? wake_[k] : ap.travel + aq.travel + 0.9 * gap - slack;
+      wake_dx_[k] = hit ? wake_dx_[k] : ap.x - aq.x;
+      wake_dy_[k] = hit ? wake_dy_[k] : ap.y - aq.y;
       nh += static_cast<std::size_t>(hit);
     }
     range_hits_[r] = nh - begin;
   }
+  return join_ranges(ranges);
+}
+
+std::size_t Contact::join_ranges(std::size_t ranges) {
+  const auto offsets = broad_.offsets();
+  const std::size_t rows = offsets.empty() ? 0 : offsets.size() - 1;
   std::size_t nh = range_hits_[0];
   for (std::size_t r = 1; r < ranges; ++r) {
     const std::size_t p0 = rows * r / ranges;
@@ -442,37 +471,60 @@ bool Contact::evaluate_hit(std::size_t h, std::span<const double> vx, std::span<
   const auto k = static_cast<std::size_t>(hit_k_[h]);
   if (!contact::pair_forces(gc, gt, pt, p)) {
     pair_e0_[k] = 0.0;  // apart: a later overlap is a new contact
-    // Its witness: skipped until its nodes may have moved apart_travel (0.9 of it, and less
-    // an allowance for the coordinates' round-off). A pair without one (touching: the two
-    // sides of a closed crack) tries again only after kWitnessRetry more rejections, as
-    // looking costs about what the rejection does.
-    if (retry_[k] > 0) {
-      --retry_[k];
-      return false;
-    }
-    std::int32_t node[6];
-    for (std::size_t i = 0; i < 3; ++i) {
-      node[i] = slot_nodes_[3 * sa + i];
-      node[3 + i] = slot_nodes_[3 * sb + i];
-    }
-    // Every vertex moves by at most the larger of the two slots' travels, so by at most
-    // their sum.
-    const double d = 0.9 * apart_travel(px, py, node) - 1e-14 * (std::abs(ox) + std::abs(oy));
-    if (d > 0)
-      wake_[k] = slot_travel_[sa] + slot_travel_[sb] + d;
-    else
-      retry_[k] = kWitnessRetry;
+    witness(k, sa, sb, px, py);
     return false;
   }
   if (!params_.count_first_overlap && !beyond_first_overlap(k, p)) return false;
   pair_energy_[k] = p.energy;
+  add_friction(sa, sb, gc, gt, vx, vy, out);
+  return true;
+}
+
+void Contact::witness(std::size_t k, std::size_t sa, std::size_t sb, const double px[6],
+                      const double py[6]) {
+  // Skipped until its nodes may have moved far enough to touch (0.9 of it, and less an
+  // allowance for the coordinates' round-off). A pair without a witness (touching: the two
+  // sides of a closed crack) tries again only after kWitnessRetry more rejections, as
+  // looking costs about what the rejection does.
+  if (retry_[k] > 0) {
+    --retry_[k];
+    return;
+  }
+  const double* ca = &slot_xy_[6 * sa];
+  const double ox = slot_xy_[6 * sb], oy = slot_xy_[6 * sb + 3];
+  std::int32_t node[6];
+  for (std::size_t i = 0; i < 3; ++i) {
+    node[i] = slot_nodes_[3 * sa + i];
+    node[3 + i] = slot_nodes_[3 * sb + i];
+  }
+  {
+    // Apart: they stay so until what the slots moved apart from a common translation has
+    // grown by their distance (0.9 of it); with a common node by apart_travel, which bounds
+    // every vertex's move in that frame. Less the round-off of the relative coordinates and
+    // the anchors' offsets.
+    double d = apart_distance(px, py);
+    if (!(d > 0)) d = apart_travel(px, py, node);
+    d = 0.9 * d - 1e-14 * (std::abs(ca[0]) + std::abs(ca[3]) + std::abs(ox) + std::abs(oy));
+    if (d > 0) {
+      wake_[k] = anchor_[sa].travel + anchor_[sb].travel + d;
+      wake_dx_[k] = ca[0] - ox;
+      wake_dy_[k] = ca[3] - oy;
+    } else
+      retry_[k] = kWitnessRetry;
+  }
+}
+
+void Contact::add_friction(std::size_t sa, std::size_t sb, const TriangleGeometry& gc,
+                           const TriangleGeometry& gt, std::span<const double> vx,
+                           std::span<const double> vy, HitResult& out) const {
+  PairForces& p = out.p;
   out.friction = false;
-  if (!(params_.friction > 0)) return true;
+  if (!(params_.friction > 0)) return;
   // Normal force on the contactor, friction at the overlap's centroid X on both triangles
   // (same point: momentum and angular momentum conserved).
   const double nx = p.fx[0] + p.fx[1] + p.fx[2], ny = p.fy[0] + p.fy[1] + p.fy[2];
   const double normal = std::sqrt(nx * nx + ny * ny);
-  if (!(normal > 0)) return true;
+  if (!(normal > 0)) return;
   std::size_t node[6];
   for (int i = 0; i < 3; ++i) {
     node[i] = static_cast<std::size_t>(slot_nodes_[3 * sa + static_cast<std::size_t>(i)]);
@@ -496,7 +548,6 @@ bool Contact::evaluate_hit(std::size_t h, std::span<const double> vx, std::span<
     p.fx[3 + i] -= out.lt[i] * out.ffx;
     p.fy[3 + i] -= out.lt[i] * out.ffy;
   }
-  return true;
 }
 
 void Contact::gather_hit(std::size_t h, const HitResult& r, std::span<double> fx,

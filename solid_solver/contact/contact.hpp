@@ -198,6 +198,17 @@ class Contact {
   /// force.
   bool evaluate_hit(std::size_t h, std::span<const double> vx, std::span<const double> vy,
                     double pt, HitResult& out);
+  /// A rejected pair's witness (docs/CONTACT.md §3) from its coordinates relative to the
+  /// target's first node (evaluate_hit's): the pair sleeps until its slots may have moved far
+  /// enough to touch.
+  void witness(std::size_t k, std::size_t sa, std::size_t sb, const double px[6],
+               const double py[6]);
+  /// The friction forces of a pair in contact (slots sa, sb) added to its hit slot.
+  void add_friction(std::size_t sa, std::size_t sb, const TriangleGeometry& gc,
+                    const TriangleGeometry& gt, std::span<const double> vx,
+                    std::span<const double> vy, HitResult& out) const;
+  /// Moves the hits of the box filter's row ranges together, in order; returns their number.
+  std::size_t join_ranges(std::size_t ranges);
   /// Adds a hit's slot to (fx, fy), the friction forces and the statistics (serial, in hit
   /// order).
   void gather_hit(std::size_t h, const HitResult& r, std::span<double> fx, std::span<double> fy);
@@ -237,11 +248,19 @@ class Contact {
   std::vector<double> pair_e0_, pair_energy_;
   std::vector<std::int32_t> hit_k_;  ///< candidate index of each hit, this step
   // Witnesses (docs/CONTACT.md §3): slot_travel_ (m, per slot) bounds from above the sum over
-  // the calls of the largest displacement of the slot's vertices; a pair proven apart with a
-  // margin d (its boxes, or apart_travel) when its two slots' travels summed to T cannot
-  // touch while they sum to less than T + d, its wake_.
+  // the calls of the largest displacement of the slot's vertices relative to its vertex 0's
+  // (its anchor). A pair proven apart with a margin d (its boxes' gap, the triangles'
+  // distance, or apart_travel) when its two slots' travels summed to T and their anchors'
+  // offset was (wake_dx_, wake_dy_) cannot touch while |offset now - that| (L1) plus the
+  // travels stays below T + d, its wake_: in the frame that follows the second anchor, every
+  // vertex has moved by at most that.
   std::vector<double> slot_travel_;
-  std::vector<double> wake_;  ///< per candidate pair (the list's order), m of summed travel
+  std::vector<double> wake_;  ///< per candidate pair (the list's order), m
+  std::vector<double> wake_dx_, wake_dy_;  ///< m, per pair: anchor offset at its witness
+  struct Anchor {
+    double x, y, travel;  ///< m: the slot's vertex 0 now, and slot_travel_
+  };
+  std::vector<Anchor> anchor_;  ///< per slot, set by update_boxes (not state)
   std::vector<std::uint8_t> retry_;  ///< per pair: rejections to wait before a new witness
   std::vector<std::size_t> range_hits_;  ///< hits of each row range (threaded box filter)
   std::vector<HitResult> results_;       ///< slots of the hits of one block

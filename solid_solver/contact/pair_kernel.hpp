@@ -245,6 +245,52 @@ inline double apart_travel(const double px[6], const double py[6], const std::in
   return best / (2 * dsize + std::sqrt(4 * dsize * dsize + 4 * best));
 }
 
+/// The distance (m) between the pair's two triangles (vertices 0..2 and 3..5, counter-
+/// clockwise) when they are disjoint: a side line of one with every vertex of the other
+/// outside it by more than the cross products' round-off (1e-12 of the squared size of the
+/// pair's box); then the distance is the least of the 18 vertex-to-side distances (two
+/// disjoint convex polygons are closest at a vertex of one). 0 otherwise (touching,
+/// overlapping, a common node). Every point of a triangle is a convex combination of its
+/// vertices, so while the vertices of each triangle have moved by at most tau_c and tau_t
+/// the distance has fallen by at most tau_c + tau_t: the pair stays disjoint, and the
+/// separation test of pair_forces rejects it (a strictly separating side of one triangle
+/// exists). Contact's witness for pairs apart (docs/CONTACT.md §3); apart_travel below is
+/// the one for pairs with a common node.
+inline double apart_distance(const double px[6], const double py[6]) {
+  const double dsize = *std::max_element(px, px + 6) - *std::min_element(px, px + 6) +
+                       *std::max_element(py, py + 6) - *std::min_element(py, py + 6);
+  const double tiny = 1e-12 * dsize * dsize;
+  bool apart = false;
+  for (int side = 0; side < 2 && !apart; ++side) {
+    const int a0 = 3 * side, b0 = 3 - a0;
+    for (int e = 0; e < 3 && !apart; ++e) {
+      const int i = a0 + e, j = a0 + (e + 1) % 3;
+      const double ux = px[j] - px[i], uy = py[j] - py[i];
+      double out = 1e300;  // least -cross(u, v - x_i) over the other's vertices v
+      for (int v = b0; v < b0 + 3; ++v)
+        out = std::min(out, uy * (px[v] - px[i]) - ux * (py[v] - py[i]));
+      apart = out > tiny;
+    }
+  }
+  if (!apart) return 0.0;
+  double d2 = 1e300;
+  for (int side = 0; side < 2; ++side) {
+    const int a0 = 3 * side, b0 = 3 - a0;
+    for (int e = 0; e < 3; ++e) {
+      const int i = a0 + e, j = a0 + (e + 1) % 3;
+      const double ux = px[j] - px[i], uy = py[j] - py[i];
+      const double uu = ux * ux + uy * uy;
+      for (int v = b0; v < b0 + 3; ++v) {
+        const double wx = px[v] - px[i], wy = py[v] - py[i];
+        const double s = std::clamp((wx * ux + wy * uy) / uu, 0.0, 1.0);
+        const double dx = wx - s * ux, dy = wy - s * uy;
+        d2 = std::min(d2, dx * dx + dy * dy);
+      }
+    }
+  }
+  return std::sqrt(d2);
+}
+
 /// The penalty forces of the pair (c, t) into `out`; `pt` = penalty (Pa) times thickness (m).
 /// Returns false (and leaves `out` undefined) when the triangles do not overlap: then there
 /// is no force. Exact separation test first: a side of either triangle with all three

@@ -99,6 +99,8 @@ void Contact::save(restart::Writer& w) const {
   // for the same statistics.
   w.array("contact.slot_travel", slot_travel_);
   w.array("contact.pair_wake", wake_);
+  w.array("contact.pair_wake_dx", wake_dx_);
+  w.array("contact.pair_wake_dy", wake_dy_);
   w.array("contact.pair_retry", retry_);
   w.array("contact.slot_xy", slot_xy_);
 }
@@ -145,6 +147,8 @@ void Contact::load(restart::Reader& r, std::size_t triangles, std::size_t nodes)
   r.check(slot_travel_.size() <= slots, "contact.slot_travel",
           fmt::format("holds {} values for {} slots", slot_travel_.size(), slots));
   wake_ = r.array<double>("contact.pair_wake", broad_.size());
+  wake_dx_ = r.array<double>("contact.pair_wake_dx", broad_.size());
+  wake_dy_ = r.array<double>("contact.pair_wake_dy", broad_.size());
   retry_ = r.array<std::uint8_t>("contact.pair_retry", broad_.size());
   slot_xy_ = r.array_any<double>("contact.slot_xy");
   r.check(slot_xy_.empty() || slot_xy_.size() == 6 * slots, "contact.slot_xy",
