@@ -43,6 +43,7 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <vector>
 
 namespace {
 
@@ -80,6 +81,8 @@ struct Stepping {
   std::uint64_t wetted_for = 0;  ///< mesh_version + eroded count the load's edges were made for
   /// The load on the rock (nullptr: none), read at the window end by the step bound.
   solid::loads::EdgeLoad* load = nullptr;
+  /// window_bound's workspace, kept between its calls (not state): the window end's load.
+  std::vector<double> dfx = {}, dfy = {};
 };
 
 /// The field outputs: solid.h5 and the fragment files beside it.
@@ -290,11 +293,14 @@ blast::coupling::Interface interface(bool coupled) {
 /// acceleration at the end pressure, and the next window's short steps broke the
 /// central-difference kinetic energy of the balance (E / 100: docs/STRESS.md, "The motion
 /// bound").
-double window_bound(const solid::Model& model, const Stepping& stepping, double t_end) {
+double window_bound(const solid::Model& model, Stepping& stepping, double t_end) {
   const solid::fem::Solid& rock = *model.solid;
   const solid::fem::PhaseScope scope(rock.phases(), solid::fem::Phase::bounds);
   if (stepping.load == nullptr) return model.safety * rock.critical_time_step();
-  std::vector<double> dfx(rock.nodes(), 0.0), dfy(rock.nodes(), 0.0);
+  std::vector<double>& dfx = stepping.dfx;
+  std::vector<double>& dfy = stepping.dfy;
+  dfx.assign(rock.nodes(), 0.0);
+  dfy.assign(rock.nodes(), 0.0);
   stepping.load->add(rock, t_end, dfx, dfy);
   for (std::size_t n = 0; n < dfx.size(); ++n) {
     dfx[n] -= rock.fex[n];  // the end load in place of the current one

@@ -331,7 +331,8 @@ TEST(Threads, ErosionCheckIsBitwiseTheSameAtOneTwoAndThreeThreads) {
     return r;
   };
   const Result one = run(1), two = run(2), three = run(3), again = run(2);
-  ASSERT_GE(one.eroded.size(), static_cast<std::size_t>(fem::kThreadTriangles)) << "one thread";
+  ASSERT_GE(one.eroded.size(), static_cast<std::size_t>(fem::kThreadTriangles))
+      << "too few triangles for the threaded scan";
   ASSERT_GT(one.count, 20u) << "the band should erode triangles";
   ASSERT_LT(one.count, one.eroded.size() / 4) << "and leave most of them";
   for (const Result* r : {&two, &three, &again}) {
