@@ -8,10 +8,12 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cassert>
 #include <cmath>
 #include <limits>
 #include <type_traits>
+#include <vector>
 
 namespace blast::gas {
 
@@ -545,6 +547,119 @@ Step8Stats solve_all(const Law& law, const grid::Grid& g, const Params& prm, Sta
   return st;
 }
 
+/// A relative change of pore volume below which the rock has not moved: the mapping of a rock
+/// at rest jitters by about 1e-16 of a node's volume (common/grid/solid_volume.hpp), and such a
+/// jitter displaces nothing.
+inline constexpr double kRoundOff = 1e-12;
+
+/// The pore volume step 8 starts from at p_old (eq. 34 at p_old, step 4 with the floor).
+inline double pores_at_old_pressure(const Params& prm, const State& s, std::size_t n) {
+  const double Vraw = (s.V[n] - s.Vx[n]) - s.Vs0[n] * compression(prm, s.p[n]);
+  return std::max(Vraw, prm.porosity_floor * s.V[n]);
+}
+
+/// What the rock's sweep over one node moves out of it (docs/GAS.md, "A node the rock sweeps
+/// over"): the node keeps the gas of the pore volume V1 at its density, the rest leaves.
+struct Sweep {
+  std::size_t n;
+  double V1, dM, dU, dW;  ///< pore volume kept, mass and energy out, work of the gas (J, < 0)
+};
+
+/// The sweep at node n (i, j), or none (docs/GAS.md, "A node the rock sweeps over"). The rock
+/// compresses a node's gas no denser than the gas around it: where the pore volume at p_old,
+/// Vp*, is below Vp_old and M / Vp* would exceed rho_t = max(rho, the densest neighbour's), rho =
+/// M / Vp_old, the gas of the volume Vp_old - V1 is displaced at the density rho instead of
+/// compressed, V1 = rho_t Vp* / rho in [Vp*, Vp_old] so that what is kept reaches rho_t in Vp*;
+/// the displaced gas takes its internal energy and the flow work p (Vp_old - V1) the rock does
+/// on it, p = P(rho, U / (c_v M)): the work of the gas is p (V1 - Vp_old).
+template <class Law>
+bool sweep_at(const Law& law, const grid::Grid& g, const Params& prm, const State& s,
+              std::int64_t i, std::int64_t j, Sweep& out) {
+  const std::size_t n = g.node(i, j);
+  const double M = s.M[n], U = s.U[n], Vp_old = s.Vp[n];
+  const double Vp = pores_at_old_pressure(prm, s, n);
+  if (!(Vp < Vp_old * (1.0 - kRoundOff))) return false;  // not compressed beyond round-off
+  const double rho = M / Vp_old;
+  double rho_t = rho;  // no denser than the gas around it
+  for (std::int64_t dj = -1; dj <= 1; ++dj)
+    for (std::int64_t di = -1; di <= 1; ++di) {
+      const std::int64_t a = i + di, b = j + dj;
+      if (a < 0 || b < 0 || a > g.nx || b > g.ny) continue;
+      const std::size_t m = g.node(a, b);
+      if (s.Vp[m] > 0.0) rho_t = std::max(rho_t, s.M[m] / s.Vp[m]);
+    }
+  if (!(M > rho_t * Vp)) return false;  // compressed at most to rho_t: step 8 as before
+  const double V1 = std::clamp(rho_t * Vp / rho, Vp, Vp_old);
+  const double p = law.evaluate_lanes(rho, law.temperature(U, M)).p;
+  const double dM = rho * (Vp_old - V1);
+  out = {n, V1, dM, U / M * dM + p * (Vp_old - V1), p * (V1 - Vp_old)};
+  return dM > 0.0 && p >= 0.0 && std::isfinite(out.dU);
+}
+
+/// A node that can take displaced gas: burnt (no unburnt explosive), not swept itself, with pore
+/// space above the floor at p_old; its weight is that pore volume.
+inline double recipient_weight(const Params& prm, const State& s, std::size_t m,
+                               const std::vector<Sweep>& sweeps) {
+  if (s.Vx[m] > 0.0) return 0.0;
+  for (const Sweep& w : sweeps)
+    if (w.n == m) return 0.0;
+  const double Vp = pores_at_old_pressure(prm, s, m);
+  return Vp > prm.porosity_floor * s.V[m] ? Vp : 0.0;
+}
+
+/// Moves the gas a sweep displaces to the node's eight neighbours, in proportion to their pore
+/// volume; false (nothing moved) when none can take it.
+inline bool displace(const grid::Grid& g, const Params& prm, State& s, const Sweep& w,
+                     const std::vector<Sweep>& sweeps) {
+  const auto i = static_cast<std::int64_t>(w.n % static_cast<std::size_t>(g.nx + 1));
+  const auto j = static_cast<std::int64_t>(w.n / static_cast<std::size_t>(g.nx + 1));
+  std::array<std::size_t, 8> to{};
+  std::array<double, 8> weight{};
+  std::size_t k = 0;
+  double total = 0.0;
+  for (std::int64_t dj = -1; dj <= 1; ++dj)
+    for (std::int64_t di = -1; di <= 1; ++di) {
+      const std::int64_t a = i + di, b = j + dj;
+      if ((di == 0 && dj == 0) || a < 0 || b < 0 || a > g.nx || b > g.ny) continue;
+      to[k] = g.node(a, b);
+      weight[k] = recipient_weight(prm, s, to[k], sweeps);
+      total += weight[k++];
+    }
+  if (!(total > 0.0)) return false;
+  for (std::size_t r = 0; r < k; ++r) {
+    s.M[to[r]] += w.dM * (weight[r] / total);
+    s.U[to[r]] += w.dU * (weight[r] / total);
+  }
+  s.M[w.n] -= w.dM;
+  s.U[w.n] -= w.dU + w.dW;  // its own energy out: e dM (the flow work -dW came from the rock)
+  s.Vp[w.n] = w.V1;
+  return true;
+}
+
+/// The rock's sweep before step 8 (docs/GAS.md, "A node the rock sweeps over"): finds the swept
+/// nodes from the state before any is moved, then moves their displaced gas. Adds the work of
+/// the gas (the flow work, < 0) to st.work and counts the nodes.
+template <class Law>
+void displace_swept(const Law& law, const grid::Grid& g, const Params& prm, State& s,
+                    Step8Stats& st) {
+  // the paper's fixed point is kept as the paper has it; the isothermal gas has no energy to move
+  if (prm.step8.solver != Step8Solver::Newton || prm.work == Work::Isentropic || law.cv() == 0.0)
+    return;
+  std::vector<Sweep> sweeps;  // allocates only where a node is swept
+  for (std::int64_t j = 0; j <= g.ny; ++j)
+    for (std::int64_t i = 0; i <= g.nx; ++i) {
+      const std::size_t n = g.node(i, j);
+      Sweep w{};
+      if (s.M[n] > 0.0 && s.Vx[n] == 0.0 && sweep_at(law, g, prm, s, i, j, w)) sweeps.push_back(w);
+    }
+  for (const Sweep& w : sweeps)
+    if (displace(g, prm, s, w, sweeps)) {
+      st.work += w.dW;
+      st.displaced_mass += w.dM;
+      ++st.displaced_nodes;
+    }
+}
+
 }  // namespace
 
 NodeResult solve_node(const Eos& eos, const Params& prm, const NodeInput& in) {
@@ -552,8 +667,17 @@ NodeResult solve_node(const Eos& eos, const Params& prm, const NodeInput& in) {
 }
 
 Step8Stats solve_pressures(const Eos& eos, const grid::Grid& g, const Params& prm, State& s) {
-  const Step8Stats st =
-      std::visit([&](const auto& law) { return solve_all(law, g, prm, s); }, eos);
+  const Step8Stats st = std::visit(
+      [&](const auto& law) {
+        Step8Stats moved;
+        displace_swept(law, g, prm, s, moved);  // the rock's sweep first (docs/GAS.md)
+        Step8Stats all = solve_all(law, g, prm, s);
+        all.work += moved.work;
+        all.displaced_nodes = moved.displaced_nodes;
+        all.displaced_mass = moved.displaced_mass;
+        return all;
+      },
+      eos);
   s.peak_pressure = std::max(s.peak_pressure, st.peak_pressure);
   return st;
 }

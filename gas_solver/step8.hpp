@@ -14,8 +14,12 @@
 // compression by more than about 1 + 1/Gamma in one step, or an expansion whose work exceeds U),
 // dW is the work along the gas's isentrope, U(Vp) = U exp(-int Gamma d ln Vp)
 // (gas_solver/eos/isentrope.hpp), whose g has a root for every pore volume: g(0) <= 0 and g > 0
-// above a bound (docs/GAS.md, "Step 8 for any change of pore volume"). A node that rock sweeps
-// over keeps its gas at the porosity floor, compressed along that isentrope.
+// above a bound (docs/GAS.md, "Step 8 for any change of pore volume").
+// Before any node is solved, the rock's sweep (docs/GAS.md, "A node the rock sweeps over"): the
+// rock compresses a node's gas no denser than the densest gas of its 3 x 3 neighbourhood; the gas
+// it would squeeze beyond is displaced to the eight neighbours with its internal energy and the
+// flow work p dVp the rock does on it (booked as the gas's work), so that a node swept to the
+// porosity floor neither holds hundreds of times the explosion pressure nor loads the rock with it.
 //
 // Solvers (gas.step8.solver):
 //  * "newton" (default): Newton on g with g' = 1 + (positive terms) >= 1 (docs/PHYSICS.md §1.4),
@@ -69,6 +73,10 @@ struct Step8Stats {
   long isentropic_work_nodes = 0;
   std::size_t first_isentropic_node = ~std::size_t{0};  ///< the first of them
   double peak_pressure = 0.0;  ///< the largest new nodal pressure (Pa)
+  /// Nodes the rock swept over in this step, whose gas was displaced to their neighbours
+  /// (docs/GAS.md, "A node the rock sweeps over"), and the mass moved (kg).
+  long displaced_nodes = 0;
+  double displaced_mass = 0.0;
   bool ok = true;
   std::size_t failed_node = 0;
   std::string failure;  ///< what went wrong, for the user
@@ -78,8 +86,9 @@ struct Step8Stats {
 /// on a CPU that has it.
 RowKernel resolve(RowKernel k);
 
-/// Step 8 at every node: reads s.M, s.U, s.V, s.Vs0 and the old s.p, s.Vp; writes s.p,
-/// s.Vp, s.phi, s.rho, s.T, s.e, s.c2, s.U (after the work), s.p_pad, and raises s.peak_pressure.
+/// Step 8 at every node, after the rock's sweep (which moves s.M and s.U between neighbours):
+/// reads s.M, s.U, s.V, s.Vs0 and the old s.p, s.Vp; writes s.p, s.Vp, s.phi, s.rho, s.T, s.e,
+/// s.c2, s.M and s.U (after the sweep and the work), s.p_pad, and raises s.peak_pressure.
 Step8Stats solve_pressures(const Eos& eos, const grid::Grid& g, const Params& prm, State& s);
 
 }  // namespace blast::gas

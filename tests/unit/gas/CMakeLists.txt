@@ -1,6 +1,6 @@
 # Unit tests of the gas solver (gas_solver/, blast::gas).
 add_executable(test_gas_unit test_eos.cpp test_h_matrix.cpp test_step8.cpp test_geometry.cpp
-                             test_step8_isentrope.cpp
+                             test_step8_isentrope.cpp test_step8_sweep.cpp
                              test_stability.cpp test_step8_row.cpp
                              test_multigrid.cpp test_solid_volume_input.cpp
                              test_scene_checks.cpp test_charges.cpp test_checkpoint.cpp

@@ -148,8 +148,9 @@ TEST(Step8Isentrope, SmallChangesKeepTheMidPointWork) {
 }
 
 TEST(Step8Isentrope, RockSweepingOverANodeKeepsItsGasAtTheFloor) {
-  // the solid covers the whole node (Vs0 = V): the pore volume is the floor, mass and energy stay
-  // at the node, compressed along the isentrope; solve_pressures counts the node and its peak
+  // the solid covers every node (Vs0 = V): the pore volume is the floor and no neighbour can take
+  // the gas (docs/GAS.md, "A node the rock sweeps over"), so mass and energy stay at the node,
+  // compressed along the isentrope; solve_pressures counts the nodes and the peak
   const grid::Grid g = testing::square_grid(1, 1.0);
   const CookEos cook(kR, kCv);
   Params prm;
@@ -160,18 +161,20 @@ TEST(Step8Isentrope, RockSweepingOverANodeKeepsItsGasAtTheFloor) {
     s.M[n] = 850.0 * s.Vp[n];
     s.U[n] = 3.7e6 * s.M[n];
     s.p[n] = s.Es_p[n] = cook.pressure(Density_kg_m3{850.0}, 3.7e6 / kCv);
-    s.Vs0[n] = n == 0 ? s.V[n] : 0.5 * s.V[n];  // node 0 swept over, the others unchanged
+    s.Vs0[n] = s.V[n];  // every node swept over
   }
   const double M0 = s.M[0], U0 = s.U[0], p_old = s.p[0];
   const Step8Stats st = solve_pressures(Eos{cook}, g, prm, s);
   ASSERT_TRUE(st.ok) << st.failure;
-  EXPECT_EQ(st.isentropic_work_nodes, 1);
+  EXPECT_EQ(st.isentropic_work_nodes, 4);
+  EXPECT_EQ(st.displaced_nodes, 0);
   EXPECT_EQ(st.first_isentropic_node, 0u);
   EXPECT_EQ(s.M[0], M0);
   EXPECT_TRUE(near_rel(s.Vp[0], prm.porosity_floor * s.V[0], 1e-15));
   const double W = isentropic_work(cook, M0, U0, 0.5 * s.V[0], s.Vp[0], 1000);
   EXPECT_TRUE(near_rel(s.U[0], U0 - W, 1e-9)) << "the isentrope to the floor";
-  EXPECT_TRUE(near_rel(st.work, -(s.U[0] - U0), 1e-12)) << "the work counted is the energy gained";
+  EXPECT_TRUE(near_rel(st.work, -4 * (s.U[0] - U0), 1e-12))
+      << "the work counted is the energy gained (four nodes alike)";
   EXPECT_GT(s.p[0], 100.0 * p_old);
   EXPECT_EQ(s.peak_pressure, s.p[0]);
   std::cout << "[ figures ] swept node: " << p_old << " Pa -> " << s.p[0]
