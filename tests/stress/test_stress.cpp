@@ -145,6 +145,15 @@ TEST(Stress, Gmesh48) {
 TEST(Stress, Gmesh96) {
   expect_runs("gmesh96", {.budget = 0.02, .solid_balance = 1e-2, .erodes = false, .missed = {"interface mismatch"}});
 }
+TEST(Stress, Gmesh96Shipped) {
+  // The solid bound is 2e-2, not 1e-2: at this coupling the solid's balance has one peak in the
+  // windows where the pressure front reaches the hole wall, while the work is still small
+  // (1.4e-2 here, before any G-node is swept; docs/STRESS.md, "Eroded triangles back in contact").
+  expect_runs("gmesh96-shipped", {.budget = 0.02, .solid_balance = 2e-2, .erodes = false});
+}
+TEST(Stress, Gmesh96Window25us) {
+  expect_runs("gmesh96-window-2.5us", {.budget = 0.02, .solid_balance = 1e-2, .erodes = false});
+}
 TEST(Stress, Gmesh192) {
   expect_runs("gmesh192", {.budget = 0.02, .solid_balance = 1e-2, .erodes = false});
 }
