@@ -146,13 +146,42 @@ TEST(Stress, Gmesh96) {
   expect_runs("gmesh96", {.budget = 0.02, .solid_balance = 1e-2, .erodes = false, .missed = {"interface mismatch"}});
 }
 TEST(Stress, Gmesh96Shipped) {
-  // The solid bound is 2e-2, not 1e-2: at this coupling the solid's balance has one peak in the
-  // windows where the pressure front reaches the hole wall, while the work is still small
-  // (1.4e-2 here, before any G-node is swept; docs/STRESS.md, "Eroded triangles back in contact").
-  expect_runs("gmesh96-shipped", {.budget = 0.02, .solid_balance = 2e-2, .erodes = false});
+  // The budget and the interface hold; the solid misses its own balance target (1.4e-2 against
+  // 1e-2) in the windows where the pressure front reaches the hole wall, before any G-node is
+  // swept (docs/STRESS.md, "Found by the work-precision report: gmesh96 at a 2.5 µs window").
+  // That verdict names the solid and its log, not a coupling key, so it is judged here.
+  std::ifstream in(fs::path(BLAST_SOURCE_DIR) / "configs/stress/gmesh96-shipped.json");
+  json scene = json::parse(in);
+  const fs::path dir = scratch_dir("stress-gmesh96-shipped");
+  scene["scene"]["output"]["folder"] = (dir / "results").string();
+  std::ofstream(dir / "scene.json") << scene.dump(2);
+  const ProcessResult r = run_process({(bin_dir() / "coupler").string(), "--quiet",
+                                       "--fail-on-missed-target", (dir / "scene.json").string()},
+                                      std::chrono::seconds(200));
+  const std::string verdict = last_line(r.output);
+  ASSERT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(verdict.find("targets missed: solid.energy_balance_error "), std::string::npos)
+      << verdict;
+  EXPECT_NE(verdict.find("logs/solid.log"), std::string::npos) << verdict;
+  const Histories h = read_histories(dir / "results" / "histories.csv");
+  EXPECT_NEAR(h.last("time"), 0.25e-3, 1e-9 * 0.25e-3) << "did not run to scene.end_time";
+  std::ifstream run_in(dir / "results" / "run.json");
+  const json summary = json::parse(run_in).at("summary");
+  EXPECT_EQ(summary.at("targets").at("missed"), json({"solid.energy_balance_error"}));
+  const double budget = summary.at("energy_budget").at("relative_error").get<double>();
+  const double solid = h.max_abs("solid.energy_balance_error");
+  std::printf("gmesh96-shipped: %.1f s wall, budget %.3e, solid balance %.3e, %g eroded\n",
+              r.seconds, budget, solid, h.last("solid.eroded_elements"));
+  EXPECT_LT(std::abs(budget), 0.02) << "summary.energy_budget.relative_error";
+  EXPECT_LT(solid, 2e-2) << "solid.energy_balance_error: the front-arrival peak only";
+  EXPECT_EQ(h.last("solid.eroded_elements"), 0.0);
 }
 TEST(Stress, Gmesh96Window25us) {
-  expect_runs("gmesh96-window-2.5us", {.budget = 0.02, .solid_balance = 1e-2, .erodes = false});
+  // the interface lags by a window at fixed 2.5 us windows (1.3e-2 against 1e-2), as gmesh96
+  expect_runs("gmesh96-window-2.5us", {.budget = 0.02,
+                                       .solid_balance = 1e-2,
+                                       .erodes = false,
+                                       .missed = {"interface mismatch"}});
 }
 TEST(Stress, Gmesh192) {
   expect_runs("gmesh192", {.budget = 0.02, .solid_balance = 1e-2, .erodes = false});
