@@ -40,20 +40,33 @@ std::string last_line(std::string output) {
   return output.substr(output.rfind('\n') + 1);  // npos + 1: the whole text
 }
 
-/// Runs configs/stress/`name`.json with --fail-on-missed-target: the results folder and the
-/// coupler's run; a failure unless it exits 0 (every target holds) or 3 (`missed`, named on
-/// the last line).
-std::pair<fs::path, ProcessResult> run_judged(const std::string& name,
-                                              const std::vector<std::string>& missed) {
+/// A finished run of a stress scene: its results folder, the coupler's process, its last line.
+struct Judged {
+  fs::path results;
+  ProcessResult process;
+  std::string verdict;
+};
+
+/// Runs configs/stress/`name`.json with --fail-on-missed-target in a scratch folder.
+Judged run_with_verdict(const std::string& name) {
   std::ifstream in(fs::path(BLAST_SOURCE_DIR) / "configs/stress" / (name + ".json"));
   json scene = json::parse(in);
   const fs::path dir = scratch_dir("stress-" + name);
   scene["scene"]["output"]["folder"] = (dir / "results").string();
   std::ofstream(dir / "scene.json") << scene.dump(2);
-  const ProcessResult r = run_process({(bin_dir() / "coupler").string(), "--quiet",
-                                       "--fail-on-missed-target", (dir / "scene.json").string()},
-                                      std::chrono::seconds(200));
-  const std::string verdict = last_line(r.output);
+  ProcessResult r = run_process({(bin_dir() / "coupler").string(), "--quiet",
+                                 "--fail-on-missed-target", (dir / "scene.json").string()},
+                                std::chrono::seconds(200));
+  std::string verdict = last_line(r.output);
+  return {dir / "results", std::move(r), std::move(verdict)};
+}
+
+/// Runs configs/stress/`name`.json with --fail-on-missed-target: the results folder and the
+/// coupler's run; a failure unless it exits 0 (every target holds) or 3 (`missed`, named on
+/// the last line).
+std::pair<fs::path, ProcessResult> run_judged(const std::string& name,
+                                              const std::vector<std::string>& missed) {
+  auto [results, r, verdict] = run_with_verdict(name);
   std::printf("%s: exit %d, %s\n", name.c_str(), r.exit_code, verdict.c_str());
   EXPECT_EQ(r.exit_code, missed.empty() ? 0 : 3) << r.output;
   if (missed.empty()) {
@@ -64,7 +77,7 @@ std::pair<fs::path, ProcessResult> run_judged(const std::string& name,
       EXPECT_NE(verdict.find(figure + " "), std::string::npos) << figure << " in " << verdict;
     EXPECT_NE(verdict.find("coupling."), std::string::npos) << "the key to change: " << verdict;
   }
-  return {dir / "results", r};
+  return {results, r};
 }
 
 /// Runs configs/stress/`name`.json; a failure if it does not run to its end with `expect`.
@@ -150,22 +163,14 @@ TEST(Stress, Gmesh96Shipped) {
   // 1e-2) in the windows where the pressure front reaches the hole wall, before any G-node is
   // swept (docs/STRESS.md, "Found by the work-precision report: gmesh96 at a 2.5 µs window").
   // That verdict names the solid and its log, not a coupling key, so it is judged here.
-  std::ifstream in(fs::path(BLAST_SOURCE_DIR) / "configs/stress/gmesh96-shipped.json");
-  json scene = json::parse(in);
-  const fs::path dir = scratch_dir("stress-gmesh96-shipped");
-  scene["scene"]["output"]["folder"] = (dir / "results").string();
-  std::ofstream(dir / "scene.json") << scene.dump(2);
-  const ProcessResult r = run_process({(bin_dir() / "coupler").string(), "--quiet",
-                                       "--fail-on-missed-target", (dir / "scene.json").string()},
-                                      std::chrono::seconds(200));
-  const std::string verdict = last_line(r.output);
+  const auto [results, r, verdict] = run_with_verdict("gmesh96-shipped");
   ASSERT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(verdict.find("targets missed: solid.energy_balance_error "), std::string::npos)
       << verdict;
   EXPECT_NE(verdict.find("logs/solid.log"), std::string::npos) << verdict;
-  const Histories h = read_histories(dir / "results" / "histories.csv");
+  const Histories h = read_histories(results / "histories.csv");
   EXPECT_NEAR(h.last("time"), 0.25e-3, 1e-9 * 0.25e-3) << "did not run to scene.end_time";
-  std::ifstream run_in(dir / "results" / "run.json");
+  std::ifstream run_in(results / "run.json");
   const json summary = json::parse(run_in).at("summary");
   EXPECT_EQ(summary.at("targets").at("missed"), json({"solid.energy_balance_error"}));
   const double budget = summary.at("energy_budget").at("relative_error").get<double>();

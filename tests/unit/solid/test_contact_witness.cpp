@@ -60,6 +60,15 @@ void random_triangle(std::mt19937_64& rng, double cx, double cy, double* x, doub
   }
 }
 
+/// Two such triangles, the second's centre within 3 cm of the first's: apart, touching or
+/// overlapping.
+void random_pair(std::mt19937_64& rng, double px[6], double py[6]) {
+  std::uniform_real_distribution<double> u(-0.03, 0.03);
+  random_triangle(rng, 0.3, 0.2, px, py);
+  const double dy = u(rng), dx = u(rng);
+  random_triangle(rng, 0.3 + dx, 0.2 + dy, px + 3, py + 3);
+}
+
 bool rejected(const double px[6], const double py[6]) {
   const contact::TriangleGeometry c = contact::triangle_geometry(px, py);
   const contact::TriangleGeometry t = contact::triangle_geometry(px + 3, py + 3);
@@ -69,12 +78,10 @@ bool rejected(const double px[6], const double py[6]) {
 
 TEST(ContactWitness, DistanceOfDisjointTrianglesAndZeroWhenTheyMeet) {
   std::mt19937_64 rng(21);
-  std::uniform_real_distribution<double> u(-0.03, 0.03);
   int apart = 0, met = 0;
   for (int trial = 0; trial < 2000; ++trial) {
     double px[6], py[6];
-    random_triangle(rng, 0.3, 0.2, px, py);
-    random_triangle(rng, 0.3 + u(rng), 0.2 + u(rng), px + 3, py + 3);
+    random_pair(rng, px, py);
     const double d = contact::apart_distance(px, py);
     if (!rejected(px, py)) {  // overlapping: no witness
       EXPECT_EQ(d, 0.0);
@@ -96,12 +103,11 @@ TEST(ContactWitness, DistanceOfDisjointTrianglesAndZeroWhenTheyMeet) {
 
 TEST(ContactWitness, VerticesMovedByLessThanTheDistanceKeepThePairRejected) {
   std::mt19937_64 rng(22);
-  std::uniform_real_distribution<double> u(-0.03, 0.03), unit(-1, 1), turn(0, 2 * M_PI);
+  std::uniform_real_distribution<double> unit(-1, 1), turn(0, 2 * M_PI);
   int checked = 0, closed = 0;
   for (int trial = 0; trial < 3000; ++trial) {
     double px[6], py[6];
-    random_triangle(rng, 0.3, 0.2, px, py);
-    random_triangle(rng, 0.3 + u(rng), 0.2 + u(rng), px + 3, py + 3);
+    random_pair(rng, px, py);
     const double d = contact::apart_distance(px, py);
     if (!(d > 0)) continue;
     ++checked;
