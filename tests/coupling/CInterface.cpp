@@ -13,6 +13,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
@@ -293,6 +294,14 @@ void expect_budget_in_summary(const json& report) {
   // The trapezoidal rule on the decay: second order in the sub-step.
   EXPECT_LT(std::abs(budget.at("relative_error").get<double>()), 1e-6) << budget.dump();
   EXPECT_LT(s.at("balance_errors").at("gas.balance_error").at("max_abs").get<double>(), 1e-6);
+  // The target the example declares reached the coupler's verdict (declare_target).
+  const json& figures = s.at("targets").at("figures");
+  const auto target = std::find_if(figures.begin(), figures.end(), [](const json& f) {
+    return f.at("figure") == "gas.balance_error";
+  });
+  ASSERT_NE(target, figures.end()) << figures.dump();
+  EXPECT_EQ(target->at("target").get<double>(), 1e-6) << target->dump();
+  EXPECT_EQ(target->at("status").get<std::string>(), "holds") << target->dump();
 }
 
 std::string c_gas() { return (bin_dir() / "blast_test_linear_gas_c").string(); }

@@ -78,7 +78,10 @@ static int declare_scalars(blast_participant* p) {
   return blast_participant_declare_scalar(p, "source", BLAST_SCALAR_ENERGY_IN) ||
          blast_participant_declare_scalar(p, "held", BLAST_SCALAR_ENERGY_OUT) ||
          blast_participant_declare_scalar(p, "decayed", BLAST_SCALAR_ENERGY_OUT) ||
-         blast_participant_declare_scalar(p, "balance_error", BLAST_SCALAR_BALANCE_ERROR);
+         blast_participant_declare_scalar(p, "balance_error", BLAST_SCALAR_BALANCE_ERROR) ||
+         /* the largest |balance_error| the coupler's end summary should expect: the
+            trapezoidal decay's error at these steps is far below it */
+         blast_participant_declare_target(p, "balance_error", 1e-6);
 }
 
 /* The gas state: the values, the budget's running sums. */

@@ -76,6 +76,7 @@ def run(p):
     p.declare_scalar("held", bp.ENERGY_OUT)
     p.declare_scalar("decayed", bp.ENERGY_OUT)
     p.declare_scalar("balance_error", bp.BALANCE_ERROR)
+    p.declare_target("balance_error", 1e-6)  # as linear_gas.c
     p.initialize(writes=["pressure"], reads=["solid_volume"], scalars=["first", "last", "mean"])
     # 3. The coupling loop.
     while p.is_coupling_ongoing():
