@@ -277,17 +277,34 @@ void BroadPhase::pairs_dense() {
   const std::int64_t cells = static_cast<std::int64_t>(start_.size()) - 1;
   const std::int64_t ny = cells / nx_;
   constexpr int ox[4] = {1, -1, 0, 1}, oy[4] = {0, 1, 1, 1};
+  const Box* boxes = boxes_.data();
+  // p's box held, q's tested without a branch; only the overlapping reach `excluded`.
+  auto scan = [&](std::int32_t p, const Box& b, std::int32_t q0, std::int32_t q1) {
+    for (std::int32_t q = q0; q < q1; ++q) {
+      const Box& c = boxes[q];
+      if ((b.xmin <= c.xmax) & (c.xmin <= b.xmax) & (b.ymin <= c.ymax) & (c.ymin <= b.ymax) &&
+          !excluded(&sorted_nodes_[3 * static_cast<std::size_t>(p)],
+                    &sorted_nodes_[3 * static_cast<std::size_t>(q)], vertex_)) {
+        first_.push_back(p);
+        second_.push_back(q);
+      }
+    }
+  };
   for (std::int64_t cy = 0; cy < ny; ++cy)
     for (std::int64_t cx = 0; cx < nx_; ++cx) {
       const auto c = static_cast<std::size_t>(cx + nx_ * cy);
+      std::int32_t q0[4], q1[4];  // the neighbour bins' slots (empty outside the grid)
+      for (int k = 0; k < 4; ++k) {
+        const std::int64_t nxc = cx + ox[k], nyc = cy + oy[k];
+        const bool in = nxc >= 0 && nxc < nx_ && nyc < ny;
+        const auto d = static_cast<std::size_t>(in ? nxc + nx_ * nyc : 0);
+        q0[k] = in ? start_[d] : 0;
+        q1[k] = in ? start_[d + 1] : 0;
+      }
       for (std::int32_t p = start_[c]; p < start_[c + 1]; ++p) {
-        for (std::int32_t q = p + 1; q < start_[c + 1]; ++q) consider(p, q);
-        for (int k = 0; k < 4; ++k) {
-          const std::int64_t nxc = cx + ox[k], nyc = cy + oy[k];
-          if (nxc < 0 || nxc >= nx_ || nyc >= ny) continue;
-          const auto d = static_cast<std::size_t>(nxc + nx_ * nyc);
-          for (std::int32_t q = start_[d]; q < start_[d + 1]; ++q) consider(p, q);
-        }
+        const Box b = boxes[p];
+        scan(p, b, p + 1, start_[c + 1]);
+        for (int k = 0; k < 4; ++k) scan(p, b, q0[k], q1[k]);
       }
     }
 }

@@ -110,35 +110,79 @@ void Contact::update_boxes(std::span<const double> x, std::span<const double> y,
   }
 }
 
-std::uint64_t Contact::pair_key(std::size_t k) const {
-  const std::int32_t a = slot_triangle_[static_cast<std::size_t>(broad_.first()[k])];
-  const std::int32_t b = slot_triangle_[static_cast<std::size_t>(broad_.second()[k])];
-  return static_cast<std::uint64_t>(static_cast<std::uint32_t>(std::min(a, b))) << 32 |
-         static_cast<std::uint32_t>(std::max(a, b));
+void Contact::take_last_list(LastList& last) {
+  last.slot_triangle.swap(slot_triangle_);
+  last.slot_nodes.swap(slot_nodes_);
+  last.xy.swap(slot_xy_);
+  last.travel.swap(slot_travel_);
+  // The pairs' records only when they are the list's (not before the first evaluation).
+  const bool pairs = pair_e0_.size() == broad_.size() && broad_.positions() == last.slot_triangle.size();
+  last.offsets.assign(pairs ? broad_.offsets().begin() : broad_.offsets().end(), broad_.offsets().end());
+  last.second.assign(pairs ? broad_.second().begin() : broad_.second().end(), broad_.second().end());
+  last.e0.swap(pair_e0_);
+  last.wake.swap(wake_);
+  last.wake_dx.swap(wake_dx_);
+  last.wake_dy.swap(wake_dy_);
+  last.retry.swap(retry_);
 }
 
-void Contact::carry_first_seen(const std::vector<std::uint64_t>& old_keys,
-                               const std::vector<double>& old_e0) {
-  assert(old_keys.size() == old_e0.size());
-  std::vector<std::size_t> order(old_keys.size());
-  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
-  std::sort(order.begin(), order.end(),
-            [&](std::size_t a, std::size_t b) { return old_keys[a] < old_keys[b]; });
-  pair_e0_.assign(broad_.size(), -1.0);
-  for (std::size_t k = 0; k < broad_.size(); ++k) {
-    const std::uint64_t key = pair_key(k);
-    const auto it = std::lower_bound(order.begin(), order.end(), key,
-                                     [&](std::size_t a, std::uint64_t v) { return old_keys[a] < v; });
-    if (it != order.end() && old_keys[*it] == key) pair_e0_[k] = old_e0[*it];
+void Contact::carry_last_list(const LastList& last, std::size_t triangles,
+                              std::span<const double> x, std::span<const double> y) {
+  // Each new slot's old one (by its triangle); it keeps its travel and the coordinates the
+  // travel is measured from when its nodes are the same (a witness's common nodes too).
+  const std::size_t n = slot_triangle_.size(), n_old = last.slot_triangle.size();
+  old_slot_.assign(triangles, -1);
+  for (std::size_t s = 0; s < n_old; ++s)
+    if (const auto e = static_cast<std::size_t>(last.slot_triangle[s]); e < triangles)
+      old_slot_[e] = static_cast<std::int32_t>(s);
+  same_slot_.assign(n, -1);
+  slot_travel_.assign(n, 0.0);
+  for (std::size_t q = 0; q < n; ++q) {
+    const std::int32_t o = old_slot_[static_cast<std::size_t>(slot_triangle_[q])];
+    const auto uo = static_cast<std::size_t>(o);
+    if (o < 0 || 6 * uo + 6 > last.xy.size() || uo >= last.travel.size() ||
+        !std::equal(&slot_nodes_[3 * q], &slot_nodes_[3 * q] + 3, &last.slot_nodes[3 * uo]))
+      continue;
+    same_slot_[q] = o;
+    slot_travel_[q] = last.travel[uo];
+    std::copy(&last.xy[6 * uo], &last.xy[6 * uo] + 6, &slot_xy_[6 * q]);
+  }
+  update_boxes(x, y, true);  // this call's motion, from the last call's coordinates
+  // Each new pair's old one (by its two triangles, in the old row of the first): its
+  // first-seen energy (-1: new to the list), and its witness if both slots kept theirs.
+  const std::size_t np = broad_.size();
+  pair_e0_.assign(np, -1.0);
+  wake_.assign(np, 0.0);  // awake: no witness yet
+  wake_dx_.assign(np, 0.0);
+  wake_dy_.assign(np, 0.0);
+  retry_.assign(np, 0);
+  if (last.offsets.empty()) return;
+  const auto first = broad_.first(), second = broad_.second();
+  for (std::size_t k = 0; k < np; ++k) {
+    const std::int32_t op = old_slot_[static_cast<std::size_t>(slot_triangle_[static_cast<std::size_t>(first[k])])];
+    const std::int32_t oq = old_slot_[static_cast<std::size_t>(slot_triangle_[static_cast<std::size_t>(second[k])])];
+    if (op < 0 || oq < 0) continue;
+    const auto lo = static_cast<std::size_t>(std::min(op, oq));
+    const std::int32_t hi = std::max(op, oq);
+    const auto end = last.second.begin() + last.offsets[lo + 1];
+    const auto it = std::find(last.second.begin() + last.offsets[lo], end, hi);
+    if (it == end) continue;
+    const auto ko = static_cast<std::size_t>(it - last.second.begin());
+    pair_e0_[k] = last.e0[ko];
+    if (same_slot_[static_cast<std::size_t>(first[k])] < 0 ||
+        same_slot_[static_cast<std::size_t>(second[k])] < 0)
+      continue;
+    wake_[k] = last.wake[ko];
+    wake_dx_[k] = last.wake_dx[ko];
+    wake_dy_[k] = last.wake_dy[ko];
+    retry_[k] = last.retry[ko];
   }
 }
 
 void Contact::rebuild(std::span<const std::int32_t> tri, std::span<const std::uint8_t> active,
                       std::span<const double> x, std::span<const double> y) {
-  // 0. The pairs of the last list, by their triangles, with their first-seen energies.
-  std::vector<std::uint64_t> old_keys(pair_e0_.size() == broad_.size() ? broad_.size() : 0);
-  for (std::size_t k = 0; k < old_keys.size(); ++k) old_keys[k] = pair_key(k);
-  std::vector<double> old_e0 = old_keys.empty() ? std::vector<double>{} : std::move(pair_e0_);
+  // 0. The last list's slots and pairs, to carry their records by triangle (5.).
+  take_last_list(last_);
   // 1. Slots: the active triangles, their nodes; the nodes of active triangles, once each.
   slot_triangle_.clear();
   slot_nodes_.clear();
@@ -187,17 +231,14 @@ void Contact::rebuild(std::span<const std::int32_t> tri, std::span<const std::ui
       permuted_[3 * q + k] = slot_nodes_[3 * static_cast<std::size_t>(perm[q]) + k];
   slot_nodes_.swap(permuted_);
   update_boxes(x, y, false);
-  carry_first_seen(old_keys, old_e0);
-  wake_.assign(broad_.size(), 0.0);  // every pair awake: no witness yet
-  wake_dx_.assign(broad_.size(), 0.0);
-  wake_dy_.assign(broad_.size(), 0.0);
-  retry_.assign(broad_.size(), 0);
-  slot_travel_.assign(slot_triangle_.size(), 0.0);
-  for (Anchor& a : anchor_) a.travel = 0.0;
+  // 5. The pairs' first-seen energies, and the witnesses and travels of the pairs and slots
+  //    whose nodes are the same (a rebuild by the skin rule: all of them).
+  carry_last_list(last_, active.size(), x, y);
   built_triangles_ = tri.size() / 3;
   built_nodes_ = x.size();
   vertex_built_ = vertex_nodes_;
   valid_ = true;
+  last_hits_ = kNoHits;
   ++stats_.rebuilds;
 }
 
@@ -317,6 +358,7 @@ bool Contact::update_list(std::span<const std::int32_t> tri, std::span<const std
   built_nodes_ = x.size();
   vertex_built_ = vertex_nodes_;
   valid_ = true;
+  last_hits_ = kNoHits;
   ++stats_.updates;
   return true;
 }
@@ -372,7 +414,12 @@ std::size_t Contact::overlapping_boxes() {
   hit_p_.resize(second.size());
   hit_q_.resize(second.size());
   hit_k_.resize(second.size());
-  pair_energy_.assign(second.size(), 0.0);
+  // The last evaluation's energies are those of its hits: zeroed there (not O(candidates))
+  // while the list is the one they were numbered in.
+  if (last_hits_ <= hit_k_.size() && pair_energy_.size() == second.size())
+    for (std::size_t h = 0; h < last_hits_; ++h) pair_energy_[static_cast<std::size_t>(hit_k_[h])] = 0.0;
+  else
+    pair_energy_.assign(second.size(), 0.0);
   assert(pair_e0_.size() == second.size() && wake_.size() == second.size());
   const Anchor* anchor = anchor_.data();
   const std::size_t rows = offsets.empty() ? 0 : offsets.size() - 1;
@@ -581,6 +628,7 @@ void Contact::pair_forces(std::span<const double> vx, std::span<const double> vy
   const double pt = params_.penalty * thickness;
   const std::size_t nh = overlapping_boxes();
   stats_.tested = nh;
+  last_hits_ = nh;
   // 2. The narrow phase on those, in blocks: each hit's forces into its own slot (threads
   //    write no common place: a pair's first-seen and last energy are its own), then the
   //    slots gathered to the nodes in hit order, the sums in that order too: the same bits at

@@ -175,11 +175,20 @@ class Contact {
   void carry_pairs(const std::vector<std::int32_t>& carried,
                    const std::vector<std::uint8_t>& touched);
   bool moved_beyond_skin(std::span<const double> x, std::span<const double> y) const;
-  /// The first-seen energies of the pairs of the last list that are in the new one (by
-  /// their triangles), -1 for the pairs new to the list; called around broad_.build.
-  void carry_first_seen(const std::vector<std::uint64_t>& old_keys,
-                        const std::vector<double>& old_e0);
-  std::uint64_t pair_key(std::size_t k) const;
+  /// What rebuild carries from the last list, by triangle (its slots and pairs).
+  struct LastList {
+    std::vector<std::int32_t> slot_triangle, slot_nodes, offsets, second;
+    std::vector<double> xy, travel, e0, wake, wake_dx, wake_dy;
+    std::vector<std::uint8_t> retry;
+  };
+  /// Moves the slots' and pairs' records into `last` (before a build).
+  void take_last_list(LastList& last);
+  /// After a build: the first-seen energies of the pairs of the last list that are in the new
+  /// one (by their triangles; -1 for the pairs new to the list), the travels and coordinates
+  /// of the slots whose nodes are the same, and the witnesses of the pairs of two such slots
+  /// (none reset by a skin rebuild); the slots' boxes and anchors of this call.
+  void carry_last_list(const LastList& last, std::size_t triangles, std::span<const double> x,
+                       std::span<const double> y);
   /// Scales the pair's forces and energy to the penetration beyond its first-seen overlap;
   /// false when nothing is left of it.
   bool beyond_first_overlap(std::size_t k, PairForces& p);
@@ -247,6 +256,10 @@ class Contact {
   // was given at the last evaluation (J).
   std::vector<double> pair_e0_, pair_energy_;
   std::vector<std::int32_t> hit_k_;  ///< candidate index of each hit, this step
+  /// The hits of the last evaluation (the first ones of hit_k_, whose pair_energy_ entries are
+  /// the only ones not 0), kNoHits after the list changed (not state: a restart zeroes all).
+  static constexpr std::size_t kNoHits = static_cast<std::size_t>(-1);
+  std::size_t last_hits_ = kNoHits;
   // Witnesses (docs/CONTACT.md §3): slot_travel_ (m, per slot) bounds from above the sum over
   // the calls of the largest displacement of the slot's vertices relative to its vertex 0's
   // (its anchor). A pair proven apart with a margin d (its boxes' gap, the triangles'
@@ -262,6 +275,9 @@ class Contact {
   };
   std::vector<Anchor> anchor_;  ///< per slot, set by update_boxes (not state)
   std::vector<std::uint8_t> retry_;  ///< per pair: rejections to wait before a new witness
+  LastList last_;                       ///< scratch of rebuild
+  std::vector<std::int32_t> old_slot_;  ///< scratch of rebuild: each triangle's last slot (-1)
+  std::vector<std::int32_t> same_slot_;  ///< scratch of rebuild: the slot's last one, nodes alike (-1)
   std::vector<std::size_t> range_hits_;  ///< hits of each row range (threaded box filter)
   std::vector<HitResult> results_;       ///< slots of the hits of one block
   std::vector<std::uint8_t> touching_;   ///< 1: the block's hit has a force

@@ -279,10 +279,10 @@ inline double apart_distance(const double px[6], const double py[6]) {
     for (int e = 0; e < 3; ++e) {
       const int i = a0 + e, j = a0 + (e + 1) % 3;
       const double ux = px[j] - px[i], uy = py[j] - py[i];
-      const double uu = ux * ux + uy * uy;
+      const double inv_uu = 1.0 / (ux * ux + uy * uy);  // one division a side, not three
       for (int v = b0; v < b0 + 3; ++v) {
         const double wx = px[v] - px[i], wy = py[v] - py[i];
-        const double s = std::clamp((wx * ux + wy * uy) / uu, 0.0, 1.0);
+        const double s = std::clamp((wx * ux + wy * uy) * inv_uu, 0.0, 1.0);
         const double dx = wx - s * ux, dy = wy - s * uy;
         d2 = std::min(d2, dx * dx + dy * dy);
       }

@@ -141,6 +141,7 @@ void Contact::load(restart::Reader& r, std::size_t triangles, std::size_t nodes)
   // One per candidate pair (none before the first build).
   pair_e0_ = r.array<double>("contact.pair_first_seen_energy", broad_.size());
   pair_energy_ = r.array_any<double>("contact.pair_energy");
+  last_hits_ = kNoHits;
   r.check(pair_energy_.empty() || pair_energy_.size() == broad_.size(), "contact.pair_energy",
           fmt::format("holds {} values for {} pairs", pair_energy_.size(), broad_.size()));
   slot_travel_ = r.array_any<double>("contact.slot_travel");

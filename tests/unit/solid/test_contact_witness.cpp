@@ -4,7 +4,7 @@
 // by a little more than it can overlap (so a witness twice too long would be caught); through
 // Contact, pairs vibrating and carried by a common translation (the witness's frame follows
 // the slots' anchors) give the same bits as a fresh Contact at every call, with fewer pairs
-// tested.
+// tested, also across rebuilds by the skin rule (the witnesses are carried).
 #include "solid_solver/contact/contact.hpp"
 #include "solid_solver/contact/pair_kernel.hpp"
 #include "solid_solver/mesh/mesh.hpp"
@@ -165,7 +165,17 @@ mesh::Mesh row_of_pieces(int pieces) {
   return m;
 }
 
-TEST(ContactWitness, VibratingTranslatedPiecesGiveTheForcesOfAFreshContact) {
+/// What a kept Contact did over the calls of vibrating_pieces.
+struct Calls {
+  std::size_t tested = 0, fresh_tested = 0, touching = 0, rebuilds = 0;
+  std::size_t tested_at_rebuild = 0, fresh_at_rebuild = 0;  ///< at the calls that rebuilt
+};
+
+/// Pieces vibrating by 2 µm and carried by `carry` along x over 400 calls, the odd ones
+/// closing on the even ones by 30 µm (they meet near the end), through one Contact of the
+/// given skin and a fresh one at every call: the same pairs in contact, the same forces and
+/// energy to the round-off of another order (asserted at every call).
+Calls vibrating_pieces(double skin, double carry) {
   mesh::Mesh m = row_of_pieces(12);
   const std::size_t nn = m.nodes(), nt = m.triangles();
   const std::vector<std::uint8_t> active(nt, 1);
@@ -175,43 +185,65 @@ TEST(ContactWitness, VibratingTranslatedPiecesGiveTheForcesOfAFreshContact) {
   std::uniform_real_distribution<double> phase(0, 2 * M_PI);
   std::vector<double> ph(nn);
   for (double& p : ph) p = phase(rng);
-  const contact::Parameters params{.penalty = 1e11, .skin = 4e-3, .count_first_overlap = true};
+  const contact::Parameters params{.penalty = 1e11, .skin = skin, .count_first_overlap = true};
   contact::Contact kept(params);
-  std::size_t tested = 0, fresh_tested = 0, touching = 0;
+  Calls out;
   for (int call = 0; call < 400; ++call) {
-    // All carried by 1 mm along x over the run; every node vibrating by 2 µm; the odd pieces
-    // closing on the even ones by 30 µm over the run (they meet near the end).
     const double t = call / 400.0;
     for (std::size_t n = 0; n < nn; ++n) {
       const bool odd = (n / 9) % 2 == 1;  // 9 nodes a piece
-      m.x[n] = x0[n] + 1e-3 * t + 2e-6 * std::sin(0.7 * call + ph[n]) - (odd ? 3e-5 * t : 0.0);
+      m.x[n] = x0[n] + carry * t + 2e-6 * std::sin(0.7 * call + ph[n]) - (odd ? 3e-5 * t : 0.0);
       m.y[n] = y0[n] + 2e-6 * std::cos(0.9 * call + ph[n]);
     }
     std::fill(fx.begin(), fx.end(), 0.0);
     std::fill(fy.begin(), fy.end(), 0.0);
     std::fill(gx.begin(), gx.end(), 0.0);
     std::fill(gy.begin(), gy.end(), 0.0);
+    const std::size_t rebuilds = kept.statistics().rebuilds;
     kept.add_forces(m.tri, active, m.x, m.y, vx, vy, 1.0, fx, fy);
     contact::Contact fresh(params);
     fresh.add_forces(m.tri, active, m.x, m.y, vx, vy, 1.0, gx, gy);
-    // The same pairs in contact; the forces and energy to the round-off of another order.
-    ASSERT_EQ(kept.statistics().in_contact, fresh.statistics().in_contact) << "call " << call;
-    ASSERT_NEAR(kept.energy(), fresh.energy(), 1e-12 * fresh.energy()) << "call " << call;
+    EXPECT_EQ(kept.statistics().in_contact, fresh.statistics().in_contact) << "call " << call;
+    EXPECT_NEAR(kept.energy(), fresh.energy(), 1e-12 * fresh.energy()) << "call " << call;
     double scale = 0;
     for (std::size_t n = 0; n < nn; ++n) scale = std::max({scale, std::abs(gx[n]), std::abs(gy[n])});
     for (std::size_t n = 0; n < nn; ++n) {
-      ASSERT_NEAR(fx[n], gx[n], 1e-12 * scale) << "call " << call << " node " << n;
-      ASSERT_NEAR(fy[n], gy[n], 1e-12 * scale) << "call " << call << " node " << n;
+      EXPECT_NEAR(fx[n], gx[n], 1e-12 * scale) << "call " << call << " node " << n;
+      EXPECT_NEAR(fy[n], gy[n], 1e-12 * scale) << "call " << call << " node " << n;
     }
-    EXPECT_EQ(kept.statistics().rebuilds, 1u);  // one list, its witnesses kept throughout
-    tested += kept.statistics().tested;
-    fresh_tested += fresh.statistics().tested;
-    touching += kept.statistics().in_contact;
+    if (call > 0 && kept.statistics().rebuilds > rebuilds) {
+      out.tested_at_rebuild += kept.statistics().tested;
+      out.fresh_at_rebuild += fresh.statistics().tested;
+    }
+    out.tested += kept.statistics().tested;
+    out.fresh_tested += fresh.statistics().tested;
+    out.touching += kept.statistics().in_contact;
   }
-  std::printf("narrow-phase tests: %zu kept, %zu fresh; %zu pairs in contact\n", tested,
-              fresh_tested, touching);
-  EXPECT_GT(touching, 100u);             // the pieces met
-  EXPECT_LT(tested, fresh_tested / 3);   // and the witnesses skipped most tests before that
+  out.rebuilds = kept.statistics().rebuilds;
+  std::printf("skin %g m, carried %g m: narrow-phase tests %zu kept, %zu fresh (at the %zu "
+              "rebuilds: %zu kept, %zu fresh); %zu pairs in contact\n",
+              skin, carry, out.tested, out.fresh_tested, out.rebuilds, out.tested_at_rebuild,
+              out.fresh_at_rebuild, out.touching);
+  return out;
+}
+
+TEST(ContactWitness, VibratingTranslatedPiecesGiveTheForcesOfAFreshContact) {
+  const Calls c = vibrating_pieces(4e-3, 1e-3);
+  EXPECT_EQ(c.rebuilds, 1u);                 // one list, its witnesses kept throughout
+  EXPECT_GT(c.touching, 100u);               // the pieces met
+  EXPECT_LT(c.tested, c.fresh_tested / 3);   // and the witnesses skipped most tests before that
+}
+
+TEST(ContactWitness, WitnessesOutliveARebuildByTheSkinRule) {
+  // A skin of 0.4 mm against a carry of 2 mm: a rebuild every 0.2 mm. The slots' nodes stay
+  // the same, so the rebuilt list keeps the pairs' witnesses and the slots' travels
+  // (docs/CONTACT.md §3): at a rebuild the kept Contact tests fewer pairs than a fresh one (it
+  // tested as many when a rebuild dropped them), and the forces are still a fresh Contact's.
+  const Calls c = vibrating_pieces(4e-4, 2e-3);
+  EXPECT_GE(c.rebuilds, 8u);
+  EXPECT_GT(c.touching, 100u);
+  EXPECT_LT(c.tested_at_rebuild, c.fresh_at_rebuild / 3);
+  EXPECT_LT(c.tested, c.fresh_tested / 3);
 }
 
 }  // namespace
