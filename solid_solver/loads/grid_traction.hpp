@@ -22,14 +22,20 @@
 namespace blast::solid::loads {
 
 /// From this many edges the integrals run on the threads (docs/SOLID.md, "Threads"): each
-/// edge into its own slots, then added to the nodes in edge order on one thread, so the
-/// forces are the serial loop's bit for bit at every thread count.
+/// edge into its own slots, then each thread adds the slots of the edge ends whose node lies
+/// in its range of nodes, in edge order, so the forces are the serial loop's bit for bit at
+/// every thread count.
 inline constexpr std::size_t kThreadEdges = 2048;
 
 /// Adds f_a = -t ∫_e φ_a p_h n ds for every edge e = (a, b) of `w` (solid on the left of
 /// a -> b), p_h the bilinear interpolant of the nodal field `p` of `g` (eq. 28), exactly.
 /// An edge whose cells all have p = 0 at their four nodes (a gas at ambient) adds nothing
-/// and is skipped (the same bits: its terms are zeros).
+/// and is skipped (the same bits: its terms are zeros). `work` keeps the last call's inputs
+/// and each edge's integrals: an edge at the same place k of the list, whose nodes are where
+/// they were (bit for bit), under the same field, grid and thickness keeps them (the same
+/// bits: they are a function of those alone). So a call that repeats the last one's inputs
+/// (the window's bound under a field that changes at window ends only, the refresh after a
+/// split pass, whose list keeps its old edges in place) integrates only what changed.
 void add_grid_pressure_forces(const WettedEdges& w, const double* x, const double* y,
                               const grid::Grid& g, std::span<const double> p, double thickness,
                               double* fx, double* fy, TractionWork& work);

@@ -11,8 +11,8 @@
 #include "solid_solver/mesh/mesh.hpp"
 
 #include <array>
-#include <cstdint>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <span>
 #include <string_view>
@@ -98,10 +98,22 @@ class EdgeLoad : public fem::ExternalLoad {
 /// absolute pressure below -1e-9 max(`ambient`, 1 Pa) (round-off of a vacuum).
 void check_gas_pressure(const grid::Grid& g, std::span<const double> p, double ambient, double t);
 
-/// The workspace of add_grid_pressure_forces (grid_traction.hpp), kept between calls (no allocation per step).
+/// The workspace of add_grid_pressure_forces (grid_traction.hpp), kept between calls: no
+/// allocation per step, and an edge's integrals kept from the last call when all they depend
+/// on is what that call had.
 struct TractionWork {
   std::vector<std::uint8_t> loaded;  ///< per G-cell: one of its four nodes carries p != 0
-  std::vector<double> s;             ///< per edge: -t ∫ φ_a p_h, -t ∫ φ_b p_h
+  std::vector<double> cell_p;        ///< per G-cell: p at (i, j), (i+1, j), (i, j+1), (i+1, j+1)
+  std::vector<std::uint8_t> moved;   ///< per node: at another place than at the last call
+  std::uint8_t any_moved = 0;        ///< one node moved
+  // The last call's inputs and products.
+  std::vector<double> p;  ///< the nodal pressures
+  grid::Grid grid;
+  double thickness = 0;
+  std::vector<std::int32_t> a, b;  ///< the edges
+  std::size_t nodes = 0;           ///< the largest node of a, b + 1
+  std::vector<double> x, y;        ///< the positions of nodes [0, nodes)
+  std::vector<double> c;           ///< per edge: s_a dy, s_a dx, s_b dy, s_b dx
 };
 
 class GridPressureLoad : public EdgeLoad {

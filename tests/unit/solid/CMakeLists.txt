@@ -6,7 +6,7 @@ target_compile_definitions(test_solid PRIVATE BLAST_SOURCE_DIR="${PROJECT_SOURCE
 gtest_discover_tests(test_solid)
 # Threads (docs/SOLID.md, "Threads"): the same bits at one and two threads.
 add_executable(test_threads test_threads_determinism.cpp test_contact_threads.cpp test_contact_update.cpp
-                            test_contact_witness.cpp)
+                            test_contact_witness.cpp test_traction_threads.cpp)
 target_link_libraries(test_threads PRIVATE blast_solid blast_common OpenMP::OpenMP_CXX GTest::gtest_main blast_warnings)
 gtest_discover_tests(test_threads)
 # The restart state (solid_solver/restart/): a resumed run is the uninterrupted one, bit for bit.
