@@ -108,7 +108,7 @@ def run(bin_dir, scene, threads, folder, wait):
 
 
 PHASES = ("nodal", "forces", "load", "contact", "split", "bounds", "erosion", "window_end",
-          "output", "other")
+          "output", "setup", "coupling", "restart", "other")
 
 
 def print_phases(name, label, threads, r):

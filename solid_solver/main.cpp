@@ -43,6 +43,7 @@
 #include <fstream>
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace {
@@ -124,6 +125,8 @@ struct Loop {
   Stepping stepping;
   solid::fem::Erosion erosion;
   double e0;  ///< J, kinetic + strain + contact energy at the start
+  /// The last restart state's bytes, whose memory the next one reuses (not state).
+  std::string restart_bytes;
 };
 
 /// The records of the state that a window changes: the model, the erosion, the sub-stepping
@@ -432,7 +435,10 @@ bool couple_one_step(Participant& participant, solid::Model& model,
   if (last &&
       !write_window_end(participant, model, mapping, out, e0, dt, stepping.steps, erosion))
     return false;
-  participant.advance(dt);
+  {
+    const solid::fem::PhaseScope scope(model.solid->phases(), solid::fem::Phase::coupling);
+    participant.advance(dt);
+  }
   if (participant.requiresOutput()) {
     const solid::fem::PhaseScope scope(model.solid->phases(), solid::fem::Phase::output);
     out.write(*model.solid, participant.time());
@@ -469,7 +475,7 @@ std::unique_ptr<Loop> start_fresh(const Participant& participant, solid::Model& 
   auto loop = std::unique_ptr<Loop>(
       new Loop{Outputs{solid::Output(folder / "solid.h5"), solid::FragmentOutput(folder)},
                stepping, solid::fem::Erosion(rock, model.erosion),
-               at_start.kinetic + at_start.strain + at_start.contact});
+               at_start.kinetic + at_start.strain + at_start.contact, std::string{}});
   loop->out.write(rock, participant.time());
   return loop;
 }
@@ -491,7 +497,7 @@ std::unique_ptr<Loop> resume(const Participant& participant, solid::Model& model
   const double e0 = r.finite("main.e0");
   auto loop = std::unique_ptr<Loop>(new Loop{
       Outputs{solid::Output(folder / "solid.h5", r), solid::FragmentOutput(folder, r)},
-      stepping, std::move(erosion), e0});
+      stepping, std::move(erosion), e0, std::string{}});
   r.finish();
   fmt::print("solid: resumed from {} at t = {:.6e} s ({} nodes, {} steps taken)\n",
              file.string(), h.time, model.solid->nodes(), loop->stepping.steps);
@@ -499,8 +505,8 @@ std::unique_ptr<Loop> resume(const Participant& participant, solid::Model& model
 }
 
 /// The restart state at participant.time(), whole, to participant.restartPath().
-void write_restart(Participant& participant, const solid::Model& model, const Loop& loop) {
-  solid::restart::Writer w;
+void write_restart(Participant& participant, const solid::Model& model, Loop& loop) {
+  solid::restart::Writer w(std::move(loop.restart_bytes));
   save_window_state(w, model, loop);
   w.scalar("main.e0", loop.e0);
   loop.out.fields.save(w);
@@ -510,21 +516,35 @@ void write_restart(Participant& participant, const solid::Model& model, const Lo
       {participant.sceneHash(), participant.time(), model.solid->nodes(),
        model.solid->triangles()},
       w);
+  loop.restart_bytes = std::move(w).release();
   participant.restartWritten();
 }
 
 /// Implicit coupling (common/coupling/participant.hpp, "Checkpoints"): the state at the
-/// window start, in memory, in the records of the restart state.
-std::string save_checkpoint(const solid::Model& model, const Loop& loop) {
-  solid::restart::Writer w;
+/// window start, in memory, in the records of the restart state, written over the last
+/// checkpoint (its memory reused: no 10 MB allocation, zero fill and copy per window).
+void save_checkpoint(const solid::Model& model, const Loop& loop, std::string& checkpoint) {
+  solid::restart::Writer w(std::move(checkpoint));
   save_window_state(w, model, loop);
-  return w.bytes();
+  checkpoint = std::move(w).release();
 }
 
 void restore_checkpoint(const std::string& bytes, solid::Model& model, Loop& loop) {
   solid::restart::Reader r("the window's checkpoint", bytes, 0, bytes.size());
   load_window_state(r, model, loop.erosion, loop.stepping);
   r.finish();
+}
+
+/// At the top of a window: the restart state when the coupler asks for one, the window's
+/// checkpoint in implicit coupling (phase restart).
+void keep_state(Participant& participant, const solid::Model& model, Loop& loop,
+                std::string& checkpoint) {
+  const bool restart = participant.requiresWritingRestart();
+  const bool window = participant.requiresWritingCheckpoint();
+  if (!restart && !window) return;
+  const solid::fem::PhaseScope scope(model.solid->phases(), solid::fem::Phase::restart);
+  if (restart) write_restart(participant, model, loop);
+  if (window) save_checkpoint(model, loop, checkpoint);
 }
 
 }  // namespace
@@ -568,14 +588,16 @@ int main(int argc, char** argv) {
         participant.isRestart() ? resume(participant, model, folder, stepping)
                                 : start_fresh(participant, model, folder, stepping);
     std::string checkpoint;  // implicit coupling: the state at the window start
+    rock.phases().leave(solid::fem::Phase::other);  // the set-up ends here
     while (participant.isCouplingOngoing()) {
-      if (participant.requiresWritingRestart())
-        write_restart(participant, model, *loop);
-      if (participant.requiresWritingCheckpoint()) checkpoint = save_checkpoint(model, *loop);
+      keep_state(participant, model, *loop, checkpoint);
       if (!couple_one_step(participant, model, mapping, loop->out, loop->stepping,
                            loop->erosion, loop->e0))
         return 1;
-      if (participant.requiresReadingCheckpoint()) restore_checkpoint(checkpoint, model, *loop);
+      if (participant.requiresReadingCheckpoint()) {
+        const solid::fem::PhaseScope scope(rock.phases(), solid::fem::Phase::restart);
+        restore_checkpoint(checkpoint, model, *loop);
+      }
     }
     // 6. Done: the fragments at the end (fragments.json) and their summary.
     const std::string summary = loop->out.pieces.finish(rock, participant.time());

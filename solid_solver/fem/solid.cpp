@@ -105,7 +105,7 @@ void elastic_pass(const Law& law, const ElementData& el, const double* x, const 
   const auto nt = static_cast<std::int64_t>(el.count);
   double* const g = w.g.data();
   double* const u = w.u.data();
-#pragma omp for schedule(static)
+#pragma omp for schedule(static, kTriangleChunk)
   for (std::int64_t e = 0; e < nt; ++e) {
     const auto k = static_cast<std::size_t>(e);
     const double energy = elastic_triangle<Law, kEnergy>(law, el, k, x, y, g + 6 * k);
@@ -117,7 +117,9 @@ void elastic_pass(const Law& law, const ElementData& el, const double* x, const 
 /// path too (fracture::crack_path_local: each writes its own entries and its effect on the
 /// totals into `effects`); the effects are then booked on one thread in element order, as
 /// fracture::crack_path books them in serial_pass: the same bits at every thread count
-/// (solid_solver/fracture/cracks.hpp). On the calling team, as node_blocks_on_team.
+/// (solid_solver/fracture/cracks.hpp). On the calling team, as node_blocks_on_team; the
+/// booking does not wait for the team (nowait: the gather after it reads only the corner
+/// forces), the region's end does.
 template <class Law, bool kEnergy>
 void cracking_pass(const Law& law, const ElementData& el, fracture::Cracks& c, const double* x,
                    const double* y, ForceWorkspace& w, std::vector<fracture::PathEffect>& effects) {
@@ -126,7 +128,7 @@ void cracking_pass(const Law& law, const ElementData& el, fracture::Cracks& c, c
   double* const u = w.u.data();
   std::uint8_t* const crack = w.crack.data();
   fracture::PathEffect* const effect = effects.data();
-#pragma omp for schedule(static)
+#pragma omp for schedule(static, kTriangleChunk)
   for (std::int64_t e = 0; e < nt; ++e) {
     const auto k = static_cast<std::size_t>(e);
     double F[4], S[3];
@@ -141,14 +143,14 @@ void cracking_pass(const Law& law, const ElementData& el, fracture::Cracks& c, c
     pk2_corner_forces(el, k, F, S, g + 6 * k);
     if constexpr (kEnergy) u[k] = el.vol[k] * (law.energy(F) - q);
   }
-#pragma omp single
+#pragma omp single nowait
   for (std::size_t k = 0; k < el.count; ++k)
     if (crack[k] != 0) fracture::book(c, k, effect[k]);
 }
 
 }  // namespace
 
-PhaseTimes::PhaseTimes() : since_(omp_get_wtime()) {}
+PhaseTimes::PhaseTimes() : current_(Phase::setup), since_(omp_get_wtime()) {}
 
 void PhaseTimes::book() {
   const double now = omp_get_wtime();
@@ -173,8 +175,8 @@ int PhaseTimes::threads() { return omp_get_max_threads(); }
 
 const char* PhaseTimes::name(Phase p) {
   static constexpr const char* kNames[kCount] = {
-      "other", "nodal", "forces", "load", "contact", "split", "bounds", "erosion", "window_end",
-      "output"};
+      "other",  "nodal",  "forces", "load",     "contact", "split",  "bounds",
+      "erosion", "window_end", "output", "setup", "coupling", "restart"};
   return kNames[static_cast<std::size_t>(p)];
 }
 
@@ -245,16 +247,24 @@ std::int32_t Solid::split_node(std::int32_t node, std::span<const std::int32_t> 
   const auto o = static_cast<std::size_t>(node);
   assert(o < nodes());
   const std::int32_t n = mesh_.add_node(mesh_.x[o], mesh_.y[o]);
-  work_.corners_stale = true;  // the listed triangles' corners move to the new node
+  std::vector<std::int32_t>& moved = work_.moved;  // the corners that move to the new node
+  moved.clear();
   double share = 0.0;
   for (const std::int32_t t : triangles) {
     const auto e = static_cast<std::size_t>(t);
     int found = 0;
     for (std::size_t c = 0; c < 3; ++c)
-      if (mesh_.tri[3 * e + c] == node) mesh_.tri[3 * e + c] = n, ++found;
+      if (mesh_.tri[3 * e + c] == node)
+        mesh_.tri[3 * e + c] = n, ++found, moved.push_back(static_cast<std::int32_t>(3 * e + c));
     assert(found == 1 && "split_node: a listed triangle does not use the node");
     (void)found;
     share += density_ * vol_[e] / 3.0;  // the lumped share of the triangle
+  }
+  if (!work_.corners_stale && work_.corners.nodes() == static_cast<std::size_t>(n)) {
+    std::sort(moved.begin(), moved.end());
+    work_.corners.split(node, n, moved);
+  } else {
+    work_.corners_stale = true;
   }
   x.push_back(x[o]);
   y.push_back(y[o]);
@@ -372,26 +382,49 @@ void Solid::refresh_boundary_forces(double t) {
 }
 
 void Solid::add_boundary_forces(double t) {
-  const std::size_t nn = nodes();
-  std::fill(fex.begin(), fex.end(), 0.0);
-  std::fill(fey.begin(), fey.end(), 0.0);
+  evaluate_boundary_forces(t, false);
+  add_boundary_part(0, nodes());
+}
+
+void Solid::evaluate_boundary_forces(double t, bool zeroed) {
+  if (!zeroed) {
+    std::fill(fex.begin(), fex.end(), 0.0);
+    std::fill(fey.begin(), fey.end(), 0.0);
+  }
   if (load_ != nullptr) {
     const PhaseScope scope(phases_, Phase::load);
     load_->add(*this, t, fex, fey);
   }
   fc_in_f_ = contact_searching();
-  if (fc_in_f_) {  // internal to the rock: not in fex, fey (no external work)
-    add_contact_forces();
-    for (std::size_t n = 0; n < nn; ++n) fx[n] += fex[n] + fcx_[n], fy[n] += fey[n] + fcy_[n];
+  if (fc_in_f_) add_contact_forces(zeroed);  // internal to the rock: not in fex, fey
+}
+
+void Solid::add_boundary_part(std::size_t n0, std::size_t n1) {
+  if (fc_in_f_) {  // no external work: kept apart from fex, fey
+    for (std::size_t n = n0; n < n1; ++n) fx[n] += fex[n] + fcx_[n], fy[n] += fey[n] + fcy_[n];
   } else {
-    for (std::size_t n = 0; n < nn; ++n) fx[n] += fex[n], fy[n] += fey[n];
+    for (std::size_t n = n0; n < n1; ++n) fx[n] += fex[n], fy[n] += fey[n];
   }
 }
 
-void Solid::add_contact_forces() {
+void Solid::clear_boundary_part(std::size_t n0, std::size_t n1) {
+  std::fill(fex.begin() + static_cast<std::ptrdiff_t>(n0),
+            fex.begin() + static_cast<std::ptrdiff_t>(n1), 0.0);
+  std::fill(fey.begin() + static_cast<std::ptrdiff_t>(n0),
+            fey.begin() + static_cast<std::ptrdiff_t>(n1), 0.0);
+  if (fcx_.size() != nodes()) return;  // add_contact_forces sizes and zeroes them
+  std::fill(fcx_.begin() + static_cast<std::ptrdiff_t>(n0),
+            fcx_.begin() + static_cast<std::ptrdiff_t>(n1), 0.0);
+  std::fill(fcy_.begin() + static_cast<std::ptrdiff_t>(n0),
+            fcy_.begin() + static_cast<std::ptrdiff_t>(n1), 0.0);
+}
+
+void Solid::add_contact_forces(bool zeroed) {
   const PhaseScope scope(phases_, Phase::contact);
-  fcx_.assign(nodes(), 0.0);
-  fcy_.assign(nodes(), 0.0);
+  if (!zeroed || fcx_.size() != nodes()) {
+    fcx_.assign(nodes(), 0.0);
+    fcy_.assign(nodes(), 0.0);
+  }
   contact_->add_forces(mesh_.tri, active_, x, y, vx, vy, thickness_, fcx_, fcy_);
   const contact::Statistics& st = contact_->statistics();
   contact_energy_ = contact_->energy();
@@ -409,47 +442,78 @@ void Solid::constrain(std::size_t node, bool cx, bool cy) {
 
 namespace {
 
-/// The motion bound of one triangle whose nodes reach speed² v2 and acceleration² a2, with
-/// bh = kMotionFraction times its altitude: the root of |v| dt + |a| dt² / 2 = b h, in the
-/// form without cancellation; infinite at rest.
-double motion_step(double v2, double a2, double bh) {
-  if (v2 == 0 && a2 == 0) return std::numeric_limits<double>::infinity();
-  const double v = std::sqrt(v2);
-  return 2 * bh / (v + std::sqrt(v2 + 2 * std::sqrt(a2) * bh));
+/// The largest of p[i], p[j], p[k] and 0, in the order of the loop it replaces.
+double largest(const double* p, std::size_t i, std::size_t j, std::size_t k) {
+  return std::max(std::max(std::max(0.0, p[i]), p[j]), p[k]);
+}
+
+/// The motion bound of one triangle whose nodes reach speed² v2 (speed v = sqrt(v2)) and
+/// acceleration a, with bh = kMotionFraction times its altitude: the root of
+/// |v| dt + |a| dt² / 2 = b h, in the form without cancellation; infinite at rest.
+double motion_step(double v2, double v, double a, double bh) {
+  if (v2 == 0 && a == 0) return std::numeric_limits<double>::infinity();
+  return 2 * bh / (v + std::sqrt(v2 + 2 * a * bh));
 }
 
 }  // namespace
 
+void Solid::scan_nodes(std::span<const double> dfx, std::span<const double> dfy) const {
+  const bool extra = !dfx.empty();
+  const auto nn = static_cast<std::int64_t>(nodes());
+  double* const v2 = bound_work_.speed2.data();
+  double* const v = bound_work_.speed.data();
+  double* const a = bound_work_.accel.data();
+  double* const b = bound_work_.accel_end.data();
+#pragma omp for schedule(static)
+  for (std::int64_t i = 0; i < nn; ++i) {
+    const auto n = static_cast<std::size_t>(i);
+    const double ax = fx[n] * imx[n], ay = fy[n] * imy[n];
+    const double bx = (fx[n] + (extra ? dfx[n] : 0.0)) * imx[n];
+    const double by = (fy[n] + (extra ? dfy[n] : 0.0)) * imy[n];
+    v2[n] = vx[n] * vx[n] + vy[n] * vy[n];
+    v[n] = std::sqrt(v2[n]);
+    a[n] = std::sqrt(ax * ax + ay * ay);
+    b[n] = std::sqrt(bx * bx + by * by);
+  }
+}
+
 Solid::BoundScan Solid::scan_bounds(std::span<const double> dfx,
                                     std::span<const double> dfy) const {
   assert(dfx.size() == dfy.size() && (dfx.empty() || dfx.size() == nodes()));
-  const bool extra = !dfx.empty();
   constexpr double kInf = std::numeric_limits<double>::infinity();
   double h2_min = kInf, now = kInf, end = kInf;
   const auto nt = static_cast<std::int64_t>(mesh_.triangles());
-  // Minima, exact in any order: the same bits at every thread count.
-#pragma omp parallel for schedule(static) reduction(min : h2_min, now, end) \
-    if (threaded(mesh_.triangles()))
-  for (std::int64_t t = 0; t < nt; ++t) {
-    const auto e = static_cast<std::size_t>(t);
-    if (eroded_[e]) continue;  // an eroded triangle bounds nothing
-    const auto [i, j, k] = mesh_.triangle(e);
-    double v2 = 0, a2 = 0, a2_end = 0;
-    for (const std::int32_t node : {i, j, k}) {
-      const auto n = static_cast<std::size_t>(node);
-      const double ax = fx[n] * imx[n], ay = fy[n] * imy[n];
-      const double bx = (fx[n] + (extra ? dfx[n] : 0.0)) * imx[n];
-      const double by = (fy[n] + (extra ? dfy[n] : 0.0)) * imy[n];
-      v2 = std::max(v2, vx[n] * vx[n] + vy[n] * vy[n]);
-      a2 = std::max(a2, ax * ax + ay * ay);
-      a2_end = std::max(a2_end, bx * bx + by * by);
+  for (auto* w : {&bound_work_.speed2, &bound_work_.speed, &bound_work_.accel,
+                  &bound_work_.accel_end})
+    w->resize(nodes());
+  const double* const v2 = bound_work_.speed2.data();
+  const double* const v = bound_work_.speed.data();
+  const double* const a = bound_work_.accel.data();
+  const double* const b = bound_work_.accel_end.data();
+  // Each node's speed and accelerations once (the square roots of the nodes', whose largest
+  // is the root of the largest square: the same bits as per triangle), then the minima over
+  // the triangles, exact in any order: the same bits at every thread count.
+#pragma omp parallel if (threaded(mesh_.triangles()))
+  {
+    scan_nodes(dfx, dfy);
+#pragma omp for schedule(static) reduction(min : h2_min, now, end)
+    for (std::int64_t t = 0; t < nt; ++t) {
+      const auto e = static_cast<std::size_t>(t);
+      if (eroded_[e]) continue;  // an eroded triangle bounds nothing
+      const auto [i, j, k] = mesh_.triangle(e);
+      const auto ni = static_cast<std::size_t>(i), nj = static_cast<std::size_t>(j),
+                 nk = static_cast<std::size_t>(k);
+      const double tv2 = largest(v2, ni, nj, nk);
+      const double tv = largest(v, ni, nj, nk);
+      const double ta = largest(a, ni, nj, nk);
+      const double tb = largest(b, ni, nj, nk);
+      double two_a = 0;
+      const double h2 = altitude_squared(x.data(), y.data(), i, j, k, two_a);
+      h2_min = std::min(h2_min, h2);
+      const double bh = kMotionFraction * std::sqrt(h2);
+      now = std::min(now, motion_step(tv2, tv, ta, bh));
+      end = std::min(end, motion_step(tv2, tv, tb, bh));
     }
-    double two_a = 0;
-    const double h2 = altitude_squared(x.data(), y.data(), i, j, k, two_a);
-    h2_min = std::min(h2_min, h2);
-    const double bh = kMotionFraction * std::sqrt(h2);
-    now = std::min(now, motion_step(v2, a2, bh));
-    end = std::min(end, motion_step(v2, a2_end, bh));
   }
   return {std::sqrt(h2_min) / c_p_, now, end};  // docs/PHYSICS.md §3: dt <= h_min / c_p
 }
@@ -505,7 +569,9 @@ void Solid::internal_forces(bool energy) {
 
 void Solid::prepare_threaded_forces(const ElementData& el) {
   const std::size_t nn = nodes();
-  if (work_.corners_stale || work_.corners.nodes() != nn) {
+  // Rebuilt when stale, and compacted once the lists the splits appended have doubled it.
+  if (work_.corners_stale || work_.corners.nodes() != nn ||
+      work_.corners.corner.size() > 6 * el.count) {
     work_.corners.build(el.conn, el.count, nn);
     work_.corners_stale = false;
   }
@@ -575,15 +641,22 @@ void Solid::step(double dt, double t_new, bool energy) {
   };
   wall_fx_ = wall_fy_ = 0;
   std::array<double, 2> sums{};
-  if (threaded(triangles())) {  // the kick and the internal forces in one parallel region
+  // On the threads the external and contact parts are zeroed in the kick (after it has
+  // read fex for the work) and added into (fx, fy) in the second kick's loop, node by node
+  // as add_boundary_forces adds them: no serial pass over the nodes between the regions.
+  const bool team = threaded(triangles());
+  if (team) {  // the kick and the internal forces in one parallel region
     size_node_blocks<2>(nn, work_.partial);
     threaded_forces(elements(), energy, [&] {
-      node_blocks_on_team<2>(nn, work_.partial, kick);
+      node_blocks_on_team<2>(nn, work_.partial, [&](std::size_t n0, std::size_t n1, double* s) {
+        kick(n0, n1, s);
+        clear_boundary_part(n0, n1);
+      });
 #pragma omp master
       phases_.enter(Phase::forces);
     });
     sums = node_block_sums<2>(nn, work_.partial);
-    add_boundary_forces(t_new);  // enters its own phases
+    evaluate_boundary_forces(t_new, true);  // enters its own phases
     phases_.enter(Phase::nodal);
   } else {
     sums = node_blocks<2>(nn, work_.partial, kick);
@@ -597,6 +670,7 @@ void Solid::step(double dt, double t_new, bool energy) {
   const double shrink = 1.0 / (1.0 + h * damping);
   const auto [work_new] =
       node_blocks<1>(nn, work_.partial, [&](std::size_t n0, std::size_t n1, double* s) {
+        if (team) add_boundary_part(n0, n1);
         double work = 0.0;
         for (std::size_t n = n0; n < n1; ++n) {
           work += fex[n] * vx[n] + fey[n] * vy[n];

@@ -64,7 +64,7 @@ class ExternalLoad {
 
 /// The phases of the solid's run that PhaseTimes tells apart (docs/SOLID.md, "Threads").
 enum class Phase : std::size_t {
-  other,       ///< none of the below: the coupling (reads, waits, advance), set-up
+  other,       ///< none of the below (the loop's own bookkeeping, the end of the run)
   nodal,       ///< the half kicks and the drift (Solid::step)
   forces,      ///< the internal forces and the crack band (Solid::compute_forces)
   load,        ///< the external load (ExternalLoad::add)
@@ -74,6 +74,9 @@ enum class Phase : std::size_t {
   erosion,     ///< the erosion check (fem::Erosion::apply)
   window_end,  ///< diagnostics, the mapping, fragment counts, scalars at a window end
   output,      ///< solid.h5 and the fragment files
+  setup,       ///< from the Solid's construction to the coupling loop (forces, cycle 0)
+  coupling,    ///< Participant::advance: the hand-over to the coupler and the wait for the gas
+  restart,     ///< the restart state (written to disk) and implicit coupling's checkpoints
   count
 };
 
@@ -282,6 +285,14 @@ class Solid {
     double cfl, motion_now, motion_end;
   };
   BoundScan scan_bounds(std::span<const double> dfx, std::span<const double> dfy) const;
+  /// scan_bounds' first loop, on the calling team: each node's speed², speed and the size of
+  /// its acceleration under the current forces and under f + df, into bound_work_.
+  void scan_nodes(std::span<const double> dfx, std::span<const double> dfy) const;
+  /// scan_bounds' per-node workspace (kept between calls; not state).
+  struct BoundWork {
+    std::vector<double> speed2, speed, accel, accel_end;
+  };
+  mutable BoundWork bound_work_;
   /// The CFL step reduced by the contact penalty while the search is on.
   double wave_time_step(double cfl) const;
 
@@ -357,8 +368,17 @@ class Solid {
   /// S: Solid or const Solid.
   template <class S>
   static auto restart_arrays(S& s);
-  void add_contact_forces();
+  /// The contact forces into (fcx_, fcy_), zeroed first unless `zeroed` says they are.
+  void add_contact_forces(bool zeroed);
+  /// The external load and contact at time t, added into (fx, fy).
   void add_boundary_forces(double t);
+  /// Their evaluation into (fex, fey) and (fcx_, fcy_) (zeroed first unless `zeroed`),
+  /// not yet added into (fx, fy).
+  void evaluate_boundary_forces(double t, bool zeroed);
+  /// (fx, fy) += the external and contact parts on the nodes [n0, n1).
+  void add_boundary_part(std::size_t n0, std::size_t n1);
+  /// The external and contact parts zeroed on the nodes [n0, n1).
+  void clear_boundary_part(std::size_t n0, std::size_t n1);
   /// The internal part of compute_forces (fx, fy overwritten).
   void internal_forces(bool energy);
   /// The internal forces on the threads (compute_forces on a large mesh; docs/SOLID.md,

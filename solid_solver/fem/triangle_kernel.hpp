@@ -11,6 +11,7 @@
 // scatter added them in, so the forces are the same bit for bit at every thread count.
 #pragma once
 
+#include <algorithm>
 #include <cassert>
 #include <cstddef>
 #include <cstdint>
@@ -24,6 +25,10 @@ inline constexpr std::int64_t kThreadTriangles = 4096;  ///< triangles of a forc
 inline constexpr std::size_t kNodeBlock =
     2048;  ///< nodes a thread takes at a time, and a sum's block
 inline constexpr std::int64_t kThreadNodeBlocks = 2;  ///< blocks of a nodal loop
+/// Triangles a thread takes at a time in the force loop, dealt round-robin: the cracked
+/// triangles, whose crack path costs more, lie together (around the hole, in Morton order),
+/// and halves of the range would give them to one thread. Any chunk gives the same bits.
+inline constexpr std::int64_t kTriangleChunk = 512;
 
 /// Reference data of the triangles, precomputed once: ∇₀N_a = (b_a, c_a) and V₀.
 struct ElementData {
@@ -93,12 +98,16 @@ inline void scatter_corner_forces(const ElementData& el, std::size_t e, const do
   }
 }
 
-/// Which triangle corners (3 e + a) each node has, in increasing order (compressed rows):
-/// node n's are corner[start[n] .. start[n + 1]). Built from the connectivity in two
-/// passes; a node split re-points corners, so it is rebuilt after one (Solid::split_node).
+/// Which triangle corners (3 e + a) each node has, in increasing order: node n's are
+/// corner[start[n] .. end[n]). Built from the connectivity in two passes. A node split
+/// (Solid::split_node) moves the listed triangles' corners to the new node: split() takes
+/// them out of the old node's list (compacted in place, order kept) and appends the new
+/// node's list at the back, O(fan) in place of a rebuild over every triangle; build() again
+/// once the appended lists have doubled the array (Solid::prepare_threaded_forces).
 struct NodeCorners {
-  std::vector<std::int32_t> start;   ///< nodes + 1
-  std::vector<std::int32_t> corner;  ///< 3 per triangle
+  std::vector<std::int32_t> start;   ///< one per node
+  std::vector<std::int32_t> end;     ///< one per node
+  std::vector<std::int32_t> corner;  ///< 3 per triangle, and the lists appended by split()
   std::vector<std::int32_t> fill;    ///< workspace of build, nodes
 
   void build(const std::int32_t* conn, std::size_t triangles, std::size_t nodes) {
@@ -106,18 +115,36 @@ struct NodeCorners {
     for (std::size_t k = 0; k < 3 * triangles; ++k) ++start[static_cast<std::size_t>(conn[k]) + 1];
     for (std::size_t n = 0; n < nodes; ++n) start[n + 1] += start[n];
     fill.assign(start.begin(), start.end() - 1);
+    end.assign(start.begin() + 1, start.end());
+    start.pop_back();
     corner.resize(3 * triangles);
     for (std::size_t k = 0; k < 3 * triangles; ++k)  // in increasing k: sorted per node
       corner[static_cast<std::size_t>(fill[static_cast<std::size_t>(conn[k])]++)] =
           static_cast<std::int32_t>(k);
   }
-  std::size_t nodes() const { return start.empty() ? 0 : start.size() - 1; }
+  /// Node `added` (the next node, nodes()) split from `from`: the corners `moved` (in
+  /// increasing order, all of them `from`'s) are now its own.
+  void split(std::int32_t from, std::int32_t added, const std::vector<std::int32_t>& moved) {
+    assert(static_cast<std::size_t>(added) == nodes() && std::is_sorted(moved.begin(), moved.end()));
+    (void)added;
+    const auto f = static_cast<std::size_t>(from);
+    auto kept = static_cast<std::size_t>(start[f]);
+    for (auto k = static_cast<std::size_t>(start[f]); k < static_cast<std::size_t>(end[f]); ++k)
+      if (!std::binary_search(moved.begin(), moved.end(), corner[k])) corner[kept++] = corner[k];
+    assert(kept + moved.size() == static_cast<std::size_t>(end[f]));
+    end[f] = static_cast<std::int32_t>(kept);
+    start.push_back(static_cast<std::int32_t>(corner.size()));
+    corner.insert(corner.end(), moved.begin(), moved.end());
+    end.push_back(static_cast<std::int32_t>(corner.size()));
+  }
+  std::size_t nodes() const { return start.size(); }
 };
 
 /// The force loop's workspace (Solid::compute_forces), sized with the mesh and reused.
 struct ForceWorkspace {
   NodeCorners corners;
-  bool corners_stale = true;        ///< the connectivity changed (a split): rebuild first
+  bool corners_stale = true;        ///< the connectivity changed (a load): rebuild first
+  std::vector<std::int32_t> moved;  ///< workspace of Solid::split_node: the corners it moves
   std::vector<double> g;            ///< corner forces, 6 per triangle
   std::vector<double> u;            ///< strain energy per triangle (evaluations with energy)
   std::vector<std::uint8_t> crack;  ///< per triangle: takes the crack path this evaluation
@@ -131,8 +158,8 @@ inline void gather_corner_forces(const NodeCorners& nc, const double* g, std::si
   assert(n1 <= nc.nodes());
   for (std::size_t n = n0; n < n1; ++n) {
     double sx = 0.0, sy = 0.0;
-    for (auto k = static_cast<std::size_t>(nc.start[n]);
-         k < static_cast<std::size_t>(nc.start[n + 1]); ++k) {
+    for (auto k = static_cast<std::size_t>(nc.start[n]); k < static_cast<std::size_t>(nc.end[n]);
+         ++k) {
       const auto c = static_cast<std::size_t>(nc.corner[k]);
       sx -= g[2 * c];
       sy -= g[2 * c + 1];

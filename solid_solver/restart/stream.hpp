@@ -19,6 +19,7 @@
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 namespace blast::solid::restart {
@@ -48,12 +49,15 @@ constexpr std::uint8_t type_code() {
 
 class Writer {
  public:
+  Writer() = default;
+  /// Writes into `buffer`, emptied but with its memory kept: the checkpoint that implicit
+  /// coupling and the adaptive windows take at a window start reuses the last one's.
+  explicit Writer(std::string buffer) : bytes_(std::move(buffer)) { bytes_.clear(); }
   template <class T>
   void array(std::string_view name, std::span<const T> values) {
     head(name, type_code<T>(), values.size());
-    const std::size_t at = bytes_.size();
-    bytes_.resize(at + values.size_bytes());
-    if (!values.empty()) std::memcpy(bytes_.data() + at, values.data(), values.size_bytes());
+    if (!values.empty())
+      bytes_.append(reinterpret_cast<const char*>(values.data()), values.size_bytes());
   }
   template <class T>
   void array(std::string_view name, const std::vector<T>& values) {
@@ -68,6 +72,8 @@ class Writer {
     scalar<std::uint64_t>(name, static_cast<std::uint64_t>(value));
   }
   const std::string& bytes() const { return bytes_; }
+  /// The records, moved out (the Writer is empty after).
+  std::string release() && { return std::move(bytes_); }
 
  private:
   void head(std::string_view name, std::uint8_t type, std::size_t count);

@@ -9,7 +9,9 @@
 // at one, two and three threads as edge by edge (the serial loop's additions in its order); the
 // CFL and motion bounds' minima the same at both, and the one-pass bounds those of the two
 // calls. An elastic rock stepped with the kick in the force loop's region: the same bits.
-// The erosion check's scan on the threads: the same eroded triangles and weakest one.
+// The erosion check's scan on the threads: the same eroded triangles and weakest one. The
+// bounds' pass over the nodes gives the per-triangle bits; the node -> corner lists updated
+// at each split hold a rebuild's.
 #include "common/grid/solid_volume.hpp"
 #include "solid_solver/contact/contact.hpp"
 #include "solid_solver/fem/erosion.hpp"
@@ -348,6 +350,32 @@ TEST(Threads, ErosionCheckIsBitwiseTheSameAtOneTwoAndThreeThreads) {
   EXPECT_EQ(one.weakest.ratio, one.plain.ratio);
 }
 
+/// The CFL step and the motion bound (under f + df) of the live triangles the plain way, each
+/// triangle's nodes' speeds and accelerations squared and rooted per triangle, as
+/// Solid::scan_bounds took them before its pass over the nodes.
+std::array<double, 2> plain_bounds(const fem::Solid& s, const std::vector<double>& dfx,
+                                   const std::vector<double>& dfy) {
+  double h2_min = std::numeric_limits<double>::infinity();
+  double motion = std::numeric_limits<double>::infinity();
+  for (std::size_t e = 0; e < s.triangles(); ++e) {
+    const auto [i, j, k] = s.mesh().triangle(e);
+    double v2 = 0, a2 = 0;
+    for (const std::int32_t node : {i, j, k}) {
+      const auto n = static_cast<std::size_t>(node);
+      const double bx = (s.fx[n] + dfx[n]) * s.imx[n], by = (s.fy[n] + dfy[n]) * s.imy[n];
+      v2 = std::max(v2, s.vx[n] * s.vx[n] + s.vy[n] * s.vy[n]);
+      a2 = std::max(a2, bx * bx + by * by);
+    }
+    double two_a = 0;
+    const double h2 = fem::altitude_squared(s.x.data(), s.y.data(), i, j, k, two_a);
+    h2_min = std::min(h2_min, h2);
+    const double bh = fem::kMotionFraction * std::sqrt(h2);
+    if (v2 > 0 || a2 > 0)
+      motion = std::min(motion, 2 * bh / (std::sqrt(v2) + std::sqrt(v2 + 2 * std::sqrt(a2) * bh)));
+  }
+  return {std::sqrt(h2_min) / s.p_wave_speed(), motion};
+}
+
 TEST(Threads, StepBoundsAreTheSameAtOneAndTwoThreads) {
   ManyEdges me;
   ASSERT_GE(me.m.triangles(), static_cast<std::size_t>(fem::kThreadTriangles));
@@ -389,6 +417,52 @@ TEST(Threads, StepBoundsAreTheSameAtOneAndTwoThreads) {
         << threads << " threads: critical " << calls[0] << " / " << pass[0] << " s, motion "
         << calls[1] << " / " << pass[1] << " s";
     EXPECT_LT(pass[1], one[1]) << "the extra forces must bind the motion bound";
+    // The pass over the nodes first (their square roots once) gives the per-triangle bits.
+    omp_set_num_threads(threads);
+    const std::array<double, 2> split{s.cfl_time_step(), s.motion_time_step(dfx, dfy)};
+    omp_set_num_threads(1);
+    const std::array<double, 2> plain = plain_bounds(s, dfx, dfy);
+    EXPECT_EQ(std::memcmp(split.data(), plain.data(), sizeof plain), 0)
+        << threads << " threads: cfl " << split[0] << " / " << plain[0] << " s, motion "
+        << split[1] << " / " << plain[1] << " s";
+  }
+}
+
+// The node -> corner lists that Solid::split_node updates in place (fem::NodeCorners::split)
+// hold what a rebuild from the connectivity holds, list by list and in the same order, after
+// splits that move some of a node's triangles to a new node, again and again.
+TEST(Threads, NodeCornersAfterSplitsAreARebuildsLists) {
+  ManyEdges me;
+  std::vector<std::int32_t> conn = me.m.tri;
+  const std::size_t nt = me.m.triangles();
+  std::size_t nn = me.m.nodes();
+  fem::NodeCorners kept;
+  kept.build(conn.data(), nt, nn);
+  std::size_t splits = 0;
+  for (std::size_t e = 0; e < nt; e += 37) {  // the node of corner 0 of every 37th triangle
+    const std::int32_t from = conn[3 * e];
+    std::vector<std::int32_t> moved;
+    // its corners in the triangles of index parity e's, a subset of its fan
+    for (std::size_t k = 0; k < 3 * nt; ++k)
+      if (conn[k] == from && (k / 3) % 2 == e % 2) moved.push_back(static_cast<std::int32_t>(k));
+    const auto fan = static_cast<std::size_t>(kept.end[static_cast<std::size_t>(from)] -
+                                              kept.start[static_cast<std::size_t>(from)]);
+    if (moved.empty() || moved.size() == fan) continue;  // none or all of them: no split
+    const auto added = static_cast<std::int32_t>(nn++);
+    for (const std::int32_t k : moved) conn[static_cast<std::size_t>(k)] = added;
+    kept.split(from, added, moved);
+    ++splits;
+  }
+  ASSERT_GT(splits, 100u);
+  fem::NodeCorners rebuilt;
+  rebuilt.build(conn.data(), nt, nn);
+  ASSERT_EQ(kept.nodes(), nn);
+  for (std::size_t n = 0; n < nn; ++n) {
+    const std::vector<std::int32_t> a(kept.corner.begin() + kept.start[n],
+                                      kept.corner.begin() + kept.end[n]);
+    const std::vector<std::int32_t> b(rebuilt.corner.begin() + rebuilt.start[n],
+                                      rebuilt.corner.begin() + rebuilt.end[n]);
+    ASSERT_EQ(a, b) << "node " << n;
   }
 }
 
