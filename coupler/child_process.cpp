@@ -12,6 +12,7 @@
 #include <deque>
 #include <fstream>
 #include <stdexcept>
+#include <string_view>
 #include <thread>
 
 #include <fcntl.h>
@@ -60,18 +61,30 @@ std::vector<char*> child_environment(const std::vector<std::string>& overrides,
       return std::strncmp(entry, o.c_str(), eq + 1) == 0;
     });
   };
+  const auto sets_wait = [](std::string_view e) {
+    return e.starts_with("OMP_WAIT_POLICY=") || e.starts_with("GOMP_SPINCOUNT=");
+  };
   bool wait_policy = std::ranges::any_of(
       overrides, [](const std::string& o) { return o.starts_with("OMP_WAIT_POLICY="); });
+  bool wait_set = std::ranges::any_of(overrides, sets_wait);
   for (char** e = environ; *e != nullptr; ++e) {
     if (overridden(*e)) continue;
     storage.emplace_back(*e);
     wait_policy = wait_policy || std::strncmp(*e, "OMP_WAIT_POLICY=", 16) == 0;
+    wait_set = wait_set || sets_wait(*e);
   }
-  // OpenMP threads that wait at a barrier sleep instead of spinning, unless the user's
-  // environment says otherwise: on a shared or loaded machine libgomp's spinning made a
-  // 2-thread solid 5x slower than one thread, and passive waiting 2x faster (docs/SOLID.md,
-  // "Threads").
+  // OpenMP threads that wait at a barrier sleep, unless the user's environment says
+  // otherwise: libgomp's own spin (300 000, about 8 ms on the project's VM) made a 2-thread
+  // solid 5x slower than one thread on a loaded machine. On a machine with an idle core at
+  // the start (1-minute load average below the cores less one half) they first spin 1000
+  // times (about 25 us): sleeping at once costs a futex wake-up of 10-15 us at each of the
+  // solid's ~30 joins and barriers a step, and the short spin still sleeps while the solid
+  // waits for the coupler (docs/SOLID.md, "Threads").
   if (!wait_policy) storage.emplace_back("OMP_WAIT_POLICY=PASSIVE");
+  double load = 0;
+  const long cores = ::sysconf(_SC_NPROCESSORS_ONLN);
+  if (!wait_set && ::getloadavg(&load, 1) == 1 && load < static_cast<double>(cores) - 0.5)
+    storage.emplace_back("GOMP_SPINCOUNT=1000");
   std::vector<char*> out;
   for (auto& entry : storage) out.push_back(entry.data());
   out.push_back(nullptr);
