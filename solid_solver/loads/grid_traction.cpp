@@ -241,9 +241,9 @@ void integrate_edge(const double* x, const double* y, std::size_t a, std::size_t
   c[3] = sb * dx;
 }
 
-/// The integrals of the edges on the calling team, each into its four slots of work.c; the
+/// The integrals of the edges on the calling team, each into its four slots (TractionWork::c); the
 /// first `kept` edges keep the last call's where the edge and its nodes' places are those of
-/// that call (work.a, work.b: its list; the field is the same).
+/// that call (TractionWork::a and b: its list; the field is the same).
 void integrate_edges(const WettedEdges& w, const double* x, const double* y, const grid::Grid& g,
                      double thickness, std::size_t kept, TractionWork& work) {
   const EdgeField f{g,
