@@ -74,7 +74,7 @@ std::vector<char*> child_environment(const std::vector<std::string>& overrides,
     wait_set = wait_set || sets_wait(*e);
   }
   // OpenMP threads that wait at a barrier sleep, unless the user's environment says
-  // otherwise: libgomp's own spin (300 000, about 8 ms on the project's VM) made a 2-thread
+  // otherwise: libgomp's own spin (300 000, about 6 ms on the project's VM) made a 2-thread
   // solid 5x slower than one thread on a loaded machine. On a machine with an idle core at
   // the start (1-minute load average below the cores less one half) they first spin 1000
   // times (about 25 us): sleeping at once costs a futex wake-up of 10-15 us at each of the
