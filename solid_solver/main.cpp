@@ -220,6 +220,9 @@ constexpr PublishedScalar kScalars[] = {
      [](Window w) { return w.d.kinetic_midstep; }},
     {"eroded_elements", ScalarRole::Diagnostic,
      [](Window w) { return static_cast<double>(w.eroded); }},
+    // What the changes of step length took from kinetic_energy_midstep (docs/STRESS.md, "A step
+    // of another length"): the budget holds it beside the mid-step kinetic energy.
+    {"step_change_energy", ScalarRole::EnergyOut, [](Window w) { return w.d.step_change; }},
 };
 
 // --- 2. the scene and the model ------------------------------------------------------------

@@ -618,6 +618,19 @@ void Solid::threaded_forces(const ElementData& el, bool energy, Before&& before)
   }
 }
 
+double Solid::step_change_energy(double dt_old, double dt) const {
+  // diagnostics() takes (1/2) v^{n-1/2} M v^{n+1/2} = (1/2) Σ m (v² - (dt/2)² a²) with the
+  // last step's dt; from the same state (v^n, a^n) a step of length dt has its own
+  // (1/2) v^{n-1/2} M v^{n+1/2}, and the exact balance of the steps that follow is in that one
+  // (docs/STRESS.md, "A step of another length"). What the change of length took from it:
+  double maa = 0.0;
+  for (std::size_t n = 0; n < nodes(); ++n) {
+    const double ax = fx[n] * imx[n], ay = fy[n] * imy[n];
+    maa += mass[n] * (ax * ax + ay * ay);
+  }
+  return 0.125 * (dt * dt - dt_old * dt_old) * maa;
+}
+
 void Solid::step(double dt, double t_new, bool energy) {
   assert(dt > 0);
   const std::size_t nn = nodes();
@@ -625,6 +638,8 @@ void Solid::step(double dt, double t_new, bool energy) {
   wall_ix_ += h * wall_fx_;  // the walls' impulse in the first half kick
   wall_iy_ += h * wall_fy_;
   const Phase caller = phases_.enter(Phase::nodal);
+  // (the first step too: diagnostics() before it takes last_dt_ = 0)
+  if (dt != last_dt_) step_change_ += step_change_energy(last_dt_, dt);
   // Half kick with a^n (damping at v^n), then drift.
   const auto kick = [&](std::size_t n0, std::size_t n1, double* s) {
     double work = 0.0, power = 0.0;
@@ -710,6 +725,7 @@ Diagnostics Solid::diagnostics() const {
   d.damping_work = damping_work_;
   d.dissipated = cracks_ != nullptr ? cracks_->dissipated_total : 0.0;
   d.eroded = eroded_energy_;
+  d.step_change = step_change_;
   double volume = 0;
   for (const double v : vol_) volume += v;
   d.energy_floor = 0.5 * (lame_.lambda + 2 * lame_.mu) * 1e-12 * volume;  // strain 1e-6
@@ -718,7 +734,7 @@ Diagnostics Solid::diagnostics() const {
 
 double energy_residual(const Diagnostics& d, double initial) {
   return d.kinetic_midstep + d.strain + d.dissipated + d.contact + d.damping_work +
-         d.friction_work + d.eroded - d.external_work - initial;
+         d.friction_work + d.eroded + d.step_change - d.external_work - initial;
 }
 
 double energy_balance_error(const Diagnostics& d, double initial) {

@@ -134,6 +134,11 @@ struct Diagnostics {
   /// J, strain energy of the eroded triangles and the contact energy of their pairs
   /// (solid_solver/fem/erosion.hpp)
   double eroded = 0;
+  /// J, what the steps' changes of length moved kinetic_midstep by, accumulated: the energy
+  /// central differences conserve is that of one step length, so a step of another length
+  /// continues from the same state with kinetic_midstep lower by (1/8) Σ m a² (dt² - dt_old²),
+  /// which no force did (docs/STRESS.md, "A step of another length").
+  double step_change = 0;
   /// J, the floor of energy_balance_error's scale: the rock strained uniformly to 1e-6,
   /// (1/2) (lambda + 2 mu) 1e-12 V.
   double energy_floor = 0;
@@ -150,8 +155,8 @@ struct Diagnostics {
 };
 
 /// J, the energy budget's residual: kinetic (mid-step) + strain + dissipated + contact +
-/// damping work + friction work + eroded - external work - `initial` (the energy at the
-/// start).
+/// damping work + friction work + eroded + step change - external work - `initial` (the
+/// energy at the start).
 double energy_residual(const Diagnostics& d, double initial);
 /// The residual relative to the energy put in so far, |external work| + |initial|, or to
 /// d.energy_floor when that is larger (a microstrain of the whole rock: below it the first
@@ -302,6 +307,9 @@ class Solid {
   void compute_forces(double t, bool energy);
   /// One central-difference step of size dt, the external load taken at t_new = t + dt.
   void step(double dt, double t_new, bool energy);
+  /// J, (1/8) Σ m a² (dt² - dt_old²) at the current forces: what a step of length dt after
+  /// one of dt_old takes from kinetic_midstep at the same state (Diagnostics::step_change).
+  double step_change_energy(double dt_old, double dt) const;
 
   // --- results -----------------------------------------------------------------------------
   /// Kinetic energy and momentum at the current velocities; strain and works as accumulated.
@@ -347,6 +355,7 @@ class Solid {
   fracture::Cracks* cracks_ = nullptr;  ///< the crack band of a fracture model (set_fracture)
   double strain_ = 0, external_work_ = 0, damping_work_ = 0;
   double last_dt_ = 0;
+  double step_change_ = 0;  ///< J, Diagnostics::step_change
   // contact
   std::unique_ptr<contact::Contact> contact_;
   bool searching_ = false;

@@ -21,7 +21,7 @@ auto Solid::restart_arrays(S& s) {
   struct Arrays {
     std::array<std::pair<const char*, V>, 8> elements;
     std::array<std::pair<const char*, V>, 11> nodes;
-    std::array<std::pair<const char*, D>, 12> scalars;
+    std::array<std::pair<const char*, D>, 13> scalars;
   };
   return Arrays{{{{"solid.b0", &s.b0_},
                   {"solid.b1", &s.b1_},
@@ -47,6 +47,7 @@ auto Solid::restart_arrays(S& s) {
                   {"solid.external_work", &s.external_work_},
                   {"solid.damping_work", &s.damping_work_},
                   {"solid.last_dt", &s.last_dt_},
+                  {"solid.step_change", &s.step_change_},
                   {"solid.contact_energy", &s.contact_energy_},
                   {"solid.friction_power", &s.friction_power_},
                   {"solid.friction_work", &s.friction_work_},

@@ -95,5 +95,60 @@ TEST(Energy, PressureWorkEqualsEnergyGained) {
   EXPECT_GT(d.momentum_x, 0);
 }
 
+/// The largest |residual| / external work over a run of a block whose left edge takes a
+/// pressure step at t = 0 (the load a pressure front gives the hole wall), with the step
+/// lengths of `lengths` (times 0.9 of the CFL bound) taken in turn, 20 steps each (a
+/// window's). `without`: the same figure with the changes of length after the first step left
+/// out of the residual (the first step's is the start from diagnostics() at last_dt 0);
+/// `booked`: Diagnostics::step_change at the end, less the first step's.
+double worst_balance(std::initializer_list<double> lengths, double& without, double& booked) {
+  mesh::Mesh m = mesh::structured_rectangle(0, 0, 1.0, 0.5, 20, 10);
+  const mesh::BoundaryEdges edges = mesh::boundary_edges(m, nullptr);
+  std::array<bool, mesh::kSides> wet{};
+  wet[static_cast<std::size_t>(mesh::Side::left)] = true;
+  Solid s(std::move(m), material::StVenantKirchhoff{material::lame(28e9, 0.1, material::Plane::strain)},
+          4200, 1.0);
+  // 1e5 Pa: strains of 1e-6, where the law is linear to 1e-6, so the balance of each step is
+  // exact to that (docs/STRESS.md, "A step of another length").
+  s.set_load(std::make_unique<loads::UniformPressureLoad>(loads::wetted_edges(edges, wet),
+                                                          loads::PressurePulse{1e5, 0, 0}));
+  s.compute_forces(0.0, true);
+  const double dt = 0.9 * s.critical_time_step();
+  double t = 0, worst = 0, first = 0;
+  without = 0;
+  for (int k = 0; k < 600; ++k) {
+    const double h = dt * std::data(lengths)[static_cast<std::size_t>(k / 20) % lengths.size()];
+    t += h;
+    s.step(h, t, true);
+    const Diagnostics d = s.diagnostics();
+    if (k == 0) first = d.step_change;
+    const double r = energy_residual(d, 0);
+    worst = std::max(worst, std::abs(r) / d.external_work);
+    without = std::max(without, std::abs(r - (d.step_change - first)) / d.external_work);
+    booked = d.step_change - first;
+  }
+  return worst;
+}
+
+TEST(Energy, StepsOfChangingLengthKeepTheBalanceUnderASuddenLoad) {
+  // Central differences conserve (1/2) v^{n-1/2} M v^{n+1/2} + U - W exactly for a linear
+  // system, but that energy is one step length's: a step of another length continues from the
+  // same state with (1/8) Σ m a² (dt² - dt_old²) less of it. Under a sudden load (large a) that
+  // read as a balance error of 1.4e-2 in Example 2 on the 96² G-mesh, falling as dt² with the
+  // solid's step (docs/STRESS.md). With the change booked, the balance is the linear one's.
+  double without = 0, booked = 0;
+  const double steady = worst_balance({1.0}, without, booked);
+  std::printf("one step length: largest |residual| / W %.3e (%.3e without the first step's "
+              "change of length)\n", steady, without);
+  EXPECT_EQ(booked, 0.0);
+  EXPECT_LT(steady, 1e-6);
+  const double changing = worst_balance({1.0, 0.5, 0.8, 0.25}, without, booked);
+  std::printf("lengths 1, 0.5, 0.8, 0.25 in turn: largest |residual| / W %.3e with the changes "
+              "booked (%.3e J after the first step), %.3e without\n",
+              changing, booked, without);
+  EXPECT_LT(changing, 1e-6);
+  EXPECT_GT(without, 1e-3) << "the set-up must make the change of length matter";
+}
+
 }  // namespace
 }  // namespace blast::solid::fem
