@@ -9,11 +9,11 @@
 //   coupler --list-keys --describe-executable gas=gas_solver --describe-executable solid=solid_solver
 //   (scripts/update-scene-keys.sh writes that to docs/SCENE-KEYS.md)
 //
-// Description: docs/DESIGN.md §1–3. Exit status 0 when the run completed; 1 when the scene is
-// wrong (the message names the file and JSON path) or the run failed (it names the
-// participant and how it ended); 2 on bad command-line options; 3 with
-// --fail-on-missed-target when the run completed but its summary misses a target (the last
-// line names it, docs/COUPLING.md §6); 128 + the signal when
+// Description: docs/DESIGN.md §1–3. Exit status 0 when the run completed with every target
+// of its summary held; 1 when the scene is wrong (the message names the file and JSON path)
+// or the run failed (it names the participant and how it ended); 2 on bad command-line
+// options; 3 when the run completed but its summary misses a target (the last line names it
+// and the key to change, docs/COUPLING.md §6; 0 with --accept-missed-targets); 128 + the signal when
 // SIGHUP, SIGINT or SIGTERM ended the run (cleanly: participants stopped, segment removed,
 // run.json "interrupted" with the signal, the last window and where each participant was).
 #include "common/config/scene.hpp"
@@ -75,7 +75,7 @@ int main(int argc, char** argv) {
   std::string results;
   std::string restart_folder;
   std::vector<std::string> described;
-  bool print_config = false, keys = false, quiet = false, fail_on_missed = false;
+  bool print_config = false, keys = false, quiet = false, accept_missed = false, fail_on_missed = false;
   app.add_option("scene", scene_file, "scene file (JSON)");
   app.add_flag("--print-config", print_config, "print the resolved scene and exit");
   app.add_flag("--list-keys", keys, "print the scene keys (Markdown table) and exit");
@@ -89,9 +89,15 @@ int main(int argc, char** argv) {
                  "scene.resolved.json and restart/latest; docs/COUPLING.md, \"Restart\")")
       ->excludes(results_opt);
   app.add_flag("-q,--quiet", quiet, "no progress lines");
+  auto* accept = app.add_flag(
+      "--accept-missed-targets", accept_missed,
+      "exit with status 0 when the run completes but a figure of its end summary misses its "
+      "target (coupling.targets, the participants' balance targets); without it such a run "
+      "exits 3 (docs/COUPLING.md §8)");
   app.add_flag("--fail-on-missed-target", fail_on_missed,
-               "exit with status 3 when the run completes but a figure of its end summary "
-               "misses its target (coupling.targets, the participants' balance targets)");
+               "exit 3 when a figure of the end summary misses its target: the default (kept "
+               "for scripts that name it)")
+      ->excludes(accept);
   app.set_version_flag("--version", std::string(blast::kVersion) + " (" + blast::kGitDescribe + ")");
   CLI11_PARSE(app, argc, argv);
 
@@ -110,7 +116,7 @@ int main(int argc, char** argv) {
       const nlohmann::json scene = blast::coupler::resumed_scene(restart_folder);
       install_signal_handlers();
       return blast::coupler::run_scene(
-          scene, {own_directory(), restart_folder, quiet, true, fail_on_missed});
+          scene, {own_directory(), restart_folder, quiet, true, !accept_missed});
     }
     if (scene_file.empty()) {
       std::cerr << "coupler: give a scene file (coupler SCENE.json); see --help\n";
@@ -126,7 +132,7 @@ int main(int argc, char** argv) {
                  scene.at("scene").at("name").get<std::string>(), scene_file);
     // 3. Run it.
     install_signal_handlers();
-    return blast::coupler::run_scene(scene, {own_directory(), results, quiet, false, fail_on_missed});
+    return blast::coupler::run_scene(scene, {own_directory(), results, quiet, false, !accept_missed});
   } catch (const blast::config::ConfigError& e) {
     spdlog::error("{}", e.what());
     return 1;

@@ -527,12 +527,15 @@ void run_windows(const WindowPlan& plan, WindowSequence& w, Supervisor& sup,
       accepted = w.completed(seg);  // the estimate it measured is in this window's row
     }
     outcome.windows_done = k + 1;  // w is the next window
-    if (last || passes_event(t0, t1, plan.start, plan.history_every)) {
+    {  // every window's row (a non-finite scalar stops the run here); histories.csv's at its times
       const std::vector<double> coupling_columns =
           w.adaptive() ? std::vector<double>{t1 - t0, w.last_estimate()} : std::vector<double>{};
       const std::vector<double> row = history_row(seg, t1, k, iterations, coupling_columns);
-      histories.row(row);
-      outcome.summary->observe(row);
+      outcome.summary->window_end(row);
+      if (last || passes_event(t0, t1, plan.start, plan.history_every)) {
+        histories.row(row);
+        outcome.summary->observe(row);
+      }
     }
     sets.end(k, output && !last);
     progress.update(t1, outcome.windows_done, last);
@@ -576,7 +579,9 @@ Outcome supervise(const json& scene, const RunOptions& options, const coupling::
     windows.attach(seg, checkpoints);
     const std::vector<Column> columns = history_columns(seg, plan.is_implicit(), windows.adaptive());
     std::optional<HistoryWriter> histories;
-    outcome.summary.emplace(columns, Targets::of(scene));
+    Targets targets = Targets::of(scene);
+    for (std::size_t i = 0; i < n; ++i) targets.run_order.push_back(coupling::text_of(seg.control(i).name));
+    outcome.summary.emplace(columns, std::move(targets));
     if (restarts.resume) {
       histories.emplace(results / "histories.csv", names_of(columns),
                         restarts.resume->state.history_rows, restarts.resume->state.history_bytes);

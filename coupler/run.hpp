@@ -14,13 +14,14 @@ struct RunOptions {
   /// Resume the run of `results` from its latest restart set (coupler --restart): `scene`
   /// is that folder's scene.resolved.json (docs/COUPLING.md, "Restart").
   bool restart = false;
-  /// A completed run whose summary misses a target exits kExitMissedTarget, not 0
-  /// (coupler --fail-on-missed-target).
-  bool fail_on_missed_target = false;
+  /// A completed run whose summary misses a target exits kExitMissedTarget (the default: its
+  /// results are not what the targets promise); false: 0 (coupler --accept-missed-targets,
+  /// for studies that explore settings beyond the targets).
+  bool fail_on_missed_target = true;
 };
 
-/// The exit status of a completed run that misses a target of its summary, with
-/// RunOptions::fail_on_missed_target (docs/COUPLING.md §8).
+/// The exit status of a completed run that misses a target of its summary, unless
+/// RunOptions::fail_on_missed_target is false (docs/COUPLING.md §8).
 inline constexpr int kExitMissedTarget = 3;
 
 /// Runs the scene to its end time. Returns the process exit code (0: completed). Scene

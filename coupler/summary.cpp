@@ -59,7 +59,37 @@ RunSummary::RunSummary(std::vector<Column> columns, Targets targets)
   error_columns_ = columns_with(ScalarRole::BalanceError);
   max_abs_.assign(error_columns_.size(), 0.0);
   last_.assign(error_columns_.size(), 0.0);
+  lagging_ = lags();
 }
+
+bool RunSummary::lags() const {
+  if (targets_.scheme == "implicit" || targets_.run_order.empty()) return false;
+  const auto done = columns_with(ScalarRole::InterfaceWorkDone);
+  const auto received = columns_with(ScalarRole::InterfaceWorkReceived);
+  if (done.empty() || received.empty()) return false;
+  if (targets_.scheme == "parallel-explicit") return true;  // all on window-start data
+  // serial-explicit: lagging when every doer runs before every receiver
+  const auto place = [&](std::size_t c) {
+    const std::string who = columns_[c].name.substr(0, columns_[c].name.find('.'));
+    const auto it = std::ranges::find(targets_.run_order, who);
+    return static_cast<std::size_t>(it - targets_.run_order.begin());
+  };
+  std::size_t last_doer = 0, first_receiver = targets_.run_order.size();
+  for (std::size_t c : done) last_doer = std::max(last_doer, place(c));
+  for (std::size_t c : received) first_receiver = std::min(first_receiver, place(c));
+  return last_doer < first_receiver;
+}
+
+void RunSummary::window_end(const std::vector<double>& row) {
+  assert(row.size() == columns_.size());
+  if (!lagging_) return;
+  double received = 0.0;
+  for (std::size_t c : columns_with(ScalarRole::InterfaceWorkReceived)) received += row[c];
+  received_before_ = received_now_;
+  received_now_ = received;
+}
+
+double RunSummary::in_transit() const { return lagging_ ? received_now_ - received_before_ : 0.0; }
 
 std::vector<std::size_t> RunSummary::columns_with(ScalarRole role) const {
   std::vector<std::size_t> out;
@@ -89,12 +119,15 @@ json RunSummary::interface_work() const {
   const auto received = columns_with(ScalarRole::InterfaceWorkReceived);
   if (last_row_.empty() || done.empty() || received.empty()) return nullptr;
   // The same energy seen from the two sides of the interface; they differ by the mapping
-  // and the time interpolation of the exchanged fields.
+  // and the time interpolation of the exchanged fields. A lagging interface compares the
+  // doers' work with the receivers' of a window earlier (docs/COUPLING.md §6).
   const double w_done = sum_last(done), w_received = sum_last(received);
-  const double scale = std::max(std::abs(w_done), std::abs(w_received));
+  const double compared = w_received - in_transit();
+  const double scale = std::max(std::abs(w_done), std::abs(compared));
   json j = {{"done", w_done},
             {"received", w_received},
-            {"relative_mismatch", scale > 0 ? std::abs(w_done - w_received) / scale : 0.0}};
+            {"relative_mismatch", scale > 0 ? std::abs(w_done - compared) / scale : 0.0}};
+  if (lagging_) j["in_transit"] = in_transit();
   for (std::size_t c : done) j["done_by"][columns_[c].name] = last_row_[c];
   for (std::size_t c : received) j["received_by"][columns_[c].name] = last_row_[c];
   return j;
@@ -115,10 +148,14 @@ json RunSummary::energy_budget() const {
       stored += last_row_[c];
     }
   const double total_in = sum_last(in_cols);
-  return {{"in", in},
-          {"out", out},
-          {"in_total", total_in},
-          {"relative_error", total_in > 0 ? (total_in - stored) / total_in : 0.0}};
+  // The receivers hold the last window's work that the doers have not yet given up.
+  stored -= in_transit();
+  json b = {{"in", in},
+            {"out", out},
+            {"in_total", total_in},
+            {"relative_error", total_in > 0 ? (total_in - stored) / total_in : 0.0}};
+  if (lagging_) b["in_transit"] = in_transit();
+  return b;
 }
 
 json RunSummary::to_json(double wall_seconds, const json& participants) const {
@@ -143,7 +180,8 @@ json RunSummary::to_json(double wall_seconds, const json& participants) const {
 }
 
 json RunSummary::state() const {
-  return {{"columns", columns_.size()}, {"max_abs", max_abs_}, {"last", last_}, {"last_row", last_row_}};
+  return {{"columns", columns_.size()}, {"max_abs", max_abs_},        {"last", last_},
+          {"last_row", last_row_},         {"received", received_now_}, {"received_before", received_before_}};
 }
 
 void RunSummary::restore(const json& state) {
@@ -161,6 +199,8 @@ void RunSummary::restore(const json& state) {
   last_ = doubles("last", error_columns_.size());
   const std::size_t rows = state.at("last_row").size();
   last_row_ = doubles("last_row", rows == 0 ? 0 : columns_.size());
+  received_now_ = state.value("received", 0.0);
+  received_before_ = state.value("received_before", 0.0);
 }
 
 json RunSummary::targets() const {

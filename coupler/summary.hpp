@@ -11,6 +11,12 @@
 //     across the interface that no participant declares to receive left the scene (a
 //     prescribed, rigid partner): it counts as out. The budget's relative error includes the
 //     interface mismatch.
+//   * a lagging interface (docs/COUPLING.md §6, "A lagging interface"): when the participants
+//     that do the work run before those that receive it (serial-explicit in that order, or
+//     parallel-explicit), the doers book a window's work one window later, from the
+//     receivers' window-end fields. The receivers' work of the last window is then in transit:
+//     the interface check compares the doers' work with what the receivers had received a
+//     window earlier, and the budget does not count the in-transit work as stored.
 //   * the targets (docs/COUPLING.md §6): each figure that has one (a BalanceError
 //     scalar's as its participant declared it, the energy budget's and the interface
 //     mismatch's from coupling.targets) holds, is missed, or has no data yet (no energy in,
@@ -43,6 +49,9 @@ struct Targets {
   std::string scheme;               ///< coupling.scheme
   std::string window_control;       ///< coupling.window_control
   double window = 0.0;              ///< coupling.window (s)
+  /// The participants in the order they run in a serial-explicit window (the segment's
+  /// order); with the scheme it tells whether the interface lags (empty: it does not).
+  std::vector<std::string> run_order;
   /// From the resolved scene (coupling.targets, scheme, window_control, window).
   static Targets of(const nlohmann::json& scene);
 };
@@ -52,6 +61,10 @@ class RunSummary {
   explicit RunSummary(std::vector<Column> columns, Targets targets = {});
   /// Every history row, as written to histories.csv (the columns of the constructor).
   void observe(const std::vector<double>& row);
+  /// Every completed window's row (history row or not): what a lagging interface compares.
+  void window_end(const std::vector<double>& row);
+  /// Whether the work's doers book it a window after its receivers (see above).
+  bool lagging() const { return lagging_; }
   /// `participants`: name -> {compute_seconds, steps, ...} (run.json's "participants").
   nlohmann::json to_json(double wall_seconds, const nlohmann::json& participants) const;
   /// The summary as a few log lines.
@@ -72,6 +85,9 @@ class RunSummary {
  private:
   std::vector<std::size_t> columns_with(coupling::ScalarRole role) const;
   double sum_last(const std::vector<std::size_t>& cols) const;
+  bool lags() const;
+  /// The receivers' work of the last window, not yet booked by the doers (0 unless lagging).
+  double in_transit() const;
   nlohmann::json interface_work() const;
   nlohmann::json energy_budget() const;
   std::string advice(const nlohmann::json& verdict) const;
@@ -81,6 +97,9 @@ class RunSummary {
   std::vector<std::size_t> error_columns_;
   std::vector<double> max_abs_, last_;
   std::vector<double> last_row_;
+  bool lagging_ = false;
+  /// The receivers' summed work at the last two window ends (window_end).
+  double received_now_ = 0.0, received_before_ = 0.0;
 };
 
 }  // namespace blast::coupler

@@ -68,7 +68,9 @@ def main():
         with open(path, "w") as f:
             json.dump(scene, f, indent=2)
         t0 = time.time()
-        r = subprocess.run([args.coupler, "--quiet", path], capture_output=True, text=True)
+        # a sweep explores settings beyond the targets: a missed one is a result, not a failure
+        r = subprocess.run([args.coupler, "--quiet", "--accept-missed-targets", path],
+                           capture_output=True, text=True)
         wall = time.time() - t0
         if r.returncode != 0:
             print(f"{name}: FAILED (exit {r.returncode})\n{r.stdout}\n{r.stderr}", file=sys.stderr)

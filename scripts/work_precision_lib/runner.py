@@ -99,7 +99,10 @@ def run_one(point, env, out, timeout, why_stopped=None):
     load0, cpu0, t0 = os.getloadavg()[0], children_cpu(), time.monotonic()
     os.makedirs(os.path.dirname(folder), exist_ok=True)
     with open(os.path.join(out, "runs", point.id + ".log"), "w") as log:
-        proc = subprocess.Popen([env.coupler, path], stdout=log, stderr=subprocess.STDOUT)
+        # The report explores settings beyond the targets and judges them by its references:
+        # a missed target is a point of the curve, not a failed run (docs/COUPLING.md §6).
+        proc = subprocess.Popen([env.coupler, "--accept-missed-targets", path], stdout=log,
+                                stderr=subprocess.STDOUT)
         try:
             rc = proc.wait(timeout=timeout)
             why = ""

@@ -83,7 +83,7 @@ TEST(Summary, WorkDoneOnNoDeclaredReceiverLeavesTheScene) {
 
 /// The coupler's targets of a fixed-window serial-explicit run at 1e-5 s.
 coupler::Targets fixed_targets(double budget = 0.02, double mismatch = 0.01) {
-  return {budget, mismatch, "serial-explicit", "fixed", 1e-5};
+  return {budget, mismatch, "serial-explicit", "fixed", 1e-5, {}};
 }
 
 /// A gas and a solid as the shipped ones declare them: energy in and out, the interface work,
@@ -123,7 +123,7 @@ TEST(SummaryTargets, AMissNamesTheFigureItsTargetAndTheKeyToChange) {
             "(target 1.0e-2): the interface lags by a window (serial-explicit at fixed 1.0e-5 s "
             "windows): coupling.window_control \"adaptive\" or a smaller coupling.window");
   // The same figures judged at adaptive windows point at their tolerance instead.
-  coupler::RunSummary adaptive(blast_columns(), {0.02, 0.01, "serial-explicit", "adaptive", 1e-6});
+  coupler::RunSummary adaptive(blast_columns(), {0.02, 0.01, "serial-explicit", "adaptive", 1e-6, {}});
   adaptive.observe({1e-4, 1000.0, 900.0, 100.0, 159.0, 159.0, 7.5e-4, 0.0});
   EXPECT_NE(adaptive.verdict().find("coupling.adaptive.tolerance"), std::string::npos)
       << adaptive.verdict();
@@ -160,6 +160,55 @@ TEST(SummaryTargets, NoEnergyInAndWorkBelowTheFloorAreNoDataNotAMiss) {
   EXPECT_EQ(early.targets()["figures"][1]["status"], "missed") << early.targets().dump(2);
 }
 
+/// Three windows of a gas that books the rock's work a window late (docs/COUPLING.md §6, "A
+/// lagging interface"): 10, 100 and 290 J received, done 0, 10 and 110 J; the energy in
+/// 1000 J, the gas holding what it did not do, the rock what it received.
+coupler::RunSummary three_lagging_windows(std::string scheme, std::vector<std::string> order) {
+  coupler::Targets t = fixed_targets();
+  t.scheme = std::move(scheme);
+  t.run_order = std::move(order);
+  coupler::RunSummary s(blast_columns(), t);
+  const double done[] = {0.0, 10.0, 110.0}, received[] = {10.0, 110.0, 400.0};
+  for (int k = 0; k < 3; ++k) {
+    const std::vector<double> row{1e-5 * (k + 1), 1000.0, 1000.0 - done[k], done[k],
+                                  received[k], received[k], 0.0, 0.0};
+    s.window_end(row);
+    if (k != 1) s.observe(row);  // histories.csv need not have every window
+  }
+  return s;
+}
+
+TEST(SummaryTargets, ALaggingInterfaceComparesTheWorkOfTheSameWindows) {
+  for (const auto& [scheme, order] :
+       std::vector<std::pair<std::string, std::vector<std::string>>>{
+           {"serial-explicit", {"gas", "solid"}}, {"parallel-explicit", {"solid", "gas"}}}) {
+    const coupler::RunSummary s = three_lagging_windows(scheme, order);
+    EXPECT_TRUE(s.lagging()) << scheme;
+    const json j = s.to_json(1.0, json::object());
+    EXPECT_DOUBLE_EQ(j["interface_work"]["in_transit"].get<double>(), 290.0) << scheme;
+    EXPECT_DOUBLE_EQ(j["interface_work"]["relative_mismatch"].get<double>(), 0.0) << scheme;
+    EXPECT_DOUBLE_EQ(j["energy_budget"]["relative_error"].get<double>(), 0.0) << scheme;
+    EXPECT_FALSE(s.missed()) << s.verdict();
+    // What the restart set keeps gives the same figures.
+    coupler::RunSummary resumed(blast_columns(), coupler::Targets{0.02, 0.01, scheme, "fixed", 1e-5, order});
+    resumed.restore(s.state());
+    EXPECT_EQ(resumed.to_json(1.0, json::object())["interface_work"], j["interface_work"]);
+  }
+  // The rock first, or implicit coupling: the same windows, no lag; the last window's 290 J
+  // are a mismatch of 0.725 and a budget error of -0.29.
+  for (const auto& [scheme, order] :
+       std::vector<std::pair<std::string, std::vector<std::string>>>{
+           {"serial-explicit", {"solid", "gas"}}, {"implicit", {"gas", "solid"}}}) {
+    const coupler::RunSummary s = three_lagging_windows(scheme, order);
+    EXPECT_FALSE(s.lagging()) << scheme;
+    const json j = s.to_json(1.0, json::object());
+    EXPECT_FALSE(j["interface_work"].contains("in_transit"));
+    EXPECT_DOUBLE_EQ(j["interface_work"]["relative_mismatch"].get<double>(), 290.0 / 400.0);
+    EXPECT_DOUBLE_EQ(j["energy_budget"]["relative_error"].get<double>(), -0.29);
+    EXPECT_TRUE(s.missed());
+  }
+}
+
 TEST(SummaryTargets, ATargetOfZeroIsNone) {
   coupler::RunSummary s(blast_columns(), fixed_targets(0.0, 0.0));
   s.observe({1e-4, 1000.0, 500.0, 100.0, 159.0, 159.0, 1e-3, 0.0});
@@ -191,7 +240,7 @@ std::string last_line(std::string output) {
   return output.substr(output.rfind('\n') + 1);  // npos + 1: the whole text
 }
 
-TEST(SummaryTargets, ACoupledRunNamesAMissOnItsLastLineAndExitsThreeWithTheOption) {
+TEST(SummaryTargets, ACoupledRunNamesAMissOnItsLastLineAndExitsThree) {
   // Two linear ODEs that exchange work, at fixed 1e-5 s windows: a mismatch well above 1e-9.
   json scene = load_test_scene("AdaptiveWindows");
   scene["scene"]["end_time"] = 1e-4;
@@ -201,7 +250,7 @@ TEST(SummaryTargets, ACoupledRunNamesAMissOnItsLastLineAndExitsThreeWithTheOptio
   scene["coupling"]["targets"]["interface_mismatch"] = 1e-9;
   const auto dir = scratch_dir("summary-targets-missed");
   const std::filesystem::path file = write_scene(scene, dir);
-  const auto missed = run_coupler(file, std::chrono::seconds(60), {"--fail-on-missed-target"});
+  const auto missed = run_coupler(file, std::chrono::seconds(60));
   EXPECT_EQ(missed.exit_code, 3) << missed.output;
   const std::string line = last_line(missed.output);
   EXPECT_NE(line.find("targets missed: interface mismatch "), std::string::npos) << line;
@@ -211,12 +260,17 @@ TEST(SummaryTargets, ACoupledRunNamesAMissOnItsLastLineAndExitsThreeWithTheOptio
   const json targets = json::parse(in).at("summary").at("targets");
   EXPECT_EQ(targets.at("missed"), json({"interface mismatch"})) << targets.dump(2);
   EXPECT_GT(targets.at("figures").at(0).at("value").get<double>(), 1e-9);
-  // Without the option the same run is a completed one.
-  EXPECT_EQ(run_coupler(file, std::chrono::seconds(60)).exit_code, 0);
-  // A target it meets: the last line says so, exit 0 with the option.
+  // --accept-missed-targets: the same run exits 0, with the same last line; the old option
+  // names the default.
+  const auto accepted = run_coupler(file, std::chrono::seconds(60), {"--accept-missed-targets"});
+  EXPECT_EQ(accepted.exit_code, 0) << accepted.output;
+  const std::string again = last_line(accepted.output);
+  EXPECT_EQ(again.substr(again.find("targets")), line.substr(line.find("targets")));
+  EXPECT_EQ(run_coupler(file, std::chrono::seconds(60), {"--fail-on-missed-target"}).exit_code, 3);
+  // A target it meets: the last line says so, exit 0.
   scene["coupling"]["targets"]["interface_mismatch"] = 1.0;
   const auto held = run_coupler(write_scene(scene, scratch_dir("summary-targets-held")),
-                                std::chrono::seconds(60), {"--fail-on-missed-target"});
+                                std::chrono::seconds(60));
   EXPECT_EQ(held.exit_code, 0) << held.output;
   EXPECT_NE(last_line(held.output).find("targets: all 1 hold"), std::string::npos) << held.output;
 }
