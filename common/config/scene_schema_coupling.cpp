@@ -93,8 +93,8 @@ ObjectSchema adaptive_section() {
 /// themselves.
 ObjectSchema targets_section() {
   ObjectSchema targets("the bounds the end summary holds the coupler's own figures to; a "
-                       "missed one is named on the coupler's last line (and, with "
-                       "--fail-on-missed-target, gives exit status 3)");
+                       "missed one is named on the coupler's last line and gives exit status 3 "
+                       "(0 with --accept-missed-targets)");
   targets
       .number("energy_budget", 0.02, "1", Range::non_negative(),
               "|summary.energy_budget.relative_error| at most this (docs/EXAMPLES.md, the "

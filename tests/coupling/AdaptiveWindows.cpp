@@ -32,7 +32,9 @@ struct Outcome {
 
 Outcome run(json scene, const std::string& name) {
   const fs::path dir = scratch_dir(name);
-  const auto r = run_coupler(write_scene(scene, dir), 300s);
+  // These runs sweep the tolerance beyond the targets and judge the error themselves: a missed
+  // target is a point of the sweep (docs/COUPLING.md §6).
+  const auto r = run_coupler(write_scene(scene, dir), 300s, {"--accept-missed-targets"});
   EXPECT_EQ(r.exit_code, 0) << r.output;
   const Histories h = read_histories(dir / "results" / "histories.csv");
   const double T = scene["scene"]["end_time"];

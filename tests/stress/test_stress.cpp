@@ -29,8 +29,8 @@ struct Runs {
   double solid_balance;  ///< largest |solid.energy_balance_error| below this
   bool erodes;           ///< triangles eroded (solid.eroded_elements > 0 at the end), or none
   /// The figures whose targets the end summary misses (summary.targets.missed, in its order),
-  /// named on the coupler's last line with the key to change; the run then exits 3
-  /// (--fail-on-missed-target). Empty: every target holds and the run exits 0.
+  /// named on the coupler's last line with the key to change; the run then exits 3 (the
+  /// outcome "fails" of docs/STRESS.md). Empty: every target holds and the run exits 0.
   std::vector<std::string> missed = {};
 };
 
@@ -47,7 +47,7 @@ struct Judged {
   std::string verdict;
 };
 
-/// Runs configs/stress/`name`.json with --fail-on-missed-target in a scratch folder.
+/// Runs configs/stress/`name`.json in a scratch folder.
 Judged run_with_verdict(const std::string& name) {
   std::ifstream in(fs::path(BLAST_SOURCE_DIR) / "configs/stress" / (name + ".json"));
   json scene = json::parse(in);
@@ -55,13 +55,13 @@ Judged run_with_verdict(const std::string& name) {
   scene["scene"]["output"]["folder"] = (dir / "results").string();
   std::ofstream(dir / "scene.json") << scene.dump(2);
   ProcessResult r = run_process({(bin_dir() / "coupler").string(), "--quiet",
-                                 "--fail-on-missed-target", (dir / "scene.json").string()},
+                                 (dir / "scene.json").string()},
                                 std::chrono::seconds(200));
   std::string verdict = last_line(r.output);
   return {dir / "results", std::move(r), std::move(verdict)};
 }
 
-/// Runs configs/stress/`name`.json with --fail-on-missed-target: the results folder and the
+/// Runs configs/stress/`name`.json: the results folder and the
 /// coupler's run; a failure unless it exits 0 (every target holds) or 3 (`missed`, named on
 /// the last line).
 std::pair<fs::path, ProcessResult> run_judged(const std::string& name,
@@ -159,27 +159,10 @@ TEST(Stress, Gmesh96) {
   expect_runs("gmesh96", {.budget = 0.02, .solid_balance = 1e-2, .erodes = false, .missed = {"interface mismatch"}});
 }
 TEST(Stress, Gmesh96Shipped) {
-  // The budget and the interface hold; the solid misses its own balance target (1.4e-2 against
-  // 1e-2) in the windows where the pressure front reaches the hole wall, before any G-node is
-  // swept (docs/STRESS.md, "Found by the work-precision report: gmesh96 at a 2.5 µs window").
-  // That verdict names the solid and its log, not a coupling key, so it is judged here.
-  const auto [results, r, verdict] = run_with_verdict("gmesh96-shipped");
-  ASSERT_EQ(r.exit_code, 3) << r.output;
-  EXPECT_NE(verdict.find("targets missed: solid.energy_balance_error "), std::string::npos)
-      << verdict;
-  EXPECT_NE(verdict.find("logs/solid.log"), std::string::npos) << verdict;
-  const Histories h = read_histories(results / "histories.csv");
-  EXPECT_NEAR(h.last("time"), 0.25e-3, 1e-9 * 0.25e-3) << "did not run to scene.end_time";
-  std::ifstream run_in(results / "run.json");
-  const json summary = json::parse(run_in).at("summary");
-  EXPECT_EQ(summary.at("targets").at("missed"), json({"solid.energy_balance_error"}));
-  const double budget = summary.at("energy_budget").at("relative_error").get<double>();
-  const double solid = h.max_abs("solid.energy_balance_error");
-  std::printf("gmesh96-shipped: %.1f s wall, budget %.3e, solid balance %.3e, %g eroded\n",
-              r.seconds, budget, solid, h.last("solid.eroded_elements"));
-  EXPECT_LT(std::abs(budget), 0.02) << "summary.energy_budget.relative_error";
-  EXPECT_LT(solid, 2e-2) << "solid.energy_balance_error: the front-arrival peak only";
-  EXPECT_EQ(h.last("solid.eroded_elements"), 0.0);
+  // Every target holds. The solid's balance read 1.4e-2 here (target 1e-2) where the pressure
+  // front reached the hole wall, until the change of kinetic_midstep at a change of step
+  // length was booked (docs/STRESS.md, "A step of another length").
+  expect_runs("gmesh96-shipped", {.budget = 0.02, .solid_balance = 1e-2, .erodes = false});
 }
 TEST(Stress, Gmesh96Window25us) {
   // the interface lags by a window at fixed 2.5 us windows (1.3e-2 against 1e-2), as gmesh96
@@ -201,8 +184,10 @@ TEST(Stress, Window1e8) {
   expect_runs("window-1e-8", {.budget = 0.02, .solid_balance = 1e-2, .erodes = false});
 }
 TEST(Stress, Window1e4) {
-  expect_runs("window-1e-4", {.budget = 0.07, .solid_balance = 1e-2, .erodes = false,
-                              .missed = {"energy budget", "interface mismatch"}});
+  // The budget holds once the last window's work in transit is not counted as stored (it
+  // read -5.0e-2; docs/COUPLING.md §6, "A lagging interface"); the interface still lags.
+  expect_runs("window-1e-4", {.budget = 0.02, .solid_balance = 1e-2, .erodes = false,
+                              .missed = {"interface mismatch"}});
 }
 TEST(Stress, Permeability0) {
   expect_runs("permeability-0",
