@@ -29,7 +29,7 @@ const char* type_name(std::uint8_t code) {
   }
 }
 
-std::size_t type_size(std::uint8_t code) {
+[[maybe_unused]] std::size_t type_size(std::uint8_t code) {  // in asserts only
   switch (code) {
     case 1:
     case 3:
