@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <memory>
 
 namespace blast::solid::fem {
 namespace {
@@ -76,17 +77,24 @@ TEST(Energy, DampingDissipatesAndTheBalanceCloses) {
   EXPECT_NEAR(d.kinetic + d.strain + d.damping_work, e0, 1e-2 * e0);
 }
 
-TEST(Energy, PressureWorkEqualsEnergyGained) {
-  // A block with a pressurised edge: external work (trapezoidal) = kinetic + strain energy.
+/// A 1 x 0.5 m block of rock whose left edge takes the pressure `pulse`, forces evaluated.
+std::unique_ptr<Solid> pressed_block(loads::PressurePulse pulse) {
   mesh::Mesh m = mesh::structured_rectangle(0, 0, 1.0, 0.5, 20, 10);
   const mesh::BoundaryEdges edges = mesh::boundary_edges(m, nullptr);
   std::array<bool, mesh::kSides> wet{};
   wet[static_cast<std::size_t>(mesh::Side::left)] = true;
-  Solid s(std::move(m), material::StVenantKirchhoff{material::lame(28e9, 0.1, material::Plane::strain)},
-          4200, 1.0);
-  s.set_load(std::make_unique<loads::UniformPressureLoad>(loads::wetted_edges(edges, wet),
-                                                          loads::PressurePulse{1e7, 2e-5, 0}));
-  s.compute_forces(0.0, true);
+  auto s = std::make_unique<Solid>(
+      std::move(m), material::StVenantKirchhoff{material::lame(28e9, 0.1, material::Plane::strain)},
+      4200, 1.0);
+  s->set_load(std::make_unique<loads::UniformPressureLoad>(loads::wetted_edges(edges, wet), pulse));
+  s->compute_forces(0.0, true);
+  return s;
+}
+
+TEST(Energy, PressureWorkEqualsEnergyGained) {
+  // A block with a pressurised edge: external work (trapezoidal) = kinetic + strain energy.
+  const std::unique_ptr<Solid> block = pressed_block(loads::PressurePulse{1e7, 2e-5, 0});
+  Solid& s = *block;
   const double dt = 0.9 * s.critical_time_step();
   for (int k = 1; k <= 3000; ++k) s.step(dt, k * dt, k == 3000);
   const Diagnostics d = s.diagnostics();
@@ -102,17 +110,10 @@ TEST(Energy, PressureWorkEqualsEnergyGained) {
 /// out of the residual (the first step's is the start from diagnostics() at last_dt 0);
 /// `booked`: Diagnostics::step_change at the end, less the first step's.
 double worst_balance(std::initializer_list<double> lengths, double& without, double& booked) {
-  mesh::Mesh m = mesh::structured_rectangle(0, 0, 1.0, 0.5, 20, 10);
-  const mesh::BoundaryEdges edges = mesh::boundary_edges(m, nullptr);
-  std::array<bool, mesh::kSides> wet{};
-  wet[static_cast<std::size_t>(mesh::Side::left)] = true;
-  Solid s(std::move(m), material::StVenantKirchhoff{material::lame(28e9, 0.1, material::Plane::strain)},
-          4200, 1.0);
   // 1e5 Pa: strains of 1e-6, where the law is linear to 1e-6, so the balance of each step is
   // exact to that (docs/STRESS.md, "A step of another length").
-  s.set_load(std::make_unique<loads::UniformPressureLoad>(loads::wetted_edges(edges, wet),
-                                                          loads::PressurePulse{1e5, 0, 0}));
-  s.compute_forces(0.0, true);
+  const std::unique_ptr<Solid> block = pressed_block(loads::PressurePulse{1e5, 0, 0});
+  Solid& s = *block;
   const double dt = 0.9 * s.critical_time_step();
   double t = 0, worst = 0, first = 0;
   without = 0;
