@@ -60,6 +60,7 @@ RunSummary::RunSummary(std::vector<Column> columns, Targets targets)
   max_abs_.assign(error_columns_.size(), 0.0);
   last_.assign(error_columns_.size(), 0.0);
   lagging_ = lags();
+  if (lagging_) received_columns_ = columns_with(ScalarRole::InterfaceWorkReceived);
 }
 
 bool RunSummary::lags() const {
@@ -84,7 +85,7 @@ void RunSummary::window_end(const std::vector<double>& row) {
   assert(row.size() == columns_.size());
   if (!lagging_) return;
   double received = 0.0;
-  for (std::size_t c : columns_with(ScalarRole::InterfaceWorkReceived)) received += row[c];
+  for (std::size_t c : received_columns_) received += row[c];
   received_before_ = received_now_;
   received_now_ = received;
 }

@@ -98,6 +98,7 @@ class RunSummary {
   std::vector<double> max_abs_, last_;
   std::vector<double> last_row_;
   bool lagging_ = false;
+  std::vector<std::size_t> received_columns_;  ///< InterfaceWorkReceived's, when lagging
   /// The receivers' summed work at the last two window ends (window_end).
   double received_now_ = 0.0, received_before_ = 0.0;
 };
