@@ -59,8 +59,7 @@ json read_scene(const std::string& file) {
   return json::parse(in);
 }
 
-/// Steps between checks of the stable step inside a window (elements deform).
-constexpr std::uint64_t kCheckEvery = 8;
+using solid::fem::kCheckEvery;
 
 /// Equal sub-steps no longer than `bound` that land on the end of what is left (`left`).
 double sub_step(double left, double bound) {

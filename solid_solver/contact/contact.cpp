@@ -497,21 +497,28 @@ std::size_t Contact::join_ranges(std::size_t ranges) {
   return nh;
 }
 
-bool Contact::evaluate_hit(std::size_t h, std::span<const double> vx, std::span<const double> vy, double pt,
-                           HitResult& out) {
-  const auto sa = static_cast<std::size_t>(hit_p_[h]);
-  const auto sb = static_cast<std::size_t>(hit_q_[h]);
-  // Coordinates relative to the target's first node: the round-off of the barycentrics
-  // then scales with the triangles' size, not with their distance from the origin. Read
-  // from the slots' copies (update_boxes): two short records, not six nodes of x and y.
-  const double* ca = &slot_xy_[6 * sa];
-  const double* cb = &slot_xy_[6 * sb];
+namespace {
+
+/// A pair's six vertices relative to the target's first node: the round-off of the
+/// barycentrics then scales with the triangles' size, not with their distance from the
+/// origin. Read from the slots' copies (update_boxes): two short records, not six nodes of x
+/// and y.
+void relative_coordinates(const double* ca, const double* cb, double px[6], double py[6]) {
   const double ox = cb[0], oy = cb[3];
-  double px[6], py[6];
   for (int i = 0; i < 3; ++i) {
     px[i] = ca[i] - ox, py[i] = ca[3 + i] - oy;
     px[3 + i] = cb[i] - ox, py[3 + i] = cb[3 + i] - oy;
   }
+}
+
+}  // namespace
+
+bool Contact::evaluate_hit(std::size_t h, std::span<const double> vx, std::span<const double> vy, double pt,
+                           HitResult& out) {
+  const auto sa = static_cast<std::size_t>(hit_p_[h]);
+  const auto sb = static_cast<std::size_t>(hit_q_[h]);
+  double px[6], py[6];
+  relative_coordinates(&slot_xy_[6 * sa], &slot_xy_[6 * sb], px, py);
   const TriangleGeometry gc = triangle_geometry(px, py);
   const TriangleGeometry gt = triangle_geometry(px + 3, py + 3);
   PairForces& p = out.p;
@@ -608,6 +615,9 @@ void Contact::gather_hit(std::size_t h, const HitResult& r, std::span<double> fx
   }
   ++stats_.in_contact;
   stats_.energy += r.p.energy;
+  const std::size_t corner[6] = {3 * sa, 3 * sa + 1, 3 * sa + 2, 3 * sb, 3 * sb + 1, 3 * sb + 2};
+  corner_slots_.push_back(hit_p_[h]);
+  corner_slots_.push_back(hit_q_[h]);
   if (r.friction) {
     stats_.friction_power_now += r.power;
     for (int i = 0; i < 3; ++i) {
@@ -615,17 +625,36 @@ void Contact::gather_hit(std::size_t h, const HitResult& r, std::span<double> fx
       friction_fy_[node[i]] += r.lc[i] * r.ffy;
       friction_fx_[node[3 + i]] -= r.lt[i] * r.ffx;
       friction_fy_[node[3 + i]] -= r.lt[i] * r.ffy;
+      corner_ffx_[corner[i]] += r.lc[i] * r.ffx;
+      corner_ffy_[corner[i]] += r.lc[i] * r.ffy;
+      corner_ffx_[corner[3 + i]] -= r.lt[i] * r.ffx;
+      corner_ffy_[corner[3 + i]] -= r.lt[i] * r.ffy;
     }
   }
   for (int i = 0; i < 6; ++i) {
     fx[node[i]] += r.p.fx[i];
     fy[node[i]] += r.p.fy[i];
+    corner_fx_[corner[i]] += r.p.fx[i];
+    corner_fy_[corner[i]] += r.p.fy[i];
   }
+}
+
+void Contact::clear_corner_forces() {
+  const std::size_t n = 3 * slot_triangle_.size();
+  if (last_hits_ == kNoHits || corner_fx_.size() != n) {
+    for (auto* c : {&corner_fx_, &corner_fy_, &corner_ffx_, &corner_ffy_}) c->assign(n, 0.0);
+  } else {
+    for (const std::int32_t s : corner_slots_)
+      for (std::size_t c = 3 * static_cast<std::size_t>(s), e = c + 3; c < e; ++c)
+        corner_fx_[c] = corner_fy_[c] = corner_ffx_[c] = corner_ffy_[c] = 0.0;
+  }
+  corner_slots_.clear();
 }
 
 void Contact::pair_forces(std::span<const double> vx, std::span<const double> vy,
                           double thickness, std::span<double> fx, std::span<double> fy) {
   const double pt = params_.penalty * thickness;
+  clear_corner_forces();  // before overlapping_boxes renumbers the hits
   const std::size_t nh = overlapping_boxes();
   stats_.tested = nh;
   last_hits_ = nh;
@@ -753,6 +782,79 @@ void Contact::add_forces(std::span<const std::int32_t> tri, std::span<const std:
   pair_forces(vx, vy, thickness, fx, fy);
   wall_forces(x, y, vx, vy, thickness, fx, fy);
   stats_.friction_power = 0.5 * (power_before + stats_.friction_power_now);
+  corners_kept_ = true;
+}
+
+void Contact::first_seen_of_new_pairs(double pt) {
+  const auto offsets = broad_.offsets();
+  const auto second = broad_.second();
+  const std::size_t rows = offsets.empty() ? 0 : offsets.size() - 1;
+  for (std::size_t p = 0; p < rows; ++p)
+    for (auto k = static_cast<std::size_t>(offsets[p]); k < static_cast<std::size_t>(offsets[p + 1]);
+         ++k) {
+      if (pair_e0_[k] >= 0) continue;
+      const auto q = static_cast<std::size_t>(second[k]);
+      const Box& b = boxes_[p];
+      const Box& c = boxes_[q];
+      if (!(b.xmin <= c.xmax && c.xmin <= b.xmax && b.ymin <= c.ymax && c.ymin <= b.ymax)) {
+        pair_e0_[k] = 0.0;  // as overlapping_boxes: apart
+        continue;
+      }
+      double px[6], py[6];
+      relative_coordinates(&slot_xy_[6 * p], &slot_xy_[6 * q], px, py);
+      PairForces f;
+      // as evaluate_hit and beyond_first_overlap: 0 apart, else the overlap's energy
+      pair_e0_[k] = contact::pair_forces(triangle_geometry(px, py), triangle_geometry(px + 3, py + 3),
+                                         pt, f)
+                        ? f.energy
+                        : 0.0;
+    }
+}
+
+bool Contact::repoint_after_split(std::span<const std::int32_t> tri,
+                                  std::span<const std::uint8_t> active, std::span<const double> x,
+                                  std::span<const double> y, std::span<const double> vx,
+                                  std::span<const double> vy, double thickness,
+                                  std::span<double> fx, std::span<double> fy) {
+  assert(fx.size() == x.size() && fy.size() == x.size() && vx.size() == x.size());
+  // Walls act on nodes (a copy behind one is pushed on its own): evaluated again.
+  if (!corners_kept_ || !walls_.empty() || params_.count_first_overlap || x.size() <= built_nodes_ ||
+      corner_fx_.size() != 3 * slot_triangle_.size())
+    return false;
+  if (slot_xy_.size() != 2 * slot_nodes_.size()) return false;
+  bool still = true;  // the slots where the last call saw them
+  for (std::size_t s = 0; s < slot_triangle_.size(); ++s)
+    for (std::size_t v = 0; v < 3; ++v) {
+      const auto n = static_cast<std::size_t>(slot_nodes_[3 * s + v]);
+      still &= slot_xy_[6 * s + v] == x[n] && slot_xy_[6 * s + 3 + v] == y[n];
+    }
+  if (!still) return false;
+  const std::vector<std::int32_t> before = slot_nodes_;
+  const double power_before = previous_friction_power(vx, vy);  // as add_forces
+  if (!update_list(tri, active, x, y)) return false;
+  update_boxes(x, y, true);  // the appended slots' coordinates (the old ones did not move)
+  if (params_.friction > 0) {
+    friction_fx_.resize(x.size(), 0.0);
+    friction_fy_.resize(x.size(), 0.0);
+  }
+  for (std::size_t c = 0; c < before.size(); ++c) {
+    const auto o = static_cast<std::size_t>(before[c]);
+    const auto n = static_cast<std::size_t>(slot_nodes_[c]);
+    if (o == n) continue;
+    fx[o] -= corner_fx_[c], fy[o] -= corner_fy_[c];
+    fx[n] += corner_fx_[c], fy[n] += corner_fy_[c];
+    if (params_.friction > 0) {
+      friction_fx_[o] -= corner_ffx_[c], friction_fy_[o] -= corner_ffy_[c];
+      friction_fx_[n] += corner_ffx_[c], friction_fy_[n] += corner_ffy_[c];
+    }
+  }
+  for (auto* c : {&corner_fx_, &corner_fy_, &corner_ffx_, &corner_ffy_})
+    c->resize(3 * slot_triangle_.size(), 0.0);  // the new slots: no pair with a force yet
+  first_seen_of_new_pairs(params_.penalty * thickness);
+  stats_.triangles = slot_triangle_.size();
+  stats_.candidates = broad_.size();
+  stats_.friction_power = 0.5 * (power_before + stats_.friction_power_now);
+  return true;
 }
 
 }  // namespace blast::solid::contact

@@ -124,6 +124,22 @@ class Contact {
                   std::span<const double> vy, double thickness, std::span<double> fx,
                   std::span<double> fy);
 
+  /// After a split pass at the positions and velocities of the last add_forces (fracture
+  /// re-pointed triangles to new nodes at their origin's place, copying its velocity, and
+  /// exposed new faces; nodes appended): the list updated in place as add_forces would, the
+  /// forces of each re-pointed corner moved in (fx, fy) from its old node to its new one, and
+  /// the first-seen energy of each pair new to the list taken, with no force (its overlap is
+  /// not energy, docs/CONTACT.md §11). The pairs' geometry, velocities and first-seen
+  /// energies are those of the last call, so a whole evaluation would give every pair the
+  /// forces it has (docs/CONTACT.md §13): O(slots) in place of one. (fx, fy) hold the last
+  /// call's forces, by node, sized to the nodes now. False, changing nothing: the shortcut
+  /// does not apply (walls, count_first_overlap, no forces of a last call kept, no nodes
+  /// appended, a list that cannot be updated); the caller then evaluates with add_forces.
+  bool repoint_after_split(std::span<const std::int32_t> tri, std::span<const std::uint8_t> active,
+                           std::span<const double> x, std::span<const double> y,
+                           std::span<const double> vx, std::span<const double> vy,
+                           double thickness, std::span<double> fx, std::span<double> fy);
+
   /// Forces a rebuild at the next add_forces (an update in place when nodes were appended
   /// since the last build, see add_forces): call after changing `active` or re-pointing
   /// triangles.
@@ -219,8 +235,14 @@ class Contact {
   /// Moves the hits of the box filter's row ranges together, in order; returns their number.
   std::size_t join_ranges(std::size_t ranges);
   /// Adds a hit's slot to (fx, fy), the friction forces and the statistics (serial, in hit
-  /// order).
+  /// order), and its forces to its slots' corners (repoint_after_split).
   void gather_hit(std::size_t h, const HitResult& r, std::span<double> fx, std::span<double> fy);
+  /// Zeroes the corners' forces: at the slots of the last evaluation's pairs with a force
+  /// while the list is the one they were numbered in, else all (sized to the slots).
+  void clear_corner_forces();
+  /// The first-seen energy of each pair new to the list (-1), at the slots' current
+  /// coordinates, as the narrow phase would take it: 0 apart, else its energy (C1).
+  void first_seen_of_new_pairs(double pt);
   /// W, the friction forces of the last call at (vx, vy) (0 before any).
   double previous_friction_power(std::span<const double> vx, std::span<const double> vy) const;
   void wall_forces(std::span<const double> x, std::span<const double> y, std::span<const double> vx,
@@ -281,6 +303,11 @@ class Contact {
   std::vector<std::size_t> range_hits_;  ///< hits of each row range (threaded box filter)
   std::vector<HitResult> results_;       ///< slots of the hits of one block
   std::vector<std::uint8_t> touching_;   ///< 1: the block's hit has a force
+  // N, per slot corner (3 per slot): the force of the last evaluation's pairs on it, and the
+  // friction part of it (repoint_after_split moves them with a re-pointed corner; not state).
+  std::vector<double> corner_fx_, corner_fy_, corner_ffx_, corner_ffy_;
+  std::vector<std::int32_t> corner_slots_;  ///< the slots gather_hit added to (twice: a pair)
+  bool corners_kept_ = false;  ///< the corners hold the forces of the last add_forces
 };
 
 }  // namespace blast::solid::contact

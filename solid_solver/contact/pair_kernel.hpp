@@ -294,9 +294,10 @@ inline double apart_distance(const double px[6], const double py[6]) {
 /// The penalty forces of the pair (c, t) into `out`; `pt` = penalty (Pa) times thickness (m).
 /// Returns false (and leaves `out` undefined) when the triangles do not overlap: then there
 /// is no force. Exact separation test first: a side of either triangle with all three
-/// vertices of the other strictly outside (2D separating axes of two triangles).
-inline bool pair_forces(const TriangleGeometry& c, const TriangleGeometry& t, double pt,
-                        PairForces& out) {
+/// vertices of the other strictly outside (2D separating axes of two triangles). Always
+/// inlined into the narrow phase (Contact::evaluate_hit), as it was before a second caller.
+[[gnu::always_inline]] inline bool pair_forces(const TriangleGeometry& c, const TriangleGeometry& t,
+                                               double pt, PairForces& out) {
   double lt[3][3], lc[3][3];  // lt[j][k] = lambda^t_k(c_j), lc[j][k] = lambda^c_k(t_j)
   for (int j = 0; j < 3; ++j)
     for (int k = 0; k < 3; ++k) {

@@ -142,6 +142,7 @@ void Contact::load(restart::Reader& r, std::size_t triangles, std::size_t nodes)
   pair_e0_ = r.array<double>("contact.pair_first_seen_energy", broad_.size());
   pair_energy_ = r.array_any<double>("contact.pair_energy");
   last_hits_ = kNoHits;
+  corners_kept_ = false;  // the corners' forces are not state: the next call evaluates
   r.check(pair_energy_.empty() || pair_energy_.size() == broad_.size(), "contact.pair_energy",
           fmt::format("holds {} values for {} pairs", pair_energy_.size(), broad_.size()));
   slot_travel_ = r.array_any<double>("contact.slot_travel");

@@ -30,6 +30,10 @@ inline double altitude_squared(const double* x, const double* y, std::int32_t i,
   return two_a * two_a / l2;
 }
 
+/// Steps between the solid's checks inside a window (elements deform): the erosion scan and
+/// the stable step (solid_solver/main.cpp; bench_fdem steps the same way).
+inline constexpr std::uint64_t kCheckEvery = 8;
+
 /// What the solid does when its step collapses (solid.erosion, solid.max_substeps).
 struct ErosionParams {
   /// solid.erosion.model: "time_step" erodes, "off" stops the run at the first collapse.

@@ -378,7 +378,30 @@ void Solid::refresh_boundary_forces(double t) {
     fx[n] -= fex[n] + (contact ? fcx_[n] : 0.0);
     fy[n] -= fey[n] + (contact ? fcy_[n] : 0.0);
   }
-  add_boundary_forces(t);
+  if (!contact || !repoint_contact_forces()) {
+    add_boundary_forces(t);
+    return;
+  }
+  // The contact forces moved with the re-pointed corners (no positions changed since their
+  // evaluation: docs/CONTACT.md §13); the load on the faces as they are now.
+  std::fill(fex.begin(), fex.end(), 0.0);
+  std::fill(fey.begin(), fey.end(), 0.0);
+  if (load_ != nullptr) {
+    const PhaseScope scope(phases_, Phase::load);
+    load_->add(*this, t, fex, fey);
+  }
+  add_boundary_part(0, nn);
+}
+
+bool Solid::repoint_contact_forces() {
+  const PhaseScope scope(phases_, Phase::contact);
+  if (!contact_->repoint_after_split(mesh_.tri, active_, x, y, vx, vy, thickness_, fcx_, fcy_))
+    return false;
+  const contact::Statistics& st = contact_->statistics();
+  contact_energy_ = contact_->energy();
+  friction_power_ = st.friction_power;
+  contact_pairs_ = st.in_contact;
+  return true;
 }
 
 void Solid::add_boundary_forces(double t) {

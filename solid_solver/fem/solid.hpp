@@ -379,6 +379,10 @@ class Solid {
   static auto restart_arrays(S& s);
   /// The contact forces into (fcx_, fcy_), zeroed first unless `zeroed` says they are.
   void add_contact_forces(bool zeroed);
+  /// After a split pass: (fcx_, fcy_) moved with the re-pointed corners
+  /// (contact::Contact::repoint_after_split); false, changing nothing, where that does not
+  /// apply (the caller evaluates them again).
+  bool repoint_contact_forces();
   /// The external load and contact at time t, added into (fx, fy).
   void add_boundary_forces(double t);
   /// Their evaluation into (fex, fey) and (fcx_, fcy_) (zeroed first unless `zeroed`),

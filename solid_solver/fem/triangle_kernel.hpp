@@ -39,8 +39,10 @@ struct ElementData {
   std::size_t count;
 };
 
-/// Deformation gradient of triangle e, row-major {F11, F12, F21, F22}.
-inline void deformation_gradient(const ElementData& el, std::size_t e, const double* x,
+/// Deformation gradient of triangle e, row-major {F11, F12, F21, F22}. Always inlined: a
+/// call per triangle in the force loops costs them about a sixth (measured: GCC 12 stopped
+/// inlining it into Solid::internal_forces when solid.cpp grew).
+[[gnu::always_inline]] inline void deformation_gradient(const ElementData& el, std::size_t e, const double* x,
                                  const double* y, double F[4]) {
   const std::size_t i = static_cast<std::size_t>(el.conn[3 * e]);
   const std::size_t j = static_cast<std::size_t>(el.conn[3 * e + 1]);

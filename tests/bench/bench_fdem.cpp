@@ -8,8 +8,11 @@
 //
 // phases: the scene of configs/verification/borehole-block.json as the solver builds it (1 x
 // 1 m block, 0.1 m borehole, 100 MPa pulse, E 50 GPa, f_t 10 MPa, G_f 50 N/m, wet crack
-// faces, mu 0.6, Gmsh 0.0155 m: about 1e4 triangles) to 0.5 ms. Every step (s.step + the
-// split pass) is timed in CPU and wall seconds and booked to its phase:
+// faces, mu 0.6, Gmsh 0.0155 m: about 1e4 triangles) to 0.5 ms, stepped as solid_solver
+// steps it: the split pass after every step, the erosion check and the stable step every
+// fem::kCheckEvery steps (before 2026-12-18: the stable step at every step, about a tenth of
+// the fragmented phase's time). Every step (s.step, the check, the split pass) is timed in
+// CPU and wall seconds and booked to its phase:
 //   intact     before the first split pass that changes the mesh,
 //   cracking   from then until the block is in at least kFragmentedPerTriangle x triangles
 //              fragments (1 per 100 triangles: about 100),
@@ -29,6 +32,7 @@
 // CPU time per triangle-step of the whole step and of the bare kernel on the same mesh, and
 // the ratio of each size's figure to the first's (issue 15, item 4: 1e6 within 1.3 x of 1e4).
 #include "solid_solver/contact/contact.hpp"
+#include "solid_solver/fem/erosion.hpp"
 #include "solid_solver/fracture/fracture.hpp"
 #include "solid_solver/fragments/label.hpp"
 #include "solid_solver/loads/pressure.hpp"
@@ -157,14 +161,21 @@ void run_phases(double end_time) {
   std::uint64_t version = s.mesh_version();
   double t = 0;
   Timer total;
-  while (t < end_time * (1 - 1e-12)) {
+  // As solid_solver/main.cpp steps: the erosion check and the stable step every kCheckEvery
+  // steps (the step kept in between), the split pass after every step.
+  fem::Erosion erosion(s, m.erosion);
+  double bound = m.safety * s.critical_time_step();
+  for (std::uint64_t k = 1; t < end_time * (1 - 1e-12); ++k) {
     Timer& timer = phases[phase].timer;
     total.start();
     timer.start();
-    const double dt = std::min(m.safety * s.critical_time_step(), end_time - t);
+    const double dt = std::min(bound, end_time - t);
     s.step(dt, t + dt, false);
     t += dt;
+    const bool check = k % fem::kCheckEvery == 0;
+    if (check) erosion.apply(s, t, k);
     m.fracture()->split(t);
+    if (check) bound = m.safety * s.critical_time_step();
     timer.stop();
     total.stop();
     ++phases[phase].steps;

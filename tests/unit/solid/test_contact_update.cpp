@@ -110,4 +110,125 @@ TEST(ContactUpdate, UpdatedListGivesTheForcesOfAFreshOne) {
   EXPECT_LT(worst_energy, 1e-12);
 }
 
+/// Max |a - b| over the nodes, relative to max |b|.
+double worst_difference(const std::vector<double>& ax, const std::vector<double>& ay,
+                        const std::vector<double>& bx, const std::vector<double>& by) {
+  double scale = 0, worst = 0;
+  for (std::size_t n = 0; n < bx.size(); ++n) scale = std::max(scale, std::hypot(bx[n], by[n]));
+  for (std::size_t n = 0; n < bx.size(); ++n)
+    worst = std::max(worst, std::hypot(ax[n] - bx[n], ay[n] - by[n]));
+  return worst / scale;
+}
+
+// After a split pass at the positions of the last evaluation the forces are moved with the
+// re-pointed corners (Contact::repoint_after_split, docs/CONTACT.md §13): against a twin that
+// evaluates everything again after each pass, the forces, energy, friction power and the
+// first-seen energies (the same bits: the same kernel on the same coordinates) agree, and so do
+// the evaluations of the steps after. The pieces are pressed beyond their first-seen overlap
+// and slide (friction on), as in a run.
+TEST(ContactUpdate, RepointedForcesAreThoseOfAWholeEvaluation) {
+  mesh::Mesh m = pieces(12);
+  std::vector<std::uint8_t> flags(m.nodes(), 0);
+  const contact::Parameters params{.penalty = 1e10, .friction = 0.5, .skin = 2e-3};
+  contact::Contact kept(params), twin(params);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<double> vx(m.nodes()), vy(m.nodes());
+  for (std::size_t n = 0; n < m.nodes(); ++n) vx[n] = 0.5 * u(rng), vy[n] = 0.5 * u(rng);
+  std::vector<std::size_t> piece(m.nodes());  // each node's piece (25 nodes a piece)
+  for (std::size_t n = 0; n < m.nodes(); ++n) piece[n] = n / 25;
+  std::vector<double> fx, fy, gx, gy;
+  const auto evaluate = [&] {  // both, from zero
+    const std::vector<std::uint8_t> active = contact::triangles_with_free_edge(m);
+    fx.assign(m.nodes(), 0.0), fy = fx, gx = fx, gy = fx;
+    kept.add_forces(m.tri, active, m.x, m.y, vx, vy, 1.0, fx, fy);
+    twin.add_forces(m.tri, active, m.x, m.y, vx, vy, 1.0, gx, gy);
+  };
+  kept.set_vertex_pair_nodes(flags);
+  twin.set_vertex_pair_nodes(flags);
+  evaluate();  // first seen: the lattice's overlaps are not energy
+  double worst_split = 0, worst_after = 0, worst_energy = 0, worst_power = 0;
+  std::size_t repointed = 0;
+  for (int pass = 0; pass < 6; ++pass) {
+    // The pieces moved rigidly towards the centre by 1e-4 of their distance from it (the
+    // neighbours by 2 um more into each other), then evaluated.
+    for (std::size_t n = 0; n < m.nodes(); ++n) {
+      const double cx = (static_cast<double>(piece[n] % 12) + 0.5) * 0.99 * 0.02;
+      const double cy = (static_cast<double>(piece[n] / 12) + 0.5) * 0.99 * 0.02;
+      m.x[n] -= 1e-4 * (cx - 0.119), m.y[n] -= 1e-4 * (cy - 0.119);
+    }
+    evaluate();
+    ASSERT_GT(kept.energy(), 0.0);
+    // A split pass: 4 nodes copied with their velocity.
+    for (int k = 0; k < 4; ++k) {
+      const auto v = static_cast<std::int32_t>(rng() % (25 * 144));
+      split(m, v, flags);
+      piece.push_back(piece[static_cast<std::size_t>(v)]);
+      vx.push_back(vx[static_cast<std::size_t>(v)]);
+      vy.push_back(vy[static_cast<std::size_t>(v)]);
+    }
+    kept.set_vertex_pair_nodes(flags);
+    twin.set_vertex_pair_nodes(flags);
+    kept.invalidate();
+    twin.invalidate();
+    const std::vector<std::uint8_t> active = contact::triangles_with_free_edge(m);
+    fx.resize(m.nodes(), 0.0), fy.resize(m.nodes(), 0.0);
+    ASSERT_TRUE(kept.repoint_after_split(m.tri, active, m.x, m.y, vx, vy, 1.0, fx, fy));
+    ++repointed;
+    gx.assign(m.nodes(), 0.0), gy = gx;
+    twin.add_forces(m.tri, active, m.x, m.y, vx, vy, 1.0, gx, gy);
+    worst_split = std::max(worst_split, worst_difference(fx, fy, gx, gy));
+    worst_energy = std::max(worst_energy, std::abs(kept.energy() - twin.energy()) / twin.energy());
+    worst_power = std::max(worst_power, std::abs(kept.statistics().friction_power -
+                                                 twin.statistics().friction_power) /
+                                            std::abs(twin.statistics().friction_power));
+    EXPECT_EQ(kept.statistics().candidates, twin.statistics().candidates);
+    const auto e0 = kept.first_seen_energy(), t0 = twin.first_seen_energy();
+    ASSERT_EQ(e0.size(), t0.size());
+    EXPECT_TRUE(std::equal(e0.begin(), e0.end(), t0.begin())) << "pass " << pass;
+    // The step after: both evaluate.
+    for (std::size_t n = 0; n < m.nodes(); ++n) m.x[n] += 1e-7 * vx[n], m.y[n] += 1e-7 * vy[n];
+    evaluate();
+    EXPECT_EQ(kept.statistics().in_contact, twin.statistics().in_contact) << "pass " << pass;
+    worst_after = std::max(worst_after, worst_difference(fx, fy, gx, gy));
+  }
+  std::printf("repointed against evaluated again: forces %.3e at the split passes and %.3e the "
+              "step after (of the largest), energy %.3e, friction power %.3e\n",
+              worst_split, worst_after, worst_energy, worst_power);
+  EXPECT_EQ(repointed, 6u);
+  EXPECT_EQ(kept.statistics().updates, 6u);
+  EXPECT_LT(worst_split, 1e-12);
+  EXPECT_LT(worst_after, 1e-12);
+  EXPECT_LT(worst_energy, 1e-12);
+  EXPECT_LT(worst_power, 1e-12);
+}
+
+// Where the shortcut does not hold, it changes nothing and says so: walls (they push each
+// copy of a node on its own), a node moved since the last evaluation, no evaluation yet.
+TEST(ContactUpdate, RepointRefusesWhatItCannotKeep) {
+  mesh::Mesh m = pieces(3);
+  std::vector<std::uint8_t> flags(m.nodes(), 0);
+  const contact::Parameters params{.penalty = 1e10, .skin = 2e-3};
+  const std::vector<double> v0(m.nodes(), 0.0);
+  contact::Contact fresh(params);
+  std::vector<double> fx(m.nodes() + 1, 0.0), fy = fx, v(m.nodes() + 1, 0.0);
+  std::vector<std::uint8_t> active = contact::triangles_with_free_edge(m);
+  mesh::Mesh s = m;
+  split(s, 7, flags);
+  const std::vector<std::uint8_t> split_active = contact::triangles_with_free_edge(s);
+  EXPECT_FALSE(fresh.repoint_after_split(s.tri, split_active, s.x, s.y, v, v, 1.0, fx, fy));
+  contact::Contact walled(params, {contact::Wall{0, -1, 0, 1}});
+  std::vector<double> f0(m.nodes(), 0.0), g0 = f0;
+  walled.add_forces(m.tri, active, m.x, m.y, v0, v0, 1.0, f0, g0);
+  EXPECT_FALSE(walled.repoint_after_split(s.tri, split_active, s.x, s.y, v, v, 1.0, fx, fy));
+  contact::Contact moved(params);
+  moved.add_forces(m.tri, active, m.x, m.y, v0, v0, 1.0, f0, g0);
+  s.x[3] += 1e-9;
+  EXPECT_FALSE(moved.repoint_after_split(s.tri, split_active, s.x, s.y, v, v, 1.0, fx, fy));
+  EXPECT_EQ(moved.statistics().updates, 0u) << "a refusal changed the list";
+  s.x[3] -= 1e-9;
+  s.x[3] = m.x[3];
+  EXPECT_TRUE(moved.repoint_after_split(s.tri, split_active, s.x, s.y, v, v, 1.0, fx, fy));
+}
+
 }  // namespace
