@@ -274,7 +274,8 @@ bool Contact::split_changes(std::span<const std::int32_t> tri, std::size_t nodes
     }
   }
   // Vertex-pair flags only turn on; the old slots at a node newly flagged are touched.
-  std::vector<std::uint8_t> newly(built_nodes_, 0);
+  std::vector<std::uint8_t>& newly = scratch_.newly;
+  newly.assign(built_nodes_, 0);
   bool any = false;
   for (std::size_t n = 0; n < built_nodes_; ++n) {
     const bool now = flagged(vertex_nodes_, n), before = flagged(vertex_built_, n);
@@ -301,29 +302,31 @@ bool Contact::update_list(std::span<const std::int32_t> tri, std::span<const std
       slot_triangle_.empty())
     return false;
   const std::size_t n_old = slot_triangle_.size();
-  std::vector<std::int32_t> slot_of(active.size(), -1);
+  std::vector<std::int32_t>& slot_of = scratch_.slot_of;  // scratch kept: no allocation a pass
+  slot_of.assign(active.size(), -1);
   for (std::size_t s = 0; s < n_old; ++s) {
     const auto e = static_cast<std::size_t>(slot_triangle_[s]);
     if (!active[e]) return false;
     slot_of[e] = static_cast<std::int32_t>(s);
   }
-  std::vector<std::int32_t> slot_nodes, origin;
-  std::vector<std::uint8_t> touched;
+  std::vector<std::int32_t>& slot_nodes = scratch_.slot_nodes;
+  std::vector<std::int32_t>& origin = scratch_.origin;
+  std::vector<std::uint8_t>& touched = scratch_.touched;
   if (!split_changes(tri, x.size(), slot_nodes, origin, touched)) return false;
   // References: a node of an old slot keeps its own (the boxes in the list were grown about
-  // it); a new node re-pointed from one takes its origin's; every other node is in no box of
-  // the list, and takes its current position.
-  std::vector<double> rx(x.begin(), x.end()), ry(y.begin(), y.end());
-  for (const std::int32_t o : slot_nodes_) {
-    const auto n = static_cast<std::size_t>(o);
-    rx[n] = x_ref_[n], ry[n] = y_ref_[n];
-  }
-  for (std::size_t n = built_nodes_; n < x.size(); ++n)
-    if (const std::int32_t o = origin[n - built_nodes_]; o >= 0)
-      rx[n] = x_ref_[static_cast<std::size_t>(o)], ry[n] = y_ref_[static_cast<std::size_t>(o)];
+  // it; node_mark_ flags them); a new node re-pointed from one takes its origin's; every other
+  // node is in no box of the list, and takes its current position.
+  const auto reference = [&](std::size_t n, std::span<const double> now,
+                             const std::vector<double>& ref) {
+    if (n < built_nodes_) return node_mark_[n] ? ref[n] : now[n];
+    const std::int32_t o = origin[n - built_nodes_];
+    return o >= 0 ? ref[static_cast<std::size_t>(o)] : now[n];
+  };
   // New slots: the triangles active now, boxes about their nodes' references grown by skin/2.
-  std::vector<Box> boxes(broad_.boxes().begin(), broad_.boxes().end());
-  std::vector<std::int32_t> slots = slot_triangle_;
+  std::vector<Box>& boxes = scratch_.boxes;
+  boxes.assign(broad_.boxes().begin(), broad_.boxes().end());
+  std::vector<std::int32_t>& slots = scratch_.slots;
+  slots.assign(slot_triangle_.begin(), slot_triangle_.end());
   const double h = 0.5 * skin_;
   for (std::size_t e = 0; e < active.size(); ++e) {
     if (!active[e] || slot_of[e] >= 0) continue;
@@ -333,23 +336,29 @@ bool Contact::update_list(std::span<const std::int32_t> tri, std::span<const std
       const std::int32_t n = tri[3 * e + k];
       slot_nodes.push_back(n);
       const auto un = static_cast<std::size_t>(n);
-      b = {std::min(b.xmin, rx[un]), std::min(b.ymin, ry[un]), std::max(b.xmax, rx[un]),
-           std::max(b.ymax, ry[un])};
+      const double rx = reference(un, x, x_ref_), ry = reference(un, y, y_ref_);
+      b = {std::min(b.xmin, rx), std::min(b.ymin, ry), std::max(b.xmax, rx), std::max(b.ymax, ry)};
     }
     boxes.push_back({b.xmin - h, b.ymin - h, b.xmax + h, b.ymax + h});
     touched.push_back(1);
   }
-  std::vector<std::int32_t> list;
+  std::vector<std::int32_t>& list = scratch_.list;
+  list.clear();
   for (std::size_t s = 0; s < touched.size(); ++s)
     if (touched[s]) list.push_back(static_cast<std::int32_t>(s));
-  std::vector<std::int32_t> carried;
+  std::vector<std::int32_t>& carried = scratch_.carried;
   if (!broad_.update(boxes, slot_nodes, list, vertex_nodes_, carried)) return false;
   // Commit: the pairs' first-seen and last energies follow them; the new ones are unseen.
   carry_pairs(carried, touched);
   slot_triangle_.swap(slots);
   slot_nodes_.swap(slot_nodes);
-  x_ref_.swap(rx);
-  y_ref_.swap(ry);
+  // The references in place: the new nodes' first (they read old ones, which keep theirs).
+  x_ref_.resize(x.size());
+  y_ref_.resize(y.size());
+  for (std::size_t n = built_nodes_; n < x.size(); ++n)
+    x_ref_[n] = reference(n, x, x_ref_), y_ref_[n] = reference(n, y, y_ref_);
+  for (std::size_t n = 0; n < built_nodes_; ++n)
+    if (!node_mark_[n]) x_ref_[n] = x[n], y_ref_[n] = y[n];
   node_mark_.assign(x.size(), 0);
   for (const std::int32_t n : slot_nodes_) node_mark_[static_cast<std::size_t>(n)] = 1;
   nodes_.clear();
@@ -368,9 +377,17 @@ void Contact::carry_pairs(const std::vector<std::int32_t>& carried,
   // Witnesses too (update_boxes measures the vertices' motion from the last call), except
   // those of a re-pointed slot: a node the witness saw common to both triangles may now be
   // two, which move apart.
-  std::vector<double> e0(broad_.size(), -1.0), last(broad_.size(), 0.0), wake(broad_.size(), 0.0);
-  std::vector<double> wdx(broad_.size(), 0.0), wdy(broad_.size(), 0.0);
-  std::vector<std::uint8_t> retry(broad_.size(), 0);
+  const std::size_t np = broad_.size();
+  // Into the scratch, then swapped: the old arrays are the next pass's scratch.
+  std::vector<double>& e0 = scratch_.e0;
+  std::vector<double>& last = scratch_.last;
+  std::vector<double>& wake = scratch_.wake;
+  std::vector<double>& wdx = scratch_.wdx;
+  std::vector<double>& wdy = scratch_.wdy;
+  std::vector<std::uint8_t>& retry = scratch_.retry;
+  e0.assign(np, -1.0);
+  for (auto* v : {&last, &wake, &wdx, &wdy}) v->assign(np, 0.0);
+  retry.assign(np, 0);
   for (std::size_t k = 0; k < carried.size(); ++k) {
     const auto to = static_cast<std::size_t>(carried[k]);
     if (k < pair_e0_.size()) e0[to] = pair_e0_[k];
@@ -829,7 +846,8 @@ bool Contact::repoint_after_split(std::span<const std::int32_t> tri,
       still &= slot_xy_[6 * s + v] == x[n] && slot_xy_[6 * s + 3 + v] == y[n];
     }
   if (!still) return false;
-  const std::vector<std::int32_t> before = slot_nodes_;
+  std::vector<std::int32_t>& before = scratch_.before;
+  before.assign(slot_nodes_.begin(), slot_nodes_.end());
   const double power_before = previous_friction_power(vx, vy);  // as add_forces
   if (!update_list(tri, active, x, y)) return false;
   update_boxes(x, y, true);  // the appended slots' coordinates (the old ones did not move)

@@ -306,6 +306,15 @@ class Contact {
   // N, per slot corner (3 per slot): the force of the last evaluation's pairs on it, and the
   // friction part of it (repoint_after_split moves them with a re-pointed corner; not state).
   std::vector<double> corner_fx_, corner_fy_, corner_ffx_, corner_ffy_;
+  /// Scratch of update_list, split_changes, carry_pairs and repoint_after_split, kept so a split pass allocates
+  /// nothing (the pair arrays are swapped with the list's: each pass reuses the last's).
+  struct UpdateScratch {
+    std::vector<std::int32_t> slot_of, slot_nodes, origin, slots, list, carried, before;
+    std::vector<std::uint8_t> touched, newly, retry;
+    std::vector<Box> boxes;
+    std::vector<double> e0, last, wake, wdx, wdy;
+  };
+  UpdateScratch scratch_;
   std::vector<std::int32_t> corner_slots_;  ///< the slots gather_hit added to (twice: a pair)
   bool corners_kept_ = false;  ///< the corners hold the forces of the last add_forces
 };

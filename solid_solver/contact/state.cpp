@@ -122,6 +122,14 @@ void Contact::load(restart::Reader& r, std::size_t triangles, std::size_t nodes)
   y_ref_ = r.array<double>("contact.y_ref", x_ref_.size());
   r.check(built_nodes_ <= nodes, "contact.built_nodes",
           fmt::format("is {}, more than the mesh's {} nodes", built_nodes_, nodes));
+  // The nodes of the slots (not state: they follow from them), as the last build left them.
+  node_mark_.assign(built_nodes_, 0);
+  for (const std::int32_t n : slot_nodes_) {
+    if (static_cast<std::size_t>(n) >= built_nodes_)
+      r.fail("contact.slot_nodes",
+             fmt::format("holds node {}, not one of the {} of the last build", n, built_nodes_));
+    node_mark_[static_cast<std::size_t>(n)] = 1;
+  }
   vertex_nodes_ = r.array_any<std::uint8_t>("contact.vertex_pair_nodes");
   vertex_built_ = r.array_any<std::uint8_t>("contact.vertex_pair_nodes_built");
   friction_fx_ = r.array_any<double>("contact.friction_fx");
