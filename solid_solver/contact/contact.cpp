@@ -76,15 +76,16 @@ std::vector<std::array<std::int32_t, 2>> Contact::candidate_pairs() const {
   return out;
 }
 
-void Contact::update_boxes(std::span<const double> x, std::span<const double> y, bool moved) {
+void Contact::update_boxes(std::span<const double> x, std::span<const double> y, bool moved,
+                           std::size_t from) {
   const std::size_t n = slot_triangle_.size();
   const std::size_t before = moved ? std::min(n, slot_xy_.size() / 6) : 0;
   boxes_.resize(n);
   slot_xy_.resize(6 * n);
   slot_travel_.resize(n, 0.0);  // appended slots start at 0: their pairs are all new
   anchor_.resize(n);
-#pragma omp parallel for schedule(static) if (threaded(n))
-  for (std::size_t s = 0; s < n; ++s) {
+#pragma omp parallel for schedule(static) if (threaded(n - std::min(from, n)))
+  for (std::size_t s = from; s < n; ++s) {
     const auto i = static_cast<std::size_t>(slot_nodes_[3 * s]);
     const auto j = static_cast<std::size_t>(slot_nodes_[3 * s + 1]);
     const auto k = static_cast<std::size_t>(slot_nodes_[3 * s + 2]);
@@ -846,11 +847,15 @@ bool Contact::repoint_after_split(std::span<const std::int32_t> tri,
       still &= slot_xy_[6 * s + v] == x[n] && slot_xy_[6 * s + 3 + v] == y[n];
     }
   if (!still) return false;
-  std::vector<std::int32_t>& before = scratch_.before;
-  before.assign(slot_nodes_.begin(), slot_nodes_.end());
+  const std::size_t n_old = slot_triangle_.size();
   const double power_before = previous_friction_power(vx, vy);  // as add_forces
   if (!update_list(tri, active, x, y)) return false;
-  update_boxes(x, y, true);  // the appended slots' coordinates (the old ones did not move)
+  // The old slots' nodes: update_list swapped them into its scratch.
+  const std::vector<std::int32_t>& before = scratch_.slot_nodes;
+  assert(before.size() == 3 * n_old);
+  // The appended slots' boxes and coordinates; the old ones did not move (update_boxes
+  // would add a travel of exactly 0 and write the same boxes).
+  update_boxes(x, y, true, n_old);
   if (params_.friction > 0) {
     friction_fx_.resize(x.size(), 0.0);
     friction_fy_.resize(x.size(), 0.0);

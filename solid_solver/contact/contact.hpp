@@ -210,8 +210,9 @@ class Contact {
   bool beyond_first_overlap(std::size_t k, PairForces& p);
   /// The slots' current boxes and coordinates; `moved`: the slots are those of the last call
   /// (the first ones, at least), so each one's largest vertex displacement since it is added
-  /// to its slot_travel_.
-  void update_boxes(std::span<const double> x, std::span<const double> y, bool moved);
+  /// to its slot_travel_. From slot `from` on (the ones before it are left as they are).
+  void update_boxes(std::span<const double> x, std::span<const double> y, bool moved,
+                    std::size_t from = 0);
   /// The candidates whose current boxes overlap into hit_p_, hit_q_, hit_k_ (returns their
   /// number); the first-seen energy of the others is 0 (apart).
   std::size_t overlapping_boxes();
@@ -306,10 +307,11 @@ class Contact {
   // N, per slot corner (3 per slot): the force of the last evaluation's pairs on it, and the
   // friction part of it (repoint_after_split moves them with a re-pointed corner; not state).
   std::vector<double> corner_fx_, corner_fy_, corner_ffx_, corner_ffy_;
-  /// Scratch of update_list, split_changes, carry_pairs and repoint_after_split, kept so a split pass allocates
-  /// nothing (the pair arrays are swapped with the list's: each pass reuses the last's).
+  /// Scratch of update_list, split_changes and carry_pairs, kept so a split pass allocates
+  /// nothing (the pair arrays are swapped with the list's: each pass reuses the last's;
+  /// after update_list, slot_nodes holds the old slots' nodes, which repoint_after_split reads).
   struct UpdateScratch {
-    std::vector<std::int32_t> slot_of, slot_nodes, origin, slots, list, carried, before;
+    std::vector<std::int32_t> slot_of, slot_nodes, origin, slots, list, carried;
     std::vector<std::uint8_t> touched, newly, retry;
     std::vector<Box> boxes;
     std::vector<double> e0, last, wake, wdx, wdy;
