@@ -23,9 +23,11 @@ namespace {
 
 /// Runs body(n0, n1, s) over the nodes [0, n) in blocks of kNodeBlock, each with its own
 /// K partial sums s (zeroed), and returns them added block by block in order: the same at
-/// every thread count (one block: the plain serial sum).
+/// every thread count (one block: the plain serial sum). On the threads when `team` (the
+/// step's rule, Solid::step), else on the calling one.
 template <std::size_t K, class Body>
-std::array<double, K> node_blocks(std::size_t n, std::vector<double>& partial, Body&& body);
+std::array<double, K> node_blocks(std::size_t n, std::vector<double>& partial, bool team,
+                                  Body&& body);
 
 /// The node blocks of node_blocks on the team that calls it (every thread of a parallel
 /// region, or one thread outside any): `partial` sized by the caller (node_block_sums).
@@ -59,10 +61,10 @@ std::array<double, K> node_block_sums(std::size_t n, const std::vector<double>& 
 }
 
 template <std::size_t K, class Body>
-std::array<double, K> node_blocks(std::size_t n, std::vector<double>& partial, Body&& body) {
+std::array<double, K> node_blocks(std::size_t n, std::vector<double>& partial, bool team,
+                                  Body&& body) {
   size_node_blocks<K>(n, partial);
-  const auto nb = static_cast<std::int64_t>((n + kNodeBlock - 1) / kNodeBlock);
-#pragma omp parallel if (nb >= kThreadNodeBlocks)
+#pragma omp parallel if (team)
   node_blocks_on_team<K>(n, partial, body);
   return node_block_sums<K>(n, partial);
 }
@@ -105,7 +107,7 @@ void elastic_pass(const Law& law, const ElementData& el, const double* x, const 
   const auto nt = static_cast<std::int64_t>(el.count);
   double* const g = w.g.data();
   double* const u = w.u.data();
-#pragma omp for schedule(static, kTriangleChunk)
+#pragma omp for schedule(static)
   for (std::int64_t e = 0; e < nt; ++e) {
     const auto k = static_cast<std::size_t>(e);
     const double energy = elastic_triangle<Law, kEnergy>(law, el, k, x, y, g + 6 * k);
@@ -128,7 +130,7 @@ void cracking_pass(const Law& law, const ElementData& el, fracture::Cracks& c, c
   double* const u = w.u.data();
   std::uint8_t* const crack = w.crack.data();
   fracture::PathEffect* const effect = effects.data();
-#pragma omp for schedule(static, kTriangleChunk)
+#pragma omp for schedule(static)
   for (std::int64_t e = 0; e < nt; ++e) {
     const auto k = static_cast<std::size_t>(e);
     double F[4], S[3];
@@ -697,7 +699,7 @@ void Solid::step(double dt, double t_new, bool energy) {
     evaluate_boundary_forces(t_new, true);  // enters its own phases
     phases_.enter(Phase::nodal);
   } else {
-    sums = node_blocks<2>(nn, work_.partial, kick);
+    sums = node_blocks<2>(nn, work_.partial, false, kick);
     compute_forces(t_new, energy);  // enters its own phases, then back to nodal
   }
   const auto [work_old, damp] = sums;
@@ -707,7 +709,7 @@ void Solid::step(double dt, double t_new, bool energy) {
   if (contact_searching()) friction_work_ -= dt * friction_power_;
   const double shrink = 1.0 / (1.0 + h * damping);
   const auto [work_new] =
-      node_blocks<1>(nn, work_.partial, [&](std::size_t n0, std::size_t n1, double* s) {
+      node_blocks<1>(nn, work_.partial, team, [&](std::size_t n0, std::size_t n1, double* s) {
         if (team) add_boundary_part(n0, n1);
         double work = 0.0;
         for (std::size_t n = n0; n < n1; ++n) {

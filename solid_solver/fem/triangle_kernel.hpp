@@ -19,16 +19,24 @@
 
 namespace blast::solid::fem {
 
-/// Below these sizes a threaded loop of Solid stays on one thread: waking the others costs
-/// more than the work (measured with tests/bench/bench_threads.cpp, docs/SOLID.md "Threads").
-inline constexpr std::int64_t kThreadTriangles = 4096;  ///< triangles of a force loop
-inline constexpr std::size_t kNodeBlock =
-    2048;  ///< nodes a thread takes at a time, and a sum's block
-inline constexpr std::int64_t kThreadNodeBlocks = 2;  ///< blocks of a nodal loop
-/// Triangles a thread takes at a time in the force loop, dealt round-robin: the cracked
-/// triangles, whose crack path costs more, lie together (around the hole, in Morton order),
-/// and halves of the range would give them to one thread. Any chunk gives the same bits.
-inline constexpr std::int64_t kTriangleChunk = 512;
+/// Below this size a step of Solid stays on one thread: waking the others costs more than
+/// the work (measured with tests/bench/bench_threads.cpp, docs/SOLID.md "Threads"). The rule
+/// is the step's, not a loop's: the kick, the forces, the gather and the second kick all run
+/// on the team or all on one thread, for the nodes a thread writes in one of them are those
+/// it reads in the next (a loop on one thread between two on the team moves every node's
+/// cache lines from one core to the other and back). With that rule the elastic step at 2
+/// threads ran 0.72-0.80 times as fast as at one on 4128 triangles and 1.00-1.03 times on
+/// 10084 (bench_threads --quick, two runs, 13:40 UTC): the team starts between the two.
+inline constexpr std::int64_t kThreadTriangles = 8192;
+/// Nodes a thread takes at a time, and a sum's block.
+inline constexpr std::size_t kNodeBlock = 2048;
+// Each loop of a step deals its range to the threads as contiguous parts (schedule(static)
+// without a chunk): the triangles and the nodes are both in Morton order, so thread t's
+// triangles read and its gather writes mostly the nodes of its own part of the node blocks,
+// which its kick wrote. Chunks dealt round-robin (512 triangles before) gave every thread
+// triangles all over the mesh: the elastic step of 1e5 triangles then ran at 2 threads only
+// 1.05-1.12 times as fast as at one, against 1.55-1.78 times with contiguous parts
+// (bench_threads, docs/SOLID.md "Threads"). Any partition gives the same bits.
 
 /// Reference data of the triangles, precomputed once: ∇₀N_a = (b_a, c_a) and V₀.
 struct ElementData {

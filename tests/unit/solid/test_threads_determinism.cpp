@@ -193,7 +193,7 @@ struct ManyEdges {
   ManyEdges() {
     const nlohmann::json geo = {
         {"type", "rectangle"}, {"size", {1.0, 1.0}}, {"centre", {0.02, -0.01}}};
-    m = mesh::make_mesh(geo, 0.02, true).mesh;
+    m = mesh::make_mesh(geo, 0.015, true).mesh;  // ~1e4 triangles: above kThreadTriangles
     for (std::size_t n = 0; n < m.nodes(); ++n) {
       m.x[n] += 1e-3 * std::sin(7 * m.y[n]);
       m.y[n] += 1e-3 * std::cos(5 * m.x[n]);
