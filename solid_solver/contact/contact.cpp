@@ -25,6 +25,14 @@ constexpr std::size_t kHitBlock = 8192;
 /// Rejections a pair without a lasting witness waits before looking for one again (any value
 /// gives the same forces: a witness only skips pairs the narrow phase rejects).
 constexpr std::uint8_t kWitnessRetry = 8;
+/// A pair's retry_ byte with this bit set holds the evaluation (modulo 128, the low bits) at
+/// which its witness was found; without it, the rejections still to wait (Contact::witness).
+constexpr std::uint8_t kWitnessStamp = 0x80;
+/// A witness that lasted this many evaluations or fewer did not pay for its search: the pair
+/// then waits kWitnessRetry rejections before the next. bench_fdem's fragmented phase, one
+/// thread, 2026-12-18 13:55 UTC: 6.02 and 6.09 M triangle-steps per CPU second with every
+/// witness searched, 6.57 and 6.49 with 2 here, 6.51 and 6.43 with 4, 6.24 and 6.44 with 8.
+constexpr std::uint8_t kWitnessShort = 2;
 
 bool threaded(std::size_t work) { return work >= kThreadPairs && omp_get_max_threads() > 1; }
 
@@ -541,9 +549,10 @@ bool Contact::evaluate_hit(std::size_t h, std::span<const double> vx, std::span<
   const TriangleGeometry gt = triangle_geometry(px + 3, py + 3);
   PairForces& p = out.p;
   const auto k = static_cast<std::size_t>(hit_k_[h]);
+  out.searched = false;
   if (!contact::pair_forces(gc, gt, pt, p)) {
     pair_e0_[k] = 0.0;  // apart: a later overlap is a new contact
-    witness(k, sa, sb, px, py);
+    out.searched = witness(k, sa, sb, px, py);
     return false;
   }
   if (!params_.count_first_overlap && !beyond_first_overlap(k, p)) return false;
@@ -552,15 +561,24 @@ bool Contact::evaluate_hit(std::size_t h, std::span<const double> vx, std::span<
   return true;
 }
 
-void Contact::witness(std::size_t k, std::size_t sa, std::size_t sb, const double px[6],
+bool Contact::witness(std::size_t k, std::size_t sa, std::size_t sb, const double px[6],
                       const double py[6]) {
   // Skipped until its nodes may have moved far enough to touch (0.9 of it, and less an
   // allowance for the coordinates' round-off). A pair without a witness (touching: the two
   // sides of a closed crack) tries again only after kWitnessRetry more rejections, as
-  // looking costs about what the rejection does.
-  if (retry_[k] > 0) {
+  // looking costs about what the rejection does. So does a pair whose last witness lasted
+  // kWitnessShort evaluations or fewer (awake and rejected again soon after): in fragmented
+  // rock 84 % of the witnesses lasted one, pairs a hair apart whose nodes move farther than
+  // that in a step, for which looking saved no rejection (docs/CONTACT.md §3).
+  const std::uint8_t r = retry_[k];
+  if (r != 0 && r < kWitnessStamp) {
     --retry_[k];
-    return;
+    return false;
+  }
+  const auto now = static_cast<std::uint8_t>(evaluations_ & 0x7f);
+  if (r >= kWitnessStamp && static_cast<std::uint8_t>((now - r) & 0x7f) <= kWitnessShort) {
+    retry_[k] = kWitnessRetry;
+    return false;
   }
   const double* ca = &slot_xy_[6 * sa];
   const double ox = slot_xy_[6 * sb], oy = slot_xy_[6 * sb + 3];
@@ -581,9 +599,12 @@ void Contact::witness(std::size_t k, std::size_t sa, std::size_t sb, const doubl
       wake_[k] = anchor_[sa].travel + anchor_[sb].travel + d;
       wake_dx_[k] = ca[0] - ox;
       wake_dy_[k] = ca[3] - oy;
-    } else
+      retry_[k] = kWitnessStamp | now;
+    } else {
       retry_[k] = kWitnessRetry;
+    }
   }
+  return true;
 }
 
 void Contact::add_friction(std::size_t sa, std::size_t sb, const TriangleGeometry& gc,
@@ -672,6 +693,7 @@ void Contact::clear_corner_forces() {
 void Contact::pair_forces(std::span<const double> vx, std::span<const double> vy,
                           double thickness, std::span<double> fx, std::span<double> fy) {
   const double pt = params_.penalty * thickness;
+  ++evaluations_;  // the witnesses' clock (witness)
   clear_corner_forces();  // before overlapping_boxes renumbers the hits
   const std::size_t nh = overlapping_boxes();
   stats_.tested = nh;
@@ -687,8 +709,10 @@ void Contact::pair_forces(std::span<const double> vx, std::span<const double> vy
 #pragma omp parallel for schedule(static) if (threaded(n))
     for (std::size_t i = 0; i < n; ++i)
       touching_[i] = evaluate_hit(h0 + i, vx, vy, pt, results_[i]) ? 1 : 0;
-    for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t i = 0; i < n; ++i) {
       if (touching_[i]) gather_hit(h0 + i, results_[i], fx, fy);
+      stats_.witness_searches += results_[i].searched ? 1 : 0;
+    }
   }
 }
 

@@ -62,6 +62,8 @@ struct Statistics {
   /// phase run; docs/CONTACT.md §3)
   std::size_t tested = 0;
   std::size_t in_contact = 0;  ///< pairs with a positive overlap area
+  /// rejected pairs that looked for a witness (the others were waiting: Contact::witness)
+  std::size_t witness_searches = 0;
   std::size_t wall_nodes = 0;  ///< nodes behind a wall
   std::size_t rebuilds = 0;    ///< candidate-list builds since construction
   std::size_t updates = 0;     ///< in-place updates after split passes since construction
@@ -98,6 +100,7 @@ struct HitResult {
   double lc[3], lt[3];  ///< barycentrics of the overlap's centroid in contactor and target
   double ffx, ffy;     ///< N, friction force on the contactor
   double power;        ///< W, its power at the relative velocity
+  bool searched;       ///< rejected, and looked for a witness
 };
 
 class Contact {
@@ -226,8 +229,8 @@ class Contact {
                     double pt, HitResult& out);
   /// A rejected pair's witness (docs/CONTACT.md §3) from its coordinates relative to the
   /// target's first node (evaluate_hit's): the pair sleeps until its slots may have moved far
-  /// enough to touch.
-  void witness(std::size_t k, std::size_t sa, std::size_t sb, const double px[6],
+  /// enough to touch. False when the pair was waiting and did not look (retry_).
+  bool witness(std::size_t k, std::size_t sa, std::size_t sb, const double px[6],
                const double py[6]);
   /// The friction forces of a pair in contact (slots sa, sb) added to its hit slot.
   void add_friction(std::size_t sa, std::size_t sb, const TriangleGeometry& gc,
@@ -297,7 +300,10 @@ class Contact {
     double x, y, travel;  ///< m: the slot's vertex 0 now, and slot_travel_
   };
   std::vector<Anchor> anchor_;  ///< per slot, set by update_boxes (not state)
-  std::vector<std::uint8_t> retry_;  ///< per pair: rejections to wait before a new witness
+  /// Per pair: rejections to wait before a new witness, or the evaluation of its witness
+  /// (kWitnessStamp, contact.cpp).
+  std::vector<std::uint8_t> retry_;
+  std::uint64_t evaluations_ = 0;  ///< narrow-phase evaluations (pair_forces) so far
   LastList last_;                       ///< scratch of rebuild
   std::vector<std::int32_t> old_slot_;  ///< scratch of rebuild: each triangle's last slot (-1)
   std::vector<std::int32_t> same_slot_;  ///< scratch of rebuild: the slot's last one, nodes alike (-1)

@@ -86,7 +86,8 @@ void Contact::save(restart::Writer& w) const {
   for (const auto& f : wall_force_) walls.insert(walls.end(), {f[0], f[1]});
   w.array("contact.wall_forces", walls);
   for (const std::size_t v : {stats_.triangles, stats_.candidates, stats_.tested, stats_.in_contact,
-                              stats_.wall_nodes, stats_.rebuilds, stats_.updates})
+                              stats_.wall_nodes, stats_.rebuilds, stats_.updates,
+                              stats_.witness_searches})
     w.size("contact.statistics.count", v);
   for (const double v :
        {stats_.energy, stats_.wall_energy, stats_.friction_power_now, stats_.friction_power})
@@ -102,6 +103,7 @@ void Contact::save(restart::Writer& w) const {
   w.array("contact.pair_wake_dx", wake_dx_);
   w.array("contact.pair_wake_dy", wake_dy_);
   w.array("contact.pair_retry", retry_);
+  w.size("contact.evaluations", evaluations_);
   w.array("contact.slot_xy", slot_xy_);
 }
 
@@ -140,7 +142,8 @@ void Contact::load(restart::Reader& r, std::size_t triangles, std::size_t nodes)
   for (std::size_t k = 0; k < wall_force_.size(); ++k)
     wall_force_[k] = {walls[2 * k], walls[2 * k + 1]};
   for (std::size_t* v : {&stats_.triangles, &stats_.candidates, &stats_.tested, &stats_.in_contact,
-                         &stats_.wall_nodes, &stats_.rebuilds, &stats_.updates})
+                         &stats_.wall_nodes, &stats_.rebuilds, &stats_.updates,
+                         &stats_.witness_searches})
     *v = r.size("contact.statistics.count");
   for (double* v :
        {&stats_.energy, &stats_.wall_energy, &stats_.friction_power_now, &stats_.friction_power})
@@ -160,6 +163,7 @@ void Contact::load(restart::Reader& r, std::size_t triangles, std::size_t nodes)
   wake_dx_ = r.array<double>("contact.pair_wake_dx", broad_.size());
   wake_dy_ = r.array<double>("contact.pair_wake_dy", broad_.size());
   retry_ = r.array<std::uint8_t>("contact.pair_retry", broad_.size());
+  evaluations_ = r.size("contact.evaluations");
   slot_xy_ = r.array_any<double>("contact.slot_xy");
   r.check(slot_xy_.empty() || slot_xy_.size() == 6 * slots, "contact.slot_xy",
           fmt::format("holds {} values for {} slots", slot_xy_.size(), slots));

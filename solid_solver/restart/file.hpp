@@ -19,7 +19,7 @@
 namespace blast::solid::restart {
 
 /// Bumped whenever a record is added, removed or changes meaning.
-inline constexpr std::uint32_t kVersion = 1;
+inline constexpr std::uint32_t kVersion = 2;  // 2: contact.evaluations, witness stamps
 
 struct Header {
   std::uint64_t scene_hash = 0;  ///< of the scene the state belongs to

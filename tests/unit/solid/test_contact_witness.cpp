@@ -151,10 +151,9 @@ TEST(ContactWitness, VerticesMovedByLessThanTheDistanceKeepThePairRejected) {
   EXPECT_GT(closed, checked / 2);  // most pairs pushed 1 mm past their distance overlap
 }
 
-/// Squares of 2 x 2 cells in a row, gaps of 20 µm between them, on a grid 30 cm from the
-/// origin.
-mesh::Mesh row_of_pieces(int pieces) {
-  const double a = 0.01, gap = 2e-5;
+/// Squares of 2 x 2 cells in a row, `gap` (m) between them, on a grid 30 cm from the origin.
+mesh::Mesh row_of_pieces(int pieces, double gap) {
+  const double a = 0.01;
   mesh::Mesh m;
   for (int i = 0; i < pieces; ++i) {
     const mesh::Mesh p = mesh::structured_rectangle(0.3 + i * (a + gap), 0.2, a, a, 2, 2);
@@ -169,14 +168,16 @@ mesh::Mesh row_of_pieces(int pieces) {
 struct Calls {
   std::size_t tested = 0, fresh_tested = 0, touching = 0, rebuilds = 0;
   std::size_t tested_at_rebuild = 0, fresh_at_rebuild = 0;  ///< at the calls that rebuilt
+  std::size_t rejected = 0, searches = 0;  ///< kept: tested less in contact; witness searches
 };
 
-/// Pieces vibrating by 2 µm and carried by `carry` along x over 400 calls, the odd ones
-/// closing on the even ones by 30 µm (they meet near the end), through one Contact of the
-/// given skin and a fresh one at every call: the same pairs in contact, the same forces and
-/// energy to the round-off of another order (asserted at every call).
-Calls vibrating_pieces(double skin, double carry) {
-  mesh::Mesh m = row_of_pieces(12);
+/// Pieces `gap` apart (20 µm by default) vibrating by 2 µm and carried by `carry` along x
+/// over 400 calls, the odd ones closing on the even ones by 30 µm (they meet near the end),
+/// through one Contact of the given skin and a fresh one at every call: the same pairs in
+/// contact, the same forces and energy to the round-off of another order (asserted at every
+/// call).
+Calls vibrating_pieces(double skin, double carry, double gap = 2e-5) {
+  mesh::Mesh m = row_of_pieces(12, gap);
   const std::size_t nn = m.nodes(), nt = m.triangles();
   const std::vector<std::uint8_t> active(nt, 1);
   const std::vector<double> x0 = m.x, y0 = m.y;
@@ -216,14 +217,18 @@ Calls vibrating_pieces(double skin, double carry) {
       out.fresh_at_rebuild += fresh.statistics().tested;
     }
     out.tested += kept.statistics().tested;
+    out.rejected += kept.statistics().tested - kept.statistics().in_contact;
+    out.searches += kept.statistics().witness_searches;
     out.fresh_tested += fresh.statistics().tested;
     out.touching += kept.statistics().in_contact;
   }
   out.rebuilds = kept.statistics().rebuilds;
-  std::printf("skin %g m, carried %g m: narrow-phase tests %zu kept, %zu fresh (at the %zu "
-              "rebuilds: %zu kept, %zu fresh); %zu pairs in contact\n",
-              skin, carry, out.tested, out.fresh_tested, out.rebuilds, out.tested_at_rebuild,
-              out.fresh_at_rebuild, out.touching);
+  std::printf("skin %g m, carried %g m, gap %g m: narrow-phase tests %zu kept, %zu fresh (at "
+              "the %zu rebuilds: %zu kept, %zu fresh); %zu pairs in contact; %zu rejections, "
+              "%zu witness searches\n",
+              skin, carry, gap, out.tested, out.fresh_tested, out.rebuilds,
+              out.tested_at_rebuild, out.fresh_at_rebuild, out.touching, out.rejected,
+              out.searches);
   return out;
 }
 
@@ -232,6 +237,18 @@ TEST(ContactWitness, VibratingTranslatedPiecesGiveTheForcesOfAFreshContact) {
   EXPECT_EQ(c.rebuilds, 1u);                 // one list, its witnesses kept throughout
   EXPECT_GT(c.touching, 100u);               // the pieces met
   EXPECT_LT(c.tested, c.fresh_tested / 3);   // and the witnesses skipped most tests before that
+}
+
+TEST(ContactWitness, PairsAHairApartStopLookingForWitnessesThatDoNotLast) {
+  // Gaps of 1 µm against a vibration of 2 µm: a witness (0.9 of the distance) rarely outlasts
+  // the next call, so a pair whose witness lasted kWitnessShort calls or fewer waits
+  // kWitnessRetry rejections before it looks again (docs/CONTACT.md §3). Looking at every
+  // rejection would search about as often as pairs are rejected. The forces stay a fresh
+  // Contact's at every call (vibrating_pieces).
+  const Calls c = vibrating_pieces(4e-3, 1e-3, 1e-6);
+  EXPECT_GT(c.rejected, 2000u);
+  EXPECT_GT(c.searches, 0u);
+  EXPECT_LT(c.searches, c.rejected / 3);
 }
 
 TEST(ContactWitness, WitnessesOutliveARebuildByTheSkinRule) {
