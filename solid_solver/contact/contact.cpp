@@ -30,7 +30,7 @@ constexpr std::uint8_t kWitnessRetry = 8;
 constexpr std::uint8_t kWitnessStamp = 0x80;
 /// A witness that lasted this many evaluations or fewer did not pay for its search: the pair
 /// then waits kWitnessRetry rejections before the next. bench_fdem's fragmented phase, one
-/// thread, 2026-12-18 13:55 UTC: 6.02 and 6.09 M triangle-steps per CPU second with every
+/// thread, 2026-12-18 13:25 UTC: 6.02 and 6.09 M triangle-steps per CPU second with every
 /// witness searched, 6.57 and 6.49 with 2 here, 6.51 and 6.43 with 4, 6.24 and 6.44 with 8.
 constexpr std::uint8_t kWitnessShort = 2;
 

@@ -26,7 +26,7 @@ namespace blast::solid::fem {
 /// it reads in the next (a loop on one thread between two on the team moves every node's
 /// cache lines from one core to the other and back). With that rule the elastic step at 2
 /// threads ran 0.72-0.80 times as fast as at one on 4128 triangles and 1.00-1.03 times on
-/// 10084 (bench_threads --quick, two runs, 13:40 UTC): the team starts between the two.
+/// 10084 (bench_threads --quick, two runs, 12:55-12:59 UTC): the team starts between the two.
 inline constexpr std::int64_t kThreadTriangles = 8192;
 /// Nodes a thread takes at a time, and a sum's block.
 inline constexpr std::size_t kNodeBlock = 2048;
@@ -35,7 +35,7 @@ inline constexpr std::size_t kNodeBlock = 2048;
 // triangles read and its gather writes mostly the nodes of its own part of the node blocks,
 // which its kick wrote. Chunks dealt round-robin (512 triangles before) gave every thread
 // triangles all over the mesh: the elastic step of 1e5 triangles then ran at 2 threads only
-// 1.05-1.12 times as fast as at one, against 1.55-1.78 times with contiguous parts
+// 1.08-1.11 times as fast as at one, against 1.82-1.86 times with contiguous parts
 // (bench_threads, docs/SOLID.md "Threads"). Any partition gives the same bits.
 
 /// Reference data of the triangles, precomputed once: ∇₀N_a = (b_a, c_a) and V₀.
