@@ -836,10 +836,8 @@ void Contact::first_seen_of_new_pairs(double pt) {
          ++k) {
       if (pair_e0_[k] >= 0) continue;
       const auto q = static_cast<std::size_t>(second[k]);
-      const Box& b = boxes_[p];
-      const Box& c = boxes_[q];
-      if (!(b.xmin <= c.xmax && c.xmin <= b.xmax && b.ymin <= c.ymax && c.ymin <= b.ymax)) {
-        pair_e0_[k] = 0.0;  // as overlapping_boxes: apart
+      if (!overlap(boxes_[p], boxes_[q])) {
+        pair_e0_[k] = 0.0;  // as overlapping_boxes (its branch-free form of the test): apart
         continue;
       }
       double px[6], py[6];
