@@ -568,8 +568,8 @@ bool Contact::witness(std::size_t k, std::size_t sa, std::size_t sb, const doubl
   // sides of a closed crack) tries again only after kWitnessRetry more rejections, as
   // looking costs about what the rejection does. So does a pair whose last witness lasted
   // kWitnessShort evaluations or fewer (awake and rejected again soon after): in fragmented
-  // rock 84 % of the witnesses lasted one, pairs a hair apart whose nodes move farther than
-  // that in a step, for which looking saved no rejection (docs/CONTACT.md §3).
+  // rock 84 % of the witnesses timed lasted one (docs/CONTACT.md §3), pairs a hair apart whose
+  // nodes move farther than that in a step, for which looking saved no rejection.
   const std::uint8_t r = retry_[k];
   if (r != 0 && r < kWitnessStamp) {
     --retry_[k];
