@@ -1,5 +1,7 @@
 #include "solid_solver/contact/broad_phase.hpp"
 
+#include "solid_solver/contact/parallel.hpp"
+
 #include <algorithm>
 #include <bit>
 #include <cassert>
@@ -271,6 +273,41 @@ void BroadPhase::consider(std::int32_t p, std::int32_t q) {
 }
 
 void BroadPhase::pairs_dense() {
+  // The rows of bins in fixed ranges, each range's pairs found on its own, then the ranges
+  // put together in order: the slots are in row-major bin order, so that is the pairs of one
+  // scan of every row, sorted by p, at any thread count.
+  constexpr std::size_t kRowRanges = 16;
+  const std::int64_t ny = (static_cast<std::int64_t>(start_.size()) - 1) / nx_;
+  const std::size_t slots = boxes_.size();
+  const bool shared = slots >= kThreadPairs && (on_team_thread() || threaded(slots));
+  const std::size_t ranges = shared ? std::min<std::size_t>(kRowRanges, static_cast<std::size_t>(ny)) : 1;
+  if (ranges <= 1) {
+    pairs_of_rows(0, ny, first_, second_);
+    return;
+  }
+  range_first_.resize(ranges);
+  range_second_.resize(ranges);
+  const auto rows = static_cast<std::size_t>(ny);
+  for_each_index(ranges, 1, slots, [&](std::size_t r) {
+    range_first_[r].clear();
+    range_second_[r].clear();
+    pairs_of_rows(static_cast<std::int64_t>(rows * r / ranges),
+                  static_cast<std::int64_t>(rows * (r + 1) / ranges), range_first_[r],
+                  range_second_[r]);
+  });
+  std::size_t total = 0;
+  for (const auto& f : range_first_) total += f.size();
+  first_.reserve(total);
+  second_.reserve(total);
+  for (std::size_t r = 0; r < ranges; ++r) {
+    first_.insert(first_.end(), range_first_[r].begin(), range_first_[r].end());
+    second_.insert(second_.end(), range_second_[r].begin(), range_second_[r].end());
+  }
+}
+
+void BroadPhase::pairs_of_rows(std::int64_t row0, std::int64_t row1,
+                               std::vector<std::int32_t>& first,
+                               std::vector<std::int32_t>& second) const {
   // Half stencil, bin by bin: the later slots of the own bin, all slots of the bins
   // (+1, 0), (-1, +1), (0, +1), (+1, +1). Every pair of bins at most one apart is visited
   // once, and the pairs come out as (p, q), p < q, sorted by p.
@@ -285,12 +322,12 @@ void BroadPhase::pairs_dense() {
       if ((b.xmin <= c.xmax) & (c.xmin <= b.xmax) & (b.ymin <= c.ymax) & (c.ymin <= b.ymax) &&
           !excluded(&sorted_nodes_[3 * static_cast<std::size_t>(p)],
                     &sorted_nodes_[3 * static_cast<std::size_t>(q)], vertex_)) {
-        first_.push_back(p);
-        second_.push_back(q);
+        first.push_back(p);
+        second.push_back(q);
       }
     }
   };
-  for (std::int64_t cy = 0; cy < ny; ++cy)
+  for (std::int64_t cy = row0; cy < row1; ++cy)
     for (std::int64_t cx = 0; cx < nx_; ++cx) {
       const auto c = static_cast<std::size_t>(cx + nx_ * cy);
       std::int32_t q0[4], q1[4];  // the neighbour bins' slots (empty outside the grid)

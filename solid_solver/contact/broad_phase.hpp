@@ -84,6 +84,9 @@ class BroadPhase {
   void consider(std::int32_t p, std::int32_t q);
   void renumber_slots(std::span<const Box> boxes, std::span<const std::int32_t> nodes);
   void pairs_dense();
+  /// The pairs of the bins of rows [row0, row1) of the dense grid, in pairs_dense's order.
+  void pairs_of_rows(std::int64_t row0, std::int64_t row1, std::vector<std::int32_t>& first,
+                     std::vector<std::int32_t>& second) const;
   void pairs_hashed(std::uint64_t mask);
   /// The bucket of a box's lower-left corner; false when outside the dense grid.
   bool bucket_of(const Box& b, std::int64_t& cx, std::int64_t& cy, std::uint32_t& h) const;
@@ -104,6 +107,8 @@ class BroadPhase {
   std::vector<std::int64_t> sorted_cell_x_, sorted_cell_y_;
   std::span<const std::uint8_t> vertex_;  ///< of the build in progress
   std::vector<std::uint64_t> found_;     ///< scratch of update(): pairs as p << 32 | q
+  /// Scratch of pairs_dense on the threads: each row range's pairs (first, then second).
+  std::vector<std::vector<std::int32_t>> range_first_, range_second_;
   double bin_size_ = 0;
   double x0_ = 0, y0_ = 0;     ///< m, the grid's lower-left corner
   std::size_t buckets_ = 0;    ///< bins (dense) or hash buckets of the last build

@@ -2,6 +2,7 @@
 
 #include "solid_solver/contact/friction.hpp"
 #include "solid_solver/contact/pair_kernel.hpp"
+#include "solid_solver/contact/parallel.hpp"
 
 #include <fmt/format.h>
 #include <omp.h>
@@ -15,9 +16,6 @@ namespace blast::solid::contact {
 
 namespace {
 
-/// Candidates below this take the serial loops: waking the team costs more than they do.
-/// Either way the results are the same bits (docs/CONTACT.md §12).
-constexpr std::size_t kThreadPairs = 2048;
 /// Hits evaluated per parallel block before the serial gather: bounds the per-hit slots'
 /// memory (kHitBlock x sizeof(HitResult), about 1.6 MB) at any mesh size.
 constexpr std::size_t kHitBlock = 8192;
@@ -34,7 +32,8 @@ constexpr std::uint8_t kWitnessStamp = 0x80;
 /// witness searched, 6.57 and 6.49 with 2 here, 6.51 and 6.43 with 4, 6.24 and 6.44 with 8.
 constexpr std::uint8_t kWitnessShort = 2;
 
-bool threaded(std::size_t work) { return work >= kThreadPairs && omp_get_max_threads() > 1; }
+/// Indices a task takes when the contact runs on one thread of a team (parallel.hpp).
+constexpr std::size_t kTaskGrain = 256;
 
 }  // namespace
 
@@ -92,8 +91,8 @@ void Contact::update_boxes(std::span<const double> x, std::span<const double> y,
   slot_xy_.resize(6 * n);
   slot_travel_.resize(n, 0.0);  // appended slots start at 0: their pairs are all new
   anchor_.resize(n);
-#pragma omp parallel for schedule(static) if (threaded(n - std::min(from, n)))
-  for (std::size_t s = from; s < n; ++s) {
+  for_each_index(n - std::min(from, n), kTaskGrain, n - std::min(from, n), [&](std::size_t q) {
+    const std::size_t s = from + q;
     const auto i = static_cast<std::size_t>(slot_nodes_[3 * s]);
     const auto j = static_cast<std::size_t>(slot_nodes_[3 * s + 1]);
     const auto k = static_cast<std::size_t>(slot_nodes_[3 * s + 2]);
@@ -116,7 +115,7 @@ void Contact::update_boxes(std::span<const double> x, std::span<const double> y,
     }
     for (int v = 0; v < 6; ++v) c[v] = now[v];
     anchor_[s] = {now[0], now[3], slot_travel_[s]};
-  }
+  });
 }
 
 void Contact::take_last_list(LastList& last) {
@@ -447,62 +446,68 @@ std::size_t Contact::overlapping_boxes() {
   else
     pair_energy_.assign(second.size(), 0.0);
   assert(pair_e0_.size() == second.size() && wake_.size() == second.size());
+  // In fixed ranges of rows when the work is shared (parallel.hpp), else one.
+  const bool shared = second.size() >= kThreadPairs && (on_team_thread() || threaded(second.size()));
+  const std::size_t ranges =
+      shared ? std::max<std::size_t>(8, static_cast<std::size_t>(omp_get_max_threads())) : 1;
+  range_hits_.assign(ranges, 0);
+  for_each_index(ranges, 1, shared ? second.size() : 0,
+                 [&](std::size_t r) { range_hits_[r] = filter_range(r, ranges); });
+  return join_ranges(ranges);
+}
+
+std::size_t Contact::filter_range(std::size_t r, std::size_t ranges) {
+  const auto offsets = broad_.offsets();
+  const auto second = broad_.second();
   const Anchor* anchor = anchor_.data();
   const std::size_t rows = offsets.empty() ? 0 : offsets.size() - 1;
-  const bool par = threaded(second.size());
-  const std::size_t ranges = par ? static_cast<std::size_t>(omp_get_max_threads()) : 1;
-  range_hits_.assign(ranges, 0);
-#pragma omp parallel for schedule(static, 1) if (par)
-  for (std::size_t r = 0; r < ranges; ++r) {
-    const std::size_t p0 = rows * r / ranges, p1 = rows * (r + 1) / ranges;
-    const std::size_t begin = p0 < p1 ? static_cast<std::size_t>(offsets[p0]) : 0;
-    // a. The pairs awake (not proven apart by a margin their nodes have not yet travelled:
-    //    docs/CONTACT.md §3), compacted without branches: the two slots' anchors and the
-    //    pair's witness per candidate.
-    std::size_t na = begin;
-    for (std::size_t p = p0; p < p1; ++p) {
-      const Anchor a = anchor[p];
-      for (auto k = static_cast<std::size_t>(offsets[p]);
-           k < static_cast<std::size_t>(offsets[p + 1]); ++k) {
-        const Anchor& b = anchor[static_cast<std::size_t>(second[k])];
-        hit_p_[na] = static_cast<std::int32_t>(p);
-        hit_k_[na] = static_cast<std::int32_t>(k);
-        const double moved = std::abs(a.x - b.x - wake_dx_[k]) + std::abs(a.y - b.y - wake_dy_[k]) +
-                             a.travel + b.travel;
-        na += static_cast<std::size_t>(moved >= wake_[k]);
-      }
+  const std::size_t p0 = rows * r / ranges, p1 = rows * (r + 1) / ranges;
+  const std::size_t begin = p0 < p1 ? static_cast<std::size_t>(offsets[p0]) : 0;
+  // a. The pairs awake (not proven apart by a margin their nodes have not yet travelled:
+  //    docs/CONTACT.md §3), compacted without branches: the two slots' anchors and the
+  //    pair's witness per candidate.
+  std::size_t na = begin;
+  for (std::size_t p = p0; p < p1; ++p) {
+    const Anchor a = anchor[p];
+    for (auto k = static_cast<std::size_t>(offsets[p]);
+         k < static_cast<std::size_t>(offsets[p + 1]); ++k) {
+      const Anchor& b = anchor[static_cast<std::size_t>(second[k])];
+      hit_p_[na] = static_cast<std::int32_t>(p);
+      hit_k_[na] = static_cast<std::int32_t>(k);
+      const double moved = std::abs(a.x - b.x - wake_dx_[k]) + std::abs(a.y - b.y - wake_dy_[k]) +
+                           a.travel + b.travel;
+      na += static_cast<std::size_t>(moved >= wake_[k]);
     }
-    // b. Of those, the ones whose current boxes overlap, compacted in place (the write index
-    //    never passes the read index).
-    std::size_t nh = begin;
-    for (std::size_t i = begin; i < na; ++i) {
-      const std::int32_t p = hit_p_[i], kk = hit_k_[i];
-      const auto k = static_cast<std::size_t>(kk);
-      const std::int32_t q = second[k];
-      const Box& b = boxes_[static_cast<std::size_t>(p)];
-      const Box& c = boxes_[static_cast<std::size_t>(q)];
-      hit_p_[nh] = p;
-      hit_q_[nh] = q;
-      hit_k_[nh] = kk;
-      const bool hit =
-          (b.xmin <= c.xmax) & (c.xmin <= b.xmax) & (b.ymin <= c.ymax) & (c.ymin <= b.ymax);
-      pair_e0_[k] = hit ? pair_e0_[k] : 0.0;  // apart: a later overlap is a new contact
-      // Apart by a gap g along an axis: they stay apart until what the slots moved apart from
-      // a common translation (witness_moved) has grown by g (0.9 g less the anchors'
-      // round-off: the gap's and the offsets').
-      const double gap = std::max(std::max(c.xmin - b.xmax, b.xmin - c.xmax),
-                                  std::max(c.ymin - b.ymax, b.ymin - c.ymax));
-      const Anchor& ap = anchor[static_cast<std::size_t>(p)];
-      const Anchor& aq = anchor[static_cast<std::size_t>(q)];
-      const double slack = 1e-14 * (std::abs(ap.x) + std::abs(ap.y) + std::abs(aq.x) + std::abs(aq.y));
-      wake_[k] = hit ? wake_[k] : ap.travel + aq.travel + 0.9 * gap - slack;
-      wake_dx_[k] = hit ? wake_dx_[k] : ap.x - aq.x;
-      wake_dy_[k] = hit ? wake_dy_[k] : ap.y - aq.y;
-      nh += static_cast<std::size_t>(hit);
-    }
-    range_hits_[r] = nh - begin;
   }
-  return join_ranges(ranges);
+  // b. Of those, the ones whose current boxes overlap, compacted in place (the write index
+  //    never passes the read index).
+  std::size_t nh = begin;
+  for (std::size_t i = begin; i < na; ++i) {
+    const std::int32_t p = hit_p_[i], kk = hit_k_[i];
+    const auto k = static_cast<std::size_t>(kk);
+    const std::int32_t q = second[k];
+    const Box& b = boxes_[static_cast<std::size_t>(p)];
+    const Box& c = boxes_[static_cast<std::size_t>(q)];
+    hit_p_[nh] = p;
+    hit_q_[nh] = q;
+    hit_k_[nh] = kk;
+    const bool hit =
+        (b.xmin <= c.xmax) & (c.xmin <= b.xmax) & (b.ymin <= c.ymax) & (c.ymin <= b.ymax);
+    pair_e0_[k] = hit ? pair_e0_[k] : 0.0;  // apart: a later overlap is a new contact
+    // Apart by a gap g along an axis: they stay apart until what the slots moved apart from
+    // a common translation (witness_moved) has grown by g (0.9 g less the anchors'
+    // round-off: the gap's and the offsets').
+    const double gap = std::max(std::max(c.xmin - b.xmax, b.xmin - c.xmax),
+                                std::max(c.ymin - b.ymax, b.ymin - c.ymax));
+    const Anchor& ap = anchor[static_cast<std::size_t>(p)];
+    const Anchor& aq = anchor[static_cast<std::size_t>(q)];
+    const double slack = 1e-14 * (std::abs(ap.x) + std::abs(ap.y) + std::abs(aq.x) + std::abs(aq.y));
+    wake_[k] = hit ? wake_[k] : ap.travel + aq.travel + 0.9 * gap - slack;
+    wake_dx_[k] = hit ? wake_dx_[k] : ap.x - aq.x;
+    wake_dy_[k] = hit ? wake_dy_[k] : ap.y - aq.y;
+    nh += static_cast<std::size_t>(hit);
+  }
+  return nh - begin;
 }
 
 std::size_t Contact::join_ranges(std::size_t ranges) {
@@ -706,9 +711,9 @@ void Contact::pair_forces(std::span<const double> vx, std::span<const double> vy
     const std::size_t n = std::min(kHitBlock, nh - h0);
     results_.resize(n);
     touching_.resize(n);
-#pragma omp parallel for schedule(static) if (threaded(n))
-    for (std::size_t i = 0; i < n; ++i)
+    for_each_index(n, kTaskGrain, n, [&](std::size_t i) {
       touching_[i] = evaluate_hit(h0 + i, vx, vy, pt, results_[i]) ? 1 : 0;
+    });
     for (std::size_t i = 0; i < n; ++i) {
       if (touching_[i]) gather_hit(h0 + i, results_[i], fx, fy);
       stats_.witness_searches += results_[i].searched ? 1 : 0;

@@ -219,6 +219,9 @@ class Contact {
   /// The candidates whose current boxes overlap into hit_p_, hit_q_, hit_k_ (returns their
   /// number); the first-seen energy of the others is 0 (apart).
   std::size_t overlapping_boxes();
+  /// The hits of row range r of `ranges` (overlapping_boxes), compacted in place from the
+  /// range's first candidate index; returns their number.
+  std::size_t filter_range(std::size_t r, std::size_t ranges);
   /// The pairs' forces at the positions of the last update_boxes.
   void pair_forces(std::span<const double> vx, std::span<const double> vy, double thickness,
                    std::span<double> fx, std::span<double> fy);

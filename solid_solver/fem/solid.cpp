@@ -9,6 +9,7 @@
 #include <array>
 #include <cassert>
 #include <cmath>
+#include <exception>
 #include <limits>
 
 #include <omp.h>
@@ -69,9 +70,11 @@ std::array<double, K> node_blocks(std::size_t n, std::vector<double>& partial, b
   return node_block_sums<K>(n, partial);
 }
 
-/// The force loop runs on the threads: the mesh is large enough and there are several.
+/// The force loop runs on the threads: the mesh is large enough, there are several, and the
+/// caller is not already one thread of a team (Solid::forces_beside_contact).
 bool threaded(std::size_t triangles) {
-  return static_cast<std::int64_t>(triangles) >= kThreadTriangles && omp_get_max_threads() > 1;
+  return static_cast<std::int64_t>(triangles) >= kThreadTriangles && omp_get_max_threads() > 1 &&
+         !omp_in_parallel();
 }
 
 /// On one thread: each triangle's corner forces scattered to its nodes as they come, in
@@ -154,6 +157,12 @@ void cracking_pass(const Law& law, const ElementData& el, fracture::Cracks& c, c
 
 PhaseTimes::PhaseTimes() : current_(Phase::setup), since_(omp_get_wtime()) {}
 
+bool PhaseTimes::mine() {
+  // The thread that runs the step outside a parallel region, thread 0 of the step's team
+  // inside one (the others' time lies inside the first's: forces_beside_contact).
+  return omp_get_level() == 0 || omp_get_ancestor_thread_num(1) == 0;
+}
+
 void PhaseTimes::book() {
   const double now = omp_get_wtime();
   seconds_[static_cast<std::size_t>(current_)] += now - since_;
@@ -161,6 +170,7 @@ void PhaseTimes::book() {
 }
 
 Phase PhaseTimes::enter(Phase p) {
+  if (!mine()) return p;
   book();
   const Phase left = current_;
   current_ = p;
@@ -169,6 +179,7 @@ Phase PhaseTimes::enter(Phase p) {
 }
 
 void PhaseTimes::leave(Phase p) {
+  if (!mine()) return;
   book();
   current_ = p;
 }
@@ -643,6 +654,42 @@ void Solid::threaded_forces(const ElementData& el, bool energy, Before&& before)
   }
 }
 
+template <class Kick>
+void Solid::forces_beside_contact(double t_new, bool energy, Kick&& kick) {
+  std::exception_ptr failed[2];
+  fc_in_f_ = true;
+  ++steps_beside_;
+  // The contact is the larger part in broken rock (docs/SOLID.md, "Contact beside the
+  // forces"); each part on one thread writes arrays of its own ((fcx_, fcy_); (fx, fy),
+  // (fex, fey) and the crack band) and reads the positions and velocities the kick wrote,
+  // so the results are the serial step's bit for bit at any thread count. Their own loops
+  // stay on their thread or make tasks (threaded() here, solid_solver/contact/parallel.hpp,
+  // solid_solver/loads/grid_traction.cpp: not a team of their own inside one).
+#pragma omp parallel
+  {
+    node_blocks_on_team<2>(nodes(), work_.partial, kick);  // ends at its barrier
+    const int me = omp_get_thread_num();
+    if (me == 0) {
+      try {
+        add_contact_forces(true);  // enters its phase, then back to nodal
+      } catch (...) {
+        failed[0] = std::current_exception();
+      }
+      phases_.enter(Phase::forces);  // the wait for the other part
+    }
+    if (me == std::min(1, omp_get_num_threads() - 1)) {  // a team of one: the same thread
+      try {
+        internal_forces(energy);
+        if (load_ != nullptr) load_->add(*this, t_new, fex, fey);
+      } catch (...) {
+        failed[1] = std::current_exception();
+      }
+    }
+  }
+  for (const std::exception_ptr& e : failed)
+    if (e) std::rethrow_exception(e);
+}
+
 double Solid::step_change_energy(double dt_old, double dt) const {
   // diagnostics() takes (1/2) v^{n-1/2} M v^{n+1/2} = (1/2) Σ m (v² - (dt/2)² a²) with the
   // last step's dt; from the same state (v^n, a^n) a step of length dt has its own
@@ -685,7 +732,15 @@ void Solid::step(double dt, double t_new, bool energy) {
   // read fex for the work) and added into (fx, fy) in the second kick's loop, node by node
   // as add_boundary_forces adds them: no serial pass over the nodes between the regions.
   const bool team = threaded(triangles());
-  if (team) {  // the kick and the internal forces in one parallel region
+  if (team && contact_searching()) {
+    size_node_blocks<2>(nn, work_.partial);
+    forces_beside_contact(t_new, energy, [&](std::size_t n0, std::size_t n1, double* s) {
+      kick(n0, n1, s);
+      clear_boundary_part(n0, n1);
+    });
+    sums = node_block_sums<2>(nn, work_.partial);
+    phases_.enter(Phase::nodal);
+  } else if (team) {  // the kick and the internal forces in one parallel region
     size_node_blocks<2>(nn, work_.partial);
     threaded_forces(elements(), energy, [&] {
       node_blocks_on_team<2>(nn, work_.partial, [&](std::size_t n0, std::size_t n1, double* s) {

@@ -101,6 +101,8 @@ class PhaseTimes {
 
  private:
   void book();
+  /// True on the thread whose time the phases book (enter and leave do nothing on others).
+  static bool mine();
   double seconds_[kCount] = {};
   std::uint64_t calls_[kCount] = {};
   Phase current_ = Phase::other;
@@ -320,6 +322,9 @@ class Solid {
   bool finite() const;
   /// The run's time per phase (the solid's own and those its caller enters).
   PhaseTimes& phases() const { return phases_; }
+  /// Steps whose contact ran beside the internal forces (forces_beside_contact; 0 at one
+  /// thread): a measurement, not state.
+  std::uint64_t steps_beside_contact() const { return steps_beside_; }
 
   // --- restart (solid_solver/fem/state.cpp) ------------------------------------------------
   /// Writes the whole state to `w`: the mesh after the splits, positions, velocities,
@@ -371,6 +376,7 @@ class Solid {
   bool fc_in_f_ = false;           ///< (fcx_, fcy_) are in (fx, fy)
   ForceWorkspace work_;            ///< of compute_forces and step (docs/SOLID.md, "Threads")
   mutable PhaseTimes phases_;      ///< time per phase (a measurement, not state)
+  std::uint64_t steps_beside_ = 0;  ///< steps_beside_contact()
   std::vector<fracture::PathEffect> path_;  ///< per triangle: its crack path's effect (threads)
 
   /// The named arrays and scalars of save() and load() (solid_solver/fem/state.cpp);
@@ -405,6 +411,13 @@ class Solid {
   /// The triangles' corner forces and their gather onto (fx, fy), on the calling team.
   template <class Law>
   void forces_on_team(const Law& law, const ElementData& el, bool energy);
+  /// Solid::step's half kick and drift on the team (kick(n0, n1, s) over node blocks, as
+  /// node_blocks_on_team), then the contact forces on the first thread while a second one
+  /// computes the internal forces and the external load at t_new, each on one thread
+  /// (docs/SOLID.md, "Contact beside the forces"). An exception of either is thrown after
+  /// the region.
+  template <class Kick>
+  void forces_beside_contact(double t_new, bool energy, Kick&& kick);
 };
 
 }  // namespace blast::solid::fem

@@ -315,7 +315,7 @@ void add_grid_pressure_forces(const WettedEdges& w, const double* x, const doubl
   work.moved.resize(work.nodes);
   work.c.resize(4 * w.size());
   work.any_moved = 0;
-#pragma omp parallel if (w.size() >= kThreadEdges)
+#pragma omp parallel if (w.size() >= kThreadEdges && !omp_in_parallel())
   {
     note_motion(x, y, std::min(placed, work.nodes), work);
     if (!same_list || kept < w.size() || work.any_moved)

@@ -84,6 +84,7 @@ struct Borehole {
 struct Outcome {
   std::vector<double> values;
   std::size_t nodes = 0, cracked = 0, split = 0;
+  std::uint64_t beside = 0;  ///< steps with the contact beside the forces
 };
 
 Outcome run_with(int threads, bool contact, int steps) {
@@ -102,6 +103,7 @@ Outcome run_with(int threads, bool contact, int steps) {
   o.nodes = s.nodes();
   o.cracked = b.f->cracks().cracked_count;
   o.split = b.f->split_nodes();
+  o.beside = s.steps_beside_contact();
   return o;
 }
 
@@ -117,12 +119,18 @@ TEST(Threads, FracturingRunIsBitwiseTheSameAtOneAndTwoThreads) {
   constexpr int kSteps = 300;  // ~7e-5 s: cracks from the hole, nodes split, contact on
   const Outcome one_a = run_with(1, true, kSteps), one_b = run_with(1, true, kSteps);
   const Outcome two_a = run_with(2, true, kSteps), two_b = run_with(2, true, kSteps);
-  // The run must reach the crack path and the splits, else it checks little.
+  const Outcome three = run_with(3, true, kSteps);
+  // The run must reach the crack path and the splits, else it checks little; at two threads
+  // and more, the steps with contact ran it beside the forces (fem::Solid::forces_beside_contact).
   ASSERT_GT(one_a.cracked, 50u);
   ASSERT_GT(one_a.split, 0u);
+  EXPECT_EQ(one_a.beside, 0u);
+  EXPECT_GT(two_a.beside, 50u);
+  EXPECT_EQ(three.beside, two_a.beside);
   EXPECT_EQ(first_difference(one_a, one_b), -1) << "1 thread, two runs";
   EXPECT_EQ(first_difference(two_a, two_b), -1) << "2 threads, two runs";
   EXPECT_EQ(first_difference(one_a, two_a), -1) << "1 thread against 2";
+  EXPECT_EQ(first_difference(one_a, three), -1) << "1 thread against 3";
   EXPECT_EQ(one_a.nodes, two_a.nodes);
   EXPECT_EQ(one_a.cracked, two_a.cracked);
 }
