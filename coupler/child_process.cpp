@@ -11,8 +11,10 @@
 #include <cstring>
 #include <deque>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 #include <string_view>
+#include <vector>
 #include <thread>
 
 #include <fcntl.h>
@@ -48,7 +50,42 @@ unsigned participant_threads(unsigned threads, std::size_t side_by_side) {
   return static_cast<unsigned>(std::max<std::size_t>(1, share));
 }
 
+double busy_share(const std::string& before, const std::string& after) {
+  const auto fields = [](const std::string& line, std::vector<double>& v) {
+    std::istringstream in(line);
+    std::string name;
+    if (!(in >> name) || name != "cpu") return false;
+    for (double t; in >> t;) v.push_back(t);
+    return v.size() >= 5;  // up to iowait
+  };
+  std::vector<double> a, b;
+  if (!fields(before, a) || !fields(after, b) || a.size() != b.size()) return -1;
+  double all = 0;
+  for (std::size_t k = 0; k < a.size() && k < 8; ++k) all += b[k] - a[k];  // to steal
+  const double idle = (b[3] - a[3]) + (b[4] - a[4]);
+  if (!(all > 0) || idle < 0 || idle > all) return -1;
+  return 1.0 - idle / all;
+}
+
 namespace {
+
+/// The cores busy now: /proc/stat read twice 0.1 s apart (busy_share times the cores); the
+/// 1-minute load average where that fails. Not the load average alone: just after a build
+/// (the README's commands) it still says two cores busy for a minute or more.
+double busy_cores(long cores) {
+  const auto first_line = [] {
+    std::ifstream in("/proc/stat");
+    std::string line;
+    std::getline(in, line);
+    return line;
+  };
+  const std::string before = first_line();
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const double share = busy_share(before, first_line());
+  if (share >= 0) return share * static_cast<double>(cores);
+  double load = static_cast<double>(cores);
+  return ::getloadavg(&load, 1) == 1 ? load : static_cast<double>(cores);
+}
 
 /// The coupler's environment with `overrides` (NAME=VALUE) in place of its entries of the
 /// same names; the strings live in `storage`, the pointers end with nullptr.
@@ -76,15 +113,17 @@ std::vector<char*> child_environment(const std::vector<std::string>& overrides,
   // OpenMP threads that wait at a barrier sleep, unless the user's environment says
   // otherwise: libgomp's own spin (300 000, about 6 ms on the project's VM) made a 2-thread
   // solid 5x slower than one thread on a loaded machine. On a machine with an idle core at
-  // the start (1-minute load average below the cores less one half) they first spin 1000
-  // times (about 25 us): sleeping at once costs a futex wake-up of 10-15 us at each of the
-  // solid's ~30 joins and barriers a step, and the short spin still sleeps while the solid
-  // waits for the coupler (docs/SOLID.md, "Threads").
+  // the start (fewer than the cores less one half busy, busy_cores) they first spin 10 000
+  // times (about 0.25 ms): the solid's second thread waits for the contact's tasks at the
+  // end of each step's region (docs/SOLID.md, "Contact beside the forces"), and one that
+  // sleeps there first needs a futex wake-up; a spin this short still sleeps while the
+  // solid waits for the coupler (docs/SOLID.md, "Threads").
   if (!wait_policy) storage.emplace_back("OMP_WAIT_POLICY=PASSIVE");
-  double load = 0;
   const long cores = ::sysconf(_SC_NPROCESSORS_ONLN);
-  if (!wait_set && ::getloadavg(&load, 1) == 1 && load < static_cast<double>(cores) - 0.5)
-    storage.emplace_back("GOMP_SPINCOUNT=1000");
+  if (!wait_set) {
+    static const double busy = busy_cores(cores);  // once: the participants start together
+    if (busy < static_cast<double>(cores) - 0.5) storage.emplace_back("GOMP_SPINCOUNT=10000");
+  }
   std::vector<char*> out;
   for (auto& entry : storage) out.push_back(entry.data());
   out.push_back(nullptr);

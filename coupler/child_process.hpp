@@ -17,6 +17,11 @@ namespace blast::coupler {
 /// `side_by_side` participants that compute at the same time, at least 1.
 unsigned participant_threads(unsigned threads, std::size_t side_by_side);
 
+/// The share of the machine's CPU time that was busy between two readings of /proc/stat's
+/// first line ("cpu  user nice system idle iowait irq softirq steal ..."): 1 - (idle +
+/// iowait) / all, of the differences; -1 when a line does not parse or no time passed.
+double busy_share(const std::string& before, const std::string& after);
+
 class ChildProcess {
  public:
   /// Starts `executable args...` in a process group of its own, with stdout and stderr

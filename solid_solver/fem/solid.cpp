@@ -391,6 +391,10 @@ void Solid::refresh_boundary_forces(double t) {
     fx[n] -= fex[n] + (contact ? fcx_[n] : 0.0);
     fy[n] -= fey[n] + (contact ? fcy_[n] : 0.0);
   }
+  if (contact && threaded(triangles())) {
+    refresh_beside_contact(t);
+    return;
+  }
   if (!contact || !repoint_contact_forces()) {
     add_boundary_forces(t);
     return;
@@ -404,6 +408,37 @@ void Solid::refresh_boundary_forces(double t) {
     load_->add(*this, t, fex, fey);
   }
   add_boundary_part(0, nn);
+}
+
+void Solid::refresh_beside_contact(double t) {
+  // As refresh_boundary_forces below on one thread, the same bits: the contact part (moved
+  // with the corners, or evaluated again where that does not apply) and the load are
+  // independent, each the serial code on its thread (docs/SOLID.md, "Contact beside the
+  // forces"); the contact's loops make tasks the second thread takes when its load is done.
+  std::exception_ptr failed[2];
+#pragma omp parallel
+  {
+    const int me = omp_get_thread_num();
+    if (me == 0) {
+      try {
+        if (!repoint_contact_forces()) add_contact_forces(false);
+      } catch (...) {
+        failed[0] = std::current_exception();
+      }
+    }
+    if (me == std::min(1, omp_get_num_threads() - 1)) {  // a team of one: the same thread
+      try {
+        std::fill(fex.begin(), fex.end(), 0.0);
+        std::fill(fey.begin(), fey.end(), 0.0);
+        if (load_ != nullptr) load_->add(*this, t, fex, fey);
+      } catch (...) {
+        failed[1] = std::current_exception();
+      }
+    }
+  }
+  for (const std::exception_ptr& e : failed)
+    if (e) std::rethrow_exception(e);
+  add_boundary_part(0, nodes());
 }
 
 bool Solid::repoint_contact_forces() {

@@ -389,6 +389,9 @@ class Solid {
   /// (contact::Contact::repoint_after_split); false, changing nothing, where that does not
   /// apply (the caller evaluates them again).
   bool repoint_contact_forces();
+  /// refresh_boundary_forces' evaluation on a threaded mesh with contact: the contact part on
+  /// the first thread beside the load on a second, then (fx, fy) += both.
+  void refresh_beside_contact(double t);
   /// The external load and contact at time t, added into (fx, fy).
   void add_boundary_forces(double t);
   /// Their evaluation into (fex, fey) and (fcx_, fcy_) (zeroed first unless `zeroed`),

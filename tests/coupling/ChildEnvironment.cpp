@@ -54,5 +54,17 @@ TEST(ChildEnvironment, AnOverrideOfTheWaitPolicyIsKept) {
   EXPECT_EQ(env.find("PASSIVE"), std::string::npos) << env;
 }
 
+TEST(ChildEnvironment, BusyShareOfTwoProcStatLines) {
+  // user 100, system 50, idle 100, iowait 0 of 250 (hundredths of a second): 60 % busy.
+  EXPECT_DOUBLE_EQ(busy_share("cpu  100 0 50 800 50 0 0 0 0 0", "cpu  200 0 100 900 50 0 0 0 0 0"),
+                   0.6);
+  // iowait counts as idle; steal as busy.
+  EXPECT_DOUBLE_EQ(busy_share("cpu  0 0 0 0 0 0 0 0", "cpu  0 0 0 50 50 0 0 100"), 0.5);
+  EXPECT_EQ(busy_share("cpu  1 2 3", "cpu  1 2 3"), -1);                      // too short
+  EXPECT_EQ(busy_share("cpu0 1 2 3 4 5", "cpu0 2 3 4 5 6"), -1);              // not the total
+  EXPECT_EQ(busy_share("cpu  1 2 3 4 5", "cpu  1 2 3 4 5"), -1);              // no time passed
+  EXPECT_EQ(busy_share("cpu  1 2 3 4 5", "cpu  1 2 3 4 5 6"), -1);            // other fields
+}
+
 }  // namespace
 }  // namespace blast::coupler

@@ -1,8 +1,9 @@
 // Threads in the solid (docs/SOLID.md, "Threads"): a short fracturing run of the borehole
 // block (1 x 1 m, 0.1 m hole, 100 MPa pulse, E 50 GPa, nu 0.25, f_t 10 MPa, G_f 50 N/m) gives
 // the same bits run twice at one thread and twice at two, and the same bits at one thread as
-// at two (the design's promise: corner forces gathered in element order, sums in fixed node
-// blocks, the crack path on one thread in element order). The nodal forces gathered through
+// at two and at three (the design's promise: corner forces gathered in element order, sums in
+// fixed node blocks, the crack path on one thread in element order; with contact, the contact
+// on one thread beside the forces, its loops' tasks writing their own entries). The nodal forces gathered through
 // the node -> corner lists equal a plain scatter of the element forces after nodes split. The
 // solid-volume mapping (eq. 28) in its threaded chunks: the same bits at one and two threads,
 // and the clipping reference to round-off. The G-grid gas load on many edges: the same bits
