@@ -136,6 +136,33 @@ TEST(Threads, FracturingRunIsBitwiseTheSameAtOneAndTwoThreads) {
   EXPECT_EQ(one_a.cracked, two_a.cracked);
 }
 
+TEST(Threads, AGasPressureRefusedBesideTheContactIsThrownFromTheStep) {
+  // The gas load runs on the second thread while the first evaluates the contact
+  // (fem::Solid::forces_beside_contact): a field it refuses must leave Solid::step as the
+  // serial step's exception, not end the program (an exception may not leave an OpenMP
+  // region).
+  omp_set_num_threads(2);
+  Borehole b(false);
+  const blast::grid::Grid g{.nx = 30, .ny = 30, .x0 = -0.75, .y0 = -0.75, .a = 0.05};
+  bool poisoned = false;
+  loads::WettedEdges edges = static_cast<loads::EdgeLoad*>(b.s->load())->edges();
+  b.f->set_load(b.s->set_load(std::make_unique<loads::GridPressureLoad>(
+      std::move(edges), g, [&](double, std::span<double> p) {
+        std::fill(p.begin(), p.end(), poisoned ? std::nan("") : 2e5);
+      })));
+  b.s->set_contact(std::make_unique<contact::Contact>(contact::Parameters{.penalty = 10 * kYoung}),
+                   kYoung, true);
+  ASSERT_TRUE(b.s->contact_searching());
+  b.s->compute_forces(0, true);
+  const double dt = 0.9 * contact::stable_time_step(b.s->cfl_time_step(), kYoung, 10 * kYoung);
+  b.s->step(dt, dt, false);
+  ASSERT_EQ(b.s->steps_beside_contact(), 1u);
+  poisoned = true;
+  EXPECT_THROW(b.s->step(dt, 2 * dt, false), std::runtime_error);
+  EXPECT_EQ(b.s->steps_beside_contact(), 2u);
+  omp_set_num_threads(1);
+}
+
 TEST(Threads, GatheredForcesEqualAScatterAfterSplits) {
   omp_set_num_threads(2);
   Borehole b(false);
