@@ -383,7 +383,7 @@ double Solid::erode(std::size_t e) {
   return u + c;
 }
 
-void Solid::refresh_boundary_forces(double t) {
+void Solid::refresh_boundary_forces(double t, const std::function<void()>& before_load) {
   const std::size_t nn = nodes();
   const bool contact = fc_in_f_;  // the contact part in (fx, fy) now (not yet at a switch-on)
   assert(!contact || fcx_.size() == nn);
@@ -392,9 +392,10 @@ void Solid::refresh_boundary_forces(double t) {
     fy[n] -= fey[n] + (contact ? fcy_[n] : 0.0);
   }
   if (contact && threaded(triangles())) {
-    refresh_beside_contact(t);
+    refresh_beside_contact(t, before_load);
     return;
   }
+  if (before_load) before_load();
   if (!contact || !repoint_contact_forces()) {
     add_boundary_forces(t);
     return;
@@ -410,7 +411,7 @@ void Solid::refresh_boundary_forces(double t) {
   add_boundary_part(0, nn);
 }
 
-void Solid::refresh_beside_contact(double t) {
+void Solid::refresh_beside_contact(double t, const std::function<void()>& before_load) {
   // As refresh_boundary_forces below on one thread, the same bits: the contact part (moved
   // with the corners, or evaluated again where that does not apply) and the load are
   // independent, each the serial code on its thread (docs/SOLID.md, "Contact beside the
@@ -428,6 +429,7 @@ void Solid::refresh_beside_contact(double t) {
     }
     if (me == std::min(1, omp_get_num_threads() - 1)) {  // a team of one: the same thread
       try {
+        if (before_load) before_load();
         std::fill(fex.begin(), fex.end(), 0.0);
         std::fill(fey.begin(), fey.end(), 0.0);
         if (load_ != nullptr) load_->add(*this, t, fex, fey);

@@ -28,6 +28,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <span>
 #include <utility>
@@ -222,7 +223,10 @@ class Solid {
   std::int32_t split_node(std::int32_t node, std::span<const std::int32_t> triangles);
   /// After a split pass: the external load (new wetted edges) and contact (new mask) taken
   /// again at time t, in place of their old part of (fx, fy); the internal part is kept.
-  void refresh_boundary_forces(double t);
+  /// `before_load` (if any) runs first on the thread that evaluates the load, beside the
+  /// contact's update on a threaded mesh (the split pass's refresh of the load's edges,
+  /// fracture::Fracture::split); it may change the load, not what the contact reads.
+  void refresh_boundary_forces(double t, const std::function<void()>& before_load = {});
   /// Internal nodal forces of triangle e at the current positions (with the crack strain of
   /// the last force evaluation), {fx_i, fy_i, fx_j, fy_j, fx_k, fy_k}; no state changes.
   void element_forces(std::size_t e, double f[6]) const;
@@ -391,7 +395,7 @@ class Solid {
   bool repoint_contact_forces();
   /// refresh_boundary_forces' evaluation on a threaded mesh with contact: the contact part on
   /// the first thread beside the load on a second, then (fx, fy) += both.
-  void refresh_beside_contact(double t);
+  void refresh_beside_contact(double t, const std::function<void()>& before_load);
   /// The external load and contact at time t, added into (fx, fy).
   void add_boundary_forces(double t);
   /// Their evaluation into (fex, fey) and (fcx_, fcy_) (zeroed first unless `zeroed`),

@@ -308,11 +308,16 @@ SplitReport Fracture::split_nodes(double t) {
   split_nodes_ += r.new_nodes;
   if (!split.empty()) {
     refresh_boundary(split, r);
-    refresh_wetted();
     if (contact::Contact* c = solid_.contact()) c->set_vertex_pair_nodes(crack_nodes());
-    if (load_ != nullptr) load_->set_edges(gas_boundary());
-    solid_.mesh_changed();              // contact: the search switches on, candidates rebuilt
-    solid_.refresh_boundary_forces(t);  // internal forces moved with the triangles
+    solid_.mesh_changed();  // contact: the search switches on, candidates rebuilt
+    // Internal forces moved with the triangles; the load and contact taken again. The
+    // wetted faces and the load's edges are refreshed on the load's thread, beside the
+    // contact's update on a threaded mesh (docs/SOLID.md, "Contact beside the forces"):
+    // they read the new boundary, which the contact does not need.
+    solid_.refresh_boundary_forces(t, [this] {
+      refresh_wetted();
+      if (load_ != nullptr) load_->set_edges(gas_boundary());
+    });
   }
   return r;
 }
