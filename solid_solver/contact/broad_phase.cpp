@@ -279,8 +279,8 @@ void BroadPhase::pairs_dense() {
   constexpr std::size_t kRowRanges = 16;
   const std::int64_t ny = (static_cast<std::int64_t>(start_.size()) - 1) / nx_;
   const std::size_t slots = boxes_.size();
-  const bool shared = slots >= kThreadPairs && (on_team_thread() || threaded(slots));
-  const std::size_t ranges = shared ? std::min<std::size_t>(kRowRanges, static_cast<std::size_t>(ny)) : 1;
+  const std::size_t ranges =
+      shared(slots) ? std::min<std::size_t>(kRowRanges, static_cast<std::size_t>(ny)) : 1;
   if (ranges <= 1) {
     pairs_of_rows(0, ny, first_, second_);
     return;

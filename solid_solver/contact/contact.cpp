@@ -447,11 +447,11 @@ std::size_t Contact::overlapping_boxes() {
     pair_energy_.assign(second.size(), 0.0);
   assert(pair_e0_.size() == second.size() && wake_.size() == second.size());
   // In fixed ranges of rows when the work is shared (parallel.hpp), else one.
-  const bool shared = second.size() >= kThreadPairs && (on_team_thread() || threaded(second.size()));
+  const bool share = shared(second.size());
   const std::size_t ranges =
-      shared ? std::max<std::size_t>(8, static_cast<std::size_t>(omp_get_max_threads())) : 1;
+      share ? std::max<std::size_t>(8, static_cast<std::size_t>(omp_get_max_threads())) : 1;
   range_hits_.assign(ranges, 0);
-  for_each_index(ranges, 1, shared ? second.size() : 0,
+  for_each_index(ranges, 1, share ? second.size() : 0,
                  [&](std::size_t r) { range_hits_[r] = filter_range(r, ranges); });
   return join_ranges(ranges);
 }

@@ -27,6 +27,12 @@ inline bool threaded(std::size_t work) {
 /// The caller is one thread of a team of several (fem::Solid::forces_beside_contact).
 inline bool on_team_thread() { return omp_in_parallel() && omp_get_num_threads() > 1; }
 
+/// The loop's work is shared (as tasks or on a parallel loop of its own): the ranges of the
+/// box filter and of the dense candidate scan are fixed by this alone.
+inline bool shared(std::size_t work) {
+  return work >= kThreadPairs && (on_team_thread() || threaded(work));
+}
+
 /// body(i) for every i in [0, n), in tasks of `grain` iterations (on_team_thread) or on a
 /// parallel loop (threaded(work)) or on the calling thread; body writes only entries of its
 /// own i. `work` measures the loop for the threshold of threaded (iterations, candidates).

@@ -77,6 +77,31 @@ bool threaded(std::size_t triangles) {
          !omp_in_parallel();
 }
 
+/// In one parallel region: before() on the team (a loop over it that ends at its barrier),
+/// then first() on thread 0 beside second() on thread 1 (both on thread 0 in a team of one).
+/// An exception of either is caught on its thread and thrown after the region (none may
+/// leave it). Solid::forces_beside_contact and Solid::refresh_beside_contact.
+template <class Before, class First, class Second>
+void side_by_side(Before&& before, First&& first, Second&& second) {
+  std::exception_ptr failed[2];
+  const auto guarded = [](auto& part, std::exception_ptr& e) {
+    try {
+      part();
+    } catch (...) {
+      e = std::current_exception();
+    }
+  };
+#pragma omp parallel
+  {
+    before();
+    const int me = omp_get_thread_num();
+    if (me == 0) guarded(first, failed[0]);
+    if (me == std::min(1, omp_get_num_threads() - 1)) guarded(second, failed[1]);
+  }
+  for (const std::exception_ptr& e : failed)
+    if (e) std::rethrow_exception(e);
+}
+
 /// On one thread: each triangle's corner forces scattered to its nodes as they come, in
 /// element order (the order the gather of the threaded loop keeps); returns the energy.
 template <class Law, bool kEnergy>
@@ -416,30 +441,17 @@ void Solid::refresh_beside_contact(double t, const std::function<void()>& before
   // with the corners, or evaluated again where that does not apply) and the load are
   // independent, each the serial code on its thread (docs/SOLID.md, "Contact beside the
   // forces"); the contact's loops make tasks the second thread takes when its load is done.
-  std::exception_ptr failed[2];
-#pragma omp parallel
-  {
-    const int me = omp_get_thread_num();
-    if (me == 0) {
-      try {
+  side_by_side(
+      [] {},
+      [&] {
         if (!repoint_contact_forces()) add_contact_forces(false);
-      } catch (...) {
-        failed[0] = std::current_exception();
-      }
-    }
-    if (me == std::min(1, omp_get_num_threads() - 1)) {  // a team of one: the same thread
-      try {
+      },
+      [&] {
         if (before_load) before_load();
         std::fill(fex.begin(), fex.end(), 0.0);
         std::fill(fey.begin(), fey.end(), 0.0);
         if (load_ != nullptr) load_->add(*this, t, fex, fey);
-      } catch (...) {
-        failed[1] = std::current_exception();
-      }
-    }
-  }
-  for (const std::exception_ptr& e : failed)
-    if (e) std::rethrow_exception(e);
+      });
   add_boundary_part(0, nodes());
 }
 
@@ -693,7 +705,6 @@ void Solid::threaded_forces(const ElementData& el, bool energy, Before&& before)
 
 template <class Kick>
 void Solid::forces_beside_contact(double t_new, bool energy, Kick&& kick) {
-  std::exception_ptr failed[2];
   fc_in_f_ = true;
   ++steps_beside_;
   // The contact is the larger part in broken rock (docs/SOLID.md, "Contact beside the
@@ -702,29 +713,15 @@ void Solid::forces_beside_contact(double t_new, bool energy, Kick&& kick) {
   // so the results are the serial step's bit for bit at any thread count. Their own loops
   // stay on their thread or make tasks (threaded() here, solid_solver/contact/parallel.hpp,
   // solid_solver/loads/grid_traction.cpp: not a team of their own inside one).
-#pragma omp parallel
-  {
-    node_blocks_on_team<2>(nodes(), work_.partial, kick);  // ends at its barrier
-    const int me = omp_get_thread_num();
-    if (me == 0) {
-      try {
-        add_contact_forces(true);  // enters its phase, then back to nodal
-      } catch (...) {
-        failed[0] = std::current_exception();
-      }
-      phases_.enter(Phase::forces);  // the wait for the other part
-    }
-    if (me == std::min(1, omp_get_num_threads() - 1)) {  // a team of one: the same thread
-      try {
-        internal_forces(energy);
-        if (load_ != nullptr) load_->add(*this, t_new, fex, fey);
-      } catch (...) {
-        failed[1] = std::current_exception();
-      }
-    }
-  }
-  for (const std::exception_ptr& e : failed)
-    if (e) std::rethrow_exception(e);
+  side_by_side([&] { node_blocks_on_team<2>(nodes(), work_.partial, kick); },
+               [&] {
+                 add_contact_forces(true);      // enters its phase, then back to nodal
+                 phases_.enter(Phase::forces);  // the wait for the other part
+               },
+               [&] {
+                 internal_forces(energy);
+                 if (load_ != nullptr) load_->add(*this, t_new, fex, fey);
+               });
 }
 
 double Solid::step_change_energy(double dt_old, double dt) const {
