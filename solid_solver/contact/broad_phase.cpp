@@ -1,6 +1,7 @@
 #include "solid_solver/contact/broad_phase.hpp"
 
 #include "solid_solver/contact/parallel.hpp"
+#include "solid_solver/contact/spread.hpp"
 
 #include <algorithm>
 #include <bit>
@@ -98,6 +99,7 @@ void BroadPhase::build(std::span<const Box> boxes, std::span<const std::int32_t>
     ++start_[scratch_[a] + 1];
   }
   for (std::size_t h = 0; h < buckets; ++h) start_[h + 1] += start_[h];
+  bins_current_ = true;
   fill_.assign(start_.begin(), start_.end() - 1);
   for (std::size_t a = 0; a < n; ++a)
     order_[static_cast<std::size_t>(fill_[scratch_[a]]++)] = static_cast<std::int32_t>(a);
@@ -164,6 +166,7 @@ void BroadPhase::rebin() {
     ++start_[h + 1];
   }
   for (std::size_t h = 0; h < buckets_; ++h) start_[h + 1] += start_[h];
+  bins_current_ = true;
 }
 
 void BroadPhase::neighbours(std::int32_t a) {
@@ -202,26 +205,25 @@ void BroadPhase::neighbours(std::int32_t a) {
     look(b);
 }
 
-bool BroadPhase::update(std::span<const Box> boxes, std::span<const std::int32_t> nodes,
+bool BroadPhase::update(std::span<const Box> appended, std::span<const std::int32_t> nodes,
                         std::span<const std::int32_t> touched,
                         std::span<const std::uint8_t> vertex_pair_nodes,
-                        std::vector<std::int32_t>& carried) {
-  const std::size_t n_old = boxes_.size(), n = boxes.size();
-  assert(n >= n_old && nodes.size() == 3 * n);
+                        std::vector<std::int32_t>& added) {
+  const std::size_t n_old = boxes_.size(), n = n_old + appended.size();
+  assert(nodes.size() == 3 * n);
   if (buckets_ == 0 || binned_ == 0) return false;
   // Appended positions are scanned by every touched one: at most an eighth of the binned.
   if (n - binned_ > std::max<std::size_t>(256, binned_ / 8)) return false;
-  for (std::size_t a = n_old; a < n; ++a) {
-    const Box& b = boxes[a];
+  for (const Box& b : appended) {
     std::int64_t cx = 0, cy = 0;
     std::uint32_t h = 0;
     if (b.xmax - b.xmin > bin_size_ || b.ymax - b.ymin > bin_size_ || !bucket_of(b, cx, cy, h))
       return false;
   }
-  boxes_.assign(boxes.begin(), boxes.end());
+  boxes_.insert(boxes_.end(), appended.begin(), appended.end());
   sorted_nodes_.assign(nodes.begin(), nodes.end());
   vertex_ = vertex_pair_nodes;
-  rebin();
+  if (!bins_current_) rebin();  // the binned boxes are the last build's: only after a load
   // 1. The pairs of the touched positions, once each, without those already listed.
   found_.clear();
   for (const std::int32_t a : touched) neighbours(a);
@@ -238,28 +240,30 @@ bool BroadPhase::update(std::span<const Box> boxes, std::span<const std::int32_t
     if (!listed) found_[kept++] = key;
   }
   found_.resize(kept);
-  // 2. Merged rows: each row's old pairs, then its new ones (found_ is sorted by p).
-  std::vector<std::int32_t> first, second, offsets(n + 1, 0);
-  first.reserve(first_.size() + kept);
-  second.reserve(first_.size() + kept);
-  carried.assign(first_.size(), -1);
+  // 2. Each row's new pairs after its old ones (found_ is sorted by p): new pair j goes to
+  //    the end of its row's old pairs plus the j new ones before it; the old pairs move up
+  //    in place (spread).
+  const std::size_t np_old = second_.size();
+  added.resize(kept);
+  for (std::size_t j = 0; j < kept; ++j) {
+    const auto p = static_cast<std::size_t>(found_[j] >> 32);
+    added[j] = static_cast<std::int32_t>((p < n_old ? static_cast<std::size_t>(offsets_[p + 1]) : np_old) + j);
+  }
+  spread(first_, added, std::int32_t{0});
+  spread(second_, added, std::int32_t{0});
+  for (std::size_t j = 0; j < kept; ++j) {
+    const auto k = static_cast<std::size_t>(added[j]);
+    first_[k] = static_cast<std::int32_t>(found_[j] >> 32);
+    second_[k] = static_cast<std::int32_t>(found_[j] & 0xffffffffu);
+  }
+  // Row p ends after its old pairs and the new ones of rows up to p; the appended rows had
+  // no old pairs (they end where the old list did).
+  offsets_.resize(n + 1, static_cast<std::int32_t>(np_old));
   std::size_t f = 0;
   for (std::size_t p = 0; p < n; ++p) {
-    if (p < n_old)
-      for (auto k = static_cast<std::size_t>(offsets_[p]); k < static_cast<std::size_t>(offsets_[p + 1]); ++k) {
-        carried[k] = static_cast<std::int32_t>(first.size());
-        first.push_back(static_cast<std::int32_t>(p));
-        second.push_back(second_[k]);
-      }
-    for (; f < kept && (found_[f] >> 32) == p; ++f) {
-      first.push_back(static_cast<std::int32_t>(p));
-      second.push_back(static_cast<std::int32_t>(found_[f] & 0xffffffffu));
-    }
-    offsets[p + 1] = static_cast<std::int32_t>(first.size());
+    while (f < kept && (found_[f] >> 32) <= p) ++f;
+    offsets_[p + 1] += static_cast<std::int32_t>(f);
   }
-  first_.swap(first);
-  second_.swap(second);
-  offsets_.swap(offsets);
   for (std::size_t a = order_.size(); a < n; ++a) order_.push_back(static_cast<std::int32_t>(a));
   return true;
 }

@@ -50,17 +50,19 @@ class BroadPhase {
              std::span<const std::uint8_t> vertex_pair_nodes = {});
 
   /// Adds the pairs that a split pass made possible, without rebuilding (docs/CONTACT.md
-  /// §3): `boxes` and `nodes` hold every position's box and nodes, the first
-  /// positions() as before (their boxes unchanged; their nodes re-pointed to new nodes where a
-  /// split moved them), then new positions; `touched` lists the positions whose pairs may
-  /// have changed (re-pointed, new, or at a node newly in `vertex_pair_nodes`), increasing.
-  /// Pairs only appear: a split takes common nodes away and flags nodes, never the reverse.
-  /// The new pairs of a row follow its old ones. `carried[k]` gets the new index of old pair
-  /// k. Returns false, changing nothing, when a new box is wider than the bins or lies
-  /// outside the dense grid, or too many positions would be unbinned: then build().
-  bool update(std::span<const Box> boxes, std::span<const std::int32_t> nodes,
+  /// §3): `appended` holds the boxes of the new positions (the old ones' are unchanged),
+  /// `nodes` every position's nodes, the first positions() as before (re-pointed to new
+  /// nodes where a split moved them), then the new positions'; `touched` lists the positions
+  /// whose pairs may have changed (re-pointed, new, or at a node newly in
+  /// `vertex_pair_nodes`), increasing. Pairs only appear: a split takes common nodes away
+  /// and flags nodes, never the reverse. The new pairs of a row follow its old ones, which
+  /// keep their order: `added` gets the new pairs' indices, increasing (the old pair k is
+  /// now k plus the number of them before it: spread.hpp). Returns false, changing nothing,
+  /// when a new box is wider than the bins or lies outside the dense grid, or too many
+  /// positions would be unbinned: then build().
+  bool update(std::span<const Box> appended, std::span<const std::int32_t> nodes,
               std::span<const std::int32_t> touched,
-              std::span<const std::uint8_t> vertex_pair_nodes, std::vector<std::int32_t>& carried);
+              std::span<const std::uint8_t> vertex_pair_nodes, std::vector<std::int32_t>& added);
   /// Positions in the list (binned by the last build, or appended by update()).
   std::size_t positions() const { return boxes_.size(); }
   /// The boxes of the positions (grown by the skin, as given to build() and update()).
@@ -113,6 +115,7 @@ class BroadPhase {
   double x0_ = 0, y0_ = 0;     ///< m, the grid's lower-left corner
   std::size_t buckets_ = 0;    ///< bins (dense) or hash buckets of the last build
   std::size_t binned_ = 0;     ///< positions binned by the last build (the rest appended)
+  bool bins_current_ = false;  ///< start_ and the sorted cells are those of the binned boxes
   bool dense_ = true;
   std::int64_t nx_ = 1;  ///< bins along x (dense grid)
 };

@@ -3,6 +3,7 @@
 #include "solid_solver/contact/friction.hpp"
 #include "solid_solver/contact/pair_kernel.hpp"
 #include "solid_solver/contact/parallel.hpp"
+#include "solid_solver/contact/spread.hpp"
 
 #include <fmt/format.h>
 #include <omp.h>
@@ -331,8 +332,8 @@ bool Contact::update_list(std::span<const std::int32_t> tri, std::span<const std
     return o >= 0 ? ref[static_cast<std::size_t>(o)] : now[n];
   };
   // New slots: the triangles active now, boxes about their nodes' references grown by skin/2.
-  std::vector<Box>& boxes = scratch_.boxes;
-  boxes.assign(broad_.boxes().begin(), broad_.boxes().end());
+  std::vector<Box>& boxes = scratch_.boxes;  // the new slots' only: the old keep theirs
+  boxes.clear();
   std::vector<std::int32_t>& slots = scratch_.slots;
   slots.assign(slot_triangle_.begin(), slot_triangle_.end());
   const double h = 0.5 * skin_;
@@ -354,10 +355,10 @@ bool Contact::update_list(std::span<const std::int32_t> tri, std::span<const std
   list.clear();
   for (std::size_t s = 0; s < touched.size(); ++s)
     if (touched[s]) list.push_back(static_cast<std::int32_t>(s));
-  std::vector<std::int32_t>& carried = scratch_.carried;
-  if (!broad_.update(boxes, slot_nodes, list, vertex_nodes_, carried)) return false;
+  std::vector<std::int32_t>& added = scratch_.added;
+  if (!broad_.update(boxes, slot_nodes, list, vertex_nodes_, added)) return false;
   // Commit: the pairs' first-seen and last energies follow them; the new ones are unseen.
-  carry_pairs(carried, touched);
+  carry_pairs(added, touched);
   slot_triangle_.swap(slots);
   slot_nodes_.swap(slot_nodes);
   // The references in place: the new nodes' first (they read old ones, which keep theirs).
@@ -380,41 +381,31 @@ bool Contact::update_list(std::span<const std::int32_t> tri, std::span<const std
   return true;
 }
 
-void Contact::carry_pairs(const std::vector<std::int32_t>& carried,
+void Contact::carry_pairs(std::span<const std::int32_t> added,
                           const std::vector<std::uint8_t>& touched) {
+  // The old pairs keep their records, moved up past the new ones (spread), which are unseen
+  // (first-seen -1), with no energy and awake.
+  const std::size_t np = broad_.size();
+  [[maybe_unused]] const std::size_t old = np - added.size();
+  assert(pair_e0_.size() == old && wake_.size() == old && wake_dx_.size() == old &&
+         wake_dy_.size() == old && retry_.size() == old);
+  assert(pair_energy_.empty() || pair_energy_.size() == old);
+  spread(pair_e0_, added, -1.0);
+  if (!pair_energy_.empty()) spread(pair_energy_, added, 0.0);
+  spread(wake_, added, 0.0);
+  spread(wake_dx_, added, 0.0);
+  spread(wake_dy_, added, 0.0);
+  spread(retry_, added, std::uint8_t{0});
   // Witnesses too (update_boxes measures the vertices' motion from the last call), except
   // those of a re-pointed slot: a node the witness saw common to both triangles may now be
   // two, which move apart.
-  const std::size_t np = broad_.size();
-  // Into the scratch, then swapped: the old arrays are the next pass's scratch.
-  std::vector<double>& e0 = scratch_.e0;
-  std::vector<double>& last = scratch_.last;
-  std::vector<double>& wake = scratch_.wake;
-  std::vector<double>& wdx = scratch_.wdx;
-  std::vector<double>& wdy = scratch_.wdy;
-  std::vector<std::uint8_t>& retry = scratch_.retry;
-  e0.assign(np, -1.0);
-  for (auto* v : {&last, &wake, &wdx, &wdy}) v->assign(np, 0.0);
-  retry.assign(np, 0);
-  for (std::size_t k = 0; k < carried.size(); ++k) {
-    const auto to = static_cast<std::size_t>(carried[k]);
-    if (k < pair_e0_.size()) e0[to] = pair_e0_[k];
-    if (k < pair_energy_.size()) last[to] = pair_energy_[k];
-    const auto p = static_cast<std::size_t>(broad_.first()[to]);
-    const auto q = static_cast<std::size_t>(broad_.second()[to]);
-    if (k < wake_.size() && !touched[p] && !touched[q]) {
-      wake[to] = wake_[k];
-      wdx[to] = wake_dx_[k];
-      wdy[to] = wake_dy_[k];
-      retry[to] = retry_[k];
-    }
+  const auto first = broad_.first(), second = broad_.second();
+  for (std::size_t k = 0; k < np; ++k) {
+    if (!touched[static_cast<std::size_t>(first[k])] && !touched[static_cast<std::size_t>(second[k])])
+      continue;
+    wake_[k] = wake_dx_[k] = wake_dy_[k] = 0.0;
+    retry_[k] = 0;
   }
-  pair_e0_.swap(e0);
-  wake_.swap(wake);
-  wake_dx_.swap(wdx);
-  wake_dy_.swap(wdy);
-  retry_.swap(retry);
-  if (!pair_energy_.empty()) pair_energy_.swap(last);
 }
 
 bool Contact::moved_beyond_skin(std::span<const double> x, std::span<const double> y) const {
@@ -832,28 +823,25 @@ void Contact::add_forces(std::span<const std::int32_t> tri, std::span<const std:
   corners_kept_ = true;
 }
 
-void Contact::first_seen_of_new_pairs(double pt) {
-  const auto offsets = broad_.offsets();
-  const auto second = broad_.second();
-  const std::size_t rows = offsets.empty() ? 0 : offsets.size() - 1;
-  for (std::size_t p = 0; p < rows; ++p)
-    for (auto k = static_cast<std::size_t>(offsets[p]); k < static_cast<std::size_t>(offsets[p + 1]);
-         ++k) {
-      if (pair_e0_[k] >= 0) continue;
-      const auto q = static_cast<std::size_t>(second[k]);
-      if (!overlap(boxes_[p], boxes_[q])) {
-        pair_e0_[k] = 0.0;  // as overlapping_boxes (its branch-free form of the test): apart
-        continue;
-      }
-      double px[6], py[6];
-      relative_coordinates(&slot_xy_[6 * p], &slot_xy_[6 * q], px, py);
-      PairForces f;
-      // as evaluate_hit and beyond_first_overlap: 0 apart, else the overlap's energy
-      pair_e0_[k] = contact::pair_forces(triangle_geometry(px, py), triangle_geometry(px + 3, py + 3),
-                                         pt, f)
-                        ? f.energy
-                        : 0.0;
+void Contact::first_seen_of_new_pairs(std::span<const std::int32_t> added, double pt) {
+  const auto first = broad_.first(), second = broad_.second();
+  for (const std::int32_t pair : added) {
+    const auto k = static_cast<std::size_t>(pair);
+    assert(pair_e0_[k] < 0);
+    const auto p = static_cast<std::size_t>(first[k]), q = static_cast<std::size_t>(second[k]);
+    if (!overlap(boxes_[p], boxes_[q])) {
+      pair_e0_[k] = 0.0;  // as overlapping_boxes (its branch-free form of the test): apart
+      continue;
     }
+    double px[6], py[6];
+    relative_coordinates(&slot_xy_[6 * p], &slot_xy_[6 * q], px, py);
+    PairForces f;
+    // as evaluate_hit and beyond_first_overlap: 0 apart, else the overlap's energy
+    pair_e0_[k] = contact::pair_forces(triangle_geometry(px, py), triangle_geometry(px + 3, py + 3),
+                                       pt, f)
+                      ? f.energy
+                      : 0.0;
+  }
 }
 
 bool Contact::repoint_after_split(std::span<const std::int32_t> tri,
@@ -900,7 +888,7 @@ bool Contact::repoint_after_split(std::span<const std::int32_t> tri,
   }
   for (auto* c : {&corner_fx_, &corner_fy_, &corner_ffx_, &corner_ffy_})
     c->resize(3 * slot_triangle_.size(), 0.0);  // the new slots: no pair with a force yet
-  first_seen_of_new_pairs(params_.penalty * thickness);
+  first_seen_of_new_pairs(scratch_.added, params_.penalty * thickness);
   stats_.triangles = slot_triangle_.size();
   stats_.candidates = broad_.size();
   stats_.friction_power = 0.5 * (power_before + stats_.friction_power_now);

@@ -190,9 +190,9 @@ class Contact {
                      std::vector<std::int32_t>& slot_nodes, std::vector<std::int32_t>& origin,
                      std::vector<std::uint8_t>& touched);
   /// After broad_.update: the first-seen and last energies, the witnesses of the old pairs
-  /// moved to their new indices (`carried`), the witnesses of pairs of `touched` slots dropped.
-  void carry_pairs(const std::vector<std::int32_t>& carried,
-                   const std::vector<std::uint8_t>& touched);
+  /// moved up past the new ones (at `added`, unseen), the witnesses of pairs of `touched`
+  /// slots dropped.
+  void carry_pairs(std::span<const std::int32_t> added, const std::vector<std::uint8_t>& touched);
   bool moved_beyond_skin(std::span<const double> x, std::span<const double> y) const;
   /// What rebuild carries from the last list, by triangle (its slots and pairs).
   struct LastList {
@@ -247,9 +247,9 @@ class Contact {
   /// Zeroes the corners' forces: at the slots of the last evaluation's pairs with a force
   /// while the list is the one they were numbered in, else all (sized to the slots).
   void clear_corner_forces();
-  /// The first-seen energy of each pair new to the list (-1), at the slots' current
-  /// coordinates, as the narrow phase would take it: 0 apart, else its energy (C1).
-  void first_seen_of_new_pairs(double pt);
+  /// The first-seen energy of each pair new to the list (at `added`: -1), at the slots'
+  /// current coordinates, as the narrow phase would take it: 0 apart, else its energy (C1).
+  void first_seen_of_new_pairs(std::span<const std::int32_t> added, double pt);
   /// W, the friction forces of the last call at (vx, vy) (0 before any).
   double previous_friction_power(std::span<const double> vx, std::span<const double> vy) const;
   void wall_forces(std::span<const double> x, std::span<const double> y, std::span<const double> vx,
@@ -316,14 +316,13 @@ class Contact {
   // N, per slot corner (3 per slot): the force of the last evaluation's pairs on it, and the
   // friction part of it (repoint_after_split moves them with a re-pointed corner; not state).
   std::vector<double> corner_fx_, corner_fy_, corner_ffx_, corner_ffy_;
-  /// Scratch of update_list, split_changes and carry_pairs, kept so a split pass allocates
-  /// nothing (the pair arrays are swapped with the list's: each pass reuses the last's;
-  /// after update_list, slot_nodes holds the old slots' nodes, which repoint_after_split reads).
+  /// Scratch of update_list and split_changes, kept so a split pass allocates nothing; after
+  /// update_list, slot_nodes holds the old slots' nodes and `added` the new pairs' indices,
+  /// which repoint_after_split reads.
   struct UpdateScratch {
-    std::vector<std::int32_t> slot_of, slot_nodes, origin, slots, list, carried;
-    std::vector<std::uint8_t> touched, newly, retry;
-    std::vector<Box> boxes;
-    std::vector<double> e0, last, wake, wdx, wdy;
+    std::vector<std::int32_t> slot_of, slot_nodes, origin, slots, list, added;
+    std::vector<std::uint8_t> touched, newly;
+    std::vector<Box> boxes;  ///< the new slots' boxes
   };
   UpdateScratch scratch_;
   std::vector<std::int32_t> corner_slots_;  ///< the slots gather_hit added to (twice: a pair)

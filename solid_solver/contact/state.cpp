@@ -60,6 +60,7 @@ void BroadPhase::load(restart::Reader& r, std::size_t slots) {
   y0_ = r.finite("contact.broad.origin_y");
   buckets_ = r.size("contact.broad.buckets");
   binned_ = r.size("contact.broad.binned");
+  bins_current_ = false;  // not state: update() bins the boxes again
   r.check(binned_ <= slots, "contact.broad.binned",
           fmt::format("is {}, more than the {} slots", binned_, slots));
   r.check(!dense_ || buckets_ == 0 || static_cast<std::int64_t>(buckets_) % nx_ == 0,

@@ -201,10 +201,10 @@ void run_phases(double end_time) {
       "bench_fdem phases: borehole block (configs/verification/borehole-block.json), {} "
       "triangles, {} thread(s), to {:.2e} s: {:.2f} CPU s, {:.2f} wall s; bare elastic kernel "
       "{:.2f} M triangle-steps / CPU s; at the end {} split nodes, {} contact triangles, {} "
-      "candidates, {} in contact, {} rebuilds{}\n",
+      "candidates, {} in contact, {} rebuilds, {} updates after split passes{}\n",
       nt, omp_get_max_threads(), t, total.cpu, total.wall, bare * 1e-6,
       m.fracture()->split_nodes(), st.triangles, st.candidates, st.in_contact, st.rebuilds,
-      s.finite() ? "" : " (NOT FINITE)");
+      st.updates, s.finite() ? "" : " (NOT FINITE)");
   print_phases(phases, nt, bare);
 }
 
