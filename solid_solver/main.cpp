@@ -458,6 +458,9 @@ void print_phases(const solid::fem::Solid& rock, std::uint64_t steps) {
   fmt::print("solid: phases at {} threads, {} steps, {} triangles (s, ms per step, entries):\n",
              solid::fem::PhaseTimes::threads(), steps, rock.triangles());
   fmt::print("solid: steps with the contact beside the forces: {}\n", rock.steps_beside_contact());
+  if (const solid::contact::Contact* c = rock.contact(); c != nullptr)
+    fmt::print("solid: contact list builds {}, updates after split passes {}\n",
+               c->statistics().rebuilds, c->statistics().updates);
   for (std::size_t k = 0; k < solid::fem::PhaseTimes::kCount; ++k) {
     const auto p = static_cast<solid::fem::Phase>(k);
     const double per_step = t.seconds(p) / static_cast<double>(std::max<std::uint64_t>(steps, 1));

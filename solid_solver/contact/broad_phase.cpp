@@ -60,49 +60,32 @@ void BroadPhase::build(std::span<const Box> boxes, std::span<const std::int32_t>
     buckets_ = binned_ = 0;  // nothing to update: the next change rebuilds
     return;
   }
-  // 1. Bin side from the largest box, origin at the lower-left of all boxes.
-  double side = 0, x0 = boxes[0].xmin, y0 = boxes[0].ymin, x1 = boxes[0].xmax, y1 = boxes[0].ymax;
-  for (const Box& b : boxes) {
-    side = std::max({side, b.xmax - b.xmin, b.ymax - b.ymin});
-    x0 = std::min(x0, b.xmin);
-    y0 = std::min(y0, b.ymin);
-    x1 = std::max(x1, b.xmax);
-    y1 = std::max(y1, b.ymax);
-  }
-  // 10 % of room beyond the largest box: the boxes that update() appends (triangles a split
-  // pass makes active, grown about nodes that have moved since) fit the bins too.
-  constexpr double kBinRoom = 1.1;
-  bin_size_ = kBinRoom * bin_factor * side;
-  assert(bin_size_ > 0);
-  x0_ = x0;
-  y0_ = y0;
-  const double inv = 1.0 / bin_size_;
-  // 2. A dense row-major grid when it has at most 4 N bins (fragments in a region), else
-  //    hashed bins (fragments flung far apart): O(N) memory either way.
-  const double nx = std::floor((x1 - x0) * inv) + 1, ny = std::floor((y1 - y0) * inv) + 1;
-  dense_ = nx * ny <= 4.0 * static_cast<double>(n);
-  nx_ = static_cast<std::int64_t>(nx);
-  const std::size_t buckets = dense_ ? static_cast<std::size_t>(nx * ny) : std::bit_ceil(2 * n);
+  size_bins(boxes, bin_factor);  // 1., 2.
+  const double inv = 1.0 / bin_size_, x0 = x0_, y0 = y0_;
+  const std::size_t buckets = buckets_;
   const std::uint64_t mask = buckets - 1;
-  buckets_ = buckets;
-  binned_ = n;
+  // The boxes wider than the bins stay out of them: positions after the binned ones.
   cell_x_.resize(n);
   cell_y_.resize(n);
   scratch_.resize(n);
   start_.assign(buckets + 1, 0);
   order_.resize(n);
+  binned_ = 0;
   for (std::size_t a = 0; a < n; ++a) {
     cell_x_[a] = static_cast<std::int64_t>((boxes[a].xmin - x0) * inv);  // >= 0: floor
     cell_y_[a] = static_cast<std::int64_t>((boxes[a].ymin - y0) * inv);
     scratch_[a] = dense_ ? static_cast<std::uint32_t>(cell_x_[a] + nx_ * cell_y_[a])
                          : bucket(cell_x_[a], cell_y_[a], mask);
-    ++start_[scratch_[a] + 1];
+    if (fits(boxes[a])) ++start_[scratch_[a] + 1], ++binned_;
   }
   for (std::size_t h = 0; h < buckets; ++h) start_[h + 1] += start_[h];
   bins_current_ = true;
   fill_.assign(start_.begin(), start_.end() - 1);
-  for (std::size_t a = 0; a < n; ++a)
-    order_[static_cast<std::size_t>(fill_[scratch_[a]]++)] = static_cast<std::int32_t>(a);
+  std::size_t large = binned_;
+  for (std::size_t a = 0; a < n; ++a) {
+    const auto at = fits(boxes[a]) ? static_cast<std::size_t>(fill_[scratch_[a]]++) : large++;
+    order_[at] = static_cast<std::int32_t>(a);
+  }
   renumber_slots(boxes, nodes);  // 3.
   if (dense_)
     pairs_dense();
@@ -115,6 +98,124 @@ void BroadPhase::build(std::span<const Box> boxes, std::span<const std::int32_t>
     ++offsets_[static_cast<std::size_t>(first_[k]) + 1];
   }
   for (std::size_t p = 0; p < n; ++p) offsets_[p + 1] += offsets_[p];
+  // 5. The pairs of the large boxes, each row's after the binned ones.
+  pairs_of_large();
+  std::vector<std::int32_t>& added = fill_;  // scratch: the counting sort is done
+  insert_found(n, added);
+}
+
+void BroadPhase::size_bins(std::span<const Box> boxes, double bin_factor) {
+  const std::size_t n = boxes.size();
+  // 1. Bin side from the boxes but the largest one in kLargeShare, origin at the lower-left
+  //    of all boxes.
+  double x0 = boxes[0].xmin, y0 = boxes[0].ymin, x1 = boxes[0].xmax, y1 = boxes[0].ymax;
+  sides_.resize(n);
+  for (std::size_t a = 0; a < n; ++a) {
+    const Box& b = boxes[a];
+    sides_[a] = std::max(b.xmax - b.xmin, b.ymax - b.ymin);
+    x0 = std::min(x0, b.xmin);
+    y0 = std::min(y0, b.ymin);
+    x1 = std::max(x1, b.xmax);
+    y1 = std::max(y1, b.ymax);
+  }
+  const std::size_t kth = n - 1 - (n - 1) / kLargeShare;
+  std::nth_element(sides_.begin(), sides_.begin() + static_cast<std::ptrdiff_t>(kth), sides_.end());
+  // 10 % of room beyond that box: the boxes that update() appends (triangles a split pass
+  // makes active, grown about nodes that have moved since) mostly fit the bins too.
+  constexpr double kBinRoom = 1.1;
+  bin_size_ = kBinRoom * bin_factor * sides_[kth];
+  assert(bin_size_ > 0);
+  x0_ = x0;
+  y0_ = y0;
+  const double inv = 1.0 / bin_size_;
+  // 2. A dense row-major grid when it has at most 4 N bins (fragments in a region), else
+  //    hashed bins (fragments flung far apart): O(N) memory either way.
+  const double nx = std::floor((x1 - x0) * inv) + 1, ny = std::floor((y1 - y0) * inv) + 1;
+  dense_ = nx * ny <= 4.0 * static_cast<double>(n);
+  nx_ = static_cast<std::int64_t>(nx);
+  buckets_ = dense_ ? static_cast<std::size_t>(nx * ny) : std::bit_ceil(2 * n);
+}
+
+bool BroadPhase::fits(const Box& b) const {
+  return b.xmax - b.xmin <= bin_size_ && b.ymax - b.ymin <= bin_size_;
+}
+
+void BroadPhase::pairs_of_large() {
+  // The large positions (after the binned) against the binned in the bins their boxes cover
+  // and against each other: found_ sorted as (p, q), p < q (a binned position comes first).
+  found_.clear();
+  const std::size_t n = boxes_.size();
+  for (std::size_t a = binned_; a < n; ++a) {
+    const auto ua = static_cast<std::int32_t>(a);
+    for_each_binned_in_cover(boxes_[a], [&](std::int32_t q) { note_pair(q, ua); });
+    for (std::size_t b = a + 1; b < n; ++b) note_pair(ua, static_cast<std::int32_t>(b));
+  }
+  std::sort(found_.begin(), found_.end());
+}
+
+void BroadPhase::note_pair(std::int32_t p, std::int32_t q) {
+  const auto up = static_cast<std::size_t>(p), uq = static_cast<std::size_t>(q);
+  if (!overlap(boxes_[up], boxes_[uq])) return;
+  if (excluded(&sorted_nodes_[3 * up], &sorted_nodes_[3 * uq], vertex_)) return;
+  found_.push_back(static_cast<std::uint64_t>(p) << 32 | static_cast<std::uint64_t>(q));
+}
+
+template <class F>
+void BroadPhase::for_each_binned_in_cover(const Box& b, F&& f) {
+  // A binned box overlapping b has its lower-left corner at most one bin left of or below
+  // b's, and not right of or above b's upper-right corner: the bins [c0 - 1, c1] on both axes.
+  const double inv = 1.0 / bin_size_;
+  const double fx0 = std::floor((b.xmin - x0_) * inv) - 1, fy0 = std::floor((b.ymin - y0_) * inv) - 1;
+  const double fx1 = std::floor((b.xmax - x0_) * inv), fy1 = std::floor((b.ymax - y0_) * inv);
+  const double bins = (fx1 - fx0 + 1) * (fy1 - fy0 + 1);
+  if (!(bins <= static_cast<double>(buckets_))) {  // more bins than buckets (or not finite)
+    for (std::size_t q = 0; q < binned_; ++q) f(static_cast<std::int32_t>(q));
+    return;
+  }
+  auto visit = [&](std::size_t h) {
+    for (std::int32_t q = start_[h]; q < start_[h + 1]; ++q) f(q);
+  };
+  const auto ix0 = static_cast<std::int64_t>(fx0), iy0 = static_cast<std::int64_t>(fy0);
+  const auto ix1 = static_cast<std::int64_t>(fx1), iy1 = static_cast<std::int64_t>(fy1);
+  if (dense_) {
+    const auto ny = static_cast<std::int64_t>(buckets_) / nx_;
+    for (std::int64_t iy = std::max<std::int64_t>(iy0, 0); iy <= std::min(iy1, ny - 1); ++iy)
+      for (std::int64_t ix = std::max<std::int64_t>(ix0, 0); ix <= std::min(ix1, nx_ - 1); ++ix)
+        visit(static_cast<std::size_t>(ix + nx_ * iy));
+    return;
+  }
+  cover_.clear();  // hashed: each bucket once (bins may share one)
+  for (std::int64_t iy = iy0; iy <= iy1; ++iy)
+    for (std::int64_t ix = ix0; ix <= ix1; ++ix) cover_.push_back(bucket(ix, iy, buckets_ - 1));
+  std::sort(cover_.begin(), cover_.end());
+  cover_.erase(std::unique(cover_.begin(), cover_.end()), cover_.end());
+  for (const std::uint32_t h : cover_) visit(h);
+}
+
+void BroadPhase::insert_found(std::size_t n, std::vector<std::int32_t>& added) {
+  // found_ (sorted by p) into the rows: pair j goes to the end of its row's pairs plus the
+  // j before it; the others move up in place (spread). Rows of positions beyond the last
+  // row had no pairs (they end where the list did).
+  const std::size_t np_old = second_.size(), rows_old = offsets_.size() - 1;
+  const std::size_t kept = found_.size();
+  added.resize(kept);
+  for (std::size_t j = 0; j < kept; ++j) {
+    const auto p = static_cast<std::size_t>(found_[j] >> 32);
+    added[j] = static_cast<std::int32_t>((p < rows_old ? static_cast<std::size_t>(offsets_[p + 1]) : np_old) + j);
+  }
+  spread(first_, added, std::int32_t{0});
+  spread(second_, added, std::int32_t{0});
+  for (std::size_t j = 0; j < kept; ++j) {
+    const auto k = static_cast<std::size_t>(added[j]);
+    first_[k] = static_cast<std::int32_t>(found_[j] >> 32);
+    second_[k] = static_cast<std::int32_t>(found_[j] & 0xffffffffu);
+  }
+  offsets_.resize(n + 1, static_cast<std::int32_t>(np_old));
+  std::size_t f = 0;
+  for (std::size_t p = 0; p < n; ++p) {
+    while (f < kept && (found_[f] >> 32) <= p) ++f;
+    offsets_[p + 1] += static_cast<std::int32_t>(f);
+  }
 }
 
 // 3. Slots renumbered in bin order (row-major for the dense grid): the pairs are found and
@@ -179,28 +280,7 @@ void BroadPhase::neighbours(std::int32_t a) {
     const auto p = static_cast<std::uint64_t>(std::min(a, b)), q = static_cast<std::uint64_t>(std::max(a, b));
     found_.push_back(p << 32 | q);
   };
-  std::int64_t cx = 0, cy = 0;
-  std::uint32_t own = 0;
-  const bool in = bucket_of(boxes_[ua], cx, cy, own);
-  assert(in);
-  (void)in;
-  const auto ny = dense_ ? static_cast<std::int64_t>(buckets_) / nx_ : 0;
-  std::uint32_t seen[9];
-  int ns = 0;
-  for (std::int64_t dy = -1; dy <= 1; ++dy)
-    for (std::int64_t dx = -1; dx <= 1; ++dx) {
-      const std::int64_t bx = cx + dx, by = cy + dy;
-      std::uint32_t h;
-      if (dense_) {
-        if (bx < 0 || bx >= nx_ || by < 0 || by >= ny) continue;
-        h = static_cast<std::uint32_t>(bx + nx_ * by);
-      } else {
-        h = bucket(bx, by, buckets_ - 1);
-        if (std::find(seen, seen + ns, h) != seen + ns) continue;
-        seen[ns++] = h;
-      }
-      for (std::int32_t b = start_[h]; b < start_[h + 1]; ++b) look(b);
-    }
+  for_each_binned_in_cover(boxes_[ua], look);
   for (auto b = static_cast<std::int32_t>(binned_); b < static_cast<std::int32_t>(boxes_.size()); ++b)
     look(b);
 }
@@ -214,12 +294,10 @@ bool BroadPhase::update(std::span<const Box> appended, std::span<const std::int3
   if (buckets_ == 0 || binned_ == 0) return false;
   // Appended positions are scanned by every touched one: at most an eighth of the binned.
   if (n - binned_ > std::max<std::size_t>(256, binned_ / 8)) return false;
-  for (const Box& b : appended) {
-    std::int64_t cx = 0, cy = 0;
-    std::uint32_t h = 0;
-    if (b.xmax - b.xmin > bin_size_ || b.ymax - b.ymin > bin_size_ || !bucket_of(b, cx, cy, h))
+  for (const Box& b : appended)  // any size and place: not binned, tested by every touched
+    if (!(std::isfinite(b.xmin) && std::isfinite(b.ymin) && std::isfinite(b.xmax) &&
+          std::isfinite(b.ymax)))
       return false;
-  }
   boxes_.insert(boxes_.end(), appended.begin(), appended.end());
   sorted_nodes_.assign(nodes.begin(), nodes.end());
   vertex_ = vertex_pair_nodes;
@@ -240,30 +318,8 @@ bool BroadPhase::update(std::span<const Box> appended, std::span<const std::int3
     if (!listed) found_[kept++] = key;
   }
   found_.resize(kept);
-  // 2. Each row's new pairs after its old ones (found_ is sorted by p): new pair j goes to
-  //    the end of its row's old pairs plus the j new ones before it; the old pairs move up
-  //    in place (spread).
-  const std::size_t np_old = second_.size();
-  added.resize(kept);
-  for (std::size_t j = 0; j < kept; ++j) {
-    const auto p = static_cast<std::size_t>(found_[j] >> 32);
-    added[j] = static_cast<std::int32_t>((p < n_old ? static_cast<std::size_t>(offsets_[p + 1]) : np_old) + j);
-  }
-  spread(first_, added, std::int32_t{0});
-  spread(second_, added, std::int32_t{0});
-  for (std::size_t j = 0; j < kept; ++j) {
-    const auto k = static_cast<std::size_t>(added[j]);
-    first_[k] = static_cast<std::int32_t>(found_[j] >> 32);
-    second_[k] = static_cast<std::int32_t>(found_[j] & 0xffffffffu);
-  }
-  // Row p ends after its old pairs and the new ones of rows up to p; the appended rows had
-  // no old pairs (they end where the old list did).
-  offsets_.resize(n + 1, static_cast<std::int32_t>(np_old));
-  std::size_t f = 0;
-  for (std::size_t p = 0; p < n; ++p) {
-    while (f < kept && (found_[f] >> 32) <= p) ++f;
-    offsets_[p + 1] += static_cast<std::int32_t>(f);
-  }
+  // 2. Each row's new pairs after its old ones, which keep their order.
+  insert_found(n, added);
   for (std::size_t a = order_.size(); a < n; ++a) order_.push_back(static_cast<std::int32_t>(a));
   return true;
 }
@@ -353,7 +409,7 @@ void BroadPhase::pairs_of_rows(std::int64_t row0, std::int64_t row1,
 void BroadPhase::pairs_hashed(std::uint64_t mask) {
   // For every slot p, the buckets of the 3 x 3 bins around its own (each bucket once), every
   // q > p in them: each pair is found once, collisions only add candidates.
-  for (std::size_t p = 0; p < sorted_cell_x_.size(); ++p) {
+  for (std::size_t p = 0; p < binned_; ++p) {
     std::uint32_t seen[9];
     int ns = 0;
     for (int dy = -1; dy <= 1; ++dy)

@@ -3,9 +3,12 @@
 //
 // Every triangle's box (its axis-aligned bounding box grown by half the skin on every side)
 // goes to the bin of its lower-left corner; bins are squares of side
-//   s = 1.1 × bin_factor × (largest box side),  bin_factor >= 1,
+//   s = 1.1 × bin_factor × (the largest box side but one in kLargeShare),  bin_factor >= 1,
 // so a box that overlaps box A has its lower-left corner in A's bin or one of its eight
-// neighbours. The bins are filled by a counting sort (flat arrays: bin starts and one
+// neighbours. The few boxes wider than s (stretched or large triangles: on a graded mesh
+// sizing the bins by the largest made them hold 16 times the boxes they were sized for)
+// stay out of the bins, after the binned positions, and are tested against the binned
+// boxes in the bins they cover and against each other. The bins are filled by a counting sort (flat arrays: bin starts and one
 // permutation, no per-bin containers). When the grid over all boxes has at most 4 N bins it
 // is dense (row-major) and scanned bin by bin with a half stencil (own bin, then (+1,0),
 // (-1,+1), (0,+1), (+1,+1)); otherwise (fragments flung far apart) the bins are hashed into
@@ -40,6 +43,9 @@ inline bool overlap(const Box& p, const Box& q) {
 
 class BroadPhase {
  public:
+  /// The bins are sized for all boxes but the largest one in this many.
+  static constexpr std::size_t kLargeShare = 100;
+
   /// Builds the candidate pairs: every pair of slots whose boxes overlap and whose
   /// triangles share no edge (at most one node). `boxes` (already grown by the skin) and `nodes` (3 per box)
   /// are indexed by the same slot; `bin_factor` >= 1 scales the bin side. The pairs are
@@ -57,9 +63,9 @@ class BroadPhase {
   /// `vertex_pair_nodes`), increasing. Pairs only appear: a split takes common nodes away
   /// and flags nodes, never the reverse. The new pairs of a row follow its old ones, which
   /// keep their order: `added` gets the new pairs' indices, increasing (the old pair k is
-  /// now k plus the number of them before it: spread.hpp). Returns false, changing nothing,
-  /// when a new box is wider than the bins or lies outside the dense grid, or too many
-  /// positions would be unbinned: then build().
+  /// now k plus the number of them before it: spread.hpp). The new positions are not binned (any size,
+  /// anywhere): every touched position tests them. Returns false, changing nothing, when
+  /// a new box is not finite or too many positions would be unbinned: then build().
   bool update(std::span<const Box> appended, std::span<const std::int32_t> nodes,
               std::span<const std::int32_t> touched,
               std::span<const std::uint8_t> vertex_pair_nodes, std::vector<std::int32_t>& added);
@@ -96,6 +102,22 @@ class BroadPhase {
   void rebin();
   /// The positions b != a whose boxes overlap a's and that are not excluded, into found_.
   void neighbours(std::int32_t a);
+  /// The bin side (the largest box side but one in kLargeShare, with room), the grid's
+  /// origin, and dense or hashed bins, for `boxes`.
+  void size_bins(std::span<const Box> boxes, double bin_factor);
+  /// The box is no wider than the bins (it is binned).
+  bool fits(const Box& b) const;
+  /// f(q) for every binned position q whose box may overlap b: those of the bins that b
+  /// covers and one more on the left and below; each once.
+  template <class F>
+  void for_each_binned_in_cover(const Box& b, F&& f);
+  /// The pairs of the large positions (not binned), into found_, sorted.
+  void pairs_of_large();
+  /// (p, q), p < q, into found_ when their boxes overlap and they are not excluded.
+  void note_pair(std::int32_t p, std::int32_t q);
+  /// The pairs of found_ (sorted by p, none listed) into the rows of `n` positions, each
+  /// after its row's pairs; their indices into `added`.
+  void insert_found(std::size_t n, std::vector<std::int32_t>& added);
 
   std::vector<std::int64_t> cell_x_, cell_y_;  ///< bin of each slot's lower-left corner
   std::vector<std::int32_t> start_;            ///< bucket starts into order_ (buckets + 1)
@@ -108,13 +130,15 @@ class BroadPhase {
   std::vector<std::int32_t> sorted_nodes_;  ///< 3 nodes per position
   std::vector<std::int64_t> sorted_cell_x_, sorted_cell_y_;
   std::span<const std::uint8_t> vertex_;  ///< of the build in progress
-  std::vector<std::uint64_t> found_;     ///< scratch of update(): pairs as p << 32 | q
+  std::vector<std::uint64_t> found_;  ///< scratch of update() and build(): pairs as p << 32 | q
+  std::vector<double> sides_;        ///< scratch of build(): the boxes' sides
+  std::vector<std::uint32_t> cover_;  ///< scratch of for_each_binned_in_cover (hashed)
   /// Scratch of pairs_dense on the threads: each row range's pairs (first, then second).
   std::vector<std::vector<std::int32_t>> range_first_, range_second_;
   double bin_size_ = 0;
   double x0_ = 0, y0_ = 0;     ///< m, the grid's lower-left corner
   std::size_t buckets_ = 0;    ///< bins (dense) or hash buckets of the last build
-  std::size_t binned_ = 0;     ///< positions binned by the last build (the rest appended)
+  std::size_t binned_ = 0;     ///< positions binned by the last build (then the large, appended)
   bool bins_current_ = false;  ///< start_ and the sorted cells are those of the binned boxes
   bool dense_ = true;
   std::int64_t nx_ = 1;  ///< bins along x (dense grid)

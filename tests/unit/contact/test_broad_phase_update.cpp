@@ -122,6 +122,66 @@ TEST(ContactBroadPhaseUpdate, GivesTheBuildsPairsWithTheOldOnesFirstInEachRow) {
   }
 }
 
+/// As random_layout, with one box in 150 (3 to 12 times larger) stretched across its
+/// neighbours, and with `flung` boxes thrown far apart (hashed bins).
+Layout graded_layout(std::size_t n, double side, std::size_t flung, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0, 1);
+  Layout l = random_layout(n, side, rng);
+  for (std::size_t a = 0; a < n; a += 150) {
+    Box& b = l.boxes[a];
+    b.xmax = b.xmin + (3 + 9 * u(rng));
+    b.ymax = b.ymin + (3 + 9 * u(rng)) * u(rng);
+  }
+  for (std::size_t a = 0; a < flung; ++a) {
+    const double x = 1e5 * static_cast<double>(a % 3), y = 3e4 * static_cast<double>(a % 5);
+    l.boxes.push_back({x, y, x + (a % 2 == 0 ? 20.0 : 0.5), y + 0.5});  // half of them large
+    for (int k = 0; k < 3; ++k) l.nodes.push_back(l.next_node++);
+  }
+  return l;
+}
+
+TEST(ContactBroadPhaseUpdate, LargeBoxesAreKeptOutOfTheBinsAndFindTheirPairs) {
+  for (std::size_t flung : {0u, 6u}) {
+    std::mt19937_64 rng(11 + flung);
+    std::uniform_real_distribution<double> u(0, 1);
+    Layout l = graded_layout(1200, 25.0, flung, rng);
+    BroadPhase b;
+    b.build(l.boxes, l.nodes, 1.0, {});
+    EXPECT_EQ(b.dense(), flung == 0);
+    EXPECT_LT(b.bin_size(), 1.5) << "the bins are sized for the bulk of the boxes";
+    std::vector<Box> boxes(b.boxes().begin(), b.boxes().end());
+    std::vector<std::int32_t> nodes(3 * boxes.size());
+    for (std::size_t q = 0; q < boxes.size(); ++q)
+      for (std::size_t k = 0; k < 3; ++k)
+        nodes[3 * q + k] = l.nodes[3 * static_cast<std::size_t>(b.permutation()[q]) + k];
+    const PairSet built = brute_force(boxes, nodes);
+    ASSERT_EQ(pairs_of(b), built) << "flung " << flung;
+    ASSERT_EQ(b.size(), built.size());
+    // A split pass touching some positions (large ones among them: the last ones) and
+    // appending large and small boxes.
+    std::vector<std::uint8_t> touched(boxes.size(), 0);
+    for (std::size_t q = 0; q < boxes.size(); ++q)
+      if (u(rng) < 0.05 || q + 10 >= boxes.size()) nodes[3 * q + 1] = l.next_node++, touched[q] = 1;
+    std::vector<Box> appended;
+    for (int a = 0; a < 12; ++a) {
+      const Box& near = boxes[static_cast<std::size_t>(u(rng) * static_cast<double>(boxes.size()))];
+      const double w = a % 3 == 0 ? 6.0 : 0.4;
+      appended.push_back({near.xmin, near.ymin, near.xmin + w, near.ymin + 0.4});
+      for (int k = 0; k < 3; ++k) nodes.push_back(l.next_node++);
+      touched.push_back(1);
+    }
+    std::vector<std::int32_t> list, added;
+    for (std::size_t q = 0; q < touched.size(); ++q)
+      if (touched[q]) list.push_back(static_cast<std::int32_t>(q));
+    ASSERT_TRUE(b.update(appended, nodes, list, {}, added));
+    boxes.insert(boxes.end(), appended.begin(), appended.end());
+    const PairSet expect = brute_force(boxes, nodes);
+    EXPECT_EQ(pairs_of(b), expect) << "flung " << flung;
+    EXPECT_EQ(b.size(), expect.size()) << "a pair listed twice";
+    EXPECT_GT(added.size(), 0u);
+  }
+}
+
 TEST(ContactSpread, MovesTheOldEntriesPastTheNewOnesInOrder) {
   std::mt19937_64 rng(7);
   std::uniform_real_distribution<double> u(0, 1);
