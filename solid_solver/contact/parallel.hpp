@@ -33,12 +33,17 @@ inline bool shared(std::size_t work) {
   return work >= kThreadPairs && (on_team_thread() || threaded(work));
 }
 
+/// Below this work a loop makes no tasks for the other threads of its team: they are awake
+/// already (at the region's barrier or in their own part), so a task costs far less than a
+/// team's wake-up, and two of kTaskGrain hits (about 40 us) are worth sharing.
+inline constexpr std::size_t kTaskWork = 512;
+
 /// body(i) for every i in [0, n), in tasks of `grain` iterations (on_team_thread) or on a
 /// parallel loop (threaded(work)) or on the calling thread; body writes only entries of its
-/// own i. `work` measures the loop for the threshold of threaded (iterations, candidates).
+/// own i. `work` measures the loop for the thresholds (iterations, candidates).
 template <class Body>
 void for_each_index(std::size_t n, std::size_t grain, std::size_t work, Body&& body) {
-  if (work >= kThreadPairs && n >= 2 * grain && on_team_thread()) {
+  if (work >= kTaskWork && n >= 2 * grain && on_team_thread()) {
 #pragma omp taskloop grainsize(grain)
     for (std::size_t i = 0; i < n; ++i) body(i);
   } else {
