@@ -35,6 +35,8 @@ find_library(GMSH_LIBRARY gmsh REQUIRED)
 add_library(blast_gmsh INTERFACE)
 target_include_directories(blast_gmsh SYSTEM INTERFACE ${GMSH_INCLUDE_DIR})
 target_link_libraries(blast_gmsh INTERFACE ${GMSH_LIBRARY})
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)  # the solid's restart checksum
 
 # --- warnings and sanitizers for our own targets ------------------------------------------
 add_library(blast_warnings INTERFACE)

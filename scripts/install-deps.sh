@@ -24,6 +24,7 @@ packages=(
   libgmsh-dev              # solid meshes (Gmsh C++ API)
   libcli11-dev             # command-line options
   libfmt-dev libspdlog-dev # formatting and logging
+  libxxhash-dev            # the checksum of the solid's restart states
   python3 python3-matplotlib python3-h5py python3-numpy  # plots of the results
 )
 if [ "$with_reader" = 1 ]; then packages+=(paraview python3-paraview); fi

@@ -29,7 +29,7 @@ target_link_libraries(blast_solid_schema PUBLIC blast_common PRIVATE blast_warni
 
 add_library(blast_solid STATIC ${BLAST_SOLID_SOURCES})
 target_link_libraries(blast_solid PUBLIC blast_common blast_gmsh blast_solid_schema
-                      PRIVATE blast_warnings)
+                      PRIVATE blast_warnings PkgConfig::XXHASH)
 
 add_executable(solid_solver main.cpp)
 target_link_libraries(solid_solver PRIVATE blast_solid blast_warnings)

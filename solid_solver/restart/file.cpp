@@ -1,8 +1,7 @@
 #include "solid_solver/restart/file.hpp"
 
-#include "common/coupling/segment.hpp"
-
 #include <fmt/format.h>
+#include <xxhash.h>
 
 #include <array>
 #include <cstdio>
@@ -76,7 +75,7 @@ void write_file(const std::filesystem::path& file, const Header& h, const Writer
                 h.nodes,
                 h.triangles,
                 static_cast<std::uint64_t>(body.size()),
-                coupling::fnv1a64(body)};
+                XXH3_64bits(body.data(), body.size())};
   std::filesystem::path tmp = file;
   tmp += ".tmp";
   std::FILE* out = std::fopen(tmp.c_str(), "wb");
@@ -103,7 +102,7 @@ Reader read_file(const std::filesystem::path& file, std::uint64_t scene_hash, He
   Raw raw;
   std::memcpy(&raw, bytes.data(), sizeof raw);
   check_header(name, raw, bytes.size(), scene_hash);
-  if (coupling::fnv1a64(std::string_view(bytes).substr(sizeof(Raw))) != raw.checksum)
+  if (XXH3_64bits(bytes.data() + sizeof(Raw), bytes.size() - sizeof(Raw)) != raw.checksum)
     throw Error(
         fmt::format("{}: records: the checksum differs from the header's (corrupt file)", name));
   h = {raw.scene_hash, raw.time, raw.nodes, raw.triangles};
