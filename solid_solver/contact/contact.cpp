@@ -21,6 +21,12 @@ namespace {
 /// memory (kHitBlock x sizeof(HitResult), about 1.6 MB) at any mesh size.
 constexpr std::size_t kHitBlock = 8192;
 
+/// The skin without Parameters::skin: this fraction of the largest box side at the first
+/// build. A larger skin rebuilds less often and lists more candidates: in the default scene
+/// (debris flung by the gas) 0.3 took the builds of the 1 ms run from 324 to 216 and its
+/// contact phase 6.29 -> 6.11 s at two threads (0.2 before; docs/CONTACT.md §3).
+constexpr double kSkinFraction = 0.3;
+
 /// Rejections a pair without a lasting witness waits before looking for one again (any value
 /// gives the same forces: a witness only skips pairs the narrow phase rejects).
 constexpr std::uint8_t kWitnessRetry = 8;
@@ -216,7 +222,7 @@ void Contact::rebuild(std::span<const std::int32_t> tri, std::span<const std::ui
   if (skin_ <= 0) {
     double side = 0;
     for (const Box& b : boxes_) side = std::max({side, b.xmax - b.xmin, b.ymax - b.ymin});
-    skin_ = params_.skin > 0 ? params_.skin : 0.2 * side;
+    skin_ = params_.skin > 0 ? params_.skin : kSkinFraction * side;
   }
   grown_.resize(boxes_.size());
   const double h = 0.5 * skin_;

@@ -37,7 +37,8 @@ struct Parameters {
   double friction = 0;          ///< Coulomb coefficient mu >= 0 (0: frictionless)
   double slip_velocity = 1e-3;  ///< m/s, > 0: regularisation of the friction near zero slip
   /// m; the Verlet skin. Pairs are rebuilt when a node has moved more than skin/2 since the
-  /// last build. <= 0: 0.2 × the largest triangle side (box) at the first build.
+  /// last build. <= 0: a fraction of the largest triangle side (box) at the first build
+  /// (kSkinFraction, solid_solver/contact/contact.cpp).
   double skin = 0;
   double bin_factor = 1.0;  ///< >= 1: bin side = bin_factor × (largest triangle box + skin)
   /// false (the solver's): the overlap a pair already has when it is first seen (it enters
