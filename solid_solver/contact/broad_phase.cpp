@@ -79,7 +79,6 @@ void BroadPhase::build(std::span<const Box> boxes, std::span<const std::int32_t>
     if (fits(boxes[a])) ++start_[scratch_[a] + 1], ++binned_;
   }
   for (std::size_t h = 0; h < buckets; ++h) start_[h + 1] += start_[h];
-  bins_current_ = true;
   fill_.assign(start_.begin(), start_.end() - 1);
   std::size_t large = binned_;
   for (std::size_t a = 0; a < n; ++a) {
@@ -253,21 +252,24 @@ bool BroadPhase::bucket_of(const Box& b, std::int64_t& cx, std::int64_t& cy,
   return true;
 }
 
-void BroadPhase::rebin() {
+bool BroadPhase::rebin() {
   // The binned positions are in bucket order (build's counting sort): one pass gives the
   // starts, with the cells exactly as build computed them (same arithmetic on the same boxes).
+  if (binned_ > 0 && buckets_ == 0) return false;
   start_.assign(buckets_ + 1, 0);
   sorted_cell_x_.resize(binned_);
   sorted_cell_y_.resize(binned_);
+  std::uint32_t last = 0;
   for (std::size_t q = 0; q < binned_; ++q) {
     std::uint32_t h = 0;
-    const bool in = bucket_of(boxes_[q], sorted_cell_x_[q], sorted_cell_y_[q], h);
-    assert(in);
-    (void)in;
+    if (!fits(boxes_[q]) || !bucket_of(boxes_[q], sorted_cell_x_[q], sorted_cell_y_[q], h) ||
+        h < last)
+      return false;
+    last = h;
     ++start_[h + 1];
   }
   for (std::size_t h = 0; h < buckets_; ++h) start_[h + 1] += start_[h];
-  bins_current_ = true;
+  return true;
 }
 
 void BroadPhase::neighbours(std::int32_t a) {
@@ -301,7 +303,6 @@ bool BroadPhase::update(std::span<const Box> appended, std::span<const std::int3
   boxes_.insert(boxes_.end(), appended.begin(), appended.end());
   sorted_nodes_.assign(nodes.begin(), nodes.end());
   vertex_ = vertex_pair_nodes;
-  if (!bins_current_) rebin();  // the binned boxes are the last build's: only after a load
   // 1. The pairs of the touched positions, once each, without those already listed.
   found_.clear();
   for (const std::int32_t a : touched) neighbours(a);

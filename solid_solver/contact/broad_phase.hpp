@@ -98,8 +98,10 @@ class BroadPhase {
   void pairs_hashed(std::uint64_t mask);
   /// The bucket of a box's lower-left corner; false when outside the dense grid.
   bool bucket_of(const Box& b, std::int64_t& cx, std::int64_t& cy, std::uint32_t& h) const;
-  /// start_ of the binned positions, from their boxes (they are in bucket order).
-  void rebin();
+  /// start_ and the sorted cells of the binned positions from their boxes (a restart's
+  /// load: they are not state); false when a binned box does not fit the bins, lies outside
+  /// the dense grid or is out of bucket order (a damaged file).
+  bool rebin();
   /// The positions b != a whose boxes overlap a's and that are not excluded, into found_.
   void neighbours(std::int32_t a);
   /// The bin side (the largest box side but one in kLargeShare, with room), the grid's
@@ -139,7 +141,6 @@ class BroadPhase {
   double x0_ = 0, y0_ = 0;     ///< m, the grid's lower-left corner
   std::size_t buckets_ = 0;    ///< bins (dense) or hash buckets of the last build
   std::size_t binned_ = 0;     ///< positions binned by the last build (then the large, appended)
-  bool bins_current_ = false;  ///< start_ and the sorted cells are those of the binned boxes
   bool dense_ = true;
   std::int64_t nx_ = 1;  ///< bins along x (dense grid)
 };

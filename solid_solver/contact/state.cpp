@@ -60,13 +60,17 @@ void BroadPhase::load(restart::Reader& r, std::size_t slots) {
   y0_ = r.finite("contact.broad.origin_y");
   buckets_ = r.size("contact.broad.buckets");
   binned_ = r.size("contact.broad.binned");
-  bins_current_ = false;  // not state: update() bins the boxes again
   r.check(binned_ <= slots, "contact.broad.binned",
           fmt::format("is {}, more than the {} slots", binned_, slots));
   r.check(!dense_ || buckets_ == 0 || static_cast<std::int64_t>(buckets_) % nx_ == 0,
           "contact.broad.buckets", fmt::format("{} is not a multiple of {} bins along x", buckets_, nx_));
   r.check(dense_ || buckets_ == 0 || (buckets_ & (buckets_ - 1)) == 0, "contact.broad.buckets",
           fmt::format("{} hash buckets is not a power of two", buckets_));
+  r.check(bin_size_ > 0 || binned_ == 0, "contact.broad.bin_size",
+          fmt::format("is {}, not > 0 with {} binned slots", bin_size_, binned_));
+  r.check(rebin(), "contact.broad.boxes",
+          fmt::format("the {} binned boxes do not fit the {} bins of side {} in order",
+                      binned_, buckets_, bin_size_));
 }
 
 void Contact::save(restart::Writer& w) const {

@@ -3,13 +3,16 @@
 // says; and spread, which moves the pairs' records past the new ones, against a plain merge.
 #include "solid_solver/contact/broad_phase.hpp"
 #include "solid_solver/contact/spread.hpp"
+#include "solid_solver/restart/stream.hpp"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <array>
+#include <cstring>
 #include <random>
 #include <set>
+#include <string>
 
 namespace blast::solid::contact {
 namespace {
@@ -179,6 +182,41 @@ TEST(ContactBroadPhaseUpdate, LargeBoxesAreKeptOutOfTheBinsAndFindTheirPairs) {
     EXPECT_EQ(pairs_of(b), expect) << "flung " << flung;
     EXPECT_EQ(b.size(), expect.size()) << "a pair listed twice";
     EXPECT_GT(added.size(), 0u);
+  }
+}
+
+TEST(ContactBroadPhaseUpdate, ARestartsBinnedBoxOutsideItsBinIsRefused) {
+  // The bins are not state: a load bins the saved boxes again, and a box that does not fit
+  // them (a damaged file) is refused by name instead of asserting or missing pairs.
+  std::mt19937_64 rng(5);
+  Layout l = random_layout(300, 25.0, rng);
+  BroadPhase b;
+  b.build(l.boxes, l.nodes, 1.0, {});
+  restart::Writer w;
+  b.save(w);
+  const std::string good = w.bytes();
+  BroadPhase loaded;
+  restart::Reader ok("good", good, 0, good.size());
+  loaded.load(ok, l.boxes.size());
+  EXPECT_EQ(pairs_of(loaded), pairs_of(b));
+  // The first binned box moved 100 m to the right: outside the dense grid.
+  std::string bad = good;
+  const std::string name = "contact.broad.boxes";
+  const std::size_t at = bad.find(name);
+  ASSERT_NE(at, std::string::npos);
+  const std::size_t values = at + name.size() + 1 + sizeof(std::uint64_t);
+  double box[4];
+  std::memcpy(box, bad.data() + values, sizeof box);
+  box[0] += 100;
+  box[2] += 100;
+  std::memcpy(bad.data() + values, box, sizeof box);
+  restart::Reader damaged("bad", bad, 0, bad.size());
+  BroadPhase refused;
+  try {
+    refused.load(damaged, l.boxes.size());
+    FAIL() << "a box outside its bins was loaded";
+  } catch (const restart::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("contact.broad.boxes"), std::string::npos) << e.what();
   }
 }
 
